@@ -1,0 +1,90 @@
+"""The design-rule report as a text table, JSON (docs/check-json.md) or JUnit XML."""
+
+from __future__ import annotations
+
+import json
+import xml.etree.ElementTree as ET
+
+from fabkit import __version__
+from fabkit.checks.report import Report, Severity
+from fabkit.params.hashing import params_sha256
+
+JSON_SCHEMA_VERSION = 1
+
+
+def report_dict(report: Report, source: str) -> dict:
+    return {
+        "schema": "fabkit.drc",
+        "schema_version": JSON_SCHEMA_VERSION,
+        "fabkit_version": __version__,
+        "design": report.design.meta.name,
+        "source": source,
+        "params_sha256": params_sha256(report.design),
+        "ok": report.ok,
+        "counts": report.counts(),
+        "derived": report.derived.as_dict(),
+        "findings": [f.as_dict() for f in report.findings],
+    }
+
+
+def report_json(report: Report, source: str) -> str:
+    return json.dumps(report_dict(report, source), indent=2, sort_keys=False) + "\n"
+
+
+_MARK = {Severity.ERROR: "FAIL", Severity.WARNING: "WARN", Severity.INFO: "note"}
+
+_HEADLINE = [
+    ("bend_angle_max_deg", "maximum bending angle", "deg"),
+    ("length_min_mm", "shortest length", "mm"),
+    ("length_max_mm", "longest length", "mm"),
+    ("overlap_layers", "overlapping layers", ""),
+    ("friction_force_n", "holding force", "N"),
+    ("spine_central_gap_mm", "spine central gap", "mm"),
+    ("pieces", "cut pieces", ""),
+]
+
+
+def report_text(report: Report, source: str) -> str:
+    derived = report.derived.as_dict()
+    lines = [f"fabkit {__version__} design-rule check: {report.design.meta.name} ({source})", ""]
+    for key, label, unit in _HEADLINE:
+        value = derived[key]
+        shown = "undefined" if value is None else (
+            f"{value:.1f}" if isinstance(value, float) else str(value))
+        lines.append(f"  {label:<24} {shown} {unit}".rstrip())
+    lines.append("")
+    rows = [(("ok" if f.passed else _MARK[f.severity]), f.code, f.name, f.message, f.where)
+            for f in report.findings]
+    widths = [max(len(r[i]) for r in rows) for i in range(4)]
+    for r in rows:
+        lines.append("  " + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=False)).rstrip()
+                     + f"  [{r[4]}]")
+    failed = [f for f in report.findings if not f.passed and f.severity is not Severity.INFO]
+    if failed:
+        lines.append("")
+        for f in failed:
+            lines.append(f"  {f.code} {f.severity.value}: {f.message} ({f.where}); hint: {f.hint}")
+    c = report.counts()
+    lines += ["", f"{c['passed']} passed, {c['errors']} errors, {c['warnings']} warnings, "
+                  f"{c['info']} notes"]
+    return "\n".join(lines) + "\n"
+
+
+def report_junit(report: Report, source: str) -> str:
+    c = report.counts()
+    suite = ET.Element("testsuite", name=f"fabkit.drc.{report.design.meta.name}",
+                       tests=str(len(report.findings)), failures=str(c["errors"]),
+                       errors="0", skipped="0")
+    for f in report.findings:
+        case = ET.SubElement(suite, "testcase", classname=f"fabkit.drc.{f.code}",
+                             name=f"{f.code} {f.name}: {f.what}")
+        if not f.passed and f.severity is Severity.ERROR:
+            failure = ET.SubElement(case, "failure", message=f.message, type=f.severity.value)
+            failure.text = f"{f.where}: {f.hint}"
+        elif not f.passed:
+            ET.SubElement(case, "system-out").text = f"{f.severity.value}: {f.message}"
+    ET.indent(suite)
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(suite, "unicode") + "\n"
+
+
+FORMATS = {"text": report_text, "json": report_json, "junit": report_junit}

@@ -1,0 +1,164 @@
+"""Derived quantities of a link design, computed once, here; checks and generators read them.
+
+Formulas and sources are in docs/design-rules.md. A quantity the model cannot evaluate for a design
+(the slot as long as the tube is wide, a ligament too short to span the compressed gap) is NaN; the
+design rule that guards it reports why, so nothing here raises on a valid parameter set.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+from fabkit.params.model import LinkDesign
+
+VACUUM_LIMIT_KPA = 101.325
+"""A vacuum cannot press harder than one standard atmosphere."""
+
+
+def _asin(x: float) -> float:
+    return math.asin(x) if -1.0 <= x <= 1.0 else math.nan
+
+
+def _sqrt(x: float) -> float:
+    return math.sqrt(x) if x >= 0.0 else math.nan
+
+
+def sector_bbox(r_in: float, r_out: float, span: float) -> tuple[float, float]:
+    """Width and height (mm) of an annular sector of angular ``span`` (rad), symmetric about +y."""
+    half = span / 2.0
+    if half >= math.pi:
+        return 2 * r_out, 2 * r_out
+    width = 2 * r_out * math.sin(half) if half <= math.pi / 2 else 2 * r_out
+    low = r_in * math.cos(half) if half <= math.pi / 2 else r_out * math.cos(half)
+    return width, r_out - low
+
+
+@dataclass(frozen=True)
+class Derived:
+    """Everything the rules and generators need that follows from the parameters.
+
+    Lengths in mm, angles in degrees (suffix ``_deg``) or radians (suffix ``_rad``), force in N.
+    """
+
+    # conical development of one loop (docs/flap-pattern.md)
+    inclination_deg: float
+    strip_curvature_deg: float
+    development_radius_mm: float
+    hole_pitch_mm: float
+    flap_pitch_deg: float
+    flap_taper_min_deg: float
+    flap_root_gap_mm: float
+    flap_tip_gap_mm: float
+    flap_tip_width_mm: float
+    inner_flap_tip_radius_mm: float
+    # sheath
+    bend_angle_max_deg: float
+    length_min_mm: float
+    length_max_mm: float
+    length_neutral_mm: float
+    min_bend_radius_mm: float
+    overlap_layers: int
+    overlap_layers_extended: int
+    friction_force_n: float
+    layer_stack_mm: float
+    pieces: int
+    piece_width_mm: float
+    piece_height_mm: float
+    # spine
+    spine_gaps: int
+    rigid_total_mm: float
+    spine_length_min_mm: float
+    spine_length_neutral_mm: float
+    spine_length_max_mm: float
+    spine_central_gap_mm: float
+    beam_neutral_gap_mm: float
+    beam_max_gap_mm: float
+    sheath_inner_diameter_mm: float
+
+    def as_dict(self) -> dict[str, float | int | None]:
+        return {k: (None if isinstance(v, float) and math.isnan(v) else v)
+                for k, v in asdict(self).items()}
+
+
+def derive(design: LinkDesign) -> Derived:
+    f, sp, j, lz = design.flaps, design.spine, design.jamming, design.laser
+    radius = f.diameter / 2.0
+    if f.inclination is not None:
+        alpha = math.radians(f.inclination)
+    else:
+        alpha = math.asin(f.strip_curvature / 360.0)
+    sin_a = math.sin(alpha)
+    s = radius / sin_a
+    delta = 2.0 * math.pi * sin_a / f.flaps_per_turn
+    half_chord = math.sin(delta / 2.0)
+
+    r_inner_root = s - f.central_strip_height / 2.0
+    r_inner_tip = r_inner_root - f.flap_length
+    taper_half = math.radians(f.flap_taper) / 2.0
+    tip_width = f.flap_width - 2.0 * f.flap_length * math.tan(taper_half)
+    root_gap = 2.0 * r_inner_root * half_chord - f.flap_width
+    tip_gap = 2.0 * r_inner_tip * half_chord - tip_width
+    need = (f.flap_width + lz.min_web - 2.0 * r_inner_tip * half_chord) / (2.0 * f.flap_length)
+    taper_min = 2.0 * math.degrees(math.atan(max(need, 0.0)))
+
+    loops = f.turns - 1
+    per_loop = _asin(f.slot_length / f.diameter)
+    bend = loops * per_loop
+    l_min = loops * (f.slot_hole_distance - f.slot_length / 2.0) + f.central_strip_height
+    l_max = loops * (f.slot_hole_distance + f.slot_length / 2.0) + f.central_strip_height
+    l_neutral = loops * f.slot_hole_distance + f.central_strip_height
+
+    axial_span = (f.central_strip_height + 2.0 * f.flap_length) * math.cos(alpha)
+    overlap = math.floor(axial_span / f.slot_hole_distance)
+    overlap_ext = math.floor(axial_span / (f.slot_hole_distance + f.slot_length / 2.0))
+    force = (j.friction_coefficient * overlap * j.pressure * 1e3
+             * (f.flap_width * 1e-3) * (f.flap_length * 1e-3))
+    stack = overlap * f.sheet_thickness
+
+    span = f.turns_per_piece * 2.0 * math.pi * sin_a + delta
+    r_out = s + f.central_strip_height / 2.0 + f.flap_length
+    piece_w, piece_h = sector_bbox(max(r_inner_tip, 0.0), r_out, span)
+
+    gaps = sp.segment_count + 1
+    rigid = sp.segment_count * sp.segment_height + 2.0 * sp.end_support
+    half_w = sp.segment_height / 2.0
+    central_gap = sp.segment_diameter / 2.0 - _sqrt(
+        sp.beam_length**2 - (sp.compressed_gap + half_w) ** 2)
+    if sp.beam_length <= sp.compressed_gap + half_w:
+        central_gap = math.nan
+
+    return Derived(
+        inclination_deg=math.degrees(alpha),
+        strip_curvature_deg=360.0 * sin_a,
+        development_radius_mm=s,
+        hole_pitch_mm=math.pi * f.diameter / f.flaps_per_turn,
+        flap_pitch_deg=math.degrees(delta),
+        flap_taper_min_deg=taper_min,
+        flap_root_gap_mm=root_gap,
+        flap_tip_gap_mm=tip_gap,
+        flap_tip_width_mm=tip_width,
+        inner_flap_tip_radius_mm=r_inner_tip,
+        bend_angle_max_deg=math.degrees(bend),
+        length_min_mm=l_min,
+        length_max_mm=l_max,
+        length_neutral_mm=l_neutral,
+        min_bend_radius_mm=l_neutral / bend if bend > 0 else math.nan,
+        overlap_layers=overlap,
+        overlap_layers_extended=overlap_ext,
+        friction_force_n=force,
+        layer_stack_mm=stack,
+        pieces=math.ceil(f.turns / f.turns_per_piece),
+        piece_width_mm=piece_w,
+        piece_height_mm=piece_h,
+        spine_gaps=gaps,
+        rigid_total_mm=rigid,
+        spine_length_min_mm=rigid + gaps * sp.compressed_gap,
+        spine_length_neutral_mm=rigid + gaps * sp.neutral_gap,
+        spine_length_max_mm=rigid + gaps * sp.extended_gap,
+        spine_central_gap_mm=central_gap,
+        beam_neutral_gap_mm=sp.beam_length * math.sin(math.radians(sp.neutral_angle)) - half_w,
+        beam_max_gap_mm=sp.beam_length - half_w,
+        sheath_inner_diameter_mm=f.diameter - stack - 2.0 * design.membranes.thickness,
+    )
+

@@ -1,0 +1,1 @@
+"""Registered build outputs: each composes a generator with an exporter and returns Products."""

@@ -1,0 +1,141 @@
+"""Read a parameter file or a preset into a validated :class:`LinkDesign`.
+
+Every problem becomes a :class:`ParameterError` whose messages name the field, the value, the limit
+and the unit; nothing is silently fixed.
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from fabkit.params.model import LinkDesign
+
+MAX_FILE_BYTES = 1_000_000
+
+_BOUND_WORDS = {
+    "greater_than": ("gt", "must be greater than"),
+    "greater_than_equal": ("ge", "must be at least"),
+    "less_than": ("lt", "must be less than"),
+    "less_than_equal": ("le", "must be at most"),
+}
+
+
+class ParameterError(ValueError):
+    """A parameter file that cannot be turned into a valid design."""
+
+    def __init__(self, messages: list[str], source: str = "") -> None:
+        self.messages = messages
+        self.source = source
+        super().__init__("; ".join(messages))
+
+
+def _model_at(loc: tuple) -> type[BaseModel] | None:
+    """The model class of the section at ``loc`` (``("flaps",)`` -> Flaps)."""
+    model: Any = LinkDesign
+    for part in loc:
+        if not (isinstance(model, type) and issubclass(model, BaseModel)):
+            return None
+        info = model.model_fields.get(str(part))
+        if info is None:
+            return None
+        model = info.annotation
+    return model if isinstance(model, type) and issubclass(model, BaseModel) else None
+
+
+def _unit_of(loc: tuple) -> str:
+    owner = _model_at(loc[:-1])
+    info = owner.model_fields.get(str(loc[-1])) if owner and loc else None
+    extra = getattr(info, "json_schema_extra", None)
+    unit = extra.get("unit") if isinstance(extra, dict) else None
+    return "" if unit in (None, "1", "count") else str(unit)
+
+
+def _describe(error: dict) -> str:
+    # pydantic adds the union branch ("float", "none") or validator name for Optional fields
+    loc = tuple(p for p in error["loc"] if isinstance(p, str) and not p.startswith(
+        ("function-", "float", "none", "int")))
+    name = ".".join(loc) or "file"
+    kind = error["type"]
+    value = error.get("input")
+    unit = _unit_of(loc)
+    with_unit = (lambda x: f"{x} {unit}") if unit else str
+    shown = repr(value) if isinstance(value, str) else str(value)
+    if kind == "extra_forbidden":
+        model = _model_at(loc[:-1])
+        choices = list(model.model_fields) if model else []
+        close = difflib.get_close_matches(loc[-1], choices, n=1, cutoff=0.5)
+        prefix = ".".join(loc[:-1] + (close[0],)) if close else ""
+        hint = f"; did you mean '{prefix}'?" if close else ""
+        section = f"[{'.'.join(loc[:-1])}]" if loc[:-1] else "the file"
+        return f"{name}: unknown key in {section}{hint} (known: {', '.join(choices)})"
+    if kind in _BOUND_WORDS:
+        key, words = _BOUND_WORDS[kind]
+        return f"{name}: {with_unit(shown)} {words} {with_unit(error['ctx'][key])}"
+    if kind == "missing":
+        return f"{name}: required value is missing"
+    if kind.endswith(("_type", "_parsing", "_error")) and kind != "value_error":
+        expected = error["msg"].removeprefix("Input should be ")
+        return f"{name}: {shown} is not valid: expected {expected}" + (
+            f" (unit: {unit})" if unit else "")
+    message = error["msg"].removeprefix("Value error, ")
+    names_a_field = re.match(r"^[a-z_]+\.[a-z_]", message)
+    return message if names_a_field else f"{name}: {message}"
+
+
+def design_from_dict(data: dict, source: str = "") -> LinkDesign:
+    try:
+        return LinkDesign.model_validate(data)
+    except ValidationError as exc:
+        raise ParameterError([_describe(e) for e in exc.errors()], source) from None
+
+
+def load_design(path: str | Path) -> LinkDesign:
+    """Read and validate a TOML parameter file."""
+    path = Path(path)
+    try:
+        size = path.stat().st_size
+    except OSError as exc:
+        raise ParameterError([f"{path}: cannot read the file ({exc.strerror})"], str(path)) from None
+    if size > MAX_FILE_BYTES:
+        raise ParameterError(
+            [f"{path}: {size} bytes is larger than a parameter file may be ({MAX_FILE_BYTES})"],
+            str(path))
+    try:
+        text = path.read_bytes().decode("utf-8")
+        data = tomllib.loads(text)
+    except UnicodeDecodeError:
+        raise ParameterError([f"{path}: not UTF-8 text"], str(path)) from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError([f"{path}: TOML syntax error: {exc}"], str(path)) from None
+    except OSError as exc:
+        raise ParameterError([f"{path}: cannot read the file ({exc.strerror})"], str(path)) from None
+    return design_from_dict(data, str(path))
+
+
+def preset_names() -> list[str]:
+    folder = resources.files("fabkit.params") / "presets"
+    return sorted(p.name.removesuffix(".toml") for p in folder.iterdir() if p.name.endswith(".toml"))
+
+
+def preset_text(name: str) -> str:
+    if name not in preset_names():
+        close = difflib.get_close_matches(name, preset_names(), n=1)
+        hint = f"; did you mean '{close[0]}'?" if close else ""
+        raise ParameterError([f"preset: unknown preset {name!r}{hint} "
+                              f"(known: {', '.join(preset_names())})"], name)
+    return (resources.files("fabkit.params") / "presets" / f"{name}.toml").read_text("utf-8")
+
+
+def load_preset(name: str) -> LinkDesign:
+    return design_from_dict(tomllib.loads(preset_text(name)), f"preset:{name}")
+
+
+DEFAULT_PRESET = "tutorial"
+

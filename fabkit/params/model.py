@@ -1,0 +1,304 @@
+"""The parameter model of a malleable link: one TOML file describes a whole link.
+
+Each field carries its unit, bounds and meaning in one declaration; that declaration feeds validation,
+the JSON schema (`fabkit schema`), the comments written by `fabkit new` and the parameter reference in
+the README. Lengths are in mm, angles in degrees, pressures in kPa, forces in N, densities in g/cm3.
+The bounds are sanity limits that refuse absurd sizes before any work starts; whether a design works
+is decided by the design rules in :mod:`fabkit.checks`, not here.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
+
+from fabkit.params.units import parse_quantity
+
+
+def _unit_reader(unit: str):
+    def read(value: Any) -> Any:
+        if isinstance(value, bool):
+            raise ValueError("a number is required, not true/false")
+        if isinstance(value, str):
+            value = parse_quantity(value, unit)
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ValueError(f"{value} is not a finite number (NaN and infinity are refused)")
+        return value
+
+    return read
+
+
+def quantity(unit: str, **bounds: float) -> Any:
+    """A float field in ``unit`` that also accepts a string with a unit (``"4.5 cm"``)."""
+    return Annotated[
+        float,
+        BeforeValidator(_unit_reader(unit)),
+        Field(allow_inf_nan=False, json_schema_extra={"unit": unit}, **bounds),
+    ]
+
+
+def count(unit: str = "count", **bounds: int) -> Any:
+    return Annotated[int, Field(strict=True, json_schema_extra={"unit": unit}, **bounds)]
+
+
+class Model(BaseModel):
+    model_config = ConfigDict(
+        extra="forbid", frozen=True, use_attribute_docstrings=True, validate_default=True
+    )
+
+
+class Flaps(Model):
+    """Laser-cut conical flap pattern of the layer-jamming sheath (chapter, "Malleable Links")."""
+
+    diameter: quantity("mm", gt=5, le=1000) = 50.0
+    """Mean diameter of the layer tube, at the central strip (phi in the chapter's bending formula)."""
+    turns: count("loops", ge=2, le=500) = 20
+    """Number of layer loops N (circumferences) along the link."""
+    flaps_per_turn: count("flaps", ge=3, le=120) = 12
+    """Flaps (and guide holes) per circumference, on each side of the central strip."""
+    flap_length: quantity("mm", gt=0, le=500) = 45.0
+    """Length L of a flap, from the edge of the central strip to its tip."""
+    flap_width: quantity("mm", gt=0, le=500) = 12.0
+    """Width W of a flap at its root on the central strip."""
+    flap_taper: quantity("deg", ge=0, lt=90) = 8.0
+    """Included angle between the two edges of a flap (the chapter's "flap taper angle")."""
+    central_strip_height: quantity("mm", gt=0, le=500) = 16.0
+    """Height h of the central strip that carries the guide holes and slots."""
+    inclination: quantity("deg", gt=0, lt=60) | None = None
+    """Half-angle of the cone each loop is wrapped on, to the tube axis. Give this or strip_curvature."""
+    strip_curvature: quantity("deg", gt=0, lt=360) | None = 11.0
+    """Angle the central strip turns through in the flat pattern over one turn (chapter: "angle of
+    curvature"). Give this or inclination; the other is derived (360 deg sin(inclination))."""
+    guide_hole_diameter: quantity("mm", gt=0, le=20) = 1.5
+    """Diameter of the guide holes the line is sewn through."""
+    slot_length: quantity("mm", gt=0, le=200) = 5.0
+    """Length D of a guide slot, along the tube axis; the loops slide +-D/2 along it."""
+    slot_width: quantity("mm", gt=0, le=20) = 1.5
+    """Width of a guide slot."""
+    slot_hole_distance: quantity("mm", gt=0, le=200) = 9.5
+    """Distance d between a loop's guide hole and the centre of the next loop's slot: the axial
+    pitch of the loops at neutral length."""
+    slots_per_turn: count("slots", ge=1, le=60) = 3
+    """Guide slots per circumference (3: every 120 deg, every 4 holes with 12 flaps)."""
+    turns_per_piece: count("turns", ge=1, le=20) = 2
+    """Circumferences in one laser-cut piece; pieces are joined through their slots and holes."""
+    sheet_thickness: quantity("mm", gt=0, le=5) = 0.2
+    """Thickness of the Mylar sheet."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _inclination_replaces_default_curvature(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "inclination" in data and "strip_curvature" not in data:
+            data = {**data, "strip_curvature": None}
+        return data
+
+    @model_validator(mode="after")
+    def _one_cone_angle(self) -> Flaps:
+        if (self.inclination is None) == (self.strip_curvature is None):
+            raise ValueError(
+                "give exactly one of flaps.inclination and flaps.strip_curvature "
+                "(the other follows from it: strip_curvature = 360 deg * sin(inclination))"
+            )
+        if self.flaps_per_turn % self.slots_per_turn:
+            raise ValueError(
+                f"flaps.flaps_per_turn ({self.flaps_per_turn}) must be a multiple of "
+                f"flaps.slots_per_turn ({self.slots_per_turn}): slots sit on guide holes"
+            )
+        return self
+
+
+class Jamming(Model):
+    """Friction model of the jammed layers, F = mu n P W L (Kim et al., chapter)."""
+
+    friction_coefficient: Annotated[float, Field(gt=0, le=2, allow_inf_nan=False, strict=False,
+                                                 json_schema_extra={"unit": "1"})] = 0.4
+    """Coefficient of friction mu between two sheets (matte Mylar: 0.4)."""
+    pressure: quantity("kPa", gt=0, le=1000) = 80.0
+    """Pressure difference P across the membranes when jammed (vacuum: at most 101.325 kPa)."""
+
+
+class Spine(Model):
+    """Flexible spine: rigid discs joined by zig-zag TPU ligaments (chapter, "Flexible Spine")."""
+
+    segment_count: count("segments", ge=1, le=500) = 14
+    """Number of rigid segments (discs)."""
+    segment_height: quantity("mm", gt=0, le=200) = 8.0
+    """Height w of one rigid segment."""
+    segment_diameter: quantity("mm", gt=0, le=1000) = 32.5
+    """Outer diameter D_s of a rigid segment."""
+    bore: quantity("mm", gt=0, le=1000) = 12.0
+    """Diameter of the clear central bore of a disc, for cables and tubes."""
+    ligaments_per_gap: count("ligaments", ge=2, le=12) = 3
+    """Ligaments joining two neighbouring segments, evenly spaced (3: every 120 deg)."""
+    beam_length: quantity("mm", gt=0, le=200) = 11.5
+    """Length B of one ligament beam."""
+    beam_width: quantity("mm", gt=0, le=100) = 4.0
+    """Width of a ligament beam (tangential), printed flat on its side."""
+    beam_thickness: quantity("mm", gt=0, le=20) = 1.2
+    """Thickness of a ligament beam."""
+    neutral_angle: quantity("deg", gt=0, lt=90) = 45.0
+    """Angle of a beam to the disc plane at neutral length (chapter: 45 deg)."""
+    neutral_gap: quantity("mm", ge=0, le=200) = 4.1
+    """Gap G_n between two segments at neutral length."""
+    compressed_gap: quantity("mm", ge=0, le=200) = 1.0
+    """Gap G_c between two segments at full compression."""
+    extended_gap: quantity("mm", ge=0, le=200) = 7.5
+    """Gap G_e between two segments at full extension."""
+    end_support: quantity("mm", ge=0, le=200) = 10.0
+    """Length of spine support inside each termination (chapter: 10 mm)."""
+
+
+class Terminations(Model):
+    """The two printed link ends; one carries the vacuum port (chapter, "Link Terminations")."""
+
+    length: quantity("mm", gt=0, le=300) = 30.0
+    """Overall length of one termination along the link axis."""
+    seat_length: quantity("mm", gt=0, le=100) = 8.0
+    """Glued length of each seat (inner membrane and layers; the outer membrane's seat lies further
+    down the termination)."""
+    wall: quantity("mm", gt=0, le=50) = 2.4
+    """Minimum wall thickness of the printed termination."""
+    port_outer_diameter: quantity("mm", gt=0, le=50) = 6.0
+    """Outer diameter of the PVC vacuum tube (chapter: 6 mm)."""
+    port_inner_diameter: quantity("mm", gt=0, le=50) = 4.0
+    """Inner diameter of the PVC vacuum tube (chapter: 4 mm)."""
+    vacuum_end: Literal["proximal", "distal"] = "proximal"
+    """Which termination carries the vacuum port."""
+    bolt_circle_diameter: quantity("mm", gt=0, le=1000) = 40.0
+    """Bolt circle of the mounting flange that joins the robot joint."""
+    bolt_count: count("bolts", ge=2, le=24) = 4
+    """Bolts on the bolt circle."""
+    bolt_diameter: quantity("mm", gt=0, le=30) = 3.4
+    """Clearance hole diameter of the mounting bolts (M3: 3.4 mm)."""
+    flange_thickness: quantity("mm", gt=0, le=50) = 5.0
+    """Thickness of the mounting flange."""
+
+
+class Membranes(Model):
+    """Inner and outer latex membranes that seal the layers (chapter, "Membranes")."""
+
+    thickness: quantity("mm", gt=0, le=5) = 0.25
+    """Latex sheet thickness."""
+    glue_overlap: quantity("mm", ge=0, le=100) = 10.0
+    """Width of the glued overlap of the seam that closes a membrane into a tube."""
+
+
+class Material(Model):
+    name: str = Field(min_length=1, max_length=80)
+    """Material name as it appears in the bill of materials."""
+    density: quantity("g/cm3", gt=0, le=25)
+    """Density, for mass estimates."""
+
+
+class Materials(Model):
+    """Materials of the rigid and flexible printed parts, the layers and the membranes."""
+
+    rigid: Material = Material(name="PETG", density=1.27)
+    """Rigid printed parts: spine discs and terminations."""
+    flexible: Material = Material(name="TPU 95A", density=1.21)
+    """Flexible printed parts: spine ligaments."""
+    sheet: Material = Material(name="Mylar (PET film) 0.2 mm", density=1.39)
+    """Layer-jamming sheet."""
+    membrane: Material = Material(name="Latex sheet 0.25 mm", density=0.96)
+    """Membrane sheet."""
+
+
+class Laser(Model):
+    """The laser cutter that cuts the layers and membranes."""
+
+    bed_width: quantity("mm", gt=10, le=5000) = 508.0
+    """Usable bed width (ULS VLS 3.50: 508 mm)."""
+    bed_height: quantity("mm", gt=10, le=5000) = 305.0
+    """Usable bed height (ULS VLS 3.50: 305 mm)."""
+    margin: quantity("mm", ge=0, le=100) = 5.0
+    """Clear margin kept along the bed edges."""
+    kerf: quantity("mm", ge=0, le=2) = 0.15
+    """Width of material the beam removes."""
+    min_web: quantity("mm", gt=0, le=20) = 0.8
+    """Narrowest strip of sheet that survives cutting (between a hole and an edge, between flaps)."""
+    spacing: quantity("mm", ge=0, le=100) = 4.0
+    """Gap between neighbouring pieces on a sheet."""
+
+
+class Printer(Model):
+    """The FDM printer that prints the spine and the terminations."""
+
+    build_x: quantity("mm", gt=10, le=2000) = 250.0
+    """Build volume along x (Prusa MK3S: 250 mm)."""
+    build_y: quantity("mm", gt=10, le=2000) = 210.0
+    """Build volume along y (Prusa MK3S: 210 mm)."""
+    build_z: quantity("mm", gt=10, le=2000) = 210.0
+    """Build volume along z (Prusa MK3S: 210 mm)."""
+    nozzle: quantity("mm", gt=0.05, le=3) = 0.4
+    """Nozzle diameter."""
+    min_wall_lines: count("lines", ge=1, le=10) = 2
+    """Extrusion lines a wall needs at least (minimum wall = lines x nozzle)."""
+
+
+class Requirements(Model):
+    """What the user needs the link to do."""
+
+    bend_angle: quantity("deg", ge=0, le=720) = 90.0
+    """Bending angle the link must reach without deforming its layers."""
+    length_min: quantity("mm", gt=0, le=20000) = 160.0
+    """Shortest length the link must reach."""
+    length_max: quantity("mm", gt=0, le=20000) = 230.0
+    """Longest length the link must reach."""
+    holding_force: quantity("N", ge=0, le=100000) = 100.0
+    """Layer-separation force the jammed link must resist."""
+    clear_bore: quantity("mm", ge=0, le=1000) = 10.0
+    """Clear diameter needed through the spine for cables and tubes."""
+    min_layers_in_contact: count("layers", ge=1, le=1000) = 10
+    """Overlapping layers that must stay in contact (chapter: 10)."""
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Requirements:
+        if self.length_min > self.length_max:
+            raise ValueError(
+                f"requirements.length_min ({self.length_min:g} mm) must not exceed "
+                f"requirements.length_max ({self.length_max:g} mm)"
+            )
+        return self
+
+
+class Meta(Model):
+    """Name, description and provenance of a design (not used by any computation)."""
+
+    name: str = Field(default="custom", max_length=80, pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+    """Short name of the design; used for the default output folder."""
+    description: str = Field(default="", max_length=2000)
+    """One-line description."""
+    provenance: dict[str, str] = Field(default_factory=dict, max_length=500)
+    """Where each value comes from, by dotted parameter name."""
+
+
+class LinkDesign(Model):
+    """A whole malleable link: every section of a parameter file."""
+
+    meta: Meta = Meta()
+    flaps: Flaps = Flaps()
+    jamming: Jamming = Jamming()
+    spine: Spine = Spine()
+    terminations: Terminations = Terminations()
+    membranes: Membranes = Membranes()
+    materials: Materials = Materials()
+    laser: Laser = Laser()
+    printer: Printer = Printer()
+    requirements: Requirements = Requirements()
+
+    @model_validator(mode="after")
+    def _bed_margins(self) -> LinkDesign:
+        if 2 * self.laser.margin >= min(self.laser.bed_width, self.laser.bed_height):
+            raise ValueError(
+                f"laser.margin ({self.laser.margin:g} mm) leaves no usable bed area "
+                f"(bed {self.laser.bed_width:g} x {self.laser.bed_height:g} mm)"
+            )
+        if self.terminations.port_inner_diameter >= self.terminations.port_outer_diameter:
+            raise ValueError(
+                f"terminations.port_inner_diameter ({self.terminations.port_inner_diameter:g} mm) "
+                f"must be smaller than terminations.port_outer_diameter "
+                f"({self.terminations.port_outer_diameter:g} mm)"
+            )
+        return self
