@@ -100,8 +100,9 @@ def parameter_file(design: LinkDesign) -> str:
     doc.add(tomlkit.comment('a value may also be written with its unit, e.g. "4.5 cm" or '
                             '"0.8 bar". Check with: fabkit check FILE'))
     meta = tomlkit.table()
-    meta.add("name", design.meta.name)
-    meta.add("description", design.meta.description)
+    for key in ("name", "description"):
+        meta.add(tomlkit.comment(field_help(Meta.model_fields[key])))
+        meta.add(key, getattr(design.meta, key))
     doc.add("meta", meta)
     provenance = design.meta.provenance
     for name, info in LinkDesign.model_fields.items():

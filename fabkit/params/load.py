@@ -16,6 +16,7 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from fabkit.params.model import LinkDesign
+from fabkit.params.units import parse_quantity
 
 MAX_FILE_BYTES = 1_000_000
 
@@ -77,7 +78,11 @@ def _describe(error: dict) -> str:
         return f"{name}: unknown key in {section}{hint} (known: {', '.join(choices)})"
     if kind in _BOUND_WORDS:
         key, words = _BOUND_WORDS[kind]
-        return f"{name}: {with_unit(shown)} {words} {with_unit(error['ctx'][key])}"
+        if isinstance(value, str) and unit:
+            shown = f"{value!r} (= {parse_quantity(value, unit):g} {unit})"
+        else:
+            shown = with_unit(shown)
+        return f"{name}: {shown} {words} {with_unit(error['ctx'][key])}"
     if kind == "missing":
         return f"{name}: required value is missing"
     if kind.endswith(("_type", "_parsing", "_error")) and kind != "value_error":

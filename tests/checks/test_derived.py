@@ -1,0 +1,69 @@
+"""Every derived quantity against values computed by hand from the chapter's formulas."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from fabkit.derived import derive
+from fabkit.params import design_from_dict, load_preset
+
+
+def test_tutorial_by_hand():
+    d = derive(load_preset("tutorial"))
+    # theta = (N-1) asin(D/phi) = 19 asin(5/50)
+    assert d.bend_angle_max_deg == pytest.approx(19 * math.degrees(math.asin(0.1)))
+    assert d.bend_angle_max_deg == pytest.approx(109.045, abs=1e-3)
+    # l = (N-1)(d -+ D/2) + h
+    assert d.length_min_mm == pytest.approx(19 * 7.0 + 16)
+    assert d.length_max_mm == pytest.approx(19 * 12.0 + 16)
+    assert d.length_neutral_mm == pytest.approx(19 * 9.5 + 16)
+    # g = D_s/2 - sqrt(B^2 - (G_c + w/2)^2) = 16.25 - sqrt(11.5^2 - 5^2)
+    assert d.spine_central_gap_mm == pytest.approx(16.25 - math.sqrt(132.25 - 25.0))
+    assert d.spine_central_gap_mm == pytest.approx(5.8938, abs=1e-4)
+    # alpha = asin(11/360); n = floor((16 + 90) cos(alpha) / 9.5) = floor(11.15)
+    assert d.inclination_deg == pytest.approx(1.75098, abs=1e-5)
+    assert d.overlap_layers == 11
+    assert d.overlap_layers_extended == 8  # floor(105.95 / 12)
+    # F = mu n P W L = 0.4 * 11 * 80e3 Pa * 0.012 m * 0.045 m
+    assert d.friction_force_n == pytest.approx(190.08)
+    assert d.rigid_total_mm == 14 * 8 + 2 * 10 == 132
+    assert d.spine_length_min_mm == pytest.approx(132 + 15 * 1.0)
+    assert d.spine_length_max_mm == pytest.approx(132 + 15 * 7.5)
+    assert d.pieces == 10
+    # development radius s = (phi/2)/sin(alpha) = 25 * 360/11
+    assert d.development_radius_mm == pytest.approx(25 * 360 / 11)
+    assert d.hole_pitch_mm == pytest.approx(math.pi * 50 / 12)
+
+
+def test_chapter_by_hand():
+    d = derive(load_preset("chapter"))
+    assert d.bend_angle_max_deg == pytest.approx(19 * math.degrees(math.asin(5 / 57)))
+    assert d.strip_curvature_deg == pytest.approx(360 * math.sin(math.radians(12.75)))
+    # the chapter's "minimum of 10 overlapping layers": floor(106 cos(12.75 deg) / 9.5) = 10
+    assert d.overlap_layers == 10
+    assert d.friction_force_n == pytest.approx(0.4 * 10 * 80e3 * 0.013 * 0.045)
+    assert d.layer_stack_mm == pytest.approx(10 * 0.18)
+
+
+def test_flap_taper_minimum_closes_the_tip_gap_to_one_web():
+    design = load_preset("chapter")
+    d = derive(design)
+    at_min = design_from_dict({**design.model_dump(), "flaps": {
+        **design.flaps.model_dump(), "flap_taper": d.flap_taper_min_deg}})
+    assert derive(at_min).flap_tip_gap_mm == pytest.approx(design.laser.min_web, abs=1e-9)
+
+
+def test_small_angle_self_consistency():
+    # ERRATA 2.3: theta * phi ~ l_max - l_min = (N-1) D
+    d = derive(load_preset("tutorial"))
+    assert d.length_max_mm - d.length_min_mm == pytest.approx(19 * 5.0)
+    assert math.radians(d.bend_angle_max_deg) * 50 == pytest.approx(95.0, rel=0.005)
+
+
+def test_unevaluable_designs_give_nan_not_exceptions():
+    d = derive(design_from_dict({"flaps": {"slot_length": 60}, "spine": {"beam_length": 4}}))
+    assert math.isnan(d.bend_angle_max_deg)
+    assert math.isnan(d.spine_central_gap_mm)
+    assert d.as_dict()["bend_angle_max_deg"] is None

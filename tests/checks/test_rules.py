@@ -1,0 +1,73 @@
+"""Each design rule is triggered by its fixture and silent on the presets."""
+
+from __future__ import annotations
+
+import json
+import tomllib
+
+import pytest
+
+from fabkit.checks.report import RULES, Severity, check_design
+from fabkit.params import design_from_dict, load_preset, preset_names
+from tests.conftest import FIXTURES
+
+check_design(load_preset("tutorial"))  # registers the rules
+RULE_FIXTURES = FIXTURES / "rules"
+
+
+def fixture_design(code: str):
+    return design_from_dict(tomllib.loads((RULE_FIXTURES / f"{code}.toml").read_text()))
+
+
+def test_every_rule_has_a_fixture_and_every_fixture_a_rule():
+    assert {p.stem for p in RULE_FIXTURES.glob("*.toml")} == set(RULES)
+
+
+@pytest.mark.parametrize("code", sorted(RULES))
+def test_fixture_triggers_its_rule(code):
+    report = check_design(fixture_design(code))
+    failed = [f for f in report.findings if f.code == code and not f.passed]
+    assert failed, f"{code} fixture does not trigger {code}"
+    assert all(f.hint and f.where and f.message for f in failed)
+    if RULES[code].severity is Severity.ERROR:
+        assert not report.ok
+
+
+@pytest.mark.parametrize("preset", preset_names())
+def test_presets_trigger_no_error_and_no_warning(preset):
+    report = check_design(load_preset(preset))
+    assert report.errors == []
+    assert report.failed(Severity.WARNING) == []
+    assert {f.code for f in report.findings} == set(RULES)  # passed rules are listed too
+
+
+@pytest.mark.parametrize("code", ["LJ102", "SP210"])
+def test_unevaluable_design_exits_1_with_the_failing_rule(code, run_cli):
+    rc, out, err = run_cli("check", RULE_FIXTURES / f"{code}.toml", "--format", "json")
+    assert rc == 1 and "Traceback" not in err
+    data = json.loads(out)
+    assert any(f["code"] == code and not f["passed"] for f in data["findings"])
+
+
+def test_rule_docstrings_carry_formula_or_source():
+    for r in RULES.values():
+        assert len(r.doc) > 40, r.code
+
+
+def test_codes_are_stable():
+    # codes never change meaning once released: pin code -> name
+    assert {c: r.name for c, r in RULES.items()} == {
+        "LJ101": "bend-angle", "LJ102": "slot-within-diameter", "LJ103": "length-range",
+        "LJ104": "bend-length-consistency", "LJ110": "overlap-layers",
+        "LJ111": "overlap-extended", "LJ112": "holding-force", "LJ113": "vacuum-limit",
+        "LJ120": "cone-apex", "LJ121": "flap-root-gap", "LJ122": "flap-tip-gap",
+        "LJ123": "flap-tip-width", "LJ124": "strip-holds-hole-and-slot",
+        "LJ125": "overlap-covers-pitch", "SP201": "spine-compression",
+        "SP202": "spine-extension", "SP203": "beam-reach", "SP204": "gap-order",
+        "SP205": "neutral-angle", "SP206": "neutral-length", "SP210": "central-gap-real",
+        "SP211": "central-gap-positive", "SP212": "central-gap-bore", "SP213": "disc-bore",
+        "SP214": "spine-fits-sheath", "PR301": "disc-wall", "PR302": "beam-wall",
+        "PR303": "termination-wall", "PR304": "parts-fit-printer",
+        "PR305": "spine-assembly-height", "LC401": "piece-fits-bed", "LC402": "hole-cuttable",
+        "LC403": "web-vs-kerf",
+    }

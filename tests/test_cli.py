@@ -1,0 +1,174 @@
+"""The command line: presets, new, check, schema, build."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import subprocess
+import sys
+import tomllib
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from fabkit.bundle import MANIFEST_SCHEMA, Product, output, OUTPUTS
+from fabkit.params import design_from_dict, load_preset, preset_names
+from tests.conftest import FIXTURES
+
+
+def test_presets_lists_each_with_description(run_cli):
+    code, out, _ = run_cli("presets")
+    assert code == 0
+    for name in preset_names():
+        line = next(line for line in out.splitlines() if line.startswith(name))
+        assert len(line.split(None, 1)[1]) > 20
+    assert "(default)" in next(line for line in out.splitlines() if line.startswith("tutorial"))
+
+
+@pytest.mark.parametrize("preset", ["tutorial", "chapter"])
+def test_new_writes_a_complete_commented_file_that_reads_back(run_cli, tmp_path, preset):
+    path = tmp_path / "link.toml"
+    code, _, _ = run_cli("new", path, "--preset", preset)
+    assert code == 0
+    text = path.read_text()
+    design = design_from_dict(tomllib.loads(text))
+    assert design.model_dump(exclude={"meta"}) == load_preset(preset).model_dump(exclude={"meta"})
+    # every field line is preceded by a comment with its unit/bounds
+    lines = text.splitlines()
+    for i, line in enumerate(lines):
+        if "=" in line and not line.startswith(("#", "[")) and not lines[i - 1].startswith("[meta"):
+            comments = [x for x in lines[max(0, i - 2):i] if x.startswith("#")]
+            assert comments, f"no comment above {line!r}"
+    assert "[mm; > 5, <= 1000]" in text
+
+
+def test_new_refuses_to_overwrite(run_cli, tmp_path):
+    path = tmp_path / "link.toml"
+    path.write_text("keep")
+    code, _, err = run_cli("new", path)
+    assert code == 2 and "exists" in err and path.read_text() == "keep"
+
+
+def test_check_json_has_the_documented_derived_keys(run_cli, tmp_path):
+    dest = tmp_path / "drc.json"
+    code, out, _ = run_cli("check", "--preset", "tutorial", "--format", "json", "-o", dest)
+    assert code == 0 and out == ""
+    data = json.loads(dest.read_text())
+    assert data["schema"] == "fabkit.drc" and data["ok"] is True
+    for key in ("bend_angle_max_deg", "length_min_mm", "length_max_mm", "spine_central_gap_mm",
+                "friction_force_n", "overlap_layers"):
+        assert isinstance(data["derived"][key], int | float)
+    finding = data["findings"][0]
+    assert set(finding) >= {"code", "severity", "passed", "value", "limit", "where", "hint"}
+
+
+def test_check_junit_is_valid_xml_with_failures(run_cli):
+    code, out, _ = run_cli("check", FIXTURES / "rules" / "LJ101.toml", "--format", "junit")
+    assert code == 1
+    suite = ET.fromstring(out)
+    assert suite.tag == "testsuite"
+    failures = suite.findall("testcase/failure")
+    assert int(suite.get("failures")) == len(failures) >= 1
+    assert any("LJ101" in case.get("name") for case in suite.findall("testcase")
+               if case.find("failure") is not None)
+
+
+def test_check_text_table(run_cli):
+    code, out, _ = run_cli("check", "--preset", "chapter")
+    assert code == 0
+    assert "LJ101" in out and "passed, 0 errors" in out
+
+
+def test_schema_is_json_and_accepts_unit_strings(run_cli):
+    code, out, _ = run_cli("schema")
+    schema = json.loads(out)
+    flaps = schema["$defs"]["Flaps"]["properties"]
+    kinds = {b["type"] for b in flaps["diameter"]["anyOf"]}
+    assert kinds == {"number", "string"}
+    assert flaps["turns"]["type"] == "integer"
+    assert schema["$defs"]["Flaps"]["additionalProperties"] is False
+
+
+def test_check_never_imports_cadquery_or_reportlab():
+    code = ("import sys; from fabkit.cli import main; rc = main(['check', '--preset', 'tutorial',"
+            " '--format', 'json', '-o', '/dev/null']);"
+            "heavy = [m for m in ('cadquery', 'OCP', 'reportlab', 'trimesh', 'ezdxf', 'matplotlib')"
+            " if m in sys.modules]; print(heavy); sys.exit(rc)")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "[]"
+
+
+def test_python_dash_m_works():
+    result = subprocess.run([sys.executable, "-m", "fabkit", "presets"], capture_output=True,
+                            text=True)
+    assert result.returncode == 0 and "tutorial" in result.stdout
+
+
+def _core_build(run_cli, target, *extra):
+    return run_cli("build", "--preset", "tutorial", "-o", target, "--only", "docs", "-q", *extra)
+
+
+def test_build_writes_manifest_with_hashes(run_cli, tmp_path):
+    target = tmp_path / "bundle"
+    code, out, _ = run_cli("build", "--preset", "tutorial", "-o", target, "-q")
+    assert code == 0
+    manifest = json.loads((target / "manifest.json").read_text())
+    assert manifest["schema"] == MANIFEST_SCHEMA and manifest["params_sha256"]
+    roles = {f["role"] for f in manifest["files"]}
+    assert {"drc", "parameters"} <= roles
+    for entry in manifest["files"]:
+        data = (target / entry["path"]).read_bytes()
+        assert hashlib.sha256(data).hexdigest() == entry["sha256"]
+        assert len(data) == entry["bytes"]
+    assert "manifest.json" in out  # the closing table lists what was written
+    written = {p.relative_to(target).as_posix() for p in target.rglob("*") if p.is_file()}
+    assert written == {f["path"] for f in manifest["files"]} | {"manifest.json"}
+
+
+def test_build_refuses_on_rule_error_unless_forced(run_cli, tmp_path):
+    target = tmp_path / "bundle"
+    code, _, err = run_cli("build", FIXTURES / "rules" / "LJ101.toml", "-o", target, "-q")
+    assert code == 1 and not target.exists() and "nothing written" in err
+    code, _, _ = run_cli("build", FIXTURES / "rules" / "LJ101.toml", "-o", target, "-q",
+                         "--force")
+    assert code == 0
+    assert json.loads((target / "manifest.json").read_text())["drc_ok"] is False
+
+
+def test_build_never_overwrites_a_folder_that_is_not_a_bundle(run_cli, tmp_path):
+    target = tmp_path / "thesis"
+    target.mkdir()
+    (target / "chapter1.tex").write_text("precious")
+    code, _, err = run_cli("build", "--preset", "tutorial", "-o", target, "-q")
+    assert code == 3 and "not a fabkit bundle" in err
+    assert [p.name for p in target.iterdir()] == ["chapter1.tex"]
+
+
+def test_rebuild_replaces_a_bundle(run_cli, tmp_path):
+    target = tmp_path / "bundle"
+    assert _core_build(run_cli, target)[0] == 0
+    (target / "stale.txt").write_text("from an older build")
+    assert _core_build(run_cli, target)[0] == 0
+    assert not (target / "stale.txt").exists()
+    assert [p.name for p in tmp_path.iterdir()] == ["bundle"]
+
+
+def test_default_build_goes_to_output_preset(run_cli, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, _, _ = run_cli("build", "--only", "docs", "-q")
+    assert code == 0 and (tmp_path / "output" / "tutorial" / "manifest.json").exists()
+
+
+def test_failing_output_leaves_nothing(run_cli, tmp_path):
+    @output("exploding-test-output", "docs")
+    def explode(ctx):
+        yield Product("x", "x.txt", b"x")
+        raise RuntimeError("generator failed half-way")
+
+    try:
+        with pytest.raises(RuntimeError):
+            _core_build(run_cli, tmp_path / "bundle")
+    finally:
+        del OUTPUTS["exploding-test-output"]
+    assert list(tmp_path.iterdir()) == []
