@@ -165,6 +165,9 @@ def make_parser() -> argparse.ArgumentParser:
     p.add_argument("-q", "--quiet", action="store_true", help="no progress messages")
     p.set_defaults(func=cmd_build)
 
+    from fabkit.robot_cli import add_robot_commands
+
+    add_robot_commands(sub)
     return parser
 
 
@@ -184,7 +187,7 @@ def main(argv: list[str] | None = None) -> int:
         for message in exc.messages:
             print(f"fabkit: error: {message}", file=sys.stderr)
         return EXIT_INPUT
-    except UsageError as exc:
+    except (UsageError, ValueError) as exc:
         print(f"fabkit: error: {exc}", file=sys.stderr)
         return EXIT_INPUT
     except KeyboardInterrupt:

@@ -11,7 +11,7 @@ import re
 import tomllib
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
@@ -19,6 +19,7 @@ from fabkit.params.model import LinkDesign
 from fabkit.params.units import parse_quantity
 
 MAX_FILE_BYTES = 1_000_000
+M = TypeVar("M", bound=BaseModel)
 
 _BOUND_WORDS = {
     "greater_than": ("gt", "must be greater than"),
@@ -37,9 +38,9 @@ class ParameterError(ValueError):
         super().__init__("; ".join(messages))
 
 
-def _model_at(loc: tuple) -> type[BaseModel] | None:
+def _model_at(loc: tuple, root: type[BaseModel]) -> type[BaseModel] | None:
     """The model class of the section at ``loc`` (``("flaps",)`` -> Flaps)."""
-    model: Any = LinkDesign
+    model: Any = root
     for part in loc:
         if not (isinstance(model, type) and issubclass(model, BaseModel)):
             return None
@@ -50,26 +51,26 @@ def _model_at(loc: tuple) -> type[BaseModel] | None:
     return model if isinstance(model, type) and issubclass(model, BaseModel) else None
 
 
-def _unit_of(loc: tuple) -> str:
-    owner = _model_at(loc[:-1])
+def _unit_of(loc: tuple, root: type[BaseModel]) -> str:
+    owner = _model_at(loc[:-1], root)
     info = owner.model_fields.get(str(loc[-1])) if owner and loc else None
     extra = getattr(info, "json_schema_extra", None)
     unit = extra.get("unit") if isinstance(extra, dict) else None
     return "" if unit in (None, "1", "count") else str(unit)
 
 
-def _describe(error: dict) -> str:
+def _describe(error: dict, root: type[BaseModel]) -> str:
     # pydantic adds the union branch ("float", "none") or validator name for Optional fields
     loc = tuple(p for p in error["loc"] if isinstance(p, str) and not p.startswith(
         ("function-", "float", "none", "int")))
     name = ".".join(loc) or "file"
     kind = error["type"]
     value = error.get("input")
-    unit = _unit_of(loc)
+    unit = _unit_of(loc, root)
     with_unit = (lambda x: f"{x} {unit}") if unit else str
     shown = repr(value) if isinstance(value, str) else str(value)
     if kind == "extra_forbidden":
-        model = _model_at(loc[:-1])
+        model = _model_at(loc[:-1], root)
         choices = list(model.model_fields) if model else []
         close = difflib.get_close_matches(loc[-1], choices, n=1, cutoff=0.5)
         prefix = ".".join(loc[:-1] + (close[0],)) if close else ""
@@ -94,15 +95,20 @@ def _describe(error: dict) -> str:
     return message if names_a_field else f"{name}: {message}"
 
 
-def design_from_dict(data: dict, source: str = "") -> LinkDesign:
+def validate(model: type[M], data: Any, source: str = "") -> M:
+    """``model`` from plain data, every problem as one ParameterError message."""
     try:
-        return LinkDesign.model_validate(data)
+        return model.model_validate(data)
     except ValidationError as exc:
-        raise ParameterError([_describe(e) for e in exc.errors()], source) from None
+        raise ParameterError([_describe(e, model) for e in exc.errors()], source) from None
 
 
-def load_design(path: str | Path) -> LinkDesign:
-    """Read and validate a TOML parameter file."""
+def design_from_dict(data: dict, source: str = "") -> LinkDesign:
+    return validate(LinkDesign, data, source)
+
+
+def read_toml(path: str | Path) -> dict:
+    """A TOML file as a dict; a ParameterError for anything unreadable."""
     path = Path(path)
     try:
         size = path.stat().st_size
@@ -121,7 +127,12 @@ def load_design(path: str | Path) -> LinkDesign:
         raise ParameterError([f"{path}: TOML syntax error: {exc}"], str(path)) from None
     except OSError as exc:
         raise ParameterError([f"{path}: cannot read the file ({exc.strerror})"], str(path)) from None
-    return design_from_dict(data, str(path))
+    return data
+
+
+def load_design(path: str | Path) -> LinkDesign:
+    """Read and validate a TOML parameter file."""
+    return design_from_dict(read_toml(path), str(path))
 
 
 def preset_names() -> list[str]:

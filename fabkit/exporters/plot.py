@@ -1,0 +1,49 @@
+"""Pictures as PNG bytes (matplotlib, Agg backend)."""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+
+
+def workspace_png(vertices: np.ndarray, faces: np.ndarray, points: np.ndarray, title: str,
+                  size_px: int = 900) -> bytes:
+    """A shaded view of a workspace mesh with the robot's points P0..P5 drawn in."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    fig = plt.figure(figsize=(size_px / 100, size_px / 100), dpi=100)
+    ax = fig.add_subplot(projection="3d")
+    tris = vertices[faces]
+    normals = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
+    lengths = np.linalg.norm(normals, axis=1, keepdims=True)
+    shade = np.abs((normals / np.where(lengths > 0, lengths, 1)) @ np.array([0.3, -0.4, 0.87]))
+    colours = plt.cm.viridis(0.25 + 0.6 * shade)
+    colours[:, 3] = 0.35
+    ax.add_collection3d(Poly3DCollection(tris, facecolors=colours, edgecolors="none"))
+    chain = points[[1, 2, 3, 4, 5]]
+    ax.plot(*points[[1, 2]].T, color="black", lw=3, label="base axis P1-P2")
+    ax.plot(*points[[1, 3]].T, color="tab:orange", lw=2, label="malleable link topology (P1-P3)")
+    ax.plot(*points[[3, 4]].T, color="black", lw=3, label="distal axis P3-P4")
+    ax.plot(*points[[3, 5]].T, color="tab:red", lw=2, label="distal link P3-P5")
+    ax.scatter(*chain.T, color="black", s=12)
+    for i, p in enumerate(points):
+        ax.text(*p, f" P{i}", fontsize=8)
+    lo, hi = vertices.min(axis=0), vertices.max(axis=0)
+    centre, half = (lo + hi) / 2, (hi - lo).max() / 2
+    for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre, strict=True):
+        setter(c - half, c + half)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.set_zlabel("z (mm)")
+    ax.set_title(title)
+    ax.legend(loc="upper left", fontsize=7)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", metadata={"Software": None})
+    plt.close(fig)
+    return buf.getvalue()

@@ -1,0 +1,115 @@
+"""The malleable link as the kinematics sees it, and the robot it goes into.
+
+:class:`LinkGeometry` is handed over from a link design (``link-geometry.json`` in a bundle) or given
+directly; :func:`robot_points` turns a link shape (length, bend, twist) plus the robot's joint and
+distal-link dimensions into the points P0..P5 of :class:`MalleableRobot`.
+
+Frame: P1 is the origin and the base joint axis is +z; the link leaves the base joint along +z and
+bends in the x-z plane towards +x (joint 1 turns this plane); the distal joint axis is
+perpendicular to the link's end tangent t, turned by ``twist`` about t from the in-plane normal; the
+distal link runs along t from the distal joint axis to the end effector P5.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+
+class LinkShapeError(ValueError):
+    """A link shape the link cannot take (outside its length range or bending limit)."""
+
+
+@dataclass(frozen=True)
+class LinkGeometry:
+    """What the kinematics needs of a malleable link (mm, rad)."""
+
+    diameter_mm: float
+    length_min_mm: float
+    length_max_mm: float
+    bend_angle_max_rad: float
+    min_bend_radius_mm: float
+    name: str = "link"
+
+    def as_dict(self) -> dict:
+        return {"schema": "fabkit.link-geometry", "schema_version": 1, **asdict(self)}
+
+    def to_json(self) -> str:
+        return json.dumps(self.as_dict(), indent=2) + "\n"
+
+    @classmethod
+    def from_dict(cls, data: dict) -> LinkGeometry:
+        if data.get("schema") != "fabkit.link-geometry":
+            raise ValueError("not a fabkit link-geometry document (schema must be "
+                             "'fabkit.link-geometry')")
+        fields = {k: data[k] for k in cls.__dataclass_fields__ if k in data}
+        missing = set(cls.__dataclass_fields__) - set(fields) - {"name"}
+        if missing:
+            raise ValueError(f"link geometry lacks {', '.join(sorted(missing))}")
+        for key, value in fields.items():
+            if key != "name" and not (isinstance(value, int | float) and math.isfinite(value)
+                                      and value > 0):
+                raise ValueError(f"link geometry {key} must be a positive number, got {value!r}")
+        geometry = cls(**fields)
+        if geometry.length_min_mm > geometry.length_max_mm:
+            raise ValueError("link geometry length_min_mm exceeds length_max_mm")
+        return geometry
+
+    def check_shape(self, length_mm: float, bend_rad: float) -> None:
+        """Raise LinkShapeError unless the link can take this length and bend."""
+        if not self.length_min_mm <= length_mm <= self.length_max_mm:
+            raise LinkShapeError(
+                f"link.length: {length_mm:g} mm is outside the link's range "
+                f"{self.length_min_mm:g}-{self.length_max_mm:g} mm")
+        if abs(bend_rad) > self.bend_angle_max_rad + 1e-12:
+            raise LinkShapeError(
+                f"link.bend_angle: {math.degrees(bend_rad):g} deg exceeds the link's maximum "
+                f"bending angle {math.degrees(self.bend_angle_max_rad):g} deg")
+        if bend_rad and length_mm / abs(bend_rad) < self.min_bend_radius_mm - 1e-9:
+            raise LinkShapeError(
+                f"link.bend_angle: a {math.degrees(bend_rad):g} deg bend over {length_mm:g} mm "
+                f"has radius {length_mm / abs(bend_rad):.1f} mm, below the link's minimum "
+                f"{self.min_bend_radius_mm:.1f} mm")
+
+
+CHAPTER_ROBOT_LINK = LinkGeometry(
+    diameter_mm=50.0, length_min_mm=550.0, length_max_mm=700.0, bend_angle_max_rad=3.0,
+    min_bend_radius_mm=625.0 / 3.0, name="chapter-robot")
+"""The chapter's robot link: 550-700 mm (chapter, "Forming the Malleable Robot"). Its diameter and
+bending limit are not stated (the tutorial's numbers cannot give this length, ERRATA 1):
+reconstructed as 50 mm and theta = (l_max - l_min)/phi = 3 rad, the small-angle form of
+(N-1) asin(D/phi); the minimum bend radius is the neutral length over theta."""
+
+
+def robot_points(link: LinkGeometry, *, length: float, bend: float, twist: float,
+                 base_height: float, base_axis_points: float, base_offset: float,
+                 joint_offset: float, reach: float, distal_axis_points: float) -> np.ndarray:
+    """P0..P5 (6, 3) mm of the robot whose link has ``length`` (mm), ``bend`` and ``twist`` (rad).
+
+    P1, P2 = (0, 0, 0), (0, 0, base_axis_points); P0 = (base_offset, 0, 0); the distal joint centre
+    J lies ``joint_offset`` beyond the link end along t; P3, P4 = J -+ (distal_axis_points / 2) a2
+    (two points on the distal axis, off the base axis, ERRATA 3); P5 = J + reach t.
+    """
+    link.check_shape(length, bend)
+    start = np.array([0.0, 0.0, base_height])
+    if abs(bend) < 1e-12:
+        end = start + np.array([0.0, 0.0, length])
+    else:
+        radius = length / bend
+        end = start + radius * np.array([1 - math.cos(bend), 0.0, math.sin(bend)])
+    tangent = np.array([math.sin(bend), 0.0, math.cos(bend)])
+    normal = np.array([math.cos(bend), 0.0, -math.sin(bend)])
+    axis2 = math.cos(twist) * normal + math.sin(twist) * np.array([0.0, 1.0, 0.0])
+    joint = end + joint_offset * tangent
+    half = distal_axis_points / 2
+    return np.array([
+        [base_offset, 0.0, 0.0],
+        [0.0, 0.0, 0.0],
+        [0.0, 0.0, base_axis_points],
+        joint - half * axis2,
+        joint + half * axis2,
+        joint + reach * tangent,
+    ])

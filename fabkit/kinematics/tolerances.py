@@ -1,0 +1,25 @@
+"""Named tolerances of the kinematics, each with its reason. Lengths in mm, angles in rad."""
+
+IK_VERIFY_MM = 1e-6
+"""A candidate IK branch is kept when forward kinematics puts P5 within this distance of the target.
+The closed forms lose about 1e-12 relative on a metre-sized robot, so 1e-6 mm is six orders above
+rounding and far below any physical tolerance."""
+
+ON_SURFACE_MM = 1e-6
+"""A target whose equation residual exceeds this (mm) after the closed form is not on the
+workspace; the acos of the branch equation is clamped only within this band."""
+
+AXIS_PARALLEL_RAD = 1e-3
+"""Two joint axes whose directions differ by less than this (0.057 deg) are parallel (SCARA).
+A hand-shaped malleable link cannot be set more precisely than about a degree; 1e-3 rad keeps the
+class-specific closed forms accurate to better than 1e-3 x the reach."""
+
+AXES_MEET_MM = 1e-2
+"""Two non-parallel axes whose common normal is shorter than this (mm) intersect (spherical when
+they meet at the base point P1, PUMA-like elsewhere)."""
+
+AT_BASE_MM = 1e-2
+"""The intersection point of the axes is "at the base" (spherical class) within this distance of P1."""
+
+DEGENERATE_AREA_MM2 = 1e-9
+"""Twice a reference triangle's area below this (mm^2) makes its dihedral angle undefined."""
