@@ -17,6 +17,7 @@ from fabkit.kinematics import tolerances as tol
 from fabkit.kinematics._quartic import quartic_coefficients
 from fabkit.kinematics.distance import (
     TAU,
+    cayley_menger,
     cm_tetrahedron,
     dihedral_angle,
     edm_from_points,
@@ -257,7 +258,8 @@ class MalleableRobot:
     def workspace_residual(self, points) -> np.ndarray:
         """A distance-like residual (mm) of ``points`` (..., 3) to the workspace surface.
 
-        General topologies: Gamma / |grad Gamma|, the first-order distance to Gamma = 0 (ERRATA 3:
+        General topologies: D(1,2,3,4,5) / |grad Gamma|, the first-order distance to Gamma = 0
+        (ERRATA 3:
         Gamma itself is ~1e-20 on the surface and ~1e-8 a centimetre off for a half-metre robot).
         The special classes use their own surfaces (chapter): the sphere of radius d35 about P1
         (spherical), the sphere of radius d45 about the axes' meeting point (PUMA-like), the plane
@@ -276,7 +278,14 @@ class MalleableRobot:
         q0, q1, q2, q3, q4, q5 = self.quartic()
         d12 = np.sqrt(self.sq[1, 2])
         big_r = r * r + z * z
-        g = q0 * big_r**2 + q1 * d12 * z * big_r + q2 * r * r + q3 * z * z + q4 * d12 * z + q5
+        # Gamma's value from the pivoted determinant: the expanded quartic cancels ~1e24-sized
+        # terms and loses about four more digits on the surface; the gradient is not near zero
+        sq = np.empty(x.shape[:-1] + (5, 5))
+        sq[..., :, :] = self.sq[1:, 1:]
+        for k in (0, 1):
+            d = x - self.points[1 + k]
+            sq[..., k, 4] = sq[..., 4, k] = np.einsum("...k,...k->...", d, d)
+        g = cayley_menger(sq)
         g_r = 4 * q0 * big_r * r + 2 * q1 * d12 * z * r + 2 * q2 * r
         g_z = 4 * q0 * big_r * z + q1 * d12 * (big_r + 2 * z * z) + 2 * q3 * z + q4 * d12
         return g / np.hypot(g_r, g_z)
