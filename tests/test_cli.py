@@ -11,7 +11,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from fabkit.bundle import MANIFEST_SCHEMA, Product, output, OUTPUTS
+from fabkit.bundle import MANIFEST_SCHEMA, OUTPUTS, Product, output
 from fabkit.params import design_from_dict, load_preset, preset_names
 from tests.conftest import FIXTURES
 

@@ -13,7 +13,7 @@ from fabkit.checks.report import Check, Severity, rule
 from fabkit.derived import VACUUM_LIMIT_KPA, Derived
 from fabkit.params.model import LinkDesign
 
-E, W, I = Severity.ERROR, Severity.WARNING, Severity.INFO
+E, W, NOTE = Severity.ERROR, Severity.WARNING, Severity.INFO
 
 
 @rule("LJ101", "bend-angle", E, "flaps.slot_length",
@@ -44,7 +44,7 @@ def length_range(p: LinkDesign, d: Derived) -> list[Check]:
     ]
 
 
-@rule("LJ104", "bend-length-consistency", I, "flaps.slot_length",
+@rule("LJ104", "bend-length-consistency", NOTE, "flaps.slot_length",
       "theta * phi and l_max - l_min agree only for small per-loop angles")
 def bend_length_consistency(p: LinkDesign, d: Derived) -> Check:
     """Self-consistency of the two sheath models: l_max - l_min = (N-1) D, and theta * phi tends to
@@ -66,7 +66,7 @@ def overlap_layers(p: LinkDesign, d: Derived) -> Check:
                  p.requirements.min_layers_in_contact, "layers")
 
 
-@rule("LJ111", "overlap-extended", I, "flaps.slot_length",
+@rule("LJ111", "overlap-extended", NOTE, "flaps.slot_length",
       "at full extension the loops are d + D/2 apart and fewer layers overlap")
 def overlap_extended(p: LinkDesign, d: Derived) -> Check:
     """Layers that still overlap at full extension: floor((h + 2L) cos(alpha) / (d + D/2))."""

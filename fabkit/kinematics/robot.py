@@ -308,7 +308,7 @@ class MalleableRobot:
 
 
 def _six_volume(p_i, p_j, p_k, s_il, s_jl, s_kl) -> float:
-    """6 |V_ijkl| = sqrt(D(i,j,k,l)) for the tetrahedron with base (i, j, k) and the given squared distances to l."""
+    """6 |V_ijkl| = sqrt(D(i,j,k,l)): base (i, j, k), squared distances s_il, s_jl, s_kl."""
     s = edm_from_points(np.array([p_i, p_j, p_k]))
     d = cm_tetrahedron(s[0, 1], s[0, 2], s_il, s[1, 2], s_jl, s_kl)
     return float(np.sqrt(d)) if d >= 0 else float("nan")

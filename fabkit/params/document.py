@@ -105,7 +105,7 @@ def parameter_file(design: LinkDesign) -> str:
         meta.add(key, getattr(design.meta, key))
     doc.add("meta", meta)
     provenance = design.meta.provenance
-    for name, info in LinkDesign.model_fields.items():
+    for name in LinkDesign.model_fields:
         if name == "meta":
             continue
         section = tomlkit.table()

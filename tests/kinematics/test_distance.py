@@ -10,7 +10,8 @@ from fabkit.kinematics import distance as dg
 RNG = np.random.default_rng(20260101)
 P = RNG.normal(scale=150.0, size=(500, 4, 3))
 S = dg.edm_from_points(P)
-I, J, K, L = 0, 1, 2, 3
+IDX = (0, 1, 2, 3)
+I, J, K, L = IDX  # noqa: E741
 
 
 def test_edm_matches_pairwise_distances():
