@@ -47,3 +47,39 @@ def workspace_png(vertices: np.ndarray, faces: np.ndarray, points: np.ndarray, t
     fig.savefig(buf, format="png", metadata={"Software": None})
     plt.close(fig)
     return buf.getvalue()
+
+
+def drawing_png(drawing, dpi: int = 60) -> bytes:
+    """A Drawing2D (a laser sheet) as a PNG preview at its true proportions."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from fabkit.generators.drawing import Circle, Line, Polyline, Text, entity_points
+
+    inch = 25.4
+    fig = plt.figure(figsize=(drawing.width / inch, drawing.height / inch), dpi=dpi)
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.set_xlim(0, drawing.width)
+    ax.set_ylim(0, drawing.height)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    ax.add_patch(plt.Rectangle((0, 0), drawing.width, drawing.height, fill=False, lw=1,
+                               edgecolor="#999999"))
+    for e in drawing.entities:
+        colour = e.layer.rgb
+        if isinstance(e, Polyline | Circle):
+            pts = entity_points(e)
+            pts = np.vstack([pts, pts[:1]]) if (isinstance(e, Circle) or e.closed) else pts
+            ax.plot(pts[:, 0], pts[:, 1], color=colour, lw=0.5)
+        elif isinstance(e, Line):
+            ax.plot(*np.array([e.start, e.end]).T, color=colour, lw=0.7)
+        elif isinstance(e, Text):
+            ax.text(*e.position, e.text, rotation=e.rotation, fontsize=e.height * 72 / inch * 1.4,
+                    color=colour, rotation_mode="anchor",
+                    va="center" if e.centred else "baseline", ha="center" if e.centred else "left")
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
+    plt.close(fig)
+    return buf.getvalue()

@@ -237,6 +237,13 @@ class Printer(Model):
     """Extrusion lines a wall needs at least (minimum wall = lines x nozzle)."""
 
 
+class Documents(Model):
+    """The printed guides."""
+
+    paper: Literal["A4", "Letter"] = "A4"
+    """Paper size of the PDF guides (printed at 1:1, tiled when larger)."""
+
+
 class Requirements(Model):
     """What the user needs the link to do."""
 
@@ -286,6 +293,7 @@ class LinkDesign(Model):
     materials: Materials = Materials()
     laser: Laser = Laser()
     printer: Printer = Printer()
+    documents: Documents = Documents()
     requirements: Requirements = Requirements()
 
     @model_validator(mode="after")

@@ -1,0 +1,183 @@
+"""Laser generators: the flap-pattern sheets and the membrane blanks as Drawing2D objects.
+
+Kerf compensation: outer contours grow by kerf/2 and holes and slots shrink by kerf/2, so that the
+parts come out of the cutter at their drawn size.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from shapely.geometry import Polygon
+
+from fabkit.derived import Derived
+from fabkit.geometry.contour import polyline_points
+from fabkit.geometry.flap_pattern import FlapPattern, pattern_pieces
+from fabkit.geometry.nesting import nest
+from fabkit.generators.drawing import (
+    CUT_INNER,
+    CUT_OUTER,
+    ENGRAVE,
+    REFERENCE,
+    Circle,
+    Drawing2D,
+    Line,
+    Polyline,
+    Text,
+    transform_point,
+    transform_vertices,
+)
+from fabkit.params.model import LinkDesign
+
+REFERENCE_STRIP_MM = 12.0
+"""Height kept clear along the bottom of each sheet for the 100 mm reference line and its label."""
+LABEL_HEIGHT_MM = 2.5
+
+
+@dataclass(frozen=True)
+class PlacedPiece:
+    number: int  # 1-based piece number
+    first_loop: int  # 1-based loop number of the piece's first turn
+    pattern: FlapPattern
+    angle: float  # rotation (rad) applied to development coordinates, then (dx, dy)
+    dx: float
+    dy: float
+
+    def to_sheet(self, p) -> tuple[float, float]:
+        return transform_point(p, self.angle, self.dx, self.dy)
+
+
+def _piece_frame(pattern: FlapPattern, grow: float) -> tuple[float, Polygon, np.ndarray]:
+    """Rotation that puts the piece symmetric about +y, its grown outline polygon at the origin,
+    and the offset that moved it there."""
+    angle = math.pi / 2 - pattern.span / 2
+    pts = polyline_points(list(transform_vertices(pattern.outline(grow), angle, 0, 0)))
+    shift = -pts.min(axis=0)
+    return angle, Polygon(pts + shift), shift
+
+
+def place_pieces(design: LinkDesign, derived: Derived) -> list[list[PlacedPiece]]:
+    """Every piece the link needs, nested on sheets: a list of sheets, each a list of pieces."""
+    lz = design.laser
+    patterns = pattern_pieces(design, derived)
+    frames = [_piece_frame(p, lz.kerf / 2) for p in patterns]
+    placements = nest([f[1] for f in frames], lz.bed_width, lz.bed_height, lz.margin, lz.spacing,
+                      reserve_bottom=REFERENCE_STRIP_MM)
+    sheets: list[list[PlacedPiece]] = [[] for _ in range(max(p.sheet for p in placements) + 1)]
+    for pl in placements:
+        angle, _, shift = frames[pl.part]
+        loop = 1 + pl.part * design.flaps.turns_per_piece
+        sheets[pl.sheet].append(PlacedPiece(pl.part + 1, loop, patterns[pl.part], angle,
+                                            pl.dx + shift[0], pl.dy + shift[1]))
+    return sheets
+
+
+def _arrow(tip: np.ndarray, along: np.ndarray, size: float) -> tuple:
+    """A closed triangular orientation mark pointing along ``along``."""
+    u = along / np.linalg.norm(along)
+    v = np.array([-u[1], u[0]])
+    base = tip - u * size
+    return tuple((float(x), float(y), 0.0) for x, y in
+                 (tip, base + v * size * 0.35, base - v * size * 0.35))
+
+
+def piece_entities(piece: PlacedPiece, kerf: float) -> list:
+    pat = piece.pattern
+    a, dx, dy = piece.angle, piece.dx, piece.dy
+    out: list = [Polyline(CUT_OUTER, transform_vertices(pat.outline(kerf / 2), a, dx, dy))]
+    for hole in pat.holes:
+        out.append(Circle(CUT_INNER, piece.to_sheet(hole.centre), hole.diameter / 2 - kerf / 2))
+    for slot in pat.slots:
+        out.append(Polyline(CUT_INNER, transform_vertices(pat.slot_outline(slot, kerf / 2),
+                                                          a, dx, dy)))
+    f = pat.design.flaps
+    # the free band of the strip between the row of holes and the row of slots
+    label_r = pat.s + (pat.y_hole + f.guide_hole_diameter / 2
+                       + pat.y_slot - f.slot_length / 2 - f.slot_width / 2) / 2
+    for turn in range(pat.turns):
+        psi = (turn * f.flaps_per_turn + 3) * pat.delta  # between flaps 2 and 3: no slot there
+        pos = piece.to_sheet((label_r * math.cos(psi), label_r * math.sin(psi)))
+        rotation = math.degrees(psi + a) - 90.0
+        text = f"P{piece.number} L{piece.first_loop + turn}"
+        out.append(Text(ENGRAVE, pos, LABEL_HEIGHT_MM, text, rotation, centred=True))
+    psi = (f.flaps_per_turn // 2 + 1) * pat.delta  # between two flaps, clear of holes
+    tip = np.array(piece.to_sheet(((label_r + 1.5) * math.cos(psi), (label_r + 1.5) * math.sin(psi))))
+    base = np.array(piece.to_sheet(((label_r - 1.5) * math.cos(psi), (label_r - 1.5) * math.sin(psi))))
+    out.append(Polyline(ENGRAVE, _arrow(tip, tip - base, 3.0)))  # points up the tube (distal)
+    return out
+
+
+def _reference(drawing: Drawing2D, margin: float, label: str) -> None:
+    y = margin + 4.0
+    drawing.add(Line(REFERENCE, (margin, y), (margin + 100.0, y)))
+    drawing.add(Text(REFERENCE, (margin, y + 2.0), LABEL_HEIGHT_MM, "100 mm"))
+    drawing.add(Text(ENGRAVE, (margin + 110.0, y - 1.0), LABEL_HEIGHT_MM, label))
+
+
+def flap_sheets(design: LinkDesign, derived: Derived, metadata: dict[str, str]
+                ) -> list[Drawing2D]:
+    """One Drawing2D per laser sheet of flap pieces."""
+    lz = design.laser
+    sheets = place_pieces(design, derived)
+    drawings = []
+    for number, pieces in enumerate(sheets, start=1):
+        d = Drawing2D(lz.bed_width, lz.bed_height, f"flap sheet {number} of {len(sheets)}",
+                      metadata=dict(metadata))
+        for piece in pieces:
+            for e in piece_entities(piece, lz.kerf):
+                d.add(e)
+        names = ", ".join(f"P{p.number}" for p in pieces)
+        _reference(d, lz.margin, f"fabkit {design.meta.name}: sheet {number}/{len(sheets)} "
+                                 f"({names}); {design.flaps.sheet_thickness:g} mm "
+                                 f"{design.materials.sheet.name}; kerf {lz.kerf:g} mm")
+        drawings.append(d)
+    return drawings
+
+
+@dataclass(frozen=True)
+class MembraneBlank:
+    name: str
+    width: float  # circumference + glue overlap
+    height: float  # link length covered + seats
+    overlap: float
+
+
+def membrane_blanks(design: LinkDesign, derived: Derived) -> list[MembraneBlank]:
+    """Inner and outer latex blanks (mm). The inner membrane lies inside the layer stack, the outer
+    outside it; both are cut for the neutral length plus their seats on both terminations (the
+    outer one seated a seat length further down, chapter)."""
+    t, stack = design.membranes.thickness, derived.layer_stack_mm
+    seat, overlap = design.terminations.seat_length, design.membranes.glue_overlap
+    inner_d = design.flaps.diameter - stack - t
+    outer_d = design.flaps.diameter + stack + t
+    length = derived.length_neutral_mm
+    return [MembraneBlank("inner", math.pi * inner_d + overlap, length + 2 * seat, overlap),
+            MembraneBlank("outer", math.pi * outer_d + overlap, length + 4 * seat, overlap)]
+
+
+def membrane_sheet(design: LinkDesign, derived: Derived, metadata: dict[str, str]) -> Drawing2D:
+    lz = design.laser
+    blanks = membrane_blanks(design, derived)
+    d = Drawing2D(lz.bed_width, lz.bed_height, "membrane blanks", metadata=dict(metadata))
+    parts = [Polygon([(0, 0), (b.width + lz.kerf, 0), (b.width + lz.kerf, b.height + lz.kerf),
+                      (0, b.height + lz.kerf)]) for b in blanks]
+    placements = nest(parts, lz.bed_width, lz.bed_height, lz.margin, lz.spacing,
+                      reserve_bottom=REFERENCE_STRIP_MM)
+    if max(p.sheet for p in placements) > 0:
+        raise ValueError("the membrane blanks do not fit one laser sheet side by side")
+    k = lz.kerf / 2
+    for pl, blank in zip(placements, blanks, strict=True):
+        x0, y0 = pl.dx + k, pl.dy + k
+        x1, y1 = x0 + blank.width, y0 + blank.height
+        d.add(Polyline(CUT_OUTER, ((x0 - k, y0 - k, 0.0), (x1 + k, y0 - k, 0.0),
+                                   (x1 + k, y1 + k, 0.0), (x0 - k, y1 + k, 0.0))))
+        d.add(Line(ENGRAVE, (x1 - blank.overlap, y0 + 2), (x1 - blank.overlap, y1 - 2)))
+        d.add(Text(ENGRAVE, (x1 - blank.overlap + 1.5, y0 + 5), LABEL_HEIGHT_MM, "glue", 90.0))
+        d.add(Text(ENGRAVE, (x0 + 5, y1 - 8), LABEL_HEIGHT_MM + 1,
+                   f"{blank.name} membrane {blank.width - blank.overlap:.1f} + {blank.overlap:g} "
+                   f"x {blank.height:.1f} mm"))
+    _reference(d, lz.margin, f"fabkit {design.meta.name}: latex {design.membranes.thickness:g} mm")
+    return d
+

@@ -1,0 +1,51 @@
+"""Laser outputs: flap-pattern sheets and membrane blanks (DXF + SVG) and the sewing-route guide
+(SVG + PDF)."""
+
+from __future__ import annotations
+
+from fabkit import __version__
+from fabkit.bundle import BuildContext, Product, output
+
+
+def provenance(ctx: BuildContext, **extra: str) -> dict[str, str]:
+    return {"fabkit_version": __version__, "design": ctx.design.meta.name,
+            "params_sha256": ctx.params_sha256, **extra}
+
+
+@output("flap-sheets", "laser")
+def flap_sheet_files(ctx: BuildContext) -> list[Product]:
+    from fabkit.exporters.dxf import dxf_bytes
+    from fabkit.exporters.svg import svg_bytes
+    from fabkit.generators.laser import flap_sheets
+
+    products = []
+    for n, drawing in enumerate(flap_sheets(ctx.design, ctx.derived, provenance(ctx)), start=1):
+        drawing.metadata["sheet"] = str(n)
+        ctx.progress(f"flap sheet {n}")
+        products += [Product("flap-sheet", f"laser/flap-sheet-{n:02d}.dxf", dxf_bytes(drawing)),
+                     Product("flap-sheet", f"laser/flap-sheet-{n:02d}.svg", svg_bytes(drawing))]
+    return products
+
+
+@output("membranes", "laser")
+def membrane_files(ctx: BuildContext) -> list[Product]:
+    from fabkit.exporters.dxf import dxf_bytes
+    from fabkit.exporters.svg import svg_bytes
+    from fabkit.generators.laser import membrane_sheet
+
+    drawing = membrane_sheet(ctx.design, ctx.derived, provenance(ctx))
+    return [Product("membrane", "laser/membranes.dxf", dxf_bytes(drawing)),
+            Product("membrane", "laser/membranes.svg", svg_bytes(drawing))]
+
+
+@output("sewing-route", "laser")
+def sewing_route_files(ctx: BuildContext) -> list[Product]:
+    from fabkit.exporters.pdf import sewing_guide_pdf
+    from fabkit.exporters.svg import svg_bytes
+    from fabkit.generators.sewing import sewing_guide
+
+    guide = sewing_guide(ctx.design, ctx.derived, provenance(ctx))
+    title = f"fabkit sewing route: {ctx.design.meta.name}"
+    return [Product("sewing-route", "guides/sewing-route.svg", svg_bytes(guide.drawing)),
+            Product("sewing-route", "guides/sewing-route.pdf",
+                    sewing_guide_pdf(guide, ctx.design.documents.paper, provenance(ctx), title))]
