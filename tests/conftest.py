@@ -22,3 +22,30 @@ def run_cli(capsys):
         return code, out, err
 
     return run
+
+
+def pytest_addoption(parser):
+    parser.addoption("--regen-golden", action="store_true",
+                     help="rewrite tests/golden/ from the current code (and PNG previews)")
+
+
+@pytest.fixture
+def regen_golden(request) -> bool:
+    return request.config.getoption("--regen-golden")
+
+
+@pytest.fixture(scope="session")
+def tutorial_laser_bundle(tmp_path_factory):
+    """The tutorial preset's laser files, built once by the real command."""
+    target = tmp_path_factory.mktemp("laser") / "tutorial"
+    assert main(["build", "--preset", "tutorial", "-o", str(target), "--only", "laser",
+                 "-q"]) == 0
+    return target
+
+
+@pytest.fixture(scope="session")
+def chapter_laser_bundle(tmp_path_factory):
+    target = tmp_path_factory.mktemp("laser") / "chapter"
+    assert main(["build", "--preset", "chapter", "-o", str(target), "--only", "laser",
+                 "-q"]) == 0
+    return target

@@ -13,9 +13,6 @@ import numpy as np
 from shapely.geometry import Polygon
 
 from fabkit.derived import Derived
-from fabkit.geometry.contour import polyline_points
-from fabkit.geometry.flap_pattern import FlapPattern, pattern_pieces
-from fabkit.geometry.nesting import nest
 from fabkit.generators.drawing import (
     CUT_INNER,
     CUT_OUTER,
@@ -29,6 +26,9 @@ from fabkit.generators.drawing import (
     transform_point,
     transform_vertices,
 )
+from fabkit.geometry.contour import polyline_points
+from fabkit.geometry.flap_pattern import FlapPattern, pattern_pieces
+from fabkit.geometry.nesting import nest
 from fabkit.params.model import LinkDesign
 
 REFERENCE_STRIP_MM = 12.0
