@@ -18,7 +18,8 @@ ROOT = Path(__file__).resolve().parent.parent
 BEGIN, END = "<!-- parameter-reference:begin -->", "<!-- parameter-reference:end -->"
 
 _AREAS = {"LJ": "Layer-jamming sheath and flap pattern", "SP": "Flexible spine",
-          "PR": "Printing", "LC": "Laser cutting"}
+          "PR": "Printing", "LC": "Laser cutting",
+          "TM": "Terminations"}
 
 
 def rules_markdown() -> str:

@@ -153,8 +153,8 @@ class Spine(Model):
 class Terminations(Model):
     """The two printed link ends; one carries the vacuum port (chapter, "Link Terminations")."""
 
-    length: quantity("mm", gt=0, le=300) = 30.0
-    """Overall length of one termination along the link axis."""
+    length: quantity("mm", gt=0, le=300) = 40.0
+    """Overall length of one termination along the link axis, flange to end-support face."""
     seat_length: quantity("mm", gt=0, le=100) = 8.0
     """Glued length of each seat (inner membrane and layers; the outer membrane's seat lies further
     down the termination)."""
@@ -164,6 +164,9 @@ class Terminations(Model):
     """Outer diameter of the PVC vacuum tube (chapter: 6 mm)."""
     port_inner_diameter: quantity("mm", gt=0, le=50) = 4.0
     """Inner diameter of the PVC vacuum tube (chapter: 4 mm)."""
+    port_channel_diameter: quantity("mm", gt=0, le=20) = 1.2
+    """Diameter of the channel from the tube socket into the sealed annulus between the
+    membranes; it must fit between them (chapter: their radial distance limits the port)."""
     vacuum_end: Literal["proximal", "distal"] = "proximal"
     """Which termination carries the vacuum port."""
     bolt_circle_diameter: quantity("mm", gt=0, le=1000) = 40.0
