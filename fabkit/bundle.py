@@ -29,7 +29,7 @@ MANIFEST_SCHEMA = "fabkit.manifest"
 GROUPS = ("core", "laser", "print", "docs")
 
 # modules whose import registers outputs; imported only by a build, so `fabkit check` stays light
-OUTPUT_MODULES = ["fabkit.outputs.core", "fabkit.outputs.laser"]
+OUTPUT_MODULES = ["fabkit.outputs.core", "fabkit.outputs.laser", "fabkit.outputs.printing"]
 
 
 class BundleError(RuntimeError):

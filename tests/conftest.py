@@ -49,3 +49,15 @@ def chapter_laser_bundle(tmp_path_factory):
     assert main(["build", "--preset", "chapter", "-o", str(target), "--only", "laser",
                  "-q"]) == 0
     return target
+
+
+@pytest.fixture(scope="session")
+def print_bundles(tmp_path_factory):
+    """The printable parts of both presets, built once by the real command."""
+    out = {}
+    for preset in ("tutorial", "chapter"):
+        target = tmp_path_factory.mktemp("print") / preset
+        assert main(["build", "--preset", preset, "-o", str(target), "--only", "print",
+                     "-q"]) == 0
+        out[preset] = target
+    return out

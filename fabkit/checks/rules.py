@@ -268,9 +268,10 @@ def parts_fit_printer(p: LinkDesign, d: Derived) -> list[Check]:
     stand on their end face (diameter across x and y, height along z); a ligament lies on its side
     (one continuous zig-zag strip per 120 deg, the spine's neutral length, along the longer bed
     axis)."""
+    from fabkit.geometry.spine import termination_layout
+
     pr = p.printer
-    flange = max(p.flaps.diameter + 2 * p.terminations.wall,
-                 p.terminations.bolt_circle_diameter + 2 * p.terminations.bolt_diameter)
+    flange = 2 * termination_layout(p, d.layer_stack_mm).flange_radius
     return [
         Check("termination diameter", flange, "<=", min(pr.build_x, pr.build_y), "mm"),
         Check("termination length", p.terminations.length, "<=", pr.build_z, "mm"),

@@ -83,3 +83,48 @@ def drawing_png(drawing, dpi: int = 60) -> bytes:
     fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
     plt.close(fig)
     return buf.getvalue()
+
+
+def meshes_png(meshes: list[tuple[np.ndarray, np.ndarray, str]], title: str, size_px: int = 700,
+               elevation: float = 20.0, azimuth: float = -60.0, max_faces: int = 60000) -> bytes:
+    """A shaded 3D view of meshes ((vertices, faces, colour) each), equal axes, in mm."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.colors as mcolors
+    import matplotlib.pyplot as plt
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    fig = plt.figure(figsize=(size_px / 100, size_px / 100), dpi=100)
+    ax = fig.add_subplot(projection="3d")
+    light = np.array([0.4, -0.5, 0.77])
+    lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
+    all_tris, all_colours = [], []
+    budget = max(1, max_faces // max(len(meshes), 1))
+    for vertices, faces, colour in meshes:
+        if len(faces) > budget * 4:
+            faces = faces[:: int(np.ceil(len(faces) / (budget * 4)))]
+        tris = vertices[faces]
+        n = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
+        n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12)
+        shade = 0.45 + 0.55 * np.clip(n @ light, 0, 1)
+        all_tris.append(tris)
+        all_colours.append(shade[:, None] * np.array(mcolors.to_rgb(colour)))
+        lo, hi = np.minimum(lo, vertices.min(0)), np.maximum(hi, vertices.max(0))
+    # one collection, so that faces of different parts are depth-sorted together
+    ax.add_collection3d(Poly3DCollection(np.concatenate(all_tris),
+                                         facecolors=np.concatenate(all_colours),
+                                         edgecolors="none"))
+    centre, half = (lo + hi) / 2, (hi - lo).max() / 2
+    for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre, strict=True):
+        setter(c - half, c + half)
+    ax.set_box_aspect((1, 1, 1))
+    ax.view_init(elevation, azimuth)
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.set_zlabel("z (mm)")
+    ax.set_title(title)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", metadata={"Software": None})
+    plt.close(fig)
+    return buf.getvalue()

@@ -107,6 +107,8 @@ class TerminationLayout:
     channel_diameter: float
     socket_depth: float
     bolt_depth: float
+    pocket_radius: float  # the body is hollow inside the bolt circle, open to the flange side
+    pocket_top: float
 
 
 def termination_layout(design: LinkDesign, layer_stack: float) -> TerminationLayout:
@@ -129,4 +131,8 @@ def termination_layout(design: LinkDesign, layer_stack: float) -> TerminationLay
         support_radius=s.segment_diameter / 2, support_top=support_top, bore=s.bore,
         channel_radius=channel_r, channel_diameter=t.port_channel_diameter,
         socket_depth=max(collar_top - t.wall, 0.0),
-        bolt_depth=min(8.0, max(collar_top - t.wall, 0.0)))
+        bolt_depth=min(8.0, max(collar_top - t.wall, 0.0)),
+        pocket_radius=min(t.bolt_circle_diameter / 2 - t.bolt_diameter / 2 - t.wall,
+                          channel_r - t.port_outer_diameter / 2 - t.wall,
+                          inner_seat - 2 * t.wall),
+        pocket_top=inner_top - t.wall)

@@ -1,0 +1,56 @@
+"""`fabkit build --only print` for the tutorial preset, with the time split between importing
+cadquery, modelling (OCCT booleans), and tessellation plus export. In one process, then the whole
+command as a fresh process for comparison.
+
+Run: python benchmarks/bench_print.py
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+
+def main() -> None:
+    t0 = time.perf_counter()
+    import cadquery  # noqa: F401
+
+    t1 = time.perf_counter()
+    from fabkit.derived import derive
+    from fabkit.exporters.solids import mesh_of, step_bytes, stl_bytes, threemf_bytes
+    from fabkit.generators.parts import printable_parts, spine_assembly
+    from fabkit.params import load_preset
+
+    design = load_preset("tutorial")
+    derived = derive(design)
+    t2 = time.perf_counter()
+    parts = printable_parts(design, derived)
+    assembly = spine_assembly(design)
+    t3 = time.perf_counter()
+    materials = {"rigid": "PETG", "flexible": "TPU"}
+    for p in parts:
+        m = mesh_of(p.solid)
+        step_bytes([p.solid], [p.name])
+        stl_bytes(m)
+        threemf_bytes([(p.name, p.material, m)], materials, {})
+    threemf_bytes([(b.name, b.material, mesh_of(b.solid)) for b in assembly.bodies], materials, {})
+    step_bytes([b.solid for b in assembly.bodies], [b.name for b in assembly.bodies])
+    t4 = time.perf_counter()
+    with tempfile.TemporaryDirectory() as tmp:
+        start = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "fabkit", "build", "--preset", "tutorial", "-o",
+                        str(Path(tmp) / "b"), "--only", "print", "-q"], check=True,
+                       stdout=subprocess.DEVNULL)
+        whole = time.perf_counter() - start
+    print(f"import cadquery (OCCT)          {t1 - t0:7.2f} s")
+    print(f"modelling (parts + assembly)     {t3 - t2:7.2f} s")
+    print(f"tessellation + STEP/3MF/STL      {t4 - t3:7.2f} s")
+    print(f"fabkit build --only print        {whole:7.2f} s (fresh process, whole command)")
+    print(f"ratio build / cadquery import    {whole / (t1 - t0):7.2f}")
+
+
+if __name__ == "__main__":
+    main()

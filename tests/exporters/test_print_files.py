@@ -1,0 +1,160 @@
+"""Printed parts read back: STEP by OCCT, 3MF by lib3mf and trimesh, STL by trimesh."""
+
+from __future__ import annotations
+
+import json
+
+import cadquery as cq
+import lib3mf
+import numpy as np
+import pytest
+import trimesh
+
+from fabkit.derived import derive
+from fabkit.generators.parts import (
+    bounds,
+    measured_central_gap,
+    printable_parts,
+    spine_assembly,
+)
+from fabkit.params import load_preset
+
+PRESETS = ["tutorial", "chapter"]
+PARTS = ["spine-disc", "spine-ligament", "termination-proximal", "termination-distal"]
+
+
+@pytest.fixture(scope="module")
+def models():
+    out = {}
+    for preset in PRESETS:
+        design = load_preset(preset)
+        parts = {p.name: p for p in printable_parts(design, derive(design))}
+        out[preset] = (design, parts, spine_assembly(design))
+    return out
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_step_reads_back_valid_with_the_same_volume_and_box(preset, print_bundles, models):
+    _, parts, assembly = models[preset]
+    for name in PARTS:
+        shape = cq.importers.importStep(str(print_bundles[preset] / "print" / f"{name}.step"))
+        solid = shape.val()
+        assert solid.isValid(), name
+        ref = parts[name].solid
+        assert solid.Volume() == pytest.approx(ref.Volume(), rel=1e-6), name
+        a, b = bounds(solid), bounds(ref)
+        np.testing.assert_allclose([a.xmin, a.ymin, a.zmin, a.xmax, a.ymax, a.zmax],
+                                   [b.xmin, b.ymin, b.zmin, b.xmax, b.ymax, b.zmax], atol=1e-4)
+    step = cq.importers.importStep(str(print_bundles[preset] / "print" / "spine-assembly.step"))
+    solids = step.solids().vals()
+    assert len(solids) == len(assembly.bodies) and all(s.isValid() for s in solids)
+    total = sum(b.solid.Volume() for b in assembly.bodies)
+    assert sum(s.Volume() for s in solids) == pytest.approx(total, rel=1e-6)
+
+
+def read_3mf(path):
+    wrapper = lib3mf.get_wrapper()
+    model = wrapper.CreateModel()
+    reader = model.QueryReader("3mf")
+    reader.SetStrictModeActive(True)
+    reader.ReadFromFile(str(path))
+    return wrapper, model, reader
+
+
+def mesh_volume(obj) -> float:
+    verts = np.array([v.Coordinates[:] for v in obj.GetVertices()])
+    tris = np.array([t.Indices[:] for t in obj.GetTriangleIndices()])
+    v = verts[tris]
+    return float(np.einsum("ij,ij->i", v[:, 0], np.cross(v[:, 1], v[:, 2])).sum() / 6.0)
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_3mf_lib3mf_no_warnings_manifold_positive_mm_materials(preset, print_bundles, models):
+    design, parts, assembly = models[preset]
+    names = {"rigid": design.materials.rigid.name, "flexible": design.materials.flexible.name}
+    for stem, expected in [*[(n, [parts[n]]) for n in PARTS],
+                           ("spine-assembly", assembly.bodies)]:
+        path = print_bundles[preset] / "print" / f"{stem}.3mf"
+        wrapper, model, reader = read_3mf(path)
+        assert reader.GetWarningCount() == 0, stem
+        assert model.GetUnit() == lib3mf.ModelUnit.MilliMeter
+        groups = model.GetBaseMaterialGroups()
+        assert groups.MoveNext()
+        group = groups.GetCurrentBaseMaterialGroup()
+        materials = {group.GetName(i) for i in group.GetAllPropertyIDs()}
+        assert materials == {names[p.material] for p in expected}
+        objects = model.GetMeshObjects()
+        found = []
+        while objects.MoveNext():
+            obj = objects.GetCurrentMeshObject()
+            assert obj.IsManifoldAndOriented(), (stem, obj.GetName())
+            resource, prop, has = obj.GetObjectLevelProperty()
+            assert has and resource == group.GetUniqueResourceID()
+            found.append((obj.GetName(), mesh_volume(obj), group.GetName(prop)))
+        assert [n for n, _, _ in found] == [p.name for p in expected]
+        for (name, volume, material), part in zip(found, expected, strict=True):
+            assert material == names[part.material], name
+            assert volume > 0
+            assert volume == pytest.approx(part.solid.Volume(), rel=5e-3), name
+        meta = model.GetMetaDataGroup()
+        keys = {meta.GetMetaData(i).GetName() for i in range(meta.GetMetaDataCount())}
+        assert {"fabkit_version", "params_sha256", "Title"} <= keys
+        scene = trimesh.load(path)
+        assert all(g.is_watertight and g.volume > 0 for g in scene.geometry.values())
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_stl_watertight_and_volume(preset, print_bundles, models):
+    _, parts, _ = models[preset]
+    for name in PARTS:
+        mesh = trimesh.load(print_bundles[preset] / "print" / f"{name}.stl")
+        assert mesh.is_watertight and mesh.is_winding_consistent
+        assert mesh.volume == pytest.approx(parts[name].solid.Volume(), rel=5e-3)
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_central_gap_measured_on_the_model_matches_the_rule(preset):
+    design = load_preset(preset)
+    assert measured_central_gap(design) == pytest.approx(derive(design).spine_central_gap_mm,
+                                                         abs=0.1)
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_rigid_length_is_segments_plus_end_supports(preset, print_bundles):
+    design = load_preset(preset)
+    report = json.loads((print_bundles[preset] / "print" / "print-report.json").read_text())
+    s = design.spine
+    assert report["spine_assembly"]["rigid_length_mm"] == pytest.approx(
+        s.segment_count * s.segment_height + 2 * s.end_support, abs=1e-3)
+    assert report["spine_assembly"]["bodies"] == s.segment_count + 2 + 2 * 3 * (
+        s.segment_count + 1) // 2
+    assert report["spine_assembly"]["height_mm"] == pytest.approx(
+        derive(design).spine_length_neutral_mm, abs=0.5)
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_print_report_masses_and_fits(preset, print_bundles, models):
+    design, parts, _ = models[preset]
+    report = json.loads((print_bundles[preset] / "print" / "print-report.json").read_text())
+    rigid = design.materials.rigid
+    expected_rigid = sum(p.solid.Volume() * p.count for p in parts.values()
+                         if p.material == "rigid") * 1e-3 * rigid.density
+    assert report["filament_mass_g"][rigid.name] == pytest.approx(expected_rigid)
+    assert all(p["fits_build_volume"] for p in report["parts"])
+    assert report["spine_assembly"]["fits_build_volume"]
+
+
+def test_parts_in_print_orientation_and_the_vacuum_port():
+    design = load_preset("tutorial")
+    parts = {p.name: p for p in printable_parts(design, derive(design))}
+    for name in PARTS:
+        assert bounds(parts[name].solid).zmin == pytest.approx(0, abs=1e-6)
+    # the vacuum end has the tube socket: less material than the other end
+    prox, dist = parts["termination-proximal"].solid, parts["termination-distal"].solid
+    assert prox.Volume() < dist.Volume()
+    # the channel opens on the shoulder between the layer seat and the outer-membrane seat
+    from fabkit.geometry.spine import termination_layout
+
+    lay = termination_layout(design, derive(design).layer_stack_mm)
+    probe = cq.Vector(lay.channel_radius, 0, lay.outer_seat_top - 0.5)
+    assert not prox.isInside(probe) and dist.isInside(probe)
