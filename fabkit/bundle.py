@@ -29,7 +29,8 @@ MANIFEST_SCHEMA = "fabkit.manifest"
 GROUPS = ("core", "laser", "print", "docs")
 
 # modules whose import registers outputs; imported only by a build, so `fabkit check` stays light
-OUTPUT_MODULES = ["fabkit.outputs.core", "fabkit.outputs.laser", "fabkit.outputs.printing"]
+OUTPUT_MODULES = ["fabkit.outputs.core", "fabkit.outputs.laser", "fabkit.outputs.printing",
+                  "fabkit.outputs.documents"]
 
 
 class BundleError(RuntimeError):
@@ -49,6 +50,13 @@ class BuildContext:
     report: Report
     source: str
     progress: Callable[[str], None] = field(default=lambda message: None)
+    cache: dict = field(default_factory=dict)
+
+    def memo(self, key: str, make: Callable[[], object]):
+        """Compute ``make()`` once per build (CAD parts, meshes) and share it between outputs."""
+        if key not in self.cache:
+            self.cache[key] = make()
+        return self.cache[key]
 
     @property
     def derived(self) -> Derived:

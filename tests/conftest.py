@@ -61,3 +61,14 @@ def print_bundles(tmp_path_factory):
                      "-q"]) == 0
         out[preset] = target
     return out
+
+
+@pytest.fixture(scope="session")
+def full_bundles(tmp_path_factory):
+    """The complete bundle of both presets, built once by the real command."""
+    out = {}
+    for preset in ("tutorial", "chapter"):
+        target = tmp_path_factory.mktemp("full") / preset
+        assert main(["build", "--preset", preset, "-o", str(target), "-q"]) == 0
+        out[preset] = target
+    return out

@@ -86,7 +86,8 @@ def drawing_png(drawing, dpi: int = 60) -> bytes:
 
 
 def meshes_png(meshes: list[tuple[np.ndarray, np.ndarray, str]], title: str, size_px: int = 700,
-               elevation: float = 20.0, azimuth: float = -60.0, max_faces: int = 60000) -> bytes:
+               elevation: float = 20.0, azimuth: float = -60.0, max_faces: int = 60000,
+               labels: list[tuple[tuple[float, float, float], str]] = ()) -> bytes:
     """A shaded 3D view of meshes ((vertices, faces, colour) each), equal axes, in mm."""
     import matplotlib
 
@@ -115,14 +116,42 @@ def meshes_png(meshes: list[tuple[np.ndarray, np.ndarray, str]], title: str, siz
     ax.add_collection3d(Poly3DCollection(np.concatenate(all_tris),
                                          facecolors=np.concatenate(all_colours),
                                          edgecolors="none"))
+    span = np.maximum(hi - lo, 1e-6)
+    for setter, a, b in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), lo, hi, strict=True):
+        setter(a, b)
+    ax.set_box_aspect(tuple(span))  # true proportions, no empty cube around a tall part
+    ax.view_init(elevation, azimuth)
+    for xyz, text in labels:
+        ax.text(*xyz, text, fontsize=8, zorder=10)
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.set_zlabel("z (mm)")
+    ax.set_title(title)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", metadata={"Software": None}, bbox_inches="tight")
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def lines3d_png(lines: list[tuple[np.ndarray, str]], title: str, size_px: int = 700,
+                elevation: float = 15.0, azimuth: float = -60.0) -> bytes:
+    """3D polylines ((n, 3) points, colour), equal axes, in mm."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(size_px / 100, size_px / 100), dpi=100)
+    ax = fig.add_subplot(projection="3d")
+    pts = np.concatenate([p for p, _ in lines])
+    for p, colour in lines:
+        ax.plot(p[:, 0], p[:, 1], p[:, 2], color=colour, lw=0.5)
+    lo, hi = pts.min(0), pts.max(0)
     centre, half = (lo + hi) / 2, (hi - lo).max() / 2
     for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre, strict=True):
         setter(c - half, c + half)
     ax.set_box_aspect((1, 1, 1))
     ax.view_init(elevation, azimuth)
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
-    ax.set_zlabel("z (mm)")
     ax.set_title(title)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", metadata={"Software": None})

@@ -16,10 +16,10 @@ def provenance(ctx: BuildContext, **extra: str) -> dict[str, str]:
 def flap_sheet_files(ctx: BuildContext) -> list[Product]:
     from fabkit.exporters.dxf import dxf_bytes
     from fabkit.exporters.svg import svg_bytes
-    from fabkit.generators.laser import flap_sheets
+    from fabkit.outputs import shared
 
     products = []
-    for n, drawing in enumerate(flap_sheets(ctx.design, ctx.derived, provenance(ctx)), start=1):
+    for n, drawing in enumerate(shared.flap_sheets(ctx), start=1):
         drawing.metadata["sheet"] = str(n)
         ctx.progress(f"flap sheet {n}")
         products += [Product("flap-sheet", f"laser/flap-sheet-{n:02d}.dxf", dxf_bytes(drawing)),
@@ -31,9 +31,9 @@ def flap_sheet_files(ctx: BuildContext) -> list[Product]:
 def membrane_files(ctx: BuildContext) -> list[Product]:
     from fabkit.exporters.dxf import dxf_bytes
     from fabkit.exporters.svg import svg_bytes
-    from fabkit.generators.laser import membrane_sheet
+    from fabkit.outputs import shared
 
-    drawing = membrane_sheet(ctx.design, ctx.derived, provenance(ctx))
+    drawing = shared.membrane_sheet(ctx)
     return [Product("membrane", "laser/membranes.dxf", dxf_bytes(drawing)),
             Product("membrane", "laser/membranes.svg", svg_bytes(drawing))]
 
@@ -42,9 +42,9 @@ def membrane_files(ctx: BuildContext) -> list[Product]:
 def sewing_route_files(ctx: BuildContext) -> list[Product]:
     from fabkit.exporters.pdf import sewing_guide_pdf
     from fabkit.exporters.svg import svg_bytes
-    from fabkit.generators.sewing import sewing_guide
+    from fabkit.outputs import shared
 
-    guide = sewing_guide(ctx.design, ctx.derived, provenance(ctx))
+    guide = shared.sewing(ctx)
     title = f"fabkit sewing route: {ctx.design.meta.name}"
     return [Product("sewing-route", "guides/sewing-route.svg", svg_bytes(guide.drawing)),
             Product("sewing-route", "guides/sewing-route.pdf",

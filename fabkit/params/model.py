@@ -167,6 +167,8 @@ class Terminations(Model):
     port_channel_diameter: quantity("mm", gt=0, le=20) = 1.2
     """Diameter of the channel from the tube socket into the sealed annulus between the
     membranes; it must fit between them (chapter: their radial distance limits the port)."""
+    vacuum_tube_length: quantity("mm", gt=0, le=20000) = 1000.0
+    """Length of PVC tube from the link to the vacuum pump (bill of materials)."""
     vacuum_end: Literal["proximal", "distal"] = "proximal"
     """Which termination carries the vacuum port."""
     bolt_circle_diameter: quantity("mm", gt=0, le=1000) = 40.0

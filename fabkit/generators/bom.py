@@ -1,0 +1,83 @@
+"""The bill of materials, computed from the design: one list feeds bom.csv and the assembly guide.
+
+Quantities and how they are computed (docs/walkthrough.md):
+
+- Mylar: the laser sheets the nested flap pieces need, at the bed size;
+- latex: the area of the two membrane blanks;
+- filament: the CAD volume of each printed part x its density x the count the link needs;
+- PVC tube: ``terminations.vacuum_tube_length``;
+- line: the sewing route measured on the 3D wrap, with slack and tie-offs;
+- M3 bolts: the bolt circle of both terminations;
+- adhesives: by joint (chapter, tutorial "Final Assembly").
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from dataclasses import dataclass
+
+from fabkit.params.model import LinkDesign
+
+
+@dataclass(frozen=True)
+class BomRow:
+    category: str
+    item: str
+    quantity: float
+    unit: str
+    notes: str
+
+    def quantity_text(self) -> str:
+        q = self.quantity
+        return f"{q:.0f}" if float(q).is_integer() else f"{q:.1f}" if q >= 10 else f"{q:.2f}"
+
+
+def bill_of_materials(design: LinkDesign, *, sheets: int, latex_area_mm2: float,
+                      latex_sheet_mm: tuple[float, float], filament_g: dict[str, float],
+                      line_mm: float, part_counts: dict[str, int]) -> list[BomRow]:
+    m, t, lz = design.materials, design.terminations, design.laser
+    rows = [
+        BomRow("material", m.sheet.name, sheets, "sheets",
+               f"{lz.bed_width:g} x {lz.bed_height:g} mm, one per laser file"),
+        BomRow("material", m.membrane.name, round(latex_area_mm2 / 100, 1), "cm2",
+               f"two blanks, from a sheet of at least {latex_sheet_mm[0]:.0f} x "
+               f"{latex_sheet_mm[1]:.0f} mm"),
+    ]
+    for kind, name in (("rigid", m.rigid.name), ("flexible", m.flexible.name)):
+        rows.append(BomRow("material", f"{name} filament", round(filament_g.get(name, 0.0), 1),
+                           "g", f"{kind} printed parts (CAD volume x {getattr(m, kind).density:g}"
+                                " g/cm3)"))
+    rows += [
+        BomRow("material", f"PVC hose {t.port_inner_diameter:g} mm ID x "
+               f"{t.port_outer_diameter:g} mm OD", t.vacuum_tube_length, "mm",
+               "from the vacuum port to the pump"),
+        BomRow("material", "Braided line 0.6 mm", round(line_mm / 1000, 2), "m",
+               "sewing route + 10 % slack + 2 x 150 mm tie-off"),
+        BomRow("hardware", f"Bolt, {t.bolt_diameter:g} mm clearance (M3)", 2 * t.bolt_count, "pcs",
+               "mounting flanges of both terminations"),
+        BomRow("printed", "Spine disc", part_counts["spine-disc"], "pcs", m.rigid.name),
+        BomRow("printed", "Spine ligament (beam pair)", part_counts["spine-ligament"], "pcs",
+               f"{m.flexible.name}; or print the spine pre-assembled (spine-assembly.3mf)"),
+        BomRow("printed", "Termination, proximal", 1, "pcs",
+               m.rigid.name + (", vacuum port" if t.vacuum_end == "proximal" else "")),
+        BomRow("printed", "Termination, distal", 1, "pcs",
+               m.rigid.name + (", vacuum port" if t.vacuum_end == "distal" else "")),
+        BomRow("adhesive", "Cyanoacrylate (superglue gel)", 1 + 2 * part_counts["spine-ligament"]
+               + 2 * design.spine.ligaments_per_gap, "joints",
+               "PVC hose in its socket; ligaments in their seats; spine to both terminations"),
+        BomRow("adhesive", "Epoxy (slow)", 6, "joints",
+               "inner membrane, layers and outer membrane on each termination"),
+        BomRow("adhesive", "Latex adhesive (Copydex)", 2, "seams",
+               f"close each membrane with a {design.membranes.glue_overlap:g} mm overlap"),
+    ]
+    return rows
+
+
+def bom_csv(rows: list[BomRow]) -> bytes:
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(["category", "item", "quantity", "unit", "notes"])
+    for r in rows:
+        writer.writerow([r.category, r.item, r.quantity_text(), r.unit, r.notes])
+    return buf.getvalue().encode("utf-8")

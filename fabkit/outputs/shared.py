@@ -1,0 +1,46 @@
+"""Artefacts several outputs need, computed once per build through ``ctx.memo``."""
+
+from __future__ import annotations
+
+from fabkit.bundle import BuildContext
+
+COLOURS = {"rigid": "#1e6ec8", "flexible": "#f08c14"}
+
+
+def parts(ctx: BuildContext):
+    from fabkit.generators.parts import printable_parts
+
+    return ctx.memo("parts", lambda: printable_parts(ctx.design, ctx.derived))
+
+
+def assembly(ctx: BuildContext):
+    from fabkit.generators.parts import spine_assembly
+
+    return ctx.memo("spine-assembly", lambda: spine_assembly(ctx.design))
+
+
+def mesh(ctx: BuildContext, name: str, solid):
+    from fabkit.exporters.solids import mesh_of
+
+    return ctx.memo(f"mesh:{name}", lambda: mesh_of(solid))
+
+
+def flap_sheets(ctx: BuildContext):
+    from fabkit.generators.laser import flap_sheets as make
+    from fabkit.outputs.laser import provenance
+
+    return ctx.memo("flap-sheets", lambda: make(ctx.design, ctx.derived, provenance(ctx)))
+
+
+def membrane_sheet(ctx: BuildContext):
+    from fabkit.generators.laser import membrane_sheet as make
+    from fabkit.outputs.laser import provenance
+
+    return ctx.memo("membrane-sheet", lambda: make(ctx.design, ctx.derived, provenance(ctx)))
+
+
+def sewing(ctx: BuildContext):
+    from fabkit.generators.sewing import sewing_guide
+    from fabkit.outputs.laser import provenance
+
+    return ctx.memo("sewing", lambda: sewing_guide(ctx.design, ctx.derived, provenance(ctx)))

@@ -1,0 +1,139 @@
+"""The complete bundle: assembly guide PDF, bill of materials, previews; killed builds."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+from PIL import Image
+from pypdf import PdfReader
+
+from fabkit.derived import derive
+from fabkit.params import load_preset
+
+PRESETS = ["tutorial", "chapter"]
+
+
+def bom(bundle) -> dict[str, dict]:
+    rows = list(csv.DictReader(io.StringIO((bundle / "bom.csv").read_text())))
+    return {r["item"]: r for r in rows}
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_bom_quantities_by_hand(preset, full_bundles):
+    design = load_preset(preset)
+    d = derive(design)
+    rows = bom(full_bundles[preset])
+    sheets = len(list((full_bundles[preset] / "laser").glob("flap-sheet-*.dxf")))
+    assert int(rows[design.materials.sheet.name]["quantity"]) == sheets == {
+        "tutorial": 5, "chapter": 10}[preset]
+    # latex: two blanks, pi (phi -+ (n t + t_m)) + overlap wide, neutral length + seats long
+    stack, tm, seat = d.overlap_layers * design.flaps.sheet_thickness, 0.25, 8.0
+    area = ((math.pi * (design.flaps.diameter - stack - tm) + 10) * (d.length_neutral_mm + 2 * seat)
+            + (math.pi * (design.flaps.diameter + stack + tm) + 10) * (d.length_neutral_mm
+                                                                       + 4 * seat))
+    assert float(rows[design.materials.membrane.name]["quantity"]) == pytest.approx(area / 100,
+                                                                                    abs=0.06)
+    # line: chords between the holes, whose row lies on the cone y_h below the strip centre line
+    f = design.flaps
+    alpha = math.radians(d.inclination_deg)
+    total = f.slot_hole_distance / math.cos(alpha) + f.guide_hole_diameter / 2 + \
+        f.slot_length / 2 + f.slot_width / 2
+    y_hole = -total / 2 + f.guide_hole_diameter / 2
+    r_holes = (d.development_radius_mm + y_hole) * math.sin(alpha)
+    n = f.flaps_per_turn
+    chord = math.hypot(2 * r_holes * math.sin(math.pi / n), f.slot_hole_distance / n)
+    passes = (n * f.turns + f.slots_per_turn * (f.turns - 1)) * f.sheet_thickness  # through sheets
+    line = (chord * (n * f.turns - 1) + passes) * 1.1 + 300
+    assert float(rows["Braided line 0.6 mm"]["quantity"]) * 1000 == pytest.approx(line, abs=6)
+    assert rows["PVC hose 4 mm ID x 6 mm OD"]["quantity"] == "1000"
+    assert rows["Bolt, 3.4 mm clearance (M3)"]["quantity"] == "8"
+    assert rows["Spine disc"]["quantity"] == "14"
+    assert rows["Spine ligament (beam pair)"]["quantity"] == str(3 * 15)
+    report = json.loads((full_bundles[preset] / "print" / "print-report.json").read_text())
+    for material, grams in report["filament_mass_g"].items():
+        assert float(rows[f"{material} filament"]["quantity"]) == pytest.approx(grams, abs=0.05)
+    # the rigid filament by hand: discs are rings minus their seats, so at most the full rings
+    ring = math.pi * ((32.5 / 2) ** 2 - (12 / 2) ** 2) * 8 * 14 * 1e-3 * design.materials.rigid.density
+    disc_mass = next(p for p in report["parts"] if p["name"] == "spine-disc")["mass_g"] * 14
+    assert 0.95 * ring < disc_mass < ring
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_assembly_guide_pdf(preset, full_bundles):
+    path = full_bundles[preset] / "assembly-guide.pdf"
+    pdf = PdfReader(path)
+    assert len(pdf.pages) >= 9
+    text = "\n".join(page.extract_text() for page in pdf.pages)
+    design = load_preset(preset)
+    d = derive(design)
+    assert f"{d.length_min_mm:.0f} - {d.length_max_mm:.0f} mm" in text  # cover key figures
+    assert f"{d.friction_force_n:.0f} N" in text and "maximum bending angle" in text
+    for item, row in bom(full_bundles[preset]).items():  # the PDF's BOM agrees with bom.csv
+        assert item.split(" (")[0] in text and row["quantity"] in text
+    for n, step in enumerate(["Cut the layers", "Sew the layers", "Trim the end flaps",
+                              "Make the membranes", "Assemble the spine", "Final assembly",
+                              "Vacuum test"], start=1):
+        assert f"Step {n}: {step}" in text
+    images = sum(len(page.images) for page in pdf.pages)
+    assert images >= 8  # the cover render and one figure per step
+    assert "LJ101" in text and "flaps.slot_length" in text  # rule report and parameter table
+    assert pdf.metadata.title == f"fabkit assembly guide: {preset}"
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_previews_of_every_part_and_sheet(preset, full_bundles):
+    bundle = full_bundles[preset]
+    manifest = json.loads((bundle / "manifest.json").read_text())
+    previews = {f["path"] for f in manifest["files"] if f["role"] == "preview"}
+    sheets = {p.stem for p in (bundle / "laser").glob("flap-sheet-*.dxf")}
+    expected = {f"previews/{s}.png" for s in sheets} | {f"previews/{n}.png" for n in (
+        "membranes", "sewing-route", "spine-disc", "spine-ligament", "termination-proximal",
+        "termination-distal", "spine-assembly", "link")}
+    assert previews == expected
+    for rel in previews:
+        with Image.open(bundle / rel) as im:
+            im.verify()
+    roles = {f["role"] for f in manifest["files"]}
+    assert {"assembly-guide", "bom", "preview", "flap-sheet", "spine-assembly"} <= roles
+
+
+def test_full_build_reproducible_documents(full_bundles, tmp_path):
+    from fabkit.cli import main
+
+    again = tmp_path / "again"
+    assert main(["build", "--preset", "tutorial", "-o", str(again), "-q", "--only", "docs"]) == 0
+    for rel in ("bom.csv", "assembly-guide.pdf"):
+        assert (again / rel).read_bytes() == (full_bundles["tutorial"] / rel).read_bytes(), rel
+
+
+def _build_until(tmp_path, marker: str):
+    proc = subprocess.Popen([sys.executable, "-m", "fabkit", "build", "--preset", "tutorial",
+                             "-o", str(tmp_path / "bundle")], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    seen = ""
+    deadline = time.monotonic() + 120
+    while marker not in seen and time.monotonic() < deadline:
+        line = proc.stderr.readline()
+        if not line:
+            break
+        seen += line
+    return proc, seen
+
+
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
+def test_a_build_killed_part_way_leaves_nothing(tmp_path, sig):
+    proc, seen = _build_until(tmp_path, "tessellate")
+    assert "tessellate" in seen, seen
+    os.kill(proc.pid, sig)
+    code = proc.wait(timeout=60)
+    assert code == (-signal.SIGKILL if sig == signal.SIGKILL else 130)
+    assert sorted(p.name for p in tmp_path.iterdir()) == []  # no bundle, no partial folder
