@@ -38,7 +38,8 @@ def main() -> None:
         t_build = wall(build, repeats)
     t_import = wall([sys.executable, "-c", "import fabkit"], repeats)
     t_heavy = wall([sys.executable, "-c", f"import fabkit; {HEAVY[group]}"], repeats)
-    print(f"fabkit build --only {group} (tutorial) {t_build:8.3f} s (median of {repeats})")
+    what = "complete bundle" if group == "all" else f"--only {group}"
+    print(f"fabkit build, {what} (tutorial)".ljust(40) + f"{t_build:8.3f} s (median of {repeats})")
     print(f"python -c 'import fabkit'             {t_import:8.3f} s")
     print(f"import fabkit + heavy dependencies      {t_heavy:8.3f} s")
     print(f"ratio build / import fabkit             {t_build / t_import:8.2f}")

@@ -147,13 +147,15 @@ def lines3d_png(lines: list[tuple[np.ndarray, str]], title: str, size_px: int = 
     for p, colour in lines:
         ax.plot(p[:, 0], p[:, 1], p[:, 2], color=colour, lw=0.5)
     lo, hi = pts.min(0), pts.max(0)
-    centre, half = (lo + hi) / 2, (hi - lo).max() / 2
-    for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre, strict=True):
-        setter(c - half, c + half)
-    ax.set_box_aspect((1, 1, 1))
+    for setter, a, b in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), lo, hi, strict=True):
+        setter(a, b)
+    ax.set_box_aspect(tuple(np.maximum(hi - lo, 1e-6)))
     ax.view_init(elevation, azimuth)
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.set_zlabel("z (mm)")
     ax.set_title(title)
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", metadata={"Software": None})
+    fig.savefig(buf, format="png", metadata={"Software": None}, bbox_inches="tight")
     plt.close(fig)
     return buf.getvalue()
