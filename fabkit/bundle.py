@@ -37,6 +37,10 @@ class BundleError(RuntimeError):
     """The bundle cannot be written where it was asked to go."""
 
 
+class BuildError(RuntimeError):
+    """An output could not be generated for this design (typically one forced past rule errors)."""
+
+
 @dataclass(frozen=True)
 class Product:
     role: str
@@ -198,5 +202,13 @@ def build(design: LinkDesign, source: str, target: Path, *, groups: Iterable[str
     for out in load_outputs().values():
         if out.group in wanted:
             progress(f"{out.name}")
-            products.extend(out.make(ctx))
+            try:
+                products.extend(out.make(ctx))
+            except (KeyboardInterrupt, SystemExit, MemoryError):
+                raise
+            except Exception as exc:
+                failed = ", ".join(sorted({f.code for f in report.errors}))
+                why = f"; the design fails {failed}" if failed else ""
+                raise BuildError(f"{out.name} ({out.group}): {type(exc).__name__}: {exc}{why}; "
+                                 "nothing written") from exc
     return write_bundle(target, ctx, products)

@@ -1,7 +1,8 @@
 """The `fabkit` command: parse arguments, call the API, print, and exit with a documented code.
 
 Exit codes: 0 success; 1 design-rule errors; 2 invalid input or usage; 3 the output cannot be
-written where asked (not a fabkit bundle, not writable); 130 interrupted.
+written where asked (not a fabkit bundle, not writable); 4 an output could not be generated (a
+design forced past its rule errors); 130 interrupted.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ import sys
 import time
 from pathlib import Path
 
-EXIT_OK, EXIT_RULES, EXIT_INPUT, EXIT_OUTPUT, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+EXIT_OK, EXIT_RULES, EXIT_INPUT, EXIT_OUTPUT, EXIT_BUILD, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
 
 
 class UsageError(Exception):
@@ -160,8 +161,9 @@ def make_parser() -> argparse.ArgumentParser:
     _design_arg(p)
     p.add_argument("-o", "--output", help="bundle folder (default: output/<design name>)")
     p.add_argument("--force", action="store_true", help="build despite design-rule errors")
-    p.add_argument("--only", action="append", choices=["laser", "print", "docs"],
-                   help="build only these groups (repeatable); core files are always written")
+    p.add_argument("--only", action="append", choices=["core", "laser", "print", "docs"],
+                   help="build only these groups (repeatable); the core files (drc.json, "
+                        "parameters.toml, link-geometry.json, manifest.json) are always written")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress messages")
     p.set_defaults(func=cmd_build)
 
@@ -176,6 +178,7 @@ def _terminate(signum, frame):
 
 
 def main(argv: list[str] | None = None) -> int:
+    from fabkit.bundle import BuildError
     from fabkit.params.load import ParameterError
 
     signal.signal(signal.SIGTERM, _terminate)
@@ -187,6 +190,9 @@ def main(argv: list[str] | None = None) -> int:
         for message in exc.messages:
             print(f"fabkit: error: {message}", file=sys.stderr)
         return EXIT_INPUT
+    except BuildError as exc:
+        print(f"fabkit: error: {exc}", file=sys.stderr)
+        return EXIT_BUILD
     except (UsageError, ValueError) as exc:
         print(f"fabkit: error: {exc}", file=sys.stderr)
         return EXIT_INPUT

@@ -106,7 +106,7 @@ def test_python_dash_m_works():
 
 
 def _core_build(run_cli, target, *extra):
-    return run_cli("build", "--preset", "tutorial", "-o", target, "--only", "docs", "-q", *extra)
+    return run_cli("build", "--preset", "tutorial", "-o", target, "--only", "core", "-q", *extra)
 
 
 def test_build_writes_manifest_with_hashes(run_cli, tmp_path):
@@ -156,12 +156,12 @@ def test_rebuild_replaces_a_bundle(run_cli, tmp_path):
 
 def test_default_build_goes_to_output_preset(run_cli, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    code, _, _ = run_cli("build", "--only", "docs", "-q")
+    code, _, _ = run_cli("build", "--only", "core", "-q")
     assert code == 0 and (tmp_path / "output" / "tutorial" / "manifest.json").exists()
 
 
 def test_failing_output_leaves_nothing(run_cli, tmp_path):
-    @output("exploding-test-output", "docs")
+    @output("exploding-test-output", "core")
     def explode(ctx):
         yield Product("x", "x.txt", b"x")
         raise RuntimeError("generator failed half-way")
@@ -171,4 +171,14 @@ def test_failing_output_leaves_nothing(run_cli, tmp_path):
             _core_build(run_cli, tmp_path / "bundle")
     finally:
         del OUTPUTS["exploding-test-output"]
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("code", ["LC401", "SP210"])
+def test_forced_build_that_cannot_be_generated_exits_4_and_writes_nothing(code, run_cli,
+                                                                          tmp_path):
+    target = tmp_path / "bundle"
+    rc, _, err = run_cli("build", FIXTURES / "rules" / f"{code}.toml", "-o", target, "--force",
+                         "-q")
+    assert rc == 4 and code in err and "nothing written" in err and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []

@@ -75,7 +75,7 @@ def test_bad_robot_inputs_exit_2(run_cli, tmp_path):
 
 def test_build_writes_link_geometry_that_a_robot_file_reads(run_cli, tmp_path):
     bundle = tmp_path / "bundle"
-    assert run_cli("build", "--preset", "tutorial", "-o", bundle, "--only", "docs", "-q")[0] == 0
+    assert run_cli("build", "--preset", "tutorial", "-o", bundle, "--only", "core", "-q")[0] == 0
     geometry = LinkGeometry.from_dict(json.loads((bundle / "link-geometry.json").read_text()))
     assert geometry.length_min_mm == 149 and geometry.length_max_mm == 244
     assert np.degrees(geometry.bend_angle_max_rad) > 109

@@ -56,7 +56,7 @@ def test_junk_files_exit_cleanly(tmp_path_factory, text):
     path.write_text(text, "utf-8")
     out = folder / "bundle"
     try:
-        code = main(["build", str(path), "-o", str(out), "-q", "--only", "docs"])
+        code = main(["build", str(path), "-o", str(out), "-q", "--only", "core"])
     except SystemExit as exc:  # pragma: no cover - argparse
         code = exc.code
     assert code in (0, 1, 2)
