@@ -167,10 +167,10 @@ def test_failing_output_leaves_nothing(run_cli, tmp_path):
         raise RuntimeError("generator failed half-way")
 
     try:
-        with pytest.raises(RuntimeError):
-            _core_build(run_cli, tmp_path / "bundle")
+        code, _, err = _core_build(run_cli, tmp_path / "bundle")
     finally:
         del OUTPUTS["exploding-test-output"]
+    assert code == 4 and "generator failed half-way" in err
     assert list(tmp_path.iterdir()) == []
 
 
