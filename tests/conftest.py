@@ -34,41 +34,34 @@ def regen_golden(request) -> bool:
     return request.config.getoption("--regen-golden")
 
 
+def _build_once(tmp_path_factory, preset: str, *only: str):
+    target = tmp_path_factory.mktemp("bundle") / preset
+    args = ["build", "--preset", preset, "-o", str(target), "-q"]
+    for group in only:
+        args += ["--only", group]
+    assert main(args) == 0
+    return target
+
+
 @pytest.fixture(scope="session")
 def tutorial_laser_bundle(tmp_path_factory):
     """The tutorial preset's laser files, built once by the real command."""
-    target = tmp_path_factory.mktemp("laser") / "tutorial"
-    assert main(["build", "--preset", "tutorial", "-o", str(target), "--only", "laser",
-                 "-q"]) == 0
-    return target
+    return _build_once(tmp_path_factory, "tutorial", "laser")
 
 
 @pytest.fixture(scope="session")
 def chapter_laser_bundle(tmp_path_factory):
-    target = tmp_path_factory.mktemp("laser") / "chapter"
-    assert main(["build", "--preset", "chapter", "-o", str(target), "--only", "laser",
-                 "-q"]) == 0
-    return target
+    return _build_once(tmp_path_factory, "chapter", "laser")
 
 
 @pytest.fixture(scope="session")
 def print_bundles(tmp_path_factory):
     """The printable parts of both presets, built once by the real command."""
-    out = {}
-    for preset in ("tutorial", "chapter"):
-        target = tmp_path_factory.mktemp("print") / preset
-        assert main(["build", "--preset", preset, "-o", str(target), "--only", "print",
-                     "-q"]) == 0
-        out[preset] = target
-    return out
+    return {preset: _build_once(tmp_path_factory, preset, "print")
+            for preset in ("tutorial", "chapter")}
 
 
 @pytest.fixture(scope="session")
 def full_bundles(tmp_path_factory):
     """The complete bundle of both presets, built once by the real command."""
-    out = {}
-    for preset in ("tutorial", "chapter"):
-        target = tmp_path_factory.mktemp("full") / preset
-        assert main(["build", "--preset", preset, "-o", str(target), "-q"]) == 0
-        out[preset] = target
-    return out
+    return {preset: _build_once(tmp_path_factory, preset) for preset in ("tutorial", "chapter")}

@@ -43,10 +43,7 @@ def workspace_png(vertices: np.ndarray, faces: np.ndarray, points: np.ndarray, t
     ax.set_zlabel("z (mm)")
     ax.set_title(title)
     ax.legend(loc="upper left", fontsize=7)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", metadata={"Software": None})
-    plt.close(fig)
-    return buf.getvalue()
+    return _png(fig)
 
 
 def drawing_png(drawing, dpi: int = 60) -> bytes:
@@ -79,8 +76,27 @@ def drawing_png(drawing, dpi: int = 60) -> bytes:
             ax.text(*e.position, e.text, rotation=e.rotation, fontsize=e.height * 72 / inch * 1.4,
                     color=colour, rotation_mode="anchor",
                     va="center" if e.centred else "baseline", ha="center" if e.centred else "left")
+    return _png(fig, dpi=dpi)
+
+
+def _frame_3d(ax, lo: np.ndarray, hi: np.ndarray, elevation: float, azimuth: float,
+              title: str) -> None:
+    """True-proportion 3D axes around the box lo..hi (mm)."""
+    for setter, a, b in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), lo, hi, strict=True):
+        setter(a, b)
+    ax.set_box_aspect(tuple(np.maximum(hi - lo, 1e-6)))
+    ax.view_init(elevation, azimuth)
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.set_zlabel("z (mm)")
+    ax.set_title(title)
+
+
+def _png(fig, **kwargs) -> bytes:
+    import matplotlib.pyplot as plt
+
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
+    fig.savefig(buf, format="png", metadata={"Software": None}, **kwargs)
     plt.close(fig)
     return buf.getvalue()
 
@@ -116,21 +132,10 @@ def meshes_png(meshes: list[tuple[np.ndarray, np.ndarray, str]], title: str, siz
     ax.add_collection3d(Poly3DCollection(np.concatenate(all_tris),
                                          facecolors=np.concatenate(all_colours),
                                          edgecolors="none"))
-    span = np.maximum(hi - lo, 1e-6)
-    for setter, a, b in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), lo, hi, strict=True):
-        setter(a, b)
-    ax.set_box_aspect(tuple(span))  # true proportions, no empty cube around a tall part
-    ax.view_init(elevation, azimuth)
+    _frame_3d(ax, lo, hi, elevation, azimuth, title)
     for xyz, text in labels:
         ax.text(*xyz, text, fontsize=8, zorder=10)
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
-    ax.set_zlabel("z (mm)")
-    ax.set_title(title)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", metadata={"Software": None}, bbox_inches="tight")
-    plt.close(fig)
-    return buf.getvalue()
+    return _png(fig, bbox_inches="tight")
 
 
 def lines3d_png(lines: list[tuple[np.ndarray, str]], title: str, size_px: int = 700,
@@ -146,16 +151,5 @@ def lines3d_png(lines: list[tuple[np.ndarray, str]], title: str, size_px: int = 
     pts = np.concatenate([p for p, _ in lines])
     for p, colour in lines:
         ax.plot(p[:, 0], p[:, 1], p[:, 2], color=colour, lw=0.5)
-    lo, hi = pts.min(0), pts.max(0)
-    for setter, a, b in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), lo, hi, strict=True):
-        setter(a, b)
-    ax.set_box_aspect(tuple(np.maximum(hi - lo, 1e-6)))
-    ax.view_init(elevation, azimuth)
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
-    ax.set_zlabel("z (mm)")
-    ax.set_title(title)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", metadata={"Software": None}, bbox_inches="tight")
-    plt.close(fig)
-    return buf.getvalue()
+    _frame_3d(ax, pts.min(0), pts.max(0), elevation, azimuth, title)
+    return _png(fig, bbox_inches="tight")

@@ -105,34 +105,29 @@ class FlapPattern:
 
     @cached_property
     def _outline(self) -> tuple[list, list]:
-        prims: list = []
-        guesses: list = []
+        """Primitives of the contour, and the corner after each (guesses[i] joins prims[i] and
+        prims[i+1]): start edge, outer arc with the outer flaps, end edge, inner arc with the
+        inner flaps."""
         origin = (0.0, 0.0)
-        outer_arc, inner_arc = Arc(origin, self.r_out, True), Arc(origin, self.r_in, False)
-        start = Ray(tuple(_polar(self.r_in, 0.0)), tuple(_er(0.0)))
-        prims.append(start)
-        guesses.append(_polar(self.r_out, 0.0))
-        for j in range(self.n_flaps):
-            rays, corners = self._flap(j, outer=True)
-            prims.append(outer_arc)
-            guesses.append(corners[0])
-            for k, ray in enumerate(rays):
-                prims.append(ray)
-                guesses.append(corners[k + 1])
-        prims.append(outer_arc)
-        guesses.append(_polar(self.r_out, self.span))
+        prims: list = [Ray(tuple(_polar(self.r_in, 0.0)), tuple(_er(0.0)))]
+        guesses: list = [_polar(self.r_out, 0.0)]
+
+        def edge_with_flaps(arc: Arc, flaps, outer: bool, end_corner: np.ndarray) -> None:
+            for j in flaps:
+                rays, corners = self._flap(j, outer=outer)
+                prims.append(arc)
+                guesses.append(corners[0])
+                prims.extend(rays)
+                guesses.extend(corners[1:])
+            prims.append(arc)
+            guesses.append(end_corner)
+
+        edge_with_flaps(Arc(origin, self.r_out, True), range(self.n_flaps), True,
+                        _polar(self.r_out, self.span))
         prims.append(Ray(tuple(_polar(self.r_out, self.span)), tuple(-_er(self.span))))
         guesses.append(_polar(self.r_in, self.span))
-        for j in reversed(range(self.n_flaps)):
-            rays, corners = self._flap(j, outer=False)
-            prims.append(inner_arc)
-            guesses.append(corners[0])
-            for k, ray in enumerate(rays):
-                prims.append(ray)
-                guesses.append(corners[k + 1])
-        prims.append(inner_arc)
-        guesses.append(_polar(self.r_in, 0.0))
-        # guesses[i] is the corner between prims[i] and prims[i+1]
+        edge_with_flaps(Arc(origin, self.r_in, False), reversed(range(self.n_flaps)), False,
+                        _polar(self.r_in, 0.0))
         return prims, nominal_corners(prims, guesses)
 
     def outline(self, grow: float = 0.0) -> list[tuple[float, float, float]]:
