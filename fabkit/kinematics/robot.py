@@ -9,7 +9,9 @@ about the axis P1 -> P2 by the right-hand rule; increasing phi2 turns P5 about P
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -42,6 +44,27 @@ class AxesGeometry:
     distance: float
     foot_on_base_axis: np.ndarray
     foot_on_distal_axis: np.ndarray
+
+
+@dataclass(frozen=True)
+class _IKConstants:
+    """What the inverse kinematics needs of a topology, computed once."""
+
+    p1: np.ndarray
+    e: np.ndarray
+    c0: np.ndarray
+    c1: np.ndarray
+    c2: np.ndarray
+    pick: int
+    norm: float
+    base: float
+    h_off: float
+    s_off: float
+    slack: float
+    e_t: tuple
+    c0_t: tuple
+    c1_t: tuple
+    c2_t: tuple
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -77,6 +100,10 @@ class MalleableRobot:
                                      "freedom")
         self._six_v_1324 = 6.0 * float(oriented_volume(p[1], p[3], p[2], p[4]))
         self._phi_ref = self.joint_angles()
+        self._bilinear = self._bilinear_form()
+        self._circle = self._p5_circle()
+        self._bilinear_rows = tuple(tuple(float(x) for x in row)
+                                    for row in self._bilinear.reshape(9, 3))
 
     # construction -----------------------------------------------------------------------------
 
@@ -137,10 +164,35 @@ class MalleableRobot:
     def fk(self, phi1, phi2) -> np.ndarray:
         """End-effector position P5 (mm) for joint angles (rad); (...,) -> (..., 3).
 
-        P3 = P1 + W_{1,0,2,3} q_{1,0,2} from phi1; P4 = P1 + W_{1,3,2,4} q_{1,3,2};
-        P5 = P3 + W_{3,2,4,5} q_{3,2,4} from phi2 (chapter, "Forward Kinematics").
+        The chapter's chain (:meth:`fk_points`): P3 = P1 + W_{1,0,2,3} q_{1,0,2} from phi1,
+        P4 = P1 + W_{1,3,2,4} q_{1,3,2}, P5 = P3 + W_{3,2,4,5} q_{3,2,4} from phi2. Every W step is
+        affine in the cosine and sine of its angle, so P5 is exactly bilinear in (1, cos phi1,
+        sin phi1) and (1, cos phi2, sin phi2); its 3 x 3 coefficient vectors are computed once from
+        the chain and evaluated here (the same numbers, a few multiply-adds per point).
         """
-        return self._chain(np.asarray(phi1, float), np.asarray(phi2, float))[2]
+        if isinstance(phi1, float | int) and isinstance(phi2, float | int):
+            return self._fk_scalar(float(phi1), float(phi2))
+        phi1, phi2 = np.broadcast_arrays(np.asarray(phi1, float), np.asarray(phi2, float))
+        f = np.stack([np.ones_like(phi1), np.cos(phi1), np.sin(phi1)], axis=-1)
+        g = np.stack([np.ones_like(phi2), np.cos(phi2), np.sin(phi2)], axis=-1)
+        partial = (f @ self._bilinear.reshape(3, 9)).reshape(phi1.shape + (3, 3))
+        return np.einsum("...j,...jk->...k", g, partial)
+
+    def _fk_scalar(self, phi1: float, phi2: float) -> np.ndarray:
+        c1, s1, c2, s2 = math.cos(phi1), math.sin(phi1), math.cos(phi2), math.sin(phi2)
+        weights = (1.0, c2, s2, c1, c1 * c2, c1 * s2, s1, s1 * c2, s1 * s2)
+        rows = self._bilinear_rows
+        return np.array([sum(w * r[k] for w, r in zip(weights, rows, strict=True))
+                         for k in range(3)])
+
+    def _bilinear_form(self) -> np.ndarray:
+        """M (3, 3, 3): P5 = sum_ij f_i(phi1) g_j(phi2) M[i, j] with f = g = (1, cos, sin)."""
+        grid = np.array([0.0, np.pi / 2, np.pi])
+        a1, a2 = np.meshgrid(grid, grid, indexing="ij")
+        values = self._chain(a1, a2)[2]  # (3, 3, 3): the chain at the nine grid angles
+        basis = np.array([[1.0, 1.0, 0.0], [1.0, 0.0, 1.0], [1.0, -1.0, 0.0]])  # f at the grid
+        inverse = np.linalg.inv(basis)
+        return np.einsum("ia,jb,abk->ijk", inverse, inverse, values)
 
     def _chain(self, phi1: np.ndarray, phi2: np.ndarray):
         p, s = self.points, self.sq
@@ -161,31 +213,23 @@ class MalleableRobot:
         usually keeps one, spherical, PUMA-like and SCARA topologies two.
         """
         t = np.asarray(targets, dtype=float)
-        p1, e = self.points[1], _unit(self.points[2] - self.points[1])
-        phi1_ref = self._phi_ref[0]
-        c0, c1, c2 = self._p5_circle()
-        off = c0 - p1
-        # equation 1: height along the base axis; equation 2: squared distance to P1
-        rows = np.array([[c1 @ e, c2 @ e], [2 * off @ c1, 2 * off @ c2]])
+        k = self._ik_constants
+        if t.shape == (3,):
+            return self._ik_scalar(t, tolerance)
+        p1, e, c0, c1, c2 = k.p1, k.e, k.c0, k.c1, k.c2
         h_t = (t - p1) @ e
         s15_t = np.einsum("...k,...k->...", t - p1, t - p1)
-        rhs = np.stack([h_t - off @ e, s15_t - off @ off - c1 @ c1], axis=-1)
-        scale = np.array([1.0, 2.0 * max(np.linalg.norm(off), 1.0)])
-        pick = int(np.argmax(np.linalg.norm(rows, axis=1) / scale))
-        a, b = rows[pick]
-        norm = np.hypot(a, b)
-        ratio = rhs[..., pick] / norm
-        slack = tol.ON_SURFACE_MM / max(np.linalg.norm(c1), 1.0)
-        ratio = np.where(np.abs(ratio) <= 1.0 + slack, np.clip(ratio, -1.0, 1.0), np.nan)
-        base = np.arctan2(b, a)
+        rhs = h_t - k.h_off if k.pick == 0 else s15_t - k.s_off
+        ratio = rhs / k.norm
+        ratio = np.where(np.abs(ratio) <= 1.0 + k.slack, np.clip(ratio, -1.0, 1.0), np.nan)
         spread = np.arccos(ratio)
-        phi2 = np.stack([base + spread, base - spread], axis=-1)
+        phi2 = np.stack([k.base + spread, k.base - spread], axis=-1)
         p5 = (c0 + c1 * np.cos(phi2)[..., None] + c2 * np.sin(phi2)[..., None])
         u = p5 - p1 - ((p5 - p1) @ e)[..., None] * e
         v = (t - p1 - h_t[..., None] * e)[..., None, :]
         turn = np.arctan2(np.einsum("...k,...k->...", np.cross(u, v), e),
                           np.einsum("...k,...k->...", u, v))
-        phi1 = np.mod(phi1_ref + turn, TAU)
+        phi1 = np.mod(self._phi_ref[0] + turn, TAU)
         phi2 = np.mod(phi2, TAU)
         sol = np.stack([phi1, phi2], axis=-1)
         reached = self.fk(sol[..., 0], sol[..., 1])
@@ -194,6 +238,55 @@ class MalleableRobot:
         bad[..., 1] |= same & ~bad[..., 0]  # a tangent target has one solution, not two equal
         sol[bad] = np.nan
         return sol
+
+    def _ik_scalar(self, t: np.ndarray, tolerance: float) -> np.ndarray:
+        """:meth:`ik` for one target with Python floats (no array overhead), same steps."""
+        k = self._ik_constants
+        x = [float(t[i] - k.p1[i]) for i in range(3)]
+        e = k.e_t
+        h_t = x[0] * e[0] + x[1] * e[1] + x[2] * e[2]
+        rhs = h_t - k.h_off if k.pick == 0 else (x[0] ** 2 + x[1] ** 2 + x[2] ** 2) - k.s_off
+        ratio = rhs / k.norm
+        sol = np.full((2, 2), np.nan)
+        if not abs(ratio) <= 1.0 + k.slack:
+            return sol
+        spread = math.acos(min(1.0, max(-1.0, ratio)))
+        v = [x[i] - h_t * e[i] for i in range(3)]
+        for branch, phi2 in enumerate((k.base + spread, k.base - spread)):
+            if branch == 1 and spread < 1e-12:
+                break  # a tangent target has one solution, not two equal ones
+            cs, sn = math.cos(phi2), math.sin(phi2)
+            p5 = [k.c0_t[i] + k.c1_t[i] * cs + k.c2_t[i] * sn - k.p1[i] for i in range(3)]
+            h5 = p5[0] * e[0] + p5[1] * e[1] + p5[2] * e[2]
+            u = [p5[i] - h5 * e[i] for i in range(3)]
+            cross = (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                     u[0] * v[1] - u[1] * v[0])
+            turn = math.atan2(sum(cross[i] * e[i] for i in range(3)),
+                              sum(u[i] * v[i] for i in range(3)))
+            phi1 = (self._phi_ref[0] + turn) % TAU
+            phi2 %= TAU
+            reached = self._fk_scalar(phi1, phi2)
+            if math.dist(reached, t) <= tolerance:
+                sol[branch] = (phi1, phi2)
+        return sol
+
+    @cached_property
+    def _ik_constants(self) -> _IKConstants:
+        p1, e = self.points[1], _unit(self.points[2] - self.points[1])
+        c0, c1, c2 = self._circle
+        off = c0 - p1
+        # equation 0: height along the base axis; equation 1: squared distance to P1
+        rows = np.array([[c1 @ e, c2 @ e], [2 * off @ c1, 2 * off @ c2]])
+        scale = np.array([1.0, 2.0 * max(np.linalg.norm(off), 1.0)])
+        pick = int(np.argmax(np.linalg.norm(rows, axis=1) / scale))
+        a, b = rows[pick]
+        return _IKConstants(
+            p1=p1, e=e, c0=c0, c1=c1, c2=c2, pick=pick, norm=float(np.hypot(a, b)),
+            base=float(np.arctan2(b, a)), h_off=float(off @ e),
+            s_off=float(off @ off + c1 @ c1),
+            slack=tol.ON_SURFACE_MM / max(float(np.linalg.norm(c1)), 1.0),
+            e_t=tuple(map(float, e)), c0_t=tuple(map(float, c0)), c1_t=tuple(map(float, c1)),
+            c2_t=tuple(map(float, c2)))
 
     def _p5_circle(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         p, s = self.points, self.sq

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ast
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +33,16 @@ def test_fk_matches_rotation_matrices_on_1000_topologies():
         phi = rng.uniform(-2 * np.pi, 4 * np.pi, size=(2, 16))
         worst = max(worst, np.abs(robot.fk(*phi) - reference_fk(robot, *phi)).max())
     assert worst <= 1e-6, worst
+
+
+def test_fk_bilinear_form_is_the_distance_geometry_chain():
+    rng = np.random.default_rng(SEED + 1)
+    for n in range(200):
+        robot = random_robot(rng, CLASSES[n % 4])
+        phi = rng.uniform(-7, 7, size=(2, 50))
+        chain = robot.fk_points(*phi)[..., 5, :]
+        assert np.abs(robot.fk(*phi) - chain).max() < 1e-9
+        assert np.abs(robot.fk(float(phi[0, 0]), float(phi[1, 0])) - chain[0]).max() < 1e-9
 
 
 def test_fk_reproduces_the_current_point_and_broadcasts():
@@ -69,6 +80,9 @@ def test_ik_round_trip_and_branch_counts(cls, branches):
         counts.append(valid.sum(axis=1))
     counts = np.concatenate(counts)
     assert worst <= 1e-6, worst
+    # the scalar path gives the batched answer
+    single = np.array([robot.ik(p) for p in targets])
+    np.testing.assert_allclose(single, sol, atol=1e-9, equal_nan=True)
     assert counts.min() >= 1  # every FK sample is reached
     assert np.mean(counts == branches) > 0.97, np.bincount(counts)
 
@@ -199,5 +213,5 @@ def test_kinematics_imports_only_numpy_and_stdlib():
                      [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
             for name in names:
                 top = name.split(".")[0]
-                assert top in {"numpy", "math", "json", "dataclasses", "__future__", "typing"} \
+                assert top == "numpy" or top in sys.stdlib_module_names \
                     or name.startswith("fabkit.kinematics"), f"{path.name} imports {name}"
