@@ -116,7 +116,7 @@ def derive(design: LinkDesign) -> Derived:
              * (f.flap_width * 1e-3) * (f.flap_length * 1e-3))
     stack = overlap * f.sheet_thickness
 
-    span = f.turns_per_piece * 2.0 * math.pi * sin_a + delta
+    span = f.turns_per_piece * 2.0 * math.pi * sin_a
     r_out = s + f.central_strip_height / 2.0 + f.flap_length
     piece_w, piece_h = sector_bbox(max(r_inner_tip, 0.0), r_out, span)
 

@@ -293,9 +293,10 @@ def spine_assembly_height(p: LinkDesign, d: Derived) -> Check:
 @rule("LC401", "piece-fits-bed", E, "flaps.turns_per_piece",
       "fewer turns per piece, or a larger laser bed")
 def piece_fits_bed(p: LinkDesign, d: Derived) -> list[Check]:
-    """One cut piece (an annular sector of the developed cone spanning its turns plus one flap
-    pitch) fits the laser bed inside its margins, longer side along the longer bed side."""
-    bed = sorted((p.laser.bed_width - 2 * p.laser.margin, p.laser.bed_height - 2 * p.laser.margin))
+    """One cut piece (an annular sector of the developed cone spanning its turns) fits the laser
+    bed inside its margins and above the label strip, longer side along the longer bed side."""
+    lz = p.laser
+    bed = sorted((lz.bed_width - 2 * lz.margin, lz.bed_height - 2 * lz.margin - lz.label_strip))
     piece = sorted((d.piece_width_mm, d.piece_height_mm))
     return [Check("piece width", piece[1], "<=", bed[1], "mm"),
             Check("piece height", piece[0], "<=", bed[0], "mm")]

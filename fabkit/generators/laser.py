@@ -31,8 +31,6 @@ from fabkit.geometry.flap_pattern import FlapPattern, pattern_pieces
 from fabkit.geometry.nesting import nest
 from fabkit.params.model import LinkDesign
 
-REFERENCE_STRIP_MM = 12.0
-"""Height kept clear along the bottom of each sheet for the 100 mm reference line and its label."""
 LABEL_HEIGHT_MM = 2.5
 
 
@@ -64,7 +62,7 @@ def place_pieces(design: LinkDesign, derived: Derived) -> list[list[PlacedPiece]
     patterns = pattern_pieces(design, derived)
     frames = [_piece_frame(p, lz.kerf / 2) for p in patterns]
     placements = nest([f[1] for f in frames], lz.bed_width, lz.bed_height, lz.margin, lz.spacing,
-                      reserve_bottom=REFERENCE_STRIP_MM)
+                      reserve_bottom=lz.label_strip)
     sheets: list[list[PlacedPiece]] = [[] for _ in range(max(p.sheet for p in placements) + 1)]
     for pl in placements:
         angle, _, shift = frames[pl.part]
@@ -164,7 +162,7 @@ def membrane_sheet(design: LinkDesign, derived: Derived, metadata: dict[str, str
     parts = [Polygon([(0, 0), (b.width + lz.kerf, 0), (b.width + lz.kerf, b.height + lz.kerf),
                       (0, b.height + lz.kerf)]) for b in blanks]
     placements = nest(parts, lz.bed_width, lz.bed_height, lz.margin, lz.spacing,
-                      reserve_bottom=REFERENCE_STRIP_MM)
+                      reserve_bottom=lz.label_strip)
     if max(p.sheet for p in placements) > 0:
         raise ValueError("the membrane blanks do not fit one laser sheet side by side")
     k = lz.kerf / 2

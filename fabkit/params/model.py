@@ -225,6 +225,8 @@ class Laser(Model):
     """Narrowest strip of sheet that survives cutting (between a hole and an edge, between flaps)."""
     spacing: quantity("mm", ge=0, le=100) = 4.0
     """Gap between neighbouring pieces on a sheet."""
+    label_strip: quantity("mm", ge=8, le=100) = 12.0
+    """Height kept clear along the bottom of each sheet for the 100 mm reference line and label."""
 
 
 class Printer(Model):
