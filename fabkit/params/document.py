@@ -5,7 +5,6 @@ All three are generated from the field declarations in :mod:`fabkit.params.model
 
 from __future__ import annotations
 
-import typing
 from collections.abc import Iterator
 from typing import Any
 
@@ -13,29 +12,16 @@ import tomlkit
 from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 
-from fabkit.params.model import LinkDesign, Meta
-
-
-def _inner(info: FieldInfo) -> list[Any]:
-    """The field's own metadata, plus that of an Optional[quantity(...)] branch."""
-    found: list[Any] = [info, *info.metadata]
-    for arg in typing.get_args(info.annotation):
-        for meta in getattr(arg, "__metadata__", ()):
-            found += [meta, *getattr(meta, "metadata", [])]
-    return found
+from fabkit.params.model import LinkDesign, Meta, field_metadata, field_unit
 
 
 def _unit(info: FieldInfo) -> str:
-    for meta in _inner(info):
-        extra = getattr(meta, "json_schema_extra", None)
-        if isinstance(extra, dict) and "unit" in extra:
-            return str(extra["unit"])
-    return ""
+    return field_unit(info)
 
 
 def _bounds(info: FieldInfo) -> str:
     words = []
-    for meta in _inner(info)[1:]:
+    for meta in field_metadata(info)[1:]:
         for attr, sign in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")):
             value = getattr(meta, attr, None)
             if value is not None:

@@ -15,7 +15,7 @@ from typing import Any, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
-from fabkit.params.model import LinkDesign
+from fabkit.params.model import LinkDesign, field_unit
 from fabkit.params.units import parse_quantity
 
 MAX_FILE_BYTES = 1_000_000
@@ -54,15 +54,14 @@ def _model_at(loc: tuple, root: type[BaseModel]) -> type[BaseModel] | None:
 def _unit_of(loc: tuple, root: type[BaseModel]) -> str:
     owner = _model_at(loc[:-1], root)
     info = owner.model_fields.get(str(loc[-1])) if owner and loc else None
-    extra = getattr(info, "json_schema_extra", None)
-    unit = extra.get("unit") if isinstance(extra, dict) else None
-    return "" if unit in (None, "1", "count") else str(unit)
+    unit = field_unit(info) if info is not None else ""
+    return "" if unit in ("1", "count") else unit
 
 
 def _describe(error: dict, root: type[BaseModel]) -> str:
     # pydantic adds the union branch ("float", "none") or validator name for Optional fields
-    loc = tuple(p for p in error["loc"] if isinstance(p, str) and not p.startswith(
-        ("function-", "float", "none", "int")))
+    loc = tuple(p for p in error["loc"] if isinstance(p, str) and p not in ("float", "none", "int")
+                and not p.startswith("function-"))
     name = ".".join(loc) or "file"
     kind = error["type"]
     value = error.get("input")

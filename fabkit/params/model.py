@@ -43,6 +43,26 @@ def count(unit: str = "count", **bounds: int) -> Any:
     return Annotated[int, Field(strict=True, json_schema_extra={"unit": unit}, **bounds)]
 
 
+def field_metadata(info) -> list[Any]:
+    """A field's info and metadata, plus those of an Optional[quantity(...)] branch."""
+    import typing
+
+    found: list[Any] = [info, *info.metadata]
+    for arg in typing.get_args(info.annotation):
+        for meta in getattr(arg, "__metadata__", ()):
+            found += [meta, *getattr(meta, "metadata", [])]
+    return found
+
+
+def field_unit(info) -> str:
+    """The unit a field is declared in ("" when it has none)."""
+    for meta in field_metadata(info):
+        extra = getattr(meta, "json_schema_extra", None)
+        if isinstance(extra, dict) and "unit" in extra:
+            return str(extra["unit"])
+    return ""
+
+
 class Model(BaseModel):
     model_config = ConfigDict(
         extra="forbid", frozen=True, use_attribute_docstrings=True, validate_default=True
