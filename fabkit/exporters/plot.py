@@ -86,6 +86,7 @@ def _frame_3d(ax, lo: np.ndarray, hi: np.ndarray, elevation: float, azimuth: flo
         setter(a, b)
     ax.set_box_aspect(tuple(np.maximum(hi - lo, 1e-6)))
     ax.view_init(elevation, azimuth)
+    ax.tick_params(labelsize=6)
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
     ax.set_zlabel("z (mm)")

@@ -82,21 +82,35 @@ def exploded_termination(ctx: BuildContext) -> bytes:
                        {p.name: p for p in shared.parts(ctx)}["termination-proximal"].solid)
     tm = ctx.design.membranes.thickness * 4  # drawn thicker to be seen
     seat_z = lay.outer_seat_top
-    gap = 25.0
+    gap, height = 32.0, 20.0
     stack = [
         ("inner membrane", lay.inner_seat_radius, lay.inner_seat_radius + tm, MEMBRANE, 1),
         ("layers", lay.inner_seat_radius + tm, lay.outer_seat_radius, LAYER_GREY, 2),
         ("outer membrane", lay.outer_seat_radius, lay.outer_seat_radius + tm, MEMBRANE, 3),
     ]
     meshes = [(term.vertices, term.faces, shared.COLOURS["rigid"])]
-    labels = [((lay.flange_radius + 5, 0, 5), "termination (epoxy seats; superglue spine)")]
+    labels = [((lay.flange_radius + 5, 0, 5), "termination")]
     for name, r0, r1, colour, k in stack:
         z0 = seat_z - (t.seat_length if name == "outer membrane" else 0) + k * gap
-        v, fc = _tube(r0, r1, z0, z0 + 30, start=math.radians(90), sweep=math.radians(270))
+        v, fc = _tube(r0, r1, z0, z0 + height, start=math.radians(90), sweep=math.radians(270))
         meshes.append((v, fc, colour))
-        labels.append(((r1 + 4, 0, z0 + 15), f"{k}. {name}"))
+        labels.append(((r1 + 4, 0, z0 + height / 2), f"{k}. {name}"))
     return meshes_png(meshes, "final assembly from the inside out (exploded)", elevation=12,
                       azimuth=-40, labels=labels)
+
+
+def spine_detail(ctx: BuildContext) -> bytes:
+    """Two gaps of the spine: the proximal end support, two discs and their beam pairs."""
+    from fabkit.exporters.plot import meshes_png
+
+    s = ctx.design.spine
+    keep = {"end-support-proximal", "disc-01", "disc-02"} | {
+        f"ligament-{k + 1:02d}" for k in range(2 * s.ligaments_per_gap)}
+    meshes = [(m.vertices, m.faces, shared.COLOURS[b.material])
+              for b in shared.assembly(ctx).bodies if b.name in keep
+              for m in [shared.mesh(ctx, f"asm:{b.name}", b.solid)]]
+    return meshes_png(meshes, "two gaps: discs, seats and beam pairs", elevation=8,
+                      azimuth=-75, max_faces=200000)
 
 
 def wrap_render(ctx: BuildContext) -> bytes:
@@ -169,7 +183,7 @@ def documents(ctx: BuildContext) -> list[Product]:
         "sewing": next(p.data for p in products if p.path.endswith("sewing-route.png")),
         "wrap": wrap_render(ctx),
         "membranes": next(p.data for p in products if p.path.endswith("membranes.png")),
-        "spine": next(p.data for p in products if p.path.endswith("spine-assembly.png")),
+        "spine": spine_detail(ctx),
         "exploded": exploded_termination(ctx),
     }
     pdf = assembly_guide_pdf(ctx, rows, figures, provenance(ctx))
