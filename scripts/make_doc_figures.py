@@ -110,6 +110,13 @@ def main() -> None:
         design = load_preset(preset)
         sheet = flap_sheets(design, derive(design), {})[0]
         (IMAGES / f"flap-sheet-{preset}.png").write_bytes(drawing_png(sheet, dpi=dpi))
+    from fabkit.bundle import BuildContext
+    from fabkit.checks.report import check_design
+    from fabkit.outputs.documents import spine_detail
+
+    tutorial = load_preset("tutorial")
+    ctx = BuildContext(tutorial, check_design(tutorial), "preset:tutorial")
+    (IMAGES / "spine-detail.png").write_bytes(spine_detail(ctx))
     robot, _, _ = robot_from_file(None)
     vertices, faces = robot.workspace_grid(48, 48)
     (IMAGES / "workspace-chapter-robot.png").write_bytes(
