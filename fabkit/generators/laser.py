@@ -47,11 +47,19 @@ class PlacedPiece:
         return transform_point(p, self.angle, self.dx, self.dy)
 
 
-def _piece_frame(pattern: FlapPattern, grow: float) -> tuple[float, Polygon, np.ndarray]:
-    """Rotation that puts the piece symmetric about +y, its grown outline polygon at the origin,
-    and the offset that moved it there."""
-    angle = math.pi / 2 - pattern.span / 2
-    pts = polyline_points(list(transform_vertices(pattern.outline(grow), angle, 0, 0)))
+def _piece_frame(pattern: FlapPattern, grow: float, usable: tuple[float, float]
+                 ) -> tuple[float, Polygon, np.ndarray]:
+    """Rotation that puts the piece symmetric about +y (turned a quarter when only that fits the
+    usable bed), its grown outline polygon at the origin, and the offset that moved it there."""
+    upright = math.pi / 2 - pattern.span / 2
+    for angle in (upright, upright + math.pi / 2):
+        pts = polyline_points(list(transform_vertices(pattern.outline(grow), angle, 0, 0)))
+        size = pts.max(axis=0) - pts.min(axis=0)
+        if size[0] <= usable[0] and size[1] <= usable[1]:
+            break
+    else:
+        angle = upright
+        pts = polyline_points(list(transform_vertices(pattern.outline(grow), angle, 0, 0)))
     shift = -pts.min(axis=0)
     return angle, Polygon(pts + shift), shift
 
@@ -60,7 +68,8 @@ def place_pieces(design: LinkDesign, derived: Derived) -> list[list[PlacedPiece]
     """Every piece the link needs, nested on sheets: a list of sheets, each a list of pieces."""
     lz = design.laser
     patterns = pattern_pieces(design, derived)
-    frames = [_piece_frame(p, lz.kerf / 2) for p in patterns]
+    usable = (lz.bed_width - 2 * lz.margin, lz.bed_height - 2 * lz.margin - lz.label_strip)
+    frames = [_piece_frame(p, lz.kerf / 2, usable) for p in patterns]
     placements = nest([f[1] for f in frames], lz.bed_width, lz.bed_height, lz.margin, lz.spacing,
                       reserve_bottom=lz.label_strip)
     sheets: list[list[PlacedPiece]] = [[] for _ in range(max(p.sheet for p in placements) + 1)]

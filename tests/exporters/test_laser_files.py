@@ -201,3 +201,16 @@ def test_manifest_roles(tutorial_laser_bundle):
     manifest = json.loads((tutorial_laser_bundle / "manifest.json").read_text())
     roles = {f["role"] for f in manifest["files"]}
     assert {"flap-sheet", "membrane", "sewing-route"} <= roles
+
+
+def test_a_portrait_bed_turns_the_pieces(run_cli, tmp_path):
+    design = tmp_path / "portrait.toml"
+    design.write_text("[laser]\nbed_width = 300\nbed_height = 400\n")
+    code, _, err = run_cli("build", design, "-o", tmp_path / "b", "--only", "laser", "-q")
+    assert code == 0, err
+    usable = Polygon([(5, 5), (295, 5), (295, 395), (5, 395)])
+    for path in sheets(tmp_path / "b"):
+        for poly in outer_polygons(read_strict(path)):
+            assert usable.contains(poly)
+            x0, y0, x1, y1 = poly.bounds
+            assert y1 - y0 > x1 - x0  # the long side runs along the bed's long side
