@@ -156,8 +156,13 @@ def assembly_guide_pdf(ctx, rows, figures: dict[str, bytes], metadata: dict[str,
     for n, pieces in enumerate(sheets, start=1):
         cut.append([f"laser/flap-sheet-{n:02d}.dxf", design.materials.sheet.name, "1",
                     "pieces " + ", ".join(f"P{p.number}" for p in pieces)])
-    cut.append(["laser/membranes.dxf", design.materials.membrane.name, "1",
-                "inner and outer membrane blanks"])
+    from fabkit.generators.laser import membrane_sheets
+    from fabkit.outputs.shared import membrane_stem
+
+    count = len(membrane_sheets(design, d, {}))
+    for n in range(1, count + 1):
+        cut.append([f"laser/{membrane_stem(n, count)}.dxf", design.materials.membrane.name, "1",
+                    "inner and outer membrane blanks" if count == 1 else "a membrane blank"])
     story += [Paragraph("Cut list", h2), _table(cut, [50, 50, 14, width_mm - 114])]
     prints = [["file", "material", "count", "print orientation"]]
     for p in ctx.cache.get("print-report", {}).get("parts", []):

@@ -164,18 +164,21 @@ def membrane_blanks(design: LinkDesign, derived: Derived) -> list[MembraneBlank]
             MembraneBlank("outer", math.pi * outer_d + overlap, length + 4 * seat, overlap)]
 
 
-def membrane_sheet(design: LinkDesign, derived: Derived, metadata: dict[str, str]) -> Drawing2D:
+def membrane_sheets(design: LinkDesign, derived: Derived, metadata: dict[str, str]
+                    ) -> list[Drawing2D]:
+    """The membrane blanks, side by side on one laser sheet when they fit, else one per sheet."""
     lz = design.laser
     blanks = membrane_blanks(design, derived)
-    d = Drawing2D(lz.bed_width, lz.bed_height, "membrane blanks", metadata=dict(metadata))
     parts = [Polygon([(0, 0), (b.width + lz.kerf, 0), (b.width + lz.kerf, b.height + lz.kerf),
                       (0, b.height + lz.kerf)]) for b in blanks]
     placements = nest(parts, lz.bed_width, lz.bed_height, lz.margin, lz.spacing,
                       reserve_bottom=lz.label_strip)
-    if max(p.sheet for p in placements) > 0:
-        raise ValueError("the membrane blanks do not fit one laser sheet side by side")
+    count = max(p.sheet for p in placements) + 1
+    drawings = [Drawing2D(lz.bed_width, lz.bed_height, f"membrane blanks, sheet {n + 1} of {count}",
+                          metadata=dict(metadata)) for n in range(count)]
     k = lz.kerf / 2
     for pl, blank in zip(placements, blanks, strict=True):
+        d = drawings[pl.sheet]
         x0, y0 = pl.dx + k, pl.dy + k
         x1, y1 = x0 + blank.width, y0 + blank.height
         d.add(Polyline(CUT_OUTER, ((x0 - k, y0 - k, 0.0), (x1 + k, y0 - k, 0.0),
@@ -185,6 +188,8 @@ def membrane_sheet(design: LinkDesign, derived: Derived, metadata: dict[str, str
         d.add(Text(ENGRAVE, (x0 + 5, y1 - 8), LABEL_HEIGHT_MM + 1,
                    f"{blank.name} membrane {blank.width - blank.overlap:.1f} + {blank.overlap:g} "
                    f"x {blank.height:.1f} mm"))
-    _reference(d, lz.margin, f"fabkit {design.meta.name}: latex {design.membranes.thickness:g} mm")
-    return d
+    for d in drawings:
+        _reference(d, lz.margin, f"fabkit {design.meta.name}: latex "
+                                 f"{design.membranes.thickness:g} mm")
+    return drawings
 

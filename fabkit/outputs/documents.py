@@ -133,7 +133,10 @@ def previews(ctx: BuildContext) -> list[Product]:
     out = []
     for n, sheet in enumerate(shared.flap_sheets(ctx), start=1):
         out.append(Product("preview", f"previews/flap-sheet-{n:02d}.png", drawing_png(sheet)))
-    out.append(Product("preview", "previews/membranes.png", drawing_png(shared.membrane_sheet(ctx))))
+    membranes = shared.membrane_sheets(ctx)
+    for n, sheet in enumerate(membranes, start=1):
+        stem = shared.membrane_stem(n, len(membranes))
+        out.append(Product("preview", f"previews/{stem}.png", drawing_png(sheet)))
     out.append(Product("preview", "previews/sewing-route.png",
                        drawing_png(shared.sewing(ctx).drawing, dpi=100)))
     for part in shared.parts(ctx):
@@ -182,7 +185,7 @@ def documents(ctx: BuildContext) -> list[Product]:
         "sheet": next(p.data for p in products if p.path.endswith("flap-sheet-01.png")),
         "sewing": next(p.data for p in products if p.path.endswith("sewing-route.png")),
         "wrap": wrap_render(ctx),
-        "membranes": next(p.data for p in products if p.path.endswith("membranes.png")),
+        "membranes": next(p.data for p in products if "previews/membranes" in p.path),
         "spine": spine_detail(ctx),
         "exploded": exploded_termination(ctx),
     }

@@ -33,9 +33,13 @@ def membrane_files(ctx: BuildContext) -> list[Product]:
     from fabkit.exporters.svg import svg_bytes
     from fabkit.outputs import shared
 
-    drawing = shared.membrane_sheet(ctx)
-    return [Product("membrane", "laser/membranes.dxf", dxf_bytes(drawing)),
-            Product("membrane", "laser/membranes.svg", svg_bytes(drawing))]
+    drawings = shared.membrane_sheets(ctx)
+    products = []
+    for n, drawing in enumerate(drawings, start=1):
+        stem = f"laser/{shared.membrane_stem(n, len(drawings))}"
+        products += [Product("membrane", f"{stem}.dxf", dxf_bytes(drawing)),
+                     Product("membrane", f"{stem}.svg", svg_bytes(drawing))]
+    return products
 
 
 @output("sewing-route", "laser")

@@ -32,11 +32,16 @@ def flap_sheets(ctx: BuildContext):
     return ctx.memo("flap-sheets", lambda: make(ctx.design, ctx.derived, provenance(ctx)))
 
 
-def membrane_sheet(ctx: BuildContext):
-    from fabkit.generators.laser import membrane_sheet as make
+def membrane_sheets(ctx: BuildContext):
+    from fabkit.generators.laser import membrane_sheets as make
     from fabkit.outputs.laser import provenance
 
-    return ctx.memo("membrane-sheet", lambda: make(ctx.design, ctx.derived, provenance(ctx)))
+    return ctx.memo("membrane-sheets", lambda: make(ctx.design, ctx.derived, provenance(ctx)))
+
+
+def membrane_stem(n: int, count: int) -> str:
+    """laser/membranes for one sheet, laser/membranes-NN for several."""
+    return "membranes" if count == 1 else f"membranes-{n:02d}"
 
 
 def sewing(ctx: BuildContext):

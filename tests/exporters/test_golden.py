@@ -53,7 +53,7 @@ def test_golden_files(tutorial_laser_bundle, regen_golden):
 def _write_previews() -> None:
     from fabkit.derived import derive
     from fabkit.exporters.plot import drawing_png
-    from fabkit.generators.laser import flap_sheets, membrane_sheet
+    from fabkit.generators.laser import flap_sheets, membrane_sheets
     from fabkit.params import load_preset
 
     design = load_preset("tutorial")
@@ -61,4 +61,4 @@ def _write_previews() -> None:
     previews = GOLDEN / "previews"
     previews.mkdir(exist_ok=True)
     (previews / "flap-sheet-01.png").write_bytes(drawing_png(flap_sheets(design, derived, {})[0]))
-    (previews / "membranes.png").write_bytes(drawing_png(membrane_sheet(design, derived, {})))
+    (previews / "membranes.png").write_bytes(drawing_png(membrane_sheets(design, derived, {})[0]))
