@@ -75,6 +75,11 @@ class Derived:
     beam_neutral_gap_mm: float
     beam_max_gap_mm: float
     sheath_inner_diameter_mm: float
+    # membrane blanks: circumference + glue overlap wide, neutral length + seats long
+    inner_membrane_width_mm: float
+    inner_membrane_height_mm: float
+    outer_membrane_width_mm: float
+    outer_membrane_height_mm: float
 
     def as_dict(self) -> dict[str, float | int | None]:
         return {k: (None if isinstance(v, float) and math.isnan(v) else v)
@@ -160,5 +165,13 @@ def derive(design: LinkDesign) -> Derived:
         beam_neutral_gap_mm=sp.beam_length * math.sin(math.radians(sp.neutral_angle)) - half_w,
         beam_max_gap_mm=sp.beam_length - half_w,
         sheath_inner_diameter_mm=f.diameter - stack - 2.0 * design.membranes.thickness,
+        # the inner membrane lies inside the layer stack, the outer outside it; the outer one is
+        # seated a seat length further down each termination (chapter)
+        inner_membrane_width_mm=math.pi * (f.diameter - stack - design.membranes.thickness)
+        + design.membranes.glue_overlap,
+        inner_membrane_height_mm=l_neutral + 2 * design.terminations.seat_length,
+        outer_membrane_width_mm=math.pi * (f.diameter + stack + design.membranes.thickness)
+        + design.membranes.glue_overlap,
+        outer_membrane_height_mm=l_neutral + 4 * design.terminations.seat_length,
     )
 

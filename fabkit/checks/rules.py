@@ -302,6 +302,18 @@ def piece_fits_bed(p: LinkDesign, d: Derived) -> list[Check]:
             Check("piece height", piece[0], "<=", bed[0], "mm")]
 
 
+@rule("LC404", "membrane-fits-bed", E, "laser.bed_height",
+      "a larger laser bed, or cut the membranes by hand from the printed sizes")
+def membrane_fits_bed(p: LinkDesign, d: Derived) -> list[Check]:
+    """Each membrane blank (circumference + overlap wide, neutral length + seats long) fits the
+    laser bed inside its margins and above the label strip."""
+    lz = p.laser
+    width, height = lz.bed_width - 2 * lz.margin, lz.bed_height - 2 * lz.margin - lz.label_strip
+    return [Check("outer membrane width", d.outer_membrane_width_mm + lz.kerf, "<=", width, "mm"),
+            Check("outer membrane length", d.outer_membrane_height_mm + lz.kerf, "<=", height,
+                  "mm")]
+
+
 @rule("LC402", "hole-cuttable", E, "flaps.guide_hole_diameter",
       "enlarge the guide holes and slots")
 def hole_cuttable(p: LinkDesign, d: Derived) -> list[Check]:

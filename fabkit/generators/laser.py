@@ -152,16 +152,12 @@ class MembraneBlank:
 
 
 def membrane_blanks(design: LinkDesign, derived: Derived) -> list[MembraneBlank]:
-    """Inner and outer latex blanks (mm). The inner membrane lies inside the layer stack, the outer
-    outside it; both are cut for the neutral length plus their seats on both terminations (the
-    outer one seated a seat length further down, chapter)."""
-    t, stack = design.membranes.thickness, derived.layer_stack_mm
-    seat, overlap = design.terminations.seat_length, design.membranes.glue_overlap
-    inner_d = design.flaps.diameter - stack - t
-    outer_d = design.flaps.diameter + stack + t
-    length = derived.length_neutral_mm
-    return [MembraneBlank("inner", math.pi * inner_d + overlap, length + 2 * seat, overlap),
-            MembraneBlank("outer", math.pi * outer_d + overlap, length + 4 * seat, overlap)]
+    """Inner and outer latex blanks (mm), sized in :mod:`fabkit.derived`."""
+    overlap = design.membranes.glue_overlap
+    return [MembraneBlank("inner", derived.inner_membrane_width_mm,
+                          derived.inner_membrane_height_mm, overlap),
+            MembraneBlank("outer", derived.outer_membrane_width_mm,
+                          derived.outer_membrane_height_mm, overlap)]
 
 
 def membrane_sheets(design: LinkDesign, derived: Derived, metadata: dict[str, str]

@@ -69,6 +69,6 @@ def test_codes_are_stable():
         "SP214": "spine-fits-sheath", "PR301": "disc-wall", "PR302": "beam-wall",
         "PR303": "termination-wall", "PR304": "parts-fit-printer",
         "PR305": "spine-assembly-height", "LC401": "piece-fits-bed", "LC402": "hole-cuttable",
-        "LC403": "web-vs-kerf", "TM501": "port-between-membranes",
+        "LC403": "web-vs-kerf", "LC404": "membrane-fits-bed", "TM501": "port-between-membranes",
         "TM502": "termination-length",
     }
