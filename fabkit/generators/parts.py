@@ -55,10 +55,6 @@ def _ring(outer: float, inner: float, z0: float, height: float) -> cq.Shape:
     return solid.cut(cq.Solid.makeCylinder(inner, height, cq.Vector(0, 0, z0)))
 
 
-def _beams_near(design: LinkDesign, layout: SpineLayout, z0: float, z1: float) -> list[Beam]:
-    return [b for b in layout.beams if min(b.start_z, b.end_z) < z1 and max(b.start_z, b.end_z) > z0]
-
-
 def _fuse(shapes: list[cq.Shape]) -> cq.Shape:
     out = shapes[0]
     if len(shapes) > 1:

@@ -42,10 +42,6 @@ class SewingRoute:
     route_mm: float  # along the wrapped holes, passes included
     line_mm: float  # what to cut: route + tie-offs + slack
 
-    def segments_inside(self) -> list[bool]:
-        """For each segment between consecutive stitches: True when it runs inside the tube."""
-        return [s.to_inside for s in self.stitches[:-1]]
-
 
 def sewing_route(design: LinkDesign, derived: Derived) -> SewingRoute:
     f = design.flaps

@@ -13,8 +13,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from fabkit.kinematics.tolerances import DEGENERATE_AREA_MM2
-
 TAU = 2.0 * np.pi
 
 
@@ -145,7 +143,3 @@ def place_by_dihedral(p_i, p_j, p_k, s_il, s_kl, phi) -> np.ndarray:
     c = six_v / four_a2_ijk
     return p_i + alpha[..., None] * a + gamma[..., None] * b + c[..., None] * n
 
-
-def is_degenerate_triangle(p_i, p_j, p_k) -> np.ndarray:
-    a, b = np.asarray(p_j, float) - p_i, np.asarray(p_k, float) - p_i
-    return np.linalg.norm(np.cross(a, b), axis=-1) < DEGENERATE_AREA_MM2

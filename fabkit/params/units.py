@@ -27,10 +27,6 @@ class UnitError(ValueError):
     """A quantity string that cannot be read in the unit its field expects."""
 
 
-def known_units(unit: str) -> list[str]:
-    return list(_UNITS.get(unit, {unit: 1.0}))
-
-
 def parse_quantity(text: str, unit: str) -> float:
     """Read ``text`` (``"4.5 cm"``) and return its value in ``unit`` (``"mm"`` -> 45.0).
 
