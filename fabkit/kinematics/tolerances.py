@@ -22,4 +22,6 @@ AT_BASE_MM = 1e-2
 """The intersection point of the axes is "at the base" (spherical class) within this distance of P1."""
 
 DEGENERATE_AREA_MM2 = 1e-9
-"""Twice a reference triangle's area below this (mm^2) makes its dihedral angle undefined."""
+"""A reference triangle whose doubled area is below this times the robot's largest squared
+distance (so about 1e-9 relative) is collinear: its dihedral angle is undefined and the robot is
+refused."""
