@@ -122,8 +122,6 @@ def assembly_guide_pdf(ctx, rows, figures: dict[str, bytes], metadata: dict[str,
     from reportlab.lib.units import mm
     from reportlab.platypus import PageBreak, Paragraph, SimpleDocTemplate, Spacer
 
-    from fabkit.generators.laser import place_pieces
-
     design, d, report = ctx.design, ctx.derived, ctx.report
     page = A4 if design.documents.paper == "A4" else letter
     width_mm = page[0] / mm - 36
@@ -151,18 +149,17 @@ def assembly_guide_pdf(ctx, rows, figures: dict[str, bytes], metadata: dict[str,
               _table([["item", "quantity", "unit", "notes"]] +
                      [[r.item, r.quantity_text(), r.unit, r.notes] for r in rows],
                      [55, 18, 14, width_mm - 87])]
-    sheets = place_pieces(design, d)
-    cut = [["file", "material", "count", "notes"]]
-    for n, pieces in enumerate(sheets, start=1):
-        cut.append([f"laser/flap-sheet-{n:02d}.dxf", design.materials.sheet.name, "1",
-                    "pieces " + ", ".join(f"P{p.number}" for p in pieces)])
-    from fabkit.generators.laser import membrane_sheets
-    from fabkit.outputs.shared import membrane_stem
+    from fabkit.outputs import shared
 
-    count = len(membrane_sheets(design, d, {}))
-    for n in range(1, count + 1):
-        cut.append([f"laser/{membrane_stem(n, count)}.dxf", design.materials.membrane.name, "1",
-                    "inner and outer membrane blanks" if count == 1 else "a membrane blank"])
+    sheets = shared.placed_pieces(ctx)
+    cut = [["file", "material", "count", "notes"]]
+    for stem, pieces in zip(shared.sheet_stems("flap-sheet", len(sheets)), sheets, strict=True):
+        cut.append([f"laser/{stem}.dxf", design.materials.sheet.name, "1",
+                    "pieces " + ", ".join(f"P{p.number}" for p in pieces)])
+    stems = shared.sheet_stems("membranes", len(shared.membrane_sheets(ctx)))
+    for stem in stems:
+        cut.append([f"laser/{stem}.dxf", design.materials.membrane.name, "1",
+                    "inner and outer membrane blanks" if len(stems) == 1 else "a membrane blank"])
     story += [Paragraph("Cut list", h2), _table(cut, [50, 50, 14, width_mm - 114])]
     prints = [["file", "material", "count", "print orientation"]]
     for p in ctx.cache.get("print-report", {}).get("parts", []):

@@ -123,11 +123,11 @@ def _reference(drawing: Drawing2D, margin: float, label: str) -> None:
     drawing.add(Text(ENGRAVE, (margin + 110.0, y - 1.0), LABEL_HEIGHT_MM, label))
 
 
-def flap_sheets(design: LinkDesign, derived: Derived, metadata: dict[str, str]
-                ) -> list[Drawing2D]:
-    """One Drawing2D per laser sheet of flap pieces."""
+def flap_sheets(design: LinkDesign, derived: Derived, metadata: dict[str, str],
+                sheets: list[list[PlacedPiece]] | None = None) -> list[Drawing2D]:
+    """One Drawing2D per laser sheet of flap pieces (``sheets``: the placement, when known)."""
     lz = design.laser
-    sheets = place_pieces(design, derived)
+    sheets = place_pieces(design, derived) if sheets is None else sheets
     drawings = []
     for number, pieces in enumerate(sheets, start=1):
         d = Drawing2D(lz.bed_width, lz.bed_height, f"flap sheet {number} of {len(sheets)}",

@@ -131,12 +131,10 @@ def previews(ctx: BuildContext) -> list[Product]:
     from fabkit.exporters.plot import drawing_png, meshes_png
 
     out = []
-    for n, sheet in enumerate(shared.flap_sheets(ctx), start=1):
-        out.append(Product("preview", f"previews/flap-sheet-{n:02d}.png", drawing_png(sheet)))
-    membranes = shared.membrane_sheets(ctx)
-    for n, sheet in enumerate(membranes, start=1):
-        stem = shared.membrane_stem(n, len(membranes))
-        out.append(Product("preview", f"previews/{stem}.png", drawing_png(sheet)))
+    for kind, sheets in (("flap-sheet", shared.flap_sheets(ctx)),
+                         ("membranes", shared.membrane_sheets(ctx))):
+        for stem, sheet in zip(shared.sheet_stems(kind, len(sheets)), sheets, strict=True):
+            out.append(Product("preview", f"previews/{stem}.png", drawing_png(sheet)))
     out.append(Product("preview", "previews/sewing-route.png",
                        drawing_png(shared.sewing(ctx).drawing, dpi=100)))
     for part in shared.parts(ctx):

@@ -12,34 +12,35 @@ def provenance(ctx: BuildContext, **extra: str) -> dict[str, str]:
             "params_sha256": ctx.params_sha256, **extra}
 
 
-@output("flap-sheets", "laser")
-def flap_sheet_files(ctx: BuildContext) -> list[Product]:
+def _drawing_files(role: str, stems: list[str], drawings) -> list[Product]:
+    """Each laser sheet as DXF (for the cutter) and SVG (to look at)."""
     from fabkit.exporters.dxf import dxf_bytes
     from fabkit.exporters.svg import svg_bytes
-    from fabkit.outputs import shared
 
     products = []
-    for n, drawing in enumerate(shared.flap_sheets(ctx), start=1):
-        drawing.metadata["sheet"] = str(n)
-        ctx.progress(f"flap sheet {n}")
-        products += [Product("flap-sheet", f"laser/flap-sheet-{n:02d}.dxf", dxf_bytes(drawing)),
-                     Product("flap-sheet", f"laser/flap-sheet-{n:02d}.svg", svg_bytes(drawing))]
+    for stem, drawing in zip(stems, drawings, strict=True):
+        products += [Product(role, f"laser/{stem}.dxf", dxf_bytes(drawing)),
+                     Product(role, f"laser/{stem}.svg", svg_bytes(drawing))]
     return products
+
+
+@output("flap-sheets", "laser")
+def flap_sheet_files(ctx: BuildContext) -> list[Product]:
+    from fabkit.outputs import shared
+
+    drawings = shared.flap_sheets(ctx)
+    for n, drawing in enumerate(drawings, start=1):
+        drawing.metadata["sheet"] = str(n)
+    ctx.progress(f"{len(drawings)} flap sheets")
+    return _drawing_files("flap-sheet", shared.sheet_stems("flap-sheet", len(drawings)), drawings)
 
 
 @output("membranes", "laser")
 def membrane_files(ctx: BuildContext) -> list[Product]:
-    from fabkit.exporters.dxf import dxf_bytes
-    from fabkit.exporters.svg import svg_bytes
     from fabkit.outputs import shared
 
     drawings = shared.membrane_sheets(ctx)
-    products = []
-    for n, drawing in enumerate(drawings, start=1):
-        stem = f"laser/{shared.membrane_stem(n, len(drawings))}"
-        products += [Product("membrane", f"{stem}.dxf", dxf_bytes(drawing)),
-                     Product("membrane", f"{stem}.svg", svg_bytes(drawing))]
-    return products
+    return _drawing_files("membrane", shared.sheet_stems("membranes", len(drawings)), drawings)
 
 
 @output("sewing-route", "laser")

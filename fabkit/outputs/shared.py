@@ -25,11 +25,18 @@ def mesh(ctx: BuildContext, name: str, solid):
     return ctx.memo(f"mesh:{name}", lambda: mesh_of(solid))
 
 
+def placed_pieces(ctx: BuildContext):
+    from fabkit.generators.laser import place_pieces
+
+    return ctx.memo("placed-pieces", lambda: place_pieces(ctx.design, ctx.derived))
+
+
 def flap_sheets(ctx: BuildContext):
     from fabkit.generators.laser import flap_sheets as make
     from fabkit.outputs.laser import provenance
 
-    return ctx.memo("flap-sheets", lambda: make(ctx.design, ctx.derived, provenance(ctx)))
+    return ctx.memo("flap-sheets", lambda: make(ctx.design, ctx.derived, provenance(ctx),
+                                                placed_pieces(ctx)))
 
 
 def membrane_sheets(ctx: BuildContext):
@@ -39,9 +46,12 @@ def membrane_sheets(ctx: BuildContext):
     return ctx.memo("membrane-sheets", lambda: make(ctx.design, ctx.derived, provenance(ctx)))
 
 
-def membrane_stem(n: int, count: int) -> str:
-    """laser/membranes for one sheet, laser/membranes-NN for several."""
-    return "membranes" if count == 1 else f"membranes-{n:02d}"
+def sheet_stems(kind: str, count: int) -> list[str]:
+    """File stems of a kind of laser sheet: flap sheets always numbered (flap-sheet-01, ...);
+    membranes numbered only when there is more than one sheet."""
+    if kind == "membranes" and count == 1:
+        return ["membranes"]
+    return [f"{kind}-{n:02d}" for n in range(1, count + 1)]
 
 
 def sewing(ctx: BuildContext):
