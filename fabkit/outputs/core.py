@@ -15,5 +15,5 @@ def parameters(ctx: BuildContext) -> list[Product]:
 def link_geometry(ctx: BuildContext) -> list[Product]:
     from fabkit.params.robot import link_geometry_from_design
 
-    geometry = link_geometry_from_design(ctx.design)
+    geometry = link_geometry_from_design(ctx.design, ctx.derived)
     return [Product("link-geometry", "link-geometry.json", geometry.to_json().encode())]

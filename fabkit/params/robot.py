@@ -60,11 +60,12 @@ class RobotFile(Model):
     distal: RobotDistal = RobotDistal()
 
 
-def link_geometry_from_design(design) -> LinkGeometry:
-    """The hand-off: what the kinematics needs of a validated link design."""
+def link_geometry_from_design(design, derived=None) -> LinkGeometry:
+    """The hand-off: what the kinematics needs of a validated link design (``derived``: its
+    derived quantities, when already computed)."""
     from fabkit.derived import derive
 
-    d = derive(design)
+    d = derive(design) if derived is None else derived
     return LinkGeometry(
         diameter_mm=design.flaps.diameter, length_min_mm=d.length_min_mm,
         length_max_mm=d.length_max_mm, bend_angle_max_rad=math.radians(d.bend_angle_max_deg),
