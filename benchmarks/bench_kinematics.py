@@ -17,7 +17,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
-from fabkit.params.robot import robot_from_file  # noqa: E402
+from fabkit.api import load_robot  # noqa: E402
 
 
 def best(fn, repeats=5) -> float:
@@ -48,7 +48,7 @@ def rtb_model(robot):
 
 
 def main() -> None:
-    robot, _, _ = robot_from_file(None)
+    robot, _, _ = load_robot(None)
     rng = np.random.default_rng(0)
     n_batch = 1_000_000
     phi = rng.uniform(0, 2 * np.pi, size=(2, n_batch))

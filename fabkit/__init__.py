@@ -1,21 +1,16 @@
 """fabkit: design, fabrication files and kinematics for layer-jammed malleable robot links.
 
-The light public API is importable from here; heavy libraries (cadquery, reportlab, ezdxf,
-trimesh) are imported only by the exporters that need them.
+The public surface a script uses (:mod:`fabkit.api`): load a design, check it, build its bundle,
+load a robot; every failure is a :class:`FabkitError`. Heavy libraries (cadquery, reportlab,
+ezdxf, trimesh) are imported only by the steps and exporters that need them.
 """
 
-__version__ = "0.1.0"
+from fabkit.version import __version__
+from fabkit.errors import BuildError, BundleError, FabkitError, InputError, ParameterError
+from fabkit.params import LinkDesign, design_from_dict, load_design, load_preset, preset_names
+from fabkit.checks import Report, check_design
+from fabkit.derived import Derived, derive
 
-from fabkit.checks.report import Report, check_design  # noqa: E402
-from fabkit.derived import Derived, derive  # noqa: E402
-from fabkit.params import (  # noqa: E402
-    LinkDesign,
-    ParameterError,
-    design_from_dict,
-    load_design,
-    load_preset,
-    preset_names,
-)
-
-__all__ = ["Derived", "LinkDesign", "ParameterError", "Report", "__version__", "check_design",
-           "derive", "design_from_dict", "load_design", "load_preset", "preset_names"]
+__all__ = ["BuildError", "BundleError", "Derived", "FabkitError", "InputError", "LinkDesign",
+           "ParameterError", "Report", "__version__", "check_design", "derive", "design_from_dict",
+           "load_design", "load_preset", "preset_names"]

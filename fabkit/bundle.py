@@ -18,10 +18,11 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
-from fabkit import __version__
+from fabkit.version import __version__
 from fabkit.checks.formats import report_json
 from fabkit.checks.report import Report, check_design
 from fabkit.derived import Derived
+from fabkit.errors import BuildError, BundleError
 from fabkit.params.hashing import params_sha256
 from fabkit.params.model import LinkDesign
 
@@ -31,14 +32,6 @@ GROUPS = ("core", "laser", "print", "docs")
 # modules whose import registers outputs; imported only by a build, so `fabkit check` stays light
 OUTPUT_MODULES = ["fabkit.outputs.core", "fabkit.outputs.laser", "fabkit.outputs.printing",
                   "fabkit.outputs.documents"]
-
-
-class BundleError(RuntimeError):
-    """The bundle cannot be written where it was asked to go."""
-
-
-class BuildError(RuntimeError):
-    """An output could not be generated for this design (typically one forced past rule errors)."""
 
 
 @dataclass(frozen=True)

@@ -28,9 +28,9 @@ class _Finite(argparse.Action):
 
 
 def _robot(args):
-    from fabkit.params.robot import robot_from_file
+    from fabkit.api import load_robot
 
-    return robot_from_file(args.robot)
+    return load_robot(args.robot)
 
 
 def _emit(data: dict) -> None:

@@ -102,7 +102,7 @@ def main() -> None:
     from fabkit.exporters.plot import drawing_png, workspace_png
     from fabkit.generators.laser import flap_sheets
     from fabkit.params import load_preset
-    from fabkit.params.robot import robot_from_file
+    from fabkit.api import load_robot
 
     IMAGES.mkdir(parents=True, exist_ok=True)
     development_diagram(IMAGES / "flap-development.png")
@@ -117,7 +117,7 @@ def main() -> None:
     tutorial = load_preset("tutorial")
     ctx = BuildContext(tutorial, check_design(tutorial), "preset:tutorial")
     (IMAGES / "spine-detail.png").write_bytes(spine_detail(ctx))
-    robot, _, _ = robot_from_file(None)
+    robot, _, _ = load_robot(None)
     vertices, faces = robot.workspace_grid(48, 48)
     (IMAGES / "workspace-chapter-robot.png").write_bytes(
         workspace_png(vertices, faces, robot.points, f"workspace ({robot.topology_class()})"))

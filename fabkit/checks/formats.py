@@ -5,8 +5,9 @@ from __future__ import annotations
 import json
 import xml.etree.ElementTree as ET
 
-from fabkit import __version__
-from fabkit.checks.report import Report, Severity
+from fabkit.version import __version__
+from fabkit.checks.registry import Severity
+from fabkit.checks.report import Report
 from fabkit.params.hashing import params_sha256
 
 JSON_SCHEMA_VERSION = 1

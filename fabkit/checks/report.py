@@ -1,66 +1,14 @@
-"""Findings, the rule registry and the design-rule report."""
+"""Findings and the design-rule report: every registered rule run on a design."""
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from enum import StrEnum
 
+from fabkit.checks.registry import Check, Rule, Severity
+from fabkit.checks.rules import RULES
 from fabkit.derived import Derived, derive
 from fabkit.params.model import LinkDesign
-
-
-class Severity(StrEnum):
-    ERROR = "error"
-    WARNING = "warning"
-    INFO = "info"
-
-
-_RELATIONS: dict[str, Callable[[float, float], bool]] = {
-    ">=": lambda v, lim: v >= lim,
-    "<=": lambda v, lim: v <= lim,
-    ">": lambda v, lim: v > lim,
-    "<": lambda v, lim: v < lim,
-}
-
-
-@dataclass(frozen=True)
-class Check:
-    """One comparison a rule makes: ``value relation limit`` (a NaN value never passes)."""
-
-    what: str
-    value: float
-    relation: str
-    limit: float
-    unit: str = ""
-
-    @property
-    def ok(self) -> bool:
-        if not (math.isfinite(self.value) and math.isfinite(self.limit)):
-            return False
-        return _RELATIONS[self.relation](self.value, self.limit)
-
-    def sentence(self) -> str:
-        unit = f" {self.unit}" if self.unit else ""
-        if not math.isfinite(self.value):
-            return f"{self.what} is not defined for this design"
-        return f"{self.what} {_fmt(self.value)}{unit} {self.relation} {_fmt(self.limit)}{unit}"
-
-
-def _fmt(x: float) -> str:
-    return f"{x:.4g}" if isinstance(x, float) else str(x)
-
-
-@dataclass(frozen=True)
-class Rule:
-    code: str
-    name: str
-    severity: Severity
-    where: str
-    hint: str
-    doc: str
-    func: Callable[[LinkDesign, Derived], Check | Iterable[Check]]
 
 
 @dataclass(frozen=True)
@@ -85,21 +33,6 @@ class Finding:
             "relation": self.relation, "limit": self.limit, "unit": self.unit,
             "message": self.message, "hint": self.hint if not self.passed else "",
         }
-
-
-RULES: dict[str, Rule] = {}
-
-
-def rule(code: str, name: str, severity: Severity, where: str, hint: str):
-    """Register a design rule under a stable code; its docstring is its documentation."""
-
-    def register(func):
-        if code in RULES or any(r.name == name for r in RULES.values()):
-            raise ValueError(f"design rule {code} ({name}) is registered twice")
-        RULES[code] = Rule(code, name, severity, where, hint, (func.__doc__ or "").strip(), func)
-        return func
-
-    return register
 
 
 def _clean(x: float) -> float | None:
@@ -144,8 +77,6 @@ class Report:
 
 def check_design(design: LinkDesign) -> Report:
     """Run every registered design rule on ``design``."""
-    from fabkit.checks import rules as _  # noqa: F401  (registers the rules)
-
     derived = derive(design)
     report = Report(design, derived)
     for code in sorted(RULES):

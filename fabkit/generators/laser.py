@@ -68,7 +68,7 @@ def place_pieces(design: LinkDesign, derived: Derived) -> list[list[PlacedPiece]
     """Every piece the link needs, nested on sheets: a list of sheets, each a list of pieces."""
     lz = design.laser
     patterns = pattern_pieces(design, derived)
-    usable = (lz.bed_width - 2 * lz.margin, lz.bed_height - 2 * lz.margin - lz.label_strip)
+    usable = (derived.laser_usable_width_mm, derived.laser_usable_height_mm)
     frames = [_piece_frame(p, lz.kerf / 2, usable) for p in patterns]
     placements = nest([f[1] for f in frames], lz.bed_width, lz.bed_height, lz.margin, lz.spacing,
                       reserve_bottom=lz.label_strip)

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import cadquery as cq
 
 from fabkit.derived import Derived
-from fabkit.geometry.spine import Beam, SpineLayout, spine_layout, termination_layout
+from fabkit.geometry.spine import Beam, SpineLayout, spine_layout
 from fabkit.params.model import LinkDesign
 
 
@@ -135,7 +135,7 @@ def termination(design: LinkDesign, derived: Derived, end: str) -> Part:
     seat, layer and inner-membrane seat, the spine's end support with its ligament seats, the
     central bore and, on the vacuum end, the tube socket and the channel into the sealed annulus."""
     t, s = design.terminations, design.spine
-    lay = termination_layout(design, derived.layer_stack_mm)
+    lay = derived.termination
     body = cq.Solid.makeCylinder(lay.flange_radius, lay.flange_top)
     steps = [(lay.collar_radius, lay.flange_top, lay.collar_top),
              (lay.outer_seat_radius, lay.collar_top, lay.outer_seat_top),

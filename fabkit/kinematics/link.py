@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -57,6 +58,24 @@ class LinkGeometry:
         if geometry.length_min_mm > geometry.length_max_mm:
             raise ValueError("link geometry length_min_mm exceeds length_max_mm")
         return geometry
+
+    @classmethod
+    def from_design(cls, name: str, diameter_mm: float, derived: Mapping[str, object]
+                    ) -> LinkGeometry:
+        """The hand-off from a link design: its name, tube diameter (mm) and derived quantities
+        (the ``derived`` object of a design-rule report: ``length_min_mm``, ``length_max_mm``,
+        ``bend_angle_max_deg``, ``min_bend_radius_mm``)."""
+
+        def number(key: str) -> float:
+            value = derived.get(key)
+            if not isinstance(value, int | float):
+                raise LinkShapeError(f"the design has no {key}; the link cannot be handed over")
+            return float(value)
+
+        return cls(diameter_mm=diameter_mm, length_min_mm=number("length_min_mm"),
+                   length_max_mm=number("length_max_mm"),
+                   bend_angle_max_rad=math.radians(number("bend_angle_max_deg")),
+                   min_bend_radius_mm=number("min_bend_radius_mm"), name=name)
 
     def check_shape(self, length_mm: float, bend_rad: float) -> None:
         """Raise LinkShapeError unless the link can take this length and bend."""

@@ -13,7 +13,8 @@ def parameters(ctx: BuildContext) -> list[Product]:
 
 @output("link-geometry", "core")
 def link_geometry(ctx: BuildContext) -> list[Product]:
-    from fabkit.params.robot import link_geometry_from_design
+    from fabkit.kinematics.link import LinkGeometry
 
-    geometry = link_geometry_from_design(ctx.design, ctx.derived)
+    geometry = LinkGeometry.from_design(ctx.design.meta.name, ctx.design.flaps.diameter,
+                                        ctx.derived.as_dict())
     return [Product("link-geometry", "link-geometry.json", geometry.to_json().encode())]

@@ -61,10 +61,9 @@ def link_render(ctx: BuildContext) -> bytes:
             continue
         m = shared.mesh(ctx, f"asm:{b.name}", b.solid)
         meshes.append((m.vertices, m.faces, shared.COLOURS[b.material]))
-    r = f.diameter / 2
     z0 = s.end_support
     z1 = d.spine_length_neutral_mm - s.end_support
-    v, fc = _tube(r - d.layer_stack_mm / 2, r + d.layer_stack_mm / 2, z0, z1,
+    v, fc = _tube(d.layer_inner_radius_mm, d.layer_outer_radius_mm, z0, z1,
                   start=math.radians(60), sweep=math.radians(180))
     meshes.append((v, fc, LAYER_GREY))
     return meshes_png(meshes, f"{ctx.design.meta.name}: the assembled link (layers cut away)",
@@ -74,10 +73,8 @@ def link_render(ctx: BuildContext) -> bytes:
 def exploded_termination(ctx: BuildContext) -> bytes:
     """The termination stack from the inside out, pulled apart along the axis."""
     from fabkit.exporters.plot import meshes_png
-    from fabkit.geometry.spine import termination_layout
-
     d, t = ctx.derived, ctx.design.terminations
-    lay = termination_layout(ctx.design, d.layer_stack_mm)
+    lay = d.termination
     term = shared.mesh(ctx, "termination-proximal",
                        {p.name: p for p in shared.parts(ctx)}["termination-proximal"].solid)
     tm = ctx.design.membranes.thickness * 4  # drawn thicker to be seen

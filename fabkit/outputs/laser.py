@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from fabkit import __version__
+from fabkit.version import __version__
 from fabkit.bundle import BuildContext, Product, output
 
 

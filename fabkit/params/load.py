@@ -15,6 +15,7 @@ from typing import Any, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
+from fabkit.errors import ParameterError
 from fabkit.params.model import LinkDesign, field_unit
 from fabkit.params.units import parse_quantity
 
@@ -27,15 +28,6 @@ _BOUND_WORDS = {
     "less_than": ("lt", "must be less than"),
     "less_than_equal": ("le", "must be at most"),
 }
-
-
-class ParameterError(ValueError):
-    """A parameter file that cannot be turned into a valid design."""
-
-    def __init__(self, messages: list[str], source: str = "") -> None:
-        self.messages = messages
-        self.source = source
-        super().__init__("; ".join(messages))
 
 
 def _model_at(loc: tuple, root: type[BaseModel]) -> type[BaseModel] | None:

@@ -7,7 +7,8 @@ import tomllib
 
 import pytest
 
-from fabkit.checks.report import RULES, Severity, check_design
+from fabkit.checks.registry import Severity
+from fabkit.checks.report import RULES, check_design
 from fabkit.params import design_from_dict, load_preset, preset_names
 from tests.conftest import FIXTURES
 

@@ -153,8 +153,6 @@ def test_parts_in_print_orientation_and_the_vacuum_port():
     prox, dist = parts["termination-proximal"].solid, parts["termination-distal"].solid
     assert prox.Volume() < dist.Volume()
     # the channel opens on the shoulder between the layer seat and the outer-membrane seat
-    from fabkit.geometry.spine import termination_layout
-
-    lay = termination_layout(design, derive(design).layer_stack_mm)
+    lay = derive(design).termination
     probe = cq.Vector(lay.channel_radius, 0, lay.outer_seat_top - 0.5)
     assert not prox.isInside(probe) and dist.isInside(probe)

@@ -10,7 +10,8 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
-from fabkit.params.model import LinkDesign
+from fabkit.derived.termination import TerminationLayout, termination_layout
+from fabkit.params.model import LinkDesign, Spine
 
 VACUUM_LIMIT_KPA = 101.325
 """A vacuum cannot press harder than one standard atmosphere."""
@@ -22,6 +23,14 @@ def _asin(x: float) -> float:
 
 def _sqrt(x: float) -> float:
     return math.sqrt(x) if x >= 0.0 else math.nan
+
+
+def beam_tip_radius(spine: Spine, gap: float) -> float:
+    """Radius (mm) of a ligament beam's tip across a gap ``gap``: D_s/2 - sqrt(B^2 - (G + w/2)^2);
+    at G = G_c this is the chapter's central gap g (ERRATA 2.2). NaN when the beam is too short to
+    span the gap (B <= G + w/2)."""
+    reach = spine.beam_length**2 - (gap + spine.segment_height / 2.0) ** 2
+    return spine.segment_diameter / 2.0 - math.sqrt(reach) if reach > 0.0 else math.nan
 
 
 def sector_bbox(r_in: float, r_out: float, span: float) -> tuple[float, float]:
@@ -75,15 +84,27 @@ class Derived:
     beam_neutral_gap_mm: float
     beam_max_gap_mm: float
     sheath_inner_diameter_mm: float
+    # what the machines can make
+    min_wall_mm: float
+    laser_usable_width_mm: float
+    laser_usable_height_mm: float
+    # radii of the sealed stack around the spine (mm): inner membrane, layers, outer membrane
+    inner_membrane_radius_mm: float
+    layer_inner_radius_mm: float
+    layer_outer_radius_mm: float
+    ligament_count: int
     # membrane blanks: circumference + glue overlap wide, neutral length + seats long
     inner_membrane_width_mm: float
     inner_membrane_height_mm: float
     outer_membrane_width_mm: float
     outer_membrane_height_mm: float
 
+    termination: TerminationLayout
+
     def as_dict(self) -> dict[str, float | int | None]:
+        """The scalar quantities by name (NaN as None), as the JSON report lists them."""
         return {k: (None if isinstance(v, float) and math.isnan(v) else v)
-                for k, v in asdict(self).items()}
+                for k, v in asdict(self).items() if isinstance(v, int | float)}
 
 
 def derive(design: LinkDesign) -> Derived:
@@ -128,10 +149,8 @@ def derive(design: LinkDesign) -> Derived:
     gaps = sp.segment_count + 1
     rigid = sp.segment_count * sp.segment_height + 2.0 * sp.end_support
     half_w = sp.segment_height / 2.0
-    central_gap = sp.segment_diameter / 2.0 - _sqrt(
-        sp.beam_length**2 - (sp.compressed_gap + half_w) ** 2)
-    if sp.beam_length <= sp.compressed_gap + half_w:
-        central_gap = math.nan
+    central_gap = beam_tip_radius(sp, sp.compressed_gap)
+    min_wall = design.printer.min_wall_lines * design.printer.nozzle
 
     return Derived(
         inclination_deg=math.degrees(alpha),
@@ -165,6 +184,13 @@ def derive(design: LinkDesign) -> Derived:
         beam_neutral_gap_mm=sp.beam_length * math.sin(math.radians(sp.neutral_angle)) - half_w,
         beam_max_gap_mm=sp.beam_length - half_w,
         sheath_inner_diameter_mm=f.diameter - stack - 2.0 * design.membranes.thickness,
+        min_wall_mm=min_wall,
+        laser_usable_width_mm=lz.bed_width - 2.0 * lz.margin,
+        laser_usable_height_mm=lz.bed_height - 2.0 * lz.margin - lz.label_strip,
+        inner_membrane_radius_mm=radius - stack / 2.0 - design.membranes.thickness,
+        layer_inner_radius_mm=radius - stack / 2.0,
+        layer_outer_radius_mm=radius + stack / 2.0,
+        ligament_count=gaps * sp.ligaments_per_gap,
         # the inner membrane lies inside the layer stack, the outer outside it; the outer one is
         # seated a seat length further down each termination (chapter)
         inner_membrane_width_mm=math.pi * (f.diameter - stack - design.membranes.thickness)
@@ -173,5 +199,6 @@ def derive(design: LinkDesign) -> Derived:
         outer_membrane_width_mm=math.pi * (f.diameter + stack + design.membranes.thickness)
         + design.membranes.glue_overlap,
         outer_membrane_height_mm=l_neutral + 4 * design.terminations.seat_length,
+        termination=termination_layout(design, radius, stack, min_wall),
     )
 

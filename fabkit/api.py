@@ -1,0 +1,91 @@
+"""The small public surface a script uses: load a design, check it, build its bundle, load a robot.
+
+Every failure is a :class:`fabkit.errors.FabkitError`, the same errors the command line reports::
+
+    import fabkit
+    design = fabkit.load_design("link.toml")
+    report = fabkit.check_design(design)
+    files = fabkit.build_bundle(design, "output/link")
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from fabkit.checks import Report, check_design
+from fabkit.derived import derive
+from fabkit.errors import ParameterError
+from fabkit.kinematics.link import CHAPTER_ROBOT_LINK, LinkGeometry, LinkShapeError, robot_points
+from fabkit.kinematics.robot import MalleableRobot, RobotGeometryError
+from fabkit.params import LinkDesign, load_design, load_preset
+from fabkit.params.load import read_toml, validate
+from fabkit.params.robot import RobotFile
+
+if TYPE_CHECKING:
+    from fabkit.bundle import Product
+
+
+def link_geometry(design: LinkDesign) -> LinkGeometry:
+    """What the kinematics needs of a link design (the bundle's ``link-geometry.json``)."""
+    return LinkGeometry.from_design(design.meta.name, design.flaps.diameter,
+                                    derive(design).as_dict())
+
+
+def resolve_link_geometry(spec: str, base: Path | None) -> LinkGeometry:
+    """The link geometry a robot file names: "builtin:chapter-robot", "preset:NAME" or the path of
+    a ``link-geometry.json`` (relative to ``base``, the robot file's folder)."""
+    if spec == "builtin:chapter-robot":
+        return CHAPTER_ROBOT_LINK
+    if spec.startswith("preset:"):
+        return link_geometry(load_preset(spec.removeprefix("preset:")))
+    path = (base / spec) if base is not None and not Path(spec).is_absolute() else Path(spec)
+    try:
+        return LinkGeometry.from_dict(json.loads(path.read_text("utf-8")))
+    except OSError as exc:
+        raise ParameterError([f"link.geometry: cannot read {path} ({exc.strerror})"]) from None
+    except (ValueError, TypeError, AttributeError) as exc:
+        raise ParameterError([f"link.geometry: {path}: {exc}"]) from None
+
+
+def load_robot(path: str | Path | None = None) -> tuple[MalleableRobot, RobotFile, LinkGeometry]:
+    """(robot, robot file, link geometry) from a robot file, or the chapter's robot (``None``)."""
+    data = read_toml(path) if path is not None else {}
+    spec = validate(RobotFile, data, str(path or "builtin"))
+    geometry = resolve_link_geometry(spec.link.geometry,
+                                     Path(path).parent if path is not None else None)
+    try:
+        points = robot_points(
+            geometry, length=spec.link.length, bend=math.radians(spec.link.bend_angle),
+            twist=math.radians(spec.link.twist), base_height=spec.base.height,
+            base_axis_points=spec.base.axis_points, base_offset=spec.base.offset,
+            joint_offset=spec.distal.joint_offset, reach=spec.distal.reach,
+            distal_axis_points=spec.distal.axis_points)
+        return MalleableRobot.from_points(points), spec, geometry
+    except (LinkShapeError, RobotGeometryError) as exc:
+        raise ParameterError([str(exc)], str(path or "builtin")) from None
+
+
+def build_bundle(design: LinkDesign, target: str | Path | None = None, *,
+                 source: str = "api", groups: tuple[str, ...] | None = None,
+                 force: bool = False) -> list[Product]:
+    """Build the bundle of ``design``: into the folder ``target`` (atomically), or, with ``target``
+    ``None``, in memory only. Returns the files (role, path, bytes). Raises
+    :class:`fabkit.errors.BuildError` when the design fails its rules and ``force`` is not set."""
+    from fabkit.bundle import GROUPS, build, make_products
+    from fabkit.errors import BuildError
+
+    report = check_design(design)
+    if not report.ok and not force:
+        codes = ", ".join(sorted({f.code for f in report.errors}))
+        raise BuildError(f"{design.meta.name}: the design fails {codes}; nothing built")
+    wanted = tuple(groups or GROUPS)
+    if target is None:
+        return make_products(design, source, report, groups=wanted)
+    return build(design, source, Path(target), groups=wanted, report=report)
+
+
+__all__ = ["Report", "build_bundle", "check_design", "link_geometry", "load_design", "load_robot",
+           "resolve_link_geometry"]

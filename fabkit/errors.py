@@ -1,0 +1,32 @@
+"""fabkit's own errors, under one base class.
+
+Only these map to the command line's exit codes (2 invalid input, 3 output not writable, 4 an output
+could not be generated); anything else that escapes is a bug and shows as one.
+"""
+
+from __future__ import annotations
+
+
+class FabkitError(Exception):
+    """Base of every error fabkit raises on purpose."""
+
+
+class InputError(FabkitError):
+    """Input that cannot be used: a parameter file, a robot file, a command-line value (exit 2)."""
+
+    def __init__(self, messages: list[str] | str, source: str = "") -> None:
+        self.messages = [messages] if isinstance(messages, str) else list(messages)
+        self.source = source
+        super().__init__("; ".join(self.messages))
+
+
+class ParameterError(InputError):
+    """A parameter file that cannot be turned into a valid design."""
+
+
+class BundleError(FabkitError):
+    """The bundle cannot be written where it was asked to go (exit 3)."""
+
+
+class BuildError(FabkitError):
+    """An output could not be generated for this design (exit 4)."""
