@@ -46,6 +46,14 @@ BOUNDARY_TOL_MM = 1e-4
 GRID_MM = 5.0
 """Spacing of the grid the boundary is first found on (then refined onto the exact boundary)."""
 
+MIRROR_BAND_MM = 1.0
+"""The margin of the mirrored side (the link bent away from the point) is computed wherever this
+side's margin is below this; above it the point is inside by more than any sub-millimetre use."""
+
+HULL_TOL_MM = 0.5
+"""The farthest-point distance for "p5_free" is first taken over hull vertices that keep the hull
+within this distance, then over all of them where the result is that close to the reach."""
+
 CELL_MM = 8.0
 """Cells of the lookup grid that :meth:`ReconfigurableWorkspace.contains` decides whole (a cell is
 decided when its centre's margin exceeds the Lipschitz bound times the half diagonal)."""
@@ -268,7 +276,7 @@ class ReconfigurableWorkspace:
         return self.length_max + self.joint_offset + (self.reach if which == "p5" else 0.0) + extra
 
     def planar_margin(
-        self, u: ArrayLike, v: ArrayLike, which: str = "joint", refine: bool = True
+        self, u: ArrayLike, v: ArrayLike, which: str = "joint", refine: bool = True, sign_only: bool = False
     ) -> tuple[FloatArray, FloatArray]:
         """Margin (mm, >= 0 inside) of points (u, v) in one bending plane (u towards the bend, v up
         from the link's start) for the tips bent towards +u, and the best total bend (rad).
@@ -300,7 +308,11 @@ class ReconfigurableWorkspace:
         if not refine:
             return best, theta_best
         lip = lipschitz_in_theta(np.hypot(u, v), r, lmax, c)
-        todo = np.nonzero((best < 0) & (best >= -0.5 * lip * step))[0]
+        # the true maximum is within lip * step / 2 above the best sample: refine where that can
+        # change the sign (sign_only) or the value near zero
+        band = 0.5 * lip * step
+        near = (best < 0) & (best >= -band) if sign_only else np.abs(best) < band
+        todo = np.nonzero(near)[0]
         if len(todo):
             vals = values[todo]
             # refine around the two best local maxima of the samples
@@ -340,7 +352,9 @@ class ReconfigurableWorkspace:
             self.__dict__[key] = (th, table)
         return self.__dict__[key]
 
-    def meridian_margin(self, rho: ArrayLike, z: ArrayLike, which: str = "joint") -> FloatArray:
+    def meridian_margin(
+        self, rho: ArrayLike, z: ArrayLike, which: str = "joint", sign_only: bool = False
+    ) -> FloatArray:
         """Margin (mm, >= 0 inside, 2-Lipschitz for joint and p5, 1-Lipschitz for p5_free) of points
         at distance ``rho`` from the base axis and height ``z`` (mm; P1 at z = 0)."""
         _check_which(which)
@@ -351,11 +365,12 @@ class ReconfigurableWorkspace:
         if which == "p5_free":
             return self._free_margin(rho, z).reshape(shape)
         v = z - self.base_height
-        out, _ = self.planar_margin(rho, v, which)
-        # the other side of the axis: a link bent the other way (only where this side fails)
-        other = np.nonzero(out < 0)[0]
+        out, _ = self.planar_margin(rho, v, which, sign_only=sign_only)
+        # the other side of the axis, a link bent the other way: only where it can matter
+        limit = 0.0 if sign_only else MIRROR_BAND_MM
+        other = np.nonzero(out < limit)[0]
         if len(other):
-            mirrored, _ = self.planar_margin(-rho[other], v[other], which)
+            mirrored, _ = self.planar_margin(-rho[other], v[other], which, sign_only=sign_only)
             out[other] = np.maximum(out[other], mirrored)
         return out.reshape(shape)
 
@@ -376,28 +391,37 @@ class ReconfigurableWorkspace:
         samples = segs_a[owner] + frac[:, None] * (segs_b - segs_a)[owner]
         both = np.concatenate([segs_a, segs_a * np.array([-1.0, 1.0])])
         hull = both[ConvexHull(both).vertices]
-        return cKDTree(samples), owner, np.stack([segs_a, segs_b], 1), hull
+        coarse = _decimate([hull], HULL_TOL_MM)[0]
+        return cKDTree(samples), owner, np.stack([segs_a, segs_b], 1), (coarse, hull)
 
     def _free_margin(self, rho: FloatArray, z: FloatArray) -> FloatArray:
+        """min(reach - d_min, d_max - reach): d_min, d_max the nearest and farthest distance from
+        (rho, z) to the joint region's profile in the meridian plane (both sides of the axis)."""
         tree, owner, segs, hull = self._joint_polyline
-        q = np.stack([rho, z], 1)
-        _, idx = tree.query(q, k=4)
-        cand = owner[idx]  # (n, 4) chords near the nearest samples
-        cand = np.concatenate(
-            [cand, np.clip(cand - 1, 0, len(segs) - 1), np.clip(cand + 1, 0, len(segs) - 1)], 1
-        )
-        a, b = segs[cand, 0], segs[cand, 1]
-        d = b - a
-        t = np.clip(
-            np.einsum("nkj,nkj->nk", q[:, None] - a, d) / np.maximum(np.einsum("nkj,nkj->nk", d, d), 1e-300),
-            0,
-            1,
-        )
-        dmin = np.linalg.norm(q[:, None] - (a + t[..., None] * d), axis=2).min(axis=1)
+        out = np.empty(len(rho))
         inside = self.meridian_margin(rho, z, "joint") >= 0
-        dmin = np.where(inside, 0.0, dmin)
-        dmax = np.linalg.norm(q[:, None] - hull[None], axis=2).max(axis=1)
-        return np.minimum(self.reach - dmin, dmax - self.reach)
+        last = len(segs) - 1
+        for k in range(0, len(rho), 8192):
+            sl = slice(k, k + 8192)
+            q = np.stack([rho[sl], z[sl]], 1)
+            _, idx = tree.query(q, k=4)
+            cand = owner[idx]  # chords near the nearest samples, and their neighbours
+            cand = np.concatenate([cand, np.clip(cand - 1, 0, last), np.clip(cand + 1, 0, last)], 1)
+            a, b = segs[cand, 0], segs[cand, 1]
+            d = b - a
+            dd = np.maximum(np.einsum("nkj,nkj->nk", d, d), 1e-300)
+            t = np.clip(np.einsum("nkj,nkj->nk", q[:, None] - a, d) / dd, 0, 1)
+            dmin = np.linalg.norm(q[:, None] - (a + t[..., None] * d), axis=2).min(axis=1)
+            dmin = np.where(inside[sl], 0.0, dmin)
+            # farthest point: a subset of the hull's vertices gives a lower bound within
+            # HULL_TOL_MM of the true distance; the full hull only where that can matter
+            coarse, fine = hull
+            dmax = np.sqrt(((q[:, None, :] - coarse[None]) ** 2).sum(axis=2).max(axis=1))
+            near = np.nonzero(np.abs(dmax - self.reach) <= 2 * HULL_TOL_MM)[0]
+            if len(near):
+                dmax[near] = np.sqrt(((q[near, None, :] - fine[None]) ** 2).sum(axis=2).max(axis=1))
+            out[sl] = np.minimum(self.reach - dmin, dmax - self.reach)
+        return out
 
     # outputs -------------------------------------------------------------------------------
 
@@ -421,7 +445,8 @@ class ReconfigurableWorkspace:
         result = decided == 1
         unsure = np.nonzero(decided == 0)[0]
         if len(unsure):
-            result[unsure] = self.meridian_margin(rho[unsure], z[unsure], which) >= -CONTAINS_TOL_MM
+            m = self.meridian_margin(rho[unsure], z[unsure], which, sign_only=True)
+            result[unsure] = m >= -CONTAINS_TOL_MM
         return result.reshape(p.shape[:-1])
 
     def _lookup(self, which: str) -> tuple[NDArray[np.int8], float, float]:
