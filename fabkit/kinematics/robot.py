@@ -233,8 +233,16 @@ class MalleableRobot:
         phi2 = np.mod(phi2, TAU)
         sol = np.stack([phi1, phi2], axis=-1)
         reached = self.fk(sol[..., 0], sol[..., 1])
-        bad = ~(np.linalg.norm(reached - t[..., None, :], axis=-1) <= tolerance)
-        same = np.abs(np.angle(np.exp(1j * (phi2[..., 0] - phi2[..., 1])))) < 1e-12
+        error = np.linalg.norm(reached - t[..., None, :], axis=-1)
+        polish = (error > tolerance) & (error < tol.IK_POLISH_MM)
+        if polish.any():  # near a fold the acos has lost half the digits: refine the branch
+            aim = np.broadcast_to(t[..., None, :], sol.shape[:-1] + (3,))
+            sol[polish] = self._polish(sol[polish], aim[polish])
+            phi2 = sol[..., 1]
+            reached = self.fk(sol[..., 0], sol[..., 1])
+            error = np.linalg.norm(reached - t[..., None, :], axis=-1)
+        bad = ~(error <= tolerance)
+        same = np.abs(np.angle(np.exp(1j * (phi2[..., 0] - phi2[..., 1])))) < 1e-9
         bad[..., 1] |= same & ~bad[..., 0]  # a tangent target has one solution, not two equal
         sol[bad] = np.nan
         return sol
@@ -266,9 +274,39 @@ class MalleableRobot:
             phi1 = (self._phi_ref[0] + turn) % TAU
             phi2 %= TAU
             reached = self._fk_scalar(phi1, phi2)
-            if math.dist(reached, t) <= tolerance:
+            error = math.dist(reached, t)
+            if tolerance < error < tol.IK_POLISH_MM:  # a fold: refine the branch
+                phi1, phi2 = (float(x) for x in self._polish(np.array([[phi1, phi2]]), t[None])[0])
+                error = math.dist(self._fk_scalar(phi1, phi2), t)
+            if error <= tolerance:
+                if branch == 1 and np.isfinite(sol[0, 0]) and abs(
+                        math.remainder(sol[0, 1] - phi2, TAU)) < 1e-9 and abs(
+                        math.remainder(sol[0, 0] - phi1, TAU)) < 1e-9:
+                    break  # both candidates refined onto the same solution
                 sol[branch] = (phi1, phi2)
         return sol
+
+    def _polish(self, sol: np.ndarray, targets: np.ndarray, steps: int = 4) -> np.ndarray:
+        """Gauss-Newton on P5(phi1, phi2) = target from (n, 2) starting angles (rad); (n, 2).
+
+        The Jacobian comes from the bilinear form (f'(phi) = (0, -sin, cos)); a tiny damping keeps
+        the 2 x 2 normal equations solvable at a singular pose."""
+        m = self._bilinear
+        phi = np.array(sol, dtype=float)
+        for _ in range(steps):
+            c1, s1, c2, s2 = np.cos(phi[:, 0]), np.sin(phi[:, 0]), np.cos(phi[:, 1]), np.sin(phi[:, 1])
+            f = np.stack([np.ones_like(c1), c1, s1], -1)
+            g = np.stack([np.ones_like(c2), c2, s2], -1)
+            df = np.stack([np.zeros_like(c1), -s1, c1], -1)
+            dg = np.stack([np.zeros_like(c2), -s2, c2], -1)
+            p5 = np.einsum("ni,nj,ijk->nk", f, g, m)
+            jac = np.stack([np.einsum("ni,nj,ijk->nk", df, g, m), np.einsum("ni,nj,ijk->nk", f, dg, m)], -1)
+            r = p5 - targets
+            jtj = np.einsum("nki,nkj->nij", jac, jac)
+            jtj += 1e-15 * np.trace(jtj, axis1=1, axis2=2)[:, None, None] * np.eye(2)
+            step = np.linalg.solve(jtj, np.einsum("nki,nk->ni", jac, r)[..., None])[..., 0]
+            phi -= step
+        return np.mod(phi, TAU)
 
     @cached_property
     def _ik_constants(self) -> _IKConstants:

@@ -25,3 +25,10 @@ DEGENERATE_AREA_MM2 = 1e-9
 """A reference triangle whose doubled area is below this times the robot's largest squared
 distance (so about 1e-9 relative) is collinear: its dihedral angle is undefined and the robot is
 refused."""
+
+IK_POLISH_MM = 1e-2
+"""An IK candidate that misses the target by less than this (but more than IK_VERIFY_MM) is
+refined by Gauss-Newton steps on forward kinematics before it is verified. Near a fold of the branch
+equation (the two elbow branches merge) the acos loses about the square root of machine precision,
+about 1e-8 rad, i.e. 1e-5 mm on a metre-sized robot: two orders below this band, which is itself
+far below any gap between distinct solutions."""
