@@ -8,6 +8,7 @@ written), 3 an output cannot be written.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import math
 import os
@@ -54,17 +55,22 @@ def _workspace(args: argparse.Namespace) -> tuple[Any, Any]:
     """(robot, workspace) from the robot file and the limit options; raises ValueError naming
     the option."""
     from fabkit.params.robot import robot_from_file
-    from fabkit.reconfig import ReconfigurableWorkspace
 
     robot, spec, geometry = robot_from_file(args.robot)
     limits = {
-        "r_min": geometry.min_bend_radius_mm, "length_min": geometry.length_min_mm,
-        "length_max": geometry.length_max_mm, "bend_max_deg": math.degrees(geometry.bend_angle_max_rad),
+        "r_min": geometry.min_bend_radius_mm,
+        "length_min": geometry.length_min_mm,
+        "length_max": geometry.length_max_mm,
+        "bend_max_deg": math.degrees(geometry.bend_angle_max_rad),
     }
     if args.chapter_limits:
         limits.update(CHAPTER_LIMITS)
-    for key, option in (("r_min", "--r-min"), ("length_min", "--length-min"), ("length_max", "--length-max"),
-                        ("bend_max_deg", "--bend-max")):
+    for key, option in (
+        ("r_min", "--r-min"),
+        ("length_min", "--length-min"),
+        ("length_max", "--length-max"),
+        ("bend_max_deg", "--bend-max"),
+    ):
         value = getattr(args, key)
         if value is not None:
             if not value > 0:
@@ -72,20 +78,59 @@ def _workspace(args: argparse.Namespace) -> tuple[Any, Any]:
                 raise ValueError(f"{option}: {value:g} {unit} must be positive")
             limits[key] = value
     if limits["length_max"] < limits["length_min"]:
-        raise ValueError(f"--length-max: {limits['length_max']:g} mm must be at least the minimum length "
-                         f"({limits['length_min']:g} mm)")
+        raise ValueError(
+            f"--length-max: {limits['length_max']:g} mm must be at least the minimum length "
+            f"({limits['length_min']:g} mm)"
+        )
     if limits["bend_max_deg"] > 360.0:
         raise ValueError(f"--bend-max: {limits['bend_max_deg']:g} deg must be at most 360 deg")
-    ws = ReconfigurableWorkspace(
-        limits["r_min"], limits["length_min"], limits["length_max"], math.radians(limits["bend_max_deg"]),
-        base_height=spec.base.height, joint_offset=spec.distal.joint_offset, reach=spec.distal.reach)
+    ws = _cached_workspace(
+        limits["r_min"],
+        limits["length_min"],
+        limits["length_max"],
+        math.radians(limits["bend_max_deg"]),
+        spec.base.height,
+        spec.distal.joint_offset,
+        spec.distal.reach,
+    )
     return robot, ws
 
 
+@functools.lru_cache(maxsize=4)
+def _cached_workspace(
+    r_min: float,
+    length_min: float,
+    length_max: float,
+    bend_max: float,
+    base_height: float,
+    joint_offset: float,
+    reach: float,
+) -> Any:
+    """One workspace per set of limits within a process (its regions are built on first use)."""
+    from fabkit.reconfig import ReconfigurableWorkspace
+
+    return ReconfigurableWorkspace(
+        r_min,
+        length_min,
+        length_max,
+        bend_max,
+        base_height=base_height,
+        joint_offset=joint_offset,
+        reach=reach,
+    )
+
+
 def _limits_json(ws: Any) -> dict[str, float]:
-    return {"r_min_mm": ws.r_min, "length_min_mm": ws.length_min, "length_max_mm": ws.length_max,
-            "bend_max_rad": ws.bend_max, "bend_max_deg": math.degrees(ws.bend_max),
-            "base_height_mm": ws.base_height, "joint_offset_mm": ws.joint_offset, "reach_mm": ws.reach}
+    return {
+        "r_min_mm": ws.r_min,
+        "length_min_mm": ws.length_min,
+        "length_max_mm": ws.length_max,
+        "bend_max_rad": ws.bend_max,
+        "bend_max_deg": math.degrees(ws.bend_max),
+        "base_height_mm": ws.base_height,
+        "joint_offset_mm": ws.joint_offset,
+        "reach_mm": ws.reach,
+    }
 
 
 def cmd_workspace(args: argparse.Namespace) -> int:
@@ -104,8 +149,15 @@ def cmd_workspace(args: argparse.Namespace) -> int:
         _write_atomic(out, data)
     except OSError as exc:
         return _fail(f"{out}: cannot write ({exc.strerror})", EXIT_OUTPUT)
-    _emit({"output": str(out), "bytes": len(data), "which": args.which, "volume_m3": ws.volume_m3(args.which),
-           "limits": _limits_json(ws)})
+    _emit(
+        {
+            "output": str(out),
+            "bytes": len(data),
+            "which": args.which,
+            "volume_m3": ws.volume_m3(args.which),
+            "limits": _limits_json(ws),
+        }
+    )
     return EXIT_OK
 
 
@@ -116,30 +168,43 @@ def cmd_synth(args: argparse.Namespace) -> int:
 
     p5, p6 = np.array(args.p5, dtype=float), np.array(args.p6, dtype=float)
     if np.linalg.norm(p6 - p5) < 1.0:
-        raise ValueError(f"--p6: must be at least 1 mm from --p5 (it is {np.linalg.norm(p6 - p5):.3g} mm): "
-                         "P6 gives the distal link's direction")
+        raise ValueError(
+            f"--p6: must be at least 1 mm from --p5 (it is {np.linalg.norm(p6 - p5):.3g} mm): "
+            "P6 gives the distal link's direction"
+        )
     out = Path(args.output)
     if out.exists() and not out.is_dir():
         return _fail(f"-o: {out} exists and is not a folder", EXIT_OUTPUT)
     robot, ws = _workspace(args)
-    candidates = synthesize_topologies(robot, p5, p6, workspace=ws, n_dihedral=args.n_dihedral,
-                                       keep_invalid=args.all, grid=args.grid)
+    candidates = synthesize_topologies(
+        robot, p5, p6, workspace=ws, n_dihedral=args.n_dihedral, keep_invalid=args.all, grid=args.grid
+    )
     if not any(c.valid for c in candidates):
         joint = p5 + ws.reach * (p6 - p5) / np.linalg.norm(p6 - p5)
         if not ws.contains(p5, "p5_free"):
-            reason = (f"P5 {np.round(p5, 3).tolist()} mm is beyond reach: outside the reconfigurable workspace "
-                      f"of the end effector ({ws.volume_m3('p5_free'):.3f} m^3, any link shape and joint angle)")
+            reason = (
+                f"P5 {np.round(p5, 3).tolist()} mm is beyond reach: outside the reconfigurable workspace "
+                f"of the end effector ({ws.volume_m3('p5_free'):.3f} m^3, any link shape and joint angle)"
+            )
         elif not ws.contains(joint, "joint"):
-            reason = (f"P5 is within reach, but the distal joint would be at {np.round(joint, 3).tolist()} mm "
-                      "(reach along P6 -> P5), beyond the link's reach: choose another P6")
+            reason = (
+                f"P5 is within reach, but the distal joint would be at {np.round(joint, 3).tolist()} mm "
+                "(reach along P6 -> P5), beyond the link's reach: choose another P6"
+            )
         else:
-            reason = (f"P5 is within reach and the distal joint at {np.round(joint, 3).tolist()} mm too, but no "
-                      f"sampled turn of the distal axis ({args.n_dihedral} samples) has a link shape with its "
-                      "end tangent perpendicular to that axis: sample more (--n-dihedral) or choose another P6")
+            reason = (
+                f"P5 is within reach and the distal joint at {np.round(joint, 3).tolist()} mm too, but no "
+                f"sampled turn of the distal axis ({args.n_dihedral} samples) has a link shape with its "
+                "end tangent perpendicular to that axis: sample more (--n-dihedral) or choose another P6"
+            )
         return _fail(f"no candidate: {reason}", EXIT_NO_CANDIDATE)
     scene = synthesis_scene(ws, robot, candidates, p5, p6, segments=args.segments)
-    files = {"scene": "scene.glb", "index": "candidates.json", "overview": "overview.png",
-             "workspace": "reachable.png"}
+    files = {
+        "scene": "scene.glb",
+        "index": "candidates.json",
+        "overview": "overview.png",
+        "workspace": "reachable.png",
+    }
     from fabkit.reconfig_plot import workspace_png
 
     blobs = {
@@ -156,11 +221,25 @@ def cmd_synth(args: argparse.Namespace) -> int:
     except OSError as exc:
         return _fail(f"{out}: cannot write ({exc.strerror})", EXIT_OUTPUT)
     best = candidates[0]
-    _emit({"output": str(out), "files": sorted(blobs), "candidates": len(candidates),
-           "valid": sum(c.valid for c in candidates),
-           "best": {"candidate": best.index, "score": best.score, "d13": best.d13, "d14": best.d14,
-                    "d23": best.d23, "d24": best.d24, "chirality": best.chirality,
-                    "phi1_deg": math.degrees(best.phi1), "phi2_deg": math.degrees(best.phi2)}})
+    _emit(
+        {
+            "output": str(out),
+            "files": sorted(blobs),
+            "candidates": len(candidates),
+            "valid": sum(c.valid for c in candidates),
+            "best": {
+                "candidate": best.index,
+                "score": best.score,
+                "d13": best.d13,
+                "d14": best.d14,
+                "d23": best.d23,
+                "d24": best.d24,
+                "chirality": best.chirality,
+                "phi1_deg": math.degrees(best.phi1),
+                "phi2_deg": math.degrees(best.phi2),
+            },
+        }
+    )
     return EXIT_OK
 
 
@@ -171,34 +250,74 @@ def add_reconfig_commands(sub: Any) -> None:
 
     def common(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
         p.add_argument("robot", nargs="?", help="robot file (TOML); default: the chapter's robot")
-        p.add_argument("--chapter-limits", action="store_true",
-                       help="the chapter's link limits (r_min 110 mm, 550-700 mm, a = 5 rad) instead of the "
-                            "robot's link geometry")
+        p.add_argument(
+            "--chapter-limits",
+            action="store_true",
+            help="the chapter's link limits (r_min 110 mm, 550-700 mm, a = 5 rad) instead of the "
+            "robot's link geometry",
+        )
         p.add_argument("--r-min", type=float, action=_Finite, help="minimum bend radius, mm")
         p.add_argument("--length-min", type=float, action=_Finite, help="shortest link, mm")
         p.add_argument("--length-max", type=float, action=_Finite, help="longest link, mm")
-        p.add_argument("--bend-max", dest="bend_max_deg", type=float, action=_Finite,
-                       help="maximum total bend, deg")
-        p.add_argument("--segments", type=int, default=96, choices=range(8, 513), metavar="N",
-                       help="segments of the revolved meshes (8-512)")
+        p.add_argument(
+            "--bend-max", dest="bend_max_deg", type=float, action=_Finite, help="maximum total bend, deg"
+        )
+        p.add_argument(
+            "--segments",
+            type=int,
+            default=96,
+            choices=range(8, 513),
+            metavar="N",
+            help="segments of the revolved meshes (8-512)",
+        )
         return p
 
     p = common(rsub.add_parser("workspace", help="the reconfigurable workspace as a mesh or picture"))
     p.add_argument("-o", "--output", required=True, help="FILE.stl, .ply, .glb or .png")
-    p.add_argument("--which", choices=["joint", "p5", "p5_free"], default="p5",
-                   help="region of the distal joint, of the end effector with the distal joint straight "
-                        "(default) or free")
+    p.add_argument(
+        "--which",
+        choices=["joint", "p5", "p5_free"],
+        default="p5",
+        help="region of the distal joint, of the end effector with the distal joint straight "
+        "(default) or free",
+    )
     p.set_defaults(func=cmd_workspace)
 
     p = common(rsub.add_parser("synth", help="link topologies that put the end effector at a pose"))
-    p.add_argument("--p5", type=float, nargs=3, required=True, metavar=("X", "Y", "Z"), action=_Finite,
-                   help="end-effector target, mm")
-    p.add_argument("--p6", type=float, nargs=3, required=True, metavar=("X", "Y", "Z"), action=_Finite,
-                   help="a point on the distal link (its direction from P5), mm")
+    p.add_argument(
+        "--p5",
+        type=float,
+        nargs=3,
+        required=True,
+        metavar=("X", "Y", "Z"),
+        action=_Finite,
+        help="end-effector target, mm",
+    )
+    p.add_argument(
+        "--p6",
+        type=float,
+        nargs=3,
+        required=True,
+        metavar=("X", "Y", "Z"),
+        action=_Finite,
+        help="a point on the distal link (its direction from P5), mm",
+    )
     p.add_argument("-o", "--output", required=True, help="folder for scene.glb, candidates.json and pictures")
-    p.add_argument("--n-dihedral", type=int, default=72, choices=range(1, 3601), metavar="N",
-                   help="samples of the distal link's turn about P5 -> P6 (1-3600)")
-    p.add_argument("--grid", type=int, default=48, choices=range(8, 257), metavar="N",
-                   help="samples per joint of each candidate's workspace surface (8-256)")
+    p.add_argument(
+        "--n-dihedral",
+        type=int,
+        default=72,
+        choices=range(1, 3601),
+        metavar="N",
+        help="samples of the distal link's turn about P5 -> P6 (1-3600)",
+    )
+    p.add_argument(
+        "--grid",
+        type=int,
+        default=48,
+        choices=range(8, 257),
+        metavar="N",
+        help="samples per joint of each candidate's workspace surface (8-256)",
+    )
     p.add_argument("--all", action="store_true", help="also list the candidates the link cannot reach")
     p.set_defaults(func=cmd_synth)

@@ -12,8 +12,11 @@ import numpy as np
 from fabkit.reconfig.synthesis import Candidate
 from fabkit.reconfig.workspace import ReconfigurableWorkspace
 
-REGION_STYLE = {"joint": ("tab:blue", "distal joint"), "p5": ("tab:green", "end effector, distal joint straight"),
-                "p5_free": ("tab:olive", "end effector, distal joint free")}
+REGION_STYLE = {
+    "joint": ("tab:blue", "distal joint"),
+    "p5": ("tab:green", "end effector, distal joint straight"),
+    "p5_free": ("tab:olive", "end effector, distal joint free"),
+}
 
 
 def _figure(size: tuple[float, float]) -> Any:
@@ -33,8 +36,8 @@ def _png(fig: Any) -> bytes:
 
 def _section(ax: Any, ws: ReconfigurableWorkspace, which: str, alpha: float = 0.35) -> None:
     """The region's section through the base axis (both sides: the profile and its mirror)."""
-    from matplotlib.path import Path
     from matplotlib.patches import PathPatch
+    from matplotlib.path import Path
 
     colour, label = REGION_STYLE[which]
     for sign in (1.0, -1.0):
@@ -43,8 +46,14 @@ def _section(ax: Any, ws: ReconfigurableWorkspace, which: str, alpha: float = 0.
             pts = lp * [sign, 1.0]
             verts += [*pts, pts[0]]
             codes += [Path.MOVETO] + [Path.LINETO] * (len(pts) - 1) + [Path.CLOSEPOLY]
-        patch = PathPatch(Path(np.array(verts), codes), facecolor=colour, edgecolor=colour, alpha=alpha, lw=0.8,
-                          label=label if sign > 0 else None)
+        patch = PathPatch(
+            Path(np.array(verts), codes),
+            facecolor=colour,
+            edgecolor=colour,
+            alpha=alpha,
+            lw=0.8,
+            label=label if sign > 0 else None,
+        )
         ax.add_patch(patch)
 
 
@@ -81,13 +90,18 @@ def workspace_png(ws: ReconfigurableWorkspace, which: str = "p5", title: str | N
     ax3.set_zlabel("z (mm)")
     ax3.view_init(elev=18, azim=-60)
     ax3.set_title(f"{REGION_STYLE[which][1]}: {ws.volume_m3(which):.3f} m$^3$ (half cut away)", fontsize=10)
-    fig.suptitle(title or f"reconfigurable workspace (r_min {ws.r_min:g} mm, L {ws.length_min:g}-"
-                 f"{ws.length_max:g} mm, a {ws.bend_max:g} rad)", fontsize=11)
+    fig.suptitle(
+        title
+        or f"reconfigurable workspace (r_min {ws.r_min:g} mm, L {ws.length_min:g}-"
+        f"{ws.length_max:g} mm, a {ws.bend_max:g} rad)",
+        fontsize=11,
+    )
     return _png(fig)
 
 
-def synthesis_png(ws: ReconfigurableWorkspace, candidates: Sequence[Candidate], p5: Any, p6: Any,
-                  title: str | None = None) -> bytes:
+def synthesis_png(
+    ws: ReconfigurableWorkspace, candidates: Sequence[Candidate], p5: Any, p6: Any, title: str | None = None
+) -> bytes:
     """Overview of a synthesis: the target in the regions' section (left) and the best candidate
     in 3D with its workspace surface and the other candidates' distal axes (right)."""
     p5 = np.asarray(p5, dtype=float)
@@ -136,8 +150,10 @@ def synthesis_png(ws: ReconfigurableWorkspace, candidates: Sequence[Candidate], 
         foot = best.link_shape.joint_point if best.link_shape is not None else best.points[3:5].mean(0)
         ax3.plot(*np.array([foot, best.points[5]]).T, color="0.3", lw=3, label="distal link")
         ax3.plot([0, 0], [0, 0], [0, ws.base_height], color="k", lw=6)
-        ax3.set_title(f"best: candidate {best.index} (psi {np.degrees(best.dihedral):.0f} deg, "
-                      f"score {best.score:.2f})", fontsize=10)
+        ax3.set_title(
+            f"best: candidate {best.index} (psi {np.degrees(best.dihedral):.0f} deg, score {best.score:.2f})",
+            fontsize=10,
+        )
     ax3.scatter(*p5, color="red", s=60, marker="*")
     ax3.set_box_aspect((1, 1, 1))
     for setter in (ax3.set_xlim, ax3.set_ylim):

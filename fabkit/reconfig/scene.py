@@ -79,15 +79,23 @@ def _painted(mesh: trimesh.Trimesh, kind: str) -> trimesh.Trimesh:
     return out
 
 
-def _node(scene: trimesh.Scene, name: str, parent: str, matrix: FloatArray | None = None) -> None:
+def _node(scene: trimesh.Scene, name: str, parent: Any, matrix: FloatArray | None = None) -> None:
     scene.graph.update(frame_from=parent, frame_to=name, matrix=np.eye(4) if matrix is None else matrix)
 
 
-def _add(scene: trimesh.Scene, name: str, parent: str, mesh: trimesh.Trimesh, kind: str,
-         matrix_mm: FloatArray | None = None) -> None:
+def _add(
+    scene: trimesh.Scene,
+    name: str,
+    parent: str,
+    mesh: trimesh.Trimesh,
+    kind: str,
+    matrix_mm: FloatArray | None = None,
+) -> None:
     m = np.eye(4) if matrix_mm is None else matrix_mm.copy()
     m[:3, 3] *= MM
-    scene.add_geometry(_painted(mesh, kind), node_name=name, geom_name=name, parent_node_name=parent, transform=m)
+    scene.add_geometry(
+        _painted(mesh, kind), node_name=name, geom_name=name, parent_node_name=parent, transform=m
+    )
 
 
 def _tube(points: FloatArray, radius: float, sections: int = 12) -> trimesh.Trimesh:
@@ -106,7 +114,9 @@ def _tube(points: FloatArray, radius: float, sections: int = 12) -> trimesh.Trim
         prev = n1[i]
     n2 = np.cross(t, n1)
     ang = np.linspace(0, 2 * np.pi, sections, endpoint=False)
-    ring = p[:, None] + radius * (np.cos(ang)[None, :, None] * n1[:, None] + np.sin(ang)[None, :, None] * n2[:, None])
+    ring = p[:, None] + radius * (
+        np.cos(ang)[None, :, None] * n1[:, None] + np.sin(ang)[None, :, None] * n2[:, None]
+    )
     verts = np.vstack([ring.reshape(-1, 3), p[:1], p[-1:]])
     k = np.arange(sections)
     k1 = (k + 1) % sections
@@ -116,7 +126,10 @@ def _tube(points: FloatArray, radius: float, sections: int = 12) -> trimesh.Trim
         faces += [np.stack([a + k, b + k, b + k1], 1), np.stack([a + k, b + k1, a + k1], 1)]
     cap0, cap1 = len(verts) - 2, len(verts) - 1
     last = (len(p) - 1) * sections
-    faces += [np.stack([np.full(sections, cap0), k1, k], 1), np.stack([np.full(sections, cap1), last + k, last + k1], 1)]
+    faces += [
+        np.stack([np.full(sections, cap0), k1, k], 1),
+        np.stack([np.full(sections, cap1), last + k, last + k1], 1),
+    ]
     return trimesh.Trimesh(verts, np.concatenate(faces), process=False)
 
 
@@ -139,7 +152,8 @@ def distal_link_mesh(robot: MalleableRobot, tube_diameter: float = 42.0) -> trim
         trimesh.creation.cylinder(radius=r, segment=np.array([foot, p5]), sections=24),
         trimesh.creation.icosphere(subdivisions=2, radius=r * 1.1).apply_translation(p5),
     ]
-    return trimesh.util.concatenate(parts)
+    mesh: trimesh.Trimesh = trimesh.util.concatenate(parts)
+    return mesh
 
 
 def synthesis_scene(
@@ -161,15 +175,25 @@ def synthesis_scene(
     for k, axis in enumerate("xyz"):
         d = np.zeros(3)
         d[k] = 100.0
-        _add(scene, f"table_frame_{axis}", "table_frame",
-             trimesh.creation.cylinder(radius=3.0, segment=np.array([np.zeros(3), d]), sections=12), axis)
+        _add(
+            scene,
+            f"table_frame_{axis}",
+            "table_frame",
+            trimesh.creation.cylinder(radius=3.0, segment=np.array([np.zeros(3), d]), sections=12),
+            axis,
+        )
     reach = workspace.extent("p5")
     table = trimesh.creation.box(extents=[2 * reach, 2 * reach, 20.0])
     table.apply_translation([0.0, 0.0, -10.0])
     _add(scene, "table", root, table, "table")
     height = max(workspace.base_height, 20.0)
-    _add(scene, "robot_base", root,
-         trimesh.creation.cylinder(radius=60.0, segment=np.array([[0, 0, 0], [0, 0, height]]), sections=32), "robot_base")
+    _add(
+        scene,
+        "robot_base",
+        root,
+        trimesh.creation.cylinder(radius=60.0, segment=np.array([[0, 0, 0], [0, 0, height]]), sections=32),
+        "robot_base",
+    )
     for which in ("joint", "p5"):
         _add(scene, f"reachable_{which}", root, workspace.mesh(which, segments), f"reachable_{which}")
     for name, point, size in (("target_p5", p5, 15.0), ("target_p6", p6, 10.0)):
@@ -184,7 +208,14 @@ def synthesis_scene(
             line = np.vstack([line, cand.link_shape.joint_point])
             _add(scene, f"{group}_link", group, _tube(line, 8.0), "link")
         cand_robot = cand.robot()
-        _add(scene, f"{group}_distal_link", group, distal_link_mesh(cand_robot), "distal_link", cand.distal_pose())
+        _add(
+            scene,
+            f"{group}_distal_link",
+            group,
+            distal_link_mesh(cand_robot),
+            "distal_link",
+            cand.distal_pose(),
+        )
         _add(scene, f"{group}_workspace", group, cand.workspace, "workspace")
     return scene
 
@@ -208,8 +239,12 @@ def region_scene_glb(workspace: ReconfigurableWorkspace, which: str, segments: i
     _node(scene, "fabkit_reconfig", scene.graph.base_frame, Z_UP_TO_Y_UP)
     kind = f"reachable_{which}" if which != "p5_free" else "reachable_p5"
     mesh = _painted(workspace.mesh(which, segments), kind)
-    scene.add_geometry(mesh, node_name=f"reachable_{which}", geom_name=f"reachable_{which}",
-                       parent_node_name="fabkit_reconfig")
+    scene.add_geometry(
+        mesh,
+        node_name=f"reachable_{which}",
+        geom_name=f"reachable_{which}",
+        parent_node_name="fabkit_reconfig",
+    )
     return scene_glb(scene)
 
 
@@ -230,17 +265,27 @@ def scene_index(
         "schema": "fabkit.reconfig-synthesis",
         "schema_version": 1,
         "fabkit_version": version,
-        "units": {"length": "mm in this file; m in the GLB", "angle": "rad and deg", "up": "+z here, +y in the GLB"},
+        "units": {
+            "length": "mm in this file; m in the GLB",
+            "angle": "rad and deg",
+            "up": "+z here, +y in the GLB",
+        },
         "target": {"p5_mm": [float(x) for x in np.asarray(p5)], "p6_mm": [float(x) for x in np.asarray(p6)]},
         "workspace": {
-            "r_min_mm": ws.r_min, "length_min_mm": ws.length_min, "length_max_mm": ws.length_max,
-            "bend_max_rad": ws.bend_max, "base_height_mm": ws.base_height, "joint_offset_mm": ws.joint_offset,
-            "reach_mm": ws.reach, "volume_joint_m3": ws.volume_m3("joint"), "volume_p5_m3": ws.volume_m3("p5"),
+            "r_min_mm": ws.r_min,
+            "length_min_mm": ws.length_min,
+            "length_max_mm": ws.length_max,
+            "bend_max_rad": ws.bend_max,
+            "base_height_mm": ws.base_height,
+            "joint_offset_mm": ws.joint_offset,
+            "reach_mm": ws.reach,
+            "volume_joint_m3": ws.volume_m3("joint"),
+            "volume_p5_m3": ws.volume_m3("p5"),
         },
         "ranking": "score = sigma_min / sigma_max of dP5/d(phi1, phi2) at the target (1: both joints move "
-                   "the end effector equally and at right angles); valid candidates first",
+        "the end effector equally and at right angles); valid candidates first",
         "dihedral_convention": "a2 = cos(psi) e1 + sin(psi) e2, u = P5->P6, e1 = unit part of +z normal to u, "
-                               "e2 = u x e1",
+        "e2 = u x e1",
         "candidates": [],
     }
     if files:
@@ -250,8 +295,12 @@ def scene_index(
     for cand in candidates:
         entry = cand.as_dict()
         group = candidate_node(cand)
-        entry["nodes"] = {"group": group, "link": f"{group}_link" if cand.link_shape is not None else None,
-                          "distal_link": f"{group}_distal_link", "workspace": f"{group}_workspace"}
+        entry["nodes"] = {
+            "group": group,
+            "link": f"{group}_link" if cand.link_shape is not None else None,
+            "distal_link": f"{group}_distal_link",
+            "workspace": f"{group}_workspace",
+        }
         entry["distal_pose_gltf"] = _pose_gltf(cand.distal_pose())
         out["candidates"].append(entry)
     if not math.isfinite(out["workspace"]["volume_p5_m3"]):

@@ -23,8 +23,9 @@ def integrate(lengths: np.ndarray, kappas: np.ndarray) -> tuple[np.ndarray, np.n
     return u, v, theta
 
 
-def random_shapes(rng: np.random.Generator, n: int, r_min: float, l_min: float, l_max: float, a: float,
-                  pieces: int = 6) -> tuple[np.ndarray, np.ndarray]:
+def random_shapes(
+    rng: np.random.Generator, n: int, r_min: float, l_min: float, l_max: float, a: float, pieces: int = 6
+) -> tuple[np.ndarray, np.ndarray]:
     """n random shapes: lengths (n, pieces) summing to a length in [l_min, l_max], curvatures in
     [0, 1 / r_min] (half of them bang-bang, 0 or 1 / r_min, which end on the boundary) scaled down
     so the total bend is at most a."""

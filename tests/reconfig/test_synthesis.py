@@ -54,9 +54,19 @@ def test_every_candidate_rebuilt_from_its_distances_reaches_the_target(robot):
             assert _distal_direction(again.points) @ u > 1 - 1e-12
             # the chirality matters: the mirror image does not reach P5 (unless it is planar)
             other = MalleableRobot.from_distances(
-                cand.d13, cand.d14, cand.d23, cand.d24, d12=100.0, d34=100.0,
-                d35=math.sqrt(robot.sq[3, 5]), d45=math.sqrt(robot.sq[4, 5]), d01=100.0,
-                phi1=cand.phi1, phi2=cand.phi2, mirror=not cand.mirror)
+                cand.d13,
+                cand.d14,
+                cand.d23,
+                cand.d24,
+                d12=100.0,
+                d34=100.0,
+                d35=math.sqrt(robot.sq[3, 5]),
+                d45=math.sqrt(robot.sq[4, 5]),
+                d01=100.0,
+                phi1=cand.phi1,
+                phi2=cand.phi2,
+                mirror=not cand.mirror,
+            )
             assert np.linalg.norm(other.points[4] - again.points[4]) > 1e-3
             count += 1
     assert count > 500
@@ -137,8 +147,13 @@ def test_ranking_score_and_workspace_measures(robot):
         # independent: the Jacobian's singular values from finite differences of the rebuilt robot
         r = c.robot()
         h = 1e-6
-        jac = np.stack([(r.fk(c.phi1 + h, c.phi2) - r.fk(c.phi1 - h, c.phi2)) / (2 * h),
-                        (r.fk(c.phi1, c.phi2 + h) - r.fk(c.phi1, c.phi2 - h)) / (2 * h)], 1)
+        jac = np.stack(
+            [
+                (r.fk(c.phi1 + h, c.phi2) - r.fk(c.phi1 - h, c.phi2)) / (2 * h),
+                (r.fk(c.phi1, c.phi2 + h) - r.fk(c.phi1, c.phi2 - h)) / (2 * h),
+            ],
+            1,
+        )
         s = np.linalg.svd(jac, compute_uv=False)
         assert abs(c.score - s[1] / s[0]) < 1e-6
         mesh = c.workspace

@@ -24,7 +24,9 @@ def _arc_then_straight(t: np.ndarray, length: float) -> np.ndarray:
 
 
 def _straight_then_arc(tau: np.ndarray, length: float) -> np.ndarray:
-    u, v, _ = integrate(np.stack([length - R * tau, R * tau], 1), np.stack([0 * tau, np.full_like(tau, 1 / R)], 1))
+    u, v, _ = integrate(
+        np.stack([length - R * tau, R * tau], 1), np.stack([0 * tau, np.full_like(tau, 1 / R)], 1)
+    )
     return np.stack([u, v], 1)
 
 
@@ -47,9 +49,15 @@ def _pieces(n: int = 4001) -> dict[str, np.ndarray]:
     lam = np.linspace(0, 1, n)
     arc_end = np.array([R * (1 - math.cos(A)), R * math.sin(A)])
     m2 = LMAX - R * A
-    chord = arc_end + m2 * ((1 - lam)[:, None] * np.array([0.0, 1.0]) + lam[:, None] * np.array([math.sin(A), math.cos(A)]))
-    return {"involute L_max": _arc_then_straight(t, LMAX), "cycloid L_min": _straight_then_arc(t, LMIN),
-            "cycloid L_max": _straight_then_arc(t, LMAX), "bend-limit chord": chord}
+    chord = arc_end + m2 * (
+        (1 - lam)[:, None] * np.array([0.0, 1.0]) + lam[:, None] * np.array([math.sin(A), math.cos(A)])
+    )
+    return {
+        "involute L_max": _arc_then_straight(t, LMAX),
+        "cycloid L_min": _straight_then_arc(t, LMIN),
+        "cycloid L_max": _straight_then_arc(t, LMAX),
+        "bend-limit chord": chord,
+    }
 
 
 def _distance_to_polyline(points: np.ndarray, curve: np.ndarray) -> np.ndarray:
@@ -73,8 +81,15 @@ def test_joint_boundary_lies_on_its_closed_form_pieces(chapter_ws):
     # the curves' fine polylines are within (spacing^2 / 8 / radius) of the curves: refine by
     # using a dense sampling (sagitta below 1e-7 mm)
     pieces = _pieces(200001)
-    dist = np.min([_distance_to_polyline(off_axis, np.abs(c) * [1, 1] if False else np.column_stack([np.abs(c[:, 0]), c[:, 1]]))
-                   for c in pieces.values()], axis=0)
+    dist = np.min(
+        [
+            _distance_to_polyline(
+                off_axis, np.abs(c) * [1, 1] if False else np.column_stack([np.abs(c[:, 0]), c[:, 1]])
+            )
+            for c in pieces.values()
+        ],
+        axis=0,
+    )
     assert dist.max() < 1e-6, dist.max()
     # and every piece is used: a stretch of each lies on the boundary
     for name, c in _pieces(2001).items():
@@ -221,14 +236,24 @@ def test_the_bend_limit_binds_only_above_r_min_a():
 
 def test_from_link_reads_the_link_geometry():
     ws = ReconfigurableWorkspace.from_link(CHAPTER_ROBOT_LINK, base_height=60, joint_offset=40)
-    assert ws.r_min == CHAPTER_ROBOT_LINK.min_bend_radius_mm and ws.bend_max == CHAPTER_ROBOT_LINK.bend_angle_max_rad
+    assert (
+        ws.r_min == CHAPTER_ROBOT_LINK.min_bend_radius_mm
+        and ws.bend_max == CHAPTER_ROBOT_LINK.bend_angle_max_rad
+    )
     assert (ws.length_min, ws.length_max) == (550.0, 700.0)
 
 
-@pytest.mark.parametrize("kwargs, field", [
-    ({"r_min": 0.0}, "r_min"), ({"length_max": 500.0}, "length_max"), ({"bend_max": 7.0}, "bend_max"),
-    ({"bend_max": float("nan")}, "bend_max"), ({"reach": -1.0}, "reach"), ({"joint_offset": -1.0}, "joint_offset"),
-])
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        ({"r_min": 0.0}, "r_min"),
+        ({"length_max": 500.0}, "length_max"),
+        ({"bend_max": 7.0}, "bend_max"),
+        ({"bend_max": float("nan")}, "bend_max"),
+        ({"reach": -1.0}, "reach"),
+        ({"joint_offset": -1.0}, "joint_offset"),
+    ],
+)
 def test_bad_limits_name_the_field(kwargs, field):
     args = {"r_min": R, "length_min": LMIN, "length_max": LMAX, "bend_max": A}
     extra = {k: kwargs.pop(k) for k in list(kwargs) if k in ("reach", "joint_offset")}

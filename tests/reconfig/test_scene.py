@@ -1,0 +1,162 @@
+"""Scenes: the Khronos glTF validator's report (where it can be installed), a strict read back with
+pygltflib and trimesh (node names, transforms, material alpha), and the JSON index."""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pygltflib
+import pytest
+import trimesh
+
+from fabkit.params.robot import robot_from_file
+from fabkit.reconfig.scene import COLOURS, Z_UP_TO_Y_UP, scene_glb, scene_index, synthesis_scene
+from fabkit.reconfig.synthesis import synthesize_topologies
+
+VALIDATOR_DIRS = [os.environ.get("FABKIT_GLTF_VALIDATOR_DIR", ""), "/opt/gltf-validator/node_modules"]
+VALIDATE_JS = """
+const fs = require('fs');
+const validator = require('gltf-validator');
+validator.validateBytes(new Uint8Array(fs.readFileSync(process.argv[1])))
+  .then((r) => console.log(JSON.stringify(r)))
+  .catch((e) => { console.error(String(e)); process.exit(2); });
+"""
+
+
+@pytest.fixture(scope="module")
+def synthesis(robot_ws):
+    robot = robot_from_file(None)[0]
+    pts = robot.fk_points(0.3, 0.8)
+    p5, p6 = pts[5], 0.5 * (pts[3] + pts[4])
+    cands = synthesize_topologies(robot, p5, p6, workspace=robot_ws, n_dihedral=8, grid=16)
+    scene = synthesis_scene(robot_ws, robot, cands, p5, p6, segments=24)
+    return robot, cands, p5, p6, scene_glb(scene)
+
+
+def _validator() -> str | None:
+    if shutil.which("node") is None:
+        return None
+    for d in VALIDATOR_DIRS:
+        if d and (Path(d) / "gltf-validator").is_dir():
+            return d
+    return None
+
+
+def test_khronos_validator_reports_no_error(synthesis, tmp_path):
+    where = _validator()
+    if where is None:
+        pytest.skip(
+            "the Khronos glTF validator (npm gltf-validator) is not installed; "
+            "test_strict_read_back checks the file instead"
+        )
+    path = tmp_path / "scene.glb"
+    path.write_bytes(synthesis[4])
+    run = subprocess.run(
+        ["node", "-e", VALIDATE_JS, str(path)],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "NODE_PATH": where},
+        timeout=120,
+        check=False,
+    )
+    assert run.returncode == 0, run.stderr
+    report = json.loads(run.stdout)
+    issues = report["issues"]
+    print(
+        "gltf-validator",
+        report["validatorVersion"],
+        {k: issues[k] for k in ("numErrors", "numWarnings", "numInfos", "numHints")},
+    )
+    assert issues["numErrors"] == 0, [m for m in issues["messages"] if m["severity"] == 0][:5]
+    assert issues["numWarnings"] == 0, [m for m in issues["messages"] if m["severity"] == 1][:5]
+
+
+def _world(gltf: pygltflib.GLTF2) -> dict[str, np.ndarray]:
+    """Every node's world matrix, from the glTF's own node tree."""
+    parent = {c: i for i, n in enumerate(gltf.nodes) for c in (n.children or [])}
+
+    def local(n: pygltflib.Node) -> np.ndarray:
+        if n.matrix is not None:
+            return np.array(n.matrix, dtype=float).reshape(4, 4).T  # column-major
+        m = np.eye(4)
+        if n.rotation is not None:
+            m[:3, :3] = trimesh.transformations.quaternion_matrix(
+                [n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]]
+            )[:3, :3]
+        if n.scale is not None:
+            m[:3, :3] = m[:3, :3] * np.array(n.scale)
+        if n.translation is not None:
+            m[:3, 3] = n.translation
+        return m
+
+    out = {}
+    for i, n in enumerate(gltf.nodes):
+        m, j = local(n), i
+        while j in parent:
+            j = parent[j]
+            m = local(gltf.nodes[j]) @ m
+        out[n.name] = m
+    return out
+
+
+def test_strict_read_back(synthesis):
+    robot, cands, p5, p6, data = synthesis
+    gltf = pygltflib.GLTF2.load_from_bytes(data)
+    names = [n.name for n in gltf.nodes]
+    assert len(names) == len(set(names))
+    for fixed in (
+        "fabkit_reconfig",
+        "table_frame",
+        "table",
+        "robot_base",
+        "reachable_joint",
+        "reachable_p5",
+        "target_p5",
+        "target_p6",
+    ):
+        assert fixed in names
+    world = _world(gltf)
+    for c in cands:
+        group = f"candidate_{c.index:02d}"
+        children = {gltf.nodes[k].name for k in gltf.nodes[names.index(group)].children}
+        assert children == {f"{group}_distal_link", f"{group}_workspace", f"{group}_link"}
+        pose = c.distal_pose()
+        pose[:3, 3] *= 1e-3
+        assert np.allclose(world[f"{group}_distal_link"], Z_UP_TO_Y_UP @ pose, atol=1e-9)
+    # materials: alpha and blending kept
+    by_name = {m.name: m for m in gltf.materials}
+    for kind in ("reachable_joint", "reachable_p5", "workspace"):
+        m = by_name[kind]
+        assert m.alphaMode == "BLEND"
+        assert abs(m.pbrMetallicRoughness.baseColorFactor[3] - COLOURS[kind][3]) <= 1 / 255
+    assert by_name["table"].alphaMode in (None, "OPAQUE")
+    # trimesh's reader: same names and transforms; P5's ball where the target is (metres, +Y up)
+    scene = trimesh.load(io.BytesIO(data), file_type="glb")
+    assert set(names) <= set(scene.graph.nodes)
+    for c in cands:
+        node = f"candidate_{c.index:02d}_distal_link"
+        matrix, _ = scene.graph.get(node)
+        assert np.allclose(matrix, world[node], atol=1e-9)
+    ball_m, geom = scene.graph.get("target_p5")
+    centre = trimesh.transform_points(scene.geometry[geom].vertices, ball_m).mean(axis=0)
+    assert np.allclose(centre, (Z_UP_TO_Y_UP[:3, :3] @ p5) * 1e-3, atol=1e-4)
+
+
+def test_index_matches_scene_and_candidates(synthesis, robot_ws):
+    robot, cands, p5, p6, data = synthesis
+    index = scene_index(robot_ws, cands, p5, p6)
+    text = json.dumps(index)
+    again = json.loads(text)
+    gltf_names = {n.name for n in pygltflib.GLTF2.load_from_bytes(data).nodes}
+    assert len(again["candidates"]) == len(cands)
+    for entry, c in zip(again["candidates"], cands, strict=True):
+        assert entry["candidate"] == c.index and entry["chirality"] in (-1, 1)
+        assert set(entry["nodes"].values()) <= gltf_names
+        assert np.isclose(entry["distances_mm"]["d13"], np.linalg.norm(c.points[3] - c.points[1]))
+        assert np.isclose(entry["phi1_deg"], np.degrees(c.phi1)) and entry["score"] == c.score
