@@ -284,7 +284,7 @@ def scene_index(
         },
         "ranking": "score = sigma_min / sigma_max of dP5/d(phi1, phi2) at the target (1: both joints move "
         "the end effector equally and at right angles); valid candidates first",
-        "dihedral_convention": "a2 = cos(psi) e1 + sin(psi) e2, u = P5->P6, e1 = unit part of +z normal to u, "
+        "dihedral_convention": "a2 = cos(psi) e1 + sin(psi) e2; u = P5->P6, e1 = +z made normal to u, "
         "e2 = u x e1",
         "candidates": [],
     }
