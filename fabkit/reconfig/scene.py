@@ -133,6 +133,16 @@ def _tube(points: FloatArray, radius: float, sections: int = 12) -> trimesh.Trim
     return trimesh.Trimesh(verts, np.concatenate(faces), process=False)
 
 
+def _merged(parts: Sequence[trimesh.Trimesh]) -> tuple[FloatArray, NDArray[np.int64]]:
+    """Vertices and faces of several meshes as one."""
+    verts, faces, count = [], [], 0
+    for part in parts:
+        verts.append(np.asarray(part.vertices, dtype=float))
+        faces.append(np.asarray(part.faces, dtype=np.int64) + count)
+        count += len(part.vertices)
+    return np.concatenate(verts), np.concatenate(faces)
+
+
 def distal_link_mesh(robot: MalleableRobot, tube_diameter: float = 42.0) -> trimesh.Trimesh:
     """The distal link in its own frame (:func:`distal_link_pose`, mm): a short cylinder on the
     joint axis P3 P4 and a tube (the chapter's 42 mm) from the axis to the end effector, capped by
@@ -152,7 +162,7 @@ def distal_link_mesh(robot: MalleableRobot, tube_diameter: float = 42.0) -> trim
         trimesh.creation.cylinder(radius=r, segment=np.array([foot, p5]), sections=24),
         trimesh.creation.icosphere(subdivisions=2, radius=r * 1.1).apply_translation(p5),
     ]
-    mesh: trimesh.Trimesh = trimesh.util.concatenate(parts)
+    mesh = trimesh.Trimesh(*_merged(parts), process=False)
     return mesh
 
 
