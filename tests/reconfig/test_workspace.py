@@ -260,3 +260,17 @@ def test_bad_limits_name_the_field(kwargs, field):
     args.update(kwargs)
     with pytest.raises(WorkspaceError, match=field):
         ReconfigurableWorkspace(**args, **extra)
+
+
+def test_reconfig_imports_no_output_side_module():
+    """Layering: fabkit.reconfig needs numpy, scipy, trimesh and fabkit.kinematics only."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, fabkit.reconfig, fabkit.reconfig.scene; "
+        "bad = [m for m in sys.modules if m.startswith(('fabkit.bundle', 'fabkit.cli', 'fabkit.generators', "
+        "'fabkit.exporters', 'cadquery', 'reportlab', 'matplotlib'))]; print(bad); sys.exit(bool(bad))"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    assert run.returncode == 0, run.stdout + run.stderr
