@@ -7,11 +7,11 @@ import io
 import json
 import os
 import shutil
+import struct
 import subprocess
 from pathlib import Path
 
 import numpy as np
-import pygltflib
 import pytest
 import trimesh
 
@@ -77,38 +77,61 @@ def test_khronos_validator_reports_no_error(synthesis, tmp_path):
     assert issues["numWarnings"] == 0, [m for m in issues["messages"] if m["severity"] == 1][:5]
 
 
-def _world(gltf: pygltflib.GLTF2) -> dict[str, np.ndarray]:
-    """Every node's world matrix, from the glTF's own node tree."""
-    parent = {c: i for i, n in enumerate(gltf.nodes) for c in (n.children or [])}
+def read_glb(data: bytes) -> dict:
+    """A strict GLB reader (glTF 2.0, section 4.4): header, chunk lengths and types, 4-byte
+    alignment, every accessor inside its buffer view and every buffer view inside the BIN chunk."""
+    magic, version, length = struct.unpack_from("<4sII", data, 0)
+    assert magic == b"glTF" and version == 2 and length == len(data)
+    json_len, json_type = struct.unpack_from("<II", data, 12)
+    assert json_type == 0x4E4F534A and json_len % 4 == 0
+    doc = json.loads(data[20 : 20 + json_len].decode("utf-8"))
+    bin_at = 20 + json_len
+    bin_len, bin_type = struct.unpack_from("<II", data, bin_at)
+    assert bin_type == 0x004E4942 and bin_at + 8 + bin_len == len(data)
+    assert doc["asset"]["version"] == "2.0" and doc["buffers"][0]["byteLength"] <= bin_len
+    sizes = {5126: 4, 5125: 4, 5123: 2, 5121: 1}
+    comps = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT4": 16}
+    for view in doc["bufferViews"]:
+        assert view.get("byteOffset", 0) + view["byteLength"] <= doc["buffers"][0]["byteLength"]
+    for acc in doc["accessors"]:
+        view = doc["bufferViews"][acc["bufferView"]]
+        need = acc.get("byteOffset", 0) + acc["count"] * sizes[acc["componentType"]] * comps[acc["type"]]
+        assert need <= view["byteLength"]
+    return doc
 
-    def local(n: pygltflib.Node) -> np.ndarray:
-        if n.matrix is not None:
-            return np.array(n.matrix, dtype=float).reshape(4, 4).T  # column-major
+
+def _world(doc: dict) -> dict[str, np.ndarray]:
+    """Every node's world matrix, from the glTF's own node tree."""
+    nodes = doc["nodes"]
+    parent = {c: i for i, n in enumerate(nodes) for c in n.get("children", [])}
+
+    def local(n: dict) -> np.ndarray:
+        if "matrix" in n:
+            return np.array(n["matrix"], dtype=float).reshape(4, 4).T  # column-major
         m = np.eye(4)
-        if n.rotation is not None:
-            m[:3, :3] = trimesh.transformations.quaternion_matrix(
-                [n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]]
-            )[:3, :3]
-        if n.scale is not None:
-            m[:3, :3] = m[:3, :3] * np.array(n.scale)
-        if n.translation is not None:
-            m[:3, 3] = n.translation
+        if "rotation" in n:
+            x, y, z, w = n["rotation"]
+            m[:3, :3] = trimesh.transformations.quaternion_matrix([w, x, y, z])[:3, :3]
+        if "scale" in n:
+            m[:3, :3] = m[:3, :3] * np.array(n["scale"])
+        if "translation" in n:
+            m[:3, 3] = n["translation"]
         return m
 
     out = {}
-    for i, n in enumerate(gltf.nodes):
+    for i, n in enumerate(nodes):
         m, j = local(n), i
         while j in parent:
             j = parent[j]
-            m = local(gltf.nodes[j]) @ m
-        out[n.name] = m
+            m = local(nodes[j]) @ m
+        out[n["name"]] = m
     return out
 
 
 def test_strict_read_back(synthesis):
     robot, cands, p5, p6, data = synthesis
-    gltf = pygltflib.GLTF2.load_from_bytes(data)
-    names = [n.name for n in gltf.nodes]
+    doc = read_glb(data)
+    names = [n["name"] for n in doc["nodes"]]
     assert len(names) == len(set(names))
     for fixed in (
         "fabkit_reconfig",
@@ -121,21 +144,26 @@ def test_strict_read_back(synthesis):
         "target_p6",
     ):
         assert fixed in names
-    world = _world(gltf)
+    world = _world(doc)
     for c in cands:
         group = f"candidate_{c.index:02d}"
-        children = {gltf.nodes[k].name for k in gltf.nodes[names.index(group)].children}
+        children = {doc["nodes"][k]["name"] for k in doc["nodes"][names.index(group)]["children"]}
         assert children == {f"{group}_distal_link", f"{group}_workspace", f"{group}_link"}
         pose = c.distal_pose()
         pose[:3, 3] *= 1e-3
         assert np.allclose(world[f"{group}_distal_link"], Z_UP_TO_Y_UP @ pose, atol=1e-9)
     # materials: alpha and blending kept
-    by_name = {m.name: m for m in gltf.materials}
+    by_name = {m["name"]: m for m in doc["materials"]}
     for kind in ("reachable_joint", "reachable_p5", "workspace"):
         m = by_name[kind]
-        assert m.alphaMode == "BLEND"
-        assert abs(m.pbrMetallicRoughness.baseColorFactor[3] - COLOURS[kind][3]) <= 1 / 255
-    assert by_name["table"].alphaMode in (None, "OPAQUE")
+        assert m["alphaMode"] == "BLEND"
+        assert abs(m["pbrMetallicRoughness"]["baseColorFactor"][3] - COLOURS[kind][3]) <= 1 / 255
+    assert by_name["table"].get("alphaMode", "OPAQUE") == "OPAQUE"
+    # pygltflib (the reconfig extra) reads the same names and materials
+    pygltflib = pytest.importorskip("pygltflib")
+    gltf = pygltflib.GLTF2.load_from_bytes(data)
+    assert [n.name for n in gltf.nodes] == names
+    assert [m.alphaMode for m in gltf.materials] == [m.get("alphaMode", "OPAQUE") for m in doc["materials"]]
     # trimesh's reader: same names and transforms; P5's ball where the target is (metres, +Y up)
     scene = trimesh.load(io.BytesIO(data), file_type="glb")
     assert set(names) <= set(scene.graph.nodes)
@@ -153,7 +181,7 @@ def test_index_matches_scene_and_candidates(synthesis, robot_ws):
     index = scene_index(robot_ws, cands, p5, p6)
     text = json.dumps(index)
     again = json.loads(text)
-    gltf_names = {n.name for n in pygltflib.GLTF2.load_from_bytes(data).nodes}
+    gltf_names = {n["name"] for n in read_glb(data)["nodes"]}
     assert len(again["candidates"]) == len(cands)
     for entry, c in zip(again["candidates"], cands, strict=True):
         assert entry["candidate"] == c.index and entry["chirality"] in (-1, 1)
