@@ -279,9 +279,12 @@ class MalleableRobot:
                 phi1, phi2 = (float(x) for x in self._polish(np.array([[phi1, phi2]]), t[None])[0])
                 error = math.dist(self._fk_scalar(phi1, phi2), t)
             if error <= tolerance:
-                if branch == 1 and np.isfinite(sol[0, 0]) and abs(
-                        math.remainder(sol[0, 1] - phi2, TAU)) < 1e-9 and abs(
-                        math.remainder(sol[0, 0] - phi1, TAU)) < 1e-9:
+                if (
+                    branch == 1
+                    and np.isfinite(sol[0, 0])
+                    and abs(math.remainder(sol[0, 1] - phi2, TAU)) < 1e-9
+                    and abs(math.remainder(sol[0, 0] - phi1, TAU)) < 1e-9
+                ):
                     break  # both candidates refined onto the same solution
                 sol[branch] = (phi1, phi2)
         return sol

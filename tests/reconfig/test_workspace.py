@@ -274,3 +274,22 @@ def test_reconfig_imports_no_output_side_module():
     )
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
     assert run.returncode == 0, run.stdout + run.stderr
+
+
+def test_other_limits_stay_sound_watertight_and_complete():
+    """A short, tightly bending link that can curl past a full half-turn (a = 6 rad > pi)."""
+    ws = ReconfigurableWorkspace(50.0, 300.0, 400.0, 6.0, reach=200.0)
+    rng = np.random.default_rng(19)
+    lengths, kappa = random_shapes(rng, 20_000, 50.0, 300.0, 400.0, 6.0)
+    u, v, theta = integrate(lengths, kappa)
+    c = ws.reach
+    pts = to_3d(u + c * np.sin(theta), v + c * np.cos(theta), rng.uniform(0, 2 * np.pi, len(u)), 0.0)
+    assert ws.contains(pts, "p5").all()
+    mesh = ws.mesh("p5")
+    assert mesh.is_watertight and abs(mesh.volume * 1e-9 / ws.volume_m3("p5") - 1) < 0.005
+    q = rng.uniform(-600, 600, (600, 3))
+    for p in q[ws.contains(q, "p5")][:40]:
+        shape = ws.link_shape(p, None, "p5")
+        assert shape is not None
+        reached = shape.end_point + (shape.joint_offset + ws.reach) * shape.end_tangent
+        assert np.linalg.norm(reached - p) < 1e-6
