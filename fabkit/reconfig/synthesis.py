@@ -237,7 +237,9 @@ def synthesize_topologies(
     u, e1, e2 = dihedral_frame(p5, p6)
     p6n = p5 + d56 * u
     foot = p5 + distal.reach * u
-    ref = p5 - (np.array([0.0, 0.0, 1.0]) if abs(u[2]) < 1 - 1e-12 else np.array([1.0, 0.0, 0.0]))
+    # the reference half-plane of psi = 0 lies opposite e1 (the same as P5 - e_z's when the distal
+    # link is not vertical, and never on the line P5 P6)
+    ref = p5 - e1
     psi = 2 * np.pi * np.arange(int(n_dihedral)) / int(n_dihedral)
     placed = []
     for f in (distal.f3, distal.f4):
@@ -251,7 +253,6 @@ def synthesize_topologies(
         placed.append(place_by_dihedral(p5, ref, p6n, s_5, s_6, angle))
     p3s, p4s = placed
     base = robot.points[:3]
-    sq = robot.sq
     out: list[Candidate] = []
     for k in range(len(psi)):
         pts = np.vstack([base, p3s[k], p4s[k], p5])
@@ -288,7 +289,6 @@ def synthesize_topologies(
                 workspace_volume_m3=volume,
             )
         )
-    del sq
     out.sort(key=lambda c: (not c.valid, -c.score))
     return out
 

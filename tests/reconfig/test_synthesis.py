@@ -181,3 +181,13 @@ def test_unreachable_target_has_no_valid_candidate(robot, robot_ws):
 def test_bad_synthesis_input_names_the_field(robot, p6, n, field):
     with pytest.raises(SynthesisError, match=field):
         synthesize_topologies(robot, np.zeros(3), np.array(p6, dtype=float), n_dihedral=n)
+
+
+def test_vertical_distal_link_uses_x_as_the_reference(robot):
+    """Distal link along the base axis: psi = 0 is the axis direction along +x."""
+    p5 = np.array([200.0, 100.0, 1000.0])
+    cands = {c.index: c for c in synthesize_topologies(robot, p5, p5 - [0, 0, 100.0], n_dihedral=4, grid=8)}
+    a0 = cands[0].points[4] - cands[0].points[3]
+    assert np.allclose(a0 / np.linalg.norm(a0), [1.0, 0.0, 0.0], atol=1e-12)
+    for c in cands.values():
+        assert np.linalg.norm(rebuild(c, robot).points[5] - p5) < 1e-6
