@@ -170,6 +170,9 @@ def make_parser() -> argparse.ArgumentParser:
     from fabkit.robot_cli import add_robot_commands
 
     add_robot_commands(sub)
+    from fabkit.control_cli import add_control_commands
+
+    add_control_commands(sub)
     return parser
 
 
