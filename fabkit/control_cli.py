@@ -82,8 +82,9 @@ def cmd_solve(args: argparse.Namespace) -> int:
         tau = _values(args.tensions, "--tensions", robot.tendons)
         for v in tau:
             if v < 0 or v > limit:
-                raise ControlInputError(f"--tensions: {v:g} N must be within 0 and tendons.max_tension "
-                                        f"({limit:g} N)")
+                raise ControlInputError(
+                    f"--tensions: {v:g} N must be within 0 and tendons.max_tension ({limit:g} N)"
+                )
         res = robot.solve_tensions(tau)
         mode = "tension"
     else:
@@ -97,21 +98,39 @@ def cmd_solve(args: argparse.Namespace) -> int:
         rest = robot.rest_lengths_mm
         low = rest - robot.model.length_mm * 0.5
         if np.any(np.asarray(lengths) < low) or np.any(np.asarray(lengths) > rest + robot.model.length_mm):
-            raise ControlInputError(f"--lengths: {np.round(lengths, 3).tolist()} mm outside "
-                                    f"{low[0]:g}..{rest[0] + robot.model.length_mm:g} mm (rest lengths "
-                                    f"{rest[0]:.3f} mm)")
+            raise ControlInputError(
+                f"--lengths: {np.round(lengths, 3).tolist()} mm outside "
+                f"{low[0]:g}..{rest[0] + robot.model.length_mm:g} mm (rest lengths "
+                f"{rest[0]:.3f} mm)"
+            )
         res = robot.solve_lengths(lengths)
         mode = "length"
-    data = {"robot": robot.source, "mode": mode, "converged": res.converged, "tip_mm": _round(res.tip_mm),
-            "tensions_n": _round(res.tensions_n), "lengths_mm": _round(res.lengths_mm),
-            "slack_mm": _round(res.slack_mm), "rest_lengths_mm": _round(robot.rest_lengths_mm),
-            "iterations": res.iterations, "residual": res.residual, "reason": res.reason,
-            "shape_mm": _round(res.shape_mm, 4)}
+    data = {
+        "robot": robot.source,
+        "mode": mode,
+        "converged": res.converged,
+        "tip_mm": _round(res.tip_mm),
+        "tensions_n": _round(res.tensions_n),
+        "lengths_mm": _round(res.lengths_mm),
+        "slack_mm": _round(res.slack_mm),
+        "rest_lengths_mm": _round(robot.rest_lengths_mm),
+        "iterations": res.iterations,
+        "residual": res.residual,
+        "reason": res.reason,
+        "shape_mm": _round(res.shape_mm, 4),
+    }
     if out is not None:
         from fabkit.control.plots import shape_png
 
-        _atomic_bytes(out, shape_png([res.shape_mm], [f"tip {_round(res.tip_mm, 1)} mm"],
-                                     robot.design.tendons.radius, title=robot.design.meta.name))
+        _atomic_bytes(
+            out,
+            shape_png(
+                [res.shape_mm],
+                [f"tip {_round(res.tip_mm, 1)} mm"],
+                robot.design.tendons.radius,
+                title=robot.design.meta.name,
+            ),
+        )
         data["picture"] = str(out)
     _emit(data)
     if not res.converged:
@@ -145,8 +164,14 @@ def cmd_babble(args: argparse.Namespace) -> int:
             if not args.scheduler:
                 cl.cluster.close()  # type: ignore[union-attr]
     write_table(frame, out)
-    _emit({"output": str(out), "samples": int(len(frame)), "converged": int(frame["converged"].sum()),
-           "columns": list(frame.columns)})
+    _emit(
+        {
+            "output": str(out),
+            "samples": int(len(frame)),
+            "converged": int(frame["converged"].sum()),
+            "columns": list(frame.columns),
+        }
+    )
     return EXIT_OK
 
 
@@ -163,8 +188,11 @@ def cmd_train(args: argparse.Namespace) -> int:
     factor = 1.0
     if args.calibrate > 0:
         factor, rms = calibrate_modulus(robot, lengths[: args.calibrate], tips[: args.calibrate])
-        print(f"fabkit: calibrated E x {factor:.4f} (rms {rms:.2f} mm); the babbling table should come "
-              "from the calibrated model", file=sys.stderr)
+        print(
+            f"fabkit: calibrated E x {factor:.4f} (rms {rms:.2f} mm); the babbling table should come "
+            "from the calibrated model",
+            file=sys.stderr,
+        )
     sim = with_modulus_factor(robot, factor)
     model = train(sim, table, lengths, tips, modulus_factor=factor, seed=args.seed, max_iter=args.max_iter)
     out = Path(args.output)
@@ -199,23 +227,30 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     if args.stand_in:
         from fabkit.control.benchmark import STAND_IN, TrackedRobot, stand_in_robot
 
-        plant = TrackedRobot(stand_in_robot(_robot(args.robot), STAND_IN), STAND_IN.noise_mm,
-                             np.random.default_rng(args.seed))
+        plant = TrackedRobot(
+            stand_in_robot(_robot(args.robot), STAND_IN), STAND_IN.noise_mm, np.random.default_rng(args.seed)
+        )
         current = np.repeat(plant(plant.robot.rest_lengths_mm[None]), len(targets), 0)
-    commands = {"inverse": model.policy_inverse(targets, current),
-                "A_open": model.policy_a(targets, current)[0], "B": model.policy_b(targets, current)}
+    commands = {
+        "inverse": model.policy_inverse(targets, current),
+        "A_open": model.policy_a(targets, current)[0],
+        "B": model.policy_b(targets, current),
+    }
     if plant is not None:
         commands["A"] = model.policy_a(targets, current, plant)[0]
         commands["C"] = model.policy_c(targets, current, plant)[0]
     for name, cmd in commands.items():
         sol = sim.solve_batch(cmd, mode="length")
         predicted = sol.tip_mm - model.gp_error(cmd, sol.tip_mm)  # the model's idea of the real tip
-        entry: dict[str, Any] = {"lengths_mm": _round(cmd, 4),
-                                 "predicted_error_mm": _round(np.linalg.norm(predicted - targets, axis=1), 4)}
+        entry: dict[str, Any] = {
+            "lengths_mm": _round(cmd, 4),
+            "predicted_error_mm": _round(np.linalg.norm(predicted - targets, axis=1), 4),
+        }
         if plant is not None:
             err = np.linalg.norm(plant.true_tips(cmd) - targets, axis=1)
-            entry.update(error_mm=_round(err, 4), mean_mm=float(err.mean()),
-                         p90_mm=float(np.percentile(err, 90)))
+            entry.update(
+                error_mm=_round(err, 4), mean_mm=float(err.mean()), p90_mm=float(np.percentile(err, 90))
+            )
         out["policies"][name] = entry
     _emit(out)
     return EXIT_OK
@@ -231,9 +266,17 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
     _check_output_dir(folder)
     cl = _client(args)
     try:
-        report = run_benchmark(robot, n_sim=args.n, n_real=args.real, n_targets=args.targets, seed=args.seed,
-                               dask_client=cl, progress=not args.quiet, max_iter=args.max_iter,
-                               log=None if args.quiet else (lambda m: print(f"fabkit: {m}", file=sys.stderr)))
+        report = run_benchmark(
+            robot,
+            n_sim=args.n,
+            n_real=args.real,
+            n_targets=args.targets,
+            seed=args.seed,
+            dask_client=cl,
+            progress=not args.quiet,
+            max_iter=args.max_iter,
+            log=None if args.quiet else (lambda m: print(f"fabkit: {m}", file=sys.stderr)),
+        )
     finally:
         if cl is not None:
             cl.close()
@@ -246,8 +289,12 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
         from fabkit.control.plots import errors_png
 
         _atomic_bytes(folder / "errors.png", errors_png(report["_objects"]["errors"]))
-    _emit({"output": str(folder / "benchmark.json"),
-           **{k: data[k] for k in ("inverse", "A_open", "A", "B", "C")}})
+    _emit(
+        {
+            "output": str(folder / "benchmark.json"),
+            **{k: data[k] for k in ("inverse", "A_open", "A", "B", "C")},
+        }
+    )
     return EXIT_OK
 
 
@@ -256,10 +303,28 @@ def cmd_check(args: argparse.Namespace) -> int:
 
     robot = _robot(args.robot)
     report = check_continuum(robot.design)
-    _emit({"robot": robot.source, "ok": report.ok,
-           "findings": [{"code": f.code, "name": f.name, "severity": f.severity, "passed": f.passed,
-                         "where": f.where, "value": f.value, "relation": f.relation, "limit": f.limit,
-                         "unit": f.unit, "message": f.message, "hint": f.hint} for f in report.findings]})
+    _emit(
+        {
+            "robot": robot.source,
+            "ok": report.ok,
+            "findings": [
+                {
+                    "code": f.code,
+                    "name": f.name,
+                    "severity": f.severity,
+                    "passed": f.passed,
+                    "where": f.where,
+                    "value": f.value,
+                    "relation": f.relation,
+                    "limit": f.limit,
+                    "unit": f.unit,
+                    "message": f.message,
+                    "hint": f.hint,
+                }
+                for f in report.findings
+            ],
+        }
+    )
     return EXIT_OK if report.ok else EXIT_FAILED
 
 
@@ -279,14 +344,21 @@ def add_control_commands(sub) -> None:
     csub = control.add_subparsers(dest="control_command", required=True, parser_class=type(control))
 
     def with_robot(p):
-        p.add_argument("robot", nargs="?", help="design file (TOML) or preset name "
-                                                "(default: chapter-continuum)")
+        p.add_argument(
+            "robot", nargs="?", help="design file (TOML) or preset name (default: chapter-continuum)"
+        )
         return p
 
     def with_engine(p):
         p.add_argument("--scheduler", help="address of a Dask scheduler (default: a local cluster)")
-        p.add_argument("--workers", type=int, default=2, choices=range(0, 65), metavar="N",
-                       help="local cluster workers (0: no cluster, this process)")
+        p.add_argument(
+            "--workers",
+            type=int,
+            default=2,
+            choices=range(0, 65),
+            metavar="N",
+            help="local cluster workers (0: no cluster, this process)",
+        )
         p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
         return p
 
@@ -308,8 +380,13 @@ def add_control_commands(sub) -> None:
     p.add_argument("data", help="babbling table (.parquet or .csv)")
     p.add_argument("--real", required=True, help="real samples, CSV (L1_mm.., x_mm, y_mm, z_mm)")
     p.add_argument("--robot", help="design file or preset (default: chapter-continuum)")
-    p.add_argument("--calibrate", type=int, default=0, metavar="N",
-                   help="calibrate E on the first N real samples first (0: no)")
+    p.add_argument(
+        "--calibrate",
+        type=int,
+        default=0,
+        metavar="N",
+        help="calibrate E on the first N real samples first (0: no)",
+    )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--max-iter", type=_positive, default=400, help="training epochs at most")
     p.add_argument("-o", "--output", required=True, help="model folder")
@@ -318,8 +395,11 @@ def add_control_commands(sub) -> None:
     p = csub.add_parser("evaluate", help="run the policies on targets")
     p.add_argument("model", help="model folder written by `fabkit control train`")
     p.add_argument("--targets", required=True, help="targets, CSV (x_mm, y_mm, z_mm)")
-    p.add_argument("--stand-in", action="store_true",
-                   help="drive the benchmark's stand-in robot (closed loop, true errors)")
+    p.add_argument(
+        "--stand-in",
+        action="store_true",
+        help="drive the benchmark's stand-in robot (closed loop, true errors)",
+    )
     p.add_argument("--robot", help="design file or preset for --stand-in")
     p.add_argument("--seed", type=int, default=0)
     p.set_defaults(func=cmd_evaluate)

@@ -61,13 +61,20 @@ def walk_pulls(spec: BabbleSpec, tendons: int, steps: int, rng: np.random.Genera
 
 def columns(tendons: int) -> list[str]:
     t = range(1, tendons + 1)
-    return (["walk", "step"] + [f"L{i}_mm" for i in t] + [f"d{i}_mm" for i in t]
-            + ["x0_mm", "y0_mm", "z0_mm", "x_mm", "y_mm", "z_mm"] + [f"tau{i}_n" for i in t]
-            + [f"C{i}_mm" for i in t] + ["converged"])
+    return (
+        ["walk", "step"]
+        + [f"L{i}_mm" for i in t]
+        + [f"d{i}_mm" for i in t]
+        + ["x0_mm", "y0_mm", "z0_mm", "x_mm", "y_mm", "z_mm"]
+        + [f"tau{i}_n" for i in t]
+        + [f"C{i}_mm" for i in t]
+        + ["converged"]
+    )
 
 
-def babble_walk(robot: TendonRobot, spec: BabbleSpec, walk: int, steps: int,
-                seed: np.random.SeedSequence) -> dict[str, np.ndarray]:
+def babble_walk(
+    robot: TendonRobot, spec: BabbleSpec, walk: int, steps: int, seed: np.random.SeedSequence
+) -> dict[str, np.ndarray]:
     """One walk as columns (see the module docstring)."""
     rng = np.random.default_rng(seed)
     nt = robot.tendons
@@ -97,13 +104,21 @@ def client(scheduler: str | None = None, workers: int = 2, processes: bool = Tru
 
     if scheduler:
         return Client(scheduler)
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=processes,
-                           dashboard_address=None, silence_logs=40)
+    cluster = LocalCluster(
+        n_workers=workers, threads_per_worker=1, processes=processes, dashboard_address=None, silence_logs=40
+    )
     return Client(cluster)
 
 
-def babble(robot: TendonRobot, n: int, *, seed: int = 0, spec: BabbleSpec | None = None,
-           dask_client: Any = None, progress: bool | Callable[[int, int], None] = False) -> Any:
+def babble(
+    robot: TendonRobot,
+    n: int,
+    *,
+    seed: int = 0,
+    spec: BabbleSpec | None = None,
+    dask_client: Any = None,
+    progress: bool | Callable[[int, int], None] = False,
+) -> Any:
     """``n`` babbling samples of ``robot`` as a pandas DataFrame (columns: :func:`columns`).
 
     ``dask_client``: run the walks as tasks on this client (None: in this process).
@@ -139,8 +154,10 @@ def babble(robot: TendonRobot, n: int, *, seed: int = 0, spec: BabbleSpec | None
             from dask.distributed import as_completed
 
             remote = dask_client.scatter(robot, broadcast=True)
-            futures = {dask_client.submit(babble_walk, remote, spec, k, sizes[k], seeds[k], pure=False): k
-                       for k in range(walks)}
+            futures = {
+                dask_client.submit(babble_walk, remote, spec, k, sizes[k], seeds[k], pure=False): k
+                for k in range(walks)
+            }
             for fut in as_completed(futures):
                 k = futures[fut]
                 parts[k] = fut.result()
@@ -148,8 +165,9 @@ def babble(robot: TendonRobot, n: int, *, seed: int = 0, spec: BabbleSpec | None
     finally:
         if bar is not None:
             bar.close()
-    frame = pd.DataFrame({c: np.concatenate([p[c] for p in parts if p is not None])
-                          for c in columns(robot.tendons)})
+    frame = pd.DataFrame(
+        {c: np.concatenate([p[c] for p in parts if p is not None]) for c in columns(robot.tendons)}
+    )
     return frame
 
 

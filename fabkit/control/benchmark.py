@@ -59,10 +59,17 @@ def stand_in_robot(robot: TendonRobot, spec: StandIn = STAND_IN) -> TendonRobot:
     g = robot.design.solver.gravity
     line = rot.T @ m.line_load  # gravity in the tilted base frame
     tip = rot.T @ (g_world * spec.tip_mass_g * 1e-3 * g) + m.tip_force
-    return TendonRobot(robot.design, m.replace(compressibility=spec.compressibility_mm_per_n,
-                                               line_load=line, tip_force=tip, base_rotation=rot,
-                                               base_offset=np.array(spec.mount_offset_mm)),
-                       robot.source)
+    return TendonRobot(
+        robot.design,
+        m.replace(
+            compressibility=spec.compressibility_mm_per_n,
+            line_load=line,
+            tip_force=tip,
+            base_rotation=rot,
+            base_offset=np.array(spec.mount_offset_mm),
+        ),
+        robot.source,
+    )
 
 
 class TrackedRobot:
@@ -82,8 +89,9 @@ class TrackedRobot:
         return tips + self.rng.normal(0.0, self.noise, tips.shape)
 
 
-def real_samples(real: TendonRobot, n: int, spec: BabbleSpec, rng: np.random.Generator,
-                 noise_mm: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def real_samples(
+    real: TendonRobot, n: int, spec: BabbleSpec, rng: np.random.Generator, noise_mm: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``n`` babbling samples of the stand-in as a lab would record them: (lengths, tracked tips,
     true tips)."""
     pulls = walk_pulls(spec, real.tendons, n - 1, rng)
@@ -95,14 +103,27 @@ def real_samples(real: TendonRobot, n: int, spec: BabbleSpec, rng: np.random.Gen
 
 
 def _stats(err: np.ndarray) -> dict[str, float]:
-    return {"mean_mm": float(np.mean(err)), "p90_mm": float(np.percentile(err, 90)),
-            "max_mm": float(np.max(err))}
+    return {
+        "mean_mm": float(np.mean(err)),
+        "p90_mm": float(np.percentile(err, 90)),
+        "max_mm": float(np.max(err)),
+    }
 
 
-def run_benchmark(robot: TendonRobot, *, n_sim: int = 10_000, n_real: int = 100, n_calibration: int = 20,
-                  n_targets: int = 50, seed: int = 0, stand_in: StandIn = STAND_IN, dask_client: Any = None,
-                  progress: bool | Callable[[int, int], None] = False, max_iter: int = 400,
-                  log: Callable[[str], None] | None = None) -> dict[str, Any]:
+def run_benchmark(
+    robot: TendonRobot,
+    *,
+    n_sim: int = 10_000,
+    n_real: int = 100,
+    n_calibration: int = 20,
+    n_targets: int = 50,
+    seed: int = 0,
+    stand_in: StandIn = STAND_IN,
+    dask_client: Any = None,
+    progress: bool | Callable[[int, int], None] = False,
+    max_iter: int = 400,
+    log: Callable[[str], None] | None = None,
+) -> dict[str, Any]:
     """Run item 4; returns the report (JSON-ready) plus, under ``"_objects"``, what the plots need."""
     say = log or (lambda _msg: None)
     rng = np.random.default_rng(seed)
@@ -136,28 +157,40 @@ def run_benchmark(robot: TendonRobot, *, n_sim: int = 10_000, n_real: int = 100,
     commands["C"], switched = model.policy_c(targets, current, plant, E_C_MM)
     for name, cmd in commands.items():
         results[name] = np.linalg.norm(plant.true_tips(cmd) - targets, axis=1)
-    forward_err = np.linalg.norm(model.predict_tip(table[[f"L{i}_mm" for i in range(1, robot.tendons + 1)]]
-                                                   .to_numpy(float)[:500],
-                                                   table[["x0_mm", "y0_mm", "z0_mm"]].to_numpy(float)[:500])
-                                 - table[["x_mm", "y_mm", "z_mm"]].to_numpy(float)[:500], axis=1)
+    forward_err = np.linalg.norm(
+        model.predict_tip(
+            table[[f"L{i}_mm" for i in range(1, robot.tendons + 1)]].to_numpy(float)[:500],
+            table[["x0_mm", "y0_mm", "z0_mm"]].to_numpy(float)[:500],
+        )
+        - table[["x_mm", "y_mm", "z_mm"]].to_numpy(float)[:500],
+        axis=1,
+    )
     sim_gap = np.linalg.norm(sim.solve_batch(lengths, mode="length").tip_mm - tracked, axis=1)
     report: dict[str, Any] = {name: _stats(err) for name, err in results.items()}
     report["chapter_policy_A_mean_mm"] = 15.0
     report["setup"] = {
-        "simulated_samples": int(len(table)), "real_samples": int(len(lengths)),
-        "calibration_samples": n_calibration, "targets": int(len(targets)), "seed": seed,
+        "simulated_samples": int(len(table)),
+        "real_samples": int(len(lengths)),
+        "calibration_samples": n_calibration,
+        "targets": int(len(targets)),
+        "seed": seed,
         "stand_in": {k: (list(v) if isinstance(v, tuple) else v) for k, v in vars(stand_in).items()},
-        "calibrated_modulus_factor": factor, "calibration_rms_mm": rms,
-        "policy_c_threshold_mm": E_C_MM, "policy_c_switched": int(switched.sum()),
+        "calibrated_modulus_factor": factor,
+        "calibration_rms_mm": rms,
+        "policy_c_threshold_mm": E_C_MM,
+        "policy_c_switched": int(switched.sum()),
         "policy_a_iterations_max": int(iters),
         "sim_to_real_gap_mean_mm": float(np.mean(sim_gap)),
         "forward_network_train_error_mean_mm": float(np.mean(forward_err)),
         "home_tip_mm": home[0].tolist(),
-        "timings_s": {"calibration": t1 - t0, "babbling": t2 - t1, "training": t3 - t2,
-                      "policies": time.perf_counter() - t3},
+        "timings_s": {
+            "calibration": t1 - t0,
+            "babbling": t2 - t1,
+            "training": t3 - t2,
+            "policies": time.perf_counter() - t3,
+        },
     }
-    report["_objects"] = {"model": model, "targets": targets, "errors": results, "real": real,
-                          "table": table}
+    report["_objects"] = {"model": model, "targets": targets, "errors": results, "real": real, "table": table}
     return report
 
 
@@ -166,5 +199,4 @@ def public(report: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in report.items() if not k.startswith("_")}
 
 
-__all__ = ["STAND_IN", "ControlModel", "StandIn", "TrackedRobot", "public", "run_benchmark",
-           "stand_in_robot"]
+__all__ = ["STAND_IN", "ControlModel", "StandIn", "TrackedRobot", "public", "run_benchmark", "stand_in_robot"]

@@ -62,8 +62,9 @@ def read_real_csv(path: str | Path, tendons: int) -> tuple[np.ndarray, np.ndarra
     need = [f"L{i}_mm" for i in range(1, tendons + 1)] + ["x_mm", "y_mm", "z_mm"]
     missing = [c for c in need if c not in frame.columns]
     if missing:
-        raise DataError(f"{path}: missing column(s) {', '.join(missing)} (have: "
-                        f"{', '.join(map(str, frame.columns))})")
+        raise DataError(
+            f"{path}: missing column(s) {', '.join(missing)} (have: {', '.join(map(str, frame.columns))})"
+        )
     if len(frame) < 3:
         raise DataError(f"{path}: {len(frame)} rows; at least 3 samples are needed")
     values = frame[need].to_numpy(float)
@@ -79,8 +80,9 @@ def read_real_csv(path: str | Path, tendons: int) -> tuple[np.ndarray, np.ndarra
     return lengths, tips, before
 
 
-def write_real_csv(path: str | Path, lengths: np.ndarray, tips: np.ndarray,
-                   before: np.ndarray | None = None) -> None:
+def write_real_csv(
+    path: str | Path, lengths: np.ndarray, tips: np.ndarray, before: np.ndarray | None = None
+) -> None:
     """Write real (or stand-in) samples in the documented CSV layout, atomically."""
     import pandas as pd
 
@@ -122,8 +124,12 @@ def calibrate_modulus(robot: TendonRobot, lengths: np.ndarray, tips: np.ndarray)
         err = np.sum((sol.tip_mm - tips) ** 2, axis=1)
         return float(np.mean(np.where(sol.converged, err, 1e6)))
 
-    res = minimize(cost, x0=np.zeros(1), method="Nelder-Mead",
-                   options={"xatol": 1e-3, "fatol": 1e-4, "initial_simplex": [[0.0], [0.2]]})
+    res = minimize(
+        cost,
+        x0=np.zeros(1),
+        method="Nelder-Mead",
+        options={"xatol": 1e-3, "fatol": 1e-4, "initial_simplex": [[0.0], [0.2]]},
+    )
     return math.exp(float(res.x[0])), math.sqrt(float(res.fun))
 
 
@@ -138,11 +144,22 @@ def mlp(seed: int = 0, hidden: tuple[int, ...] = (64, 64), max_iter: int = 400) 
     from sklearn.pipeline import make_pipeline
     from sklearn.preprocessing import StandardScaler
 
-    net = MLPRegressor(hidden_layer_sizes=hidden, activation="tanh", solver="adam",
-                       learning_rate_init=2e-3, batch_size=128, max_iter=max_iter, early_stopping=True,
-                       validation_fraction=0.1, n_iter_no_change=25, tol=1e-7, random_state=seed)
-    return TransformedTargetRegressor(regressor=make_pipeline(StandardScaler(), net),
-                                      transformer=StandardScaler())
+    net = MLPRegressor(
+        hidden_layer_sizes=hidden,
+        activation="tanh",
+        solver="adam",
+        learning_rate_init=2e-3,
+        batch_size=128,
+        max_iter=max_iter,
+        early_stopping=True,
+        validation_fraction=0.1,
+        n_iter_no_change=25,
+        tol=1e-7,
+        random_state=seed,
+    )
+    return TransformedTargetRegressor(
+        regressor=make_pipeline(StandardScaler(), net), transformer=StandardScaler()
+    )
 
 
 def gaussian_process(inputs: int, seed: int = 0) -> Any:
@@ -152,8 +169,9 @@ def gaussian_process(inputs: int, seed: int = 0) -> Any:
     from sklearn.pipeline import make_pipeline
     from sklearn.preprocessing import StandardScaler
 
-    kernel = (ConstantKernel(1.0, (1e-3, 1e3)) * RBF(np.ones(inputs), (1e-2, 1e3))
-              + WhiteKernel(0.1, (1e-5, 1e1)))
+    kernel = ConstantKernel(1.0, (1e-3, 1e3)) * RBF(np.ones(inputs), (1e-2, 1e3)) + WhiteKernel(
+        0.1, (1e-5, 1e1)
+    )
     gp = GaussianProcessRegressor(kernel, normalize_y=True, n_restarts_optimizer=2, random_state=seed)
     return make_pipeline(StandardScaler(), gp)
 
@@ -206,8 +224,14 @@ class ControlModel:
         """The simulation-trained inverse network alone."""
         return self.inverse_lengths(current, target)
 
-    def policy_a(self, target: np.ndarray, current: np.ndarray, plant: Plant | None = None,
-                 max_iterations: int = 10, tolerance_mm: float = A_TOLERANCE_MM) -> tuple[np.ndarray, int]:
+    def policy_a(
+        self,
+        target: np.ndarray,
+        current: np.ndarray,
+        plant: Plant | None = None,
+        max_iterations: int = 10,
+        tolerance_mm: float = A_TOLERANCE_MM,
+    ) -> tuple[np.ndarray, int]:
         """Algorithm 2: iterative target compensation. Open loop when ``plant`` is None (the current
         position stays as given), closed loop otherwise (the tracked tip, moved into the simulated
         workspace by the GP error, becomes the current position). Returns (lengths (B, T), iterations).
@@ -233,8 +257,9 @@ class ControlModel:
         """The inverse network retrained on GPR-corrected data, fed the real positions."""
         return self.inverse_lengths(current, target, which="b")
 
-    def policy_c(self, target: np.ndarray, current: np.ndarray, plant: Plant,
-                 e_c: float = E_C_MM) -> tuple[np.ndarray, np.ndarray]:
+    def policy_c(
+        self, target: np.ndarray, current: np.ndarray, plant: Plant, e_c: float = E_C_MM
+    ) -> tuple[np.ndarray, np.ndarray]:
         """A in closed loop; where the tracked error exceeds ``e_c`` mm, B's output instead, kept only
         if its tracked error is smaller (the check on L_A and L_B that prevents a cycle).
         Returns (lengths (B, T), switched (B,) bool)."""
@@ -263,11 +288,23 @@ class ControlModel:
             shutil.rmtree(tmp)
         tmp.mkdir(parents=True)
         try:
-            joblib.dump({"forward": self.forward, "inverse": self.inverse, "inverse_b": self.inverse_b,
-                         "error_models": self.error_models}, tmp / "model.joblib", compress=3)
-            meta = {"format": "fabkit-control-model/1", "modulus_factor": self.modulus_factor,
-                    "design": self.sim.design.model_dump(mode="json"), "source": self.sim.source,
-                    **self.info}
+            joblib.dump(
+                {
+                    "forward": self.forward,
+                    "inverse": self.inverse,
+                    "inverse_b": self.inverse_b,
+                    "error_models": self.error_models,
+                },
+                tmp / "model.joblib",
+                compress=3,
+            )
+            meta = {
+                "format": "fabkit-control-model/1",
+                "modulus_factor": self.modulus_factor,
+                "design": self.sim.design.model_dump(mode="json"),
+                "source": self.sim.source,
+                **self.info,
+            }
             (tmp / "model.json").write_text(json.dumps(meta, indent=2) + "\n", "utf-8")
             if folder.exists():
                 old = folder.with_name(f".{folder.name}.old-{os.getpid()}")
@@ -299,13 +336,51 @@ class ControlModel:
         factor = float(meta.pop("modulus_factor"))
         sim = with_modulus_factor(TendonRobot(design, source=str(meta.pop("source", ""))), factor)
         meta.pop("format")
-        return cls(sim=sim, forward=parts["forward"], inverse=parts["inverse"],
-                   error_models=parts["error_models"], inverse_b=parts["inverse_b"],
-                   modulus_factor=factor, info=meta)
+        return cls(
+            sim=sim,
+            forward=parts["forward"],
+            inverse=parts["inverse"],
+            error_models=parts["error_models"],
+            inverse_b=parts["inverse_b"],
+            modulus_factor=factor,
+            info=meta,
+        )
 
 
-def train(sim: TendonRobot, table: Any, real_lengths: np.ndarray, real_tips: np.ndarray, *,
-          modulus_factor: float = 1.0, seed: int = 0, max_iter: int = 400) -> ControlModel:
+def train(
+    sim: TendonRobot,
+    table: Any,
+    real_lengths: np.ndarray,
+    real_tips: np.ndarray,
+    *,
+    modulus_factor: float = 1.0,
+    seed: int = 0,
+    max_iter: int = 400,
+) -> ControlModel:
+    """See :func:`_train`. scikit-learn's ConvergenceWarnings are silenced: a GP length scale at its
+    upper bound means that input does not matter (the fitted kernels are kept in ``info``), and an
+    MLP stopped at ``max_iter`` is reported there by its epoch count."""
+    import warnings
+
+    from sklearn.exceptions import ConvergenceWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        return _train(
+            sim, table, real_lengths, real_tips, modulus_factor=modulus_factor, seed=seed, max_iter=max_iter
+        )
+
+
+def _train(
+    sim: TendonRobot,
+    table: Any,
+    real_lengths: np.ndarray,
+    real_tips: np.ndarray,
+    *,
+    modulus_factor: float = 1.0,
+    seed: int = 0,
+    max_iter: int = 400,
+) -> ControlModel:
     """Train the forward and inverse networks on the babbling ``table`` (a DataFrame of
     :mod:`fabkit.control.babble`), the GP error model on the real samples, and policy B's network.
 
@@ -327,15 +402,20 @@ def train(sim: TendonRobot, table: Any, real_lengths: np.ndarray, real_tips: np.
     x = np.hstack([real_lengths[ok], sol.tip_mm[ok]])
     e = sol.tip_mm[ok] - real_tips[ok]
     gps = [gaussian_process(x.shape[1], seed).fit(x, e[:, j]) for j in range(3)]
-    model = ControlModel(sim=sim, forward=forward, inverse=inverse, error_models=gps,
-                         modulus_factor=modulus_factor)
+    model = ControlModel(
+        sim=sim, forward=forward, inverse=inverse, error_models=gps, modulus_factor=modulus_factor
+    )
     # policy B: the simulated data moved into the real workspace by the GP, then the inverse again
     corr_after = after - model.gp_error(lengths, after)
     corr_before = before - model.gp_error(lengths, before)
     model.inverse_b = mlp(seed + 2, max_iter=max_iter).fit(np.hstack([corr_before, corr_after]), canon)
-    model.info = {"samples": int(len(table)), "real_samples": int(ok.sum()),
-                  "forward_epochs": int(_net(forward).n_iter_), "inverse_epochs": int(_net(inverse).n_iter_),
-                  "gp_kernels": [str(g[-1].kernel_) for g in gps]}
+    model.info = {
+        "samples": int(len(table)),
+        "real_samples": int(ok.sum()),
+        "forward_epochs": int(_net(forward).n_iter_),
+        "inverse_epochs": int(_net(inverse).n_iter_),
+        "gp_kernels": [str(g[-1].kernel_) for g in gps],
+    }
     return model
 
 

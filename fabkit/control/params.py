@@ -57,17 +57,18 @@ _MM_PER_N = BeforeValidator(_reader("mm/N"))
 _G = BeforeValidator(_reader("g"))
 
 
-def _f(unit: str, **bounds: float) -> Any:
+def _f(unit: str, **bounds: Any) -> Any:
     return Field(allow_inf_nan=False, json_schema_extra={"unit": unit}, **bounds)
 
 
-def _i(unit: str, **bounds: int) -> Any:
+def _i(unit: str, **bounds: Any) -> Any:
     return Field(strict=True, json_schema_extra={"unit": unit}, **bounds)
 
 
 class Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True,
-                              validate_default=True)
+    model_config = ConfigDict(
+        extra="forbid", frozen=True, use_attribute_docstrings=True, validate_default=True
+    )
 
 
 class Discs(Model):
@@ -105,8 +106,9 @@ class Spines(Model):
     """Diameter of the round cross-section of one spine."""
     modulus: Annotated[float, _MPA, _f("MPa", gt=0, le=1e6)] = 26.0
     """Young's modulus E of the spine material (TPU 95A)."""
-    modulus_source: str = Field(default="Ultimaker TPU 95A technical data sheet: tensile modulus "
-                                "26 MPa (ISO 527)", max_length=300)
+    modulus_source: str = Field(
+        default="Ultimaker TPU 95A technical data sheet: tensile modulus 26 MPa (ISO 527)", max_length=300
+    )
     """Where the modulus comes from (a data sheet, a test, a calibration)."""
     poisson_ratio: Annotated[float, _f("1", ge=0, lt=0.5)] = 0.45
     """Poisson's ratio nu of the spine material; G = E / (2 (1 + nu))."""
@@ -242,12 +244,15 @@ class ContinuumDesign(Model):
     def _fits(self) -> ContinuumDesign:
         d = self.discs
         if d.bore >= d.diameter:
-            raise ValueError(f"discs.bore: {d.bore:g} mm must be smaller than discs.diameter "
-                             f"({d.diameter:g} mm)")
+            raise ValueError(
+                f"discs.bore: {d.bore:g} mm must be smaller than discs.diameter ({d.diameter:g} mm)"
+            )
         for name, r in (("tendons.radius", self.tendons.radius), ("spines.radius", self.spines.radius)):
             if r >= d.diameter / 2:
-                raise ValueError(f"{name}: {r:g} mm must be smaller than the disc radius "
-                                 f"(discs.diameter / 2 = {d.diameter / 2:g} mm)")
+                raise ValueError(
+                    f"{name}: {r:g} mm must be smaller than the disc radius "
+                    f"(discs.diameter / 2 = {d.diameter / 2:g} mm)"
+                )
         return self
 
 
@@ -288,23 +293,30 @@ def derive(design: ContinuumDesign) -> Derived:
     angles = [math.radians(s.angle_offset) + 2 * math.pi * k / s.count for k in range(s.count)]
     i_xx = sum(i_own + a_one * (s.radius * math.sin(a)) ** 2 for a in angles)
     i_yy = sum(i_own + a_one * (s.radius * math.cos(a)) ** 2 for a in angles)
-    holes = (design.tendons.count * d.tendon_hole_diameter**2 + s.count * d.socket_diameter**2
-             + d.bore**2)
+    holes = design.tendons.count * d.tendon_hole_diameter**2 + s.count * d.socket_diameter**2 + d.bore**2
     disc_volume = math.pi / 4 * (d.diameter**2 - holes) * d.thickness
     disc_mass = disc_volume * d.density / 1000.0
     length = sections * pitch
     spine_mass = a_one * length * s.density / 1000.0
     line = (d.count * disc_mass + s.count * spine_mass) / length
     return Derived(
-        pitch_mm=pitch, sections=sections, length_mm=length, spine_area_mm2=s.count * a_one,
-        second_moment_mm4=0.5 * (i_xx + i_yy), polar_moment_mm4=i_xx + i_yy,
-        shear_modulus_mpa=s.modulus / (2 * (1 + s.poisson_ratio)), disc_mass_g=disc_mass,
-        spine_mass_g=spine_mass, line_density_g_per_mm=line,
-        max_section_compression_mm=s.compressibility * s.compression_limit)
+        pitch_mm=pitch,
+        sections=sections,
+        length_mm=length,
+        spine_area_mm2=s.count * a_one,
+        second_moment_mm4=0.5 * (i_xx + i_yy),
+        polar_moment_mm4=i_xx + i_yy,
+        shear_modulus_mpa=s.modulus / (2 * (1 + s.poisson_ratio)),
+        disc_mass_g=disc_mass,
+        spine_mass_g=spine_mass,
+        line_density_g_per_mm=line,
+        max_section_compression_mm=s.compressibility * s.compression_limit,
+    )
 
 
 # ---------------------------------------------------------------------------------------------
 # loading
+
 
 def design_from_dict(data: dict, source: str = "") -> ContinuumDesign:
     """A validated design from plain data; every problem in one :class:`ParameterError`."""
@@ -328,8 +340,9 @@ def load_preset(name: str) -> ContinuumDesign:
     if name not in preset_names():
         close = difflib.get_close_matches(name, preset_names(), n=1)
         hint = f"; did you mean '{close[0]}'?" if close else ""
-        raise ParameterError([f"preset: unknown continuum preset {name!r}{hint} "
-                              f"(known: {', '.join(preset_names())})"], name)
+        raise ParameterError(
+            [f"preset: unknown continuum preset {name!r}{hint} (known: {', '.join(preset_names())})"], name
+        )
     text = (resources.files("fabkit.control") / "presets" / f"{name}.toml").read_text("utf-8")
     return design_from_dict(tomllib.loads(text), f"preset:{name}")
 

@@ -24,8 +24,9 @@ def _png(plt, fig) -> bytes:
     return buf.getvalue()
 
 
-def shape_png(shapes: Sequence[np.ndarray], labels: Sequence[str], tendon_radius_mm: float,
-              title: str = "") -> bytes:
+def shape_png(
+    shapes: Sequence[np.ndarray], labels: Sequence[str], tendon_radius_mm: float, title: str = ""
+) -> bytes:
     """Centre lines ``(k, 3)`` mm in two views (x-z and y-z) and from the tip (x-y)."""
     plt, fig = _figure(10.5, 4.4)
     axes = [fig.add_subplot(1, 3, i + 1) for i in range(3)]
@@ -37,8 +38,13 @@ def shape_png(shapes: Sequence[np.ndarray], labels: Sequence[str], tendon_radius
     ang = 2 * np.pi * np.arange(4) / 4
     axes[2].plot(tendon_radius_mm * np.cos(ang), tendon_radius_mm * np.sin(ang), "k+", ms=8)
     for i, a in enumerate(ang):
-        axes[2].annotate(f"{i + 1}", (1.5 * tendon_radius_mm * np.cos(a), 1.5 * tendon_radius_mm * np.sin(a)),
-                         ha="center", va="center", fontsize=8)
+        axes[2].annotate(
+            f"{i + 1}",
+            (1.5 * tendon_radius_mm * np.cos(a), 1.5 * tendon_radius_mm * np.sin(a)),
+            ha="center",
+            va="center",
+            fontsize=8,
+        )
     for ax, (_, _, xl, yl) in zip(axes, views, strict=True):
         ax.set_xlabel(xl)
         ax.set_ylabel(yl)

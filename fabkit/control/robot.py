@@ -49,10 +49,17 @@ class SolveResult:
     """Scaled shooting unknowns: pass as ``warm=`` to start a nearby solve from here."""
 
     def as_dict(self) -> dict[str, Any]:
-        return {"tip_mm": self.tip_mm.tolist(), "tensions_n": self.tensions_n.tolist(),
-                "slack_mm": self.slack_mm.tolist(), "lengths_mm": self.lengths_mm.tolist(),
-                "converged": self.converged, "iterations": self.iterations,
-                "residual": self.residual, "reason": self.reason, "shape_mm": self.shape_mm.tolist()}
+        return {
+            "tip_mm": self.tip_mm.tolist(),
+            "tensions_n": self.tensions_n.tolist(),
+            "slack_mm": self.slack_mm.tolist(),
+            "lengths_mm": self.lengths_mm.tolist(),
+            "converged": self.converged,
+            "iterations": self.iterations,
+            "residual": self.residual,
+            "reason": self.reason,
+            "shape_mm": self.shape_mm.tolist(),
+        }
 
 
 def _row(sol: Solution, i: int, model: RodModel) -> SolveResult:
@@ -60,11 +67,20 @@ def _row(sol: Solution, i: int, model: RodModel) -> SolveResult:
     stretch = 1.0 + tau / model.tendon_ea
     lengths = (sol.path_mm[i] + model.conduit_mm + sol.slack_mm[i]) / stretch
     shape = sol.shape_mm[i] if sol.shape_mm is not None else np.empty((0, 3))
-    return SolveResult(tip_mm=sol.tip_mm[i], tensions_n=tau, shape_mm=shape,
-                       converged=bool(sol.converged[i]), slack_mm=sol.slack_mm[i], path_mm=sol.path_mm[i],
-                       lengths_mm=lengths, tip_rotation=sol.tip_rotation[i],
-                       iterations=int(sol.iterations[i]), residual=float(sol.residual[i]),
-                       reason=sol.reason[i], unknowns=sol.unknowns[i])
+    return SolveResult(
+        tip_mm=sol.tip_mm[i],
+        tensions_n=tau,
+        shape_mm=shape,
+        converged=bool(sol.converged[i]),
+        slack_mm=sol.slack_mm[i],
+        path_mm=sol.path_mm[i],
+        lengths_mm=lengths,
+        tip_rotation=sol.tip_rotation[i],
+        iterations=int(sol.iterations[i]),
+        residual=float(sol.residual[i]),
+        reason=sol.reason[i],
+        unknowns=sol.unknowns[i],
+    )
 
 
 class TendonRobot:
@@ -114,14 +130,17 @@ class TendonRobot:
     def _inputs(self, values: Any, name: str) -> np.ndarray:
         arr = np.asarray(values, float)
         if arr.shape[-1:] != (self.tendons,):
-            raise ValueError(f"{name}: {arr.shape[-1] if arr.ndim else 1} values given; this robot has "
-                             f"{self.tendons} tendons")
+            raise ValueError(
+                f"{name}: {arr.shape[-1] if arr.ndim else 1} values given; this robot has "
+                f"{self.tendons} tendons"
+            )
         if not np.all(np.isfinite(arr)):
             raise ValueError(f"{name}: every value must be a finite number")
         return arr
 
-    def _solve(self, mode: Mode, values: np.ndarray, warm: Any, tip_force_n: Any,
-               shape: bool = True) -> Solution:
+    def _solve(
+        self, mode: Mode, values: np.ndarray, warm: Any, tip_force_n: Any, shape: bool = True
+    ) -> Solution:
         rows = np.atleast_2d(values)
         x0 = None
         if isinstance(warm, SolveResult):
@@ -131,11 +150,24 @@ class TendonRobot:
         elif warm is not None and warm is not False:
             x0 = np.asarray(warm, float)
         f_tip = None if tip_force_n is None else np.asarray(tip_force_n, float)
-        sol = shoot(mode, rows, self.model, x0=x0, f_tip=f_tip,
-                    rest_lengths=self.rest_lengths_mm if mode == "length" else None, shape=shape)
+        sol = shoot(
+            mode,
+            rows,
+            self.model,
+            x0=x0,
+            f_tip=f_tip,
+            rest_lengths=self.rest_lengths_mm if mode == "length" else None,
+            shape=shape,
+        )
         if x0 is not None and not sol.converged.all():  # a bad warm start: try cold
-            cold = shoot(mode, rows, self.model, f_tip=f_tip,
-                         rest_lengths=self.rest_lengths_mm if mode == "length" else None, shape=shape)
+            cold = shoot(
+                mode,
+                rows,
+                self.model,
+                f_tip=f_tip,
+                rest_lengths=self.rest_lengths_mm if mode == "length" else None,
+                shape=shape,
+            )
             if cold.converged.sum() > sol.converged.sum():
                 sol = cold
         if rows.shape[0] == 1 and sol.converged[0]:
@@ -150,8 +182,10 @@ class TendonRobot:
         """
         tau = self._inputs(tensions_n, "tensions_n")
         if np.any(tau < 0):
-            raise ValueError(f"tensions_n: {tau.min():g} N is negative; a tendon can only pull "
-                             "(use solve_lengths for slack)")
+            raise ValueError(
+                f"tensions_n: {tau.min():g} N is negative; a tendon can only pull "
+                "(use solve_lengths for slack)"
+            )
         return _row(self._solve("tension", tau, warm, tip_force_n), 0, self.model)
 
     def solve_lengths(self, lengths_mm: Any, *, warm: Any = None, tip_force_n: Any = None) -> SolveResult:
@@ -162,8 +196,16 @@ class TendonRobot:
             raise ValueError(f"lengths_mm: {lengths.min():g} mm must be positive")
         return _row(self._solve("length", lengths, warm, tip_force_n), 0, self.model)
 
-    def solve_batch(self, values: Any, *, mode: Mode = "length", warm: Any = None, tip_force_n: Any = None,
-                    shape: bool = False, chunk: int = 256) -> Solution:
+    def solve_batch(
+        self,
+        values: Any,
+        *,
+        mode: Mode = "length",
+        warm: Any = None,
+        tip_force_n: Any = None,
+        shape: bool = False,
+        chunk: int = 256,
+    ) -> Solution:
         """Many configurations at once: ``values (B, T)`` tensions (mode "tension", N) or lengths
         (mode "length", mm) -> a :class:`~fabkit.control.rod.Solution` with (B, ...) arrays.
 
@@ -175,8 +217,8 @@ class TendonRobot:
         for start in range(0, arr.shape[0], chunk):
             w = warm
             if isinstance(warm, np.ndarray) and warm.ndim == 2:
-                w = warm[start:start + chunk]
-            parts.append(self._solve(mode, arr[start:start + chunk], w, tip_force_n, shape=shape))
+                w = warm[start : start + chunk]
+            parts.append(self._solve(mode, arr[start : start + chunk], w, tip_force_n, shape=shape))
         return concat_solutions(parts)
 
 
@@ -189,7 +231,16 @@ def concat_solutions(parts: list[Solution]) -> Solution:
         vals = [getattr(p, name) for p in parts]
         return None if any(v is None for v in vals) else np.concatenate(vals)
 
-    return Solution(tip_mm=cat("tip_mm"), tensions_n=cat("tensions_n"), shape_mm=cat("shape_mm"),
-                    converged=cat("converged"), iterations=cat("iterations"), residual=cat("residual"),
-                    unknowns=cat("unknowns"), path_mm=cat("path_mm"), slack_mm=cat("slack_mm"),
-                    tip_rotation=cat("tip_rotation"), reason=[r for p in parts for r in p.reason])
+    return Solution(
+        tip_mm=cat("tip_mm"),
+        tensions_n=cat("tensions_n"),
+        shape_mm=cat("shape_mm"),
+        converged=cat("converged"),
+        iterations=cat("iterations"),
+        residual=cat("residual"),
+        unknowns=cat("unknowns"),
+        path_mm=cat("path_mm"),
+        slack_mm=cat("slack_mm"),
+        tip_rotation=cat("tip_rotation"),
+        reason=[r for p in parts for r in p.reason],
+    )

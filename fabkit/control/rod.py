@@ -54,9 +54,14 @@ def hat(v: np.ndarray) -> np.ndarray:
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.stack((a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
-                     a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
-                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]), axis=-1)
+    return np.stack(
+        (
+            a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+            a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+            a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0],
+        ),
+        axis=-1,
+    )
 
 
 @dataclass(frozen=True)
@@ -108,19 +113,32 @@ class RodModel:
         s, t = design.spines, design.tendons
         angles = 2 * np.pi * np.arange(t.count) / t.count
         offsets = t.radius * np.stack([np.cos(angles), np.sin(angles), np.zeros_like(angles)], axis=1)
-        gravity_dir = {"upright": (0.0, 0.0, -1.0), "hanging": (0.0, 0.0, 1.0),
-                       "horizontal": (-1.0, 0.0, 0.0)}[design.base.orientation]
+        gravity_dir = {
+            "upright": (0.0, 0.0, -1.0),
+            "hanging": (0.0, 0.0, 1.0),
+            "horizontal": (-1.0, 0.0, 0.0),
+        }[design.base.orientation]
         g = design.solver.gravity * np.array(gravity_dir)  # m/s2
         kwargs: dict[str, Any] = dict(
-            length_mm=d.length_mm, sections=d.sections, ei=s.modulus * d.second_moment_mm4,
-            gj=d.shear_modulus_mpa * d.polar_moment_mm4, ga=d.shear_modulus_mpa * d.spine_area_mm2,
-            ea=s.modulus * d.spine_area_mm2, compressibility=s.compressibility,
-            compression_limit=s.compression_limit, tendon_offsets=offsets, conduit_mm=t.conduit_length,
+            length_mm=d.length_mm,
+            sections=d.sections,
+            ei=s.modulus * d.second_moment_mm4,
+            gj=d.shear_modulus_mpa * d.polar_moment_mm4,
+            ga=d.shear_modulus_mpa * d.spine_area_mm2,
+            ea=s.modulus * d.spine_area_mm2,
+            compressibility=s.compressibility,
+            compression_limit=s.compression_limit,
+            tendon_offsets=offsets,
+            conduit_mm=t.conduit_length,
             tendon_ea=t.modulus * np.pi * t.diameter**2 / 4,
-            line_load=d.line_density_g_per_mm * 1e-3 * g, tip_force=design.base.tip_mass * 1e-3 * g,
-            smoothing=design.solver.smoothing, steps_per_section=design.solver.steps_per_section,
-            tolerance=design.solver.tolerance, max_iterations=design.solver.max_iterations,
-            max_tension=t.max_tension)
+            line_load=d.line_density_g_per_mm * 1e-3 * g,
+            tip_force=design.base.tip_mass * 1e-3 * g,
+            smoothing=design.solver.smoothing,
+            steps_per_section=design.solver.steps_per_section,
+            tolerance=design.solver.tolerance,
+            max_iterations=design.solver.max_iterations,
+            max_tension=t.max_tension,
+        )
         kwargs.update(overrides)
         return cls(**kwargs)
 
@@ -247,8 +265,9 @@ def rhs(y: np.ndarray, tau: np.ndarray, m: RodModel) -> np.ndarray:
 
 def kernel_params(m: RodModel) -> np.ndarray:
     """The scalars the compiled kernel reads, in its order."""
-    return np.array([m.ga, m.ei, m.gj, m.ea, m.compressibility / m.section_mm, m.compression_limit,
-                     m.smoothing], float)
+    return np.array(
+        [m.ga, m.ei, m.gj, m.ea, m.compressibility / m.section_mm, m.compression_limit, m.smoothing], float
+    )
 
 
 def _compiled() -> Any:
@@ -263,25 +282,39 @@ def _compiled() -> Any:
     return _KERNEL
 
 
-_KERNEL: Any = None
+_KERNEL: Any = None  # the compiled module, False when numba is missing
 
 
-def integrate(y0: np.ndarray, tau: np.ndarray, m: RodModel, *, shape: bool = False,
-              steps: int | None = None, backend: str = "auto") -> tuple[np.ndarray, np.ndarray | None]:
+def integrate(
+    y0: np.ndarray,
+    tau: np.ndarray,
+    m: RodModel,
+    *,
+    shape: bool = False,
+    steps: int | None = None,
+    backend: str = "auto",
+) -> tuple[np.ndarray, np.ndarray | None]:
     """RK4 from the base to the tip in ``steps`` equal steps (default ``m.steps``).
 
     Returns the tip state (B, 18 + T) and, when ``shape``, the centre line (B, steps + 1, 3) mm.
     ``backend``: "numba" (compiled), "numpy" or "auto" (numba when installed).
     """
     n = m.steps if steps is None else steps
-    kernel = _compiled() if backend != "numpy" else False
+    kernel: Any = _compiled() if backend != "numpy" else False
     if backend == "numba" and not kernel:
         raise RuntimeError("numba is not installed")
     if kernel:
         pts_c = np.empty((y0.shape[0], n + 1, 3))
-        tip = kernel.rk4_batch(np.ascontiguousarray(y0, float), np.ascontiguousarray(tau, float),
-                               kernel_params(m), np.ascontiguousarray(m.tendon_offsets, float),
-                               np.ascontiguousarray(m.line_load, float), n, m.length_mm, pts_c)
+        tip = kernel.rk4_batch(
+            np.ascontiguousarray(y0, float),
+            np.ascontiguousarray(tau, float),
+            kernel_params(m),
+            np.ascontiguousarray(m.tendon_offsets, float),
+            np.ascontiguousarray(m.line_load, float),
+            n,
+            m.length_mm,
+            pts_c,
+        )
         return tip, (pts_c if shape else None)
     h = m.length_mm / n
     y = y0
@@ -313,8 +346,9 @@ def tensions_from_g(g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.maximum(g, 0.0), SLACK_MM_PER_N * np.maximum(-g, 0.0)
 
 
-def tip_residual(y: np.ndarray, tau: np.ndarray, m: RodModel, f_ext: np.ndarray,
-                 l_ext: np.ndarray) -> np.ndarray:
+def tip_residual(
+    y: np.ndarray, tau: np.ndarray, m: RodModel, f_ext: np.ndarray, l_ext: np.ndarray
+) -> np.ndarray:
     """Tip balance in the body frame: rod force + tendon pulls = external force (and moments).
 
     ``n(L) = F - sum tau_i t_i``, ``m(L) = M - sum (R r_i) x tau_i t_i`` with t_i the tendon's unit
@@ -426,8 +460,15 @@ def tension_guess(m: RodModel, lengths: np.ndarray, rest: np.ndarray) -> np.ndar
     return best
 
 
-def _evaluate(x: np.ndarray, mode: Mode, inputs: np.ndarray, m: RodModel, f_ext: np.ndarray,
-              l_ext: np.ndarray, shape: bool = False):
+def _evaluate(
+    x: np.ndarray,
+    mode: Mode,
+    inputs: np.ndarray,
+    m: RodModel,
+    f_ext: np.ndarray,
+    l_ext: np.ndarray,
+    shape: bool = False,
+):
     """Scaled residuals (B, nres) for scaled unknowns ``x`` (B, nx); also the tip state and shape."""
     if mode == "tension":
         tau, beta = inputs, np.zeros_like(inputs)
@@ -447,9 +488,17 @@ def _evaluate(x: np.ndarray, mode: Mode, inputs: np.ndarray, m: RodModel, f_ext:
     return res, y, pts, tau, beta
 
 
-def shoot(mode: Mode, inputs: np.ndarray, m: RodModel, *, x0: np.ndarray | None = None,
-          f_tip: np.ndarray | None = None, l_tip: np.ndarray | None = None,
-          rest_lengths: np.ndarray | None = None, shape: bool = True) -> Solution:
+def shoot(
+    mode: Mode,
+    inputs: np.ndarray,
+    m: RodModel,
+    *,
+    x0: np.ndarray | None = None,
+    f_tip: np.ndarray | None = None,
+    l_tip: np.ndarray | None = None,
+    rest_lengths: np.ndarray | None = None,
+    shape: bool = True,
+) -> Solution:
     """Solve a batch: tensions ``inputs (B, T)`` N (mode "tension") or tendon lengths ``(B, T)`` mm,
     l_i = l^q + l^B_i (mode "length").
 
@@ -490,9 +539,15 @@ def shoot(mode: Mode, inputs: np.ndarray, m: RodModel, *, x0: np.ndarray | None 
         xa = x[act]
         pert = np.concatenate([xa[:, None, :], xa[:, None, :] + FD_STEP * eye[None]], axis=1)
         k = nx + 1
-        res, y, pts, _, _ = _evaluate(pert.reshape(-1, nx), mode, np.repeat(inputs[act], k, 0), m,
-                                      np.repeat(f_ext[act], k, 0), np.repeat(l_ext[act], k, 0),
-                                      shape=True)
+        res, y, pts, _, _ = _evaluate(
+            pert.reshape(-1, nx),
+            mode,
+            np.repeat(inputs[act], k, 0),
+            m,
+            np.repeat(f_ext[act], k, 0),
+            np.repeat(l_ext[act], k, 0),
+            shape=True,
+        )
         res = res.reshape(act.size, k, nx)
         r0 = res[:, 0]
         norm = np.max(np.abs(r0), axis=1)
@@ -531,14 +586,26 @@ def shoot(mode: Mode, inputs: np.ndarray, m: RodModel, *, x0: np.ndarray | None 
         reasons[i] = f"shooting residual {final_res[i]:.3g} after {iters[i]} iterations"
     over = np.any(tau > m.max_tension, axis=1)
     for i in np.flatnonzero(over):
-        reasons[i] = (f"needs {tau[i].max():.4g} N in a tendon, more than the motors' "
-                      f"{m.max_tension:g} N (tendons.max_tension)")
+        reasons[i] = (
+            f"needs {tau[i].max():.4g} N in a tendon, more than the motors' "
+            f"{m.max_tension:g} N (tendons.max_tension)"
+        )
     converged &= ~over
     rot_base, off = m.base_rotation, m.base_offset
     tip_local = y[:, :3]
     tip = tip_local @ rot_base.T + off
     shape_w = pts @ rot_base.T + off if pts is not None else None
     rot_tip = rot_base[None] @ y[:, 3:12].reshape(b, 3, 3)
-    return Solution(tip_mm=tip, tensions_n=tau, shape_mm=shape_w, converged=converged, iterations=iters,
-                    residual=final_res, unknowns=x, path_mm=y[:, 18:], slack_mm=beta,
-                    tip_rotation=rot_tip, reason=reasons)
+    return Solution(
+        tip_mm=tip,
+        tensions_n=tau,
+        shape_mm=shape_w,
+        converged=converged,
+        iterations=iters,
+        residual=final_res,
+        unknowns=x,
+        path_mm=y[:, 18:],
+        slack_mm=beta,
+        tip_rotation=rot_tip,
+        reason=reasons,
+    )

@@ -16,8 +16,10 @@ from fabkit.control.params import ContinuumDesign, Derived, derive
 
 Severity = Literal["error", "warning", "info"]
 _RELATIONS: dict[str, Callable[[float, float], bool]] = {
-    ">=": lambda v, lim: v >= lim, "<=": lambda v, lim: v <= lim,
-    ">": lambda v, lim: v > lim, "<": lambda v, lim: v < lim,
+    ">=": lambda v, lim: v >= lim,
+    "<=": lambda v, lim: v <= lim,
+    ">": lambda v, lim: v > lim,
+    "<": lambda v, lim: v < lim,
 }
 
 
@@ -33,8 +35,11 @@ class Check:
 
     @property
     def ok(self) -> bool:
-        return (math.isfinite(self.value) and math.isfinite(self.limit)
-                and _RELATIONS[self.relation](self.value, self.limit))
+        return (
+            math.isfinite(self.value)
+            and math.isfinite(self.limit)
+            and _RELATIONS[self.relation](self.value, self.limit)
+        )
 
 
 @dataclass(frozen=True)
@@ -84,27 +89,43 @@ def _web(design: ContinuumDesign) -> float:
     return design.printing.min_web
 
 
-@rule("CR501", "tendon-hole-web", "error", "tendons.radius",
-      "move the tendon holes inwards or use a larger disc")
+@rule(
+    "CR501",
+    "tendon-hole-web",
+    "error",
+    "tendons.radius",
+    "move the tendon holes inwards or use a larger disc",
+)
 def tendon_hole_web(p: ContinuumDesign, d: Derived) -> list[Check]:
     """Each tendon hole lies inside the disc with a web to the rim and to the central bore:
     D/2 - (r_t + h/2) >= web and r_t - h/2 - bore/2 >= web."""
     h = p.discs.tendon_hole_diameter / 2
-    return [Check("web outside a tendon hole", p.discs.diameter / 2 - p.tendons.radius - h, ">=",
-                  _web(p), "mm"),
-            Check("web between a tendon hole and the bore", p.tendons.radius - h - p.discs.bore / 2,
-                  ">=", _web(p), "mm")]
+    return [
+        Check("web outside a tendon hole", p.discs.diameter / 2 - p.tendons.radius - h, ">=", _web(p), "mm"),
+        Check(
+            "web between a tendon hole and the bore",
+            p.tendons.radius - h - p.discs.bore / 2,
+            ">=",
+            _web(p),
+            "mm",
+        ),
+    ]
 
 
-@rule("CR502", "spine-socket-web", "error", "spines.radius",
-      "move the spine sockets or shrink the bore")
+@rule("CR502", "spine-socket-web", "error", "spines.radius", "move the spine sockets or shrink the bore")
 def spine_socket_web(p: ContinuumDesign, d: Derived) -> list[Check]:
     """Each spine socket lies inside the disc with a web to the rim and to the bore."""
     h = p.discs.socket_diameter / 2
-    return [Check("web outside a spine socket", p.discs.diameter / 2 - p.spines.radius - h, ">=",
-                  _web(p), "mm"),
-            Check("web between a spine socket and the bore", p.spines.radius - h - p.discs.bore / 2,
-                  ">=", _web(p), "mm")]
+    return [
+        Check("web outside a spine socket", p.discs.diameter / 2 - p.spines.radius - h, ">=", _web(p), "mm"),
+        Check(
+            "web between a spine socket and the bore",
+            p.spines.radius - h - p.discs.bore / 2,
+            ">=",
+            _web(p),
+            "mm",
+        ),
+    ]
 
 
 def _holes(p: ContinuumDesign) -> list[tuple[float, float, float]]:
@@ -112,12 +133,14 @@ def _holes(p: ContinuumDesign) -> list[tuple[float, float, float]]:
     out = []
     for k in range(p.tendons.count):
         a = 2 * math.pi * k / p.tendons.count
-        out.append((p.tendons.radius * math.cos(a), p.tendons.radius * math.sin(a),
-                    p.discs.tendon_hole_diameter / 2))
+        out.append(
+            (p.tendons.radius * math.cos(a), p.tendons.radius * math.sin(a), p.discs.tendon_hole_diameter / 2)
+        )
     for k in range(p.spines.count):
         a = math.radians(p.spines.angle_offset) + 2 * math.pi * k / p.spines.count
-        out.append((p.spines.radius * math.cos(a), p.spines.radius * math.sin(a),
-                    p.discs.socket_diameter / 2))
+        out.append(
+            (p.spines.radius * math.cos(a), p.spines.radius * math.sin(a), p.discs.socket_diameter / 2)
+        )
     return out
 
 
@@ -126,81 +149,142 @@ def narrowest_web_between_holes(p: ContinuumDesign) -> float:
     holes = _holes(p)
     best = math.inf
     for i, (x1, y1, r1) in enumerate(holes):
-        for x2, y2, r2 in holes[i + 1:]:
+        for x2, y2, r2 in holes[i + 1 :]:
             best = min(best, math.hypot(x1 - x2, y1 - y2) - r1 - r2)
     return best
 
 
-@rule("CR503", "hole-spacing", "error", "spines.angle_offset",
-      "turn the spines away from the tendons or change the radii")
+@rule(
+    "CR503",
+    "hole-spacing",
+    "error",
+    "spines.angle_offset",
+    "turn the spines away from the tendons or change the radii",
+)
 def hole_spacing(p: ContinuumDesign, d: Derived) -> Check:
     """Tendon holes and spine sockets keep a printable web between each other."""
     return Check("narrowest web between two holes", narrowest_web_between_holes(p), ">=", _web(p), "mm")
 
 
-@rule("CR504", "socket-holds-spine", "error", "discs.socket_diameter",
-      "make the socket a push fit: 0.1-0.6 mm larger than the spine")
+@rule(
+    "CR504",
+    "socket-holds-spine",
+    "error",
+    "discs.socket_diameter",
+    "make the socket a push fit: 0.1-0.6 mm larger than the spine",
+)
 def socket_holds_spine(p: ContinuumDesign, d: Derived) -> list[Check]:
     """A spine socket is a push fit: larger than the spine, by at most 0.6 mm."""
     gap = p.discs.socket_diameter - p.spines.section_diameter
     return [Check("socket clearance", gap, ">", 0.0, "mm"), Check("socket clearance", gap, "<=", 0.6, "mm")]
 
 
-@rule("CR505", "printable-walls", "error", "discs.thickness",
-      "thicken the discs or the spines, or use a finer nozzle")
+@rule(
+    "CR505",
+    "printable-walls",
+    "error",
+    "discs.thickness",
+    "thicken the discs or the spines, or use a finer nozzle",
+)
 def printable_walls(p: ContinuumDesign, d: Derived) -> list[Check]:
     """Discs, base and spines are at least the thinnest printable wall; a spine is at least three
     nozzle widths across."""
     w = p.printing.min_wall
-    return [Check("disc thickness", p.discs.thickness, ">=", w, "mm"),
-            Check("base thickness", p.base.thickness, ">=", w, "mm"),
-            Check("spine diameter", p.spines.section_diameter, ">=", 3 * p.printing.nozzle_diameter, "mm")]
+    return [
+        Check("disc thickness", p.discs.thickness, ">=", w, "mm"),
+        Check("base thickness", p.base.thickness, ">=", w, "mm"),
+        Check("spine diameter", p.spines.section_diameter, ">=", 3 * p.printing.nozzle_diameter, "mm"),
+    ]
 
 
-@rule("CR506", "compression-within-gap", "error", "spines.compressibility",
-      "the discs would touch before the compression limit: lower c_spine's limit or widen the gap")
+@rule(
+    "CR506",
+    "compression-within-gap",
+    "error",
+    "spines.compressibility",
+    "the discs would touch before the compression limit: lower c_spine's limit or widen the gap",
+)
 def compression_within_gap(p: ContinuumDesign, d: Derived) -> Check:
     """A section shortens by c_spine min(F, F_max) (chapter, Eq. X6); at the limit the gap between
     two discs must still be open: c_spine F_max < spacing."""
     return Check("largest section shortening", d.max_section_compression_mm, "<", p.discs.spacing, "mm")
 
 
-@rule("CR507", "tension-within-compression-limit", "warning", "tendons.max_tension",
-      "beyond the compression limit the linear spine law is extrapolated")
+@rule(
+    "CR507",
+    "tension-within-compression-limit",
+    "warning",
+    "tendons.max_tension",
+    "beyond the compression limit the linear spine law is extrapolated",
+)
 def tension_within_limit(p: ContinuumDesign, d: Derived) -> Check:
     """One tendon at its largest tension stays within the compression limit the spine law was
     measured to (chapter: 20 N). Several taut tendons add up; the model caps the shortening there."""
-    return Check("largest tendon tension", p.tendons.max_tension, "<=",
-                 p.spines.compression_limit * p.tendons.count / 2, "N")
+    return Check(
+        "largest tendon tension",
+        p.tendons.max_tension,
+        "<=",
+        p.spines.compression_limit * p.tendons.count / 2,
+        "N",
+    )
 
 
-@rule("CR508", "tendon-holes-clear-wire", "error", "discs.tendon_hole_diameter",
-      "the tendon hole must be larger than the wire")
+@rule(
+    "CR508",
+    "tendon-holes-clear-wire",
+    "error",
+    "discs.tendon_hole_diameter",
+    "the tendon hole must be larger than the wire",
+)
 def tendon_hole_clears_wire(p: ContinuumDesign, d: Derived) -> Check:
     """The wire runs freely in its hole (the model has no friction)."""
-    return Check("tendon hole clearance", p.discs.tendon_hole_diameter - p.tendons.diameter, ">=", 0.2,
-                 "mm")
+    return Check("tendon hole clearance", p.discs.tendon_hole_diameter - p.tendons.diameter, ">=", 0.2, "mm")
 
 
-@rule("CR509", "tubes-fit-base", "error", "tendons.tube_outer_diameter",
-      "the Teflon tube sockets of the base must fit between the tendon circle and the rim")
+@rule(
+    "CR509",
+    "tubes-fit-base",
+    "error",
+    "tendons.tube_outer_diameter",
+    "the Teflon tube sockets of the base must fit between the tendon circle and the rim",
+)
 def tubes_fit_base(p: ContinuumDesign, d: Derived) -> Check:
     """The base plate holds each Teflon tube in a socket at the tendon radius, with a web outside."""
-    return Check("web outside a tube socket",
-                 p.base.diameter / 2 - p.tendons.radius - p.tendons.tube_outer_diameter / 2, ">=",
-                 p.printing.min_wall, "mm")
+    return Check(
+        "web outside a tube socket",
+        p.base.diameter / 2 - p.tendons.radius - p.tendons.tube_outer_diameter / 2,
+        ">=",
+        p.printing.min_wall,
+        "mm",
+    )
 
 
-@rule("CR510", "connector-holds-tensioner", "error", "connector.width",
-      "the connector must be wider than the lead-screw nut flange with a wall on each side")
+@rule(
+    "CR510",
+    "connector-holds-tensioner",
+    "error",
+    "connector.width",
+    "the connector must be wider than the lead-screw nut flange with a wall on each side",
+)
 def connector_fits(p: ContinuumDesign, d: Derived) -> list[Check]:
     """The connector block takes the lead-screw nut flange and the tensioner's travel."""
     c = p.connector
-    return [Check("connector wall beside the nut flange", (c.width - c.nut_flange_diameter) / 2, ">=",
-                  p.printing.min_wall, "mm"),
-            Check("connector length left beside the tensioner travel",
-                  c.length - c.tensioner_travel - c.nut_flange_diameter / 2, ">=", 2 * p.printing.min_wall,
-                  "mm")]
+    return [
+        Check(
+            "connector wall beside the nut flange",
+            (c.width - c.nut_flange_diameter) / 2,
+            ">=",
+            p.printing.min_wall,
+            "mm",
+        ),
+        Check(
+            "connector length left beside the tensioner travel",
+            c.length - c.tensioner_travel - c.nut_flange_diameter / 2,
+            ">=",
+            2 * p.printing.min_wall,
+            "mm",
+        ),
+    ]
 
 
 @dataclass(frozen=True)
@@ -226,7 +310,23 @@ def check_continuum(design: ContinuumDesign) -> Report:
             unit = f" {c.unit}" if c.unit else ""
             msg = f"{r.where}: {c.what} {c.value:.4g}{unit} {c.relation} {c.limit:.4g}{unit}"
             if not c.ok:
-                msg = f"{r.where}: {c.what} is {c.value:.4g}{unit}; it must be {c.relation} {c.limit:.4g}{unit}"
-            findings.append(Finding(r.code, r.name, r.severity, c.ok, r.where, c.what, c.value, c.relation,
-                                    c.limit, c.unit, msg, r.hint))
+                msg = (
+                    f"{r.where}: {c.what} is {c.value:.4g}{unit}; it must be {c.relation} {c.limit:.4g}{unit}"
+                )
+            findings.append(
+                Finding(
+                    r.code,
+                    r.name,
+                    r.severity,
+                    c.ok,
+                    r.where,
+                    c.what,
+                    c.value,
+                    c.relation,
+                    c.limit,
+                    c.unit,
+                    msg,
+                    r.hint,
+                )
+            )
     return Report(findings)

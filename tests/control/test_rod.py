@@ -162,8 +162,11 @@ def test_a_let_out_tendon_goes_slack_instead_of_pushing():
     assert res.converged
     assert res.tensions_n[2] == 0 and res.slack_mm[2] > 5.0
     # path + slack = tendon length (ERRATA 4's residual)
-    np.testing.assert_allclose(res.path_mm + DESIGN.tendons.conduit_length + res.slack_mm,
-                               lengths * (1 + res.tensions_n / r.model.tendon_ea), atol=1e-6)
+    np.testing.assert_allclose(
+        res.path_mm + DESIGN.tendons.conduit_length + res.slack_mm,
+        lengths * (1 + res.tensions_n / r.model.tendon_ea),
+        atol=1e-6,
+    )
     assert np.all(res.tensions_n >= 0)
 
 
