@@ -153,7 +153,7 @@ def babble(
         else:
             from dask.distributed import as_completed
 
-            remote = dask_client.scatter(robot, broadcast=True)
+            remote = dask_client.scatter(robot, broadcast=True, hash=False)
             futures = {
                 dask_client.submit(babble_walk, remote, spec, k, sizes[k], seeds[k], pure=False): k
                 for k in range(walks)

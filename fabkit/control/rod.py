@@ -283,6 +283,8 @@ def _compiled() -> Any:
 
 
 _KERNEL: Any = None  # the compiled module, False when numba is missing
+DEFAULT_BACKEND = "auto"
+"""What ``integrate(backend="auto")`` uses: "auto" (numba when installed) or "numpy"."""
 
 
 def integrate(
@@ -300,6 +302,8 @@ def integrate(
     ``backend``: "numba" (compiled), "numpy" or "auto" (numba when installed).
     """
     n = m.steps if steps is None else steps
+    if backend == "auto":
+        backend = DEFAULT_BACKEND
     kernel: Any = _compiled() if backend != "numpy" else False
     if backend == "numba" and not kernel:
         raise RuntimeError("numba is not installed")
