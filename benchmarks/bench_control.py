@@ -46,12 +46,16 @@ def main() -> None:
     warm1 = robot.solve_lengths(rest - pull)
     warm_l = best_of(lambda: robot.solve_lengths(rest - pull - [0.2, 0.1, 0, 0], warm=warm1))
     print(f"  tension control  cold {cold_t * 1e3:7.2f} ms   warm {warm_t * 1e3:7.2f} ms")
-    print(f"  length control   cold {cold_l * 1e3:7.2f} ms   warm {warm_l * 1e3:7.2f} ms"
-          f"   (target <= 20 ms; a compiled C++ Cosserat solve: ~150 ms)")
+    print(
+        f"  length control   cold {cold_l * 1e3:7.2f} ms   warm {warm_l * 1e3:7.2f} ms"
+        f"   (target <= 20 ms; a compiled C++ Cosserat solve: ~150 ms)"
+    )
     rod.DEFAULT_BACKEND = "numpy"
     np_l = best_of(lambda: robot.solve_lengths(rest - pull), repeat=3)
     rod.DEFAULT_BACKEND = "auto"
-    print(f"  length control, numpy RK4 (baseline) {np_l * 1e3:7.2f} ms: numba is {np_l / cold_l:5.1f} x faster")
+    print(
+        f"  length control, numpy RK4 (baseline) {np_l * 1e3:7.2f} ms: numba is {np_l / cold_l:5.1f} x faster"
+    )
 
     # one integration: fixed-step RK4 against scipy's adaptive solve_ivp (RK45), same tip accuracy
     m = robot.model
@@ -59,16 +63,24 @@ def main() -> None:
     x = rod.initial_guess(m, m.tip_force[None], m.tip_moment[None])
     n0, m0 = rod._rod_base(x, tau, m)
     y0 = rod.initial_state(n0, m0, 4)
-    ref = solve_ivp(lambda s, y: rod.rhs(y[None], tau, m)[0], (0, m.length_mm), y0[0], rtol=1e-11,
-                    atol=1e-11).y[:3, -1]
+    ref = solve_ivp(
+        lambda s, y: rod.rhs(y[None], tau, m)[0], (0, m.length_mm), y0[0], rtol=1e-11, atol=1e-11
+    ).y[:3, -1]
     tip_rk4 = rod.integrate(y0, tau, m)[0][0, :3]
     t_rk4 = best_of(lambda: rod.integrate(y0, tau, m))
     t_rk4_np = best_of(lambda: rod.integrate(y0, tau, m, backend="numpy"), repeat=3)
-    t_ivp = best_of(lambda: solve_ivp(lambda s, y: rod.rhs(y[None], tau, m)[0], (0, m.length_mm), y0[0],
-                                      rtol=1e-6, atol=1e-6), repeat=3)
+    t_ivp = best_of(
+        lambda: solve_ivp(
+            lambda s, y: rod.rhs(y[None], tau, m)[0], (0, m.length_mm), y0[0], rtol=1e-6, atol=1e-6
+        ),
+        repeat=3,
+    )
     print("one integration base -> tip")
-    print(f"  RK4 numba {t_rk4 * 1e6:8.1f} us   RK4 numpy {t_rk4_np * 1e3:6.2f} ms   "
-          f"solve_ivp RK45 (rtol 1e-6) {t_ivp * 1e3:6.2f} ms; RK4 tip error {np.linalg.norm(tip_rk4 - ref):.1e} mm")
+    print(
+        f"  RK4 numba {t_rk4 * 1e6:8.1f} us   RK4 numpy {t_rk4_np * 1e3:6.2f} ms   "
+        f"solve_ivp RK45 (rtol 1e-6) {t_ivp * 1e3:6.2f} ms; "
+        f"RK4 tip error {np.linalg.norm(tip_rk4 - ref):.1e} mm"
+    )
 
     rng = np.random.default_rng(0)
     pulls = rng.uniform(-2, 14, (args.batch, 4))
@@ -79,8 +91,10 @@ def main() -> None:
     for p in pulls[:100]:
         robot.solve_lengths(rest - p)
     one = (time.perf_counter() - t) / 100
-    print(f"batched length control: {args.batch / dt:8.0f} configurations/s ({sol.converged.mean():.1%} "
-          f"converged; target >= 200/s); one by one {1 / one:6.0f}/s: batching x {one * args.batch / dt:.1f}")
+    print(
+        f"batched length control: {args.batch / dt:8.0f} configurations/s ({sol.converged.mean():.1%} "
+        f"converged; target >= 200/s); one by one {1 / one:6.0f}/s: batching x {one * args.batch / dt:.1f}"
+    )
 
     spec = BabbleSpec()
     t = time.perf_counter()
@@ -95,8 +109,10 @@ def main() -> None:
     finally:
         cl.close()
         cl.cluster.close()
-    print(f"babbling {args.babble} samples: one process {args.babble / single:7.0f} samples/s, "
-          f"local cluster (2 processes) {args.babble / multi:7.0f} samples/s: x {single / multi:.2f}")
+    print(
+        f"babbling {args.babble} samples: one process {args.babble / single:7.0f} samples/s, "
+        f"local cluster (2 processes) {args.babble / multi:7.0f} samples/s: x {single / multi:.2f}"
+    )
 
 
 if __name__ == "__main__":

@@ -68,3 +68,22 @@ def test_3mf_reads_back_with_lib3mf(parts, tmp_path):
     assert sorted(names) == sorted(parts)
     for name, _, mesh in bodies:
         assert mesh.volume == pytest.approx(parts[name].solid.Volume(), rel=0.01)
+
+
+def test_prusaslicer_slices_the_disc(parts, tmp_path):
+    import shutil
+    import subprocess
+
+    slicer = shutil.which("prusa-slicer")
+    if slicer is None:
+        pytest.skip("PrusaSlicer is not installed")
+    from fabkit.exporters.solids import stl_bytes
+
+    stl = tmp_path / "disc.stl"
+    stl.write_bytes(stl_bytes(mesh_of(parts["disc"].solid)))
+    gcode = tmp_path / "disc.gcode"
+    run = subprocess.run(
+        [slicer, "--export-gcode", str(stl), "-o", str(gcode)], capture_output=True, timeout=300
+    )
+    assert run.returncode == 0, run.stderr[-500:]
+    assert gcode.read_text().count("G1 ") > 1000
