@@ -19,9 +19,7 @@ def test_preset_carries_the_chapters_numbers_and_provenance():
 
 
 def test_quantities_accept_units():
-    d = design_from_dict(
-        {"discs": {"diameter": "4.2 cm"}, "spines": {"modulus": "0.03 GPa" if False else "30000 kPa"}}
-    )
+    d = design_from_dict({"discs": {"diameter": "4.2 cm"}, "spines": {"modulus": "30000 kPa"}})
     assert d.discs.diameter == pytest.approx(42.0)
     assert d.spines.modulus == pytest.approx(30.0)
 
