@@ -173,6 +173,9 @@ def make_parser() -> argparse.ArgumentParser:
     from fabkit.reconfig_cli import add_reconfig_commands
 
     add_reconfig_commands(sub)
+    from fabkit.control_cli import add_control_commands
+
+    add_control_commands(sub)
     return parser
 
 
