@@ -10,14 +10,26 @@ is decided by the design rules in :mod:`fabkit.checks`, not here.
 from __future__ import annotations
 
 import math
+import typing
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    GetCoreSchemaHandler,
+    GetJsonSchemaHandler,
+    model_validator,
+)
+from pydantic.fields import FieldInfo
+from pydantic_core import core_schema
 
 from fabkit.params.units import parse_quantity
 
 
-def _unit_reader(unit: str):
+def _unit_reader(unit: str) -> Callable[[Any], Any]:
     def read(value: Any) -> Any:
         if isinstance(value, bool):
             raise ValueError("a number is required, not true/false")
@@ -30,23 +42,25 @@ def _unit_reader(unit: str):
     return read
 
 
-def quantity(unit: str, **bounds: float) -> Any:
-    """A float field in ``unit`` that also accepts a string with a unit (``"4.5 cm"``)."""
-    return Annotated[
-        float,
-        BeforeValidator(_unit_reader(unit)),
-        Field(allow_inf_nan=False, json_schema_extra={"unit": unit}, **bounds),
-    ]
+@dataclass(frozen=True)
+class Unit:
+    """Field metadata: the unit a number is stored in. A float field also accepts a string with a
+    unit (``"4.5 cm"``) and refuses NaN and infinity; the unit appears in the JSON schema."""
+
+    unit: str
+
+    def __get_pydantic_core_schema__(self, source: Any, handler: GetCoreSchemaHandler
+                                     ) -> core_schema.CoreSchema:
+        return core_schema.no_info_before_validator_function(_unit_reader(self.unit),
+                                                             handler(source))
+
+    def __get_pydantic_json_schema__(self, schema: core_schema.CoreSchema,
+                                     handler: GetJsonSchemaHandler) -> dict[str, Any]:
+        return {**handler(schema), "unit": self.unit}
 
 
-def count(unit: str = "count", **bounds: int) -> Any:
-    return Annotated[int, Field(strict=True, json_schema_extra={"unit": unit}, **bounds)]
-
-
-def field_metadata(info) -> list[Any]:
-    """A field's info and metadata, plus those of an Optional[quantity(...)] branch."""
-    import typing
-
+def field_metadata(info: FieldInfo) -> list[Any]:
+    """A field's info and metadata, plus those of an Optional[Annotated[...]] branch."""
     found: list[Any] = [info, *info.metadata]
     for arg in typing.get_args(info.annotation):
         for meta in getattr(arg, "__metadata__", ()):
@@ -54,9 +68,11 @@ def field_metadata(info) -> list[Any]:
     return found
 
 
-def field_unit(info) -> str:
+def field_unit(info: FieldInfo) -> str:
     """The unit a field is declared in ("" when it has none)."""
     for meta in field_metadata(info):
+        if isinstance(meta, Unit):
+            return meta.unit
         extra = getattr(meta, "json_schema_extra", None)
         if isinstance(extra, dict) and "unit" in extra:
             return str(extra["unit"])
@@ -72,39 +88,39 @@ class Model(BaseModel):
 class Flaps(Model):
     """Laser-cut conical flap pattern of the layer-jamming sheath (chapter, "Malleable Links")."""
 
-    diameter: quantity("mm", gt=5, le=1000) = 50.0
+    diameter: Annotated[float, Unit("mm"), Field(gt=5, le=1000)] = 50.0
     """Mean diameter of the layer tube, at the central strip (phi in the chapter's bending formula)."""
-    turns: count("loops", ge=2, le=500) = 20
+    turns: Annotated[int, Unit("loops"), Field(strict=True, ge=2, le=500)] = 20
     """Number of layer loops N (circumferences) along the link."""
-    flaps_per_turn: count("flaps", ge=3, le=120) = 12
+    flaps_per_turn: Annotated[int, Unit("flaps"), Field(strict=True, ge=3, le=120)] = 12
     """Flaps (and guide holes) per circumference, on each side of the central strip."""
-    flap_length: quantity("mm", gt=0, le=500) = 45.0
+    flap_length: Annotated[float, Unit("mm"), Field(gt=0, le=500)] = 45.0
     """Length L of a flap, from the edge of the central strip to its tip."""
-    flap_width: quantity("mm", gt=0, le=500) = 12.0
+    flap_width: Annotated[float, Unit("mm"), Field(gt=0, le=500)] = 12.0
     """Width W of a flap at its root on the central strip."""
-    flap_taper: quantity("deg", ge=0, lt=90) = 8.0
+    flap_taper: Annotated[float, Unit("deg"), Field(ge=0, lt=90)] = 8.0
     """Included angle between the two edges of a flap (the chapter's "flap taper angle")."""
-    central_strip_height: quantity("mm", gt=0, le=500) = 16.0
+    central_strip_height: Annotated[float, Unit("mm"), Field(gt=0, le=500)] = 16.0
     """Height h of the central strip that carries the guide holes and slots."""
-    inclination: quantity("deg", gt=0, lt=60) | None = None
+    inclination: Annotated[float, Unit("deg"), Field(gt=0, lt=60)] | None = None
     """Half-angle of the cone each loop is wrapped on, to the tube axis. Give this or strip_curvature."""
-    strip_curvature: quantity("deg", gt=0, lt=360) | None = 11.0
+    strip_curvature: Annotated[float, Unit("deg"), Field(gt=0, lt=360)] | None = 11.0
     """Angle the central strip turns through in the flat pattern over one turn (chapter: "angle of
     curvature"). Give this or inclination; the other is derived (360 deg sin(inclination))."""
-    guide_hole_diameter: quantity("mm", gt=0, le=20) = 1.5
+    guide_hole_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 1.5
     """Diameter of the guide holes the line is sewn through."""
-    slot_length: quantity("mm", gt=0, le=200) = 5.0
+    slot_length: Annotated[float, Unit("mm"), Field(gt=0, le=200)] = 5.0
     """Length D of a guide slot, along the tube axis; the loops slide +-D/2 along it."""
-    slot_width: quantity("mm", gt=0, le=20) = 1.5
+    slot_width: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 1.5
     """Width of a guide slot."""
-    slot_hole_distance: quantity("mm", gt=0, le=200) = 9.5
+    slot_hole_distance: Annotated[float, Unit("mm"), Field(gt=0, le=200)] = 9.5
     """Distance d between a loop's guide hole and the centre of the next loop's slot: the axial
     pitch of the loops at neutral length."""
-    slots_per_turn: count("slots", ge=1, le=60) = 3
+    slots_per_turn: Annotated[int, Unit("slots"), Field(strict=True, ge=1, le=60)] = 3
     """Guide slots per circumference (3: every 120 deg, every 4 holes with 12 flaps)."""
-    turns_per_piece: count("turns", ge=1, le=20) = 2
+    turns_per_piece: Annotated[int, Unit("turns"), Field(strict=True, ge=1, le=20)] = 2
     """Circumferences in one laser-cut piece; pieces are joined through their slots and holes."""
-    sheet_thickness: quantity("mm", gt=0, le=5) = 0.2
+    sheet_thickness: Annotated[float, Unit("mm"), Field(gt=0, le=5)] = 0.2
     """Thickness of the Mylar sheet."""
 
     @model_validator(mode="before")
@@ -132,88 +148,87 @@ class Flaps(Model):
 class Jamming(Model):
     """Friction model of the jammed layers, F = mu n P W L (Kim et al., chapter)."""
 
-    friction_coefficient: Annotated[float, Field(gt=0, le=2, allow_inf_nan=False, strict=False,
-                                                 json_schema_extra={"unit": "1"})] = 0.4
+    friction_coefficient: Annotated[float, Unit("1"), Field(gt=0, le=2)] = 0.4
     """Coefficient of friction mu between two sheets (matte Mylar: 0.4)."""
-    pressure: quantity("kPa", gt=0, le=1000) = 80.0
+    pressure: Annotated[float, Unit("kPa"), Field(gt=0, le=1000)] = 80.0
     """Pressure difference P across the membranes when jammed (vacuum: at most 101.325 kPa)."""
 
 
 class Spine(Model):
     """Flexible spine: rigid discs joined by zig-zag TPU ligaments (chapter, "Flexible Spine")."""
 
-    segment_count: count("segments", ge=1, le=500) = 14
+    segment_count: Annotated[int, Unit("segments"), Field(strict=True, ge=1, le=500)] = 14
     """Number of rigid segments (discs)."""
-    segment_height: quantity("mm", gt=0, le=200) = 8.0
+    segment_height: Annotated[float, Unit("mm"), Field(gt=0, le=200)] = 8.0
     """Height w of one rigid segment."""
-    segment_diameter: quantity("mm", gt=0, le=1000) = 32.5
+    segment_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=1000)] = 32.5
     """Outer diameter D_s of a rigid segment."""
-    bore: quantity("mm", gt=0, le=1000) = 12.0
+    bore: Annotated[float, Unit("mm"), Field(gt=0, le=1000)] = 12.0
     """Diameter of the clear central bore of a disc, for cables and tubes."""
-    ligaments_per_gap: count("ligaments", ge=2, le=12) = 3
+    ligaments_per_gap: Annotated[int, Unit("ligaments"), Field(strict=True, ge=2, le=12)] = 3
     """Ligaments joining two neighbouring segments, evenly spaced (3: every 120 deg)."""
-    beam_length: quantity("mm", gt=0, le=200) = 11.5
+    beam_length: Annotated[float, Unit("mm"), Field(gt=0, le=200)] = 11.5
     """Length B of one ligament beam."""
-    beam_width: quantity("mm", gt=0, le=100) = 4.0
+    beam_width: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 4.0
     """Width of a ligament beam (tangential), printed flat on its side."""
-    beam_thickness: quantity("mm", gt=0, le=20) = 1.2
+    beam_thickness: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 1.2
     """Thickness of a ligament beam."""
-    neutral_angle: quantity("deg", gt=0, lt=90) = 45.0
+    neutral_angle: Annotated[float, Unit("deg"), Field(gt=0, lt=90)] = 45.0
     """Angle of a beam to the disc plane at neutral length (chapter: 45 deg)."""
-    neutral_gap: quantity("mm", ge=0, le=200) = 4.1
+    neutral_gap: Annotated[float, Unit("mm"), Field(ge=0, le=200)] = 4.1
     """Gap G_n between two segments at neutral length."""
-    compressed_gap: quantity("mm", ge=0, le=200) = 1.0
+    compressed_gap: Annotated[float, Unit("mm"), Field(ge=0, le=200)] = 1.0
     """Gap G_c between two segments at full compression."""
-    extended_gap: quantity("mm", ge=0, le=200) = 7.5
+    extended_gap: Annotated[float, Unit("mm"), Field(ge=0, le=200)] = 7.5
     """Gap G_e between two segments at full extension."""
-    end_support: quantity("mm", ge=0, le=200) = 10.0
+    end_support: Annotated[float, Unit("mm"), Field(ge=0, le=200)] = 10.0
     """Length of spine support inside each termination (chapter: 10 mm)."""
 
 
 class Terminations(Model):
     """The two printed link ends; one carries the vacuum port (chapter, "Link Terminations")."""
 
-    length: quantity("mm", gt=0, le=300) = 40.0
+    length: Annotated[float, Unit("mm"), Field(gt=0, le=300)] = 40.0
     """Overall length of one termination along the link axis, flange to end-support face."""
-    seat_length: quantity("mm", gt=0, le=100) = 8.0
+    seat_length: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 8.0
     """Glued length of each seat (inner membrane and layers; the outer membrane's seat lies further
     down the termination)."""
-    wall: quantity("mm", gt=0, le=50) = 2.4
+    wall: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 2.4
     """Minimum wall thickness of the printed termination."""
-    port_outer_diameter: quantity("mm", gt=0, le=50) = 6.0
+    port_outer_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 6.0
     """Outer diameter of the PVC vacuum tube (chapter: 6 mm)."""
-    port_inner_diameter: quantity("mm", gt=0, le=50) = 4.0
+    port_inner_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 4.0
     """Inner diameter of the PVC vacuum tube (chapter: 4 mm)."""
-    port_channel_diameter: quantity("mm", gt=0, le=20) = 1.2
+    port_channel_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 1.2
     """Diameter of the channel from the tube socket into the sealed annulus between the
     membranes; it must fit between them (chapter: their radial distance limits the port)."""
-    vacuum_tube_length: quantity("mm", gt=0, le=20000) = 1000.0
+    vacuum_tube_length: Annotated[float, Unit("mm"), Field(gt=0, le=20000)] = 1000.0
     """Length of PVC tube from the link to the vacuum pump (bill of materials)."""
     vacuum_end: Literal["proximal", "distal"] = "proximal"
     """Which termination carries the vacuum port."""
-    bolt_circle_diameter: quantity("mm", gt=0, le=1000) = 40.0
+    bolt_circle_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=1000)] = 40.0
     """Bolt circle of the mounting flange that joins the robot joint."""
-    bolt_count: count("bolts", ge=2, le=24) = 4
+    bolt_count: Annotated[int, Unit("bolts"), Field(strict=True, ge=2, le=24)] = 4
     """Bolts on the bolt circle."""
-    bolt_diameter: quantity("mm", gt=0, le=30) = 3.4
+    bolt_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=30)] = 3.4
     """Clearance hole diameter of the mounting bolts (M3: 3.4 mm)."""
-    flange_thickness: quantity("mm", gt=0, le=50) = 5.0
+    flange_thickness: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 5.0
     """Thickness of the mounting flange."""
 
 
 class Membranes(Model):
     """Inner and outer latex membranes that seal the layers (chapter, "Membranes")."""
 
-    thickness: quantity("mm", gt=0, le=5) = 0.25
+    thickness: Annotated[float, Unit("mm"), Field(gt=0, le=5)] = 0.25
     """Latex sheet thickness."""
-    glue_overlap: quantity("mm", ge=0, le=100) = 10.0
+    glue_overlap: Annotated[float, Unit("mm"), Field(ge=0, le=100)] = 10.0
     """Width of the glued overlap of the seam that closes a membrane into a tube."""
 
 
 class Material(Model):
     name: str = Field(min_length=1, max_length=80)
     """Material name as it appears in the bill of materials."""
-    density: quantity("g/cm3", gt=0, le=25)
+    density: Annotated[float, Unit("g/cm3"), Field(gt=0, le=25)]
     """Density, for mass estimates."""
 
 
@@ -233,34 +248,34 @@ class Materials(Model):
 class Laser(Model):
     """The laser cutter that cuts the layers and membranes."""
 
-    bed_width: quantity("mm", gt=10, le=5000) = 508.0
+    bed_width: Annotated[float, Unit("mm"), Field(gt=10, le=5000)] = 508.0
     """Usable bed width (ULS VLS 3.50: 508 mm)."""
-    bed_height: quantity("mm", gt=10, le=5000) = 305.0
+    bed_height: Annotated[float, Unit("mm"), Field(gt=10, le=5000)] = 305.0
     """Usable bed height (ULS VLS 3.50: 305 mm)."""
-    margin: quantity("mm", ge=0, le=100) = 5.0
+    margin: Annotated[float, Unit("mm"), Field(ge=0, le=100)] = 5.0
     """Clear margin kept along the bed edges."""
-    kerf: quantity("mm", ge=0, le=2) = 0.15
+    kerf: Annotated[float, Unit("mm"), Field(ge=0, le=2)] = 0.15
     """Width of material the beam removes."""
-    min_web: quantity("mm", gt=0, le=20) = 0.8
+    min_web: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 0.8
     """Narrowest strip of sheet that survives cutting (between a hole and an edge, between flaps)."""
-    spacing: quantity("mm", ge=0, le=100) = 4.0
+    spacing: Annotated[float, Unit("mm"), Field(ge=0, le=100)] = 4.0
     """Gap between neighbouring pieces on a sheet."""
-    label_strip: quantity("mm", ge=8, le=100) = 12.0
+    label_strip: Annotated[float, Unit("mm"), Field(ge=8, le=100)] = 12.0
     """Height kept clear along the bottom of each sheet for the 100 mm reference line and label."""
 
 
 class Printer(Model):
     """The FDM printer that prints the spine and the terminations."""
 
-    build_x: quantity("mm", gt=10, le=2000) = 250.0
+    build_x: Annotated[float, Unit("mm"), Field(gt=10, le=2000)] = 250.0
     """Build volume along x (Prusa MK3S: 250 mm)."""
-    build_y: quantity("mm", gt=10, le=2000) = 210.0
+    build_y: Annotated[float, Unit("mm"), Field(gt=10, le=2000)] = 210.0
     """Build volume along y (Prusa MK3S: 210 mm)."""
-    build_z: quantity("mm", gt=10, le=2000) = 210.0
+    build_z: Annotated[float, Unit("mm"), Field(gt=10, le=2000)] = 210.0
     """Build volume along z (Prusa MK3S: 210 mm)."""
-    nozzle: quantity("mm", gt=0.05, le=3) = 0.4
+    nozzle: Annotated[float, Unit("mm"), Field(gt=0.05, le=3)] = 0.4
     """Nozzle diameter."""
-    min_wall_lines: count("lines", ge=1, le=10) = 2
+    min_wall_lines: Annotated[int, Unit("lines"), Field(strict=True, ge=1, le=10)] = 2
     """Extrusion lines a wall needs at least (minimum wall = lines x nozzle)."""
 
 
@@ -274,17 +289,17 @@ class Documents(Model):
 class Requirements(Model):
     """What the user needs the link to do."""
 
-    bend_angle: quantity("deg", ge=0, le=720) = 90.0
+    bend_angle: Annotated[float, Unit("deg"), Field(ge=0, le=720)] = 90.0
     """Bending angle the link must reach without deforming its layers."""
-    length_min: quantity("mm", gt=0, le=20000) = 160.0
+    length_min: Annotated[float, Unit("mm"), Field(gt=0, le=20000)] = 160.0
     """Shortest length the link must reach."""
-    length_max: quantity("mm", gt=0, le=20000) = 230.0
+    length_max: Annotated[float, Unit("mm"), Field(gt=0, le=20000)] = 230.0
     """Longest length the link must reach."""
-    holding_force: quantity("N", ge=0, le=100000) = 100.0
+    holding_force: Annotated[float, Unit("N"), Field(ge=0, le=100000)] = 100.0
     """Layer-separation force the jammed link must resist."""
-    clear_bore: quantity("mm", ge=0, le=1000) = 10.0
+    clear_bore: Annotated[float, Unit("mm"), Field(ge=0, le=1000)] = 10.0
     """Clear diameter needed through the spine for cables and tubes."""
-    min_layers_in_contact: count("layers", ge=1, le=1000) = 10
+    min_layers_in_contact: Annotated[int, Unit("layers"), Field(strict=True, ge=1, le=1000)] = 10
     """Overlapping layers that must stay in contact (chapter: 10)."""
 
     @model_validator(mode="after")

@@ -5,9 +5,11 @@ turns it into a :class:`fabkit.kinematics.MalleableRobot`."""
 
 from __future__ import annotations
 
+from typing import Annotated
+
 from pydantic import Field
 
-from fabkit.params.model import Model, quantity
+from fabkit.params.model import Model, Unit
 
 
 class RobotLink(Model):
@@ -17,33 +19,33 @@ class RobotLink(Model):
     """Where the link geometry comes from: "builtin:chapter-robot", "preset:NAME" (a fabkit link
     design preset) or the path of a link-geometry.json written by fabkit build (relative to the
     robot file)."""
-    length: quantity("mm", gt=0, le=20000) = 600.0
+    length: Annotated[float, Unit("mm"), Field(gt=0, le=20000)] = 600.0
     """Length the link is set to, along its centre line."""
-    bend_angle: quantity("deg", ge=-720, le=720) = 60.0
+    bend_angle: Annotated[float, Unit("deg"), Field(ge=-720, le=720)] = 60.0
     """Angle the link is bent through, in the plane of the base axis."""
-    twist: quantity("deg", ge=-360, le=360) = 30.0
+    twist: Annotated[float, Unit("deg"), Field(ge=-360, le=360)] = 30.0
     """Turn of the distal joint axis about the link's end tangent (0: in the bending plane)."""
 
 
 class RobotBase(Model):
     """The base joint (joint 1, vertical)."""
 
-    height: quantity("mm", ge=0, le=5000) = 60.0
+    height: Annotated[float, Unit("mm"), Field(ge=0, le=5000)] = 60.0
     """From the base point P1 to where the link leaves the base joint, along the base axis."""
-    axis_points: quantity("mm", gt=0, le=5000) = 100.0
+    axis_points: Annotated[float, Unit("mm"), Field(gt=0, le=5000)] = 100.0
     """Distance d12 between the two points P1, P2 that stand for the base axis."""
-    offset: quantity("mm", gt=0, le=5000) = 100.0
+    offset: Annotated[float, Unit("mm"), Field(gt=0, le=5000)] = 100.0
     """Distance d01 of the offset point P0 (joint 1's zero) from P1."""
 
 
 class RobotDistal(Model):
     """The distal joint (joint 2) and the rigid distal link."""
 
-    joint_offset: quantity("mm", ge=0, le=5000) = 40.0
+    joint_offset: Annotated[float, Unit("mm"), Field(ge=0, le=5000)] = 40.0
     """From the link's end to the distal joint axis, along the end tangent."""
-    reach: quantity("mm", gt=0, le=20000) = 450.0
+    reach: Annotated[float, Unit("mm"), Field(gt=0, le=20000)] = 450.0
     """From the distal joint axis to the end effector (chapter: 450 mm)."""
-    axis_points: quantity("mm", gt=0, le=5000) = 100.0
+    axis_points: Annotated[float, Unit("mm"), Field(gt=0, le=5000)] = 100.0
     """Distance d34 between the two points P3, P4 that stand for the distal axis."""
 
 
