@@ -1,11 +1,15 @@
-"""`fabkit build` for the tutorial preset against `python -c "import fabkit"`, and against importing
-the heavy libraries that group needs (the floor it cannot go under).
+"""The full `fabkit build` of a preset against the import floor `python -c "import cadquery,
+reportlab.pdfgen.canvas"`, measured in the same run, alternating, with the peak memory of the build
+(the build process and its workers).
 
-Run: python benchmarks/bench_build.py [laser|print|all] [repeats]
+Run: python benchmarks/bench_build.py [PRESET] [REPEATS]     (issue 9's target: ratio <= 2)
+Set FABKIT_WORKERS=1 to measure the build run inline, one step after another.
 """
 
 from __future__ import annotations
 
+import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -13,37 +17,39 @@ import tempfile
 import time
 from pathlib import Path
 
-HEAVY = {"laser": "import ezdxf, reportlab.pdfgen.canvas, shapely",
-         "print": "import cadquery, lib3mf, trimesh",
-         "all": "import ezdxf, reportlab.pdfgen.canvas, shapely, cadquery, lib3mf, trimesh, "
-                "matplotlib.pyplot"}
+FLOOR = [sys.executable, "-c", "import cadquery, reportlab.pdfgen.canvas"]
 
 
-def wall(cmd: list[str], repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+def timed(cmd: list[str]) -> tuple[float, int]:
+    """Wall time (s) and the peak resident memory (KiB) of the largest process it ran."""
+    start = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _, status, usage = os.wait4(proc.pid, 0)
+    elapsed = time.perf_counter() - start
+    if os.waitstatus_to_exitcode(status) != 0:
+        raise SystemExit(f"{' '.join(cmd)} failed")
+    return elapsed, usage.ru_maxrss
 
 
 def main() -> None:
-    group = sys.argv[1] if len(sys.argv) > 1 else "laser"
-    repeats = int(sys.argv[2]) if len(sys.argv) > 2 else 5
+    preset = sys.argv[1] if len(sys.argv) > 1 else "tutorial"
+    repeats = int(sys.argv[2]) if len(sys.argv) > 2 else 3
+    builds, floors, memory = [], [], []
     with tempfile.TemporaryDirectory() as tmp:
-        only = [] if group == "all" else ["--only", group]
-        build = [sys.executable, "-m", "fabkit", "build", "--preset", "tutorial", "-o",
-                 str(Path(tmp) / "b"), "-q", *only]
-        t_build = wall(build, repeats)
-    t_import = wall([sys.executable, "-c", "import fabkit"], repeats)
-    t_heavy = wall([sys.executable, "-c", f"import fabkit; {HEAVY[group]}"], repeats)
-    what = "complete bundle" if group == "all" else f"--only {group}"
-    print(f"fabkit build, {what} (tutorial)".ljust(40) + f"{t_build:8.3f} s (median of {repeats})")
-    print(f"python -c 'import fabkit'             {t_import:8.3f} s")
-    print(f"import fabkit + heavy dependencies      {t_heavy:8.3f} s")
-    print(f"ratio build / import fabkit             {t_build / t_import:8.2f}")
-    print(f"ratio build / heavy-import floor        {t_build / t_heavy:8.2f}")
+        for k in range(repeats):
+            floors.append(timed(FLOOR)[0])
+            t, _ = timed([sys.executable, "-m", "fabkit", "build", "--preset", preset, "-o",
+                          str(Path(tmp) / f"b{k}"), "-q"])
+            builds.append(t)
+            memory.append(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
+    t_build, t_floor = statistics.median(builds), statistics.median(floors)
+    workers = os.environ.get("FABKIT_WORKERS", "the machine's cores")
+    print(f"fabkit build --preset {preset} (complete bundle, workers: {workers})")
+    print(f"  build            {t_build:7.2f} s  (median of {repeats}: "
+          f"{', '.join(f'{t:.2f}' for t in builds)})")
+    print(f"  import floor     {t_floor:7.2f} s  (python -c 'import cadquery, reportlab.pdfgen.canvas')")
+    print(f"  ratio            {t_build / t_floor:7.2f}  (target <= 2)")
+    print(f"  peak memory      {max(memory) / 1024:7.0f} MiB  (largest single process of the build)")
 
 
 if __name__ == "__main__":

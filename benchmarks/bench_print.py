@@ -20,7 +20,8 @@ def main() -> None:
 
     t1 = time.perf_counter()
     from fabkit.derived import derive
-    from fabkit.exporters.solids import mesh_of, step_bytes, stl_bytes, threemf_bytes
+    from fabkit.exporters.solids import step_bytes, stl_bytes, threemf_bytes
+    from fabkit.generators.mesh import mesh_of
     from fabkit.generators.parts import printable_parts, spine_assembly
     from fabkit.params import load_preset
 

@@ -184,7 +184,7 @@ def _terminate(signum, frame):
 
 
 def main(argv: list[str] | None = None) -> int:
-    from fabkit.bundle import BuildError
+    from fabkit.errors import BuildError
     from fabkit.params.load import ParameterError
 
     signal.signal(signal.SIGTERM, _terminate)
@@ -206,7 +206,7 @@ def main(argv: list[str] | None = None) -> int:
         print("fabkit: interrupted; nothing left behind", file=sys.stderr)
         return EXIT_INTERRUPTED
     except Exception as exc:  # the bundle writer's refusals and file-system errors
-        from fabkit.bundle import BundleError
+        from fabkit.errors import BundleError
 
         if isinstance(exc, BundleError | OSError):
             print(f"fabkit: error: {exc}", file=sys.stderr)

@@ -54,7 +54,7 @@ def _write_atomic(path: Path, data: bytes) -> None:
 def _workspace(args: argparse.Namespace) -> tuple[Any, Any]:
     """(robot, workspace) from the robot file and the limit options; raises ValueError naming
     the option."""
-    from fabkit.params.robot import robot_from_file
+    from fabkit.api import load_robot as robot_from_file
 
     robot, spec, geometry = robot_from_file(args.robot)
     limits = {
@@ -144,7 +144,9 @@ def cmd_workspace(args: argparse.Namespace) -> int:
 
         data = workspace_png(ws, args.which)
     else:
-        data = ws.export(args.which, fmt, segments=args.segments)
+        from fabkit.reconfig.scene import region_bytes
+
+        data = region_bytes(ws, args.which, fmt, segments=args.segments)
     try:
         _write_atomic(out, data)
     except OSError as exc:

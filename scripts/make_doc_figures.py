@@ -110,13 +110,15 @@ def main() -> None:
         design = load_preset(preset)
         sheet = flap_sheets(design, derive(design), {})[0]
         (IMAGES / f"flap-sheet-{preset}.png").write_bytes(drawing_png(sheet, dpi=dpi))
-    from fabkit.bundle import BuildContext
+    from fabkit.exporters.plot import scene_png
+    from fabkit.generators.figures import spine_detail_scene
+    from fabkit.generators.parts import assembly_meshes, spine_assembly
     from fabkit.checks.report import check_design
-    from fabkit.outputs.documents import spine_detail
 
     tutorial = load_preset("tutorial")
-    ctx = BuildContext(tutorial, check_design(tutorial), "preset:tutorial")
-    (IMAGES / "spine-detail.png").write_bytes(spine_detail(ctx))
+    assembly = spine_assembly(tutorial)
+    (IMAGES / "spine-detail.png").write_bytes(
+        scene_png(spine_detail_scene(tutorial, assembly, assembly_meshes(assembly))))
     robot, _, _ = load_robot(None)
     vertices, faces = robot.workspace_grid(48, 48)
     (IMAGES / "workspace-chapter-robot.png").write_bytes(

@@ -14,7 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from fabkit.params.robot import robot_from_file  # noqa: E402
+from fabkit.api import load_robot as robot_from_file  # noqa: E402
 from fabkit.reconfig import ReconfigurableWorkspace, synthesize_topologies  # noqa: E402
 from fabkit.reconfig.curves import chapter_cycloid, chapter_involute, cycloid, involute  # noqa: E402
 from fabkit.reconfig_plot import synthesis_png, workspace_png  # noqa: E402

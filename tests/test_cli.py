@@ -11,7 +11,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from fabkit.bundle import MANIFEST_SCHEMA, OUTPUTS, Product, output
+from fabkit.bundle import MANIFEST_SCHEMA, STEPS, Product, step
 from fabkit.params import design_from_dict, load_preset, preset_names
 from tests.conftest import FIXTURES
 
@@ -160,16 +160,17 @@ def test_default_build_goes_to_output_preset(run_cli, tmp_path, monkeypatch):
     assert code == 0 and (tmp_path / "output" / "tutorial" / "manifest.json").exists()
 
 
-def test_failing_output_leaves_nothing(run_cli, tmp_path):
-    @output("exploding-test-output", "core")
-    def explode(ctx):
+def test_failing_output_leaves_nothing(run_cli, tmp_path, monkeypatch):
+    monkeypatch.setenv("FABKIT_WORKERS", "1")  # the test's step exists in this process only
+    @step("exploding-test-output", "core", needs=("design",))
+    def explode(design):
         yield Product("x", "x.txt", b"x")
         raise RuntimeError("generator failed half-way")
 
     try:
         code, _, err = _core_build(run_cli, tmp_path / "bundle")
     finally:
-        del OUTPUTS["exploding-test-output"]
+        del STEPS["exploding-test-output"]
     assert code == 4 and "generator failed half-way" in err
     assert list(tmp_path.iterdir()) == []
 

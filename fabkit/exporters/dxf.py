@@ -56,7 +56,7 @@ def _dxf_bytes(drawing: Drawing2D) -> bytes:
             msp.add_circle(e.centre, e.radius, dxfattribs=attribs)
         elif isinstance(e, Line):
             line = msp.add_line(e.start, e.end, dxfattribs=attribs)
-            if e.layer is REFERENCE and provenance:
+            if e.layer == REFERENCE and provenance:
                 line.set_xdata(APPID, provenance)
         elif isinstance(e, Text):
             align = TextEntityAlignment.MIDDLE_CENTER if e.centred else TextEntityAlignment.LEFT

@@ -7,6 +7,7 @@ from __future__ import annotations
 import io
 import math
 
+from fabkit.generators.document import Document, Figure, Heading, PageBreak, Paragraph, Space, Table
 from fabkit.generators.drawing import Circle, Drawing2D, Line, Polyline, Text, entity_points
 
 MM = 72.0 / 25.4  # points per millimetre
@@ -195,3 +196,74 @@ def sewing_guide_pdf(guide, paper: str, metadata: dict[str, str], title: str) ->
 def page_count_for(drawing: Drawing2D, paper: str) -> int:
     return len(tiles(drawing.width, drawing.height, paper)[0])
 
+
+
+def _figure(data: bytes, width_mm: float, max_height_mm: float):
+    from PIL import Image as PILImage
+    from reportlab.lib.units import mm
+    from reportlab.platypus import Image
+
+    w, h = PILImage.open(io.BytesIO(data)).size
+    scale = min(width_mm / w, max_height_mm / h)
+    return Image(io.BytesIO(data), width=w * scale * mm, height=h * scale * mm)
+
+
+def _table(rows: list[list[str]], widths_mm: list[float], header: bool, font: float):
+    from reportlab.lib import colors
+    from reportlab.lib.styles import ParagraphStyle
+    from reportlab.lib.units import mm
+    from reportlab.platypus import Paragraph, Table, TableStyle
+
+    style = ParagraphStyle("cell", fontName="Helvetica", fontSize=font, leading=font * 1.2)
+    bold = ParagraphStyle("head", parent=style, fontName="Helvetica-Bold")
+    data = [[Paragraph(str(c), bold if (header and i == 0) else style) for c in row]
+            for i, row in enumerate(rows)]
+    t = Table(data, colWidths=[w * mm for w in widths_mm], repeatRows=1 if header else 0)
+    t.setStyle(TableStyle([
+        ("GRID", (0, 0), (-1, -1), 0.25, colors.HexColor("#bbbbbb")),
+        ("BACKGROUND", (0, 0), (-1, 0), colors.HexColor("#e8eef4") if header else colors.white),
+        ("VALIGN", (0, 0), (-1, -1), "TOP"),
+        ("TOPPADDING", (0, 0), (-1, -1), 1.5), ("BOTTOMPADDING", (0, 0), (-1, -1), 1.5),
+    ]))
+    return t
+
+
+def document_pdf(doc: Document) -> bytes:
+    """A :class:`~fabkit.generators.document.Document` laid out on its paper (reportlab
+    platypus), 18 mm side margins; the same document gives the same bytes."""
+    from reportlab.lib.pagesizes import A4, letter
+    from reportlab.lib.styles import getSampleStyleSheet
+    from reportlab.lib.units import mm
+    from reportlab.platypus import PageBreak as RLPageBreak
+    from reportlab.platypus import Paragraph as RLParagraph
+    from reportlab.platypus import SimpleDocTemplate, Spacer
+
+    page = A4 if doc.paper == "A4" else letter
+    width_mm = page[0] / mm - 36
+    buf = io.BytesIO()
+    meta = doc.metadata
+    template = SimpleDocTemplate(buf, pagesize=page, invariant=1, title=doc.title, author="fabkit",
+                                 creator=f"fabkit {meta.get('fabkit_version', '')}",
+                                 subject=f"parameters sha256 {meta.get('params_sha256', '')}",
+                                 leftMargin=18 * mm, rightMargin=18 * mm, topMargin=16 * mm,
+                                 bottomMargin=16 * mm)
+    styles = getSampleStyleSheet()
+    story: list = []
+    for block in doc.blocks:
+        if isinstance(block, Heading):
+            story.append(RLParagraph(block.text, styles["Title" if block.level == 1 else
+                                                         f"Heading{block.level}"]))
+        elif isinstance(block, Paragraph):
+            story.append(RLParagraph(block.text, styles["BodyText"]))
+        elif isinstance(block, Table):
+            fixed = sum(w for w in block.widths_mm if w is not None)
+            widths = [width_mm - fixed if w is None else w for w in block.widths_mm]
+            story.append(_table(block.rows, widths, block.header, block.font_size))
+        elif isinstance(block, Figure):
+            story.append(_figure(block.png, width_mm, block.max_height_mm))
+        elif isinstance(block, Space):
+            story.append(Spacer(1, block.height_mm * mm))
+        elif isinstance(block, PageBreak):
+            story.append(RLPageBreak())
+    template.build(story)
+    return buf.getvalue()

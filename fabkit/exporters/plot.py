@@ -6,6 +6,9 @@ import io
 
 import numpy as np
 
+from fabkit.generators.drawing import Drawing2D
+from fabkit.generators.mesh import Lines3D, Scene
+
 
 def workspace_png(vertices: np.ndarray, faces: np.ndarray, points: np.ndarray, title: str,
                   size_px: int = 900) -> bytes:
@@ -46,37 +49,45 @@ def workspace_png(vertices: np.ndarray, faces: np.ndarray, points: np.ndarray, t
     return _png(fig)
 
 
-def drawing_png(drawing, dpi: int = 60) -> bytes:
-    """A Drawing2D (a laser sheet) as a PNG preview at its true proportions."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def drawing_png(drawing: Drawing2D, dpi: int = 60) -> bytes:
+    """A Drawing2D (a laser sheet, a guide) as a PNG preview at its true proportions, drawn with
+    Pillow (no plotting library needed for a 2D picture)."""
+    from PIL import Image, ImageDraw, ImageFont
 
     from fabkit.generators.drawing import Circle, Line, Polyline, Text, entity_points
 
-    inch = 25.4
-    fig = plt.figure(figsize=(drawing.width / inch, drawing.height / inch), dpi=dpi)
-    ax = fig.add_axes((0, 0, 1, 1))
-    ax.set_xlim(0, drawing.width)
-    ax.set_ylim(0, drawing.height)
-    ax.set_aspect("equal")
-    ax.axis("off")
-    ax.add_patch(plt.Rectangle((0, 0), drawing.width, drawing.height, fill=False, lw=1,
-                               edgecolor="#999999"))
+    px = dpi / 25.4
+    width, height = max(1, round(drawing.width * px)), max(1, round(drawing.height * px))
+    image = Image.new("RGB", (width, height), "white")
+    draw = ImageDraw.Draw(image)
+
+    def to_px(pts: np.ndarray) -> list[tuple[float, float]]:
+        return [(float(x * px), float(height - y * px)) for x, y in pts]
+
+    draw.rectangle((0, 0, width - 1, height - 1), outline="#999999")
     for e in drawing.entities:
-        colour = e.layer.rgb
         if isinstance(e, Polyline | Circle):
             pts = entity_points(e)
-            pts = np.vstack([pts, pts[:1]]) if (isinstance(e, Circle) or e.closed) else pts
-            ax.plot(pts[:, 0], pts[:, 1], color=colour, lw=0.5)
+            if isinstance(e, Circle) or e.closed:
+                pts = np.vstack([pts, pts[:1]])
+            draw.line(to_px(pts), fill=e.layer.rgb, width=1)
         elif isinstance(e, Line):
-            ax.plot(*np.array([e.start, e.end]).T, color=colour, lw=0.7)
+            draw.line(to_px(np.array([e.start, e.end])), fill=e.layer.rgb, width=1)
         elif isinstance(e, Text):
-            ax.text(*e.position, e.text, rotation=e.rotation, fontsize=e.height * 72 / inch * 1.4,
-                    color=colour, rotation_mode="anchor",
-                    va="center" if e.centred else "baseline", ha="center" if e.centred else "left")
-    return _png(fig, dpi=dpi)
+            font = ImageFont.load_default(size=max(6, round(e.height * px * 1.4)))
+            box = draw.textbbox((0, 0), e.text, font=font)
+            label = Image.new("RGBA", (box[2] + 2, box[3] + 2), (255, 255, 255, 0))
+            ImageDraw.Draw(label).text((1, 1), e.text, font=font, fill=e.layer.rgb)
+            turned = label.rotate(e.rotation, expand=True, resample=Image.BICUBIC)
+            (x, y), = to_px(np.array([e.position]))
+            if e.centred:
+                x, y = x - turned.width / 2, y - turned.height / 2
+            else:
+                y -= turned.height
+            image.paste(turned, (round(x), round(y)), turned)
+    buf = io.BytesIO()
+    image.save(buf, format="PNG", optimize=False)
+    return buf.getvalue()
 
 
 def _frame_3d(ax, lo: np.ndarray, hi: np.ndarray, elevation: float, azimuth: float,
@@ -154,3 +165,60 @@ def lines3d_png(lines: list[tuple[np.ndarray, str]], title: str, size_px: int = 
         ax.plot(p[:, 0], p[:, 1], p[:, 2], color=colour, lw=0.5)
     _frame_3d(ax, pts.min(0), pts.max(0), elevation, azimuth, title)
     return _png(fig, bbox_inches="tight")
+
+
+def scene_png(scene: Scene, size_px: int = 700, supersample: int = 2) -> bytes:
+    """A :class:`Scene` as a shaded orthographic picture, drawn with numpy and Pillow (painter's
+    algorithm: faces facing the viewer, far to near). The view is matplotlib's: ``elevation`` and
+    ``azimuth`` (degrees) of the eye, z up."""
+    from PIL import Image, ImageDraw, ImageFont
+
+    el, az = np.radians(scene.elevation), np.radians(scene.azimuth)
+    eye = np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
+    right = np.array([-np.sin(az), np.cos(az), 0.0])
+    up = np.cross(eye, right)
+    light = np.array([0.4, -0.5, 0.77])
+    polys, shades, depths = [], [], []
+    for item in scene.items:
+        tris = item.vertices[item.faces]
+        n = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
+        n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12)
+        front = n @ eye > 0
+        tris, n = tris[front], n[front]
+        rgb = np.array([int(item.colour[k:k + 2], 16) for k in (1, 3, 5)], float)
+        polys.append(np.stack([tris @ right, tris @ up], axis=-1))
+        shades.append((0.45 + 0.55 * np.clip(n @ light, 0, 1))[:, None] * rgb)
+        depths.append(tris.mean(axis=1) @ eye)
+    pts = np.concatenate(polys) if polys else np.zeros((0, 3, 2))
+    colour = np.concatenate(shades) if shades else np.zeros((0, 3))
+    order = np.argsort(np.concatenate(depths)) if depths else np.zeros(0, int)
+    size = size_px * supersample
+    title_h = 40 * supersample
+    image = Image.new("RGB", (size, size), "white")
+    draw = ImageDraw.Draw(image)
+    if len(pts):
+        lo, hi = pts.reshape(-1, 2).min(0), pts.reshape(-1, 2).max(0)
+        scale = (size - 2 * 20 * supersample - title_h) / max(float((hi - lo).max()), 1e-9)
+        centre = (lo + hi) / 2
+        xy = (pts - centre) * scale
+        xy[..., 0] += size / 2
+        xy[..., 1] = (size + title_h) / 2 - xy[..., 1]
+        rgb = np.clip(colour, 0, 255).astype(np.uint8)
+        for k in order:
+            c = tuple(int(v) for v in rgb[k])
+            draw.polygon([tuple(p) for p in xy[k]], fill=c, outline=c)
+        font = ImageFont.load_default(size=11 * supersample)
+        for xyz, text in scene.labels:
+            q = (np.array([np.dot(xyz, right), np.dot(xyz, up)]) - centre) * scale
+            draw.text((q[0] + size / 2, (size + title_h) / 2 - q[1]), text, font=font,
+                      fill="black")
+    draw.text((size / 2, 12 * supersample), scene.title, font=ImageFont.load_default(
+        size=14 * supersample), fill="black", anchor="mt")
+    image = image.resize((size_px, size_px), Image.LANCZOS)
+    buf = io.BytesIO()
+    image.save(buf, format="PNG")
+    return buf.getvalue()
+
+
+def lines_png(figure: Lines3D) -> bytes:
+    return lines3d_png(figure.lines, figure.title)

@@ -11,42 +11,11 @@ from __future__ import annotations
 import ctypes
 import os
 import tempfile
-from dataclasses import dataclass
 
 import numpy as np
 
-LINEAR_TOLERANCE_MM = 0.01
-ANGULAR_TOLERANCE_RAD = 0.1
-MATERIAL_COLOURS = {"rigid": (30, 110, 200, 255), "flexible": (240, 140, 20, 255)}
-
-
-class MeshError(RuntimeError):
-    """A tessellation that is not a closed, outward-oriented surface."""
-
-
-@dataclass(frozen=True)
-class Mesh:
-    vertices: np.ndarray  # (n, 3) mm
-    faces: np.ndarray  # (m, 3) int
-
-    @property
-    def volume(self) -> float:
-        v = self.vertices[self.faces]
-        return float(np.einsum("ij,ij->i", v[:, 0], np.cross(v[:, 1], v[:, 2])).sum() / 6.0)
-
-
-def mesh_of(shape) -> Mesh:
-    """A welded, watertight, outward-oriented triangle mesh of a cadquery solid."""
-    import trimesh
-
-    vertices, triangles = shape.tessellate(LINEAR_TOLERANCE_MM, ANGULAR_TOLERANCE_RAD)
-    tm = trimesh.Trimesh(np.array([v.toTuple() for v in vertices]), np.array(triangles),
-                         process=True, validate=True)
-    trimesh.repair.fix_normals(tm)
-    if not (tm.is_watertight and tm.is_winding_consistent and tm.volume > 0):
-        raise MeshError("tessellation is not a closed, consistently oriented surface")
-    return Mesh(np.asarray(tm.vertices, float), np.asarray(tm.faces, np.int64))
-
+from fabkit.generators.mesh import Mesh, MeshError
+from fabkit.generators.style import MATERIAL_RGBA
 
 def step_bytes(shapes: list, names: list[str]) -> bytes:
     """One STEP file (AP214) holding the given solids (an assembly when there are several)."""
@@ -69,9 +38,15 @@ def step_bytes(shapes: list, names: list[str]) -> bytes:
 
 
 def stl_bytes(mesh: Mesh) -> bytes:
-    import trimesh
-
-    return trimesh.Trimesh(mesh.vertices, mesh.faces, process=False).export(file_type="stl")
+    """Binary STL (mm) of a mesh: an 80-byte header, the triangle count, and per triangle its unit
+    normal, three vertices (float32) and a zero attribute."""
+    tris = mesh.vertices[mesh.faces]
+    normals = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
+    normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-300)
+    record = np.zeros(len(tris), dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")])
+    record["n"], record["v"] = normals, tris
+    header = b"fabkit binary STL, millimetres".ljust(80, b" ")
+    return header + np.uint32(len(tris)).tobytes() + record.tobytes()
 
 
 def threemf_bytes(bodies: list[tuple[str, str, Mesh]], materials: dict[str, str],
@@ -87,7 +62,7 @@ def threemf_bytes(bodies: list[tuple[str, str, Mesh]], materials: dict[str, str]
     group = model.AddBaseMaterialGroup()
     index = {}
     for kind in sorted({b[1] for b in bodies}):
-        r, g, b_, a = MATERIAL_COLOURS.get(kind, (128, 128, 128, 255))
+        r, g, b_, a = MATERIAL_RGBA.get(kind, (128, 128, 128, 255))
         index[kind] = group.AddMaterial(materials[kind], wrapper.RGBAToColor(r, g, b_, a))
     meta = model.GetMetaDataGroup()
     for key in ("Title", "Designer", "Application"):

@@ -13,8 +13,6 @@ Quantities and how they are computed (docs/walkthrough.md):
 
 from __future__ import annotations
 
-import csv
-import io
 from dataclasses import dataclass
 
 from fabkit.params.model import LinkDesign
@@ -72,12 +70,3 @@ def bill_of_materials(design: LinkDesign, *, sheets: int, latex_area_mm2: float,
                f"close each membrane with a {design.membranes.glue_overlap:g} mm overlap"),
     ]
     return rows
-
-
-def bom_csv(rows: list[BomRow]) -> bytes:
-    buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(["category", "item", "quantity", "unit", "notes"])
-    for r in rows:
-        writer.writerow([r.category, r.item, r.quantity_text(), r.unit, r.notes])
-    return buf.getvalue().encode("utf-8")

@@ -12,8 +12,10 @@ import math
 from dataclasses import dataclass, field
 
 import cadquery as cq
+import numpy as np
 
 from fabkit.derived import Derived
+from fabkit.generators.mesh import Mesh, mesh_of
 from fabkit.geometry.spine import Beam, SpineLayout, spine_layout
 from fabkit.params.model import LinkDesign
 
@@ -28,6 +30,8 @@ class Part:
     solid: cq.Shape
     count: int = 1  # how many the link needs
     orientation: str = ""
+    template: str = ""  # bodies with the same template are one solid translated by ``offset``
+    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass
@@ -119,15 +123,34 @@ def spine_assembly(design: LinkDesign, gap: float | None = None) -> Assembly:
     gap = s.neutral_gap if gap is None else gap
     rigid, ligaments, _ = spine_bodies(design, gap)
     lift = cq.Vector(0, 0, s.end_support)
+    pitch = s.segment_height + gap
     a = Assembly("spine-assembly", "spine-assembly")
     names = (["end-support-proximal"] + [f"disc-{k + 1:02d}" for k in range(s.segment_count)]
              + ["end-support-distal"])
-    for name, body in zip(names, rigid, strict=True):
-        a.bodies.append(Part(name, "spine-assembly", "rigid", body.translate(lift)))
+    templates = ["end-support-proximal"] + ["disc"] * s.segment_count + ["end-support-distal"]
+    offsets = [0.0] + [k * pitch for k in range(s.segment_count)] + [0.0]
+    for name, body, template, dz in zip(names, rigid, templates, offsets, strict=True):
+        a.bodies.append(Part(name, "spine-assembly", "rigid", body.translate(lift),
+                             template=template, offset=(0.0, 0.0, dz + s.end_support)))
+    per_gap = s.ligaments_per_gap
     for k, body in enumerate(ligaments):
+        gap_index, angle = divmod(k, per_gap)
         a.bodies.append(Part(f"ligament-{k + 1:02d}", "spine-assembly", "flexible",
-                             body.translate(lift)))
+                             body.translate(lift), template=f"beam-pair-{angle}",
+                             offset=(0.0, 0.0, gap_index * pitch + s.end_support)))
     return a
+
+
+def assembly_meshes(assembly: Assembly) -> dict[str, Mesh]:
+    """A mesh of every body, by name: each template is tessellated once and its copies moved."""
+    base: dict[str, Mesh] = {}
+    out: dict[str, Mesh] = {}
+    for body in assembly.bodies:
+        key = body.template or body.name
+        if key not in base:
+            base[key] = mesh_of(body.solid).moved(-np.asarray(body.offset))
+        out[body.name] = base[key].moved(body.offset)
+    return out
 
 
 def termination(design: LinkDesign, derived: Derived, end: str) -> Part:

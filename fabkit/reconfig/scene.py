@@ -241,6 +241,18 @@ def scene_glb(scene: trimesh.Scene) -> bytes:
     return bytes(data)
 
 
+def region_bytes(workspace: ReconfigurableWorkspace, which: str, file_type: str,
+                 segments: int = 128) -> bytes:
+    """One region's mesh as bytes: ``file_type`` "stl", "ply" (mm) or "glb" (metres, +Y up as
+    glTF requires)."""
+    if file_type == "glb":
+        return region_scene_glb(workspace, which, segments)
+    if file_type not in ("stl", "ply"):
+        raise ValueError(f"file_type: {file_type!r} must be stl, ply or glb")
+    data = workspace.mesh(which, segments).export(file_type=file_type)
+    return data if isinstance(data, bytes) else str(data).encode()
+
+
 def region_scene_glb(workspace: ReconfigurableWorkspace, which: str, segments: int = 128) -> bytes:
     """One region as a GLB (metres, +Y up), node ``reachable_<which>``."""
     import trimesh
@@ -268,7 +280,7 @@ def scene_index(
     extra: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """The JSON index of a synthesis scene (units in the keys)."""
-    from fabkit import __version__ as version
+    from fabkit.version import __version__ as version
 
     ws = workspace
     out: dict[str, Any] = {

@@ -503,19 +503,6 @@ class ReconfigurableWorkspace:
         v, f = self.mesh_arrays(which, segments)
         return trimesh.Trimesh(vertices=v, faces=f, process=False)
 
-    def export(self, which: str, file_type: str, segments: int = 128) -> bytes:
-        """The mesh as bytes: ``file_type`` "stl", "ply" or "glb" (units mm; GLB in metres, +Y up
-        as glTF requires)."""
-        mesh = self.mesh(which, segments)
-        if file_type == "glb":
-            from fabkit.reconfig.scene import region_scene_glb
-
-            return region_scene_glb(self, which, segments)
-        if file_type not in ("stl", "ply"):
-            raise ValueError(f"file_type: {file_type!r} must be stl, ply or glb")
-        data = mesh.export(file_type=file_type)
-        return data if isinstance(data, bytes) else str(data).encode()
-
     # certificates -------------------------------------------------------------------------
 
     def link_shape(

@@ -11,7 +11,8 @@ pytest.importorskip("cadquery")
 
 from fabkit.control.params import derive, load_preset  # noqa: E402
 from fabkit.control.parts import printed_parts  # noqa: E402
-from fabkit.exporters.solids import mesh_of, step_bytes, threemf_bytes  # noqa: E402
+from fabkit.exporters.solids import step_bytes, threemf_bytes  # noqa: E402
+from fabkit.generators.mesh import mesh_of  # noqa: E402
 
 DESIGN = load_preset("chapter-continuum")
 

@@ -72,20 +72,28 @@ def test_assembly_guide_pdf(preset, full_bundles):
     path = full_bundles[preset] / "assembly-guide.pdf"
     pdf = PdfReader(path)
     assert len(pdf.pages) >= 9
-    text = "\n".join(page.extract_text() for page in pdf.pages)
+    pages = [page.extract_text() for page in pdf.pages]
     design = load_preset(preset)
     d = derive(design)
-    assert f"{d.length_min_mm:.0f} - {d.length_max_mm:.0f} mm" in text  # cover key figures
-    assert f"{d.friction_force_n:.0f} N" in text and "maximum bending angle" in text
+    # each figure on the page a maker reads it on: the cover states the link's key figures
+    cover = pages[0]
+    assert f"{d.length_min_mm:.0f} - {d.length_max_mm:.0f} mm" in cover
+    assert f"{d.friction_force_n:.0f} N" in cover and "maximum bending angle" in cover
+    bom_page = next(i for i, t in enumerate(pages) if t.lstrip().startswith("Bill of materials"))
+    lists = " ".join(pages[bom_page:bom_page + 2])  # BOM, cut and print lists
     for item, row in bom(full_bundles[preset]).items():  # the PDF's BOM agrees with bom.csv
-        assert item.split(" (")[0] in text and row["quantity"] in text
-    for n, step in enumerate(["Cut the layers", "Sew the layers", "Trim the end flaps",
-                              "Make the membranes", "Assemble the spine", "Final assembly",
-                              "Vacuum test"], start=1):
-        assert f"Step {n}: {step}" in text
-    images = sum(len(page.images) for page in pdf.pages)
-    assert images >= 8  # the cover render and one figure per step
-    assert "LJ101" in text and "flaps.slot_length" in text  # rule report and parameter table
+        assert item.split(" (")[0] in lists and row["quantity"] in lists
+    steps = ["Cut the layers", "Sew the layers", "Trim the end flaps", "Make the membranes",
+             "Assemble the spine", "Final assembly", "Vacuum test"]
+    on_page = [next(i for i, t in enumerate(pages) if f"Step {n}: {s}" in t)
+               for n, s in enumerate(steps, start=1)]
+    assert on_page == sorted(on_page) and on_page[0] > bom_page  # the steps in order
+    for n, page in enumerate(on_page):  # every step page carries its figure
+        assert pdf.pages[page].images, f"step {n + 1} has no figure"
+    assert pdf.pages[0].images  # the cover render
+    report_page = next(i for i, t in enumerate(pages) if "Design-rule report" in t)
+    assert report_page > on_page[-1] and "LJ101" in pages[report_page]
+    assert "flaps.slot_length" in " ".join(pages[report_page:])  # the parameter table
     assert pdf.metadata.title == f"fabkit assembly guide: {preset}"
 
 
@@ -131,8 +139,8 @@ def _build_until(tmp_path, marker: str):
 
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
 def test_a_build_killed_part_way_leaves_nothing(tmp_path, sig):
-    proc, seen = _build_until(tmp_path, "tessellate")
-    assert "tessellate" in seen, seen
+    proc, seen = _build_until(tmp_path, "part-meshes")
+    assert "part-meshes" in seen, seen
     os.kill(proc.pid, sig)
     code = proc.wait(timeout=60)
     assert code == (-signal.SIGKILL if sig == signal.SIGKILL else 130)

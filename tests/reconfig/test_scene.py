@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from fabkit.params.robot import robot_from_file
+from fabkit.api import load_robot as robot_from_file
 from fabkit.reconfig.scene import COLOURS, Z_UP_TO_Y_UP, scene_glb, scene_index, synthesis_scene
 from fabkit.reconfig.synthesis import synthesize_topologies
 

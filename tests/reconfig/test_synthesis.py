@@ -10,7 +10,7 @@ import pytest
 
 from fabkit.kinematics.distance import dihedral_angle
 from fabkit.kinematics.robot import MalleableRobot
-from fabkit.params.robot import robot_from_file
+from fabkit.api import load_robot as robot_from_file
 from fabkit.reconfig.synthesis import (
     SynthesisError,
     dihedral_frame,

@@ -1,0 +1,342 @@
+"""Every step of a build, in pipeline order: what it needs, what it makes, which files it writes.
+
+Generators make neutral artefacts (drawings, solids, meshes, scenes, documents, tables); file steps
+hand one artefact at a time to an exporter and name the file. Heavy libraries are imported inside
+the steps, so importing this module costs nothing.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from fabkit.bundle.graph import step
+from fabkit.bundle.writer import Product, Provenance
+from fabkit.checks import Report
+from fabkit.derived import Derived
+from fabkit.params.model import LinkDesign
+
+
+def sheet_stems(kind: str, count: int) -> list[str]:
+    """File stems of a kind of laser sheet: flap sheets always numbered (flap-sheet-01, ...);
+    membranes numbered only when there is more than one sheet."""
+    if kind == "membranes" and count == 1:
+        return ["membranes"]
+    return [f"{kind}-{n:02d}" for n in range(1, count + 1)]
+
+
+# --- core ---------------------------------------------------------------------------------------
+
+
+@step("drc", "core", needs=("report", "source"))
+def drc(report: Report, source: str) -> list[Product]:
+    from fabkit.checks.formats import report_json
+
+    return [Product("drc", "drc.json", report_json(report, source).encode())]
+
+
+@step("parameters", "core", needs=("design",))
+def parameters(design: LinkDesign) -> list[Product]:
+    from fabkit.params.document import parameter_file
+
+    return [Product("parameters", "parameters.toml", parameter_file(design).encode())]
+
+
+@step("link-geometry", "core", needs=("design", "derived"))
+def link_geometry(design: LinkDesign, derived: Derived) -> list[Product]:
+    from fabkit.kinematics.link import LinkGeometry
+
+    geometry = LinkGeometry.from_design(design.meta.name, design.flaps.diameter, derived.as_dict())
+    return [Product("link-geometry", "link-geometry.json", geometry.to_json().encode())]
+
+
+# --- laser --------------------------------------------------------------------------------------
+
+
+@step("place-pieces", "laser", needs=("design", "derived"), makes=("placed_pieces",))
+def place_pieces(design: LinkDesign, derived: Derived) -> tuple[Any]:
+    from fabkit.generators.laser import place_pieces as place
+
+    return (place(design, derived),)
+
+
+@step("flap-sheets", "laser", needs=("design", "derived", "provenance", "placed_pieces"),
+      makes=("flap_sheets",))
+def flap_sheets(design: LinkDesign, derived: Derived, provenance: Provenance,
+                placed_pieces: list) -> tuple[Any]:
+    from fabkit.generators.laser import flap_sheets as make
+
+    drawings = make(design, derived, provenance.fields(), placed_pieces)
+    for n, drawing in enumerate(drawings, start=1):
+        drawing.metadata["sheet"] = str(n)
+    return (drawings,)
+
+
+@step("membrane-sheets", "laser", needs=("design", "derived", "provenance"),
+      makes=("membrane_sheets",))
+def membrane_sheets(design: LinkDesign, derived: Derived, provenance: Provenance) -> tuple[Any]:
+    from fabkit.generators.laser import membrane_sheets as make
+
+    return (make(design, derived, provenance.fields()),)
+
+
+@step("sewing-guide", "laser", needs=("design", "derived", "provenance"), makes=("sewing",))
+def sewing_guide(design: LinkDesign, derived: Derived, provenance: Provenance) -> tuple[Any]:
+    from fabkit.generators.sewing import sewing_guide as make
+
+    return (make(design, derived, provenance.fields()),)
+
+
+def _laser_files(role: str, kind: str, drawings: list) -> list[Product]:
+    """Each laser sheet as DXF (for the cutter) and SVG (to look at)."""
+    from fabkit.exporters import export
+
+    products = []
+    for stem, drawing in zip(sheet_stems(kind, len(drawings)), drawings, strict=True):
+        products += [Product(role, f"laser/{stem}.dxf", export(drawing, "dxf")),
+                     Product(role, f"laser/{stem}.svg", export(drawing, "svg"))]
+    return products
+
+
+@step("flap-sheet-files", "laser", needs=("flap_sheets",))
+def flap_sheet_files(flap_sheets: list) -> list[Product]:
+    return _laser_files("flap-sheet", "flap-sheet", flap_sheets)
+
+
+@step("membrane-files", "laser", needs=("membrane_sheets",))
+def membrane_files(membrane_sheets: list) -> list[Product]:
+    return _laser_files("membrane", "membranes", membrane_sheets)
+
+
+@step("sewing-route-files", "laser", needs=("design", "provenance", "sewing"))
+def sewing_route_files(design: LinkDesign, provenance: Provenance, sewing: Any) -> list[Product]:
+    from fabkit.exporters import export
+    from fabkit.exporters.pdf import sewing_guide_pdf
+
+    title = f"fabkit sewing route: {design.meta.name}"
+    return [Product("sewing-route", "guides/sewing-route.svg", export(sewing.drawing, "svg")),
+            Product("sewing-route", "guides/sewing-route.pdf",
+                    sewing_guide_pdf(sewing, design.documents.paper, provenance.fields(), title))]
+
+
+# --- print --------------------------------------------------------------------------------------
+
+
+@step("parts", "print", needs=("design", "derived"), makes=("parts",), heavy=True)
+def parts(design: LinkDesign, derived: Derived) -> tuple[Any]:
+    from fabkit.generators.parts import printable_parts
+
+    return (printable_parts(design, derived),)
+
+
+@step("spine-assembly", "print", needs=("design",), makes=("assembly",), heavy=True)
+def spine_assembly(design: LinkDesign) -> tuple[Any]:
+    from fabkit.generators.parts import spine_assembly as make
+
+    return (make(design),)
+
+
+@step("part-meshes", "print", needs=("parts",), makes=("part_meshes",), heavy=True)
+def part_meshes(parts: list) -> tuple[Any]:
+    from fabkit.generators.mesh import mesh_of
+
+    return ({p.name: mesh_of(p.solid) for p in parts},)
+
+
+@step("assembly-meshes", "print", needs=("assembly",), makes=("assembly_meshes",), heavy=True)
+def assembly_meshes(assembly: Any) -> tuple[Any]:
+    from fabkit.generators.parts import assembly_meshes as make
+
+    return (make(assembly),)
+
+
+@step("print-report", "print", needs=("design", "derived", "parts", "assembly"),
+      makes=("print_report",), heavy=True)
+def print_report(design: LinkDesign, derived: Derived, parts: list, assembly: Any) -> tuple[Any]:
+    from fabkit.generators.print_report import print_report as make
+
+    return (make(design, derived, parts, assembly),)
+
+
+@step("part-files", "print", needs=("design", "provenance", "parts", "part_meshes"), heavy=True)
+def part_files(design: LinkDesign, provenance: Provenance, parts: list,
+               part_meshes: dict) -> list[Product]:
+    from fabkit.exporters.solids import step_bytes, stl_bytes, threemf_bytes
+    from fabkit.generators.print_report import material_names
+
+    materials = material_names(design)
+    products = []
+    for part in parts:
+        mesh = part_meshes[part.name]
+        meta = provenance.fields(title=part.name, material=materials[part.material])
+        stem = f"print/{part.name}"
+        products += [
+            Product(part.role, f"{stem}.step", step_bytes([part.solid], [part.name])),
+            Product(part.role, f"{stem}.3mf",
+                    threemf_bytes([(part.name, part.material, mesh)], materials, meta)),
+            Product(part.role, f"{stem}.stl", stl_bytes(mesh)),
+        ]
+    return products
+
+
+@step("assembly-3mf", "print", needs=("design", "provenance", "assembly", "assembly_meshes"))
+def assembly_3mf(design: LinkDesign, provenance: Provenance, assembly: Any,
+                 assembly_meshes: dict) -> list[Product]:
+    from fabkit.exporters.solids import threemf_bytes
+    from fabkit.generators.print_report import material_names
+
+    bodies = [(b.name, b.material, assembly_meshes[b.name]) for b in assembly.bodies]
+    meta = provenance.fields(title="spine assembly (neutral length, pre-assembled)")
+    return [Product("spine-assembly", "print/spine-assembly.3mf",
+                    threemf_bytes(bodies, material_names(design), meta))]
+
+
+@step("assembly-step", "print", needs=("assembly",), heavy=True)
+def assembly_step(assembly: Any) -> list[Product]:
+    from fabkit.exporters.solids import step_bytes
+
+    return [Product("spine-assembly", "print/spine-assembly.step",
+                    step_bytes([b.solid for b in assembly.bodies],
+                               [b.name for b in assembly.bodies]))]
+
+
+@step("print-report-file", "print", needs=("print_report",))
+def print_report_file(print_report: dict) -> list[Product]:
+    return [Product("print-report", "print/print-report.json",
+                    (json.dumps(print_report, indent=2) + "\n").encode())]
+
+
+# --- docs ---------------------------------------------------------------------------------------
+
+
+@step("sheet-previews", "docs", needs=("flap_sheets", "membrane_sheets", "sewing"),
+      makes=("sheet_previews",))
+def sheet_previews(flap_sheets: list, membrane_sheets: list, sewing: Any) -> tuple[Any]:
+    from fabkit.exporters.plot import drawing_png
+
+    pictures: dict[str, bytes] = {}
+    for kind, sheets in (("flap-sheet", flap_sheets), ("membranes", membrane_sheets)):
+        for stem, sheet in zip(sheet_stems(kind, len(sheets)), sheets, strict=True):
+            pictures[stem] = drawing_png(sheet)
+    pictures["sewing-route"] = drawing_png(sewing.drawing, dpi=100)
+    return (pictures,)
+
+
+@step("sheet-preview-files", "docs", needs=("sheet_previews",))
+def sheet_preview_files(sheet_previews: dict) -> list[Product]:
+    return [Product("preview", f"previews/{stem}.png", png) for stem, png in sheet_previews.items()]
+
+
+@step("part-previews", "docs", needs=("parts", "part_meshes", "assembly", "assembly_meshes"),
+      heavy=True)
+def part_previews(parts: list, part_meshes: dict, assembly: Any,
+                  assembly_meshes: dict) -> list[Product]:
+    from fabkit.exporters.plot import scene_png
+    from fabkit.generators.figures import assembly_scene, part_scene
+
+    out = [Product("preview", f"previews/{p.name}.png", scene_png(part_scene(p, part_meshes[p.name])))
+           for p in parts]
+    out.append(Product("preview", "previews/spine-assembly.png",
+                       scene_png(assembly_scene(assembly, assembly_meshes))))
+    return out
+
+
+@step("link-picture", "docs", needs=("design", "derived", "part_meshes", "assembly",
+                                     "assembly_meshes"), makes=("link_png",), heavy=True)
+def link_picture(design: LinkDesign, derived: Derived, part_meshes: dict, assembly: Any,
+                 assembly_meshes: dict) -> tuple[Any]:
+    from fabkit.exporters.plot import scene_png
+    from fabkit.generators.figures import link_scene
+
+    return (scene_png(link_scene(design, derived, part_meshes, assembly, assembly_meshes)),)
+
+
+@step("link-preview-file", "docs", needs=("link_png",))
+def link_preview_file(link_png: bytes) -> list[Product]:
+    return [Product("preview", "previews/link.png", link_png)]
+
+
+@step("guide-figures", "docs", needs=("design", "derived", "part_meshes", "assembly",
+                                      "assembly_meshes"), makes=("guide_figures",), heavy=True)
+def guide_figures(design: LinkDesign, derived: Derived, part_meshes: dict, assembly: Any,
+                  assembly_meshes: dict) -> tuple[Any]:
+    from fabkit.exporters.plot import lines_png, scene_png
+    from fabkit.generators import figures
+
+    return ({
+        "wrap": lines_png(figures.wrap_lines(design, derived)),
+        "spine": scene_png(figures.spine_detail_scene(design, assembly, assembly_meshes)),
+        "exploded": scene_png(figures.exploded_termination_scene(design, derived, part_meshes)),
+    },)
+
+
+@step("masses", "docs", needs=("design", "derived", "print_report"), makes=("masses",))
+def masses(design: LinkDesign, derived: Derived, print_report: dict) -> tuple[Any]:
+    from shapely.geometry import Polygon
+
+    from fabkit.generators.guide import Masses
+    from fabkit.generators.laser import membrane_blanks
+    from fabkit.geometry.contour import polyline_points
+    from fabkit.geometry.flap_pattern import pattern_pieces
+
+    mylar_mm2 = sum(Polygon(polyline_points(p.outline())).area
+                    for p in pattern_pieces(design, derived))
+    latex_mm2 = sum(b.width * b.height for b in membrane_blanks(design, derived))
+    return (Masses(
+        printed_g=dict(print_report["filament_mass_g"]),
+        layers_g=mylar_mm2 * design.flaps.sheet_thickness * 1e-3 * design.materials.sheet.density,
+        membranes_g=latex_mm2 * design.membranes.thickness * 1e-3
+        * design.materials.membrane.density),)
+
+
+@step("bill-of-materials", "docs", needs=("design", "derived", "placed_pieces", "sewing",
+                                          "print_report", "masses"), makes=("bom_rows",))
+def bill_of_materials(design: LinkDesign, derived: Derived, placed_pieces: list, sewing: Any,
+                      print_report: dict, masses: Any) -> tuple[Any]:
+    from fabkit.generators.bom import bill_of_materials as make
+    from fabkit.generators.laser import membrane_blanks
+
+    blanks = membrane_blanks(design, derived)
+    return (make(
+        design, sheets=len(placed_pieces),
+        latex_area_mm2=sum(b.width * b.height for b in blanks),
+        latex_sheet_mm=(sum(b.width for b in blanks) + design.laser.spacing,
+                        max(b.height for b in blanks)),
+        filament_g=masses.printed_g, line_mm=sewing.route.line_mm,
+        part_counts={p["name"]: p["count"] for p in print_report["parts"]}),)
+
+
+@step("bom-file", "docs", needs=("bom_rows",))
+def bom_file(bom_rows: list) -> list[Product]:
+    from fabkit.exporters import export
+
+    return [Product("bom", "bom.csv", export(bom_rows, "csv"))]
+
+
+@step("assembly-guide", "docs", needs=("design", "derived", "report", "provenance", "bom_rows",
+                                       "link_png", "sheet_previews", "guide_figures",
+                                       "placed_pieces", "membrane_sheets", "print_report",
+                                       "masses", "sewing"), heavy=True)
+def assembly_guide(design: LinkDesign, derived: Derived, report: Report, provenance: Provenance,
+                   bom_rows: list, link_png: bytes, sheet_previews: dict, guide_figures: dict,
+                   placed_pieces: list, membrane_sheets: list, print_report: dict, masses: Any,
+                   sewing: Any) -> list[Product]:
+    from fabkit.exporters import export
+    from fabkit.generators.guide import CutFile
+    from fabkit.generators.guide import assembly_guide as make
+
+    cut = [CutFile(f"laser/{stem}.dxf", design.materials.sheet.name,
+                   "pieces " + ", ".join(f"P{p.number}" for p in pieces))
+           for stem, pieces in zip(sheet_stems("flap-sheet", len(placed_pieces)), placed_pieces,
+                                   strict=True)]
+    stems = sheet_stems("membranes", len(membrane_sheets))
+    cut += [CutFile(f"laser/{stem}.dxf", design.materials.membrane.name,
+                    "inner and outer membrane blanks" if len(stems) == 1 else "a membrane blank")
+            for stem in stems]
+    figures = {"link": link_png, "sheet": sheet_previews["flap-sheet-01"],
+               "sewing": sheet_previews["sewing-route"], "membranes": sheet_previews[stems[0]],
+               **guide_figures}
+    doc = make(design, derived, report, bom_rows, figures, cut, print_report["parts"], masses,
+               line_m=sewing.route.line_mm / 1000, sheets=len(placed_pieces),
+               metadata=provenance.fields())
+    return [Product("assembly-guide", "assembly-guide.pdf", export(doc, "pdf"))]

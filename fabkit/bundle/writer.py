@@ -1,0 +1,133 @@
+"""The one code that writes files: a bundle's products and its manifest, atomically.
+
+:func:`write_bundle` writes into a hidden temporary folder beside the target and renames it into
+place when everything succeeded, so a failed or killed build leaves no partial bundle behind; it
+never replaces a folder that is not a fabkit bundle.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path, PurePosixPath
+
+from fabkit.errors import BundleError
+from fabkit.version import __version__
+
+MANIFEST_SCHEMA = "fabkit.manifest"
+
+
+@dataclass(frozen=True)
+class Product:
+    """One file of a bundle: its role (manifest), path relative to the bundle, and bytes."""
+
+    role: str
+    path: str
+    data: bytes
+
+
+@dataclass(frozen=True)
+class Provenance:
+    """What every file of a bundle says about where it comes from."""
+
+    design: str
+    source: str
+    params_sha256: str
+    drc_ok: bool
+
+    def fields(self, **extra: str) -> dict[str, str]:
+        return {"fabkit_version": __version__, "design": self.design,
+                "params_sha256": self.params_sha256, **extra}
+
+
+def _safe_relative(path: str) -> PurePosixPath:
+    rel = PurePosixPath(path)
+    if rel.is_absolute() or ".." in rel.parts or not rel.parts:
+        raise BundleError(f"refusing to write {path!r} outside the bundle folder")
+    return rel
+
+
+def is_bundle(folder: Path) -> bool:
+    manifest = folder / "manifest.json"
+    try:
+        return json.loads(manifest.read_text("utf-8")).get("schema") == MANIFEST_SCHEMA
+    except (OSError, ValueError, AttributeError):
+        return False
+
+
+def _remove_stale_partials(parent: Path, name: str) -> None:
+    for stale in parent.glob(f".{name}.partial-*"):
+        try:
+            pid = int(stale.name.rsplit("-", 2)[-2])
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            shutil.rmtree(stale, ignore_errors=True)
+        except (ValueError, IndexError, PermissionError, OSError):
+            continue
+
+
+def manifest_bytes(provenance: Provenance, products: list[Product]) -> bytes:
+    manifest = {
+        "schema": MANIFEST_SCHEMA,
+        "schema_version": 1,
+        "fabkit_version": __version__,
+        "design": provenance.design,
+        "source": provenance.source,
+        "params_sha256": provenance.params_sha256,
+        "drc_ok": provenance.drc_ok,
+        "files": [
+            {"role": p.role, "path": p.path, "sha256": hashlib.sha256(p.data).hexdigest(),
+             "bytes": len(p.data)}
+            for p in sorted(products, key=lambda p: p.path)
+        ],
+    }
+    return (json.dumps(manifest, indent=2) + "\n").encode()
+
+
+def check_target(target: Path) -> None:
+    """Refuse a target that exists and is not a fabkit bundle (an empty folder is fine)."""
+    if target.exists() or target.is_symlink():
+        if not target.is_dir() or target.is_symlink():
+            raise BundleError(f"{target} exists and is not a folder; refusing to replace it")
+        if any(target.iterdir()) and not is_bundle(target):
+            raise BundleError(
+                f"{target} is not empty and is not a fabkit bundle (no fabkit manifest.json); "
+                "refusing to overwrite it; choose another folder with -o")
+
+
+def write_bundle(target: Path, provenance: Provenance, products: list[Product]) -> list[Product]:
+    """Write ``products`` and the manifest into ``target`` atomically; return what was written."""
+    target = Path(os.path.abspath(target))
+    check_target(target)
+    parent = target.parent
+    parent.mkdir(parents=True, exist_ok=True)
+    _remove_stale_partials(parent, target.name)
+    seen: set[PurePosixPath] = set()
+    for p in products:
+        rel = _safe_relative(p.path)
+        if rel in seen or rel == PurePosixPath("manifest.json"):
+            raise BundleError(f"two outputs want to write {p.path}")
+        seen.add(rel)
+    manifest = Product("manifest", "manifest.json", manifest_bytes(provenance, products))
+    written = [*products, manifest]
+    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.partial-{os.getpid()}-", dir=parent))
+    try:
+        for p in written:
+            dest = tmp / _safe_relative(p.path)
+            dest.parent.mkdir(parents=True, exist_ok=True)
+            dest.write_bytes(p.data)
+        if target.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-{os.getpid()}-", dir=parent))
+            os.rename(target, old / "bundle")
+            os.rename(tmp, target)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.rename(tmp, target)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return written

@@ -1,0 +1,127 @@
+"""The pictures of the guide and the previews as neutral scenes, built from the design's own
+geometry (the CAD parts' meshes, the 3D wrap of the flap pattern), never stock images. The PNG
+exporter draws them."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from fabkit.derived import Derived
+from fabkit.generators.mesh import Lines3D, Mesh, Scene
+from fabkit.generators.parts import Assembly, Part
+from fabkit.generators.style import LAYER_GREY, MATERIAL_HEX, MEMBRANE
+from fabkit.params.model import LinkDesign
+
+
+def tube(r_in: float, r_out: float, z0: float, z1: float, start: float = 0.0,
+         sweep: float = 2 * math.pi, n: int = 72) -> tuple[np.ndarray, np.ndarray]:
+    """A (partial) thick-walled tube as a triangle mesh, mm."""
+    a = start + np.linspace(0, sweep, n + 1)
+    rings = [np.column_stack([r * np.cos(a), r * np.sin(a), np.full_like(a, z)])
+             for r, z in ((r_out, z0), (r_out, z1), (r_in, z1), (r_in, z0))]
+    v = np.concatenate(rings)
+    m = n + 1
+    faces = []
+    for ring in range(4):
+        nxt = (ring + 1) % 4
+        for k in range(n):
+            a0, a1 = ring * m + k, ring * m + k + 1
+            b0, b1 = nxt * m + k, nxt * m + k + 1
+            faces += [(a0, b0, b1), (a0, b1, a1)]
+    return v, np.array(faces)
+
+
+def _placed_terminations(design: LinkDesign, derived: Derived, meshes: dict[str, Mesh]
+                         ) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Both terminations placed on the spine assembly (assembly frame, mm)."""
+    t, s = design.terminations, design.spine
+    layout_end = derived.spine_length_neutral_mm - s.end_support  # distal support face
+    prox, dist = meshes["termination-proximal"], meshes["termination-distal"]
+    pv = prox.vertices + np.array([0, 0, s.end_support - t.length])
+    dv = dist.vertices * np.array([1, -1, -1]) + np.array([0, 0, layout_end + t.length])
+    return [(pv, prox.faces), (dv, dist.faces[:, ::-1])]
+
+
+def link_scene(design: LinkDesign, derived: Derived, part_meshes: dict[str, Mesh],
+               assembly: Assembly, assembly_meshes: dict[str, Mesh]) -> Scene:
+    """The assembled link, cut away: terminations, spine, and half of the layer tube."""
+    s = design.spine
+    scene = Scene(f"{design.meta.name}: the assembled link (layers cut away)", elevation=10,
+                  azimuth=-30, max_faces=120000)
+    for v, f in _placed_terminations(design, derived, part_meshes):
+        scene.add(v, f, MATERIAL_HEX["rigid"])
+    for b in assembly.bodies:
+        if not b.name.startswith("end-support"):
+            m = assembly_meshes[b.name]
+            scene.add(m.vertices, m.faces, MATERIAL_HEX[b.material])
+    v, fc = tube(derived.layer_inner_radius_mm, derived.layer_outer_radius_mm, s.end_support,
+                 derived.spine_length_neutral_mm - s.end_support, start=math.radians(60),
+                 sweep=math.radians(180))
+    scene.add(v, fc, LAYER_GREY)
+    return scene
+
+
+def exploded_termination_scene(design: LinkDesign, derived: Derived,
+                               part_meshes: dict[str, Mesh]) -> Scene:
+    """The termination stack from the inside out, pulled apart along the axis."""
+    t, lay = design.terminations, derived.termination
+    term = part_meshes["termination-proximal"]
+    tm = design.membranes.thickness * 4  # drawn thicker to be seen
+    gap, height = 32.0, 20.0
+    stack = [
+        ("inner membrane", lay.inner_seat_radius, lay.inner_seat_radius + tm, MEMBRANE, 1),
+        ("layers", lay.inner_seat_radius + tm, lay.outer_seat_radius, LAYER_GREY, 2),
+        ("outer membrane", lay.outer_seat_radius, lay.outer_seat_radius + tm, MEMBRANE, 3),
+    ]
+    scene = Scene("final assembly from the inside out (exploded)", elevation=12, azimuth=-40)
+    scene.add(term.vertices, term.faces, MATERIAL_HEX["rigid"])
+    scene.labels.append(((lay.flange_radius + 5, 0, 5), "termination"))
+    for name, r0, r1, colour, k in stack:
+        z0 = lay.outer_seat_top - (t.seat_length if name == "outer membrane" else 0) + k * gap
+        v, fc = tube(r0, r1, z0, z0 + height, start=math.radians(90), sweep=math.radians(270))
+        scene.add(v, fc, colour)
+        scene.labels.append(((r1 + 4, 0, z0 + height / 2), f"{k}. {name}"))
+    return scene
+
+
+def spine_detail_scene(design: LinkDesign, assembly: Assembly, assembly_meshes: dict[str, Mesh]
+                       ) -> Scene:
+    """Two gaps of the spine: the proximal end support, two discs and their beam pairs."""
+    keep = {"end-support-proximal", "disc-01", "disc-02"} | {
+        f"ligament-{k + 1:02d}" for k in range(2 * design.spine.ligaments_per_gap)}
+    scene = Scene("two gaps: discs, seats and beam pairs", elevation=8, azimuth=-75,
+                  max_faces=200000)
+    for b in assembly.bodies:
+        if b.name in keep:
+            m = assembly_meshes[b.name]
+            scene.add(m.vertices, m.faces, MATERIAL_HEX[b.material])
+    return scene
+
+
+def part_scene(part: Part, mesh: Mesh) -> Scene:
+    scene = Scene(part.name, elevation=25 if part.name.startswith("spine") else -25)
+    scene.add(mesh.vertices, mesh.faces, MATERIAL_HEX[part.material])
+    return scene
+
+
+def assembly_scene(assembly: Assembly, assembly_meshes: dict[str, Mesh]) -> Scene:
+    scene = Scene("spine assembly", elevation=12)
+    for b in assembly.bodies:
+        m = assembly_meshes[b.name]
+        scene.add(m.vertices, m.faces, MATERIAL_HEX[b.material])
+    return scene
+
+
+def wrap_lines(design: LinkDesign, derived: Derived) -> Lines3D:
+    """The first cut pieces wrapped onto the tube, from the geometry model's 3D wrap."""
+    from fabkit.geometry.contour import polyline_points
+    from fabkit.geometry.flap_pattern import pattern_pieces
+
+    pieces = pattern_pieces(design, derived)
+    figure = Lines3D("pieces 1 and 2 wrapped onto the tube (3D model)")
+    for p, colour in zip(range(min(2, len(pieces))), ("#c03030", "#3050c0"), strict=False):
+        pts = polyline_points(pieces[p].outline(), max_step_deg=0.2)
+        figure.lines.append((pieces[p].wrap(pts, piece=p), colour))
+    return figure

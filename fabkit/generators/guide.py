@@ -1,0 +1,158 @@
+"""The assembly guide as a Document: cover, bill of materials, cut and print lists, the numbered
+steps of the chapter's tutorial with figures rendered from the design, the design-rule report and
+the parameters. Every number comes from the design, its derived quantities, the print report and
+the bill of materials; the PDF exporter lays it out."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from fabkit.checks import Report
+from fabkit.derived import Derived
+from fabkit.generators.bom import BomRow
+from fabkit.generators.document import Document, Figure, Heading, PageBreak, Paragraph, Space, Table
+from fabkit.params.model import LinkDesign
+
+STEPS = [
+    ("Cut the layers", "sheet",
+     "Cut every flap-sheet file from {sheet_material} on the laser ({sheets} sheets, {pieces} "
+     "pieces), one sheet at a time, all lines set to CUT except the green ENGRAVE layer. Check the "
+     "100 mm reference line with a ruler: kerf compensation ({kerf:g} mm) assumes the cutter is "
+     "calibrated. Keep the pieces in order: each is engraved P (piece) and L (loop)."),
+    ("Sew the layers into a tube", "sewing",
+     "Tie the line at stitch 1 of piece 1 and sew a running stitch through the guide holes in "
+     "number order, back and forth through the sheet, one circumference per loop. Curve the "
+     "layers to the tube diameter ({diameter:g} mm) so that each loop's ringed holes lie on the "
+     "slots of the loop before, every 120 deg, and pass hole and slot together from the outside "
+     "in. Join the next piece the same way. Tighten enough to hold the shape while the layers "
+     "can still slide. Line: {line_m:.2f} m (guides/sewing-route.pdf, printed at 1:1)."),
+    ("Trim the end flaps", "wrap",
+     "Cut off the flaps that stand beyond the first and the last loop, so that each end of the "
+     "tube is flat where it meets its termination."),
+    ("Make the membranes", "membranes",
+     "Cut the inner and outer blanks from {membrane_material} (laser/membranes.dxf, or by hand "
+     "with the printed sizes). Close each into a tube with latex adhesive over the marked "
+     "{overlap:g} mm overlap; the seal must be airtight, so overlap generously and let it cure."),
+    ("Assemble the spine", "spine",
+     "Either print spine-assembly.3mf pre-assembled on a two-material printer, or print "
+     "{discs} discs and {ligaments} ligaments (on their side) and glue each ligament into its "
+     "seats with superglue. The spine's rigid length is {rigid:.0f} mm ({discs} x "
+     "{w:g} mm + 2 x {e:g} mm of end support in the terminations)."),
+    ("Final assembly, from the inside out", "exploded",
+     "Superglue the PVC hose into the vacuum termination's socket. Fix the spine to that "
+     "termination only (superglue in the ligament seats). Slide the inner membrane over the spine "
+     "and glue it to the termination with slow epoxy: a continuous dark band through the latex "
+     "shows the seal. Slide the layers over the inner membrane and fix them with epoxy, keeping it "
+     "out of the rest of the layers. Fix the outer membrane further down the termination, on its "
+     "own seat. Then attach the other termination, from the centre outwards, with the same "
+     "adhesive for each part."),
+    ("Vacuum test", "link",
+     "Apply vacuum to the hose: the link must stiffen; vent it and it must go flexible again. Bend "
+     "it in all four directions to check that nothing binds. A leak is almost always an incomplete "
+     "seal: add adhesive. Expected holding force at {pressure:g} kPa: {force:.0f} N."),
+]
+
+
+@dataclass(frozen=True)
+class CutFile:
+    path: str
+    material: str
+    notes: str
+
+
+@dataclass(frozen=True)
+class Masses:
+    """Masses of the link's materials (g): printed per material name, layers, membranes."""
+
+    printed_g: dict[str, float]
+    layers_g: float
+    membranes_g: float
+
+    @property
+    def printed_total_g(self) -> float:
+        return sum(self.printed_g.values())
+
+    @property
+    def total_g(self) -> float:
+        return self.printed_total_g + self.layers_g + self.membranes_g
+
+
+def _params_rows(design: LinkDesign) -> list[list[str]]:
+    from fabkit.params.document import _unit, iter_fields
+
+    rows = [["parameter", "value", "unit"]]
+    for dotted, info in iter_fields():
+        value: object = design
+        for part in dotted.split("."):
+            value = getattr(value, part)
+        unit = _unit(info)
+        rows.append([dotted, "(derived)" if value is None else str(value),
+                     "" if unit in ("1", "count") else unit])
+    return rows
+
+
+def key_figures(design: LinkDesign, d: Derived, masses: Masses) -> list[list[str]]:
+    return [
+        ["length range", f"{d.length_min_mm:.0f} - {d.length_max_mm:.0f} mm"],
+        ["maximum bending angle", f"{d.bend_angle_max_deg:.0f} deg"],
+        ["holding force", f"{d.friction_force_n:.0f} N at {design.jamming.pressure:g} kPa "
+                          f"({d.overlap_layers} layers in contact)"],
+        ["tube diameter", f"{design.flaps.diameter:g} mm, {design.flaps.turns} loops, "
+                          f"{d.pieces} cut pieces"],
+        ["mass", f"{masses.total_g:.0f} g (printed {masses.printed_total_g:.0f} g, layers "
+                 f"{masses.layers_g:.0f} g, membranes {masses.membranes_g:.0f} g)"],
+    ]
+
+
+def assembly_guide(design: LinkDesign, d: Derived, report: Report, rows: list[BomRow],
+                   figures: dict[str, bytes], cut_files: list[CutFile], print_parts: list[dict],
+                   masses: Masses, line_m: float, sheets: int, metadata: dict[str, str]
+                   ) -> Document:
+    """The assembly guide of ``design``: ``figures`` are PNG pictures by name (link, sheet,
+    sewing, wrap, membranes, spine, exploded), ``print_parts`` the print report's parts."""
+    counts = report.counts()
+    doc = Document(f"fabkit assembly guide: {design.meta.name}", design.documents.paper,
+                   dict(metadata))
+    doc.add(Heading(doc.title, 1), Paragraph(design.meta.description or ""), Space(4),
+            Figure(figures["link"], 130),
+            Table(key_figures(design, d, masses), [55, None], header=False, font_size=9),
+            Space(3),
+            Paragraph(f"Design-rule check: {'passed' if report.ok else 'FAILED'} "
+                      f"({counts['passed']} passed, {counts['errors']} errors,"
+                      f" {counts['warnings']} warnings). fabkit "
+                      f"{metadata.get('fabkit_version', '')}, parameters sha256 "
+                      f"{metadata.get('params_sha256', '')[:16]}..."),
+            PageBreak())
+    doc.add(Heading("Bill of materials"),
+            Table([["item", "quantity", "unit", "notes"]]
+                  + [[r.item, r.quantity_text(), r.unit, r.notes] for r in rows], [55, 18, 14, None]))
+    doc.add(Heading("Cut list"),
+            Table([["file", "material", "count", "notes"]]
+                  + [[c.path, c.material, "1", c.notes] for c in cut_files], [50, 50, 14, None]))
+    prints = [["file", "material", "count", "print orientation"]]
+    for p in print_parts:
+        prints.append([f"print/{p['name']}.3mf", p["material"], str(p["count"]), p["orientation"]])
+    prints.append(["print/spine-assembly.3mf", f"{design.materials.rigid.name} + "
+                   f"{design.materials.flexible.name}", "1",
+                   "standing; instead of the discs and ligaments, on a two-material printer"])
+    doc.add(Heading("Print list"), Table(prints, [55, 40, 14, None]), PageBreak())
+    values = {
+        "sheet_material": design.materials.sheet.name, "sheets": sheets, "pieces": d.pieces,
+        "kerf": design.laser.kerf, "diameter": design.flaps.diameter, "line_m": line_m,
+        "membrane_material": design.materials.membrane.name,
+        "overlap": design.membranes.glue_overlap, "discs": design.spine.segment_count,
+        "ligaments": d.ligament_count, "rigid": d.rigid_total_mm, "w": design.spine.segment_height,
+        "e": design.spine.end_support, "pressure": design.jamming.pressure,
+        "force": d.friction_force_n,
+    }
+    for n, (name, figure, text) in enumerate(STEPS, start=1):
+        doc.add(Heading(f"Step {n}: {name}"), Paragraph(text.format(**values)), Space(2),
+                Figure(figures[figure], 105 if n % 2 else 110))
+        if n % 2 == 0:
+            doc.add(PageBreak())
+    doc.add(PageBreak(), Heading("Design-rule report"),
+            Table([["code", "rule", "result", "comparison"]]
+                  + [[f.code, f.name, "ok" if f.passed else f.severity.value.upper(), f.message]
+                     for f in report.findings], [14, 38, 14, None], font_size=7),
+            PageBreak(), Heading("Parameters"), Table(_params_rows(design), [60, 40, 20], font_size=7))
+    return doc

@@ -1,0 +1,91 @@
+"""Mesh and Scene: the neutral triangle-mesh artefacts (mm) that the CAD parts are tessellated into
+and that the 3D pictures are drawn from."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+LINEAR_TOLERANCE_MM = 0.01
+ANGULAR_TOLERANCE_RAD = 0.1
+
+
+class MeshError(RuntimeError):
+    """A tessellation that is not a closed, outward-oriented surface."""
+
+
+@dataclass(frozen=True)
+class Mesh:
+    vertices: np.ndarray  # (n, 3) mm
+    faces: np.ndarray  # (m, 3) int
+
+    @property
+    def volume(self) -> float:
+        v = self.vertices[self.faces]
+        return float(np.einsum("ij,ij->i", v[:, 0], np.cross(v[:, 1], v[:, 2])).sum() / 6.0)
+
+    def moved(self, offset: tuple[float, float, float] | np.ndarray) -> Mesh:
+        return Mesh(self.vertices + np.asarray(offset, float), self.faces)
+
+
+WELD_MM = 1e-6
+"""Vertices of neighbouring faces closer than this are one vertex (OCCT discretises a shared edge
+once, so their coordinates agree to rounding)."""
+
+
+def weld(vertices: np.ndarray, faces: np.ndarray) -> Mesh:
+    """Merge coincident vertices, drop faces that collapse, and check the result is a closed,
+    consistently and outward-oriented surface (every edge used once in each direction)."""
+    keys = np.round(vertices / WELD_MM).astype(np.int64)
+    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    faces = inverse.reshape(-1)[faces]
+    faces = faces[(faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2])
+                  & (faces[:, 2] != faces[:, 0])]
+    mesh = Mesh(vertices[first], faces.astype(np.int64))
+    edges = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
+    directed = np.unique(edges, axis=0)
+    reverse = np.unique(edges[:, ::-1], axis=0)
+    if len(directed) != len(edges) or not np.array_equal(directed, reverse):
+        raise MeshError("tessellation is not a closed, consistently oriented surface")
+    if mesh.volume < 0:
+        mesh = Mesh(mesh.vertices, mesh.faces[:, ::-1].copy())
+    return mesh
+
+
+def mesh_of(shape) -> Mesh:
+    """A welded, watertight, outward-oriented triangle mesh of a cadquery solid."""
+    vertices, triangles = shape.tessellate(LINEAR_TOLERANCE_MM, ANGULAR_TOLERANCE_RAD)
+    return weld(np.array([v.toTuple() for v in vertices], float),
+                np.array(triangles, np.int64).reshape(-1, 3))
+
+
+@dataclass(frozen=True)
+class SceneItem:
+    vertices: np.ndarray
+    faces: np.ndarray
+    colour: str
+
+
+@dataclass
+class Scene:
+    """Meshes to draw in one picture, with the view and labels (mm, degrees)."""
+
+    title: str
+    items: list[SceneItem] = field(default_factory=list)
+    elevation: float = 20.0
+    azimuth: float = -60.0
+    labels: list[tuple[tuple[float, float, float], str]] = field(default_factory=list)
+    max_faces: int = 60000
+    tight: bool = True
+
+    def add(self, vertices: np.ndarray, faces: np.ndarray, colour: str) -> None:
+        self.items.append(SceneItem(vertices, faces, colour))
+
+
+@dataclass
+class Lines3D:
+    """Polylines in 3D to draw in one picture (mm)."""
+
+    title: str
+    lines: list[tuple[np.ndarray, str]] = field(default_factory=list)

@@ -1,1 +1,0 @@
-"""Registered build outputs: each composes a generator with an exporter and returns Products."""
