@@ -3,8 +3,10 @@ once per build and handed to every step that needs it; then one atomic write."""
 
 from __future__ import annotations
 
+import importlib
 import multiprocessing
 import os
+import threading
 import time
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -31,13 +33,18 @@ def default_workers() -> int:
 
 
 def _context(steps: list[Step]) -> multiprocessing.context.BaseContext:
-    """Workers are forked from a clean server process (never from this one, whose threads, say a
-    Dask client's, a forked child could deadlock on), which imports the steps and, when the build
-    needs CAD, cadquery once for all of them."""
-    context = multiprocessing.get_context("forkserver")
+    """Workers are forked from this process while it runs no other thread (the command line);
+    otherwise (a script with a Dask client, a test session) from a clean server process, since a
+    child forked from a threaded process can deadlock on a lock another thread held. The server
+    imports the steps and, when the build needs CAD, cadquery once for all workers."""
     preload = ["fabkit.bundle.steps"]
     if any(s.heavy for s in steps):
         preload += ["cadquery", "fabkit.generators.parts"]
+    if threading.active_count() == 1:
+        for module in preload:
+            importlib.import_module(module)
+        return multiprocessing.get_context("fork")
+    context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(preload)
     return context
 
