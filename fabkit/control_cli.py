@@ -162,7 +162,7 @@ def cmd_babble(args: argparse.Namespace) -> int:
         if cl is not None:
             cl.close()
             if not args.scheduler:
-                cl.cluster.close()  # type: ignore[union-attr]
+                cl.cluster.close()
     write_table(frame, out)
     _emit(
         {
@@ -281,7 +281,7 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
         if cl is not None:
             cl.close()
             if not args.scheduler:
-                cl.cluster.close()  # type: ignore[union-attr]
+                cl.cluster.close()
     folder.mkdir(exist_ok=True)
     data = public(report)
     _atomic_bytes(folder / "benchmark.json", (json.dumps(data, indent=2) + "\n").encode())

@@ -562,7 +562,7 @@ def shoot(
         best[ia], best_x[ia], res_best[ia] = norm[better], x[ia], r0[better]
         jac[ia] = np.swapaxes(res[better, 1:] - r0[better, None], 1, 2) / FD_STEP
         y_best[ia] = y.reshape(act.size, k, -1)[better, 0]
-        pts_best[ia] = pts.reshape(act.size, k, m.steps + 1, 3)[better, 0]  # type: ignore[union-attr]
+        pts_best[ia] = pts.reshape(act.size, k, m.steps + 1, 3)[better, 0]
         alpha[ia] = np.minimum(1.0, alpha[ia] * 2.0)
         alpha[act[~better]] *= 0.5
         stop = (best[act] < m.tolerance) | (iters[act] >= m.max_iterations) | (alpha[act] < 1e-4)

@@ -15,4 +15,4 @@ def mesh_bytes(vertices: np.ndarray, faces: np.ndarray, fmt: str) -> bytes:
         raise ValueError(f"unknown mesh format {fmt!r}; use one of {', '.join(FORMATS)}")
     mesh = trimesh.Trimesh(vertices=vertices, faces=faces, process=False)
     data = mesh.export(file_type=fmt)
-    return data if isinstance(data, bytes) else data.encode()
+    return data if isinstance(data, bytes) else str(data).encode()

@@ -108,6 +108,7 @@ def tiles(width: float, height: float, paper: str) -> tuple[list[tuple[float, fl
         key = (nx * ny, nx * ny * tw * th)  # fewest pages, then least paper
         if best is None or key < best[0]:
             best = (key, nx, ny, tw, th, landscape)
+    assert best is not None  # the loop above ran at least once
     _, nx, ny, tw, th, landscape = best
     origins = [(i * (tw - TILE_OVERLAP), j * (th - TILE_OVERLAP))
                for j in reversed(range(ny)) for i in range(nx)]

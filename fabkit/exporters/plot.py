@@ -76,9 +76,9 @@ def drawing_png(drawing: Drawing2D, dpi: int = 60) -> bytes:
         elif isinstance(e, Text):
             font = ImageFont.load_default(size=max(6, round(e.height * px * 1.4)))
             box = draw.textbbox((0, 0), e.text, font=font)
-            label = Image.new("RGBA", (box[2] + 2, box[3] + 2), (255, 255, 255, 0))
+            label = Image.new("RGBA", (int(box[2]) + 2, int(box[3]) + 2), (255, 255, 255, 0))
             ImageDraw.Draw(label).text((1, 1), e.text, font=font, fill=e.layer.rgb)
-            turned = label.rotate(e.rotation, expand=True, resample=Image.BICUBIC)
+            turned = label.rotate(e.rotation, expand=True, resample=Image.Resampling.BICUBIC)
             (x, y), = to_px(np.array([e.position]))
             if e.centred:
                 x, y = x - turned.width / 2, y - turned.height / 2
@@ -115,7 +115,7 @@ def _png(fig, **kwargs) -> bytes:
 
 def meshes_png(meshes: list[tuple[np.ndarray, np.ndarray, str]], title: str, size_px: int = 700,
                elevation: float = 20.0, azimuth: float = -60.0, max_faces: int = 60000,
-               labels: list[tuple[tuple[float, float, float], str]] = ()) -> bytes:
+               labels: list[tuple[tuple[float, float, float], str]] | None = None) -> bytes:
     """A shaded 3D view of meshes ((vertices, faces, colour) each), equal axes, in mm."""
     import matplotlib
 
@@ -145,7 +145,7 @@ def meshes_png(meshes: list[tuple[np.ndarray, np.ndarray, str]], title: str, siz
                                          facecolors=np.concatenate(all_colours),
                                          edgecolors="none"))
     _frame_3d(ax, lo, hi, elevation, azimuth, title)
-    for xyz, text in labels:
+    for xyz, text in labels or []:
         ax.text(*xyz, text, fontsize=8, zorder=10)
     return _png(fig, bbox_inches="tight")
 
@@ -214,7 +214,7 @@ def scene_png(scene: Scene, size_px: int = 700, supersample: int = 2) -> bytes:
                       fill="black")
     draw.text((size / 2, 12 * supersample), scene.title, font=ImageFont.load_default(
         size=14 * supersample), fill="black", anchor="mt")
-    image = image.resize((size_px, size_px), Image.LANCZOS)
+    image = image.resize((size_px, size_px), Image.Resampling.LANCZOS)
     buf = io.BytesIO()
     image.save(buf, format="PNG")
     return buf.getvalue()

@@ -20,7 +20,7 @@ def print_report(design: LinkDesign, derived: Derived, parts: list[Part], assemb
     names = material_names(design)
     density = {"rigid": design.materials.rigid.density,
                "flexible": design.materials.flexible.density}
-    rows = []
+    rows: list[dict] = []
     for part in parts:
         bb = bounds(part.solid)
         size, bed = sorted(bb.size[:2]), sorted((pr.build_x, pr.build_y))

@@ -75,8 +75,10 @@ def corner(a: Primitive, b: Primitive, near: np.ndarray) -> np.ndarray:
     if isinstance(a, Ray) and isinstance(b, Ray):
         return _line_line(a, b)
     if isinstance(a, Ray):
+        assert isinstance(b, Arc)
         return _line_circle(a, b, near)
     if isinstance(b, Ray):
+        assert isinstance(a, Arc)
         return _line_circle(b, a, near)
     raise ValueError("two consecutive arcs must be separated by a line")
 

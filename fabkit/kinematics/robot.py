@@ -318,7 +318,7 @@ class MalleableRobot:
         off = c0 - p1
         # equation 0: height along the base axis; equation 1: squared distance to P1
         rows = np.array([[c1 @ e, c2 @ e], [2 * off @ c1, 2 * off @ c2]])
-        scale = np.array([1.0, 2.0 * max(np.linalg.norm(off), 1.0)])
+        scale = np.array([1.0, 2.0 * max(float(np.linalg.norm(off)), 1.0)])
         pick = int(np.argmax(np.linalg.norm(rows, axis=1) / scale))
         a, b = rows[pick]
         return _IKConstants(
