@@ -6,6 +6,9 @@ import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from enum import StrEnum
+from typing import Any
+
+import numpy as np
 
 from fabkit.derived import Derived
 from fabkit.params.model import LinkDesign
@@ -17,29 +20,34 @@ class Severity(StrEnum):
     INFO = "info"
 
 
-_RELATIONS: dict[str, Callable[[float, float], bool]] = {
-    ">=": lambda v, lim: v >= lim,
-    "<=": lambda v, lim: v <= lim,
-    ">": lambda v, lim: v > lim,
-    "<": lambda v, lim: v < lim,
+_RELATIONS: dict[str, Callable[[Any, Any], Any]] = {
+    ">=": np.greater_equal,
+    "<=": np.less_equal,
+    ">": np.greater,
+    "<": np.less,
 }
 
 
 @dataclass(frozen=True)
 class Check:
-    """One comparison a rule makes: ``value relation limit`` (a NaN value never passes)."""
+    """One comparison a rule makes: ``value relation limit`` (a NaN value never passes). On a batch
+    of designs ``value`` and ``limit`` are arrays (or a number common to all)."""
 
     what: str
-    value: float
+    value: Any
     relation: str
-    limit: float
+    limit: Any
     unit: str = ""
 
     @property
-    def ok(self) -> bool:
-        if not (math.isfinite(self.value) and math.isfinite(self.limit)):
-            return False
-        return _RELATIONS[self.relation](self.value, self.limit)
+    def ok(self) -> Any:
+        """Whether the comparison holds: a bool for one design; for a batch (``value`` or
+        ``limit`` an array) a bool array of their broadcast shape. NaN or infinity never passes."""
+        value = np.asarray(self.value, dtype=float)
+        limit = np.asarray(self.limit, dtype=float)
+        with np.errstate(invalid="ignore"):
+            held = np.isfinite(value) & np.isfinite(limit) & _RELATIONS[self.relation](value, limit)
+        return bool(held) if held.ndim == 0 else held
 
     def sentence(self) -> str:
         unit = f" {self.unit}" if self.unit else ""

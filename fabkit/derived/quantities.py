@@ -3,13 +3,22 @@
 Formulas and sources are in docs/design-rules.md. A quantity the model cannot evaluate for a design
 (the slot as long as the tube is wide, a ligament too short to span the compressed gap) is NaN; the
 design rule that guards it reports why, so nothing here raises on a valid parameter set.
+
+Every formula is written with numpy ufuncs and evaluates a whole batch of designs at once
+(:class:`~fabkit.derived.arrays.DesignArrays`); one :class:`LinkDesign` is the batch of shape ``()``
+and gets plain Python numbers back.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import asdict, dataclass
+from typing import Any
 
+import numpy as np
+
+from fabkit.derived.arrays import DesignArrays
 from fabkit.derived.termination import TerminationLayout, termination_layout
 from fabkit.params.model import LinkDesign, Spine
 
@@ -17,30 +26,30 @@ VACUUM_LIMIT_KPA = 101.325
 """A vacuum cannot press harder than one standard atmosphere."""
 
 
-def _asin(x: float) -> float:
-    return math.asin(x) if -1.0 <= x <= 1.0 else math.nan
+def _asin(x: Any) -> Any:
+    """asin, NaN outside [-1, 1] (no warning)."""
+    x = np.asarray(x, dtype=float)
+    return np.arcsin(np.where(np.abs(x) <= 1.0, x, np.nan))
 
 
-def _sqrt(x: float) -> float:
-    return math.sqrt(x) if x >= 0.0 else math.nan
-
-
-def beam_tip_radius(spine: Spine, gap: float) -> float:
+def beam_tip_radius(spine: Spine | Any, gap: Any) -> Any:
     """Radius (mm) of a ligament beam's tip across a gap ``gap``: D_s/2 - sqrt(B^2 - (G + w/2)^2);
     at G = G_c this is the chapter's central gap g (ERRATA 2.2). NaN when the beam is too short to
-    span the gap (B <= G + w/2)."""
-    reach = spine.beam_length**2 - (gap + spine.segment_height / 2.0) ** 2
-    return spine.segment_diameter / 2.0 - math.sqrt(reach) if reach > 0.0 else math.nan
+    span the gap (B <= G + w/2). Broadcasts over arrays."""
+    reach = np.asarray(spine.beam_length**2 - (gap + spine.segment_height / 2.0) ** 2, dtype=float)
+    tip = spine.segment_diameter / 2.0 - np.sqrt(np.where(reach > 0.0, reach, np.nan))
+    return float(tip) if np.ndim(tip) == 0 else tip
 
 
-def sector_bbox(r_in: float, r_out: float, span: float) -> tuple[float, float]:
-    """Width and height (mm) of an annular sector of angular ``span`` (rad), symmetric about +y."""
-    half = span / 2.0
-    if half >= math.pi:
-        return 2 * r_out, 2 * r_out
-    width = 2 * r_out * math.sin(half) if half <= math.pi / 2 else 2 * r_out
-    low = r_in * math.cos(half) if half <= math.pi / 2 else r_out * math.cos(half)
-    return width, r_out - low
+def sector_bbox(r_in: Any, r_out: Any, span: Any) -> tuple[Any, Any]:
+    """Width and height (mm) of an annular sector of angular ``span`` (rad), symmetric about +y.
+    Broadcasts over arrays."""
+    half = np.asarray(span, dtype=float) / 2.0
+    narrow = half <= math.pi / 2
+    width = np.where(narrow, 2 * r_out * np.sin(np.minimum(half, math.pi / 2)), 2 * r_out)
+    low = np.where(narrow, r_in * np.cos(half), r_out * np.cos(half))
+    full = half >= math.pi
+    return np.where(full, 2 * r_out, width), np.where(full, 2 * r_out, r_out - low)
 
 
 @dataclass(frozen=True)
@@ -106,27 +115,64 @@ class Derived:
         return {k: (None if isinstance(v, float) and math.isnan(v) else v)
                 for k, v in asdict(self).items() if isinstance(v, int | float)}
 
+    def columns(self) -> dict[str, np.ndarray]:
+        """The quantities of a batch by name (the keys of :meth:`as_dict`), each an array."""
+        return {f.name: np.asarray(getattr(self, f.name)) for f in dataclasses.fields(self)
+                if f.name != "termination"}
 
-def derive(design: LinkDesign) -> Derived:
+
+def derive(design: LinkDesign | DesignArrays) -> Derived:
+    """The derived quantities of one design (Python numbers) or of a batch (arrays of its shape).
+
+    Parameters
+    ----------
+    design : LinkDesign or DesignArrays
+        One design, or a batch of designs of shape ``S``.
+
+    Returns
+    -------
+    Derived
+        Scalars for a LinkDesign; for a DesignArrays every field (and the termination's) an array of
+        shape ``S`` (float64; the counts are whole numbers stored as floats).
+    """
+    if isinstance(design, LinkDesign):
+        return _scalar(derive_arrays(DesignArrays.of(design)))
+    return derive_arrays(design)
+
+
+def _scalar(d: Derived) -> Derived:
+    """The batch of shape () as Python numbers: int for the count fields, float otherwise."""
+    kinds = {f.name: f.type for f in dataclasses.fields(Derived)}
+
+    def py(name: str, v: Any) -> Any:
+        return int(v) if kinds.get(name) == "int" else float(v)
+
+    t = d.termination
+    layout = TerminationLayout(**{f.name: float(getattr(t, f.name))
+                                  for f in dataclasses.fields(TerminationLayout)})
+    return Derived(**{f.name: py(f.name, getattr(d, f.name)) for f in dataclasses.fields(Derived)
+                      if f.name != "termination"}, termination=layout)
+
+
+def derive_arrays(design: DesignArrays) -> Derived:
+    """:func:`derive` on a batch: every field an array of ``design.shape``."""
     f, sp, j, lz = design.flaps, design.spine, design.jamming, design.laser
     radius = f.diameter / 2.0
-    if f.inclination is not None:
-        alpha = math.radians(f.inclination)
-    else:
-        alpha = math.asin(f.strip_curvature / 360.0)
-    sin_a = math.sin(alpha)
+    alpha = np.where(np.isnan(f.inclination), _asin(f.strip_curvature / 360.0),
+                     np.radians(f.inclination))
+    sin_a = np.sin(alpha)
     s = radius / sin_a
     delta = 2.0 * math.pi * sin_a / f.flaps_per_turn
-    half_chord = math.sin(delta / 2.0)
+    half_chord = np.sin(delta / 2.0)
 
     r_inner_root = s - f.central_strip_height / 2.0
     r_inner_tip = r_inner_root - f.flap_length
-    taper_half = math.radians(f.flap_taper) / 2.0
-    tip_width = f.flap_width - 2.0 * f.flap_length * math.tan(taper_half)
+    taper_half = np.radians(f.flap_taper) / 2.0
+    tip_width = f.flap_width - 2.0 * f.flap_length * np.tan(taper_half)
     root_gap = 2.0 * r_inner_root * half_chord - f.flap_width
     tip_gap = 2.0 * r_inner_tip * half_chord - tip_width
     need = (f.flap_width + lz.min_web - 2.0 * r_inner_tip * half_chord) / (2.0 * f.flap_length)
-    taper_min = 2.0 * math.degrees(math.atan(max(need, 0.0)))
+    taper_min = 2.0 * np.degrees(np.arctan(np.maximum(need, 0.0)))
 
     loops = f.turns - 1
     per_loop = _asin(f.slot_length / f.diameter)
@@ -135,16 +181,16 @@ def derive(design: LinkDesign) -> Derived:
     l_max = loops * (f.slot_hole_distance + f.slot_length / 2.0) + f.central_strip_height
     l_neutral = loops * f.slot_hole_distance + f.central_strip_height
 
-    axial_span = (f.central_strip_height + 2.0 * f.flap_length) * math.cos(alpha)
-    overlap = math.floor(axial_span / f.slot_hole_distance)
-    overlap_ext = math.floor(axial_span / (f.slot_hole_distance + f.slot_length / 2.0))
+    axial_span = (f.central_strip_height + 2.0 * f.flap_length) * np.cos(alpha)
+    overlap = np.floor(axial_span / f.slot_hole_distance)
+    overlap_ext = np.floor(axial_span / (f.slot_hole_distance + f.slot_length / 2.0))
     force = (j.friction_coefficient * overlap * j.pressure * 1e3
              * (f.flap_width * 1e-3) * (f.flap_length * 1e-3))
     stack = overlap * f.sheet_thickness
 
     span = f.turns_per_piece * 2.0 * math.pi * sin_a
     r_out = s + f.central_strip_height / 2.0 + f.flap_length
-    piece_w, piece_h = sector_bbox(max(r_inner_tip, 0.0), r_out, span)
+    piece_w, piece_h = sector_bbox(np.maximum(r_inner_tip, 0.0), r_out, span)
 
     gaps = sp.segment_count + 1
     rigid = sp.segment_count * sp.segment_height + 2.0 * sp.end_support
@@ -153,26 +199,26 @@ def derive(design: LinkDesign) -> Derived:
     min_wall = design.printer.min_wall_lines * design.printer.nozzle
 
     return Derived(
-        inclination_deg=math.degrees(alpha),
+        inclination_deg=np.degrees(alpha),
         strip_curvature_deg=360.0 * sin_a,
         development_radius_mm=s,
         hole_pitch_mm=math.pi * f.diameter / f.flaps_per_turn,
-        flap_pitch_deg=math.degrees(delta),
+        flap_pitch_deg=np.degrees(delta),
         flap_taper_min_deg=taper_min,
         flap_root_gap_mm=root_gap,
         flap_tip_gap_mm=tip_gap,
         flap_tip_width_mm=tip_width,
         inner_flap_tip_radius_mm=r_inner_tip,
-        bend_angle_max_deg=math.degrees(bend),
+        bend_angle_max_deg=np.degrees(bend),
         length_min_mm=l_min,
         length_max_mm=l_max,
         length_neutral_mm=l_neutral,
-        min_bend_radius_mm=l_neutral / bend if bend > 0 else math.nan,
+        min_bend_radius_mm=l_neutral / np.where(bend > 0, bend, np.nan),
         overlap_layers=overlap,
         overlap_layers_extended=overlap_ext,
         friction_force_n=force,
         layer_stack_mm=stack,
-        pieces=math.ceil(f.turns / f.turns_per_piece),
+        pieces=np.ceil(f.turns / f.turns_per_piece),
         piece_width_mm=piece_w,
         piece_height_mm=piece_h,
         spine_gaps=gaps,
@@ -181,7 +227,7 @@ def derive(design: LinkDesign) -> Derived:
         spine_length_neutral_mm=rigid + gaps * sp.neutral_gap,
         spine_length_max_mm=rigid + gaps * sp.extended_gap,
         spine_central_gap_mm=central_gap,
-        beam_neutral_gap_mm=sp.beam_length * math.sin(math.radians(sp.neutral_angle)) - half_w,
+        beam_neutral_gap_mm=sp.beam_length * np.sin(np.radians(sp.neutral_angle)) - half_w,
         beam_max_gap_mm=sp.beam_length - half_w,
         sheath_inner_diameter_mm=f.diameter - stack - 2.0 * design.membranes.thickness,
         min_wall_mm=min_wall,

@@ -4,6 +4,9 @@ and the CAD generator builds from them."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
 
 from fabkit.params.model import LinkDesign
 
@@ -32,16 +35,17 @@ class TerminationLayout:
     pocket_top: float
 
 
-def termination_layout(design: LinkDesign, radius: float, layer_stack: float, min_wall: float
+def termination_layout(design: LinkDesign | Any, radius: Any, layer_stack: Any, min_wall: Any
                        ) -> TerminationLayout:
     """The termination of ``design`` around a layer stack ``layer_stack`` (mm) thick centred on the
-    tube radius ``radius`` (mm); ``min_wall`` is the printer's thinnest wall (mm)."""
+    tube radius ``radius`` (mm); ``min_wall`` is the printer's thinnest wall (mm). Broadcasts over
+    a batch (:class:`~fabkit.derived.arrays.DesignArrays`): then every field is an array."""
     t, s = design.terminations, design.spine
     outer_seat = radius + layer_stack / 2
     inner_seat = radius - layer_stack / 2 - design.membranes.thickness
     channel_r = outer_seat - min_wall - t.port_channel_diameter / 2
-    collar = max(outer_seat, channel_r + t.port_outer_diameter / 2) + t.wall
-    flange = max(collar, t.bolt_circle_diameter / 2 + t.bolt_diameter / 2 + t.wall)
+    collar = np.maximum(outer_seat, channel_r + t.port_outer_diameter / 2) + t.wall
+    flange = np.maximum(collar, t.bolt_circle_diameter / 2 + t.bolt_diameter / 2 + t.wall)
     support_top = t.length
     inner_top = support_top - s.end_support
     outer_top = inner_top - t.seat_length
@@ -52,9 +56,9 @@ def termination_layout(design: LinkDesign, radius: float, layer_stack: float, mi
         inner_seat_radius=inner_seat, inner_seat_top=inner_top,
         support_radius=s.segment_diameter / 2, support_top=support_top, bore=s.bore,
         channel_radius=channel_r, channel_diameter=t.port_channel_diameter,
-        socket_depth=max(collar_top - t.wall, 0.0),
-        bolt_depth=min(8.0, max(collar_top - t.wall, 0.0)),
-        pocket_radius=min(t.bolt_circle_diameter / 2 - t.bolt_diameter / 2 - t.wall,
-                          channel_r - t.port_outer_diameter / 2 - t.wall,
-                          inner_seat - 2 * t.wall),
+        socket_depth=np.maximum(collar_top - t.wall, 0.0),
+        bolt_depth=np.minimum(8.0, np.maximum(collar_top - t.wall, 0.0)),
+        pocket_radius=np.minimum(np.minimum(t.bolt_circle_diameter / 2 - t.bolt_diameter / 2 - t.wall,
+                                            channel_r - t.port_outer_diameter / 2 - t.wall),
+                                 inner_seat - 2 * t.wall),
         pocket_top=inner_top - t.wall)

@@ -19,18 +19,33 @@ def _set(data: dict, dotted: str, value) -> None:
     node[last] = value
 
 
-def random_designs(n: int, seed: int = 13) -> list[LinkDesign]:
+def random_designs(n: int, seed: int = 13, mild: float = 0.0) -> list[LinkDesign]:
     """``n`` valid designs: every number of a preset scaled by a random factor in [0.4, 1.8]
-    (counts drawn around the preset's), the cone angle given either way; invalid draws redrawn."""
+    (counts drawn around the preset's), the cone angle given either way; invalid draws redrawn.
+    A fraction ``mild`` of them keeps the preset's counts and cone and scales its numbers by
+    [0.97, 1.03] only, so that some designs pass every rule."""
     rng = np.random.default_rng(seed)
     bases = [load_preset("tutorial"), load_preset("chapter")]
     designs: list[LinkDesign] = []
     while len(designs) < n:
         base = bases[int(rng.integers(2))]
+        if rng.random() < mild:
+            data = base.model_dump(exclude_none=True)
+            for dotted, _ in iter_fields():
+                section, name = dotted.split(".", 1)
+                value = getattr(getattr(base, section), name, None) if "." not in name else None
+                if dotted.startswith(_SKIP) or not isinstance(value, float):
+                    continue
+                _set(data, dotted, float(value * rng.uniform(0.97, 1.03)))
+            try:
+                designs.append(design_from_dict(data))
+            except ParameterError:
+                pass
+            continue
         data = base.model_dump(exclude_none=True)
         data["flaps"].pop("inclination", None)
         data["flaps"].pop("strip_curvature", None)
-        for dotted, info in iter_fields():
+        for dotted, _info in iter_fields():
             if dotted.startswith(_SKIP) or dotted in ("flaps.inclination", "flaps.strip_curvature"):
                 continue
             value = base

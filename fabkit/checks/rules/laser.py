@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from fabkit.checks.registry import Check, Severity, rule
 from fabkit.derived import Derived
 from fabkit.params.model import LinkDesign
@@ -14,10 +16,11 @@ E, W = Severity.ERROR, Severity.WARNING
 def piece_fits_bed(p: LinkDesign, d: Derived) -> list[Check]:
     """One cut piece (an annular sector of the developed cone spanning its turns) fits the laser
     bed inside its margins and above the label strip, longer side along the longer bed side."""
-    bed = sorted((d.laser_usable_width_mm, d.laser_usable_height_mm))
-    piece = sorted((d.piece_width_mm, d.piece_height_mm))
-    return [Check("piece width", piece[1], "<=", bed[1], "mm"),
-            Check("piece height", piece[0], "<=", bed[0], "mm")]
+    bed_w, bed_h = d.laser_usable_width_mm, d.laser_usable_height_mm
+    piece_w, piece_h = d.piece_width_mm, d.piece_height_mm
+    return [Check("piece width", np.maximum(piece_w, piece_h), "<=", np.maximum(bed_w, bed_h), "mm"),
+            Check("piece height", np.minimum(piece_w, piece_h), "<=", np.minimum(bed_w, bed_h),
+                  "mm")]
 
 
 @rule("LC404", "membrane-fits-bed", E, "laser.bed_height",
@@ -46,5 +49,5 @@ def hole_cuttable(p: LinkDesign, d: Derived) -> list[Check]:
       "a web narrower than two kerfs or two sheet thicknesses tears or burns through")
 def web_vs_kerf(p: LinkDesign, d: Derived) -> Check:
     """The minimum web is at least twice the kerf and twice the sheet thickness."""
-    need = max(2 * p.laser.kerf, 2 * p.flaps.sheet_thickness)
+    need = np.maximum(2 * p.laser.kerf, 2 * p.flaps.sheet_thickness)
     return Check("minimum web", p.laser.min_web, ">=", need, "mm")

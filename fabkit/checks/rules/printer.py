@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from fabkit.checks.registry import Check, Severity, rule
 from fabkit.derived import Derived
 from fabkit.params.model import LinkDesign
@@ -45,10 +47,11 @@ def parts_fit_printer(p: LinkDesign, d: Derived) -> list[Check]:
     pr = p.printer
     flange = 2 * d.termination.flange_radius
     return [
-        Check("termination diameter", flange, "<=", min(pr.build_x, pr.build_y), "mm"),
+        Check("termination diameter", flange, "<=", np.minimum(pr.build_x, pr.build_y), "mm"),
         Check("termination length", p.terminations.length, "<=", pr.build_z, "mm"),
-        Check("disc diameter", p.spine.segment_diameter, "<=", min(pr.build_x, pr.build_y), "mm"),
-        Check("ligament length", d.spine_length_neutral_mm, "<=", max(pr.build_x, pr.build_y),
+        Check("disc diameter", p.spine.segment_diameter, "<=", np.minimum(pr.build_x, pr.build_y),
+              "mm"),
+        Check("ligament length", d.spine_length_neutral_mm, "<=", np.maximum(pr.build_x, pr.build_y),
               "mm"),
     ]
 

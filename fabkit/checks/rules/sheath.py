@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import math
+import numpy as np
 
 from fabkit.checks.registry import Check, Severity, rule
 from fabkit.derived import VACUUM_LIMIT_KPA, Derived
@@ -45,7 +45,7 @@ def bend_length_consistency(p: LinkDesign, d: Derived) -> Check:
     """Self-consistency of the two sheath models: l_max - l_min = (N-1) D, and theta * phi tends to
     it for small angles (ERRATA 2.3). Reported as the ratio theta*phi / (l_max - l_min), which
     stays within 5 % of 1 while asin(D/phi) ~ D/phi."""
-    ratio = math.radians(d.bend_angle_max_deg) * p.flaps.diameter / (
+    ratio = np.radians(d.bend_angle_max_deg) * p.flaps.diameter / (
         d.length_max_mm - d.length_min_mm)
     return Check("theta*phi / (l_max - l_min)", ratio, "<=", 1.05)
 

@@ -1,0 +1,132 @@
+"""The batch model (numpy over arrays of designs) against the scalar one, finding for finding.
+
+Two references: the scalar `check_design` loop on each design (every registered rule, so a new rule
+is covered without touching this file), and the table the scalar model wrote before the formulas
+were vectorised (tests/fixtures/scalar_reference.npz, made by make_scalar_reference.py).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from fabkit.checks.batch import evaluate
+from fabkit.checks.report import RULES, check_design
+from fabkit.derived import derive
+from fabkit.derived.arrays import DesignArrays
+from fabkit.params import design_from_dict, load_preset
+from tests.checks.random_designs import random_designs
+from tests.conftest import FIXTURES
+
+N = 10_000
+
+
+def _same(a, b) -> bool:
+    """Equal to 1e-12 relative, NaN (undefined) equal to NaN or None."""
+    a = np.nan if a is None else float(a)
+    b = np.nan if b is None else float(b)
+    if np.isnan(a) or np.isnan(b):
+        return bool(np.isnan(a) and np.isnan(b))
+    return bool(abs(a - b) <= 1e-12 * max(1.0, abs(a), abs(b)))
+
+
+@pytest.fixture(scope="module")
+def designs():
+    return random_designs(N, seed=7, mild=0.2)
+
+
+@pytest.fixture(scope="module")
+def batch(designs):
+    return evaluate(DesignArrays.from_designs(designs))
+
+
+def test_random_designs_exercise_the_rules(batch):
+    # the sample is useful only if most rules both pass and fail somewhere in it
+    passed = batch.passed()
+    mixed = [c for c, ok in passed.items() if 0 < ok.sum() < N]
+    assert len(mixed) >= 0.8 * len(RULES)
+    assert 0 < batch.ok.sum() < N
+
+
+def test_vectorised_equals_scalar_finding_for_finding(designs, batch):
+    by_design = {}
+    for c in batch.checks:
+        by_design.setdefault(c.code, []).append(c)
+    mismatches = []
+    for i, design in enumerate(designs):
+        report = check_design(design)
+        flat = [(c.code, c) for code in sorted(RULES) for c in by_design[code]]
+        assert len(flat) == len(report.findings)
+        for (code, c), f in zip(flat, report.findings, strict=True):
+            if not (
+                code == f.code
+                and c.what == f.what
+                and bool(c.passed[i]) == f.passed
+                and _same(c.value[i], f.value)
+                and _same(c.limit[i], f.limit)
+            ):
+                mismatches.append((i, f.code, f.what, f.value, float(c.value[i]), f.passed))
+        if i == 0 or not report.ok == bool(batch.ok[i]):
+            assert report.ok == bool(batch.ok[i])
+    assert not mismatches, mismatches[:5]
+
+
+def test_derived_batch_equals_scalar(designs, batch):
+    cols = batch.derived.columns()
+    for i in range(0, N, 97):
+        d = derive(designs[i]).as_dict()
+        for key, value in d.items():
+            assert _same(cols[key][i], value), (i, key)
+
+
+def test_reproduces_the_pre_vectorisation_table():
+    with np.load(FIXTURES / "scalar_reference.npz") as z:
+        ref = {k: z[k] for k in z.files}
+    keys = [str(k) for k in ref["param_keys"]]
+    base = load_preset("tutorial")
+    designs = []
+    for row in ref["params"]:
+        data = base.model_dump(exclude_none=True)
+        data["flaps"].pop("strip_curvature", None)
+        for key, value in zip(keys, row, strict=True):
+            section, name = key.split(".")
+            if not np.isnan(value):
+                info = type(getattr(base, section)).model_fields[name]
+                data[section][name] = int(value) if info.annotation is int else float(value)
+        designs.append(design_from_dict(data))
+    batch = evaluate(DesignArrays.from_designs(designs))
+    cols = batch.derived.columns()
+    for j, key in enumerate(ref["derived_keys"]):
+        for i in range(len(designs)):
+            assert _same(cols[str(key)][i], ref["derived"][i, j]), (i, key)
+    old = [str(c) for c in ref["checks"]]
+    now = {f"{c.code}/{c.what}": c for c in batch.checks}
+    assert set(old) <= set(now)  # rules may be added, never lost
+    for j, cid in enumerate(old):
+        c = now[cid]
+        assert np.array_equal(c.passed, ref["passed"][:, j]), cid
+        for i in range(len(designs)):
+            assert _same(c.value[i], ref["values"][i, j]) and _same(c.limit[i], ref["limits"][i, j])
+
+
+def test_one_design_is_the_batch_of_shape_empty():
+    design = load_preset("chapter")
+    batch = evaluate(design)
+    assert batch.shape == () and bool(batch.ok) == check_design(design).ok
+    assert isinstance(derive(design).overlap_layers, int)
+    assert isinstance(derive(design).bend_angle_max_deg, float)
+
+
+def test_broadcast_grid_of_two_parameters():
+    base = load_preset("tutorial")
+    turns = np.arange(10, 31)
+    slots = np.linspace(3.0, 8.0, 6)
+    batch = evaluate(DesignArrays({"flaps.turns": turns[:, None], "flaps.slot_length": slots}, base=base))
+    assert batch.shape == (21, 6)
+    # theta = (N - 1) asin(D / phi), by hand
+    expected = np.degrees((turns[:, None] - 1) * np.arcsin(slots / base.flaps.diameter))
+    np.testing.assert_allclose(batch.derived.bend_angle_max_deg, expected, rtol=1e-12)
+    d = DesignArrays({"flaps.turns": turns[:, None], "flaps.slot_length": slots}, base=base)
+    one = d.design((4, 2))
+    assert one.flaps.turns == 14 and one.flaps.slot_length == slots[2]
+    assert check_design(one).ok == bool(batch.ok[4, 2])
