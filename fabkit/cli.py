@@ -176,6 +176,9 @@ def make_parser() -> argparse.ArgumentParser:
     from fabkit.control_cli import add_control_commands
 
     add_control_commands(sub)
+    from fabkit.sizing_cli import add_sizing_commands
+
+    add_sizing_commands(sub)
     return parser
 
 

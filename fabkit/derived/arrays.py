@@ -108,11 +108,36 @@ class DesignArrays:
         """Every numeric parameter by dotted name, broadcast to :attr:`shape`."""
         return {k: self.column(k) for k in numeric_fields(self.base)}
 
+    def within_bounds(self) -> np.ndarray:
+        """Where every parameter lies within its field's bounds (what validation would refuse
+        otherwise), and every count is a whole number; bool array of :attr:`shape`."""
+        import operator
+
+        from fabkit.params.model import field_metadata
+
+        ops = {"gt": operator.gt, "ge": operator.ge, "lt": operator.lt, "le": operator.le}
+        ok = np.ones(self.shape, dtype=bool)
+        for dotted in numeric_fields(self.base):
+            section, name = dotted.split(".", 1)
+            info = type(getattr(self.base, section)).model_fields[name]
+            col = self.column(dotted)
+            present = ~np.isnan(col)
+            for meta in field_metadata(info)[1:]:
+                for attr, op in ops.items():
+                    bound = getattr(meta, attr, None)
+                    if bound is not None:
+                        with np.errstate(invalid="ignore"):
+                            ok &= ~present | op(col, bound)
+            if info.annotation is int:
+                ok &= ~present | (col == np.round(col))
+        return ok
+
     def __len__(self) -> int:
         return int(np.prod(self.shape))
 
-    def design(self, index: int | tuple[int, ...]) -> LinkDesign:
-        """The design at ``index`` as a validated :class:`LinkDesign` (integers rounded)."""
+    def design(self, index: int | tuple[int, ...], overrides: Mapping[str, Any] | None = None) -> LinkDesign:
+        """The design at ``index`` as a validated :class:`LinkDesign` (integers rounded), with
+        ``overrides`` (dotted name -> value) applied before validation."""
         from fabkit.params.load import design_from_dict
 
         data = self.base.model_dump(exclude_none=True)
@@ -124,6 +149,9 @@ class DesignArrays:
                 data[section].pop(name, None)
                 continue
             data[section][name] = int(round(value)) if info.annotation is int else value
+        for dotted, value in (overrides or {}).items():
+            section, name = dotted.split(".", 1)
+            data[section][name] = value
         flaps = data["flaps"]
         if "inclination" in flaps and "strip_curvature" in flaps:
             flaps.pop("strip_curvature")

@@ -1,0 +1,519 @@
+"""The sizing solver: the free parameters of a link chosen so that every design rule passes.
+
+Candidates are generated as arrays (a grid over the sheath: loops, slot length, loop pitch and flap
+length, for each diameter asked; the flap width, taper, strip height, spine and vacuum channel
+fitted to each from the derived quantities), and every registered rule is evaluated on all of them
+at once (:func:`fabkit.checks.batch.evaluate`): the rule set is data, so a new rule constrains the
+solver without a change here. Among the candidates that pass every error and warning rule and meet
+every requirement, the objective picks the fewest layer loops, then the fewest spine segments, then
+the largest smallest relative margin on the requirements (bend angle, both length limits, holding
+force, clear bore).
+
+Requirements are relaxed when the candidates are screened (so that the same evaluation also tells,
+when nothing meets them all, what each requirement could reach with the others met), then the chosen
+design is checked again with the requirements as asked.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from fabkit.checks.batch import Evaluation, evaluate
+from fabkit.checks.registry import Severity
+from fabkit.checks.rules import RULES
+from fabkit.derived.arrays import DesignArrays, numeric_fields
+from fabkit.derived.quantities import derive_arrays
+from fabkit.errors import ParameterError
+from fabkit.params.model import LinkDesign
+
+#: what `fabkit size` may be asked: requirement -> (derived quantity, relation, unit, label)
+REQUIREMENTS: dict[str, tuple[str, str, str, str]] = {
+    "bend_angle": ("bend_angle_max_deg", ">=", "deg", "bend angle"),
+    "length_min": ("length_min_mm", "<=", "mm", "shortest length"),
+    "length_max": ("length_max_mm", ">=", "mm", "longest length"),
+    "holding_force": ("friction_force_n", ">=", "N", "holding force"),
+    "clear_bore": ("clear_bore_mm", ">=", "mm", "clear bore"),
+}
+#: requirement values under which the corresponding rules always pass (the screening run)
+_RELAXED = {
+    "requirements.bend_angle": 0.0,
+    "requirements.length_min": 20000.0,
+    "requirements.length_max": 1e-3,
+    "requirements.holding_force": 0.0,
+    "requirements.clear_bore": 0.0,
+}
+
+#: the sheath grid (mm): slot length D, loop pitch d, flap length L; loops 2 .. MAX_TURNS
+SLOTS = np.arange(2.0, 14.01, 1.0)
+PITCHES = np.arange(5.0, 16.01, 1.0)
+FLAP_LENGTHS = np.array([30.0, 37.5, 45.0, 52.5])
+MAX_TURNS = 120
+MAX_SEGMENTS = 40
+SEGMENT_HEIGHTS = np.array([6.0, 8.0, 10.0])
+#: rounding of the chosen numbers (mm, deg): a file a person can read
+STEP = 0.1
+
+
+@dataclass(frozen=True)
+class Request:
+    """What is asked of `fabkit size`.
+
+    Parameters
+    ----------
+    diameters : tuple of float
+        The tube diameters allowed (mm); one value fixes it.
+    bend_angle, length_min, length_max : float
+        Bending angle (deg) and the length range (mm) the link must cover.
+    holding_force, clear_bore : float, optional
+        Force (N) and clear bore (mm); default the base design's requirements.
+    pins : mapping
+        Dotted parameter -> value the solver must keep (``{"spine.segment_count": 12}``).
+    """
+
+    diameters: tuple[float, ...]
+    bend_angle: float
+    length_min: float
+    length_max: float
+    holding_force: float | None = None
+    clear_bore: float | None = None
+    pins: Mapping[str, float] = field(default_factory=dict)
+
+    def requirement_values(self, base: LinkDesign) -> dict[str, float]:
+        r = base.requirements
+        return {
+            "bend_angle": self.bend_angle,
+            "length_min": self.length_min,
+            "length_max": self.length_max,
+            "holding_force": r.holding_force if self.holding_force is None else self.holding_force,
+            "clear_bore": r.clear_bore if self.clear_bore is None else self.clear_bore,
+        }
+
+
+@dataclass
+class Solution:
+    """The chosen design, why, and its margins."""
+
+    design: LinkDesign
+    request: Request
+    achieved: dict[str, float]
+    margins: dict[str, float]
+    candidates: int
+    feasible: int
+    free: list[str]
+
+
+class Infeasible(Exception):
+    """No candidate meets every requirement; ``conflicts`` say which and by how much, ``nearest``
+    is the closest request that can be met."""
+
+    def __init__(self, conflicts: list[str], nearest: dict[str, float], candidates: int) -> None:
+        self.conflicts = conflicts
+        self.nearest = nearest
+        self.candidates = candidates
+        super().__init__("; ".join(conflicts))
+
+
+def _ceil(x: Any, step: float = STEP) -> Any:
+    return np.ceil(np.round(np.asarray(x) / step, 6)) * step
+
+
+def _floor(x: Any, step: float = STEP) -> Any:
+    return np.floor(np.round(np.asarray(x) / step, 6)) * step
+
+
+def _sheath_grid(request: Request, base: LinkDesign, trim: bool = True) -> dict[str, np.ndarray]:
+    pins = request.pins
+    axes: dict[str, np.ndarray] = {
+        "flaps.diameter": np.asarray(request.diameters, dtype=float),
+        "flaps.turns": np.arange(2, MAX_TURNS + 1, dtype=float),
+        "flaps.slot_length": SLOTS,
+        "flaps.slot_hole_distance": PITCHES,
+        "flaps.flap_length": FLAP_LENGTHS,
+    }
+    for key in axes:
+        if key in pins:
+            axes[key] = np.array([float(pins[key])])
+    mesh = np.meshgrid(*axes.values(), indexing="ij")
+    grid = {k: m.ravel() for k, m in zip(axes, mesh, strict=True)}
+    f, lz = base.flaps, base.laser
+    hole = float(pins.get("flaps.guide_hole_diameter", f.guide_hole_diameter))
+    slot_w = float(pins.get("flaps.slot_width", f.slot_width))
+    web = float(pins.get("laser.min_web", lz.min_web))
+    # the strip holds the hole and the slot d above it with a web to each edge (rule LJ124), plus
+    # half a millimetre
+    grid["flaps.central_strip_height"] = (
+        np.full(len(grid["flaps.turns"]), float(pins["flaps.central_strip_height"]))
+        if "flaps.central_strip_height" in pins
+        else _ceil(
+            grid["flaps.slot_hole_distance"]
+            + grid["flaps.slot_length"] / 2
+            + slot_w / 2
+            + hole / 2
+            + 2 * web
+            + 0.5,
+            0.5,
+        )
+    )
+    # keep the sheath candidates that can reach the bend and the length range before fitting the
+    # rest (the rules decide; this only trims the grid by the requirements' own quantities)
+    trial = DesignArrays({**grid, **_RELAXED}, base=base)
+    d: Any = derive_arrays(trial)
+    asked = request.requirement_values(base)
+    near = (
+        (d.bend_angle_max_deg >= asked["bend_angle"])
+        & (d.length_max_mm >= asked["length_max"])
+        & (d.length_min_mm <= asked["length_min"])
+    )
+    if not trim or not near.any():  # nothing reaches: keep everything to say how far it gets
+        near[:] = True
+    return {k: v[near] for k, v in grid.items()}
+
+
+def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dict[str, np.ndarray]:
+    """The parameters that follow from a sheath candidate, fitted from its derived quantities."""
+    lz, sp = base.laser, base.spine
+    cols = dict(grid)
+    n = len(next(iter(grid.values())))
+    pins = request.pins
+
+    def setdefault(key: str, value: Any) -> None:
+        cols[key] = (
+            np.full(n, float(pins[key]))
+            if key in pins
+            else np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()
+        )
+
+    asked = request.requirement_values(base)
+    web = float(pins.get("laser.min_web", lz.min_web))
+    # flaps as wide as the root gap allows (the derived root gap of a zero-width flap) less a web
+    setdefault("flaps.flap_width", 0.0)
+    setdefault("flaps.flap_taper", 0.0)
+    d0: Any = derive_arrays(DesignArrays({**cols, **_RELAXED}, base=base))
+    if "flaps.flap_width" not in pins:
+        cols["flaps.flap_width"] = _floor(d0.flap_root_gap_mm - web - 0.2, 0.5)
+    d1: Any = derive_arrays(DesignArrays({**cols, **_RELAXED}, base=base))
+    if "flaps.flap_taper" not in pins:
+        cols["flaps.flap_taper"] = _ceil(d1.flap_taper_min_deg + 0.5, 0.5)
+    d: Any = derive_arrays(DesignArrays({**cols, **_RELAXED}, base=base))
+
+    # the vacuum channel: as wide as the layer stack allows with a printable wall (rule TM501)
+    if "terminations.port_channel_diameter" not in pins:
+        cols["terminations.port_channel_diameter"] = np.clip(
+            _floor(0.9 * (d.layer_stack_mm - d.min_wall_mm)), 0.3, 3.0
+        )
+    if "terminations.bolt_circle_diameter" not in pins:
+        cols["terminations.bolt_circle_diameter"] = np.round(0.8 * cols["flaps.diameter"])
+
+    # the spine: discs 1 mm inside the inner membrane, the fewest segments whose beams reach
+    seg_d = cols["spine.segment_diameter"] = (
+        np.full(n, float(pins["spine.segment_diameter"]))
+        if "spine.segment_diameter" in pins
+        else _floor(d.sheath_inner_diameter_mm - 1.0, 0.5)
+    )
+    bore = max(asked["clear_bore"], float(pins.get("spine.bore", sp.bore)))
+    cols["spine.bore"] = np.full(n, bore)
+    end = float(pins.get("spine.end_support", sp.end_support))
+    heights = (
+        np.array([pins["spine.segment_height"]]) if "spine.segment_height" in pins else (SEGMENT_HEIGHTS)
+    )
+    counts = (
+        np.array([pins["spine.segment_count"]], dtype=float)
+        if "spine.segment_count" in pins
+        else np.arange(1, MAX_SEGMENTS + 1, dtype=float)
+    )
+    w = heights[None, :, None]
+    s = counts[None, None, :]
+    lmin, lmax, lneu = (x[:, None, None] for x in (d.length_min_mm, d.length_max_mm, d.length_neutral_mm))
+    rigid = s * w + 2 * end
+    with np.errstate(invalid="ignore", divide="ignore"):
+        g_c = _floor(np.minimum((lmin - rigid) / (s + 1), 1.0))
+        g_e = _ceil((lmax - rigid) / (s + 1))
+        g_n = (lneu - rigid) / (s + 1)
+        beam = _ceil(g_e + w / 2 + 0.2)
+        reach = beam**2 - (g_c + w / 2) ** 2
+        gap = seg_d[:, None, None] / 2 - np.sqrt(np.where(reach > 0, reach, np.nan))
+        usable = (
+            (g_c >= 0)
+            & (g_n > g_c)
+            & (g_e > g_n)
+            & (2 * gap >= bore + 0.5)
+            & ((g_n + w / 2) / beam < 0.99)
+            & (g_e <= 200)
+            & (beam <= 200)
+        )
+    # fewest segments (then the tallest segments) that work; flat index = height * counts + count
+    flat = usable.reshape(n, -1)
+    order = np.argsort((counts[None, :] * 100 - heights[:, None]).ravel(), kind="stable")
+    pick = order[np.argmax(flat[:, order], axis=1)]
+    hi, ci = np.divmod(pick, len(counts))
+    rows = np.arange(n)
+    cols["spine.segment_height"] = heights[hi].astype(float)
+    cols["spine.segment_count"] = counts[ci]
+    for key, arr in (("spine.compressed_gap", g_c), ("spine.extended_gap", g_e), ("spine.beam_length", beam)):
+        full = np.broadcast_to(arr, (n, len(heights), len(counts)))
+        if key not in pins:
+            cols[key] = full[rows, hi, ci]
+    gn = np.broadcast_to(g_n, (n, len(heights), len(counts)))[rows, hi, ci]
+    if "spine.neutral_gap" not in pins:
+        cols["spine.neutral_gap"] = np.round(gn, 2)
+    if "spine.neutral_angle" not in pins:
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ratio = (cols["spine.neutral_gap"] + cols["spine.segment_height"] / 2) / cols["spine.beam_length"]
+            cols["spine.neutral_angle"] = np.round(np.degrees(np.arcsin(np.clip(ratio, 0, 1))), 2)
+    for key, value in pins.items():
+        cols[key] = np.full(n, float(value))
+    return cols
+
+
+def _margins(ev: Evaluation, asked: dict[str, float]) -> dict[str, np.ndarray]:
+    d: Any = ev.derived
+    clear = 2 * np.minimum(d.spine_central_gap_mm, 1e9)
+    clear = np.minimum(clear, ev.designs.column("spine.bore"))
+    values = {
+        "bend_angle": d.bend_angle_max_deg,
+        "length_min": d.length_min_mm,
+        "length_max": d.length_max_mm,
+        "holding_force": d.friction_force_n,
+        "clear_bore": clear,
+    }
+    out = {}
+    for key, (_, rel, _, _) in REQUIREMENTS.items():
+        v, a = np.asarray(values[key]), asked[key]
+        scale = max(abs(a), 1.0)
+        out[key] = (v - a) / scale if rel == ">=" else (a - v) / scale
+    return out
+
+
+def _achieved(ev: Evaluation, i: int) -> dict[str, float]:
+    d: Any = ev.derived
+    return {
+        "bend_angle": float(d.bend_angle_max_deg[i]),
+        "length_min": float(d.length_min_mm[i]),
+        "length_max": float(d.length_max_mm[i]),
+        "holding_force": float(d.friction_force_n[i]),
+        "clear_bore": float(min(2 * d.spine_central_gap_mm[i], ev.designs.column("spine.bore")[i])),
+    }
+
+
+def candidates(request: Request, base: LinkDesign, trim: bool = True) -> DesignArrays:
+    """Every candidate design of ``request``, requirements relaxed (see the module docstring);
+    ``trim`` drops the sheath candidates that cannot reach the bend and length asked."""
+    unknown = sorted(set(request.pins) - set(numeric_fields(base)))
+    if unknown:
+        raise ParameterError([f"--pin {k}: not a numeric parameter of the design" for k in unknown])
+    grid = _sheath_grid(request, base, trim)
+    cols = _fit(grid, request, base)
+    cols.update({k: np.full(len(cols["flaps.turns"]), v) for k, v in _RELAXED.items()})
+    return DesignArrays(cols, base=base)
+
+
+def size(request: Request, base: LinkDesign) -> Solution:
+    """Choose the free parameters of ``base`` for ``request``; raises :class:`Infeasible`."""
+    asked = request.requirement_values(base)
+    batch, ev, buildable, warned, met, margins = _screen(request, base, trim=True)
+    feasible = buildable & np.logical_and.reduce(list(met.values()))
+    if not feasible.any():
+        blockers = _blockers(ev, met)
+        full = _screen(request, base, trim=False)
+        raise _infeasible(full[1], full[2], full[4], asked, request, blockers)
+    worst = np.minimum.reduce(list(margins.values()))
+    turns = batch.column("flaps.turns")
+    segs = batch.column("spine.segment_count")
+    # fewest loops, then segments, then warnings, then the most margin
+    key = np.lexsort((-worst, warned, segs, turns))
+    best = int(key[np.argmax(feasible[key])])
+    free = [
+        k
+        for k in (
+            "flaps.turns",
+            "flaps.slot_length",
+            "flaps.slot_hole_distance",
+            "flaps.flap_length",
+            "flaps.flap_width",
+            "flaps.flap_taper",
+            "flaps.central_strip_height",
+            "spine.segment_count",
+            "spine.segment_height",
+            "spine.segment_diameter",
+            "spine.beam_length",
+            "spine.neutral_angle",
+            "spine.compressed_gap",
+            "spine.neutral_gap",
+            "spine.extended_gap",
+            "terminations.port_channel_diameter",
+            "terminations.bolt_circle_diameter",
+        )
+        if k not in request.pins
+    ]
+    design = _materialise(batch, best, asked, base, free)
+    return Solution(
+        design,
+        request,
+        _achieved(ev, best),
+        {k: float(v[best]) for k, v in margins.items()},
+        len(batch),
+        int(feasible.sum()),
+        free,
+    )
+
+
+def _screen(
+    request: Request, base: LinkDesign, trim: bool
+) -> tuple[DesignArrays, Evaluation, np.ndarray, np.ndarray, dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """Candidates, their evaluation, where no error rule fails, how many warnings, which
+    requirements each meets and by how much."""
+    batch = candidates(request, base, trim)
+    ev = evaluate(batch)
+    buildable = batch.within_bounds()
+    warned = np.zeros(batch.shape, dtype=int)
+    for code, ok in ev.passed().items():
+        if RULES[code].severity is Severity.ERROR:
+            buildable &= ok
+        elif RULES[code].severity is Severity.WARNING:
+            warned += ~ok
+    margins = _margins(ev, request.requirement_values(base))
+    met = {k: m >= -1e-12 for k, m in margins.items()}
+    return batch, ev, buildable, warned, met, margins
+
+
+def _blockers(ev: Evaluation, met: dict[str, np.ndarray]) -> list[str]:
+    """The error rules that alone stop candidates meeting every requirement, with the best each
+    comparison reaches among the candidates that pass every other rule."""
+    passed = {c: ok for c, ok in ev.passed().items() if RULES[c].severity is Severity.ERROR}
+    meets = _all_but(met, None) if met else np.ones(ev.shape, dtype=bool)
+    out = []
+    for code in passed:
+        pool = meets & np.logical_and.reduce([ok for c, ok in passed.items() if c != code])
+        if not pool.any():
+            continue
+        for c in ev.checks:
+            if c.code != code or c.passed[pool].all():
+                continue
+            gap = (c.value - c.limit) * (1 if c.relation in (">=", ">") else -1)
+            gap = np.where(pool & np.isfinite(gap), gap, -np.inf)
+            i = int(np.argmax(gap))
+            unit = f" {c.unit}" if c.unit else ""
+            out.append(
+                f"{code} {RULES[code].name}: {c.what} at best {_fmt(c.value[i])}{unit}, "
+                f"needs {c.relation} {_fmt(c.limit[i])}{unit} ({RULES[code].hint})"
+            )
+    return out
+
+
+def _materialise(
+    batch: DesignArrays, i: int, asked: dict[str, float], base: LinkDesign, free: list[str]
+) -> LinkDesign:
+    chosen = {*free, "flaps.diameter", "spine.bore"}
+    provenance = {
+        k: v for k, v in base.meta.provenance.items() if k not in chosen and not k.startswith("requirements")
+    }
+    provenance.update({k: "chosen by fabkit size" for k in sorted(chosen)})
+    provenance["requirements"] = "asked of fabkit size"
+    overrides: dict[str, Any] = {f"requirements.{k}": v for k, v in asked.items()}
+    overrides["meta.provenance"] = provenance
+    overrides["meta.description"] = (
+        f"Sized by fabkit size from {base.meta.name}: {asked['bend_angle']:g} deg over "
+        f"{asked['length_min']:g}-{asked['length_max']:g} mm"
+    )
+    return batch.design(i, overrides)
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.4g}"
+
+
+def _infeasible(
+    ev: Evaluation,
+    buildable: np.ndarray,
+    met: dict[str, np.ndarray],
+    asked: dict[str, float],
+    request: Request,
+    blockers: list[str],
+) -> Infeasible:
+    values = {k: np.asarray(v) for k, v in _achieved_arrays(ev).items()}
+    conflicts: list[str] = list(blockers)
+    nearest = dict(asked)
+    diam = (
+        f"{_fmt(request.diameters[0])} mm"
+        if len(request.diameters) == 1
+        else f"{_fmt(min(request.diameters))}-{_fmt(max(request.diameters))} mm"
+    )
+    if not buildable.any():
+        failing = [
+            c for c, ok in ev.passed().items() if RULES[c].severity is not Severity.INFO and not ok.any()
+        ]
+        conflicts.append(
+            f"no candidate with a {diam} diameter passes the design rules "
+            f"({', '.join(failing) or 'in combination'}), whatever the requirements"
+        )
+        conflicts += _blockers(ev, {})
+        return Infeasible(list(dict.fromkeys(conflicts)), {}, len(ev.designs))
+    # each requirement: the best reachable value with all the others met
+    for key, (_, rel, unit, label) in REQUIREMENTS.items():
+        if met[key][buildable].any() and (buildable & _all_but(met, None)).any():
+            continue
+        others = buildable & _all_but(met, key)
+        if not met[key][buildable].any() or others.any():
+            pool = others if others.any() else buildable
+            v = values[key][pool]
+            best = float(v.max() if rel == ">=" else v.min())
+            if (rel == ">=" and best >= asked[key]) or (rel == "<=" and best <= asked[key]):
+                continue
+            cond = ", ".join(
+                f"{REQUIREMENTS[o][3]} {_fmt(asked[o])} {REQUIREMENTS[o][2]}"
+                for o in REQUIREMENTS
+                if o != key and o in _ASKED_SHOWN
+            )
+            with_others = f" with {cond}" if others.any() and cond else ""
+            word = "largest" if rel == ">=" else "smallest"
+            conflicts.append(
+                f"{label} {_fmt(asked[key])} {unit} asked: with a {diam} diameter{with_others} the "
+                f"{word} reachable is {_fmt(best)} {unit} (short by {_fmt(abs(best - asked[key]))} "
+                f"{unit})"
+            )
+            nearest[key] = _round_towards(best, rel)
+    if not conflicts or not blockers:
+        meets = buildable | ~buildable
+        for k in met:
+            meets = meets & met[k]
+        fails = sorted(
+            (
+                (int((~ok & meets).sum()), c)
+                for c, ok in ev.passed().items()
+                if RULES[c].severity is Severity.ERROR
+            ),
+            reverse=True,
+        )
+        named = [f"{c} {RULES[c].name}" for count, c in fails[:3] if count]
+        if named:
+            conflicts.append("what stops the designs that would meet every requirement: " + ", ".join(named))
+    if not conflicts:
+        conflicts.append(f"the requirements are reachable one by one but not together with a {diam} diameter")
+    return Infeasible(conflicts, nearest, len(ev.designs))
+
+
+_ASKED_SHOWN = ("bend_angle", "length_min", "length_max", "holding_force")
+
+
+def _round_towards(x: float, rel: str) -> float:
+    return math.floor(x * 10) / 10 if rel == ">=" else math.ceil(x * 10) / 10
+
+
+def _all_but(met: dict[str, np.ndarray], skip: str | None) -> np.ndarray:
+    return np.logical_and.reduce([m for k, m in met.items() if k != skip])
+
+
+def _achieved_arrays(ev: Evaluation) -> dict[str, np.ndarray]:
+    d: Any = ev.derived
+    return {
+        "bend_angle": d.bend_angle_max_deg,
+        "length_min": d.length_min_mm,
+        "length_max": d.length_max_mm,
+        "holding_force": d.friction_force_n,
+        "clear_bore": np.minimum(2 * d.spine_central_gap_mm, ev.designs.column("spine.bore")),
+    }

@@ -1,0 +1,250 @@
+"""`fabkit size`: requirement sets of different kinds give files that pass `fabkit check` with every
+requirement met (read back from the check's JSON report, compared with what was asked); sets that
+cannot be met exit 1 naming the conflict, by how much, and the nearest feasible request."""
+
+from __future__ import annotations
+
+import json
+import tomllib
+
+import pytest
+
+BIG = [
+    "--pin",
+    "laser.bed_width=1000",
+    "--pin",
+    "laser.bed_height=600",
+    "--pin",
+    "printer.build_x=350",
+    "--pin",
+    "printer.build_y=350",
+    "--pin",
+    "printer.build_z=400",
+]
+SMALL = [
+    "--pin",
+    "laser.bed_width=400",
+    "--pin",
+    "laser.bed_height=250",
+    "--pin",
+    "printer.build_x=180",
+    "--pin",
+    "printer.build_y=180",
+    "--pin",
+    "printer.build_z=180",
+]
+
+# (preset, diameter, bend deg, length min mm, length max mm, extra arguments)
+SETS = [
+    ("tutorial", "30", 30, 60, 80, SMALL),  # short, small bend, small machines
+    ("tutorial", "30", 90, 100, 150, []),
+    ("chapter", "35", 60, 120, 170, []),
+    ("tutorial", "40", 120, 200, 300, []),  # the README's example, on the standard machines
+    ("chapter", "40", 120, 250, 350, BIG),  # long: needs the larger laser bed and printer
+    ("tutorial", "45", 150, 180, 260, ["--holding-force", "150"]),
+    ("chapter", "50", 90, 160, 230, []),
+    ("tutorial", "55", 30, 150, 180, ["--clear-bore", "14"]),
+    ("tutorial", "60", 180, 200, 320, BIG),  # large bend
+    ("chapter", "50", 200, 300, 450, BIG),  # long, large bend
+    ("tutorial", "40-50", 120, 200, 280, []),  # a diameter range
+    ("chapter", "60", 10, 170, 185, ["--pin", "spine.segment_count=8"]),  # a pinned parameter
+]
+
+
+@pytest.mark.parametrize(("preset", "diameter", "bend", "lmin", "lmax", "extra"), SETS)
+def test_sized_file_passes_check_with_every_requirement_met(
+    run_cli, tmp_path, preset, diameter, bend, lmin, lmax, extra
+):
+    out = tmp_path / "sized.toml"
+    rc, _, err = run_cli(
+        "size",
+        "--preset",
+        preset,
+        "--diameter",
+        diameter,
+        "--bend-angle",
+        bend,
+        "--length-min",
+        lmin,
+        "--length-max",
+        lmax,
+        *extra,
+        "-o",
+        out,
+    )
+    assert rc == 0, err
+    text = out.read_text()
+    data = tomllib.loads(text)
+    req = data["requirements"]
+    assert (req["bend_angle"], req["length_min"], req["length_max"]) == (bend, lmin, lmax)
+    lo, _, hi = diameter.partition("-")
+    assert float(lo) <= data["flaps"]["diameter"] <= float(hi or lo)
+    pins = dict(a.split("=") for a in extra[1::2] if "=" in a)
+    for key, value in pins.items():
+        section, name = key.split(".")
+        assert data[section][name] == pytest.approx(float(value))
+    if "--holding-force" in extra:
+        assert req["holding_force"] == float(extra[extra.index("--holding-force") + 1])
+    for word in ("Asked:", "Chosen", "Margins", "bend angle", "holding force"):
+        assert word in text
+
+    rc, report, err = run_cli("check", out, "--format", "json")
+    assert rc == 0, err
+    report = json.loads(report)
+    d = report["derived"]
+    # every requirement met, read from the independent check
+    assert d["bend_angle_max_deg"] >= bend
+    assert d["length_min_mm"] <= lmin and d["length_max_mm"] >= lmax
+    assert d["friction_force_n"] >= req["holding_force"]
+    assert 2 * d["spine_central_gap_mm"] >= req["clear_bore"]
+    assert data["spine"]["bore"] >= req["clear_bore"]
+    assert d["overlap_layers"] >= req["min_layers_in_contact"]
+    assert not [
+        f
+        for f in report["findings"]
+        if not f["passed"] and f["severity"] == "warning" and f["code"] in ("SP205", "SP206")
+    ]
+
+
+def test_fewest_loops(run_cli, tmp_path):
+    # the objective: no design with one loop fewer meets the request (pin it and see it fail)
+    out = tmp_path / "a.toml"
+    assert (
+        run_cli(
+            "size",
+            "--diameter",
+            "40",
+            "--bend-angle",
+            "120",
+            "--length-min",
+            "200",
+            "--length-max",
+            "300",
+            "-o",
+            out,
+        )[0]
+        == 0
+    )
+    turns = tomllib.loads(out.read_text())["flaps"]["turns"]
+    rc, _, err = run_cli(
+        "size",
+        "--diameter",
+        "40",
+        "--bend-angle",
+        "120",
+        "--length-min",
+        "200",
+        "--length-max",
+        "300",
+        "--pin",
+        f"flaps.turns={turns - 1}",
+        "-o",
+        tmp_path / "b.toml",
+    )
+    assert rc == 1 and not (tmp_path / "b.toml").exists()
+
+
+def test_infeasible_names_the_conflict_by_how_much_and_the_nearest_set(run_cli, tmp_path):
+    out = tmp_path / "x.toml"
+    rc, _, err = run_cli(
+        "size",
+        "--diameter",
+        "40",
+        "--bend-angle",
+        "120",
+        "--length-min",
+        "250",
+        "--length-max",
+        "350",
+        "-o",
+        out,
+    )
+    assert rc == 1 and not out.exists()
+    assert "longest length 350 mm asked" in err and "short by" in err
+    assert "nearest feasible request" in err and "Traceback" not in err
+    # the nearest set it names is feasible
+    near = err.split("nearest feasible request:")[1].splitlines()[0]
+    values = dict(item.strip().split(" = ") for item in near.split(","))
+    rc, _, err2 = run_cli(
+        "size",
+        "--diameter",
+        "40",
+        "--bend-angle",
+        values["bend_angle"],
+        "--length-min",
+        values["length_min"],
+        "--length-max",
+        values["length_max"],
+        "-o",
+        out,
+    )
+    assert rc == 0, err2
+
+
+def test_infeasible_bend_names_the_bend(run_cli, tmp_path):
+    rc, _, err = run_cli(
+        "size",
+        "--diameter",
+        "30",
+        "--bend-angle",
+        "400",
+        "--length-min",
+        "60",
+        "--length-max",
+        "80",
+        "-o",
+        tmp_path / "x.toml",
+    )
+    assert rc == 1 and "bend angle 400 deg asked" in err
+
+
+def test_rules_stop_a_preset_and_are_named(run_cli, tmp_path):
+    rc, _, err = run_cli(
+        "size",
+        "--preset",
+        "chapter",
+        "--diameter",
+        "20",
+        "--bend-angle",
+        "45",
+        "--length-min",
+        "80",
+        "--length-max",
+        "110",
+        "-o",
+        tmp_path / "x.toml",
+    )
+    assert rc == 1 and "LJ123 flap-tip-width" in err and "needs >=" in err
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--diameter", "abc"],
+        ["--diameter", "2"],
+        ["--pin", "flaps.nonsense=3"],
+        ["--pin", "flaps.turns"],
+        ["--length-min", "300", "--length-max", "200"],
+    ],
+)
+def test_bad_input_exits_2_and_writes_nothing(run_cli, tmp_path, args):
+    out = tmp_path / "x.toml"
+    base = {"--diameter": "40", "--bend-angle": "90", "--length-min": "160", "--length-max": "230"}
+    for i in range(0, len(args), 2):
+        base.pop(args[i], None)
+    flat = [x for kv in base.items() for x in kv]
+    rc, _, err = run_cli("size", *flat, *args, "-o", out)
+    assert rc == 2 and not out.exists() and "Traceback" not in err
+
+
+def test_requirements_table_in_the_starting_file(run_cli, tmp_path):
+    start = tmp_path / "start.toml"
+    start.write_text(
+        "[requirements]\ndiameter = 45.0\nbend_angle = 100.0\nlength_min = 150.0\nlength_max = 220.0\n"
+    )
+    out = tmp_path / "sized.toml"
+    rc, _, err = run_cli("size", start, "-o", out)
+    assert rc == 0, err
+    data = tomllib.loads(out.read_text())
+    assert data["flaps"]["diameter"] == 45.0 and data["requirements"]["bend_angle"] == 100.0
+    assert run_cli("check", out)[0] == 0
