@@ -86,8 +86,10 @@ def cmd_check(args: argparse.Namespace) -> int:
     from fabkit.checks.formats import FORMATS
     from fabkit.checks.report import check_design
 
+    from fabkit.sizing.hints import with_numbers
+
     design, source = _load(args)
-    report = check_design(design)
+    report = with_numbers(check_design(design))
     _write_text(FORMATS[args.format](report, source), args.output)
     return EXIT_OK if report.ok else EXIT_RULES
 
