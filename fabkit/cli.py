@@ -85,7 +85,6 @@ def cmd_new(args: argparse.Namespace) -> int:
 def cmd_check(args: argparse.Namespace) -> int:
     from fabkit.checks.formats import FORMATS
     from fabkit.checks.report import check_design
-
     from fabkit.sizing.hints import with_numbers
 
     design, source = _load(args)

@@ -165,3 +165,120 @@ def add_sizing_commands(sub: Any) -> None:
     )
     p.add_argument("-o", "--output", required=True, help="parameter file to write")
     p.set_defaults(func=cmd_size)
+    add_sweep_command(sub)
+
+
+def _atomic_write(path: Path, data: bytes) -> None:
+    import os
+
+    tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
+    try:
+        tmp.write_bytes(data)
+        os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise OSError(f"{path}: cannot write ({exc.strerror})") from None
+
+
+def _progress_bar(label: str, quiet: bool):
+    def show(done: int, total: int) -> None:
+        if quiet:
+            return
+        width = 30
+        filled = int(width * done / max(total, 1))
+        end = "\n" if done >= total else ""
+        print(
+            f"\r{label} [{'#' * filled}{'.' * (width - filled)}] {done}/{total}",
+            end=end,
+            file=sys.stderr,
+            flush=True,
+        )
+
+    return show
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    import io
+    import time
+
+    import numpy as np
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+    import pyarrow.parquet as pq
+
+    from fabkit.params.document import parameter_file
+    from fabkit.params.load import read_toml
+    from fabkit.sizing import plots
+    from fabkit.sizing.sweep import pareto, read_space, run
+
+    started = time.perf_counter()
+    space = read_space(read_toml(args.space), args.space)
+    out = Path(args.output)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OSError(f"{out}: cannot create the folder ({exc.strerror})") from None
+    client = None
+    submit = None
+    if args.scheduler:
+        from distributed import Client
+
+        client = Client(args.scheduler)
+        submit = client.submit
+    try:
+        table = run(space, submit, _progress_bar("fabkit sweep", args.quiet))
+    finally:
+        if client is not None:
+            client.close()
+    arrow = pa.table({k: pa.array(v) for k, v in table.items()})
+    buf = io.BytesIO()
+    pq.write_table(arrow, buf)
+    _atomic_write(out / "sweep.parquet", buf.getvalue())
+    buf = io.BytesIO()
+    pacsv.write_csv(arrow, buf)
+    _atomic_write(out / "sweep.csv", buf.getvalue())
+    _atomic_write(out / "base.toml", parameter_file(space.base).encode())
+    swept = [a.name for a in space.axes]
+    plot_table = dict(table)
+    plot_table["length_range_mm"] = table["length_max_mm"] - table["length_min_mm"]
+    written = ["sweep.csv", "sweep.parquet", "base.toml"]
+    if len(swept) >= 2:
+        _atomic_write(out / "feasible.png", plots.feasible_region(plot_table, swept[0], swept[1]))
+        written.append("feasible.png")
+    for x, y, xl, yl, name in plots.TRADEOFFS:
+        if x in plot_table and y in plot_table:
+            _atomic_write(out / name, plots.tradeoff(plot_table, x, y, xl, yl))
+            written.append(name)
+    ok = table["ok"].astype(bool)
+    # the holding-force / bend-angle Pareto front as parameter files, ready for build-many
+    from fabkit.derived.arrays import DesignArrays
+
+    rows = np.flatnonzero(ok)
+    front = rows[pareto(table["friction_force_n"][ok], table["bend_angle_max_deg"][ok])]
+    batch = DesignArrays({k: table[k] for k in swept}, base=space.base)
+    if len(front):
+        (out / "pareto").mkdir(exist_ok=True)
+        for k, i in enumerate(front[: args.max_front]):
+            name = f"pareto-{k + 1:02d}"
+            one = batch.design(
+                int(i),
+                {"meta.name": name, "meta.description": f"Pareto point {k + 1} of {args.space} (row {i})"},
+            )
+            _atomic_write(out / "pareto" / f"{name}.toml", parameter_file(one).encode())
+        written.append(f"pareto/ ({min(len(front), args.max_front)} files)")
+    n = len(table["ok"])
+    print(
+        f"{n} designs, {int(ok.sum())} feasible, {len(front)} on the holding-force/bend Pareto "
+        f"front ({time.perf_counter() - started:.2f} s); wrote {', '.join(written)} in {out}"
+    )
+    return EXIT_OK
+
+
+def add_sweep_command(sub: Any) -> None:
+    p = sub.add_parser("sweep", help="evaluate a design space: a table and plots")
+    p.add_argument("space", help="space file (TOML): parameter sections with lists or ranges, [sweep]")
+    p.add_argument("-o", "--output", required=True, help="folder for sweep.csv, sweep.parquet, PNGs")
+    p.add_argument("--scheduler", help="Dask scheduler address (tcp://...): chunks run there")
+    p.add_argument("--max-front", type=int, default=50, help="Pareto points written as files")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_sweep)

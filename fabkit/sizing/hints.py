@@ -67,14 +67,14 @@ def suggestion(design: LinkDesign, code: str, what: str | None = None) -> str | 
     ev = evaluate(DesignArrays({dotted: values}, base=design))
     checks = [c for c in ev.checks if c.code == code and (what is None or c.what == what)]
     passes = ev.designs.within_bounds()
-    for c in checks:
-        passes = passes & c.passed
+    for check in checks:
+        passes = passes & check.passed
     if not passes.any():
         return None
     before = evaluate(design)
     kept = np.ones(values.shape, dtype=bool)
-    for c, ok in ev.passed().items():
-        if RULES[c].severity is Severity.ERROR and bool(before.rule_passed(c)):
+    for other, ok in ev.passed().items():
+        if RULES[other].severity is Severity.ERROR and bool(before.rule_passed(other)):
             kept &= ok
     pool = passes & kept if (passes & kept).any() else passes
     i = int(np.argmin(np.where(pool, np.abs(values - current), np.inf)))
