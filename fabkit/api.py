@@ -74,7 +74,7 @@ def build_bundle(design: LinkDesign, target: str | Path | None = None, *,
     """Build the bundle of ``design``: into the folder ``target`` (atomically), or, with ``target``
     ``None``, in memory only. Returns the files (role, path, bytes). Raises
     :class:`fabkit.errors.BuildError` when the design fails its rules and ``force`` is not set."""
-    from fabkit.bundle import GROUPS, build, make_products
+    from fabkit.bundle import GROUPS, build
     from fabkit.errors import BuildError
 
     report = check_design(design)
@@ -83,6 +83,8 @@ def build_bundle(design: LinkDesign, target: str | Path | None = None, *,
         raise BuildError(f"{design.meta.name}: the design fails {codes}; nothing built")
     wanted = tuple(groups or GROUPS)
     if target is None:
+        from fabkit.bundle import make_products  # type: ignore[attr-defined]
+
         return make_products(design, source, report, groups=wanted)
     return build(design, source, Path(target), groups=wanted, report=report)
 

@@ -166,6 +166,7 @@ def add_sizing_commands(sub: Any) -> None:
     p.add_argument("-o", "--output", required=True, help="parameter file to write")
     p.set_defaults(func=cmd_size)
     add_sweep_command(sub)
+    add_build_many_command(sub)
 
 
 def _atomic_write(path: Path, data: bytes) -> None:
@@ -282,3 +283,46 @@ def add_sweep_command(sub: Any) -> None:
     p.add_argument("--max-front", type=int, default=50, help="Pareto points written as files")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_sweep)
+
+
+def cmd_build_many(args: argparse.Namespace) -> int:
+    import time
+
+    from fabkit.batch.many import build_many, summary_table
+
+    started = time.perf_counter()
+    bar = _progress_bar("fabkit build-many", args.quiet)
+
+    def progress(done: int, total: int, result: Any) -> None:
+        bar(done, total)
+
+    groups = tuple(args.only) if args.only else None
+    results = build_many(
+        args.files,
+        args.output,
+        scheduler=args.scheduler,
+        groups=groups,
+        force=args.force,
+        workers=args.workers,
+        progress=progress,
+    )
+    sys.stdout.write(summary_table(results))
+    print(f"({time.perf_counter() - started:.1f} s, bundles in {args.output})")
+    return EXIT_OK if all(r.ok for r in results) else EXIT_RULES
+
+
+def add_build_many_command(sub: Any) -> None:
+    p = sub.add_parser("build-many", help="build many bundles at once on Dask (DIR/<name>/ each)")
+    p.add_argument("files", nargs="+", metavar="FILE", help="parameter files")
+    p.add_argument("-o", "--output", required=True, help="folder for the bundles")
+    p.add_argument("--scheduler", help="Dask scheduler address (tcp://...); default: a local cluster")
+    p.add_argument("--workers", type=int, help="local cluster size (default: this machine's cores)")
+    p.add_argument(
+        "--only",
+        action="append",
+        choices=["core", "laser", "print", "docs"],
+        help="build only these groups (repeatable), as `fabkit build --only`",
+    )
+    p.add_argument("--force", action="store_true", help="build despite design-rule errors")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_build_many)
