@@ -53,6 +53,8 @@ SLOTS = np.arange(2.0, 14.01, 1.0)
 PITCHES = np.arange(5.0, 16.01, 1.0)
 FLAP_LENGTHS = np.array([30.0, 37.5, 45.0, 52.5])
 MAX_TURNS = 120
+#: loops beyond the fewest that reach the bend and lengths, kept as candidates (for the other rules)
+TURNS_SLACK = 12
 MAX_SEGMENTS = 40
 SEGMENT_HEIGHTS = np.array([6.0, 8.0, 10.0])
 #: rounding of the chosen numbers (mm, deg): a file a person can read
@@ -119,11 +121,11 @@ class Infeasible(Exception):
 
 
 def _ceil(x: Any, step: float = STEP) -> Any:
-    return np.ceil(np.round(np.asarray(x) / step, 6)) * step
+    return np.round(np.ceil(np.asarray(x) / step - 1e-6) * step, 6)
 
 
 def _floor(x: Any, step: float = STEP) -> Any:
-    return np.floor(np.round(np.asarray(x) / step, 6)) * step
+    return np.round(np.floor(np.asarray(x) / step + 1e-6) * step, 6)
 
 
 def _sheath_grid(request: Request, base: LinkDesign, trim: bool = True) -> dict[str, np.ndarray]:
@@ -171,6 +173,12 @@ def _sheath_grid(request: Request, base: LinkDesign, trim: bool = True) -> dict[
     )
     if not trim or not near.any():  # nothing reaches: keep everything to say how far it gets
         near[:] = True
+    else:  # the objective wants few loops: keep those within TURNS_SLACK of the fewest that reach
+        diam, turns = grid["flaps.diameter"], grid["flaps.turns"]
+        for value in np.unique(diam):
+            here = near & (diam == value)
+            if here.any():
+                near &= (diam != value) | (turns <= turns[here].min() + TURNS_SLACK)
     return {k: v[near] for k, v in grid.items()}
 
 
@@ -228,7 +236,14 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
     )
     w = heights[None, :, None]
     s = counts[None, None, :]
-    lmin, lmax, lneu = (x[:, None, None] for x in (d.length_min_mm, d.length_max_mm, d.length_neutral_mm))
+    # the spine depends on the sheath only through its lengths and the disc diameter: fit each
+    # distinct combination once
+    keys = np.stack([d.length_min_mm, d.length_max_mm, d.length_neutral_mm, seg_d], axis=1)
+    unique, inverse = np.unique(keys, axis=0, return_inverse=True)
+    inverse = inverse.ravel()
+    m = len(unique)
+    lmin, lmax, lneu = (unique[:, k, None, None] for k in range(3))
+    seg_u = unique[:, 3]
     rigid = s * w + 2 * end
     with np.errstate(invalid="ignore", divide="ignore"):
         g_c = _floor(np.minimum((lmin - rigid) / (s + 1), 1.0))
@@ -236,7 +251,7 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
         g_n = (lneu - rigid) / (s + 1)
         beam = _ceil(g_e + w / 2 + 0.2)
         reach = beam**2 - (g_c + w / 2) ** 2
-        gap = seg_d[:, None, None] / 2 - np.sqrt(np.where(reach > 0, reach, np.nan))
+        gap = seg_u[:, None, None] / 2 - np.sqrt(np.where(reach > 0, reach, np.nan))
         usable = (
             (g_c >= 0)
             & (g_n > g_c)
@@ -247,18 +262,18 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
             & (beam <= 200)
         )
     # fewest segments (then the tallest segments) that work; flat index = height * counts + count
-    flat = usable.reshape(n, -1)
+    flat = usable.reshape(m, -1)
     order = np.argsort((counts[None, :] * 100 - heights[:, None]).ravel(), kind="stable")
     pick = order[np.argmax(flat[:, order], axis=1)]
     hi, ci = np.divmod(pick, len(counts))
-    rows = np.arange(n)
-    cols["spine.segment_height"] = heights[hi].astype(float)
-    cols["spine.segment_count"] = counts[ci]
+    rows = np.arange(m)
+    cols["spine.segment_height"] = heights[hi].astype(float)[inverse]
+    cols["spine.segment_count"] = counts[ci][inverse]
     for key, arr in (("spine.compressed_gap", g_c), ("spine.extended_gap", g_e), ("spine.beam_length", beam)):
-        full = np.broadcast_to(arr, (n, len(heights), len(counts)))
+        full = np.broadcast_to(arr, (m, len(heights), len(counts)))
         if key not in pins:
-            cols[key] = full[rows, hi, ci]
-    gn = np.broadcast_to(g_n, (n, len(heights), len(counts)))[rows, hi, ci]
+            cols[key] = np.round(full[rows, hi, ci], 6)[inverse]
+    gn = np.broadcast_to(g_n, (m, len(heights), len(counts)))[rows, hi, ci][inverse]
     if "spine.neutral_gap" not in pins:
         cols["spine.neutral_gap"] = np.round(gn, 2)
     if "spine.neutral_angle" not in pins:

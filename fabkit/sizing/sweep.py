@@ -132,9 +132,9 @@ def columns(space: Space) -> dict[str, np.ndarray]:
     if not space.axes:
         return {}
     if space.sample == "grid":
-        mesh = np.meshgrid(*[a.values for a in space.axes], indexing="ij")
+        mesh = np.meshgrid(*[a.values for a in space.axes if a.values is not None], indexing="ij")
         return {a.name: m.ravel() for a, m in zip(space.axes, mesh, strict=True)}
-    n, out = space.n, {}
+    n, out = space.n, dict[str, np.ndarray]()
     for a in space.axes:
         if space.sample == "lhs":
             u = (rng.permutation(n) + rng.random(n)) / n
