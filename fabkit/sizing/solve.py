@@ -484,7 +484,7 @@ def _infeasible(
                 for o in REQUIREMENTS
                 if o != key and o in _ASKED_SHOWN
             )
-            with_others = f" with {cond}" if others.any() and cond else ""
+            with_others = f", {cond}," if others.any() and cond else ""
             word = "largest" if rel == ">=" else "smallest"
             conflicts.append(
                 f"{label} {_fmt(asked[key])} {unit} asked: with a {diam} diameter{with_others} the "
