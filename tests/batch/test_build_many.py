@@ -74,3 +74,25 @@ def test_same_name_twice_is_refused_for_the_second(run_cli, tmp_path, designs):
     rc, stdout, _ = run_cli("build-many", files[0], twin, "-o", out, "--only", "core", "--workers", "1", "-q")
     assert rc == 1 and "also the name of" in stdout
     assert (out / "tutorial" / "manifest.json").exists()
+
+
+def test_sweep_chunks_on_a_cluster_give_the_same_table(run_cli, tmp_path, monkeypatch):
+    import pyarrow.parquet as pq
+
+    import fabkit.sizing.sweep as sweep
+
+    monkeypatch.setattr(sweep, "CHUNK", 50)  # several chunks, several tasks
+    space = tmp_path / "space.toml"
+    space.write_text(
+        '[sweep]\nsample = "lhs"\nn = 230\n\n[flaps]\nturns = {min = 12, max = 28}\n'
+        "slot_length = {min = 3.0, max = 7.0}\n"
+    )
+    assert run_cli("sweep", space, "-o", tmp_path / "here", "-q")[0] == 0
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        rc, _, err = run_cli(
+            "sweep", space, "-o", tmp_path / "there", "-q", "--scheduler", cluster.scheduler_address
+        )
+    assert rc == 0, err
+    here = pq.read_table(tmp_path / "here" / "sweep.parquet")
+    there = pq.read_table(tmp_path / "there" / "sweep.parquet")
+    assert here.equals(there) and here.num_rows == 230
