@@ -27,16 +27,42 @@ VACUUM_LIMIT_KPA = 101.325
 
 
 def _asin(x: Any) -> Any:
-    """asin, NaN outside [-1, 1] (no warning)."""
+    """asin, NaN outside [-1, 1] (no warning). See :func:`_libm`."""
     x = np.asarray(x, dtype=float)
+    if x.ndim == 0:
+        return np.float64(math.asin(float(x)) if -1.0 <= x <= 1.0 else math.nan)
     return np.arcsin(np.where(np.abs(x) <= 1.0, x, np.nan))
+
+
+def _libm(batch: Any, scalar: Any) -> Any:
+    """An elementary function: the C library's (``math``) for one design, numpy's for a batch.
+
+    numpy's SIMD arcsin, arctan and tan differ from the C library's by up to one unit in the last
+    place on some CPUs (AVX-512), as does the C library's pow(x, 2) from x * x. One design is
+    computed with the C library's digits, as it always was, so its DXF, SVG and PDF files stay
+    byte for byte what they were (the golden files). A batch agrees with those numbers to that
+    one unit (tests/checks/test_vectorised.py). sin, cos, sqrt, degrees and radians agree
+    exactly and are numpy's for both.
+    """
+
+    def f(x: Any) -> Any:
+        x = np.asarray(x, dtype=float)
+        return np.float64(scalar(float(x))) if x.ndim == 0 else batch(x)
+
+    return f
+
+
+_tan = _libm(np.tan, math.tan)
+_square = _libm(np.square, lambda v: v**2)  # C pow(), which is not always x * x to the last bit
+_atan = _libm(np.arctan, math.atan)
 
 
 def beam_tip_radius(spine: Spine | Any, gap: Any) -> Any:
     """Radius (mm) of a ligament beam's tip across a gap ``gap``: D_s/2 - sqrt(B^2 - (G + w/2)^2);
     at G = G_c this is the chapter's central gap g (ERRATA 2.2). NaN when the beam is too short to
     span the gap (B <= G + w/2). Broadcasts over arrays."""
-    reach = np.asarray(spine.beam_length**2 - (gap + spine.segment_height / 2.0) ** 2, dtype=float)
+    reach = np.asarray(_square(spine.beam_length) - _square(gap + spine.segment_height / 2.0),
+                       dtype=float)
     tip = spine.segment_diameter / 2.0 - np.sqrt(np.where(reach > 0.0, reach, np.nan))
     return float(tip) if np.ndim(tip) == 0 else tip
 
@@ -168,11 +194,11 @@ def derive_arrays(design: DesignArrays) -> Derived:
     r_inner_root = s - f.central_strip_height / 2.0
     r_inner_tip = r_inner_root - f.flap_length
     taper_half = np.radians(f.flap_taper) / 2.0
-    tip_width = f.flap_width - 2.0 * f.flap_length * np.tan(taper_half)
+    tip_width = f.flap_width - 2.0 * f.flap_length * _tan(taper_half)
     root_gap = 2.0 * r_inner_root * half_chord - f.flap_width
     tip_gap = 2.0 * r_inner_tip * half_chord - tip_width
     need = (f.flap_width + lz.min_web - 2.0 * r_inner_tip * half_chord) / (2.0 * f.flap_length)
-    taper_min = 2.0 * np.degrees(np.arctan(np.maximum(need, 0.0)))
+    taper_min = 2.0 * np.degrees(_atan(np.maximum(need, 0.0)))
 
     loops = f.turns - 1
     per_loop = _asin(f.slot_length / f.diameter)

@@ -94,6 +94,11 @@ def test_reproduces_the_pre_vectorisation_table():
                 info = type(getattr(base, section)).model_fields[name]
                 data[section][name] = int(value) if info.annotation is int else float(value)
         designs.append(design_from_dict(data))
+    # one design at a time: the very same digits as before (byte-identical outputs follow)
+    for i, design in enumerate(designs):
+        d = derive(design).as_dict()
+        got = np.array([np.nan if d[str(k)] is None else d[str(k)] for k in ref["derived_keys"]])
+        assert np.array_equal(got, ref["derived"][i], equal_nan=True), i
     batch = evaluate(DesignArrays.from_designs(designs))
     cols = batch.derived.columns()
     for j, key in enumerate(ref["derived_keys"]):
