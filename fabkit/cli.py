@@ -85,9 +85,10 @@ def cmd_new(args: argparse.Namespace) -> int:
 def cmd_check(args: argparse.Namespace) -> int:
     from fabkit.checks.formats import FORMATS
     from fabkit.checks.report import check_design
+    from fabkit.sizing.hints import with_numbers
 
     design, source = _load(args)
-    report = check_design(design)
+    report = with_numbers(check_design(design))
     _write_text(FORMATS[args.format](report, source), args.output)
     return EXIT_OK if report.ok else EXIT_RULES
 
@@ -176,6 +177,9 @@ def make_parser() -> argparse.ArgumentParser:
     from fabkit.control_cli import add_control_commands
 
     add_control_commands(sub)
+    from fabkit.sizing_cli import add_sizing_commands
+
+    add_sizing_commands(sub)
     return parser
 
 
