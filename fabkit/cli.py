@@ -18,8 +18,7 @@ from pathlib import Path
 EXIT_OK, EXIT_RULES, EXIT_INPUT, EXIT_OUTPUT, EXIT_BUILD, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
 
 
-class UsageError(Exception):
-    pass
+from fabkit.errors import UsageError  # noqa: E402
 
 
 class _Parser(argparse.ArgumentParser):
@@ -46,17 +45,9 @@ def _load(args: argparse.Namespace):
 
 
 def _write_text(text: str, dest: str | None) -> None:
-    if not dest or dest == "-":
-        sys.stdout.write(text)
-        return
-    path = Path(dest)
-    tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
-    try:
-        tmp.write_text(text, "utf-8")
-        os.replace(tmp, path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise OSError(f"{dest}: cannot write ({exc.strerror})") from None
+    from fabkit.bundle.writer import write_text
+
+    write_text(text, dest)
 
 
 def cmd_presets(args: argparse.Namespace) -> int:

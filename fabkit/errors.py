@@ -20,6 +20,10 @@ class InputError(FabkitError):
         super().__init__("; ".join(self.messages))
 
 
+class UsageError(InputError):
+    """A command line that cannot be carried out as given (exit 2)."""
+
+
 class ParameterError(InputError):
     """A parameter file that cannot be turned into a valid design."""
 

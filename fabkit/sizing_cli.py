@@ -28,7 +28,7 @@ def _number(text: str, what: str) -> float:
 
 
 def _usage(message: str) -> Exception:
-    from fabkit.cli import UsageError
+    from fabkit.errors import UsageError
 
     return UsageError(message)
 
@@ -73,7 +73,7 @@ def _base_and_requirements(args: argparse.Namespace):
 def cmd_size(args: argparse.Namespace) -> int:
     import time
 
-    from fabkit.cli import _write_text
+    from fabkit.bundle.writer import write_text as _write_text
     from fabkit.sizing.report import sized_file
     from fabkit.sizing.solve import Infeasible, Request, size
 

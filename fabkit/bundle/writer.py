@@ -44,6 +44,23 @@ class Provenance:
                 "params_sha256": self.params_sha256, **extra}
 
 
+def write_text(text: str, dest: str | None) -> None:
+    """``text`` to standard output (``dest`` None or "-") or, atomically, to the file ``dest``."""
+    import sys
+
+    if not dest or dest == "-":
+        sys.stdout.write(text)
+        return
+    path = Path(dest)
+    tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
+    try:
+        tmp.write_text(text, "utf-8")
+        os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise OSError(f"{dest}: cannot write ({exc.strerror})") from None
+
+
 def _safe_relative(path: str) -> PurePosixPath:
     rel = PurePosixPath(path)
     if rel.is_absolute() or ".." in rel.parts or not rel.parts:
