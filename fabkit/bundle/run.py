@@ -6,7 +6,6 @@ from __future__ import annotations
 import importlib
 import multiprocessing
 import os
-import threading
 import time
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -25,22 +24,36 @@ Progress = Callable[[str], None]
 
 
 def default_workers() -> int:
-    """Worker processes for a build: ``FABKIT_WORKERS`` or the machine's cores (1: run inline)."""
+    """Worker processes for a build: ``FABKIT_WORKERS`` or the machine's cores (1: run inline).
+    Inside a daemonic process (a Dask or multiprocessing worker, which may not have children, and
+    whose pool already runs builds side by side) the steps run inline."""
+    if multiprocessing.current_process().daemon:
+        return 1
     value = os.environ.get("FABKIT_WORKERS", "")
     if value.isdigit() and int(value) >= 1:
         return int(value)
     return max(1, min(os.cpu_count() or 1, 4))
 
 
+def _single_threaded() -> bool:
+    """Whether this process runs one thread, native threads (OCCT's, a BLAS pool's) included."""
+    try:
+        status = Path("/proc/self/status").read_text()
+        return int(status.split("Threads:")[1].split()[0]) == 1
+    except (OSError, IndexError, ValueError):
+        return False
+
+
 def _context(steps: list[Step]) -> multiprocessing.context.BaseContext:
-    """Workers are forked from this process while it runs no other thread (the command line);
-    otherwise (a script with a Dask client, a test session) from a clean server process, since a
-    child forked from a threaded process can deadlock on a lock another thread held. The server
-    imports the steps and, when the build needs CAD, cadquery once for all workers."""
+    """Workers are forked from this process while it runs no other thread, native ones included
+    (the command line); otherwise (a script with a Dask client, a test session that ran OCCT) from
+    a clean server process, since a child forked from a threaded process can deadlock on a lock
+    another thread held. The server imports the steps and, when the build needs CAD, cadquery once
+    for all workers."""
     preload = ["fabkit.bundle.steps"]
     if any(s.heavy for s in steps):
         preload += ["cadquery", "fabkit.generators.parts"]
-    if threading.active_count() == 1:
+    if _single_threaded():
         for module in preload:
             importlib.import_module(module)
         return multiprocessing.get_context("fork")
