@@ -299,32 +299,11 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
 
 
 def cmd_check(args: argparse.Namespace) -> int:
-    from fabkit.control.rules import check_continuum
+    from fabkit.control.rules import check_continuum, report_dict
 
     robot = _robot(args.robot)
     report = check_continuum(robot.design)
-    _emit(
-        {
-            "robot": robot.source,
-            "ok": report.ok,
-            "findings": [
-                {
-                    "code": f.code,
-                    "name": f.name,
-                    "severity": f.severity,
-                    "passed": f.passed,
-                    "where": f.where,
-                    "value": f.value,
-                    "relation": f.relation,
-                    "limit": f.limit,
-                    "unit": f.unit,
-                    "message": f.message,
-                    "hint": f.hint,
-                }
-                for f in report.findings
-            ],
-        }
-    )
+    _emit(report_dict(report, robot.source))
     return EXIT_OK if report.ok else EXIT_FAILED
 
 

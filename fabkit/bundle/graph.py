@@ -27,6 +27,7 @@ class Step:
     makes: tuple[str, ...]
     func: Callable[..., Any]
     heavy: bool = False  # worth a process of its own (CAD, tessellation, rendering)
+    kind: str = "link"  # the kind of design the step builds: "link" or "continuum"
 
     @property
     def writes_files(self) -> bool:
@@ -37,10 +38,13 @@ STEPS: dict[str, Step] = {}
 
 
 def step(name: str, group: str, needs: Iterable[str], makes: Iterable[str] = (), *,
-         heavy: bool = False) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+         heavy: bool = False, kind: str = "link"
+         ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Declare a step. Its function takes the artefacts of ``needs`` as keyword arguments and
     returns a tuple of the artefacts of ``makes`` (in that order), or, when ``makes`` is empty, the
-    list of :class:`~fabkit.bundle.writer.Product` files it writes."""
+    list of :class:`~fabkit.bundle.writer.Product` files it writes. ``kind`` is the kind of design
+    whose build the step belongs to (``"link"``, ``"continuum"``); artefact names are unique within
+    a kind."""
     if group not in GROUPS:
         raise ValueError(f"unknown step group {group!r}")
 
@@ -49,24 +53,24 @@ def step(name: str, group: str, needs: Iterable[str], makes: Iterable[str] = (),
             raise ValueError(f"build step {name!r} is declared twice")
         made = tuple(makes)
         for other in STEPS.values():
-            if set(other.makes) & set(made):
+            if other.kind == kind and set(other.makes) & set(made):
                 raise ValueError(f"steps {other.name!r} and {name!r} both make "
                                  f"{sorted(set(other.makes) & set(made))}")
-        STEPS[name] = Step(name, group, tuple(needs), made, func, heavy)
+        STEPS[name] = Step(name, group, tuple(needs), made, func, heavy, kind)
         return func
 
     return register
 
 
-def producers() -> dict[str, Step]:
-    return {artefact: s for s in STEPS.values() for artefact in s.makes}
+def producers(kind: str = "link") -> dict[str, Step]:
+    return {artefact: s for s in STEPS.values() if s.kind == kind for artefact in s.makes}
 
 
-def plan(groups: Iterable[str]) -> list[Step]:
-    """The steps a build of ``groups`` runs, each after the steps it needs (declaration order
-    otherwise)."""
+def plan(groups: Iterable[str], kind: str = "link") -> list[Step]:
+    """The steps a build of ``groups`` of a ``kind`` of design runs, each after the steps it needs
+    (declaration order otherwise)."""
     wanted = set(groups) | {"core"}
-    made_by = producers()
+    made_by = producers(kind)
     chosen: dict[str, Step] = {}
 
     def need(s: Step) -> None:
@@ -81,6 +85,6 @@ def plan(groups: Iterable[str]) -> list[Step]:
         chosen[s.name] = s
 
     for s in STEPS.values():
-        if s.writes_files and s.group in wanted:
+        if s.kind == kind and s.writes_files and s.group in wanted:
             need(s)
     return list(chosen.values())

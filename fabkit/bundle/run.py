@@ -13,13 +13,17 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from pathlib import Path
 from typing import Any
 
+from fabkit.bundle import continuum_steps as _continuum_steps  # noqa: F401  (declares the steps)
 from fabkit.bundle import steps as _steps  # noqa: F401  (declares the steps)
 from fabkit.bundle.graph import GROUPS, STEPS, Step, plan
 from fabkit.bundle.writer import Product, Provenance, check_target, write_bundle
 from fabkit.checks import Report, check_design
+from fabkit.control.params import ContinuumDesign
 from fabkit.errors import BuildError
 from fabkit.params.hashing import params_sha256
 from fabkit.params.model import LinkDesign
+
+Design = LinkDesign | ContinuumDesign
 
 Progress = Callable[[str], None]
 
@@ -37,9 +41,11 @@ def _context(steps: list[Step]) -> multiprocessing.context.BaseContext:
     otherwise (a script with a Dask client, a test session) from a clean server process, since a
     child forked from a threaded process can deadlock on a lock another thread held. The server
     imports the steps and, when the build needs CAD, cadquery once for all workers."""
-    preload = ["fabkit.bundle.steps"]
+    preload = ["fabkit.bundle.steps", "fabkit.bundle.continuum_steps"]
     if any(s.heavy for s in steps):
         preload += ["cadquery", "fabkit.generators.parts"]
+        if any(s.kind == "continuum" for s in steps):
+            preload.append("fabkit.control.parts")
     if threading.active_count() == 1:
         for module in preload:
             importlib.import_module(module)
@@ -62,13 +68,15 @@ def _result(s: Step, value: Any, artefacts: dict[str, Any], products: list[Produ
         artefacts.update(zip(s.makes, value, strict=True))
 
 
-def _failure(s: Step, exc: BaseException, report: Report) -> BuildError:
-    failed = ", ".join(sorted({f.code for f in report.errors}))
+def _failure(s: Step, exc: BaseException, report: Any) -> BuildError:
+    errors = (report.errors if hasattr(report, "errors")  # the link's report; the continuum's:
+              else [f for f in report.findings if not f.passed and f.severity == "error"])
+    failed = ", ".join(sorted({f.code for f in errors}))
     why = f"; the design fails {failed}" if failed else ""
     return BuildError(f"{s.name} ({s.group}): {type(exc).__name__}: {exc}{why}; nothing written")
 
 
-def run_steps(steps: list[Step], inputs: dict[str, Any], report: Report, progress: Progress,
+def run_steps(steps: list[Step], inputs: dict[str, Any], report: Any, progress: Progress,
               workers: int) -> list[Product]:
     """Run ``steps`` (ordered so that each comes after what it needs) and return their files."""
     artefacts = dict(inputs)
@@ -114,28 +122,54 @@ def run_steps(steps: list[Step], inputs: dict[str, Any], report: Report, progres
     return products
 
 
-def make_products(design: LinkDesign, source: str, report: Report | None = None, *,
+def design_kind(design: Design) -> str:
+    """The kind of build a design takes: ``"continuum"`` for a :class:`ContinuumDesign`,
+    ``"link"`` otherwise."""
+    return "continuum" if isinstance(design, ContinuumDesign) else "link"
+
+
+def _check(design: Design) -> Any:
+    if isinstance(design, ContinuumDesign):
+        from fabkit.control.rules import check_continuum
+
+        return check_continuum(design)
+    return check_design(design)
+
+
+def _inputs(design: Design, source: str, report: Any) -> dict[str, Any]:
+    if isinstance(design, ContinuumDesign):
+        from fabkit.control.params import derive, params_sha256 as continuum_sha256
+
+        provenance = Provenance(design.meta.name, source, continuum_sha256(design), report.ok)
+        derived: Any = derive(design)
+    else:
+        provenance = Provenance(design.meta.name, source, params_sha256(design), report.ok)
+        derived = report.derived
+    return {"design": design, "derived": derived, "report": report, "source": source,
+            "provenance": provenance}
+
+
+def make_products(design: Design, source: str, report: Report | Any | None = None, *,
                   groups: Iterable[str] = GROUPS, progress: Progress = lambda message: None,
                   workers: int | None = None) -> list[Product]:
-    """Every file of the bundle of ``design`` for ``groups``, in memory (nothing is written)."""
-    report = report if report is not None else check_design(design)
-    provenance = Provenance(design.meta.name, source, params_sha256(design), report.ok)
-    inputs = {"design": design, "derived": report.derived, "report": report, "source": source,
-              "provenance": provenance}
-    steps = plan(groups)
+    """Every file of the bundle of ``design`` for ``groups``, in memory (nothing is written). The
+    design's type decides the steps: a :class:`LinkDesign` builds the link, a
+    :class:`ContinuumDesign` the continuum robot (:mod:`fabkit.bundle.continuum_steps`)."""
+    report = report if report is not None else _check(design)
+    inputs = _inputs(design, source, report)
+    steps = plan(groups, design_kind(design))
     return run_steps(steps, inputs, report, progress,
                      default_workers() if workers is None else workers)
 
 
-def build(design: LinkDesign, source: str, target: Path, *, groups: Iterable[str] = GROUPS,
-          progress: Progress = lambda message: None, report: Report | None = None,
+def build(design: Design, source: str, target: Path, *, groups: Iterable[str] = GROUPS,
+          progress: Progress = lambda message: None, report: Report | Any | None = None,
           workers: int | None = None) -> list[Product]:
     """Build the bundle of ``design`` for ``groups`` and write it to ``target`` atomically."""
-    report = report if report is not None else check_design(design)
+    report = report if report is not None else _check(design)
     check_target(Path(os.path.abspath(target)))
     started = time.perf_counter()
     products = make_products(design, source, report, groups=groups, progress=progress,
                              workers=workers)
     progress(f"write {len(products)} files ({time.perf_counter() - started:.1f} s)")
-    provenance = Provenance(design.meta.name, source, params_sha256(design), report.ok)
-    return write_bundle(target, provenance, products)
+    return write_bundle(target, _inputs(design, source, report)["provenance"], products)

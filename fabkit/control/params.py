@@ -359,3 +359,51 @@ def load_robot_spec(spec: str | Path) -> tuple[ContinuumDesign, str]:
 
 
 DEFAULT_PRESET = "chapter-continuum"
+
+
+# ---------------------------------------------------------------------------------------------
+# writing
+
+
+def params_sha256(design: ContinuumDesign) -> str:
+    """A stable hash of the parameters that decide the outputs (everything but [meta])."""
+    import hashlib
+    import json
+
+    text = json.dumps(design.model_dump(mode="json", exclude={"meta"}), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _toml_value(value: Any) -> str:
+    import json
+
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int | float):
+        return repr(value)
+    return json.dumps(str(value), ensure_ascii=False)  # a TOML basic string is a JSON string
+
+
+def parameter_file(design: ContinuumDesign) -> str:
+    """The resolved design as a TOML parameter file that :func:`load_design` reads back to the same
+    design: every field, each preceded by its description and unit as a comment."""
+    lines = [f"# fabkit continuum parameter file: {design.meta.name} (every value resolved)", ""]
+    for section, model in design:
+        lines.append(f"[{section}]")
+        provenance: dict[str, str] = {}
+        for name, info in type(model).model_fields.items():
+            value = getattr(model, name)
+            if isinstance(value, dict):
+                provenance = value
+                continue
+            unit = (info.json_schema_extra or {}).get("unit", "") if isinstance(info.json_schema_extra, dict) else ""
+            doc = " ".join((info.description or "").split())
+            comment = f"{doc} [{unit}]" if unit and unit != "1" else doc
+            if comment:
+                lines.append(f"# {comment}")
+            lines.append(f"{name} = {_toml_value(value)}")
+        if provenance:
+            lines += ["", f"[{section}.provenance]"]
+            lines += [f"{_toml_value(k)} = {_toml_value(v)}" for k, v in provenance.items()]
+        lines.append("")
+    return "\n".join(lines)

@@ -330,3 +330,27 @@ def check_continuum(design: ContinuumDesign) -> Report:
                 )
             )
     return Report(findings)
+
+
+def report_dict(report: Report, source: str) -> dict:
+    """The report as plain JSON data (``fabkit control check`` and the bundle's drc.json)."""
+    return {
+        "robot": source,
+        "ok": report.ok,
+        "findings": [
+            {
+                "code": f.code,
+                "name": f.name,
+                "severity": f.severity,
+                "passed": f.passed,
+                "where": f.where,
+                "value": f.value,
+                "relation": f.relation,
+                "limit": f.limit,
+                "unit": f.unit,
+                "message": f.message,
+                "hint": f.hint,
+            }
+            for f in report.findings
+        ],
+    }

@@ -87,3 +87,48 @@ def threemf_bytes(bodies: list[tuple[str, str, Mesh]], materials: dict[str, str]
         model.AddBuildItem(obj, wrapper.GetIdentityTransform())
     writer = model.QueryWriter("3mf")
     return bytes(writer.WriteToBuffer())
+
+
+def plate_threemf_bytes(bodies: list[tuple[str, str, Mesh]],
+                        items: list[tuple[str, float, float]], materials: dict[str, str],
+                        metadata: dict[str, str]) -> bytes:
+    """A 3MF print plate (millimetres): each body once as a mesh object, and one build item per
+    copy, translated to its place on the bed.
+
+    bodies: (name, material kind, mesh in print orientation); items: (body name, x mm, y mm)."""
+    import lib3mf
+
+    wrapper = lib3mf.get_wrapper()
+    model = wrapper.CreateModel()
+    model.SetUnit(lib3mf.ModelUnit.MilliMeter)
+    group = model.AddBaseMaterialGroup()
+    index = {}
+    for kind in sorted({b[1] for b in bodies}):
+        r, g, b_, a = MATERIAL_RGBA.get(kind, (128, 128, 128, 255))
+        index[kind] = group.AddMaterial(materials[kind], wrapper.RGBAToColor(r, g, b_, a))
+    meta = model.GetMetaDataGroup()
+    meta.AddMetaData("", "Title", metadata.get("title", ""), "string", False)
+    meta.AddMetaData("", "Designer", "fabkit", "string", False)
+    meta.AddMetaData("", "Application", f"fabkit {metadata.get('fabkit_version', '')}", "string",
+                     False)
+    for key, value in sorted(metadata.items()):
+        meta.AddMetaData("http://fabkit.invalid/3mf", key, str(value), "string", False)
+    objects = {}
+    for name, kind, mesh in bodies:
+        obj = model.AddMeshObject()
+        obj.SetName(name)
+        verts = (lib3mf.Position * len(mesh.vertices))()
+        flat = np.ascontiguousarray(mesh.vertices, dtype=np.float32)
+        ctypes.memmove(verts, flat.ctypes.data, flat.nbytes)
+        tris = (lib3mf.Triangle * len(mesh.faces))()
+        idx = np.ascontiguousarray(mesh.faces, dtype=np.uint32)
+        ctypes.memmove(tris, idx.ctypes.data, idx.nbytes)
+        obj.SetGeometry(verts, tris)
+        obj.SetObjectLevelProperty(group.GetUniqueResourceID(), index[kind])
+        if not obj.IsManifoldAndOriented():
+            raise MeshError(f"{name}: lib3mf finds the mesh not manifold and oriented")
+        objects[name] = obj
+    for name, x, y in items:
+        transform = wrapper.GetTranslationTransform(float(x), float(y), 0.0)
+        model.AddBuildItem(objects[name], transform)
+    return bytes(model.QueryWriter("3mf").WriteToBuffer())
