@@ -307,6 +307,42 @@ def cmd_check(args: argparse.Namespace) -> int:
     return EXIT_OK if report.ok else EXIT_FAILED
 
 
+def cmd_build(args: argparse.Namespace) -> int:
+    """The continuum robot's fabrication bundle, through the same bundle as the link's (exit codes
+    and atomic writing as `fabkit build`)."""
+    import time
+
+    from fabkit.bundle import build
+    from fabkit.control.params import DEFAULT_PRESET, load_robot_spec
+    from fabkit.control.rules import check_continuum
+
+    design, source = load_robot_spec(args.robot or DEFAULT_PRESET)
+    report = check_continuum(design)
+    if not report.ok and not args.force:
+        for f in report.failed():
+            if f.severity == "error":
+                print(f"{f.code} {f.severity}: {f.message} ({f.hint})", file=sys.stderr)
+        print("fabkit: design-rule errors; nothing written (use --force to build anyway)", file=sys.stderr)
+        return EXIT_FAILED
+    target = Path(args.output) if args.output else Path("output") / design.meta.name
+    started = time.perf_counter()
+
+    def progress(step: str) -> None:
+        if not args.quiet:
+            print(f"  [{time.perf_counter() - started:6.1f} s] {step}", file=sys.stderr)
+
+    if not args.quiet:
+        print(f"fabkit: building {design.meta.name} into {target}", file=sys.stderr)
+    groups = args.only or ("core", "print", "docs")
+    written = build(design, source, target, groups=groups, progress=progress, report=report)
+    width = max(len(p.path) for p in written)
+    print(f"{'file':<{width}}  {'role':<16} {'bytes':>10}")
+    for p in sorted(written, key=lambda p: p.path):
+        print(f"{p.path:<{width}}  {p.role:<16} {len(p.data):>10}")
+    print(f"{len(written)} files in {target} ({time.perf_counter() - started:.1f} s)")
+    return EXIT_OK
+
+
 def _positive(text: str) -> int:
     try:
         value = int(text)
@@ -395,3 +431,17 @@ def add_control_commands(sub) -> None:
 
     p = with_robot(csub.add_parser("check", help="the CR design rules"))
     p.set_defaults(func=cmd_check)
+
+    p = with_robot(
+        csub.add_parser("build", help="the printed parts, plates, BOM and guide (default: output/<design>/)")
+    )
+    p.add_argument("-o", "--output", help="bundle folder (default: output/<design name>)")
+    p.add_argument("--force", action="store_true", help="build despite design-rule errors")
+    p.add_argument(
+        "--only",
+        action="append",
+        choices=["core", "print", "docs"],
+        help="build only these groups (repeatable); drc.json, parameters.toml and manifest.json always",
+    )
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress messages")
+    p.set_defaults(func=cmd_build)

@@ -150,13 +150,17 @@ def part_scene(name: str, kind: str, mesh: Mesh, count: int) -> Scene:
 
 def plate_scene(title: str, kind: str, bed_mm: float, meshes: dict[str, Mesh],
                 placements: list[tuple[str, float, float]]) -> Scene:
-    """A print plate seen from above and aside: the bed as a thin grey slab, every copy on it."""
+    """A print plate seen from above and aside: the bed's edge as a thin grey frame (a large bed
+    face would defeat the painter's ordering), every copy on it."""
     scene = Scene(title, elevation=55, azimuth=-70)
-    bed = np.array([[0, 0, -1], [bed_mm, 0, -1], [bed_mm, bed_mm, -1], [0, bed_mm, -1],
-                    [0, 0, -0.01], [bed_mm, 0, -0.01], [bed_mm, bed_mm, -0.01], [0, bed_mm, -0.01]])
+    w = 2.0
     box = np.array([[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
                     [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6], [3, 0, 4], [3, 4, 7]])
-    scene.add(bed, box, "#d8dcdf")
+    for x0, y0, x1, y1 in ((0, -w, bed_mm, 0), (0, bed_mm, bed_mm, bed_mm + w),
+                           (-w, -w, 0, bed_mm + w), (bed_mm, -w, bed_mm + w, bed_mm + w)):
+        bar = np.array([[x0, y0, -w], [x1, y0, -w], [x1, y1, -w], [x0, y1, -w],
+                        [x0, y0, 0], [x1, y0, 0], [x1, y1, 0], [x0, y1, 0]], float)
+        scene.add(bar, box, "#9aa4ad")
     for name, x, y in placements:
         scene.add(meshes[name].vertices + [x, y, 0], meshes[name].faces, MATERIAL_HEX[kind])
     return scene
