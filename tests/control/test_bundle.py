@@ -1,0 +1,299 @@
+"""The continuum robot's bundle (`fabkit control build`), built once and read back by independent
+readers: OCCT (cadquery's STEP importer), lib3mf, PrusaSlicer where installed, pypdf; the bill of
+materials against counts and lengths worked out by hand from the design."""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import itertools
+import json
+import math
+import re
+import shutil
+import subprocess
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("cadquery")
+
+from fabkit.cli import main  # noqa: E402
+from fabkit.control.params import derive, load_design, load_preset  # noqa: E402
+
+DESIGN = load_preset("chapter-continuum")
+D = derive(DESIGN)
+BED = DESIGN.printing.bed_size
+# By hand from the preset: 12 discs of which the first is the base plate, one spine per socket
+# circle position, one connector per tendon.
+COUNTS = {
+    "disc": DESIGN.discs.count - 1,
+    "base": 1,
+    "spine": DESIGN.spines.count,
+    "connector": DESIGN.tendons.count,
+}
+MATERIAL = {"disc": "PETG", "base": "PETG", "connector": "PETG", "spine": "TPU 95A"}
+DENSITY = {"PETG": DESIGN.discs.density, "TPU 95A": DESIGN.spines.density}
+
+
+@pytest.fixture(scope="module")
+def bundle(tmp_path_factory) -> Path:
+    target = tmp_path_factory.mktemp("continuum") / "robot"
+    assert main(["control", "build", "chapter-continuum", "-o", str(target), "-q"]) == 0
+    return target
+
+
+def _read_3mf(path: Path):
+    """(model, [(object name, material name, transform translation (3,), vertices (n, 3))]) per
+    build item, read by lib3mf."""
+    import lib3mf
+
+    wrapper = lib3mf.get_wrapper()
+    model = wrapper.CreateModel()
+    model.QueryReader("3mf").ReadFromFile(str(path))
+    items = []
+    it = model.GetBuildItems()
+    while it.MoveNext():
+        item = it.GetCurrent()
+        obj = model.GetMeshObjectByID(item.GetObjectResource().GetResourceID())
+        assert obj.IsManifoldAndOriented(), obj.GetName()
+        fields = item.GetObjectTransform().Fields
+        rotation = np.array([[fields[r][c] for c in range(3)] for r in range(3)])
+        assert np.allclose(rotation, np.eye(3)), "plates only translate their copies"
+        offset = np.array([fields[3][c] for c in range(3)])
+        verts = np.array([v.Coordinates[0:3] for v in obj.GetVertices()], float)
+        ok, resource, index = obj.GetObjectLevelProperty()
+        material = model.GetBaseMaterialGroupByID(resource).GetName(index)
+        items.append((obj.GetName(), material, offset, verts, obj))
+    return model, items
+
+
+def _mesh_volume(obj, verts: np.ndarray) -> float:
+    tris = np.array([t.Indices[0:3] for t in obj.GetTriangleIndices()], int)
+    v = verts[tris]
+    return float(np.einsum("ij,ij->i", v[:, 0], np.cross(v[:, 1], v[:, 2])).sum() / 6.0)
+
+
+def _bom(bundle: Path) -> dict[str, dict[str, str]]:
+    with open(bundle / "bom.csv", newline="", encoding="utf-8") as fh:
+        return {row["item"]: row for row in csv.DictReader(fh)}
+
+
+def _plates(bundle: Path) -> list[Path]:
+    return sorted((bundle / "print").glob("plate-*.3mf"))
+
+
+def test_the_bundle_holds_every_file(bundle):
+    files = {p.relative_to(bundle).as_posix() for p in bundle.rglob("*") if p.is_file()}
+    expected = {"manifest.json", "drc.json", "parameters.toml", "bom.csv", "assembly-guide.pdf"}
+    for part in COUNTS:
+        expected |= {f"print/{part}.{ext}" for ext in ("step", "3mf", "stl")}
+        expected.add(f"previews/{part}.png")
+    expected |= {"print/plate-petg-1.3mf", "print/plate-tpu-95a-1.3mf", "previews/robot.png",
+                 "previews/plate-petg-1.png", "previews/plate-tpu-95a-1.png"}
+    assert files == expected
+
+
+def test_manifest_sha256_matches_every_file(bundle):
+    manifest = json.loads((bundle / "manifest.json").read_text())
+    assert manifest["schema"] == "fabkit.manifest" and manifest["drc_ok"] is True
+    listed = {f["path"]: f for f in manifest["files"]}
+    on_disk = {p.relative_to(bundle).as_posix() for p in bundle.rglob("*") if p.is_file()}
+    assert set(listed) == on_disk - {"manifest.json"}
+    for path, entry in listed.items():
+        data = (bundle / path).read_bytes()
+        assert hashlib.sha256(data).hexdigest() == entry["sha256"], path
+        assert len(data) == entry["bytes"]
+    assert {f["role"] for f in manifest["files"] if f["path"].startswith("print/plate")} == {
+        "print-plate"}
+
+
+def test_parameters_and_drc(bundle):
+    assert load_design(bundle / "parameters.toml") == DESIGN
+    assert tomllib.loads((bundle / "parameters.toml").read_text())["discs"]["count"] == 12
+    drc = json.loads((bundle / "drc.json").read_text())
+    assert drc["ok"] is True
+    assert {f["code"] for f in drc["findings"]} == {f"CR5{n:02d}" for n in range(1, 11)}
+
+
+def test_every_step_reads_back_in_occt_with_positive_volume(bundle):
+    import cadquery as cq
+    from OCP.BRepCheck import BRepCheck_Analyzer
+
+    for part in COUNTS:
+        shape = cq.importers.importStep(str(bundle / f"print/{part}.step")).val()
+        assert BRepCheck_Analyzer(shape.wrapped).IsValid(), part
+        assert shape.Volume() > 0, part
+        _, items = _read_3mf(bundle / f"print/{part}.3mf")
+        (name, material, _, verts, obj), = items
+        assert (name, material) == (part, MATERIAL[part])
+        # two readers of two formats of one part agree on its volume (tessellation: < 1 %)
+        assert _mesh_volume(obj, verts) == pytest.approx(shape.Volume(), rel=0.01), part
+
+
+def test_spine_step_has_the_rod_length(bundle):
+    import cadquery as cq
+
+    box = cq.importers.importStep(str(bundle / "print/spine.step")).val().BoundingBox()
+    assert box.zlen == pytest.approx(11 * 20.0 + 10.0)  # 11 pitches of 20 mm + a disc thickness
+    assert box.xlen == pytest.approx(DESIGN.spines.section_diameter, abs=1e-3)
+
+
+def test_plates_copy_counts_materials_footprints_and_bed(bundle):
+    from shapely.geometry import MultiPoint, box
+
+    bom = _bom(bundle)
+    bom_counts = {"disc": bom["Spine disc"], "base": bom["Base plate"],
+                  "spine": bom["Compressible spine"],
+                  "connector": bom["Tendon connector with cable tensioner"]}
+    assert {k: int(v["quantity"]) for k, v in bom_counts.items()} == COUNTS
+    copies: dict[str, int] = {}
+    bed = box(0, 0, BED, BED)
+    plates = _plates(bundle)
+    assert [p.name for p in plates] == ["plate-petg-1.3mf", "plate-tpu-95a-1.3mf"]
+    for plate in plates:
+        _, items = _read_3mf(plate)
+        assert len({material for _, material, *_ in items}) == 1, "one material per plate"
+        feet = []
+        for name, material, offset, verts, _ in items:
+            assert material == MATERIAL[name]
+            placed = verts + offset
+            assert placed[:, 2].min() == pytest.approx(0, abs=1e-4), "on the bed"
+            foot = MultiPoint(placed[:, :2]).convex_hull
+            assert bed.contains(foot), f"{plate.name}: {name} leaves the bed"
+            feet.append((name, foot))
+            copies[name] = copies.get(name, 0) + 1
+        for (a, fa), (b, fb) in itertools.combinations(feet, 2):
+            assert fa.intersection(fb).area == 0, f"{plate.name}: {a} overlaps {b}"
+    assert copies == COUNTS
+
+
+def test_spines_lie_along_the_bed(bundle):
+    _, items = _read_3mf(bundle / "print/plate-tpu-95a-1.3mf")
+    for _, _, offset, verts, _ in items:
+        size = verts.max(axis=0) - verts.min(axis=0)
+        assert size[0] == pytest.approx(230.0) and size[2] == pytest.approx(3.0, abs=1e-3)
+
+
+def test_pack_plates_uses_as_many_beds_as_needed():
+    """11 discs of 40 mm on a 100 mm bed (90 mm usable, 5 mm gaps): 2 x 2 a plate, so 3 plates."""
+    from fabkit.generators.mesh import Mesh
+    from fabkit.generators.plates import PlatePart, footprint, pack_plates
+
+    square = np.array([[0, 0, 0], [40, 0, 0], [40, 40, 0], [0, 40, 0], [20, 20, 5]], float)
+    mesh = Mesh(square, np.array([[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]]))
+    plates = pack_plates([PlatePart("disc", "rigid", mesh, 11)], 100.0)
+    assert [len(p.placements) for p in plates] == [4, 4, 3]
+    assert sorted(pl.copy for p in plates for pl in p.placements) == list(range(1, 12))
+    for p in plates:
+        feet = [footprint(mesh, pl.x_mm, pl.y_mm) for pl in p.placements]
+        assert all(f.bounds[0] >= 0 and f.bounds[2] <= 100 for f in feet)
+        assert all(a.intersection(b).area == 0 for a, b in itertools.combinations(feet, 2))
+    with pytest.raises(ValueError, match="disc: 40.0 x 40.0 mm does not fit"):
+        pack_plates([PlatePart("disc", "rigid", mesh, 1)], 45.0)
+
+
+def test_prusaslicer_reads_every_plate(bundle):
+    exe = shutil.which("prusa-slicer")
+    if exe is None:
+        pytest.skip("PrusaSlicer is not installed (prusa-slicer not on PATH)")
+    for plate in _plates(bundle):
+        _, items = _read_3mf(plate)
+        out = subprocess.run([exe, "--info", str(plate)], capture_output=True, text=True,
+                             timeout=300, check=True).stdout
+        blocks = out.split(f"[{plate.name}]")[1:]
+        assert len(blocks) == len(items), plate.name
+        for block in blocks:
+            info = dict(re.findall(r"^(\w+) = (.+)$", block, re.M))
+            assert info["manifold"].strip() == "yes"
+            assert float(info["min_x"]) >= 0 and float(info["min_y"]) >= 0
+            assert float(info["max_x"]) <= BED and float(info["max_y"]) <= BED
+            assert float(info["min_z"]) == pytest.approx(0, abs=1e-3)
+
+
+def test_bom_against_the_design_by_hand(bundle):
+    bom = _bom(bundle)
+    n = DESIGN.tendons.count
+    # Rest length: conduit + rod length, less the spine's compression under its own weight: the
+    # force at s is w g (L - s), each section shortens by c_spine x force, c_spine per pitch:
+    # (c / pitch) w g L^2 / 2 (below the 20 N limit, where the linear law alone acts).
+    w_n_per_mm = D.line_density_g_per_mm * 1e-3 * DESIGN.solver.gravity
+    sag = DESIGN.spines.compressibility / D.pitch_mm * w_n_per_mm * D.length_mm**2 / 2
+    rest = DESIGN.tendons.conduit_length + D.length_mm - sag
+    wire_m = n * (rest + DESIGN.connector.tensioner_travel) / 1000
+    assert float(bom["Steel wire 0.5 mm"]["quantity"]) == pytest.approx(wire_m, abs=2e-3)
+    assert float(bom["PTFE (Teflon) tube 2 mm OD"]["quantity"]) == pytest.approx(n * 0.25)
+    hardware = {"NEMA 17 stepper motor with T8 lead screw": n, "T8 lead-screw nut (flanged)": n,
+                "M3 x 10 screw": 4 * n, "M4 x 40 bolt": n, "M4 nut": n,
+                "M3 mounting bolt and nut": DESIGN.base.bolt_count}
+    for item, count in hardware.items():
+        assert int(bom[item]["quantity"]) == count, item
+
+
+def test_filament_is_measured_on_the_solids(bundle):
+    """Filament per material: the written 3MF meshes' volumes x the copies x the density, and for
+    the spines the closed form of a round rod."""
+    grams: dict[str, float] = {}
+    for part, count in COUNTS.items():
+        _, ((_, material, _, verts, obj),) = _read_3mf(bundle / f"print/{part}.3mf")
+        grams[material] = grams.get(material, 0) + _mesh_volume(obj, verts) * count * DENSITY[
+            material] / 1000
+    bom = _bom(bundle)
+    for material, g in grams.items():
+        assert float(bom[f"{material} filament"]["quantity"]) == pytest.approx(g, rel=0.01)
+    rod = math.pi / 4 * DESIGN.spines.section_diameter**2 * (D.length_mm + DESIGN.discs.thickness)
+    assert grams["TPU 95A"] == pytest.approx(4 * rod * 1.21 / 1000, rel=0.01)
+
+
+def test_assembly_guide_pdf(bundle):
+    from pypdf import PdfReader
+
+    reader = PdfReader(bundle / "assembly-guide.pdf")
+    pages = [p.extract_text() for p in reader.pages]
+    assert len(pages) >= 6
+    assert "Parts list" in pages[1] and "Print list" in pages[1]
+    assert "print/plate-petg-1.3mf" in pages[1] and "print/plate-tpu-95a-1.3mf" in pages[1]
+    headings = ["Step 1: Print the parts", "Step 2: Assemble the discs on the spines",
+                "Step 3: Thread the tendons", "Step 4: Mount the connectors and tension the tendons"]
+    for heading in headings:
+        where = [k for k, text in enumerate(pages) if heading in text]
+        assert len(where) == 1, heading
+        assert len(reader.pages[where[0]].images) >= 1, f"{heading}: no figure on its page"
+    assert "Design-rule report" in pages[-1]
+    assert len(reader.pages[0].images) >= 1
+    assert reader.metadata.get("/Title", "").startswith("fabkit assembly guide")
+
+
+def test_previews_are_pictures(bundle):
+    from PIL import Image
+
+    for png in (bundle / "previews").glob("*.png"):
+        with Image.open(png) as image:
+            assert image.size == (700, 700)
+            assert len(np.unique(np.asarray(image.convert("L")))) > 10, png.name  # not blank
+
+
+def test_bad_input_exits_2_and_writes_nothing(tmp_path, run_cli):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[discs]\ndiameter = "-4 mm"\n')
+    target = tmp_path / "out"
+    code, _, err = run_cli("control", "build", bad, "-o", target, "-q")
+    assert code == 2
+    assert "discs.diameter" in err and "-4" in err
+    assert not target.exists() and list(tmp_path.iterdir()) == [bad]
+
+
+def test_rule_errors_exit_1_and_a_foreign_folder_exits_3(tmp_path, run_cli):
+    failing = tmp_path / "fails.toml"
+    failing.write_text("[tendons]\nradius = 19.0\n")  # CR501: no web outside the tendon holes
+    code, _, err = run_cli("control", "build", failing, "-o", tmp_path / "out", "-q")
+    assert code == 1 and "CR501" in err and not (tmp_path / "out").exists()
+    foreign = tmp_path / "notes"
+    foreign.mkdir()
+    (foreign / "keep.txt").write_text("mine")
+    code, _, err = run_cli("control", "build", "chapter-continuum", "-o", foreign, "-q",
+                           "--only", "core")
+    assert code == 3 and "not a fabkit bundle" in err
+    assert [p.name for p in foreign.iterdir()] == ["keep.txt"]
