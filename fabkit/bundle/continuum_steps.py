@@ -32,8 +32,7 @@ def plate_stem(material: str, number: int) -> str:
 def drc(report: Any, source: str) -> list[Product]:
     from fabkit.control.rules import report_dict
 
-    return [Product("drc", "drc.json", (json.dumps(report_dict(report, source), indent=2)
-                                        + "\n").encode())]
+    return [Product("drc", "drc.json", (json.dumps(report_dict(report, source), indent=2) + "\n").encode())]
 
 
 @step("continuum-parameters", "core", needs=("design",), kind=KIND)
@@ -53,16 +52,14 @@ def parts(design: ContinuumDesign) -> tuple[Any]:
     return (printed_parts(design),)
 
 
-@step("continuum-part-meshes", "print", needs=("parts",), makes=("part_meshes",), heavy=True,
-      kind=KIND)
+@step("continuum-part-meshes", "print", needs=("parts",), makes=("part_meshes",), heavy=True, kind=KIND)
 def part_meshes(parts: list) -> tuple[Any]:
     from fabkit.generators.mesh import mesh_of
 
     return ({p.name: mesh_of(p.solid) for p in parts},)
 
 
-@step("continuum-part-files", "print", needs=("provenance", "parts", "part_meshes"), heavy=True,
-      kind=KIND)
+@step("continuum-part-files", "print", needs=("provenance", "parts", "part_meshes"), heavy=True, kind=KIND)
 def part_files(provenance: Provenance, parts: list, part_meshes: dict) -> list[Product]:
     from fabkit.control.fabrication import MATERIALS
     from fabkit.exporters.solids import step_bytes, stl_bytes, threemf_bytes
@@ -70,33 +67,37 @@ def part_files(provenance: Provenance, parts: list, part_meshes: dict) -> list[P
     products = []
     for part in parts:
         mesh = part_meshes[part.name]
-        meta = provenance.fields(title=part.name, material=MATERIALS[part.kind],
-                                 copies=str(part.count))
+        meta = provenance.fields(title=part.name, material=MATERIALS[part.kind], copies=str(part.count))
         stem = f"print/{part.name}"
         products += [
             Product("print-part", f"{stem}.step", step_bytes([part.solid], [part.name])),
-            Product("print-part", f"{stem}.3mf",
-                    threemf_bytes([(part.name, part.kind, mesh)], MATERIALS, meta)),
+            Product(
+                "print-part", f"{stem}.3mf", threemf_bytes([(part.name, part.kind, mesh)], MATERIALS, meta)
+            ),
             Product("print-part", f"{stem}.stl", stl_bytes(mesh)),
         ]
     return products
 
 
-@step("continuum-plates", "print", needs=("design", "parts", "part_meshes"),
-      makes=("plates", "print_meshes"), kind=KIND)
+@step(
+    "continuum-plates",
+    "print",
+    needs=("design", "parts", "part_meshes"),
+    makes=("plates", "print_meshes"),
+    kind=KIND,
+)
 def plates(design: ContinuumDesign, parts: list, part_meshes: dict) -> tuple[Any, Any]:
     from fabkit.generators.plates import PlatePart, laid_flat, pack_plates
 
     flat = {p.name: laid_flat(part_meshes[p.name], lay_down=p.kind == "flexible") for p in parts}
-    packed = pack_plates([PlatePart(p.name, p.kind, flat[p.name], p.count) for p in parts],
-                         design.printing.bed_size)
+    packed = pack_plates(
+        [PlatePart(p.name, p.kind, flat[p.name], p.count) for p in parts], design.printing.bed_size
+    )
     return packed, flat
 
 
-@step("continuum-plate-files", "print", needs=("provenance", "parts", "plates", "print_meshes"),
-      kind=KIND)
-def plate_files(provenance: Provenance, parts: list, plates: list,
-                print_meshes: dict) -> list[Product]:
+@step("continuum-plate-files", "print", needs=("provenance", "parts", "plates", "print_meshes"), kind=KIND)
+def plate_files(provenance: Provenance, parts: list, plates: list, print_meshes: dict) -> list[Product]:
     from fabkit.control.fabrication import MATERIALS
     from fabkit.exporters.solids import plate_threemf_bytes
 
@@ -105,11 +106,23 @@ def plate_files(provenance: Provenance, parts: list, plates: list,
     for plate in plates:
         names = sorted({pl.part for pl in plate.placements})
         stem = plate_stem(MATERIALS[plate.kind], plate.number)
-        meta = provenance.fields(title=f"{stem} ({MATERIALS[plate.kind]})",
-                                 material=MATERIALS[plate.kind], bed_mm=f"{plate.bed_mm:g}")
-        products.append(Product("print-plate", f"print/{stem}.3mf", plate_threemf_bytes(
-            [(n, kinds[n], print_meshes[n]) for n in names],
-            [(pl.part, pl.x_mm, pl.y_mm) for pl in plate.placements], MATERIALS, meta)))
+        meta = provenance.fields(
+            title=f"{stem} ({MATERIALS[plate.kind]})",
+            material=MATERIALS[plate.kind],
+            bed_mm=f"{plate.bed_mm:g}",
+        )
+        products.append(
+            Product(
+                "print-plate",
+                f"print/{stem}.3mf",
+                plate_threemf_bytes(
+                    [(n, kinds[n], print_meshes[n]) for n in names],
+                    [(pl.part, pl.x_mm, pl.y_mm) for pl in plate.placements],
+                    MATERIALS,
+                    meta,
+                ),
+            )
+        )
     return products
 
 
@@ -123,8 +136,14 @@ def rest_lengths(design: ContinuumDesign) -> tuple[Any]:
     return (TendonRobot(design).rest_lengths_mm,)
 
 
-@step("continuum-bom", "docs", needs=("design", "parts", "rest_lengths"), makes=("bom_rows",),
-      heavy=True, kind=KIND)
+@step(
+    "continuum-bom",
+    "docs",
+    needs=("design", "parts", "rest_lengths"),
+    makes=("bom_rows",),
+    heavy=True,
+    kind=KIND,
+)
 def bom(design: ContinuumDesign, parts: list, rest_lengths: Any) -> tuple[Any]:
     from fabkit.control.fabrication import bill_of_materials, densities
 
@@ -132,8 +151,14 @@ def bom(design: ContinuumDesign, parts: list, rest_lengths: Any) -> tuple[Any]:
     filament: dict[str, float] = {}
     for p in parts:  # g = mm3 x g/cm3 / 1000
         filament[p.kind] = filament.get(p.kind, 0.0) + p.solid.Volume() * p.count * rho[p.kind] / 1e3
-    return (bill_of_materials(design, rest_lengths_mm=rest_lengths, filament_g=filament,
-                              part_counts={p.name: p.count for p in parts}),)
+    return (
+        bill_of_materials(
+            design,
+            rest_lengths_mm=rest_lengths,
+            filament_g=filament,
+            part_counts={p.name: p.count for p in parts},
+        ),
+    )
 
 
 @step("continuum-bom-file", "docs", needs=("bom_rows",), kind=KIND)
@@ -143,30 +168,52 @@ def bom_file(bom_rows: list) -> list[Product]:
     return [Product("bom", "bom.csv", export(bom_rows, "csv"))]
 
 
-@step("continuum-figures", "docs", needs=("design", "derived", "parts", "part_meshes", "plates",
-                                          "print_meshes"), makes=("figures",), heavy=True,
-      kind=KIND)
-def figures(design: ContinuumDesign, derived: Derived, parts: list, part_meshes: dict,
-            plates: list, print_meshes: dict) -> tuple[Any]:
+@step(
+    "continuum-figures",
+    "docs",
+    needs=("design", "derived", "parts", "part_meshes", "plates", "print_meshes"),
+    makes=("figures",),
+    heavy=True,
+    kind=KIND,
+)
+def figures(
+    design: ContinuumDesign,
+    derived: Derived,
+    parts: list,
+    part_meshes: dict,
+    plates: list,
+    print_meshes: dict,
+) -> tuple[Any]:
     from fabkit.control import fabrication as fab
     from fabkit.exporters.plot import scene_png
 
     pictures = {
-        "robot": scene_png(fab.stack_scene(design, derived, part_meshes, tendons=True,
-                                           title=f"{design.meta.name}: assembled")),
-        "stack": scene_png(fab.stack_scene(design, derived, part_meshes, tendons=False,
-                                           title="discs on the spines")),
-        "tendons": scene_png(fab.stack_scene(design, derived, part_meshes, tendons=True,
-                                             title="tendons threaded (T1 at +x)")),
+        "robot": scene_png(
+            fab.stack_scene(
+                design, derived, part_meshes, tendons=True, title=f"{design.meta.name}: assembled"
+            )
+        ),
+        "stack": scene_png(
+            fab.stack_scene(design, derived, part_meshes, tendons=False, title="discs on the spines")
+        ),
+        "tendons": scene_png(
+            fab.stack_scene(design, derived, part_meshes, tendons=True, title="tendons threaded (T1 at +x)")
+        ),
     }
     for p in parts:
         pictures[p.name] = scene_png(fab.part_scene(p.name, p.kind, part_meshes[p.name], p.count))
     pictures["connector-step"] = pictures["connector"]
     for plate in plates:
         stem = plate_stem(fab.MATERIALS[plate.kind], plate.number)
-        pictures[stem] = scene_png(fab.plate_scene(
-            f"{stem}: {len(plate.placements)} parts on {plate.bed_mm:g} mm", plate.kind,
-            plate.bed_mm, print_meshes, [(pl.part, pl.x_mm, pl.y_mm) for pl in plate.placements]))
+        pictures[stem] = scene_png(
+            fab.plate_scene(
+                f"{stem}: {len(plate.placements)} parts on {plate.bed_mm:g} mm",
+                plate.kind,
+                plate.bed_mm,
+                print_meshes,
+                [(pl.part, pl.x_mm, pl.y_mm) for pl in plate.placements],
+            )
+        )
     pictures["plates"] = pictures[plate_stem(fab.MATERIALS[plates[0].kind], plates[0].number)]
     return (pictures,)
 
@@ -174,16 +221,39 @@ def figures(design: ContinuumDesign, derived: Derived, parts: list, part_meshes:
 @step("continuum-preview-files", "docs", needs=("figures",), kind=KIND)
 def preview_files(figures: dict) -> list[Product]:
     skip = {"plates", "connector-step", "stack", "tendons"}
-    return [Product("preview", f"previews/{name}.png", png) for name, png in figures.items()
-            if name not in skip]
+    return [
+        Product("preview", f"previews/{name}.png", png) for name, png in figures.items() if name not in skip
+    ]
 
 
-@step("continuum-guide", "docs", needs=("design", "derived", "report", "provenance", "parts",
-                                        "plates", "bom_rows", "rest_lengths", "figures"),
-      heavy=True, kind=KIND)
-def guide(design: ContinuumDesign, derived: Derived, report: Any, provenance: Provenance,
-          parts: list, plates: list, bom_rows: list, rest_lengths: Any,
-          figures: dict) -> list[Product]:
+@step(
+    "continuum-guide",
+    "docs",
+    needs=(
+        "design",
+        "derived",
+        "report",
+        "provenance",
+        "parts",
+        "plates",
+        "bom_rows",
+        "rest_lengths",
+        "figures",
+    ),
+    heavy=True,
+    kind=KIND,
+)
+def guide(
+    design: ContinuumDesign,
+    derived: Derived,
+    report: Any,
+    provenance: Provenance,
+    parts: list,
+    plates: list,
+    bom_rows: list,
+    rest_lengths: Any,
+    figures: dict,
+) -> list[Product]:
     from fabkit.control import fabrication as fab
     from fabkit.exporters import export
 
@@ -194,11 +264,25 @@ def guide(design: ContinuumDesign, derived: Derived, report: Any, provenance: Pr
         counts: dict[str, int] = {}
         for pl in plate.placements:
             counts[pl.part] = counts.get(pl.part, 0) + 1
-        prints.append([f"print/{plate_stem(fab.MATERIALS[plate.kind], plate.number)}.3mf",
-                       fab.MATERIALS[plate.kind], str(len(plate.placements)),
-                       "plate: " + ", ".join(f"{n} x {c}" for c, n in sorted(counts.items()))])
+        prints.append(
+            [
+                f"print/{plate_stem(fab.MATERIALS[plate.kind], plate.number)}.3mf",
+                fab.MATERIALS[plate.kind],
+                str(len(plate.placements)),
+                "plate: " + ", ".join(f"{n} x {c}" for c, n in sorted(counts.items())),
+            ]
+        )
     wire = float(fab.wire_lengths_mm(design, rest_lengths).mean())
     figures = {**figures, "connector": figures["connector-step"]}
-    doc = fab.assembly_guide(design, derived, report, bom_rows, prints, figures,
-                             plates=per_kind, wire_mm=wire, metadata=provenance.fields())
+    doc = fab.assembly_guide(
+        design,
+        derived,
+        report,
+        bom_rows,
+        prints,
+        figures,
+        plates=per_kind,
+        wire_mm=wire,
+        metadata=provenance.fields(),
+    )
     return [Product("assembly-guide", "assembly-guide.pdf", export(doc, "pdf"))]

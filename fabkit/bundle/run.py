@@ -138,7 +138,8 @@ def _check(design: Design) -> Any:
 
 def _inputs(design: Design, source: str, report: Any) -> dict[str, Any]:
     if isinstance(design, ContinuumDesign):
-        from fabkit.control.params import derive, params_sha256 as continuum_sha256
+        from fabkit.control.params import derive
+        from fabkit.control.params import params_sha256 as continuum_sha256
 
         provenance = Provenance(design.meta.name, source, continuum_sha256(design), report.ok)
         derived: Any = derive(design)

@@ -35,8 +35,13 @@ def wire_lengths_mm(design: ContinuumDesign, rest_lengths_mm: np.ndarray) -> np.
     return np.asarray(rest_lengths_mm, float) + design.connector.tensioner_travel
 
 
-def bill_of_materials(design: ContinuumDesign, *, rest_lengths_mm: np.ndarray,
-                      filament_g: dict[str, float], part_counts: dict[str, int]) -> list[BomRow]:
+def bill_of_materials(
+    design: ContinuumDesign,
+    *,
+    rest_lengths_mm: np.ndarray,
+    filament_g: dict[str, float],
+    part_counts: dict[str, int],
+) -> list[BomRow]:
     """The continuum robot's bill of materials.
 
     Parameters
@@ -52,42 +57,112 @@ def bill_of_materials(design: ContinuumDesign, *, rest_lengths_mm: np.ndarray,
     wires = wire_lengths_mm(design, rest_lengths_mm)
     n = t.count
     rows = [
-        BomRow("printed", "Spine disc", part_counts["disc"], "pcs",
-               f"{MATERIALS['rigid']}; {design.discs.diameter:g} mm, print/disc.3mf"),
-        BomRow("printed", "Base plate", part_counts["base"], "pcs",
-               f"{MATERIALS['rigid']}; Teflon-tube sockets, print/base.3mf"),
-        BomRow("printed", "Compressible spine", part_counts["spine"], "pcs",
-               f"{MATERIALS['flexible']}; {design.spines.section_diameter:g} mm rod, "
-               "print/spine.3mf"),
-        BomRow("printed", "Tendon connector with cable tensioner", part_counts["connector"],
-               "pcs", f"{MATERIALS['rigid']}; print/connector.3mf"),
+        BomRow(
+            "printed",
+            "Spine disc",
+            part_counts["disc"],
+            "pcs",
+            f"{MATERIALS['rigid']}; {design.discs.diameter:g} mm, print/disc.3mf",
+        ),
+        BomRow(
+            "printed",
+            "Base plate",
+            part_counts["base"],
+            "pcs",
+            f"{MATERIALS['rigid']}; Teflon-tube sockets, print/base.3mf",
+        ),
+        BomRow(
+            "printed",
+            "Compressible spine",
+            part_counts["spine"],
+            "pcs",
+            f"{MATERIALS['flexible']}; {design.spines.section_diameter:g} mm rod, print/spine.3mf",
+        ),
+        BomRow(
+            "printed",
+            "Tendon connector with cable tensioner",
+            part_counts["connector"],
+            "pcs",
+            f"{MATERIALS['rigid']}; print/connector.3mf",
+        ),
     ]
     for kind, name in MATERIALS.items():
-        rows.append(BomRow("material", f"{name} filament", round(filament_g.get(kind, 0.0), 1),
-                           "g", f"{kind} parts: CAD volume x {densities(design)[kind]:g} g/cm3 "
-                                "x copies (solid, no infill saving)"))
+        rows.append(
+            BomRow(
+                "material",
+                f"{name} filament",
+                round(filament_g.get(kind, 0.0), 1),
+                "g",
+                f"{kind} parts: CAD volume x {densities(design)[kind]:g} g/cm3 "
+                "x copies (solid, no infill saving)",
+            )
+        )
     rows += [
-        BomRow("material", f"Steel wire {t.diameter:g} mm", round(float(wires.sum()) / 1000, 3),
-               "m", f"{n} tendons x {float(wires.mean()):.1f} mm (rest length "
-                    f"{float(np.mean(rest_lengths_mm)):.1f} mm + {c.tensioner_travel:g} mm "
-                    "tensioner travel)"),
-        BomRow("material", f"PTFE (Teflon) tube {t.tube_outer_diameter:g} mm OD",
-               round(n * t.conduit_length / 1000, 3), "m",
-               f"{n} x {t.conduit_length:g} mm, base plate to motor"),
-        BomRow("hardware", "NEMA 17 stepper motor with T8 lead screw", n, "pcs",
-               f"one per tendon; lead screw {c.lead_screw_diameter:g} mm"),
-        BomRow("hardware", "T8 lead-screw nut (flanged)", n, "pcs",
-               f"flange {c.nut_flange_diameter:g} mm, in each connector"),
-        BomRow("hardware", "M3 x 10 screw", 4 * n, "pcs",
-               f"4 per connector: the nut flange (bolt circle {c.nut_bolt_circle:g} mm)"),
-        BomRow("hardware", f"M{c.tensioner_bolt:g} x {c.length:g} bolt", n, "pcs",
-               "1 per connector: the cable tensioner"),
-        BomRow("hardware", f"M{c.tensioner_bolt:g} nut", n, "pcs",
-               "1 per connector: the cable seat the tensioner pushes"),
-        BomRow("hardware", "M3 mounting bolt and nut", b.bolt_count, "pcs",
-               f"base plate to the frame (bolt circle {b.bolt_circle_diameter:g} mm)"),
-        BomRow("adhesive", "Cyanoacrylate (superglue gel)", 2 * design.spines.count, "joints",
-               "each spine in the base plate's socket and in the tip disc"),
+        BomRow(
+            "material",
+            f"Steel wire {t.diameter:g} mm",
+            round(float(wires.sum()) / 1000, 3),
+            "m",
+            f"{n} tendons x {float(wires.mean()):.1f} mm (rest length "
+            f"{float(np.mean(rest_lengths_mm)):.1f} mm + {c.tensioner_travel:g} mm "
+            "tensioner travel)",
+        ),
+        BomRow(
+            "material",
+            f"PTFE (Teflon) tube {t.tube_outer_diameter:g} mm OD",
+            round(n * t.conduit_length / 1000, 3),
+            "m",
+            f"{n} x {t.conduit_length:g} mm, base plate to motor",
+        ),
+        BomRow(
+            "hardware",
+            "NEMA 17 stepper motor with T8 lead screw",
+            n,
+            "pcs",
+            f"one per tendon; lead screw {c.lead_screw_diameter:g} mm",
+        ),
+        BomRow(
+            "hardware",
+            "T8 lead-screw nut (flanged)",
+            n,
+            "pcs",
+            f"flange {c.nut_flange_diameter:g} mm, in each connector",
+        ),
+        BomRow(
+            "hardware",
+            "M3 x 10 screw",
+            4 * n,
+            "pcs",
+            f"4 per connector: the nut flange (bolt circle {c.nut_bolt_circle:g} mm)",
+        ),
+        BomRow(
+            "hardware",
+            f"M{c.tensioner_bolt:g} x {c.length:g} bolt",
+            n,
+            "pcs",
+            "1 per connector: the cable tensioner",
+        ),
+        BomRow(
+            "hardware",
+            f"M{c.tensioner_bolt:g} nut",
+            n,
+            "pcs",
+            "1 per connector: the cable seat the tensioner pushes",
+        ),
+        BomRow(
+            "hardware",
+            "M3 mounting bolt and nut",
+            b.bolt_count,
+            "pcs",
+            f"base plate to the frame (bolt circle {b.bolt_circle_diameter:g} mm)",
+        ),
+        BomRow(
+            "adhesive",
+            "Cyanoacrylate (superglue gel)",
+            2 * design.spines.count,
+            "joints",
+            "each spine in the base plate's socket and in the tip disc",
+        ),
     ]
     return rows
 
@@ -102,19 +177,25 @@ def _tube(points: np.ndarray, radius: float, sides: int = 8) -> tuple[np.ndarray
     u = np.cross(axis, [1.0, 0, 0] if abs(axis[0]) < 0.9 else [0, 1.0, 0])
     u /= np.linalg.norm(u)
     w = np.cross(axis, u)
-    ring = [radius * (np.cos(t) * u + np.sin(t) * w) for t in np.linspace(0, 2 * np.pi, sides,
-                                                                           endpoint=False)]
+    ring = [
+        radius * (np.cos(t) * u + np.sin(t) * w) for t in np.linspace(0, 2 * np.pi, sides, endpoint=False)
+    ]
     verts = np.array([a + r for r in ring] + [b + r for r in ring] + [a, b])
     faces = []
     for k in range(sides):
         j = (k + 1) % sides
-        faces += [(k, j, sides + j), (k, sides + j, sides + k),
-                  (2 * sides, j, k), (2 * sides + 1, sides + k, sides + j)]
+        faces += [
+            (k, j, sides + j),
+            (k, sides + j, sides + k),
+            (2 * sides, j, k),
+            (2 * sides + 1, sides + k, sides + j),
+        ]
     return verts, np.array(faces)
 
 
-def stack_scene(design: ContinuumDesign, d: Derived, meshes: dict[str, Mesh], *,
-                tendons: bool, title: str) -> Scene:
+def stack_scene(
+    design: ContinuumDesign, d: Derived, meshes: dict[str, Mesh], *, tendons: bool, title: str
+) -> Scene:
     """The robot assembled: base plate, discs at their pitch, spines through the sockets, and
     (``tendons``) the wires from the base to the tip disc. ``meshes`` in model coordinates."""
     scene = Scene(title, elevation=18, azimuth=-60)
@@ -123,8 +204,7 @@ def stack_scene(design: ContinuumDesign, d: Derived, meshes: dict[str, Mesh], *,
     scene.add(base.vertices - [0, 0, design.base.thickness], base.faces, rigid)
     disc = meshes["disc"]
     for k in range(1, design.discs.count):
-        scene.add(disc.vertices + [0, 0, k * d.pitch_mm - design.discs.thickness / 2], disc.faces,
-                  rigid)
+        scene.add(disc.vertices + [0, 0, k * d.pitch_mm - design.discs.thickness / 2], disc.faces, rigid)
     spine = meshes["spine"]
     depth = design.base.thickness * 0.6
     for k in range(design.spines.count):
@@ -148,18 +228,48 @@ def part_scene(name: str, kind: str, mesh: Mesh, count: int) -> Scene:
     return scene
 
 
-def plate_scene(title: str, kind: str, bed_mm: float, meshes: dict[str, Mesh],
-                placements: list[tuple[str, float, float]]) -> Scene:
+def plate_scene(
+    title: str, kind: str, bed_mm: float, meshes: dict[str, Mesh], placements: list[tuple[str, float, float]]
+) -> Scene:
     """A print plate seen from above and aside: the bed's edge as a thin grey frame (a large bed
     face would defeat the painter's ordering), every copy on it."""
     scene = Scene(title, elevation=55, azimuth=-70)
     w = 2.0
-    box = np.array([[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
-                    [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6], [3, 0, 4], [3, 4, 7]])
-    for x0, y0, x1, y1 in ((0, -w, bed_mm, 0), (0, bed_mm, bed_mm, bed_mm + w),
-                           (-w, -w, 0, bed_mm + w), (bed_mm, -w, bed_mm + w, bed_mm + w)):
-        bar = np.array([[x0, y0, -w], [x1, y0, -w], [x1, y1, -w], [x0, y1, -w],
-                        [x0, y0, 0], [x1, y0, 0], [x1, y1, 0], [x0, y1, 0]], float)
+    box = np.array(
+        [
+            [0, 2, 1],
+            [0, 3, 2],
+            [4, 5, 6],
+            [4, 6, 7],
+            [0, 1, 5],
+            [0, 5, 4],
+            [1, 2, 6],
+            [1, 6, 5],
+            [2, 3, 7],
+            [2, 7, 6],
+            [3, 0, 4],
+            [3, 4, 7],
+        ]
+    )
+    for x0, y0, x1, y1 in (
+        (0, -w, bed_mm, 0),
+        (0, bed_mm, bed_mm, bed_mm + w),
+        (-w, -w, 0, bed_mm + w),
+        (bed_mm, -w, bed_mm + w, bed_mm + w),
+    ):
+        bar = np.array(
+            [
+                [x0, y0, -w],
+                [x1, y0, -w],
+                [x1, y1, -w],
+                [x0, y1, -w],
+                [x0, y0, 0],
+                [x1, y0, 0],
+                [x1, y1, 0],
+                [x0, y1, 0],
+            ],
+            float,
+        )
         scene.add(bar, box, "#9aa4ad")
     for name, x, y in placements:
         scene.add(meshes[name].vertices + [x, y, 0], meshes[name].faces, MATERIAL_HEX[kind])
@@ -169,72 +279,127 @@ def plate_scene(title: str, kind: str, bed_mm: float, meshes: dict[str, Mesh],
 # --- the guide ------------------------------------------------------------------------------------
 
 STEPS = [
-    ("Print the parts", "plates",
-     "Print every plate of the print list: {rigid_plates} in {rigid} and {flexible_plates} in "
-     "{flexible} ({discs} discs, 1 base plate, {connectors} connectors, {spines} spines). The "
-     "discs, base and connectors print flat as modelled; the spines lie along the bed. Print the "
-     "TPU slowly (about 20 mm/s) with retraction reduced. Clear the tendon holes "
-     "({hole:g} mm) and spine sockets ({socket:g} mm) with a drill of the same size."),
-    ("Assemble the discs on the spines", "stack",
-     "Glue the {spines} spines into the base plate's blind sockets (superglue gel), standing "
-     "straight. Push the {discs} discs over the spines one by one, tendon holes aligned (the "
-     "holes at {tendon_r:g} mm, the sockets at {spine_r:g} mm), with a {gap:g} mm spacer between "
-     "neighbours so that the pitch is {pitch:g} mm; the last disc is the tip disc, glued to the "
-     "spines' ends. The robot is {length:.0f} mm from the base disc's centre to the tip disc's."),
-    ("Thread the tendons", "tendons",
-     "Cut {n} steel wires of {wire:.0f} mm ({wire_d:g} mm). Tie or crimp each wire's end above "
-     "the tip disc and thread it down through the same hole of every disc, T1 at +x and the "
-     "others counter-clockwise seen from the tip, through the base plate, into its PTFE tube "
-     "({tube_l:g} mm, pushed into the base plate's socket) and on to its motor."),
-    ("Mount the connectors and tension the tendons", "connector",
-     "Fix each T8 nut in a connector with four M3 screws and drive the connector onto its "
-     "motor's lead screw. Pass the wire into the connector's cable seat and clamp it; turn the "
-     "M{bolt:g} tensioner bolt against the seat until the wire is just taut with the robot "
-     "straight (up to {travel:g} mm of travel). Tension all {n} tendons equally: the robot must "
-     "stay straight and keep its {length:.0f} mm; `fabkit control solve` then maps motor "
-     "displacements to shapes."),
+    (
+        "Print the parts",
+        "plates",
+        "Print every plate of the print list: {rigid_plates} in {rigid} and {flexible_plates} in "
+        "{flexible} ({discs} discs, 1 base plate, {connectors} connectors, {spines} spines). The "
+        "discs, base and connectors print flat as modelled; the spines lie along the bed. Print the "
+        "TPU slowly (about 20 mm/s) with retraction reduced. Clear the tendon holes "
+        "({hole:g} mm) and spine sockets ({socket:g} mm) with a drill of the same size.",
+    ),
+    (
+        "Assemble the discs on the spines",
+        "stack",
+        "Glue the {spines} spines into the base plate's blind sockets (superglue gel), standing "
+        "straight. Push the {discs} discs over the spines one by one, tendon holes aligned (the "
+        "holes at {tendon_r:g} mm, the sockets at {spine_r:g} mm), with a {gap:g} mm spacer between "
+        "neighbours so that the pitch is {pitch:g} mm; the last disc is the tip disc, glued to the "
+        "spines' ends. The robot is {length:.0f} mm from the base disc's centre to the tip disc's.",
+    ),
+    (
+        "Thread the tendons",
+        "tendons",
+        "Cut {n} steel wires of {wire:.0f} mm ({wire_d:g} mm). Tie or crimp each wire's end above "
+        "the tip disc and thread it down through the same hole of every disc, T1 at +x and the "
+        "others counter-clockwise seen from the tip, through the base plate, into its PTFE tube "
+        "({tube_l:g} mm, pushed into the base plate's socket) and on to its motor.",
+    ),
+    (
+        "Mount the connectors and tension the tendons",
+        "connector",
+        "Fix each T8 nut in a connector with four M3 screws and drive the connector onto its "
+        "motor's lead screw. Pass the wire into the connector's cable seat and clamp it; turn the "
+        "M{bolt:g} tensioner bolt against the seat until the wire is just taut with the robot "
+        "straight (up to {travel:g} mm of travel). Tension all {n} tendons equally: the robot must "
+        "stay straight and keep its {length:.0f} mm; `fabkit control solve` then maps motor "
+        "displacements to shapes.",
+    ),
 ]
 
 
-def assembly_guide(design: ContinuumDesign, d: Derived, report: Any, rows: list[BomRow],
-                   prints: list[list[str]], figures: dict[str, bytes], *, plates: dict[str, int],
-                   wire_mm: float, metadata: dict[str, str]) -> Document:
+def assembly_guide(
+    design: ContinuumDesign,
+    d: Derived,
+    report: Any,
+    rows: list[BomRow],
+    prints: list[list[str]],
+    figures: dict[str, bytes],
+    *,
+    plates: dict[str, int],
+    wire_mm: float,
+    metadata: dict[str, str],
+) -> Document:
     """The continuum robot's assembly guide: parts list (the bill of materials), print list
     (``prints``: file, material, copies, notes rows), the four assembly steps with ``figures``
     (PNG by name: robot, plates, stack, tendons, connector) and the design-rule report."""
     doc = Document(f"fabkit assembly guide: {design.meta.name}", "A4", dict(metadata))
     failed = [f for f in report.findings if not f.passed]
-    doc.add(Heading(doc.title, 1), Paragraph(design.meta.description or ""), Space(4),
-            Figure(figures["robot"], 140),
-            Paragraph(f"Design-rule check: {'passed' if report.ok else 'FAILED'} "
-                      f"({len(report.findings) - len(failed)} checks passed, {len(failed)} not). "
-                      f"fabkit {metadata.get('fabkit_version', '')}, parameters sha256 "
-                      f"{metadata.get('params_sha256', '')[:16]}..."),
-            PageBreak())
-    doc.add(Heading("Parts list"),
-            Table([["item", "quantity", "unit", "notes"]]
-                  + [[r.item, r.quantity_text(), r.unit, r.notes] for r in rows],
-                  [55, 18, 14, None]))
-    doc.add(Heading("Print list"),
-            Table([["file", "material", "copies", "notes"], *prints], [55, 25, 16, None]),
-            PageBreak())
+    doc.add(
+        Heading(doc.title, 1),
+        Paragraph(design.meta.description or ""),
+        Space(4),
+        Figure(figures["robot"], 140),
+        Paragraph(
+            f"Design-rule check: {'passed' if report.ok else 'FAILED'} "
+            f"({len(report.findings) - len(failed)} checks passed, {len(failed)} not). "
+            f"fabkit {metadata.get('fabkit_version', '')}, parameters sha256 "
+            f"{metadata.get('params_sha256', '')[:16]}..."
+        ),
+        PageBreak(),
+    )
+    doc.add(
+        Heading("Parts list"),
+        Table(
+            [["item", "quantity", "unit", "notes"]]
+            + [[r.item, r.quantity_text(), r.unit, r.notes] for r in rows],
+            [55, 18, 14, None],
+        ),
+    )
+    doc.add(
+        Heading("Print list"),
+        Table([["file", "material", "copies", "notes"], *prints], [55, 25, 16, None]),
+        PageBreak(),
+    )
     values = {
-        "rigid": MATERIALS["rigid"], "flexible": MATERIALS["flexible"],
+        "rigid": MATERIALS["rigid"],
+        "flexible": MATERIALS["flexible"],
         "rigid_plates": f"{plates.get('rigid', 0)} plate(s)",
         "flexible_plates": f"{plates.get('flexible', 0)} plate(s)",
-        "discs": design.discs.count - 1, "connectors": design.tendons.count,
-        "spines": design.spines.count, "hole": design.discs.tendon_hole_diameter,
-        "socket": design.discs.socket_diameter, "tendon_r": design.tendons.radius,
-        "spine_r": design.spines.radius, "gap": design.discs.spacing, "pitch": d.pitch_mm,
-        "length": d.length_mm, "n": design.tendons.count, "wire": wire_mm,
-        "wire_d": design.tendons.diameter, "tube_l": design.tendons.conduit_length,
-        "bolt": design.connector.tensioner_bolt, "travel": design.connector.tensioner_travel,
+        "discs": design.discs.count - 1,
+        "connectors": design.tendons.count,
+        "spines": design.spines.count,
+        "hole": design.discs.tendon_hole_diameter,
+        "socket": design.discs.socket_diameter,
+        "tendon_r": design.tendons.radius,
+        "spine_r": design.spines.radius,
+        "gap": design.discs.spacing,
+        "pitch": d.pitch_mm,
+        "length": d.length_mm,
+        "n": design.tendons.count,
+        "wire": wire_mm,
+        "wire_d": design.tendons.diameter,
+        "tube_l": design.tendons.conduit_length,
+        "bolt": design.connector.tensioner_bolt,
+        "travel": design.connector.tensioner_travel,
     }
     for n, (name, figure, text) in enumerate(STEPS, start=1):
-        doc.add(Heading(f"Step {n}: {name}"), Paragraph(text.format(**values)), Space(2),
-                Figure(figures[figure], 150), PageBreak())
-    doc.add(Heading("Design-rule report"),
-            Table([["code", "rule", "result", "comparison"]]
-                  + [[f.code, f.name, "ok" if f.passed else f.severity.upper(), f.message]
-                     for f in report.findings], [14, 38, 14, None], font_size=7))
+        doc.add(
+            Heading(f"Step {n}: {name}"),
+            Paragraph(text.format(**values)),
+            Space(2),
+            Figure(figures[figure], 150),
+            PageBreak(),
+        )
+    doc.add(
+        Heading("Design-rule report"),
+        Table(
+            [["code", "rule", "result", "comparison"]]
+            + [
+                [f.code, f.name, "ok" if f.passed else f.severity.upper(), f.message] for f in report.findings
+            ],
+            [14, 38, 14, None],
+            font_size=7,
+        ),
+    )
     return doc

@@ -396,7 +396,11 @@ def parameter_file(design: ContinuumDesign) -> str:
             if isinstance(value, dict):
                 provenance = value
                 continue
-            unit = (info.json_schema_extra or {}).get("unit", "") if isinstance(info.json_schema_extra, dict) else ""
+            unit = (
+                (info.json_schema_extra or {}).get("unit", "")
+                if isinstance(info.json_schema_extra, dict)
+                else ""
+            )
             doc = " ".join((info.description or "").split())
             comment = f"{doc} [{unit}]" if unit and unit != "1" else doc
             if comment:

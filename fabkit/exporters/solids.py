@@ -17,6 +17,7 @@ import numpy as np
 from fabkit.generators.mesh import Mesh, MeshError
 from fabkit.generators.style import MATERIAL_RGBA
 
+
 def step_bytes(shapes: list, names: list[str]) -> bytes:
     """One STEP file (AP214) holding the given solids (an assembly when there are several)."""
     import cadquery as cq
@@ -109,8 +110,8 @@ def plate_threemf_bytes(bodies: list[tuple[str, str, Mesh]],
     meta = model.GetMetaDataGroup()
     meta.AddMetaData("", "Title", metadata.get("title", ""), "string", False)
     meta.AddMetaData("", "Designer", "fabkit", "string", False)
-    meta.AddMetaData("", "Application", f"fabkit {metadata.get('fabkit_version', '')}", "string",
-                     False)
+    application = f"fabkit {metadata.get('fabkit_version', '')}"
+    meta.AddMetaData("", "Application", application, "string", False)
     for key, value in sorted(metadata.items()):
         meta.AddMetaData("http://fabkit.invalid/3mf", key, str(value), "string", False)
     objects = {}

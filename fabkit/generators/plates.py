@@ -66,8 +66,9 @@ def footprint(mesh: Mesh, x_mm: float = 0.0, y_mm: float = 0.0):
     return MultiPoint(mesh.vertices[:, :2] + [x_mm, y_mm]).convex_hull
 
 
-def pack_plates(parts: list[PlatePart], bed_mm: float, margin_mm: float = 5.0,
-                gap_mm: float = 5.0) -> list[Plate]:
+def pack_plates(
+    parts: list[PlatePart], bed_mm: float, margin_mm: float = 5.0, gap_mm: float = 5.0
+) -> list[Plate]:
     """Shelf packing of every copy of ``parts`` on square beds of side ``bed_mm``, one set of
     plates per material kind; copies keep ``gap_mm`` between their bounding boxes and
     ``margin_mm`` from the bed's edges.
@@ -87,9 +88,11 @@ def pack_plates(parts: list[PlatePart], bed_mm: float, margin_mm: float = 5.0,
         for p in mine:
             w, h = p.size_mm
             if w > usable or h > usable:
-                raise ValueError(f"{p.name}: {w:.1f} x {h:.1f} mm does not fit the usable bed "
-                                 f"({usable:g} x {usable:g} mm: bed {bed_mm:g} mm less "
-                                 f"{margin_mm:g} mm margins)")
+                raise ValueError(
+                    f"{p.name}: {w:.1f} x {h:.1f} mm does not fit the usable bed "
+                    f"({usable:g} x {usable:g} mm: bed {bed_mm:g} mm less "
+                    f"{margin_mm:g} mm margins)"
+                )
             for _ in range(p.count):
                 if x + w > usable:  # next shelf
                     x, y, shelf = 0.0, y + shelf + gap_mm, 0.0
@@ -98,8 +101,7 @@ def pack_plates(parts: list[PlatePart], bed_mm: float, margin_mm: float = 5.0,
                     plate = Plate(kind, plate.number + 1, bed_mm)
                     x = y = shelf = 0.0
                 numbers[p.name] = numbers.get(p.name, 0) + 1
-                plate.placements.append(Placement(p.name, numbers[p.name], margin_mm + x,
-                                                  margin_mm + y))
+                plate.placements.append(Placement(p.name, numbers[p.name], margin_mm + x, margin_mm + y))
                 x += w + gap_mm
                 shelf = max(shelf, h)
         plates.append(plate)

@@ -91,8 +91,13 @@ def test_the_bundle_holds_every_file(bundle):
     for part in COUNTS:
         expected |= {f"print/{part}.{ext}" for ext in ("step", "3mf", "stl")}
         expected.add(f"previews/{part}.png")
-    expected |= {"print/plate-petg-1.3mf", "print/plate-tpu-95a-1.3mf", "previews/robot.png",
-                 "previews/plate-petg-1.png", "previews/plate-tpu-95a-1.png"}
+    expected |= {
+        "print/plate-petg-1.3mf",
+        "print/plate-tpu-95a-1.3mf",
+        "previews/robot.png",
+        "previews/plate-petg-1.png",
+        "previews/plate-tpu-95a-1.png",
+    }
     assert files == expected
 
 
@@ -106,8 +111,7 @@ def test_manifest_sha256_matches_every_file(bundle):
         data = (bundle / path).read_bytes()
         assert hashlib.sha256(data).hexdigest() == entry["sha256"], path
         assert len(data) == entry["bytes"]
-    assert {f["role"] for f in manifest["files"] if f["path"].startswith("print/plate")} == {
-        "print-plate"}
+    assert {f["role"] for f in manifest["files"] if f["path"].startswith("print/plate")} == {"print-plate"}
 
 
 def test_parameters_and_drc(bundle):
@@ -127,7 +131,7 @@ def test_every_step_reads_back_in_occt_with_positive_volume(bundle):
         assert BRepCheck_Analyzer(shape.wrapped).IsValid(), part
         assert shape.Volume() > 0, part
         _, items = _read_3mf(bundle / f"print/{part}.3mf")
-        (name, material, _, verts, obj), = items
+        ((name, material, _, verts, obj),) = items
         assert (name, material) == (part, MATERIAL[part])
         # two readers of two formats of one part agree on its volume (tessellation: < 1 %)
         assert _mesh_volume(obj, verts) == pytest.approx(shape.Volume(), rel=0.01), part
@@ -145,9 +149,12 @@ def test_plates_copy_counts_materials_footprints_and_bed(bundle):
     from shapely.geometry import MultiPoint, box
 
     bom = _bom(bundle)
-    bom_counts = {"disc": bom["Spine disc"], "base": bom["Base plate"],
-                  "spine": bom["Compressible spine"],
-                  "connector": bom["Tendon connector with cable tensioner"]}
+    bom_counts = {
+        "disc": bom["Spine disc"],
+        "base": bom["Base plate"],
+        "spine": bom["Compressible spine"],
+        "connector": bom["Tendon connector with cable tensioner"],
+    }
     assert {k: int(v["quantity"]) for k, v in bom_counts.items()} == COUNTS
     copies: dict[str, int] = {}
     bed = box(0, 0, BED, BED)
@@ -172,7 +179,7 @@ def test_plates_copy_counts_materials_footprints_and_bed(bundle):
 
 def test_spines_lie_along_the_bed(bundle):
     _, items = _read_3mf(bundle / "print/plate-tpu-95a-1.3mf")
-    for _, _, offset, verts, _ in items:
+    for _, _, _, verts, _ in items:
         size = verts.max(axis=0) - verts.min(axis=0)
         assert size[0] == pytest.approx(230.0) and size[2] == pytest.approx(3.0, abs=1e-3)
 
@@ -201,8 +208,9 @@ def test_prusaslicer_reads_every_plate(bundle):
         pytest.skip("PrusaSlicer is not installed (prusa-slicer not on PATH)")
     for plate in _plates(bundle):
         _, items = _read_3mf(plate)
-        out = subprocess.run([exe, "--info", str(plate)], capture_output=True, text=True,
-                             timeout=300, check=True).stdout
+        out = subprocess.run(
+            [exe, "--info", str(plate)], capture_output=True, text=True, timeout=300, check=True
+        ).stdout
         blocks = out.split(f"[{plate.name}]")[1:]
         assert len(blocks) == len(items), plate.name
         for block in blocks:
@@ -225,9 +233,14 @@ def test_bom_against_the_design_by_hand(bundle):
     wire_m = n * (rest + DESIGN.connector.tensioner_travel) / 1000
     assert float(bom["Steel wire 0.5 mm"]["quantity"]) == pytest.approx(wire_m, abs=2e-3)
     assert float(bom["PTFE (Teflon) tube 2 mm OD"]["quantity"]) == pytest.approx(n * 0.25)
-    hardware = {"NEMA 17 stepper motor with T8 lead screw": n, "T8 lead-screw nut (flanged)": n,
-                "M3 x 10 screw": 4 * n, "M4 x 40 bolt": n, "M4 nut": n,
-                "M3 mounting bolt and nut": DESIGN.base.bolt_count}
+    hardware = {
+        "NEMA 17 stepper motor with T8 lead screw": n,
+        "T8 lead-screw nut (flanged)": n,
+        "M3 x 10 screw": 4 * n,
+        "M4 x 40 bolt": n,
+        "M4 nut": n,
+        "M3 mounting bolt and nut": DESIGN.base.bolt_count,
+    }
     for item, count in hardware.items():
         assert int(bom[item]["quantity"]) == count, item
 
@@ -238,8 +251,7 @@ def test_filament_is_measured_on_the_solids(bundle):
     grams: dict[str, float] = {}
     for part, count in COUNTS.items():
         _, ((_, material, _, verts, obj),) = _read_3mf(bundle / f"print/{part}.3mf")
-        grams[material] = grams.get(material, 0) + _mesh_volume(obj, verts) * count * DENSITY[
-            material] / 1000
+        grams[material] = grams.get(material, 0) + _mesh_volume(obj, verts) * count * DENSITY[material] / 1000
     bom = _bom(bundle)
     for material, g in grams.items():
         assert float(bom[f"{material} filament"]["quantity"]) == pytest.approx(g, rel=0.01)
@@ -255,8 +267,12 @@ def test_assembly_guide_pdf(bundle):
     assert len(pages) >= 6
     assert "Parts list" in pages[1] and "Print list" in pages[1]
     assert "print/plate-petg-1.3mf" in pages[1] and "print/plate-tpu-95a-1.3mf" in pages[1]
-    headings = ["Step 1: Print the parts", "Step 2: Assemble the discs on the spines",
-                "Step 3: Thread the tendons", "Step 4: Mount the connectors and tension the tendons"]
+    headings = [
+        "Step 1: Print the parts",
+        "Step 2: Assemble the discs on the spines",
+        "Step 3: Thread the tendons",
+        "Step 4: Mount the connectors and tension the tendons",
+    ]
     for heading in headings:
         where = [k for k, text in enumerate(pages) if heading in text]
         assert len(where) == 1, heading
@@ -293,7 +309,6 @@ def test_rule_errors_exit_1_and_a_foreign_folder_exits_3(tmp_path, run_cli):
     foreign = tmp_path / "notes"
     foreign.mkdir()
     (foreign / "keep.txt").write_text("mine")
-    code, _, err = run_cli("control", "build", "chapter-continuum", "-o", foreign, "-q",
-                           "--only", "core")
+    code, _, err = run_cli("control", "build", "chapter-continuum", "-o", foreign, "-q", "--only", "core")
     assert code == 3 and "not a fabkit bundle" in err
     assert [p.name for p in foreign.iterdir()] == ["keep.txt"]
