@@ -9,9 +9,11 @@ import hashlib
 import itertools
 import json
 import math
+import os
 import re
 import shutil
 import subprocess
+import sys
 import tomllib
 from pathlib import Path
 
@@ -20,9 +22,9 @@ import pytest
 
 pytest.importorskip("cadquery")
 
-from fabkit.cli import main  # noqa: E402
 from fabkit.control.params import derive, load_design, load_preset  # noqa: E402
 
+ROOT = Path(__file__).resolve().parents[2]
 DESIGN = load_preset("chapter-continuum")
 D = derive(DESIGN)
 BED = DESIGN.printing.bed_size
@@ -40,8 +42,18 @@ DENSITY = {"PETG": DESIGN.discs.density, "TPU 95A": DESIGN.spines.density}
 
 @pytest.fixture(scope="module")
 def bundle(tmp_path_factory) -> Path:
+    """Built once by the real command in its own process: the build forks workers, which must not
+    inherit this test session's native threads (OCCT, lib3mf) from other tests."""
     target = tmp_path_factory.mktemp("continuum") / "robot"
-    assert main(["control", "build", "chapter-continuum", "-o", str(target), "-q"]) == 0
+    env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    done = subprocess.run(
+        [sys.executable, "-m", "fabkit", "control", "build", "chapter-continuum", "-o", str(target), "-q"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=600,
+    )
+    assert done.returncode == 0, done.stderr
     return target
 
 
