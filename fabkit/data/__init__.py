@@ -1,0 +1,1 @@
+"""Data files shipped with fabkit (PrusaSlicer profiles)."""

@@ -1,0 +1,238 @@
+"""Print objects to 3MF bytes that PrusaSlicer loads as they are.
+
+The 3MF core is written with lib3mf (the 3MF Consortium's library) and stays valid for its strict
+reader: millimetres, one base-material group, a manifold, oriented mesh per object, one build item
+per copy. PrusaSlicer ignores 3MF base materials and treats every build item of a foreign file as
+a separate body, so the package also carries the project metadata PrusaSlicer reads:
+
+- ``slic3rpe:Version3mf`` in the model's metadata, which makes PrusaSlicer keep several build
+  items of one object as instances of that object (without it, it splits them into objects);
+- ``Metadata/Slic3r_PE_model.config``: for each object, its name, its extruder and the triangle
+  ranges (``<volume firstid lastid>``) of its parts with each part's name, type and extruder.
+
+A multi-part object (the pre-assembled spine) is therefore one mesh object whose triangles are
+the parts' triangles one after another; lib3mf sees one closed (multi-shell) mesh with per-triangle
+materials, PrusaSlicer sees one object made of parts on extruders 1 and 2.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import io
+import math
+import zipfile
+from dataclasses import dataclass, field
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+from fabkit.exporters.solids import MATERIAL_COLOURS, Mesh, MeshError
+
+SLIC3R_NAMESPACE = "http://schemas.slic3r.org/3mf/2017/06"
+PRUSA_MODEL_CONFIG = "Metadata/Slic3r_PE_model.config"
+PRUSA_PRINT_CONFIG = "Metadata/Slic3r_PE.config"
+FABKIT_NAMESPACE = "http://fabkit.invalid/3mf"
+EXTRUDERS = {"rigid": 1, "flexible": 2}
+"""Extruder of each material kind (PrusaSlicer numbers extruders from 1)."""
+
+
+@dataclass(frozen=True)
+class Part:
+    """One body of a print object: its name, material kind (rigid, flexible) and mesh (mm)."""
+
+    name: str
+    kind: str
+    mesh: Mesh
+
+
+@dataclass(frozen=True)
+class Placement:
+    """Where a copy of an object goes on the bed: a turn about z (deg), then a shift (mm)."""
+
+    x: float = 0.0
+    y: float = 0.0
+    z: float = 0.0
+    angle: float = 0.0
+
+    def matrix(self) -> np.ndarray:
+        """The 4 x 3 affine matrix of 3MF (rows: x, y, z axes, translation)."""
+        c, s = math.cos(math.radians(self.angle)), math.sin(math.radians(self.angle))
+        return np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0], [self.x, self.y, self.z]])
+
+
+@dataclass(frozen=True)
+class PrintObject:
+    """One object the slicer sees: one or more parts, and one placement per copy."""
+
+    name: str
+    parts: tuple[Part, ...]
+    placements: tuple[Placement, ...] = field(default=(Placement(),))
+
+
+def _concatenate(parts: tuple[Part, ...]) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:
+    """Vertices (n, 3), triangles (m, 3) and each part's inclusive triangle range."""
+    vertices, faces, ranges = [], [], []
+    nv = nf = 0
+    for p in parts:
+        vertices.append(np.asarray(p.mesh.vertices, float))
+        faces.append(np.asarray(p.mesh.faces, np.int64) + nv)
+        ranges.append((nf, nf + len(p.mesh.faces) - 1))
+        nv += len(p.mesh.vertices)
+        nf += len(p.mesh.faces)
+    return np.vstack(vertices), np.vstack(faces), ranges
+
+
+def model_config(
+    objects: list[tuple[int, PrintObject, list[tuple[int, int]]]], extruders: dict[str, int]
+) -> str:
+    """The text of Metadata/Slic3r_PE_model.config for (3MF object id, object, triangle ranges)."""
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>', "<config>"]
+    for oid, obj, ranges in objects:
+        lines.append(f' <object id="{oid}" instances_count="{len(obj.placements)}">')
+        lines.append(f'  <metadata type="object" key="name" value={quoteattr(obj.name)}/>')
+        lines.append(f'  <metadata type="object" key="extruder" value="{extruders[obj.parts[0].kind]}"/>')
+        for part, (first, last) in zip(obj.parts, ranges, strict=True):
+            lines.append(f'  <volume firstid="{first}" lastid="{last}">')
+            lines.append(f'   <metadata type="volume" key="name" value={quoteattr(part.name)}/>')
+            lines.append('   <metadata type="volume" key="volume_type" value="ModelPart"/>')
+            lines.append(f'   <metadata type="volume" key="extruder" value="{extruders[part.kind]}"/>')
+            lines.append("  </volume>")
+        lines.append(" </object>")
+    lines.append("</config>")
+    return "\n".join(lines) + "\n"
+
+
+def project_bytes(
+    objects: list[PrintObject],
+    materials: dict[str, str],
+    metadata: dict[str, str],
+    extruders: dict[str, int] | None = None,
+    print_config: str | None = None,
+) -> bytes:
+    """A 3MF project (millimetres) that lib3mf reads strictly and PrusaSlicer loads as it is.
+
+    Parameters
+    ----------
+    objects : the print objects; each becomes one mesh object (its parts' triangles one after
+        another) with one build item per placement.
+    materials : material kind (rigid, flexible) -> material name, for the base-material group.
+    metadata : provenance written as 3MF metadata (fabkit namespace), ``title`` also as Title.
+    extruders : material kind -> PrusaSlicer extruder (default rigid 1, flexible 2).
+    print_config : optional PrusaSlicer configuration text stored as Metadata/Slic3r_PE.config.
+    """
+    import lib3mf
+
+    extruders = dict(EXTRUDERS if extruders is None else extruders)
+    wrapper = lib3mf.get_wrapper()
+    model = wrapper.CreateModel()
+    model.SetUnit(lib3mf.ModelUnit.MilliMeter)
+    group = model.AddBaseMaterialGroup()
+    index = {}
+    kinds = sorted({p.kind for o in objects for p in o.parts})
+    for kind in kinds:
+        r, g, b, a = MATERIAL_COLOURS.get(kind, (128, 128, 128, 255))
+        index[kind] = group.AddMaterial(materials[kind], wrapper.RGBAToColor(r, g, b, a))
+    meta = model.GetMetaDataGroup()
+    meta.AddMetaData("", "Title", metadata.get("title", ""), "string", False)
+    meta.AddMetaData("", "Designer", "fabkit", "string", False)
+    meta.AddMetaData("", "Application", f"fabkit {metadata.get('fabkit_version', '')}", "string", False)
+    meta.AddMetaData(SLIC3R_NAMESPACE, "Version3mf", "1", "string", False)
+    for key, value in sorted(metadata.items()):
+        meta.AddMetaData(FABKIT_NAMESPACE, key, str(value), "string", False)
+    written = []
+    resource = group.GetResourceID()
+    for obj in objects:
+        vertices, faces, ranges = _concatenate(obj.parts)
+        mesh = model.AddMeshObject()
+        mesh.SetName(obj.name)
+        verts = (lib3mf.Position * len(vertices))()
+        flat = np.ascontiguousarray(vertices, dtype=np.float32)
+        ctypes.memmove(verts, flat.ctypes.data, flat.nbytes)
+        tris = (lib3mf.Triangle * len(faces))()
+        idx = np.ascontiguousarray(faces, dtype=np.uint32)
+        ctypes.memmove(tris, idx.ctypes.data, idx.nbytes)
+        mesh.SetGeometry(verts, tris)
+        if len({p.kind for p in obj.parts}) == 1:
+            mesh.SetObjectLevelProperty(resource, index[obj.parts[0].kind])
+        else:
+            props = (lib3mf.TriangleProperties * len(faces))()
+            for part, (first, last) in zip(obj.parts, ranges, strict=True):
+                for i in range(first, last + 1):
+                    props[i].ResourceID = resource
+                    props[i].PropertyIDs[0] = props[i].PropertyIDs[1] = props[i].PropertyIDs[2] = index[
+                        part.kind
+                    ]
+            mesh.SetAllTriangleProperties(props)
+            mesh.SetObjectLevelProperty(resource, index[obj.parts[0].kind])
+        if not mesh.IsManifoldAndOriented():
+            raise MeshError(f"{obj.name}: lib3mf finds the mesh not manifold and oriented")
+        for placement in obj.placements:
+            transform = lib3mf.Transform()
+            for i, row in enumerate(placement.matrix()):
+                for j, v in enumerate(row):
+                    transform.Fields[i][j] = float(v)
+            model.AddBuildItem(mesh, transform)
+        written.append((mesh.GetModelResourceID(), obj, ranges))
+    config = model.AddAttachment(
+        f"/{PRUSA_MODEL_CONFIG}", "http://schemas.slic3r.org/3mf/2017/06/model-config"
+    )
+    config.ReadFromBuffer(bytearray(model_config(written, extruders).encode()))
+    if print_config is not None:
+        settings = model.AddAttachment(
+            f"/{PRUSA_PRINT_CONFIG}", "http://schemas.slic3r.org/3mf/2017/06/print-config"
+        )
+        settings.ReadFromBuffer(bytearray(print_config.encode()))
+    model.AddCustomContentType("config", "text/plain")
+    writer = model.QueryWriter("3mf")
+    return _prusa_prefix(bytes(writer.WriteToBuffer()))
+
+
+def _prusa_prefix(data: bytes) -> bytes:
+    """Give the Slic3r namespace the prefix PrusaSlicer matches literally (``slic3rpe:``).
+
+    PrusaSlicer's reader compares metadata names as strings, so the namespace prefix that lib3mf
+    chooses must read ``slic3rpe``; the XML means the same either way."""
+    src = zipfile.ZipFile(io.BytesIO(data))
+    out = io.BytesIO()
+    with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as dst:
+        for info in src.infolist():
+            body = src.read(info.filename)
+            if info.filename.endswith(".model"):
+                text = body.decode("utf-8")
+                prefix = _prefix_of(text, SLIC3R_NAMESPACE)
+                if prefix and prefix != "slic3rpe":
+                    text = text.replace(f'xmlns:{prefix}="', 'xmlns:slic3rpe="')
+                    text = text.replace(f'"{prefix}:', '"slic3rpe:')
+                    text = text.replace(f" {prefix}:", " slic3rpe:")
+                body = text.encode("utf-8")
+            zi = zipfile.ZipInfo(info.filename, date_time=(1980, 1, 1, 0, 0, 0))
+            zi.compress_type = zipfile.ZIP_DEFLATED
+            dst.writestr(zi, body)
+    return out.getvalue()
+
+
+def _prefix_of(text: str, namespace: str) -> str | None:
+    import re
+
+    m = re.search(r'xmlns:([A-Za-z_][\w.-]*)="' + re.escape(namespace) + '"', text)
+    return m.group(1) if m else None
+
+
+def assembly_object(assembly, meshes: dict[str, Mesh] | None = None) -> PrintObject:
+    """The pre-assembled spine (a :class:`fabkit.generators.parts.Assembly`) as one print object
+    made of its bodies, rigid on extruder 1 and flexible on extruder 2.
+
+    ``meshes`` (body name -> mesh) reuses meshes already made; missing ones are tessellated."""
+    from fabkit.exporters.solids import mesh_of
+
+    meshes = meshes or {}
+    parts = tuple(Part(b.name, b.material, meshes.get(b.name) or mesh_of(b.solid)) for b in assembly.bodies)
+    return PrintObject(assembly.name, parts)
+
+
+def spine_assembly_3mf(
+    assembly, materials: dict[str, str], metadata: dict[str, str], meshes: dict[str, Mesh] | None = None
+) -> bytes:
+    """``print/spine-assembly.3mf``: one object of parts that PrusaSlicer slices at full height
+    with two filaments (profile ``assembly.ini``)."""
+    return project_bytes([assembly_object(assembly, meshes)], materials, metadata)

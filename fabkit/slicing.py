@@ -1,0 +1,134 @@
+"""Slice 3MF files with PrusaSlicer's command line when it is installed, and read its figures.
+
+fabkit ships one PrusaSlicer profile per kind of print (``fabkit/data/prusaslicer``): ``rigid.ini``
+(discs, terminations), ``flexible.ini`` (ligaments, TPU speeds) and ``assembly.ini`` (the
+pre-assembled spine on two extruders). :func:`slice_3mf` runs ``prusa-slicer --export-gcode`` with
+one of them on a 3MF and returns what the G-code header reports: filament per extruder, mass,
+estimated time, the layers and the top height, and which extruders the print uses.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import tempfile
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+from fabkit.errors import BuildError
+
+PROFILES = ("rigid", "flexible", "assembly")
+EXECUTABLE = "prusa-slicer"
+
+
+def profile_text(name: str) -> str:
+    """The text of a shipped PrusaSlicer profile (rigid, flexible or assembly)."""
+    if name not in PROFILES:
+        raise ValueError(f"unknown PrusaSlicer profile {name!r}; use one of {', '.join(PROFILES)}")
+    return (resources.files("fabkit.data") / "prusaslicer" / f"{name}.ini").read_text()
+
+
+def profile_settings(name: str) -> dict[str, str]:
+    """A shipped profile as key -> value (text, as PrusaSlicer reads it)."""
+    out = {}
+    for line in profile_text(name).splitlines():
+        if line.strip() and not line.startswith("#") and " = " in line:
+            key, value = line.split(" = ", 1)
+            out[key.strip()] = value.strip()
+    return out
+
+
+def executable() -> str | None:
+    """The path of ``prusa-slicer`` on the PATH, or None."""
+    return shutil.which(EXECUTABLE)
+
+
+@dataclass(frozen=True)
+class SliceResult:
+    """What PrusaSlicer reports for one sliced file."""
+
+    filament_mm3: tuple[float, ...]  # per extruder
+    filament_g: tuple[float, ...]  # per extruder
+    time_s: float  # normal mode
+    layers: int
+    top_z_mm: float
+    extruders_used: tuple[int, ...]  # 1-based tool numbers that print something
+
+
+def _duration(text: str) -> float:
+    units = {"d": 86400, "h": 3600, "m": 60, "s": 1}
+    return float(sum(int(n) * units[u] for n, u in re.findall(r"(\d+)([dhms])", text)))
+
+
+def parse_gcode(gcode: str) -> SliceResult:
+    """The figures of a PrusaSlicer G-code file (its comments and tool changes)."""
+
+    def numbers(key: str) -> tuple[float, ...]:
+        m = re.search(rf"^; {re.escape(key)} = (.*)$", gcode, re.M)
+        return tuple(float(v) for v in m.group(1).split(",")) if m else ()
+
+    time = re.search(r"^; estimated printing time \(normal mode\) = (.*)$", gcode, re.M)
+    zs = [float(z) for z in re.findall(r"^;Z:([-\d.]+)", gcode, re.M)]
+    mm3 = tuple(v * 1000 for v in numbers("filament used [cm3]"))
+    tools = {int(t) + 1 for t in re.findall(r"^T(\d+)\s*$", gcode, re.M)}
+    if not tools and mm3:
+        tools = {1}
+    used = tuple(sorted(t for t in tools if t <= len(mm3) and mm3[t - 1] > 0))
+    return SliceResult(
+        mm3,
+        numbers("filament used [g]"),
+        _duration(time.group(1)) if time else 0.0,
+        gcode.count(";LAYER_CHANGE"),
+        max(zs, default=0.0),
+        used,
+    )
+
+
+def slice_3mf(data: bytes, profile: str, timeout_s: float = 600.0) -> SliceResult:
+    """Slice a 3MF (bytes) with a shipped profile; BuildError when PrusaSlicer is absent or fails."""
+    exe = executable()
+    if exe is None:
+        raise BuildError(
+            "prusa-slicer is not on the PATH: install PrusaSlicer (Debian: "
+            "apt install prusa-slicer) to slice the plates"
+        )
+    with tempfile.TemporaryDirectory(prefix="fabkit-slice-") as tmp:
+        model, ini, out = Path(tmp, "model.3mf"), Path(tmp, f"{profile}.ini"), Path(tmp, "out.gcode")
+        model.write_bytes(data)
+        ini.write_text(profile_text(profile))
+        run = subprocess.run(
+            [exe, "--export-gcode", "--load", str(ini), "-o", str(out), str(model)],
+            capture_output=True,
+            text=True,
+            timeout=timeout_s,
+            check=False,
+        )
+        if run.returncode or not out.exists():
+            tail = "\n".join(line for line in run.stderr.splitlines()[-5:])
+            raise BuildError(f"prusa-slicer could not slice the file (exit {run.returncode}): {tail}")
+        return parse_gcode(out.read_text(errors="replace"))
+
+
+def info(data: bytes) -> list[dict[str, str]]:
+    """``prusa-slicer --info`` of a 3MF: one dict (size_x, size_z, number_of_parts, ...) per
+    object PrusaSlicer sees."""
+    exe = executable()
+    if exe is None:
+        raise BuildError("prusa-slicer is not on the PATH")
+    with tempfile.TemporaryDirectory(prefix="fabkit-info-") as tmp:
+        model = Path(tmp, "model.3mf")
+        model.write_bytes(data)
+        run = subprocess.run(
+            [exe, "--info", str(model)], capture_output=True, text=True, timeout=300, check=False
+        )
+    objects: list[dict[str, str]] = []
+    for line in run.stdout.splitlines():
+        m = re.match(r"^(\w+) = \s*(.*)$", line)
+        if not m:
+            continue
+        if m.group(1) == "size_x" or not objects:
+            objects.append({})
+        objects[-1][m.group(1)] = m.group(2).strip()
+    return objects
