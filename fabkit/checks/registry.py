@@ -34,6 +34,8 @@ class Check:
     relation: str
     limit: float
     unit: str = ""
+    where: str = ""
+    """The parameter a user changes to fix this comparison (default: the rule's)."""
 
     @property
     def ok(self) -> bool:

@@ -43,7 +43,7 @@ def run_rule(r: Rule, design: LinkDesign, derived: Derived) -> list[Finding]:
     result = r.func(design, derived)
     checks = [result] if isinstance(result, Check) else list(result)
     return [
-        Finding(r.code, r.name, r.severity, c.ok, r.where, c.what, _clean(c.value), c.relation,
+        Finding(r.code, r.name, r.severity, c.ok, c.where or r.where, c.what, _clean(c.value), c.relation,
                 _clean(c.limit), c.unit, c.sentence(), r.hint)
         for c in checks
     ]

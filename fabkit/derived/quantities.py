@@ -13,6 +13,9 @@ from dataclasses import asdict, dataclass
 from fabkit.derived.termination import TerminationLayout, termination_layout
 from fabkit.params.model import LinkDesign, Spine
 
+PAIR_FUSION_MM = 0.4
+"""Tangential overlap of the two beams of a ligament pair, so that they fuse where they cross."""
+
 VACUUM_LIMIT_KPA = 101.325
 """A vacuum cannot press harder than one standard atmosphere."""
 
@@ -84,6 +87,10 @@ class Derived:
     beam_neutral_gap_mm: float
     beam_max_gap_mm: float
     sheath_inner_diameter_mm: float
+    # one ligament (beam pair) as printed, on its side: footprint on the bed and height
+    ligament_print_length_mm: float
+    ligament_print_width_mm: float
+    ligament_print_height_mm: float
     # what the machines can make
     min_wall_mm: float
     laser_usable_width_mm: float
@@ -151,6 +158,15 @@ def derive(design: LinkDesign) -> Derived:
     half_w = sp.segment_height / 2.0
     central_gap = beam_tip_radius(sp, sp.compressed_gap)
     min_wall = design.printer.min_wall_lines * design.printer.nozzle
+    # a beam pair at neutral gap: each beam (length B, thickness t) spans G_n + w/2 axially and
+    # its reach radially, tilted by phi; the pair spans G_n + w axially (the rising beam starts w/2
+    # into the lower body, the falling one w/2 into the upper body), plus the beams' thickness
+    # projected on each axis; it lies on its side, the two beams side by side (tangentially)
+    axial_beam = sp.neutral_gap + half_w
+    reach = _sqrt(sp.beam_length**2 - axial_beam**2)
+    phi = math.atan2(axial_beam, reach) if math.isfinite(reach) else math.nan
+    lig_axial = sp.neutral_gap + sp.segment_height + sp.beam_thickness * math.cos(phi)
+    lig_radial = reach + sp.beam_thickness * math.sin(phi)
 
     return Derived(
         inclination_deg=math.degrees(alpha),
@@ -184,6 +200,9 @@ def derive(design: LinkDesign) -> Derived:
         beam_neutral_gap_mm=sp.beam_length * math.sin(math.radians(sp.neutral_angle)) - half_w,
         beam_max_gap_mm=sp.beam_length - half_w,
         sheath_inner_diameter_mm=f.diameter - stack - 2.0 * design.membranes.thickness,
+        ligament_print_length_mm=max(lig_axial, lig_radial),
+        ligament_print_width_mm=min(lig_axial, lig_radial),
+        ligament_print_height_mm=2.0 * sp.beam_width - PAIR_FUSION_MM,
         min_wall_mm=min_wall,
         laser_usable_width_mm=lz.bed_width - 2.0 * lz.margin,
         laser_usable_height_mm=lz.bed_height - 2.0 * lz.margin - lz.label_strip,

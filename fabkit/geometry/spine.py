@@ -19,10 +19,8 @@ import math
 from dataclasses import dataclass
 
 from fabkit.derived import beam_tip_radius
+from fabkit.derived.quantities import PAIR_FUSION_MM
 from fabkit.params.model import LinkDesign
-
-PAIR_FUSION_MM = 0.4
-"""Tangential overlap of the two beams of a pair, so that they fuse where they cross."""
 
 
 @dataclass(frozen=True)

@@ -20,15 +20,28 @@ def piece_fits_bed(p: LinkDesign, d: Derived) -> list[Check]:
             Check("piece height", piece[0], "<=", bed[0], "mm")]
 
 
-@rule("LC404", "membrane-fits-bed", E, "laser.bed_height",
-      "a larger laser bed, or cut the membranes by hand from the printed sizes")
+@rule("LC404", "membrane-fits-bed", E, "flaps.turns",
+      "a larger laser bed, fewer turns or a smaller diameter, or cut the membranes by hand from "
+      "the printed sizes")
 def membrane_fits_bed(p: LinkDesign, d: Derived) -> list[Check]:
     """Each membrane blank (circumference + overlap wide, neutral length + seats long) fits the
-    laser bed inside its margins and above the label strip."""
-    kerf, width, height = p.laser.kerf, d.laser_usable_width_mm, d.laser_usable_height_mm
-    return [Check("outer membrane width", d.outer_membrane_width_mm + kerf, "<=", width, "mm"),
-            Check("outer membrane length", d.outer_membrane_height_mm + kerf, "<=", height,
-                  "mm")]
+    laser bed inside its margins and above the label strip, turned as the flap pieces are: its
+    longer side along the longer side of the usable bed. The finding names the parameter that
+    sets the blank's side: the tube diameter for its width, the number of loops for its length."""
+    kerf = p.laser.kerf
+    bed = sorted((d.laser_usable_width_mm, d.laser_usable_height_mm))
+    out = []
+    for name, width, length in (
+        ("inner", d.inner_membrane_width_mm, d.inner_membrane_height_mm),
+        ("outer", d.outer_membrane_width_mm, d.outer_membrane_height_mm),
+    ):
+        sides = sorted([(width + kerf, "width", "flaps.diameter"),
+                        (length + kerf, "length", "flaps.turns")])
+        for (value, what, where), limit, along in zip(sides, bed, ("shorter", "longer"),
+                                                      strict=True):
+            out.append(Check(f"{name} membrane {what} (along the {along} bed side)", value,
+                             "<=", limit, "mm", where=where))
+    return out
 
 
 @rule("LC402", "hole-cuttable", E, "flaps.guide_hole_diameter",
@@ -38,8 +51,9 @@ def hole_cuttable(p: LinkDesign, d: Derived) -> list[Check]:
     smallest feature a laser cuts cleanly): diameter - kerf >= t."""
     f, lz = p.flaps, p.laser
     return [Check("guide hole after kerf", f.guide_hole_diameter - lz.kerf, ">=",
-                  f.sheet_thickness, "mm"),
-            Check("slot width after kerf", f.slot_width - lz.kerf, ">=", f.sheet_thickness, "mm")]
+                  f.sheet_thickness, "mm", where="flaps.guide_hole_diameter"),
+            Check("slot width after kerf", f.slot_width - lz.kerf, ">=", f.sheet_thickness, "mm",
+                  where="flaps.slot_width")]
 
 
 @rule("LC403", "web-vs-kerf", W, "laser.min_web",

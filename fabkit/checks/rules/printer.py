@@ -36,20 +36,30 @@ def termination_wall(p: LinkDesign, d: Derived) -> Check:
 
 
 @rule("PR304", "parts-fit-printer", E, "printer.build_x",
-      "use a larger printer or a smaller link diameter")
+      "use a larger printer, or change the part named in `where`")
 def parts_fit_printer(p: LinkDesign, d: Derived) -> list[Check]:
-    """Each printed part fits the build volume in its print orientation: discs and terminations
-    stand on their end face (diameter across x and y, height along z); a ligament lies on its side
-    (one continuous zig-zag strip per 120 deg, the spine's neutral length, along the longer bed
-    axis)."""
+    """Each part printed in one piece fits the build volume in its print orientation: discs and
+    terminations stand on their end face (diameter across x and y, height along z); a ligament is
+    printed as one beam pair lying on its side, so its footprint is the pair's extent in its
+    radial-axial plane (reach + t sin(phi) by G_n + w + t cos(phi)) and its height the two beams
+    side by side. The spine's neutral length matters only for the pre-assembled print (PR305)."""
     pr = p.printer
+    bed = sorted((pr.build_x, pr.build_y))
     flange = 2 * d.termination.flange_radius
+    # the bed's longer side takes the ligament's longer side
     return [
-        Check("termination diameter", flange, "<=", min(pr.build_x, pr.build_y), "mm"),
-        Check("termination length", p.terminations.length, "<=", pr.build_z, "mm"),
-        Check("disc diameter", p.spine.segment_diameter, "<=", min(pr.build_x, pr.build_y), "mm"),
-        Check("ligament length", d.spine_length_neutral_mm, "<=", max(pr.build_x, pr.build_y),
-              "mm"),
+        Check("termination diameter", flange, "<=", bed[0], "mm",
+              where="terminations.bolt_circle_diameter"),
+        Check("termination length", p.terminations.length, "<=", pr.build_z, "mm",
+              where="terminations.length"),
+        Check("disc diameter", p.spine.segment_diameter, "<=", bed[0], "mm",
+              where="spine.segment_diameter"),
+        Check("ligament length on the bed", d.ligament_print_length_mm, "<=", bed[1], "mm",
+              where="spine.beam_length"),
+        Check("ligament width on the bed", d.ligament_print_width_mm, "<=", bed[0], "mm",
+              where="spine.beam_length"),
+        Check("ligament height", d.ligament_print_height_mm, "<=", pr.build_z, "mm",
+              where="spine.beam_width"),
     ]
 
 
