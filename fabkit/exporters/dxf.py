@@ -1,13 +1,19 @@
 """Drawing2D -> DXF bytes (ezdxf): R2000, millimetres, one layer per purpose, closed LWPOLYLINEs
 with true arcs (bulges), CIRCLEs for holes. Provenance as XDATA (application FABKIT) on the
 reference line, since R2000 has no custom header properties. Fixed metadata (creation time, GUIDs)
-so that the same parameters give the same bytes."""
+so that the same parameters give the same bytes.
+
+As laser software reads it: no TEXT entities (labels are single-stroke vector lines on their
+layer, :mod:`fabkit.geometry.strokefont`); entities in cut order (marks, then every hole and slot,
+then the outer contours: :data:`fabkit.generators.drawing.CUT_ORDER`); header extents and limits
+set to the sheet, so that viewers frame it."""
 
 from __future__ import annotations
 
 import io
 
 from fabkit.generators.drawing import (
+    CUT_ORDER,
     GUIDE_LAYERS,
     LAYERS,
     REFERENCE,
@@ -16,7 +22,9 @@ from fabkit.generators.drawing import (
     Line,
     Polyline,
     Text,
+    in_cut_order,
 )
+from fabkit.geometry.strokefont import text_strokes
 
 APPID = "FABKIT"
 
@@ -35,20 +43,25 @@ def dxf_bytes(drawing: Drawing2D) -> bytes:
 def _dxf_bytes(drawing: Drawing2D) -> bytes:
     import ezdxf
     from ezdxf import units
-    from ezdxf.enums import TextEntityAlignment
 
     doc = ezdxf.new("R2000", setup=False)
     doc.units = units.MM
     doc.header["$MEASUREMENT"] = 1
+    # ezdxf copies the model space's extents and limits into the header when it writes, except
+    # an extent at the origin (a zero vector reads as false there): set both
     doc.header["$EXTMIN"] = (0.0, 0.0, 0.0)
     doc.header["$EXTMAX"] = (drawing.width, drawing.height, 0.0)
+    msp = doc.modelspace()
+    msp.dxf.extmin = (0.0, 0.0, 0.0)
+    msp.dxf.extmax = (drawing.width, drawing.height, 0.0)
+    msp.dxf.limmin = (0.0, 0.0)
+    msp.dxf.limmax = (drawing.width, drawing.height)
     doc.appids.add(APPID)
     provenance = [(1000, f"{k}={v}") for k, v in sorted(drawing.metadata.items())]
     used = {e.layer for e in drawing.entities}
-    for layer in (*LAYERS, *(g for g in GUIDE_LAYERS if g in used)):
+    for layer in (*(x for x in CUT_ORDER if x in LAYERS), *(g for g in GUIDE_LAYERS if g in used)):
         doc.layers.add(layer.name, color=layer.colour)
-    msp = doc.modelspace()
-    for e in drawing.entities:
+    for e in in_cut_order(drawing.entities):
         attribs = {"layer": e.layer.name}
         if isinstance(e, Polyline):
             msp.add_lwpolyline(list(e.vertices), format="xyb", close=e.closed, dxfattribs=attribs)
@@ -59,9 +72,9 @@ def _dxf_bytes(drawing: Drawing2D) -> bytes:
             if e.layer is REFERENCE and provenance:
                 line.set_xdata(APPID, provenance)
         elif isinstance(e, Text):
-            align = TextEntityAlignment.MIDDLE_CENTER if e.centred else TextEntityAlignment.LEFT
-            msp.add_text(e.text, height=e.height, rotation=e.rotation,
-                         dxfattribs=attribs).set_placement(e.position, align=align)
+            for stroke in text_strokes(e.text, e.height, e.position, e.rotation, e.centred):
+                msp.add_lwpolyline([(float(x), float(y)) for x, y in stroke], format="xy",
+                                   close=False, dxfattribs=attribs)
     stream = io.StringIO()
     doc.write(stream)
     return stream.getvalue().encode("utf-8")

@@ -1,12 +1,24 @@
 """Drawing2D -> SVG bytes: width and height in mm, a mm viewBox with y up (flipped group), true arcs
-(SVG "A" commands), one group per layer, provenance in <metadata>. Deterministic."""
+(SVG "A" commands), one group per layer in cut order (marks, holes and slots, outer contours),
+provenance in <metadata>. Deterministic. Labels on the laser layers are single-stroke vector
+paths (no <text>, which laser software drops or substitutes); printed guides keep <text>."""
 
 from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
 
-from fabkit.generators.drawing import GUIDE_LAYERS, LAYERS, Circle, Drawing2D, Line, Polyline, Text
+from fabkit.generators.drawing import (
+    CUT_ORDER,
+    GUIDE_LAYERS,
+    LAYERS,
+    Circle,
+    Drawing2D,
+    Line,
+    Polyline,
+    Text,
+)
+from fabkit.geometry.strokefont import text_strokes
 
 SVG_NS = "http://www.w3.org/2000/svg"
 
@@ -48,7 +60,7 @@ def svg_bytes(drawing: Drawing2D) -> bytes:
         ET.SubElement(meta, f"{{{SVG_NS}}}desc", {"id": f"meta-{key}"}).text = value
     flip = ET.SubElement(root, f"{{{SVG_NS}}}g",
                          {"transform": f"matrix(1 0 0 -1 0 {_num(drawing.height)})"})
-    for layer in (*LAYERS, *GUIDE_LAYERS):
+    for layer in (*(x for x in CUT_ORDER if x in LAYERS), *GUIDE_LAYERS):
         entities = drawing.on(layer)
         if not entities:
             continue
@@ -67,6 +79,10 @@ def svg_bytes(drawing: Drawing2D) -> bytes:
                 ET.SubElement(g, f"{{{SVG_NS}}}line", {
                     "x1": _num(e.start[0]), "y1": _num(e.start[1]), "x2": _num(e.end[0]),
                     "y2": _num(e.end[1])})
+            elif isinstance(e, Text) and layer in LAYERS:
+                for stroke in text_strokes(e.text, e.height, e.position, e.rotation, e.centred):
+                    ET.SubElement(g, f"{{{SVG_NS}}}path", {
+                        "d": path_data([(x, y, 0.0) for x, y in stroke], closed=False)})
             elif isinstance(e, Text):
                 x, y = e.position
                 ET.SubElement(g, f"{{{SVG_NS}}}text", {

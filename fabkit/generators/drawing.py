@@ -24,7 +24,11 @@ CUT_OUTER = Layer("CUT_OUTER", 1, "#ff0000", "outer cuts (grown by kerf/2)")
 CUT_INNER = Layer("CUT_INNER", 5, "#0000ff", "inner cuts: holes and slots (shrunk by kerf/2)")
 ENGRAVE = Layer("ENGRAVE", 3, "#00a000", "engraved labels and marks (not cut)")
 REFERENCE = Layer("REFERENCE", 6, "#ff00ff", "100 mm reference line: measure it after cutting")
-LAYERS = (CUT_OUTER, CUT_INNER, ENGRAVE, REFERENCE)
+SCORE = Layer("SCORE", 4, "#00c0c0", "score or pen line: the glue line on the latex (not cut)")
+LAYERS = (CUT_OUTER, CUT_INNER, ENGRAVE, SCORE, REFERENCE)
+CUT_ORDER = (ENGRAVE, SCORE, REFERENCE, CUT_INNER, CUT_OUTER)
+"""The order a laser runs the layers: marks first, then every hole and slot, then the outer
+contours, so that no piece drops or shifts before its holes are cut."""
 
 # layers of printed guides (never sent to a cutter)
 GUIDE_PART = Layer("PART", 8, "#808080", "the cut piece, for orientation", width=0.3)
@@ -85,6 +89,13 @@ class Drawing2D:
 
     def on(self, layer: Layer) -> list[Entity]:
         return [e for e in self.entities if e.layer == layer]
+
+
+def in_cut_order(entities: list[Entity]) -> list[Entity]:
+    """The entities in the order a laser should run them (:data:`CUT_ORDER`, then the guide
+    layers), keeping their order within a layer: every hole and slot before any outer contour."""
+    rank = {layer: i for i, layer in enumerate((*CUT_ORDER, *GUIDE_LAYERS))}
+    return sorted(entities, key=lambda e: rank.get(e.layer, len(rank)))
 
 
 def transform_vertices(verts, angle: float, dx: float, dy: float):

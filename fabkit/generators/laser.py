@@ -18,6 +18,7 @@ from fabkit.generators.drawing import (
     CUT_OUTER,
     ENGRAVE,
     REFERENCE,
+    SCORE,
     Circle,
     Drawing2D,
     Line,
@@ -93,12 +94,13 @@ def _arrow(tip: np.ndarray, along: np.ndarray, size: float) -> tuple:
 def piece_entities(piece: PlacedPiece, kerf: float) -> list:
     pat = piece.pattern
     a, dx, dy = piece.angle, piece.dx, piece.dy
-    out: list = [Polyline(CUT_OUTER, transform_vertices(pat.outline(kerf / 2), a, dx, dy))]
+    out: list = []  # holes and slots first, the outer contour after them (cut order)
     for hole in pat.holes:
         out.append(Circle(CUT_INNER, piece.to_sheet(hole.centre), hole.diameter / 2 - kerf / 2))
     for slot in pat.slots:
         out.append(Polyline(CUT_INNER, transform_vertices(pat.slot_outline(slot, kerf / 2),
                                                           a, dx, dy)))
+    out.append(Polyline(CUT_OUTER, transform_vertices(pat.outline(kerf / 2), a, dx, dy)))
     f = pat.design.flaps
     # the free band of the strip between the row of holes and the row of slots
     label_r = pat.s + (pat.y_hole + f.guide_hole_diameter / 2
@@ -160,32 +162,53 @@ def membrane_blanks(design: LinkDesign, derived: Derived) -> list[MembraneBlank]
                           derived.outer_membrane_height_mm, overlap)]
 
 
+def _blank_turned(blank: MembraneBlank, kerf: float, usable: tuple[float, float]) -> bool:
+    """Whether a blank is laid with its length along x: only when it does not fit upright and
+    does fit turned (as flap pieces are turned)."""
+    w, h = blank.width + kerf, blank.height + kerf
+    upright = w <= usable[0] and h <= usable[1]
+    return not upright and h <= usable[0] and w <= usable[1]
+
+
 def membrane_sheets(design: LinkDesign, derived: Derived, metadata: dict[str, str]
                     ) -> list[Drawing2D]:
-    """The membrane blanks, side by side on one laser sheet when they fit, else one per sheet."""
+    """The membrane blanks, side by side on one laser sheet when they fit, else one per sheet;
+    a blank longer than the usable bed height is turned a quarter, its length along the bed's
+    width. The glue line of the seam is on the SCORE layer (a faint mark or a pen, never a cut)."""
     lz = design.laser
     blanks = membrane_blanks(design, derived)
-    parts = [Polygon([(0, 0), (b.width + lz.kerf, 0), (b.width + lz.kerf, b.height + lz.kerf),
-                      (0, b.height + lz.kerf)]) for b in blanks]
+    usable = (derived.laser_usable_width_mm, derived.laser_usable_height_mm)
+    turned = [_blank_turned(b, lz.kerf, usable) for b in blanks]
+    sizes = [((b.height, b.width) if t else (b.width, b.height)) for b, t in
+             zip(blanks, turned, strict=True)]
+    parts = [Polygon([(0, 0), (w + lz.kerf, 0), (w + lz.kerf, h + lz.kerf), (0, h + lz.kerf)])
+             for w, h in sizes]
     placements = nest(parts, lz.bed_width, lz.bed_height, lz.margin, lz.spacing,
                       reserve_bottom=lz.label_strip)
     count = max(p.sheet for p in placements) + 1
     drawings = [Drawing2D(lz.bed_width, lz.bed_height, f"membrane blanks, sheet {n + 1} of {count}",
                           metadata=dict(metadata)) for n in range(count)]
     k = lz.kerf / 2
-    for pl, blank in zip(placements, blanks, strict=True):
+    for pl, blank, turn in zip(placements, blanks, turned, strict=True):
         d = drawings[pl.sheet]
         x0, y0 = pl.dx + k, pl.dy + k
-        x1, y1 = x0 + blank.width, y0 + blank.height
-        d.add(Polyline(CUT_OUTER, ((x0 - k, y0 - k, 0.0), (x1 + k, y0 - k, 0.0),
-                                   (x1 + k, y1 + k, 0.0), (x0 - k, y1 + k, 0.0))))
-        d.add(Line(ENGRAVE, (x1 - blank.overlap, y0 + 2), (x1 - blank.overlap, y1 - 2)))
-        d.add(Text(ENGRAVE, (x1 - blank.overlap + 1.5, y0 + 5), LABEL_HEIGHT_MM, "glue", 90.0))
-        d.add(Text(ENGRAVE, (x0 + 5, y1 - 8), LABEL_HEIGHT_MM + 1,
-                   f"{blank.name} membrane {blank.width - blank.overlap:.1f} + {blank.overlap:g} "
-                   f"x {blank.height:.1f} mm"))
+        w, h = blank.width, blank.height
+
+        def at(u: float, v: float, x0: float = x0, y0: float = y0, h: float = h,
+               turn: bool = turn) -> tuple[float, float]:
+            """Blank coordinates (u across, v along the blank) to the sheet."""
+            return (x0 + h - v, y0 + u) if turn else (x0 + u, y0 + v)
+
+        corners = [at(-k, -k), at(w + k, -k), at(w + k, h + k), at(-k, h + k)]
+        glue = w - blank.overlap
+        d.add(Line(SCORE, at(glue, 2), at(glue, h - 2)))
+        d.add(Text(ENGRAVE, at(glue + 1.5, 5), LABEL_HEIGHT_MM, "glue",
+                   0.0 if turn else 90.0))
+        d.add(Text(ENGRAVE, at(5, h - 8), LABEL_HEIGHT_MM + 1,
+                   f"{blank.name} membrane {w - blank.overlap:.1f} + {blank.overlap:g} "
+                   f"x {h:.1f} mm", 90.0 if turn else 0.0))
+        d.add(Polyline(CUT_OUTER, tuple((x, y, 0.0) for x, y in corners)))
     for d in drawings:
         _reference(d, lz.margin, f"fabkit {design.meta.name}: latex "
                                  f"{design.membranes.thickness:g} mm")
     return drawings
-

@@ -262,6 +262,25 @@ class Laser(Model):
     """Gap between neighbouring pieces on a sheet."""
     label_strip: Annotated[float, Unit("mm"), Field(ge=8, le=100)] = 12.0
     """Height kept clear along the bottom of each sheet for the 100 mm reference line and label."""
+    sheet_cut_power: Annotated[float, Unit("%"), Field(gt=0, le=100)] = 20.0
+    """Power of the cut layers (CUT_INNER, CUT_OUTER) on the Mylar sheets (50 W CO2 laser)."""
+    sheet_cut_speed: Annotated[float, Unit("%"), Field(gt=0, le=100)] = 30.0
+    """Speed of the cut layers on the Mylar sheets (ULS VLS 3.50: per cent of full speed)."""
+    sheet_engrave_power: Annotated[float, Unit("%"), Field(gt=0, le=100)] = 6.0
+    """Power of the ENGRAVE layer (labels, arrows) on the Mylar sheets: marks, never cuts."""
+    sheet_engrave_speed: Annotated[float, Unit("%"), Field(gt=0, le=100)] = 60.0
+    """Speed of the ENGRAVE layer on the Mylar sheets."""
+    membrane_cut_power: Annotated[float, Unit("%"), Field(gt=0, le=100)] = 12.0
+    """Power of the cut layer on the latex sheet."""
+    membrane_cut_speed: Annotated[float, Unit("%"), Field(gt=0, le=100)] = 40.0
+    """Speed of the cut layer on the latex sheet."""
+    membrane_score_power: Annotated[float, Unit("%"), Field(gt=0, le=100)] = 2.0
+    """Power of the SCORE layer (glue line) on the latex: a faint mark, never through 0.25 mm latex;
+    or draw it with a pen plotter tool."""
+    membrane_score_speed: Annotated[float, Unit("%"), Field(gt=0, le=100)] = 90.0
+    """Speed of the SCORE layer on the latex sheet."""
+    pulses_per_inch: Annotated[int, Unit("PPI"), Field(strict=True, ge=50, le=1000)] = 500
+    """Laser pulses per inch for every layer."""
 
 
 class Printer(Model):
@@ -277,6 +296,22 @@ class Printer(Model):
     """Nozzle diameter."""
     min_wall_lines: Annotated[int, Unit("lines"), Field(strict=True, ge=1, le=10)] = 2
     """Extrusion lines a wall needs at least (minimum wall = lines x nozzle)."""
+    layer_height: Annotated[float, Unit("mm"), Field(gt=0.02, le=1)] = 0.2
+    """Layer height of every print (first layer too)."""
+    extrusion_width: Annotated[float, Unit("mm"), Field(gt=0.05, le=3)] = 0.45
+    """Extrusion width of perimeters and infill."""
+    perimeters: Annotated[int, Unit("lines"), Field(strict=True, ge=1, le=20)] = 2
+    """Perimeter loops around each layer."""
+    top_layers: Annotated[int, Unit("layers"), Field(strict=True, ge=0, le=50)] = 5
+    """Solid layers under a top surface."""
+    bottom_layers: Annotated[int, Unit("layers"), Field(strict=True, ge=0, le=50)] = 4
+    """Solid layers over a bottom surface."""
+    rigid_infill: Annotated[float, Unit("%"), Field(ge=0, le=100)] = 15.0
+    """Sparse infill density of the rigid parts (gyroid)."""
+    flexible_infill: Annotated[float, Unit("%"), Field(ge=0, le=100)] = 20.0
+    """Sparse infill density of the flexible parts (rectilinear)."""
+    filament_diameter: Annotated[float, Unit("mm"), Field(gt=0.5, le=5)] = 1.75
+    """Filament diameter."""
 
 
 class Documents(Model):

@@ -48,7 +48,7 @@ def test_dxf_strict_read_audit_units_layers(bundle_name, request):
         assert doc.header["$INSUNITS"] == 4  # millimetres
         msp = doc.modelspace()
         assert not msp.query("SPLINE ELLIPSE")
-        for e in msp.query("LWPOLYLINE"):
+        for e in msp.query("LWPOLYLINE[layer=='CUT_OUTER' | layer=='CUT_INNER']"):
             assert e.closed, f"{path.name}: open contour on {e.dxf.layer}"
         colours = {doc.layers.get(n).color for n in ("CUT_OUTER", "CUT_INNER", "ENGRAVE",
                                                        "REFERENCE")}
@@ -159,7 +159,9 @@ def test_membrane_blanks_by_hand(tutorial_laser_bundle):
         x0, y0, x1, y1 = poly.bounds
         assert x1 - x0 == pytest.approx(blank.width + k) and y1 - y0 == pytest.approx(
             blank.height + k)
-    assert len(doc.modelspace().query("LINE[layer=='ENGRAVE']")) == 2  # the glue overlaps
+    # the glue overlaps: a score (or pen) line of their own, never engraved into 0.25 mm latex
+    assert len(doc.modelspace().query("LINE[layer=='SCORE']")) == 2
+    assert not doc.modelspace().query("LINE[layer=='ENGRAVE']")
 
 
 def test_sewing_pdf_pages_and_a_100_mm_scale_bar(tutorial_laser_bundle):
