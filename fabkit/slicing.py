@@ -2,7 +2,8 @@
 
 fabkit ships one PrusaSlicer profile per kind of print (``fabkit/data/prusaslicer``): ``rigid.ini``
 (discs, terminations), ``flexible.ini`` (ligaments, TPU speeds) and ``assembly.ini`` (the
-pre-assembled spine on two extruders). :func:`slice_3mf` runs ``prusa-slicer --export-gcode`` with
+pre-assembled spine on two extruders). :func:`slice_3mf` runs ``prusa-slicer --export-gcode
+--dont-arrange`` (the parts stay where fabkit placed them) with
 one of them on a 3MF and returns what the G-code header reports: filament per extruder, mass,
 estimated time, the layers and the top height, and which extruders the print uses.
 """
@@ -40,6 +41,50 @@ def profile_settings(name: str) -> dict[str, str]:
     return out
 
 
+def printer_settings(printer, profile: str) -> dict[str, str]:
+    """The PrusaSlicer settings that fabkit's [printer] parameters decide, for ``profile``.
+
+    ``printer`` is a :class:`fabkit.params.model.Printer`; the shipped profiles hold the MK3S
+    defaults of the same parameters, and these values replace them."""
+    infill = printer.flexible_infill if profile == "flexible" else printer.rigid_infill
+    width = f"{printer.extrusion_width:g}"
+    n = 2 if profile == "assembly" else 1
+    out = {
+        "bed_shape": f"0x0,{printer.build_x:g}x0,{printer.build_x:g}x{printer.build_y:g},"
+        f"0x{printer.build_y:g}",
+        "max_print_height": f"{printer.build_z:g}",
+        "nozzle_diameter": ",".join([f"{printer.nozzle:g}"] * n),
+        "filament_diameter": ",".join([f"{printer.filament_diameter:g}"] * n),
+        "layer_height": f"{printer.layer_height:g}",
+        "first_layer_height": f"{printer.layer_height:g}",
+        "perimeters": str(printer.perimeters),
+        "top_solid_layers": str(printer.top_layers),
+        "bottom_solid_layers": str(printer.bottom_layers),
+        "fill_density": f"{infill:g}%",
+    }
+    for key in (
+        "extrusion_width",
+        "external_perimeter_extrusion_width",
+        "perimeter_extrusion_width",
+        "infill_extrusion_width",
+        "solid_infill_extrusion_width",
+    ):
+        out[key] = width
+    return out
+
+
+def profile_with(name: str, settings: dict[str, str]) -> str:
+    """A shipped profile with some settings replaced (and any missing ones added)."""
+    lines, seen = [], set()
+    for line in profile_text(name).splitlines():
+        key = line.split(" = ", 1)[0].strip() if " = " in line and not line.startswith("#") else ""
+        if key in settings:
+            line, _ = f"{key} = {settings[key]}", seen.add(key)
+        lines.append(line)
+    lines += [f"{k} = {v}" for k, v in settings.items() if k not in seen]
+    return "\n".join(lines) + "\n"
+
+
 def executable() -> str | None:
     """The path of ``prusa-slicer`` on the PATH, or None."""
     return shutil.which(EXECUTABLE)
@@ -55,6 +100,8 @@ class SliceResult:
     layers: int
     top_z_mm: float
     extruders_used: tuple[int, ...]  # 1-based tool numbers that print something
+    copies: dict[str, int]  # object name -> copies printed (G-code object labels)
+    xy_extent: tuple[float, float, float, float]  # xmin, ymin, xmax, ymax of extrusions, mm
 
 
 def _duration(text: str) -> float:
@@ -76,6 +123,16 @@ def parse_gcode(gcode: str) -> SliceResult:
     if not tools and mm3:
         tools = {1}
     used = tuple(sorted(t for t in tools if t <= len(mm3) and mm3[t - 1] > 0))
+    labels = set(re.findall(r"^; printing object (.+?) id:(\d+) copy (\d+)", gcode, re.M))
+    copies: dict[str, int] = {}
+    for name, _, _ in labels:
+        copies[name] = copies.get(name, 0) + 1
+    xy = [(float(x), float(y)) for x, y in re.findall(r"^G1 X([-\d.]+) Y([-\d.]+) E[\d.]", gcode, re.M)]
+    extent = (
+        (min(p[0] for p in xy), min(p[1] for p in xy), max(p[0] for p in xy), max(p[1] for p in xy))
+        if xy
+        else (0.0, 0.0, 0.0, 0.0)
+    )
     return SliceResult(
         mm3,
         numbers("filament used [g]"),
@@ -83,10 +140,14 @@ def parse_gcode(gcode: str) -> SliceResult:
         gcode.count(";LAYER_CHANGE"),
         max(zs, default=0.0),
         used,
+        copies,
+        extent,
     )
 
 
-def slice_3mf(data: bytes, profile: str, timeout_s: float = 600.0) -> SliceResult:
+def slice_3mf(
+    data: bytes, profile: str, settings: dict[str, str] | None = None, timeout_s: float = 600.0
+) -> SliceResult:
     """Slice a 3MF (bytes) with a shipped profile; BuildError when PrusaSlicer is absent or fails."""
     exe = executable()
     if exe is None:
@@ -97,9 +158,9 @@ def slice_3mf(data: bytes, profile: str, timeout_s: float = 600.0) -> SliceResul
     with tempfile.TemporaryDirectory(prefix="fabkit-slice-") as tmp:
         model, ini, out = Path(tmp, "model.3mf"), Path(tmp, f"{profile}.ini"), Path(tmp, "out.gcode")
         model.write_bytes(data)
-        ini.write_text(profile_text(profile))
+        ini.write_text(profile_with(profile, settings or {}))
         run = subprocess.run(
-            [exe, "--export-gcode", "--load", str(ini), "-o", str(out), str(model)],
+            [exe, "--export-gcode", "--dont-arrange", "--load", str(ini), "-o", str(out), str(model)],
             capture_output=True,
             text=True,
             timeout=timeout_s,
@@ -132,3 +193,15 @@ def info(data: bytes) -> list[dict[str, str]]:
             objects.append({})
         objects[-1][m.group(1)] = m.group(2).strip()
     return objects
+
+
+def slice_plates(printer, plates: list[tuple[str, str, bytes]]) -> dict[str, SliceResult]:
+    """Slice every plate with the profile of its material and the design's [printer] settings.
+
+    ``printer``: the design's :class:`fabkit.params.model.Printer`; ``plates``: (name, material
+    kind, 3MF bytes). Returns name -> result (what a ``fabkit build --slice`` reports)."""
+    out = {}
+    for name, kind, data in plates:
+        profile = "flexible" if kind == "flexible" else "rigid"
+        out[name] = slice_3mf(data, profile, printer_settings(printer, profile))
+    return out

@@ -236,3 +236,22 @@ def spine_assembly_3mf(
     """``print/spine-assembly.3mf``: one object of parts that PrusaSlicer slices at full height
     with two filaments (profile ``assembly.ini``)."""
     return project_bytes([assembly_object(assembly, meshes)], materials, metadata)
+
+
+def plate_3mf(
+    plate, meshes: dict[str, tuple[str, Mesh]], materials: dict[str, str], metadata: dict[str, str]
+) -> bytes:
+    """One print plate (:class:`fabkit.generators.plates.Plate`) as a 3MF: one object per part,
+    one build item (PrusaSlicer: one instance) per copy at its place on the bed, all on extruder
+    1 (a plate holds one material; load ``rigid.ini`` or ``flexible.ini``).
+
+    ``meshes``: part name -> (material kind, mesh in print orientation)."""
+    placements: dict[str, list[Placement]] = {}
+    for item in plate.items:
+        placements.setdefault(item.part, []).append(Placement(item.dx, item.dy, 0.0, item.angle))
+    objects = [
+        PrintObject(name, (Part(name, meshes[name][0], meshes[name][1]),), tuple(places))
+        for name, places in placements.items()
+    ]
+    kinds = {meshes[name][0] for name in placements}
+    return project_bytes(objects, materials, metadata, extruders={k: 1 for k in kinds})

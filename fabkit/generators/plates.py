@@ -1,0 +1,153 @@
+"""Print plates: every copy of every printed part the link needs, arranged on the printer's bed
+without overlap, one material per plate and as many plates as the bed needs (role
+``print-plate``). A plate is a neutral artefact, a list of placements; the 3MF exporter
+(:func:`fabkit.exporters.threemf.plate_3mf`) turns it into a file PrusaSlicer opens as it is.
+
+Arrangement: the parts' footprints (their tight bounding rectangles in print orientation, turned
+a quarter when that makes them lie flatter) are laid in rows, tallest first, ``spacing`` apart and
+``margin`` inside the bed edges (a shelf packing: simple, predictable, and within a row or two of
+the best for the near-square footprints of discs, ligaments and terminations).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from fabkit.params.model import LinkDesign
+
+PLATE_MARGIN_MM = 5.0
+"""Clear margin kept along the bed edges (skirt, purge line)."""
+PLATE_SPACING_MM = 6.0
+"""Gap between neighbouring parts (PrusaSlicer's own arrange keeps about 6 mm on an MK3S)."""
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """A printable part as the plate planner sees it (mm, in print orientation)."""
+
+    name: str
+    material: str  # "rigid" or "flexible"
+    count: int
+    xmin: float
+    ymin: float
+    xmax: float
+    ymax: float
+    height: float
+
+    @property
+    def size(self) -> tuple[float, float]:
+        return (self.xmax - self.xmin, self.ymax - self.ymin)
+
+
+@dataclass(frozen=True)
+class PlateItem:
+    """One copy on a plate: the part, its quarter turns about z (0 or 90 deg) and the shift (mm)
+    that puts the turned part's footprint corner at (x0, y0) on the bed."""
+
+    part: str
+    angle: float
+    dx: float
+    dy: float
+    x0: float
+    y0: float
+    x1: float
+    y1: float
+
+
+@dataclass
+class Plate:
+    """One print plate: one material, several copies of one or more parts."""
+
+    material: str
+    number: int  # 1-based, per material
+    of: int  # plates of this material
+    bed: tuple[float, float]
+    items: list[PlateItem] = field(default_factory=list)
+
+    @property
+    def name(self) -> str:
+        return f"plate-{self.material}-{self.number}"
+
+    def counts(self) -> dict[str, int]:
+        out: dict[str, int] = {}
+        for item in self.items:
+            out[item.part] = out.get(item.part, 0) + 1
+        return out
+
+
+def footprints(design: LinkDesign, parts) -> list[Footprint]:
+    """Footprints of :class:`fabkit.generators.parts.Part` objects (OCCT's tight boxes)."""
+    from fabkit.generators.parts import bounds
+
+    out = []
+    for p in parts:
+        b = bounds(p.solid)
+        out.append(Footprint(p.name, p.material, p.count, b.xmin, b.ymin, b.xmax, b.ymax, b.zmax - b.zmin))
+    return out
+
+
+def _turned(fp: Footprint, bed: tuple[float, float]) -> bool:
+    """Lay the part's longer side along the bed's longer side."""
+    w, h = fp.size
+    return (w > h) != (bed[0] > bed[1]) and max(w, h) > min(w, h) + 1e-9
+
+
+def plan_plates(
+    parts: list[Footprint],
+    bed: tuple[float, float],
+    margin: float = PLATE_MARGIN_MM,
+    spacing: float = PLATE_SPACING_MM,
+) -> list[Plate]:
+    """The plates that print every copy of ``parts`` on a bed ``bed`` = (x, y) mm.
+
+    Raises ValueError when a part does not fit an empty plate (the design rule PR304 says so
+    first)."""
+    plates: list[Plate] = []
+    for material in ("rigid", "flexible"):
+        copies = [fp for fp in parts if fp.material == material for _ in range(fp.count)]
+        copies.sort(key=lambda fp: (-min(fp.size), fp.name))
+        mine: list[Plate] = []
+        x = y = row_h = 0.0
+        for fp in copies:
+            turn = _turned(fp, bed)
+            w, h = (fp.size[1], fp.size[0]) if turn else fp.size
+            if w > bed[0] - 2 * margin + 1e-9 or h > bed[1] - 2 * margin + 1e-9:
+                raise ValueError(
+                    f"{fp.name} ({w:.1f} x {h:.1f} mm) does not fit the bed "
+                    f"({bed[0]:g} x {bed[1]:g} mm less {margin:g} mm margins)"
+                )
+            if not mine:
+                mine.append(Plate(material, 1, 0, bed))
+                x, y, row_h = margin, margin, 0.0
+            if x + w > bed[0] - margin + 1e-9:  # next row
+                x, y, row_h = margin, y + row_h + spacing, 0.0
+            if y + h > bed[1] - margin + 1e-9:  # next plate
+                mine.append(Plate(material, len(mine) + 1, 0, bed))
+                x, y, row_h = margin, margin, 0.0
+            if turn:  # (px, py) -> (-py, px), then the turned box's corner to (x, y)
+                dx, dy = x + fp.ymax, y - fp.xmin
+            else:
+                dx, dy = x - fp.xmin, y - fp.ymin
+            mine[-1].items.append(PlateItem(fp.name, 90.0 if turn else 0.0, dx, dy, x, y, x + w, y + h))
+            x += w + spacing
+            row_h = max(row_h, h)
+        for plate in mine:
+            plate.of = len(mine)
+        plates += mine
+    return plates
+
+
+def link_plates(design: LinkDesign, parts) -> list[Plate]:
+    """The plates of a link's printable parts (:func:`fabkit.generators.parts.printable_parts`)
+    on its printer."""
+    pr = design.printer
+    return plan_plates(footprints(design, parts), (pr.build_x, pr.build_y))
+
+
+def plate_rows(plates: list[Plate], materials: dict[str, str]) -> list[list[str]]:
+    """The plate list for the guide: file, material, what it holds, and how many of each."""
+    rows = [["file", "material", "parts"]]
+    for plate in plates:
+        held = ", ".join(f"{n} x {name}" for name, n in sorted(plate.counts().items()))
+        rows.append([f"print/{plate.name}.3mf", materials[plate.material], held])
+    return rows
