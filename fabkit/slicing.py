@@ -15,30 +15,12 @@ import shutil
 import subprocess
 import tempfile
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 
+from fabkit.data import PROFILES, profile_settings, profile_text  # noqa: F401 (re-exported)
 from fabkit.errors import BuildError
 
-PROFILES = ("rigid", "flexible", "assembly")
 EXECUTABLE = "prusa-slicer"
-
-
-def profile_text(name: str) -> str:
-    """The text of a shipped PrusaSlicer profile (rigid, flexible or assembly)."""
-    if name not in PROFILES:
-        raise ValueError(f"unknown PrusaSlicer profile {name!r}; use one of {', '.join(PROFILES)}")
-    return (resources.files("fabkit.data") / "prusaslicer" / f"{name}.ini").read_text()
-
-
-def profile_settings(name: str) -> dict[str, str]:
-    """A shipped profile as key -> value (text, as PrusaSlicer reads it)."""
-    out = {}
-    for line in profile_text(name).splitlines():
-        if line.strip() and not line.startswith("#") and " = " in line:
-            key, value = line.split(" = ", 1)
-            out[key.strip()] = value.strip()
-    return out
 
 
 def printer_settings(printer, profile: str) -> dict[str, str]:

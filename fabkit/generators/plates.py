@@ -151,3 +151,61 @@ def plate_rows(plates: list[Plate], materials: dict[str, str]) -> list[list[str]
         held = ", ".join(f"{n} x {name}" for name, n in sorted(plate.counts().items()))
         rows.append([f"print/{plate.name}.3mf", materials[plate.material], held])
     return rows
+
+
+def print_settings(design: LinkDesign, kind: str):
+    """The print model's settings for a material kind: the design's [printer] parameters and the
+    speeds of the shipped PrusaSlicer profile of that kind (``fabkit/data/prusaslicer``)."""
+    from fabkit.data import profile_settings
+    from fabkit.geometry.printmodel import PrintSettings
+
+    pr = design.printer
+    ini = profile_settings("flexible" if kind == "flexible" else "rigid")
+    return PrintSettings(
+        layer_height=pr.layer_height, extrusion_width=pr.extrusion_width,
+        perimeters=pr.perimeters, top_layers=pr.top_layers, bottom_layers=pr.bottom_layers,
+        infill=(pr.flexible_infill if kind == "flexible" else pr.rigid_infill) / 100.0,
+        filament_diameter=pr.filament_diameter,
+        perimeter_speed=float(ini["perimeter_speed"]), infill_speed=float(ini["infill_speed"]),
+        solid_speed=float(ini["solid_infill_speed"]), travel_speed=float(ini["travel_speed"]),
+        max_volumetric_speed=float(ini["filament_max_volumetric_speed"]))
+
+
+@dataclass(frozen=True)
+class PartEstimate:
+    """Filament and time of one printed part (one copy and all the copies a link needs)."""
+
+    name: str
+    material: str
+    count: int
+    volume_mm3: float  # one copy
+    mass_g: float  # one copy
+    length_mm: float  # one copy
+    time_s: float  # one copy
+
+
+def print_estimates(design: LinkDesign, meshes: dict[str, tuple[str, int, object]]
+                    ) -> list[PartEstimate]:
+    """The print model (:mod:`fabkit.geometry.printmodel`) on every printed part.
+
+    ``meshes``: part name -> (material kind, copies the link needs, mesh with ``vertices`` and
+    ``faces`` in print orientation)."""
+    from fabkit.geometry.printmodel import estimate
+
+    out = []
+    for name, (kind, count, mesh) in meshes.items():
+        st = print_settings(design, kind)
+        e = estimate(mesh.vertices, mesh.faces, st)
+        density = (design.materials.flexible if kind == "flexible" else design.materials.rigid).density
+        out.append(PartEstimate(name, kind, count, e.volume_mm3, e.mass_g(density),
+                                e.length_mm(st.filament_diameter), e.time_s))
+    return out
+
+
+def filament_by_material(design: LinkDesign, estimates: list[PartEstimate]) -> dict[str, float]:
+    """Filament mass (g) per material name for every copy the link needs: the BOM's figure."""
+    names = {"rigid": design.materials.rigid.name, "flexible": design.materials.flexible.name}
+    out: dict[str, float] = {}
+    for e in estimates:
+        out[names[e.material]] = out.get(names[e.material], 0.0) + e.mass_g * e.count
+    return out
