@@ -29,7 +29,7 @@ from fabkit.generators.drawing import (
 )
 from fabkit.geometry.contour import polyline_points
 from fabkit.geometry.flap_pattern import FlapPattern, pattern_pieces
-from fabkit.geometry.nesting import nest
+from fabkit.geometry.nesting import nest, nest_turning
 from fabkit.params.model import LinkDesign
 
 LABEL_HEIGHT_MM = 2.5
@@ -66,19 +66,26 @@ def _piece_frame(pattern: FlapPattern, grow: float, usable: tuple[float, float]
 
 
 def place_pieces(design: LinkDesign, derived: Derived) -> list[list[PlacedPiece]]:
-    """Every piece the link needs, nested on sheets: a list of sheets, each a list of pieces."""
+    """Every piece the link needs, nested on sheets: a list of sheets, each a list of pieces.
+
+    Rotation-aware nesting on the real outlines (:func:`fabkit.geometry.nesting.nest_turning`):
+    a piece may turn to put its concave side over its neighbour's convex side."""
     lz = design.laser
     patterns = pattern_pieces(design, derived)
     usable = (derived.laser_usable_width_mm, derived.laser_usable_height_mm)
     frames = [_piece_frame(p, lz.kerf / 2, usable) for p in patterns]
-    placements = nest([f[1] for f in frames], lz.bed_width, lz.bed_height, lz.margin, lz.spacing,
-                      reserve_bottom=lz.label_strip)
+    placements = nest_turning([f[1] for f in frames], lz.bed_width, lz.bed_height, lz.margin,
+                              lz.spacing, reserve_bottom=lz.label_strip)
     sheets: list[list[PlacedPiece]] = [[] for _ in range(max(p.sheet for p in placements) + 1)]
     for pl in placements:
         angle, _, shift = frames[pl.part]
+        turn = math.radians(pl.angle)
+        c, s_ = math.cos(turn), math.sin(turn)
+        dx = c * shift[0] - s_ * shift[1] + pl.dx
+        dy = s_ * shift[0] + c * shift[1] + pl.dy
         loop = 1 + pl.part * design.flaps.turns_per_piece
-        sheets[pl.sheet].append(PlacedPiece(pl.part + 1, loop, patterns[pl.part], angle,
-                                            pl.dx + shift[0], pl.dy + shift[1]))
+        sheets[pl.sheet].append(PlacedPiece(pl.part + 1, loop, patterns[pl.part], angle + turn,
+                                            dx, dy))
     return sheets
 
 

@@ -1,10 +1,13 @@
-"""Place identical-ish parts on sheets: columns of parts stacked as closely as their real outlines
-allow (shapely distances), inside the bed margins, on as many sheets as needed."""
-
+"""Place parts on sheets, inside the bed margins, on as many sheets as needed: ``nest`` stacks
+upright parts in columns as closely as their real outlines allow (shapely distances);
+``nest_turning`` also turns them (rotation-aware bottom-left placement on the real outlines), so
+that a curved piece's concave side takes its neighbour's convex side."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numpy as np
 from shapely.affinity import translate
 from shapely.geometry import Polygon
 
@@ -67,3 +70,90 @@ def nest(parts: list[Polygon], width: float, height: float, margin: float, spaci
         prev = translate(part, col_x, dy)
         col_w = max(col_w, w)
     return placements
+
+
+@dataclass(frozen=True)
+class TurnedPlacement:
+    """A part turned by ``angle`` (deg, counter-clockwise about the origin of its own frame),
+    then shifted by (dx, dy), on sheet ``sheet``."""
+
+    part: int
+    sheet: int
+    angle: float
+    dx: float
+    dy: float
+
+
+def utilisation(parts: list[Polygon], sheets: int, width: float, height: float) -> float:
+    """Share of the sheets' area covered by the parts (0..1)."""
+    return sum(p.area for p in parts) / (sheets * width * height) if sheets else 0.0
+
+
+def nest_turning(parts: list[Polygon], width: float, height: float, margin: float,
+                 spacing: float, reserve_bottom: float = 0.0, angle_step: float = 15.0,
+                 grid: float = 4.0, tolerance: float = 0.3) -> list[TurnedPlacement]:
+    """Place ``parts`` on as few width x height sheets as a greedy, rotation-aware bottom-left
+    search finds: each part goes on the first open sheet where some turn (0, 180 deg first,
+    then every ``angle_step``) and some position on a ``grid`` mm lattice, scanned from the
+    bottom, keeps it ``spacing`` clear of every part already there; else on a new sheet. The
+    real outlines are used (a curved piece's concave side takes a neighbour's convex side and
+    its flaps), simplified by ``tolerance`` mm and grown by that much for the clearance test.
+
+    Raises ValueError when a part fits no empty sheet in any turn."""
+    from shapely.affinity import rotate
+    from shapely.ops import unary_union
+    from shapely.prepared import prep
+
+    x0, y0, x1, y1 = margin, margin + reserve_bottom, width - margin, height - margin
+    angles = [0.0, 180.0] + [a for a in np.arange(angle_step, 360.0, angle_step)
+                             if a not in (0.0, 180.0)]
+    sheets: list[list[Polygon]] = []
+    guards: list = []
+    full: list[float] = []  # per sheet: area of the smallest part that found no room there
+    out: list[TurnedPlacement] = []
+    for index, part in enumerate(parts):
+        simple = part.simplify(tolerance)
+        turned = [(a, rotate(simple, a, origin=(0, 0))) for a in angles]
+        turned = [(a, t) for a, t in turned
+                  if t.bounds[2] - t.bounds[0] <= x1 - x0 + 1e-9
+                  and t.bounds[3] - t.bounds[1] <= y1 - y0 + 1e-9]
+        if not turned:
+            bx = part.bounds
+            raise ValueError(f"part {index + 1} ({bx[2] - bx[0]:.1f} x {bx[3] - bx[1]:.1f} mm) "
+                             f"fits the usable bed ({x1 - x0:.1f} x {y1 - y0:.1f} mm) in no turn")
+        placed = None
+        for s, guard in enumerate(guards):
+            if part.area >= full[s] - 1e-6:  # a part as large failed here already
+                continue
+            best = None
+            for a, t in turned:
+                minx, miny, maxx, maxy = t.bounds
+                for y in np.arange(y0 - miny, y1 - maxy + 1e-9, grid):
+                    if best is not None and y + maxy >= best[0]:
+                        break
+                    hit = None
+                    for x in np.arange(x0 - minx, x1 - maxx + 1e-9, grid):
+                        candidate = translate(t, x, y)
+                        if not guard.intersects(candidate):
+                            hit = x
+                            break
+                    if hit is not None:
+                        best = (y + maxy, a, hit, y)
+                        break
+            if best is not None:
+                placed = (s, best[1], best[2], best[3])
+                break
+            full[s] = min(full[s], part.area)
+        if placed is None:
+            a, t = turned[0]
+            minx, miny = t.bounds[0], t.bounds[1]
+            sheets.append([])
+            guards.append(None)
+            full.append(math.inf)
+            placed = (len(sheets) - 1, a, x0 - minx, y0 - miny)
+        s, a, dx, dy = placed
+        sheets[s].append(translate(rotate(simple, a, origin=(0, 0)), dx, dy))
+        # simplification moves each outline by at most ``tolerance``: keep 2 x that extra
+        guards[s] = prep(unary_union(sheets[s]).buffer(spacing + 2 * tolerance))
+        out.append(TurnedPlacement(index, s, float(a), float(dx), float(dy)))
+    return out

@@ -88,7 +88,9 @@ def test_no_two_segments_overlap_and_pieces_stay_inside_the_margins(bundle_name,
         assert extents.extmax.y == pytest.approx(union[3], abs=0.02)
 
 
-@pytest.mark.parametrize("preset,pieces,sheet_count", [("tutorial", 10, 5), ("chapter", 10, 10)])
+# the chapter's 358 x 168 mm arcs: one upright, one turned into its hollow, two a sheet (issue 11;
+# clearance and margins are checked on the files above)
+@pytest.mark.parametrize("preset,pieces,sheet_count", [("tutorial", 10, 5), ("chapter", 10, 5)])
 def test_piece_and_sheet_counts(preset, pieces, sheet_count, request):
     bundle = request.getfixturevalue(f"{preset}_laser_bundle")
     files = sheets(bundle)
