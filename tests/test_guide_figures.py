@@ -22,7 +22,7 @@ def test_every_step_figure_is_a_drawn_png(preset):
         assert image.format == "PNG"
         assert image.size == (round(SIZE_IN[0] * DPI), round(SIZE_IN[1] * DPI)), name
         grey = image.convert("L")
-        dark = sum(1 for v in grey.getdata() if v < 128)
+        dark = sum(grey.histogram()[:128])
         assert dark > 0.002 * image.size[0] * image.size[1], f"{name} is nearly blank"
 
 
