@@ -182,13 +182,55 @@ def part_files(design: LinkDesign, provenance: Provenance, parts: list,
 @step("assembly-3mf", "print", needs=("design", "provenance", "assembly", "assembly_meshes"))
 def assembly_3mf(design: LinkDesign, provenance: Provenance, assembly: Any,
                  assembly_meshes: dict) -> list[Product]:
-    from fabkit.exporters.solids import threemf_bytes
+    """One object made of parts, rigid on extruder 1 and flexible on extruder 2 (PrusaSlicer's
+    project metadata), so that it loads as one object and slices at full height."""
+    from fabkit.exporters.threemf import spine_assembly_3mf
     from fabkit.generators.print_report import material_names
 
-    bodies = [(b.name, b.material, assembly_meshes[b.name]) for b in assembly.bodies]
     meta = provenance.fields(title="spine assembly (neutral length, pre-assembled)")
     return [Product("spine-assembly", "print/spine-assembly.3mf",
-                    threemf_bytes(bodies, material_names(design), meta))]
+                    spine_assembly_3mf(assembly, material_names(design), meta, assembly_meshes))]
+
+
+@step("plates", "print", needs=("design", "parts"), makes=("plates",), heavy=True)
+def plates(design: LinkDesign, parts: list) -> tuple[Any]:
+    from fabkit.generators.plates import link_plates
+
+    return (link_plates(design, parts),)
+
+
+@step("plate-files", "print", needs=("design", "provenance", "plates", "parts", "part_meshes"))
+def plate_files(design: LinkDesign, provenance: Provenance, plates: list, parts: list,
+                part_meshes: dict) -> list[Product]:
+    """Print-ready plates: every copy of every part on the bed, one material per plate."""
+    from fabkit.exporters.threemf import plate_3mf
+    from fabkit.generators.print_report import material_names
+
+    materials = material_names(design)
+    meshes = {p.name: (p.material, part_meshes[p.name]) for p in parts}
+    return [Product("print-plate", f"print/{plate.name}.3mf",
+                    plate_3mf(plate, meshes, materials,
+                              provenance.fields(title=f"{plate.name} ({plate.number} of "
+                                                      f"{plate.of}, {materials[plate.material]})")))
+            for plate in plates]
+
+
+@step("slicer-profiles", "print", needs=())
+def slicer_profiles() -> list[Product]:
+    """The PrusaSlicer profiles the plates and the assembly are meant for."""
+    from fabkit.data import PROFILES, profile_text
+
+    return [Product("slicer-profile", f"print/prusaslicer/{name}.ini", profile_text(name).encode())
+            for name in PROFILES]
+
+
+@step("print-estimates", "print", needs=("design", "parts", "part_meshes"),
+      makes=("print_estimates",), heavy=True)
+def print_estimates(design: LinkDesign, parts: list, part_meshes: dict) -> tuple[Any]:
+    """Filament and time of every part from the print model at the [printer] settings."""
+    from fabkit.generators.plates import print_estimates as make
+
+    return (make(design, {p.name: (p.material, p.count, part_meshes[p.name]) for p in parts}),)
 
 
 @step("assembly-step", "print", needs=("assembly",), heavy=True)
@@ -270,12 +312,13 @@ def guide_figures(design: LinkDesign, derived: Derived, part_meshes: dict, assem
     },)
 
 
-@step("masses", "docs", needs=("design", "derived", "print_report"), makes=("masses",))
-def masses(design: LinkDesign, derived: Derived, print_report: dict) -> tuple[Any]:
+@step("masses", "docs", needs=("design", "derived", "print_estimates"), makes=("masses",))
+def masses(design: LinkDesign, derived: Derived, print_estimates: list) -> tuple[Any]:
     from shapely.geometry import Polygon
 
     from fabkit.generators.guide import Masses
     from fabkit.generators.laser import membrane_blanks
+    from fabkit.generators.plates import filament_by_material
     from fabkit.geometry.contour import polyline_points
     from fabkit.geometry.flap_pattern import pattern_pieces
 
@@ -283,7 +326,7 @@ def masses(design: LinkDesign, derived: Derived, print_report: dict) -> tuple[An
                     for p in pattern_pieces(design, derived))
     latex_mm2 = sum(b.width * b.height for b in membrane_blanks(design, derived))
     return (Masses(
-        printed_g=dict(print_report["filament_mass_g"]),
+        printed_g=filament_by_material(design, print_estimates),
         layers_g=mylar_mm2 * design.flaps.sheet_thickness * 1e-3 * design.materials.sheet.density,
         membranes_g=latex_mm2 * design.membranes.thickness * 1e-3
         * design.materials.membrane.density),)

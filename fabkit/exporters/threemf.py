@@ -26,7 +26,8 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from fabkit.exporters.solids import MATERIAL_COLOURS, Mesh, MeshError
+from fabkit.generators.mesh import Mesh, MeshError
+from fabkit.generators.style import MATERIAL_RGBA
 
 SLIC3R_NAMESPACE = "http://schemas.slic3r.org/3mf/2017/06"
 PRUSA_MODEL_CONFIG = "Metadata/Slic3r_PE_model.config"
@@ -130,7 +131,7 @@ def project_bytes(
     index = {}
     kinds = sorted({p.kind for o in objects for p in o.parts})
     for kind in kinds:
-        r, g, b, a = MATERIAL_COLOURS.get(kind, (128, 128, 128, 255))
+        r, g, b, a = MATERIAL_RGBA.get(kind, (128, 128, 128, 255))
         index[kind] = group.AddMaterial(materials[kind], wrapper.RGBAToColor(r, g, b, a))
     meta = model.GetMetaDataGroup()
     meta.AddMetaData("", "Title", metadata.get("title", ""), "string", False)
@@ -223,7 +224,7 @@ def assembly_object(assembly, meshes: dict[str, Mesh] | None = None) -> PrintObj
     made of its bodies, rigid on extruder 1 and flexible on extruder 2.
 
     ``meshes`` (body name -> mesh) reuses meshes already made; missing ones are tessellated."""
-    from fabkit.exporters.solids import mesh_of
+    from fabkit.generators.mesh import mesh_of
 
     meshes = meshes or {}
     parts = tuple(Part(b.name, b.material, meshes.get(b.name) or mesh_of(b.solid)) for b in assembly.bodies)

@@ -4,7 +4,8 @@ Quantities and how they are computed (docs/walkthrough.md):
 
 - Mylar: the laser sheets the nested flap pieces need, at the bed size;
 - latex: the area of the two membrane blanks;
-- filament: the CAD volume of each printed part x its density x the count the link needs;
+- filament: the print model (perimeters, top/bottom layers, infill at the [printer] settings) of
+  each printed part x its density x the count the link needs;
 - PVC tube: ``terminations.vacuum_tube_length``;
 - line: the sewing route measured on the 3D wrap, with slack and tie-offs;
 - M3 bolts: the bolt circle of both terminations;
@@ -44,8 +45,9 @@ def bill_of_materials(design: LinkDesign, *, sheets: int, latex_area_mm2: float,
     ]
     for kind, name in (("rigid", m.rigid.name), ("flexible", m.flexible.name)):
         rows.append(BomRow("material", f"{name} filament", round(filament_g.get(name, 0.0), 1),
-                           "g", f"{kind} printed parts (CAD volume x {getattr(m, kind).density:g}"
-                                " g/cm3)"))
+                           "g", f"{kind} printed parts (print model at "
+                                f"{design.printer.layer_height:g} mm layers, "
+                                f"{getattr(design.printer, kind + '_infill'):g} % infill)"))
     rows += [
         BomRow("material", f"PVC hose {t.port_inner_diameter:g} mm ID x "
                f"{t.port_outer_diameter:g} mm OD", t.vacuum_tube_length, "mm",

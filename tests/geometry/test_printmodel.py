@@ -39,7 +39,7 @@ def test_a_box_by_hand():
 @pytest.fixture(scope="module")
 def part_meshes():
     from fabkit.derived import derive
-    from fabkit.exporters.solids import mesh_of
+    from fabkit.generators.mesh import mesh_of
     from fabkit.generators.parts import printable_parts
 
     out = {}
