@@ -61,6 +61,14 @@ def _failure(s: Step, exc: BaseException, report: Report) -> BuildError:
     return BuildError(f"{s.name} ({s.group}): {type(exc).__name__}: {exc}{why}; nothing written")
 
 
+def _worker_defaults() -> None:
+    """A forked worker must die when the build terminates it: it drops the parent's SIGTERM
+    handler (which raises, and which the pool would catch as a failed step and carry on)."""
+    import signal
+
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 def run_steps(steps: list[Step], inputs: dict[str, Any], report: Report, progress: Progress,
               workers: int) -> list[Product]:
     """Run ``steps`` (ordered so that each comes after what it needs) and return their files."""
@@ -79,7 +87,8 @@ def run_steps(steps: list[Step], inputs: dict[str, Any], report: Report, progres
         return products
     pending = list(steps)
     running: dict[Future[Any], Step] = {}
-    with ProcessPoolExecutor(max_workers=workers, mp_context=_context(steps)) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=_context(steps),
+                             initializer=_worker_defaults) as pool:
         try:
             while pending or running:
                 for s in [s for s in pending if all(n in artefacts for n in s.needs)]:
@@ -101,7 +110,8 @@ def run_steps(steps: list[Step], inputs: dict[str, Any], report: Report, progres
                     _result(s, value, artefacts, products)
         except BaseException:
             for process in list(getattr(pool, "_processes", {}).values()):
-                process.terminate()  # an interrupted or failed build stops its workers now
+                process.kill()  # an interrupted or failed build stops its workers now (SIGKILL:
+                # a worker forked with the SIGTERM handler would take SIGTERM for a failed step)
             pool.shutdown(wait=False, cancel_futures=True)
             raise
     return products

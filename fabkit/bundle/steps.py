@@ -305,7 +305,10 @@ def guide_figures(design: LinkDesign, derived: Derived, part_meshes: dict, assem
     from fabkit.exporters.plot import lines_png, scene_png
     from fabkit.generators import figures
 
+    from fabkit.generators.guide_figures import guide_figures as step_figures
+
     return ({
+        **step_figures(design, derived),
         "wrap": lines_png(figures.wrap_lines(design, derived)),
         "spine": scene_png(figures.spine_detail_scene(design, assembly, assembly_meshes)),
         "exploded": scene_png(figures.exploded_termination_scene(design, derived, part_meshes)),
@@ -359,14 +362,16 @@ def bom_file(bom_rows: list) -> list[Product]:
 @step("assembly-guide", "docs", needs=("design", "derived", "report", "provenance", "bom_rows",
                                        "link_png", "sheet_previews", "guide_figures",
                                        "placed_pieces", "membrane_sheets", "print_report",
-                                       "masses", "sewing"), heavy=True)
+                                       "masses", "sewing", "plates"), heavy=True)
 def assembly_guide(design: LinkDesign, derived: Derived, report: Report, provenance: Provenance,
                    bom_rows: list, link_png: bytes, sheet_previews: dict, guide_figures: dict,
                    placed_pieces: list, membrane_sheets: list, print_report: dict, masses: Any,
-                   sewing: Any) -> list[Product]:
+                   sewing: Any, plates: list) -> list[Product]:
     from fabkit.exporters import export
     from fabkit.generators.guide import CutFile
     from fabkit.generators.guide import assembly_guide as make
+    from fabkit.generators.plates import plate_rows
+    from fabkit.generators.print_report import material_names
 
     cut = [CutFile(f"laser/{stem}.dxf", design.materials.sheet.name,
                    "pieces " + ", ".join(f"P{p.number}" for p in pieces))
@@ -381,5 +386,6 @@ def assembly_guide(design: LinkDesign, derived: Derived, report: Report, provena
                **guide_figures}
     doc = make(design, derived, report, bom_rows, figures, cut, print_report["parts"], masses,
                line_m=sewing.route.line_mm / 1000, sheets=len(placed_pieces),
-               metadata=provenance.fields())
+               metadata=provenance.fields(),
+               plate_rows=plate_rows(plates, material_names(design)))
     return [Product("assembly-guide", "assembly-guide.pdf", export(doc, "pdf"))]

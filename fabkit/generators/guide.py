@@ -10,35 +10,44 @@ from dataclasses import dataclass
 from fabkit.checks import Report
 from fabkit.derived import Derived
 from fabkit.generators.bom import BomRow
+from fabkit.generators.maker import adhesive_rows, bolt_length, laser_settings_rows, tool_list
 from fabkit.generators.document import Document, Figure, Heading, PageBreak, Paragraph, Space, Table
 from fabkit.params.model import LinkDesign
 
 STEPS = [
-    ("Cut the layers", "sheet",
+    ("Cut the layers", ("sheet",),
      "Cut every flap-sheet file from {sheet_material} on the laser ({sheets} sheets, {pieces} "
-     "pieces), one sheet at a time, all lines set to CUT except the green ENGRAVE layer. Check the "
-     "100 mm reference line with a ruler: kerf compensation ({kerf:g} mm) assumes the cutter is "
-     "calibrated. Keep the pieces in order: each is engraved P (piece) and L (loop)."),
-    ("Sew the layers into a tube", "sewing",
-     "Tie the line at stitch 1 of piece 1 and sew a running stitch through the guide holes in "
-     "number order, back and forth through the sheet, one circumference per loop. Curve the "
-     "layers to the tube diameter ({diameter:g} mm) so that each loop's ringed holes lie on the "
-     "slots of the loop before, every 120 deg, and pass hole and slot together from the outside "
-     "in. Join the next piece the same way. Tighten enough to hold the shape while the layers "
-     "can still slide. Line: {line_m:.2f} m (guides/sewing-route.pdf, printed at 1:1)."),
-    ("Trim the end flaps", "wrap",
-     "Cut off the flaps that stand beyond the first and the last loop, so that each end of the "
-     "tube is flat where it meets its termination."),
-    ("Make the membranes", "membranes",
-     "Cut the inner and outer blanks from {membrane_material} (laser/membranes.dxf, or by hand "
-     "with the printed sizes). Close each into a tube with latex adhesive over the marked "
-     "{overlap:g} mm overlap; the seal must be airtight, so overlap generously and let it cure."),
-    ("Assemble the spine", "spine",
-     "Either print spine-assembly.3mf pre-assembled on a two-material printer, or print "
-     "{discs} discs and {ligaments} ligaments (on their side) and glue each ligament into its "
-     "seats with superglue. The spine's rigid length is {rigid:.0f} mm ({discs} x "
-     "{w:g} mm + 2 x {e:g} mm of end support in the terminations)."),
-    ("Final assembly, from the inside out", "exploded",
+     "pieces), one sheet at a time, with the power and speed of each layer from the laser "
+     "settings table: ENGRAVE and REFERENCE only mark, CUT_INNER (holes and slots) is cut before "
+     "CUT_OUTER (the files list them in that order). Check the 100 mm reference line with a "
+     "ruler: kerf compensation ({kerf:g} mm) assumes the cutter is calibrated. Keep the pieces in "
+     "order: each is engraved P (piece) and L (loop)."),
+    ("Sew the layers into a tube", ("wrap-piece", "hole-over-slot", "sewing"),
+     "Wrap each piece into its loops, engraved side out, the arrow to the distal end. Tie the "
+     "line at stitch 1 of piece 1 and sew a running stitch through the guide holes in number "
+     "order, back and forth through the sheet, one circumference per loop. Curve the layers to "
+     "the tube diameter ({diameter:g} mm) so that each loop's holes lie on the slots of the loop "
+     "before, every 120 deg, and pass hole and slot together from the outside in. Tighten enough "
+     "to hold the shape while the layers can still slide. Line: {line_m:.2f} m "
+     "(guides/sewing-route.pdf, printed at 1:1)."),
+    ("Join the pieces", ("join-pieces",),
+     "Lay the first loop of piece k+1 over the last loop of piece k, P/L numbers in order, and "
+     "sew it on as if it were the next loop of the same piece: every slotted hole over a slot."),
+    ("Trim the end flaps", ("trim-line", "wrap"),
+     "Cut off the flaps that stand beyond the first and the last loop, flush with the layer "
+     "seat's shoulder, so that each end of the tube is flat where it meets its termination."),
+    ("Make the membranes", ("membrane-seam", "membranes"),
+     "Cut the inner and outer blanks from {membrane_material} (laser/membranes.dxf: the SCORE "
+     "line only marks the glue band, or cut by hand with the printed sizes). Close each into a "
+     "tube with latex adhesive over the marked {overlap:g} mm overlap; the seal must be airtight, "
+     "so overlap generously and let it cure (adhesives table)."),
+    ("Assemble the spine", ("spine",),
+     "Either print spine-assembly.3mf pre-assembled on a two-material printer (one object, "
+     "discs on extruder 1, ligaments on extruder 2; profile print/prusaslicer/assembly.ini), or "
+     "print the plates ({discs} discs and {ligaments} ligaments, on their side) and glue each "
+     "ligament into its seats with superglue. The spine's rigid length is {rigid:.0f} mm "
+     "({discs} x {w:g} mm + 2 x {e:g} mm of end support in the terminations)."),
+    ("Final assembly, from the inside out", ("termination-order", "exploded"),
      "Superglue the PVC hose into the vacuum termination's socket. Fix the spine to that "
      "termination only (superglue in the ligament seats). Slide the inner membrane over the spine "
      "and glue it to the termination with slow epoxy: a continuous dark band through the latex "
@@ -46,7 +55,12 @@ STEPS = [
      "out of the rest of the layers. Fix the outer membrane further down the termination, on its "
      "own seat. Then attach the other termination, from the centre outwards, with the same "
      "adhesive for each part."),
-    ("Vacuum test", "link",
+    ("Mount the link", (),
+     "Bolt each flange to its joint with {bolts} M3 x {bolt_length} socket-head screws, a washer "
+     "and a nut each ({bolt_count} per flange on the {bolt_circle:g} mm bolt circle), tightened "
+     "crosswise to about 0.5 N m: the printed flange creeps under more. Lead the PVC hose from "
+     "the port along the robot to the pump, with a clamp or cable tie on the barbed fitting."),
+    ("Vacuum test", ("link",),
      "Apply vacuum to the hose: the link must stiffen; vent it and it must go flexible again. Bend "
      "it in all four directions to check that nothing binds. A leak is almost always an incomplete "
      "seal: add adhesive. Expected holding force at {pressure:g} kPa: {force:.0f} N."),
@@ -106,8 +120,8 @@ def key_figures(design: LinkDesign, d: Derived, masses: Masses) -> list[list[str
 
 def assembly_guide(design: LinkDesign, d: Derived, report: Report, rows: list[BomRow],
                    figures: dict[str, bytes], cut_files: list[CutFile], print_parts: list[dict],
-                   masses: Masses, line_m: float, sheets: int, metadata: dict[str, str]
-                   ) -> Document:
+                   masses: Masses, line_m: float, sheets: int, metadata: dict[str, str],
+                   plate_rows: list[list[str]] | None = None) -> Document:
     """The assembly guide of ``design``: ``figures`` are PNG pictures by name (link, sheet,
     sewing, wrap, membranes, spine, exploded), ``print_parts`` the print report's parts."""
     counts = report.counts()
@@ -135,7 +149,20 @@ def assembly_guide(design: LinkDesign, d: Derived, report: Report, rows: list[Bo
     prints.append(["print/spine-assembly.3mf", f"{design.materials.rigid.name} + "
                    f"{design.materials.flexible.name}", "1",
                    "standing; instead of the discs and ligaments, on a two-material printer"])
-    doc.add(Heading("Print list"), Table(prints, [55, 40, 14, None]), PageBreak())
+    doc.add(Heading("Print list"), Table(prints, [55, 40, 14, None]))
+    if plate_rows:
+        doc.add(Heading("Print plates"),
+                Paragraph("Every copy the link needs, arranged on the bed: open a plate in "
+                          "PrusaSlicer with the profile of its material "
+                          "(print/prusaslicer/rigid.ini, flexible.ini) and print it as it is."),
+                Table(plate_rows, [55, 30, None]))
+    doc.add(PageBreak(), Heading("Laser settings"),
+            Paragraph("Starting values for a 50 W CO2 laser (ULS VLS 3.50); cut a test square "
+                      "first. The laser parameters of the design file set them."),
+            Table(laser_settings_rows(design), [38, 22, None, 16, 16, 12], font_size=8),
+            Heading("Tools"), Table(tool_list(design), [70, None], font_size=8),
+            Heading("Adhesives"),
+            Table(adhesive_rows(design, d), [45, 50, 18, 28, None], font_size=8), PageBreak())
     values = {
         "sheet_material": design.materials.sheet.name, "sheets": sheets, "pieces": d.pieces,
         "kerf": design.laser.kerf, "diameter": design.flaps.diameter, "line_m": line_m,
@@ -143,13 +170,16 @@ def assembly_guide(design: LinkDesign, d: Derived, report: Report, rows: list[Bo
         "overlap": design.membranes.glue_overlap, "discs": design.spine.segment_count,
         "ligaments": d.ligament_count, "rigid": d.rigid_total_mm, "w": design.spine.segment_height,
         "e": design.spine.end_support, "pressure": design.jamming.pressure,
-        "force": d.friction_force_n,
+        "force": d.friction_force_n, "bolts": 2 * design.terminations.bolt_count,
+        "bolt_count": design.terminations.bolt_count, "bolt_length": bolt_length(design),
+        "bolt_circle": design.terminations.bolt_circle_diameter,
     }
-    for n, (name, figure, text) in enumerate(STEPS, start=1):
-        doc.add(Heading(f"Step {n}: {name}"), Paragraph(text.format(**values)), Space(2),
-                Figure(figures[figure], 105 if n % 2 else 110))
-        if n % 2 == 0:
-            doc.add(PageBreak())
+    for n, (name, names, text) in enumerate(STEPS, start=1):
+        doc.add(Heading(f"Step {n}: {name}"), Paragraph(text.format(**values)), Space(2))
+        for figure in names:
+            if figure in figures:
+                doc.add(Figure(figures[figure], 150 if len(names) == 1 else 115), Space(2))
+        doc.add(PageBreak())
     doc.add(PageBreak(), Heading("Design-rule report"),
             Table([["code", "rule", "result", "comparison"]]
                   + [[f.code, f.name, "ok" if f.passed else f.severity.value.upper(), f.message]
