@@ -3,8 +3,10 @@ once per build and handed to every step that needs it; then one atomic write."""
 
 from __future__ import annotations
 
+import importlib
 import multiprocessing
 import os
+import threading
 import time
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -31,13 +33,18 @@ def default_workers() -> int:
 
 
 def _context(steps: list[Step]) -> multiprocessing.context.BaseContext:
-    """Workers are forked from a clean server process (never from this one, whose threads, say a
-    Dask client's, a forked child could deadlock on), which imports the steps and, when the build
-    needs CAD, cadquery once for all of them."""
-    context = multiprocessing.get_context("forkserver")
+    """Workers are forked from this process while it runs no other thread (the command line);
+    otherwise (a script with a Dask client, a test session) from a clean server process, since a
+    child forked from a threaded process can deadlock on a lock another thread held. The server
+    imports the steps and, when the build needs CAD, cadquery once for all workers."""
     preload = ["fabkit.bundle.steps"]
     if any(s.heavy for s in steps):
         preload += ["cadquery", "fabkit.generators.parts"]
+    if threading.active_count() == 1:
+        for module in preload:
+            importlib.import_module(module)
+        return multiprocessing.get_context("fork")
+    context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(preload)
     return context
 
@@ -61,14 +68,6 @@ def _failure(s: Step, exc: BaseException, report: Report) -> BuildError:
     return BuildError(f"{s.name} ({s.group}): {type(exc).__name__}: {exc}{why}; nothing written")
 
 
-def _worker_defaults() -> None:
-    """A forked worker must die when the build terminates it: it drops the parent's SIGTERM
-    handler (which raises, and which the pool would catch as a failed step and carry on)."""
-    import signal
-
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-
-
 def run_steps(steps: list[Step], inputs: dict[str, Any], report: Report, progress: Progress,
               workers: int) -> list[Product]:
     """Run ``steps`` (ordered so that each comes after what it needs) and return their files."""
@@ -87,8 +86,7 @@ def run_steps(steps: list[Step], inputs: dict[str, Any], report: Report, progres
         return products
     pending = list(steps)
     running: dict[Future[Any], Step] = {}
-    with ProcessPoolExecutor(max_workers=workers, mp_context=_context(steps),
-                             initializer=_worker_defaults) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=_context(steps)) as pool:
         try:
             while pending or running:
                 for s in [s for s in pending if all(n in artefacts for n in s.needs)]:
@@ -110,8 +108,7 @@ def run_steps(steps: list[Step], inputs: dict[str, Any], report: Report, progres
                     _result(s, value, artefacts, products)
         except BaseException:
             for process in list(getattr(pool, "_processes", {}).values()):
-                process.kill()  # an interrupted or failed build stops its workers now (SIGKILL:
-                # a worker forked with the SIGTERM handler would take SIGTERM for a failed step)
+                process.terminate()  # an interrupted or failed build stops its workers now
             pool.shutdown(wait=False, cancel_futures=True)
             raise
     return products

@@ -215,8 +215,8 @@ def plate_files(design: LinkDesign, provenance: Provenance, plates: list, parts:
             for plate in plates]
 
 
-@step("slicer-profiles", "print", needs=())
-def slicer_profiles() -> list[Product]:
+@step("slicer-profiles", "print", needs=("design",))
+def slicer_profiles(design: LinkDesign) -> list[Product]:
     """The PrusaSlicer profiles the plates and the assembly are meant for."""
     from fabkit.data import PROFILES, profile_text
 
