@@ -61,7 +61,8 @@ def profile_with(name: str, settings: dict[str, str]) -> str:
     for line in profile_text(name).splitlines():
         key = line.split(" = ", 1)[0].strip() if " = " in line and not line.startswith("#") else ""
         if key in settings:
-            line, _ = f"{key} = {settings[key]}", seen.add(key)
+            line = f"{key} = {settings[key]}"
+            seen.add(key)
         lines.append(line)
     lines += [f"{k} = {v}" for k, v in settings.items() if k not in seen]
     return "\n".join(lines) + "\n"

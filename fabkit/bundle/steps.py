@@ -304,7 +304,6 @@ def guide_figures(design: LinkDesign, derived: Derived, part_meshes: dict, assem
                   assembly_meshes: dict) -> tuple[Any]:
     from fabkit.exporters.plot import lines_png, scene_png
     from fabkit.generators import figures
-
     from fabkit.generators.guide_figures import guide_figures as step_figures
 
     return ({

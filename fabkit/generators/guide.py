@@ -10,8 +10,8 @@ from dataclasses import dataclass
 from fabkit.checks import Report
 from fabkit.derived import Derived
 from fabkit.generators.bom import BomRow
-from fabkit.generators.maker import adhesive_rows, bolt_length, laser_settings_rows, tool_list
 from fabkit.generators.document import Document, Figure, Heading, PageBreak, Paragraph, Space, Table
+from fabkit.generators.maker import adhesive_rows, bolt_length, laser_settings_rows, tool_list
 from fabkit.params.model import LinkDesign
 
 STEPS = [

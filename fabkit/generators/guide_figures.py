@@ -248,7 +248,7 @@ def termination_order(design: LinkDesign, derived: Derived) -> bytes:
     for x0, x1, y0, y1 in steps:
         ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, fc="#dddddd", ec=INK, lw=1))
     t_m = max(design.membranes.thickness, 0.6)
-    parts = [
+    parts: list[tuple[str, float, float, float | None]] = [
         ("1  spine end support, glued (cyanoacrylate)", lay.support_radius - 2, lay.support_top + 4, None),
         (
             "2  inner membrane on its seat (epoxy)",
@@ -270,13 +270,13 @@ def termination_order(design: LinkDesign, derived: Derived) -> bytes:
         ),
     ]
     colours = ["#ffffff", "#f0a040", "#4080d0", "#f0a040"]
-    for (_text, x, y0, y1), c in zip(parts, colours, strict=True):
-        if y1 is not None:
+    for (_text, x, y0, top), c in zip(parts, colours, strict=True):
+        if top is not None:
             ax.add_patch(
-                plt.Rectangle((x, y0), max(derived.layer_stack_mm / 2, t_m), y1 - y0, fc=c, ec=INK, lw=0.8)
+                plt.Rectangle((x, y0), max(derived.layer_stack_mm / 2, t_m), top - y0, fc=c, ec=INK, lw=0.8)
             )
-    for i, (text, x, y0, y1) in enumerate(parts):
-        yy = (y0 + (y1 if y1 is not None else y0)) / 2
+    for i, (text, x, y0, top) in enumerate(parts):
+        yy = (y0 + (top if top is not None else y0)) / 2
         _label(ax, (x + 0.5, yy), text, (lay.flange_radius + 6, lay.support_top + 8 - 11 * i))
     if design.terminations.vacuum_end:
         ax.text(

@@ -12,6 +12,7 @@ the best for the near-square footprints of discs, ligaments and terminations).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 from fabkit.params.model import LinkDesign
 
@@ -184,7 +185,7 @@ class PartEstimate:
     time_s: float  # one copy
 
 
-def print_estimates(design: LinkDesign, meshes: dict[str, tuple[str, int, object]]
+def print_estimates(design: LinkDesign, meshes: dict[str, tuple[str, int, Any]]
                     ) -> list[PartEstimate]:
     """The print model (:mod:`fabkit.geometry.printmodel`) on every printed part.
 
