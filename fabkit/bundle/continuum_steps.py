@@ -87,7 +87,7 @@ def part_files(provenance: Provenance, parts: list, part_meshes: dict) -> list[P
     kind=KIND,
 )
 def plates(design: ContinuumDesign, parts: list, part_meshes: dict) -> tuple[Any, Any]:
-    from fabkit.generators.plates import PlatePart, laid_flat, pack_plates
+    from fabkit.generators.shelf_plates import PlatePart, laid_flat, pack_plates
 
     flat = {p.name: laid_flat(part_meshes[p.name], lay_down=p.kind == "flexible") for p in parts}
     packed = pack_plates(

@@ -182,13 +182,55 @@ def part_files(design: LinkDesign, provenance: Provenance, parts: list,
 @step("assembly-3mf", "print", needs=("design", "provenance", "assembly", "assembly_meshes"))
 def assembly_3mf(design: LinkDesign, provenance: Provenance, assembly: Any,
                  assembly_meshes: dict) -> list[Product]:
-    from fabkit.exporters.solids import threemf_bytes
+    """One object made of parts, rigid on extruder 1 and flexible on extruder 2 (PrusaSlicer's
+    project metadata), so that it loads as one object and slices at full height."""
+    from fabkit.exporters.threemf import spine_assembly_3mf
     from fabkit.generators.print_report import material_names
 
-    bodies = [(b.name, b.material, assembly_meshes[b.name]) for b in assembly.bodies]
     meta = provenance.fields(title="spine assembly (neutral length, pre-assembled)")
     return [Product("spine-assembly", "print/spine-assembly.3mf",
-                    threemf_bytes(bodies, material_names(design), meta))]
+                    spine_assembly_3mf(assembly, material_names(design), meta, assembly_meshes))]
+
+
+@step("plates", "print", needs=("design", "parts"), makes=("plates",), heavy=True)
+def plates(design: LinkDesign, parts: list) -> tuple[Any]:
+    from fabkit.generators.plates import link_plates
+
+    return (link_plates(design, parts),)
+
+
+@step("plate-files", "print", needs=("design", "provenance", "plates", "parts", "part_meshes"))
+def plate_files(design: LinkDesign, provenance: Provenance, plates: list, parts: list,
+                part_meshes: dict) -> list[Product]:
+    """Print-ready plates: every copy of every part on the bed, one material per plate."""
+    from fabkit.exporters.threemf import plate_3mf
+    from fabkit.generators.print_report import material_names
+
+    materials = material_names(design)
+    meshes = {p.name: (p.material, part_meshes[p.name]) for p in parts}
+    return [Product("print-plate", f"print/{plate.name}.3mf",
+                    plate_3mf(plate, meshes, materials,
+                              provenance.fields(title=f"{plate.name} ({plate.number} of "
+                                                      f"{plate.of}, {materials[plate.material]})")))
+            for plate in plates]
+
+
+@step("slicer-profiles", "print", needs=("design",))
+def slicer_profiles(design: LinkDesign) -> list[Product]:
+    """The PrusaSlicer profiles the plates and the assembly are meant for."""
+    from fabkit.data import PROFILES, profile_text
+
+    return [Product("slicer-profile", f"print/prusaslicer/{name}.ini", profile_text(name).encode())
+            for name in PROFILES]
+
+
+@step("print-estimates", "print", needs=("design", "parts", "part_meshes"),
+      makes=("print_estimates",), heavy=True)
+def print_estimates(design: LinkDesign, parts: list, part_meshes: dict) -> tuple[Any]:
+    """Filament and time of every part from the print model at the [printer] settings."""
+    from fabkit.generators.plates import print_estimates as make
+
+    return (make(design, {p.name: (p.material, p.count, part_meshes[p.name]) for p in parts}),)
 
 
 @step("assembly-step", "print", needs=("assembly",), heavy=True)
@@ -262,20 +304,23 @@ def guide_figures(design: LinkDesign, derived: Derived, part_meshes: dict, assem
                   assembly_meshes: dict) -> tuple[Any]:
     from fabkit.exporters.plot import lines_png, scene_png
     from fabkit.generators import figures
+    from fabkit.generators.guide_figures import guide_figures as step_figures
 
     return ({
+        **step_figures(design, derived),
         "wrap": lines_png(figures.wrap_lines(design, derived)),
         "spine": scene_png(figures.spine_detail_scene(design, assembly, assembly_meshes)),
         "exploded": scene_png(figures.exploded_termination_scene(design, derived, part_meshes)),
     },)
 
 
-@step("masses", "docs", needs=("design", "derived", "print_report"), makes=("masses",))
-def masses(design: LinkDesign, derived: Derived, print_report: dict) -> tuple[Any]:
+@step("masses", "docs", needs=("design", "derived", "print_estimates"), makes=("masses",))
+def masses(design: LinkDesign, derived: Derived, print_estimates: list) -> tuple[Any]:
     from shapely.geometry import Polygon
 
     from fabkit.generators.guide import Masses
     from fabkit.generators.laser import membrane_blanks
+    from fabkit.generators.plates import filament_by_material
     from fabkit.geometry.contour import polyline_points
     from fabkit.geometry.flap_pattern import pattern_pieces
 
@@ -283,7 +328,7 @@ def masses(design: LinkDesign, derived: Derived, print_report: dict) -> tuple[An
                     for p in pattern_pieces(design, derived))
     latex_mm2 = sum(b.width * b.height for b in membrane_blanks(design, derived))
     return (Masses(
-        printed_g=dict(print_report["filament_mass_g"]),
+        printed_g=filament_by_material(design, print_estimates),
         layers_g=mylar_mm2 * design.flaps.sheet_thickness * 1e-3 * design.materials.sheet.density,
         membranes_g=latex_mm2 * design.membranes.thickness * 1e-3
         * design.materials.membrane.density),)
@@ -316,14 +361,16 @@ def bom_file(bom_rows: list) -> list[Product]:
 @step("assembly-guide", "docs", needs=("design", "derived", "report", "provenance", "bom_rows",
                                        "link_png", "sheet_previews", "guide_figures",
                                        "placed_pieces", "membrane_sheets", "print_report",
-                                       "masses", "sewing"), heavy=True)
+                                       "masses", "sewing", "plates"), heavy=True)
 def assembly_guide(design: LinkDesign, derived: Derived, report: Report, provenance: Provenance,
                    bom_rows: list, link_png: bytes, sheet_previews: dict, guide_figures: dict,
                    placed_pieces: list, membrane_sheets: list, print_report: dict, masses: Any,
-                   sewing: Any) -> list[Product]:
+                   sewing: Any, plates: list) -> list[Product]:
     from fabkit.exporters import export
     from fabkit.generators.guide import CutFile
     from fabkit.generators.guide import assembly_guide as make
+    from fabkit.generators.plates import plate_rows
+    from fabkit.generators.print_report import material_names
 
     cut = [CutFile(f"laser/{stem}.dxf", design.materials.sheet.name,
                    "pieces " + ", ".join(f"P{p.number}" for p in pieces))
@@ -338,5 +385,6 @@ def assembly_guide(design: LinkDesign, derived: Derived, report: Report, provena
                **guide_figures}
     doc = make(design, derived, report, bom_rows, figures, cut, print_report["parts"], masses,
                line_m=sewing.route.line_mm / 1000, sheets=len(placed_pieces),
-               metadata=provenance.fields())
+               metadata=provenance.fields(),
+               plate_rows=plate_rows(plates, material_names(design)))
     return [Product("assembly-guide", "assembly-guide.pdf", export(doc, "pdf"))]

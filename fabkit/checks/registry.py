@@ -38,6 +38,8 @@ class Check:
     relation: str
     limit: Any
     unit: str = ""
+    where: str = ""
+    """The parameter a user changes to fix this comparison (default: the rule's)."""
 
     @property
     def ok(self) -> Any:

@@ -1,108 +1,212 @@
-"""Print plates: copies of printed parts arranged on the printer's bed without overlap.
+"""Print plates: every copy of every printed part the link needs, arranged on the printer's bed
+without overlap, one material per plate and as many plates as the bed needs (role
+``print-plate``). A plate is a neutral artefact, a list of placements; the 3MF exporter
+(:func:`fabkit.exporters.threemf.plate_3mf`) turns it into a file PrusaSlicer opens as it is.
 
-Each part is laid in its print orientation, its footprint taken as the convex hull of its mesh's
-projection on the bed (shapely; it contains the true footprint, so hulls that do not overlap are
-parts that do not overlap), and the copies of one material are packed in shelves (rows filled left
-to right, the tallest first), as many plates as the bed needs.
+Arrangement: the parts' footprints (their tight bounding rectangles in print orientation, turned
+a quarter when that makes them lie flatter) are laid in rows, tallest first, ``spacing`` apart and
+``margin`` inside the bed edges (a shelf packing: simple, predictable, and within a row or two of
+the best for the near-square footprints of discs, ligaments and terminations).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
-import numpy as np
+from fabkit.params.model import LinkDesign
 
-from fabkit.generators.mesh import Mesh
+PLATE_MARGIN_MM = 5.0
+"""Clear margin kept along the bed edges (skirt, purge line)."""
+PLATE_SPACING_MM = 6.0
+"""Gap between neighbouring parts (PrusaSlicer's own arrange keeps about 6 mm on an MK3S)."""
 
 
 @dataclass(frozen=True)
-class PlatePart:
-    """A part to print: its mesh in print orientation, footprint's lower-left corner at the origin
-    and bottom at z = 0 (mm), its material kind and how many copies."""
+class Footprint:
+    """A printable part as the plate planner sees it (mm, in print orientation)."""
 
     name: str
-    kind: str
-    mesh: Mesh
+    material: str  # "rigid" or "flexible"
     count: int
+    xmin: float
+    ymin: float
+    xmax: float
+    ymax: float
+    height: float
 
     @property
-    def size_mm(self) -> tuple[float, float]:
-        hi = self.mesh.vertices[:, :2].max(axis=0)
-        return float(hi[0]), float(hi[1])
+    def size(self) -> tuple[float, float]:
+        return (self.xmax - self.xmin, self.ymax - self.ymin)
 
 
 @dataclass(frozen=True)
-class Placement:
+class PlateItem:
+    """One copy on a plate: the part, its quarter turns about z (0 or 90 deg) and the shift (mm)
+    that puts the turned part's footprint corner at (x0, y0) on the bed."""
+
     part: str
-    copy: int  # 1, 2, ... over every plate
-    x_mm: float
-    y_mm: float
+    angle: float
+    dx: float
+    dy: float
+    x0: float
+    y0: float
+    x1: float
+    y1: float
 
 
 @dataclass
 class Plate:
-    """One bed of one material: the placements of the copies on it (translations, mm)."""
+    """One print plate: one material, several copies of one or more parts."""
 
-    kind: str
-    number: int  # 1, 2, ... per material
-    bed_mm: float
-    placements: list[Placement] = field(default_factory=list)
+    material: str
+    number: int  # 1-based, per material
+    of: int  # plates of this material
+    bed: tuple[float, float]
+    items: list[PlateItem] = field(default_factory=list)
 
+    @property
+    def name(self) -> str:
+        return f"plate-{self.material}-{self.number}"
 
-def laid_flat(mesh: Mesh, lay_down: bool = False) -> Mesh:
-    """``mesh`` in print orientation, moved so that its bounding box starts at the origin;
-    ``lay_down``: a part modelled standing along z (a spine) is turned to lie along the bed's x."""
-    v = mesh.vertices
-    if lay_down:  # rotate about y: z -> x (a proper rotation keeps the faces outward)
-        v = np.column_stack([v[:, 2], v[:, 1], -v[:, 0]])
-    return Mesh(v - v.min(axis=0), mesh.faces)
-
-
-def footprint(mesh: Mesh, x_mm: float = 0.0, y_mm: float = 0.0):
-    """The convex hull of the projection of ``mesh`` moved by (x, y) on the bed (a shapely
-    polygon, mm)."""
-    from shapely.geometry import MultiPoint
-
-    return MultiPoint(mesh.vertices[:, :2] + [x_mm, y_mm]).convex_hull
+    def counts(self) -> dict[str, int]:
+        out: dict[str, int] = {}
+        for item in self.items:
+            out[item.part] = out.get(item.part, 0) + 1
+        return out
 
 
-def pack_plates(
-    parts: list[PlatePart], bed_mm: float, margin_mm: float = 5.0, gap_mm: float = 5.0
+def footprints(design: LinkDesign, parts) -> list[Footprint]:
+    """Footprints of :class:`fabkit.generators.parts.Part` objects (OCCT's tight boxes)."""
+    from fabkit.generators.parts import bounds
+
+    out = []
+    for p in parts:
+        b = bounds(p.solid)
+        out.append(Footprint(p.name, p.material, p.count, b.xmin, b.ymin, b.xmax, b.ymax, b.zmax - b.zmin))
+    return out
+
+
+def _turned(fp: Footprint, bed: tuple[float, float]) -> bool:
+    """Lay the part's longer side along the bed's longer side."""
+    w, h = fp.size
+    return (w > h) != (bed[0] > bed[1]) and max(w, h) > min(w, h) + 1e-9
+
+
+def plan_plates(
+    parts: list[Footprint],
+    bed: tuple[float, float],
+    margin: float = PLATE_MARGIN_MM,
+    spacing: float = PLATE_SPACING_MM,
 ) -> list[Plate]:
-    """Shelf packing of every copy of ``parts`` on square beds of side ``bed_mm``, one set of
-    plates per material kind; copies keep ``gap_mm`` between their bounding boxes and
-    ``margin_mm`` from the bed's edges.
+    """The plates that print every copy of ``parts`` on a bed ``bed`` = (x, y) mm.
 
-    Raises
-    ------
-    ValueError
-        A part larger than the usable bed.
-    """
-    usable = bed_mm - 2 * margin_mm
+    Raises ValueError when a part does not fit an empty plate (the design rule PR304 says so
+    first)."""
     plates: list[Plate] = []
-    for kind in sorted({p.kind for p in parts}):
-        mine = sorted((p for p in parts if p.kind == kind), key=lambda p: -p.size_mm[1])
-        numbers: dict[str, int] = {}
-        plate = Plate(kind, 1, bed_mm)
-        x = y = shelf = 0.0
-        for p in mine:
-            w, h = p.size_mm
-            if w > usable or h > usable:
+    for material in ("rigid", "flexible"):
+        copies = [fp for fp in parts if fp.material == material for _ in range(fp.count)]
+        copies.sort(key=lambda fp: (-min(fp.size), fp.name))
+        mine: list[Plate] = []
+        x = y = row_h = 0.0
+        for fp in copies:
+            turn = _turned(fp, bed)
+            w, h = (fp.size[1], fp.size[0]) if turn else fp.size
+            if w > bed[0] - 2 * margin + 1e-9 or h > bed[1] - 2 * margin + 1e-9:
                 raise ValueError(
-                    f"{p.name}: {w:.1f} x {h:.1f} mm does not fit the usable bed "
-                    f"({usable:g} x {usable:g} mm: bed {bed_mm:g} mm less "
-                    f"{margin_mm:g} mm margins)"
+                    f"{fp.name} ({w:.1f} x {h:.1f} mm) does not fit the bed "
+                    f"({bed[0]:g} x {bed[1]:g} mm less {margin:g} mm margins)"
                 )
-            for _ in range(p.count):
-                if x + w > usable:  # next shelf
-                    x, y, shelf = 0.0, y + shelf + gap_mm, 0.0
-                if y + h > usable:  # next plate
-                    plates.append(plate)
-                    plate = Plate(kind, plate.number + 1, bed_mm)
-                    x = y = shelf = 0.0
-                numbers[p.name] = numbers.get(p.name, 0) + 1
-                plate.placements.append(Placement(p.name, numbers[p.name], margin_mm + x, margin_mm + y))
-                x += w + gap_mm
-                shelf = max(shelf, h)
-        plates.append(plate)
+            if not mine:
+                mine.append(Plate(material, 1, 0, bed))
+                x, y, row_h = margin, margin, 0.0
+            if x + w > bed[0] - margin + 1e-9:  # next row
+                x, y, row_h = margin, y + row_h + spacing, 0.0
+            if y + h > bed[1] - margin + 1e-9:  # next plate
+                mine.append(Plate(material, len(mine) + 1, 0, bed))
+                x, y, row_h = margin, margin, 0.0
+            if turn:  # (px, py) -> (-py, px), then the turned box's corner to (x, y)
+                dx, dy = x + fp.ymax, y - fp.xmin
+            else:
+                dx, dy = x - fp.xmin, y - fp.ymin
+            mine[-1].items.append(PlateItem(fp.name, 90.0 if turn else 0.0, dx, dy, x, y, x + w, y + h))
+            x += w + spacing
+            row_h = max(row_h, h)
+        for plate in mine:
+            plate.of = len(mine)
+        plates += mine
     return plates
+
+
+def link_plates(design: LinkDesign, parts) -> list[Plate]:
+    """The plates of a link's printable parts (:func:`fabkit.generators.parts.printable_parts`)
+    on its printer."""
+    pr = design.printer
+    return plan_plates(footprints(design, parts), (pr.build_x, pr.build_y))
+
+
+def plate_rows(plates: list[Plate], materials: dict[str, str]) -> list[list[str]]:
+    """The plate list for the guide: file, material, what it holds, and how many of each."""
+    rows = [["file", "material", "parts"]]
+    for plate in plates:
+        held = ", ".join(f"{n} x {name}" for name, n in sorted(plate.counts().items()))
+        rows.append([f"print/{plate.name}.3mf", materials[plate.material], held])
+    return rows
+
+
+def print_settings(design: LinkDesign, kind: str):
+    """The print model's settings for a material kind: the design's [printer] parameters and the
+    speeds of the shipped PrusaSlicer profile of that kind (``fabkit/data/prusaslicer``)."""
+    from fabkit.data import profile_settings
+    from fabkit.geometry.printmodel import PrintSettings
+
+    pr = design.printer
+    ini = profile_settings("flexible" if kind == "flexible" else "rigid")
+    return PrintSettings(
+        layer_height=pr.layer_height, extrusion_width=pr.extrusion_width,
+        perimeters=pr.perimeters, top_layers=pr.top_layers, bottom_layers=pr.bottom_layers,
+        infill=(pr.flexible_infill if kind == "flexible" else pr.rigid_infill) / 100.0,
+        filament_diameter=pr.filament_diameter,
+        perimeter_speed=float(ini["perimeter_speed"]), infill_speed=float(ini["infill_speed"]),
+        solid_speed=float(ini["solid_infill_speed"]), travel_speed=float(ini["travel_speed"]),
+        max_volumetric_speed=float(ini["filament_max_volumetric_speed"]))
+
+
+@dataclass(frozen=True)
+class PartEstimate:
+    """Filament and time of one printed part (one copy and all the copies a link needs)."""
+
+    name: str
+    material: str
+    count: int
+    volume_mm3: float  # one copy
+    mass_g: float  # one copy
+    length_mm: float  # one copy
+    time_s: float  # one copy
+
+
+def print_estimates(design: LinkDesign, meshes: dict[str, tuple[str, int, Any]]
+                    ) -> list[PartEstimate]:
+    """The print model (:mod:`fabkit.geometry.printmodel`) on every printed part.
+
+    ``meshes``: part name -> (material kind, copies the link needs, mesh with ``vertices`` and
+    ``faces`` in print orientation)."""
+    from fabkit.geometry.printmodel import estimate
+
+    out = []
+    for name, (kind, count, mesh) in meshes.items():
+        st = print_settings(design, kind)
+        e = estimate(mesh.vertices, mesh.faces, st)
+        density = (design.materials.flexible if kind == "flexible" else design.materials.rigid).density
+        out.append(PartEstimate(name, kind, count, e.volume_mm3, e.mass_g(density),
+                                e.length_mm(st.filament_diameter), e.time_s))
+    return out
+
+
+def filament_by_material(design: LinkDesign, estimates: list[PartEstimate]) -> dict[str, float]:
+    """Filament mass (g) per material name for every copy the link needs: the BOM's figure."""
+    names = {"rigid": design.materials.rigid.name, "flexible": design.materials.flexible.name}
+    out: dict[str, float] = {}
+    for e in estimates:
+        out[names[e.material]] = out.get(names[e.material], 0.0) + e.mass_g * e.count
+    return out

@@ -199,7 +199,7 @@ def test_spines_lie_along_the_bed(bundle):
 def test_pack_plates_uses_as_many_beds_as_needed():
     """11 discs of 40 mm on a 100 mm bed (90 mm usable, 5 mm gaps): 2 x 2 a plate, so 3 plates."""
     from fabkit.generators.mesh import Mesh
-    from fabkit.generators.plates import PlatePart, footprint, pack_plates
+    from fabkit.generators.shelf_plates import PlatePart, footprint, pack_plates
 
     square = np.array([[0, 0, 0], [40, 0, 0], [40, 40, 0], [0, 40, 0], [20, 20, 5]], float)
     mesh = Mesh(square, np.array([[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]]))

@@ -1,0 +1,190 @@
+"""Slice 3MF files with PrusaSlicer's command line when it is installed, and read its figures.
+
+fabkit ships one PrusaSlicer profile per kind of print (``fabkit/data/prusaslicer``): ``rigid.ini``
+(discs, terminations), ``flexible.ini`` (ligaments, TPU speeds) and ``assembly.ini`` (the
+pre-assembled spine on two extruders). :func:`slice_3mf` runs ``prusa-slicer --export-gcode
+--dont-arrange`` (the parts stay where fabkit placed them) with
+one of them on a 3MF and returns what the G-code header reports: filament per extruder, mass,
+estimated time, the layers and the top height, and which extruders the print uses.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from fabkit.data import PROFILES, profile_settings, profile_text  # noqa: F401 (re-exported)
+from fabkit.errors import BuildError
+
+EXECUTABLE = "prusa-slicer"
+
+
+def printer_settings(printer, profile: str) -> dict[str, str]:
+    """The PrusaSlicer settings that fabkit's [printer] parameters decide, for ``profile``.
+
+    ``printer`` is a :class:`fabkit.params.model.Printer`; the shipped profiles hold the MK3S
+    defaults of the same parameters, and these values replace them."""
+    infill = printer.flexible_infill if profile == "flexible" else printer.rigid_infill
+    width = f"{printer.extrusion_width:g}"
+    n = 2 if profile == "assembly" else 1
+    out = {
+        "bed_shape": f"0x0,{printer.build_x:g}x0,{printer.build_x:g}x{printer.build_y:g},"
+        f"0x{printer.build_y:g}",
+        "max_print_height": f"{printer.build_z:g}",
+        "nozzle_diameter": ",".join([f"{printer.nozzle:g}"] * n),
+        "filament_diameter": ",".join([f"{printer.filament_diameter:g}"] * n),
+        "layer_height": f"{printer.layer_height:g}",
+        "first_layer_height": f"{printer.layer_height:g}",
+        "perimeters": str(printer.perimeters),
+        "top_solid_layers": str(printer.top_layers),
+        "bottom_solid_layers": str(printer.bottom_layers),
+        "fill_density": f"{infill:g}%",
+    }
+    for key in (
+        "extrusion_width",
+        "external_perimeter_extrusion_width",
+        "perimeter_extrusion_width",
+        "infill_extrusion_width",
+        "solid_infill_extrusion_width",
+    ):
+        out[key] = width
+    return out
+
+
+def profile_with(name: str, settings: dict[str, str]) -> str:
+    """A shipped profile with some settings replaced (and any missing ones added)."""
+    lines, seen = [], set()
+    for line in profile_text(name).splitlines():
+        key = line.split(" = ", 1)[0].strip() if " = " in line and not line.startswith("#") else ""
+        if key in settings:
+            line = f"{key} = {settings[key]}"
+            seen.add(key)
+        lines.append(line)
+    lines += [f"{k} = {v}" for k, v in settings.items() if k not in seen]
+    return "\n".join(lines) + "\n"
+
+
+def executable() -> str | None:
+    """The path of ``prusa-slicer`` on the PATH, or None."""
+    return shutil.which(EXECUTABLE)
+
+
+@dataclass(frozen=True)
+class SliceResult:
+    """What PrusaSlicer reports for one sliced file."""
+
+    filament_mm3: tuple[float, ...]  # per extruder
+    filament_g: tuple[float, ...]  # per extruder
+    time_s: float  # normal mode
+    layers: int
+    top_z_mm: float
+    extruders_used: tuple[int, ...]  # 1-based tool numbers that print something
+    copies: dict[str, int]  # object name -> copies printed (G-code object labels)
+    xy_extent: tuple[float, float, float, float]  # xmin, ymin, xmax, ymax of extrusions, mm
+
+
+def _duration(text: str) -> float:
+    units = {"d": 86400, "h": 3600, "m": 60, "s": 1}
+    return float(sum(int(n) * units[u] for n, u in re.findall(r"(\d+)([dhms])", text)))
+
+
+def parse_gcode(gcode: str) -> SliceResult:
+    """The figures of a PrusaSlicer G-code file (its comments and tool changes)."""
+
+    def numbers(key: str) -> tuple[float, ...]:
+        m = re.search(rf"^; {re.escape(key)} = (.*)$", gcode, re.M)
+        return tuple(float(v) for v in m.group(1).split(",")) if m else ()
+
+    time = re.search(r"^; estimated printing time \(normal mode\) = (.*)$", gcode, re.M)
+    zs = [float(z) for z in re.findall(r"^;Z:([-\d.]+)", gcode, re.M)]
+    mm3 = tuple(v * 1000 for v in numbers("filament used [cm3]"))
+    tools = {int(t) + 1 for t in re.findall(r"^T(\d+)\s*$", gcode, re.M)}
+    if not tools and mm3:
+        tools = {1}
+    used = tuple(sorted(t for t in tools if t <= len(mm3) and mm3[t - 1] > 0))
+    labels = set(re.findall(r"^; printing object (.+?) id:(\d+) copy (\d+)", gcode, re.M))
+    copies: dict[str, int] = {}
+    for name, _, _ in labels:
+        copies[name] = copies.get(name, 0) + 1
+    xy = [(float(x), float(y)) for x, y in re.findall(r"^G1 X([-\d.]+) Y([-\d.]+) E[\d.]", gcode, re.M)]
+    extent = (
+        (min(p[0] for p in xy), min(p[1] for p in xy), max(p[0] for p in xy), max(p[1] for p in xy))
+        if xy
+        else (0.0, 0.0, 0.0, 0.0)
+    )
+    return SliceResult(
+        mm3,
+        numbers("filament used [g]"),
+        _duration(time.group(1)) if time else 0.0,
+        gcode.count(";LAYER_CHANGE"),
+        max(zs, default=0.0),
+        used,
+        copies,
+        extent,
+    )
+
+
+def slice_3mf(
+    data: bytes, profile: str, settings: dict[str, str] | None = None, timeout_s: float = 600.0
+) -> SliceResult:
+    """Slice a 3MF (bytes) with a shipped profile; BuildError when PrusaSlicer is absent or fails."""
+    exe = executable()
+    if exe is None:
+        raise BuildError(
+            "prusa-slicer is not on the PATH: install PrusaSlicer (Debian: "
+            "apt install prusa-slicer) to slice the plates"
+        )
+    with tempfile.TemporaryDirectory(prefix="fabkit-slice-") as tmp:
+        model, ini, out = Path(tmp, "model.3mf"), Path(tmp, f"{profile}.ini"), Path(tmp, "out.gcode")
+        model.write_bytes(data)
+        ini.write_text(profile_with(profile, settings or {}))
+        run = subprocess.run(
+            [exe, "--export-gcode", "--dont-arrange", "--load", str(ini), "-o", str(out), str(model)],
+            capture_output=True,
+            text=True,
+            timeout=timeout_s,
+            check=False,
+        )
+        if run.returncode or not out.exists():
+            tail = "\n".join(line for line in run.stderr.splitlines()[-5:])
+            raise BuildError(f"prusa-slicer could not slice the file (exit {run.returncode}): {tail}")
+        return parse_gcode(out.read_text(errors="replace"))
+
+
+def info(data: bytes) -> list[dict[str, str]]:
+    """``prusa-slicer --info`` of a 3MF: one dict (size_x, size_z, number_of_parts, ...) per
+    object PrusaSlicer sees."""
+    exe = executable()
+    if exe is None:
+        raise BuildError("prusa-slicer is not on the PATH")
+    with tempfile.TemporaryDirectory(prefix="fabkit-info-") as tmp:
+        model = Path(tmp, "model.3mf")
+        model.write_bytes(data)
+        run = subprocess.run(
+            [exe, "--info", str(model)], capture_output=True, text=True, timeout=300, check=False
+        )
+    objects: list[dict[str, str]] = []
+    for line in run.stdout.splitlines():
+        m = re.match(r"^(\w+) = \s*(.*)$", line)
+        if not m:
+            continue
+        if m.group(1) == "size_x" or not objects:
+            objects.append({})
+        objects[-1][m.group(1)] = m.group(2).strip()
+    return objects
+
+
+def slice_plates(printer, plates: list[tuple[str, str, bytes]]) -> dict[str, SliceResult]:
+    """Slice every plate with the profile of its material and the design's [printer] settings.
+
+    ``printer``: the design's :class:`fabkit.params.model.Printer`; ``plates``: (name, material
+    kind, 3MF bytes). Returns name -> result (what a ``fabkit build --slice`` reports)."""
+    out = {}
+    for name, kind, data in plates:
+        profile = "flexible" if kind == "flexible" else "rigid"
+        out[name] = slice_3mf(data, profile, printer_settings(printer, profile))
+    return out
