@@ -235,10 +235,11 @@ def derive_arrays(design: DesignArrays) -> Derived:
     # into the lower body, the falling one w/2 into the upper body), plus the beams' thickness
     # projected on each axis; it lies on its side, the two beams side by side (tangentially)
     axial_beam = sp.neutral_gap + half_w
-    reach = _sqrt(sp.beam_length**2 - axial_beam**2)
-    phi = math.atan2(axial_beam, reach) if math.isfinite(reach) else math.nan
-    lig_axial = sp.neutral_gap + sp.segment_height + sp.beam_thickness * math.cos(phi)
-    lig_radial = reach + sp.beam_thickness * math.sin(phi)
+    reach2 = _square(sp.beam_length) - _square(axial_beam)
+    reach = np.sqrt(np.where(reach2 >= 0.0, reach2, np.nan))
+    phi = np.arctan2(axial_beam, reach)
+    lig_axial = sp.neutral_gap + sp.segment_height + sp.beam_thickness * np.cos(phi)
+    lig_radial = reach + sp.beam_thickness * np.sin(phi)
 
     return Derived(
         inclination_deg=np.degrees(alpha),
@@ -272,8 +273,8 @@ def derive_arrays(design: DesignArrays) -> Derived:
         beam_neutral_gap_mm=sp.beam_length * np.sin(np.radians(sp.neutral_angle)) - half_w,
         beam_max_gap_mm=sp.beam_length - half_w,
         sheath_inner_diameter_mm=f.diameter - stack - 2.0 * design.membranes.thickness,
-        ligament_print_length_mm=max(lig_axial, lig_radial),
-        ligament_print_width_mm=min(lig_axial, lig_radial),
+        ligament_print_length_mm=np.fmax(lig_axial, lig_radial),
+        ligament_print_width_mm=np.fmin(lig_axial, lig_radial),
         ligament_print_height_mm=2.0 * sp.beam_width - PAIR_FUSION_MM,
         min_wall_mm=min_wall,
         laser_usable_width_mm=lz.bed_width - 2.0 * lz.margin,

@@ -104,14 +104,21 @@ def test_reproduces_the_pre_vectorisation_table():
     for j, key in enumerate(ref["derived_keys"]):
         for i in range(len(designs)):
             assert _same(cols[str(key)][i], ref["derived"][i, j]), (i, key)
-    old = [str(c) for c in ref["checks"]]
+    # issue 11 redefined two comparisons that raised false errors: LC404 turns the membrane
+    # blanks as the flap pieces are turned, PR304 checks the ligament as it is printed
+    redefined = ("LC404/", "PR304/ligament length")
+    old = [str(c) for c in ref["checks"] if not str(c).startswith(redefined)]
     now = {f"{c.code}/{c.what}": c for c in batch.checks}
     assert set(old) <= set(now)  # rules may be added, never lost
-    for j, cid in enumerate(old):
-        c = now[cid]
-        assert np.array_equal(c.passed, ref["passed"][:, j]), cid
+    # the table's designs rest on the tutorial preset of its day: a limit taken from the preset
+    # (a requirement) may have moved since; the values may not, nor a verdict at the same limit
+    columns = {str(c): j for j, c in enumerate(ref["checks"])}
+    for cid in old:
+        c, j = now[cid], columns[cid]
         for i in range(len(designs)):
-            assert _same(c.value[i], ref["values"][i, j]) and _same(c.limit[i], ref["limits"][i, j])
+            assert _same(c.value[i], ref["values"][i, j]), (cid, i)
+            if _same(c.limit[i], ref["limits"][i, j]):
+                assert c.passed[i] == ref["passed"][i, j], (cid, i)
 
 
 def test_one_design_is_the_batch_of_shape_empty():

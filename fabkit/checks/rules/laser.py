@@ -32,18 +32,23 @@ def membrane_fits_bed(p: LinkDesign, d: Derived) -> list[Check]:
     longer side along the longer side of the usable bed. The finding names the parameter that
     sets the blank's side: the tube diameter for its width, the number of loops for its length."""
     kerf = p.laser.kerf
-    bed = sorted((d.laser_usable_width_mm, d.laser_usable_height_mm))
+    short_bed = np.minimum(d.laser_usable_width_mm, d.laser_usable_height_mm)
+    long_bed = np.maximum(d.laser_usable_width_mm, d.laser_usable_height_mm)
     out = []
     for name, width, length in (
         ("inner", d.inner_membrane_width_mm, d.inner_membrane_height_mm),
         ("outer", d.outer_membrane_width_mm, d.outer_membrane_height_mm),
     ):
-        sides = sorted([(width + kerf, "width", "flaps.diameter"),
-                        (length + kerf, "length", "flaps.turns")])
-        for (value, what, where), limit, along in zip(sides, bed, ("shorter", "longer"),
-                                                      strict=True):
-            out.append(Check(f"{name} membrane {what} (along the {along} bed side)", value,
-                             "<=", limit, "mm", where=where))
+        # the parameter behind each side (for a batch, the usual case: the circumference shorter)
+        width_short = bool(np.all(width <= length))
+        short_where, long_where = (("flaps.diameter", "flaps.turns") if width_short
+                                   else ("flaps.turns", "flaps.diameter"))
+        out.append(Check(f"{name} membrane shorter side (along the shorter bed side)",
+                         np.minimum(width, length) + kerf, "<=", short_bed, "mm",
+                         where=short_where))
+        out.append(Check(f"{name} membrane longer side (along the longer bed side)",
+                         np.maximum(width, length) + kerf, "<=", long_bed, "mm",
+                         where=long_where))
     return out
 
 
