@@ -5,10 +5,10 @@ from __future__ import annotations
 import json
 import xml.etree.ElementTree as ET
 
-from fabkit.version import __version__
 from fabkit.checks.registry import Severity
 from fabkit.checks.report import Report
 from fabkit.params.hashing import params_sha256
+from fabkit.version import __version__
 
 JSON_SCHEMA_VERSION = 1
 
@@ -32,6 +32,11 @@ def report_json(report: Report, source: str) -> str:
     return json.dumps(report_dict(report, source), indent=2, sort_keys=False) + "\n"
 
 
+def plural(count: int, noun: str) -> str:
+    """``"1 note"``, ``"2 notes"``, ``"0 notes"``."""
+    return f"{count} {noun}" if count == 1 else f"{count} {noun}s"
+
+
 _MARK = {Severity.ERROR: "FAIL", Severity.WARNING: "WARN", Severity.INFO: "note"}
 
 _HEADLINE = [
@@ -50,35 +55,46 @@ def report_text(report: Report, source: str) -> str:
     lines = [f"fabkit {__version__} design-rule check: {report.design.meta.name} ({source})", ""]
     for key, label, unit in _HEADLINE:
         value = derived[key]
-        shown = "undefined" if value is None else (
-            f"{value:.1f}" if isinstance(value, float) else str(value))
+        shown = "undefined" if value is None else (f"{value:.1f}" if isinstance(value, float) else str(value))
         lines.append(f"  {label:<24} {shown} {unit}".rstrip())
     lines.append("")
-    rows = [(("ok" if f.passed else _MARK[f.severity]), f.code, f.name, f.message, f.where)
-            for f in report.findings]
+    rows = [
+        (("ok" if f.passed else _MARK[f.severity]), f.code, f.name, f.message, f.where)
+        for f in report.findings
+    ]
     widths = [max(len(r[i]) for r in rows) for i in range(4)]
     for r in rows:
-        lines.append("  " + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=False)).rstrip()
-                     + f"  [{r[4]}]")
+        lines.append(
+            "  " + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=False)).rstrip() + f"  [{r[4]}]"
+        )
     failed = [f for f in report.findings if not f.passed and f.severity is not Severity.INFO]
     if failed:
         lines.append("")
         for f in failed:
             lines.append(f"  {f.code} {f.severity.value}: {f.message} ({f.where}); hint: {f.hint}")
     c = report.counts()
-    lines += ["", f"{c['passed']} passed, {c['errors']} errors, {c['warnings']} warnings, "
-                  f"{c['info']} notes"]
+    lines += [
+        "",
+        f"{c['passed']} passed, {plural(c['errors'], 'error')}, "
+        f"{plural(c['warnings'], 'warning')}, {plural(c['info'], 'note')}",
+    ]
     return "\n".join(lines) + "\n"
 
 
 def report_junit(report: Report, source: str) -> str:
     c = report.counts()
-    suite = ET.Element("testsuite", name=f"fabkit.drc.{report.design.meta.name}",
-                       tests=str(len(report.findings)), failures=str(c["errors"]),
-                       errors="0", skipped="0")
+    suite = ET.Element(
+        "testsuite",
+        name=f"fabkit.drc.{report.design.meta.name}",
+        tests=str(len(report.findings)),
+        failures=str(c["errors"]),
+        errors="0",
+        skipped="0",
+    )
     for f in report.findings:
-        case = ET.SubElement(suite, "testcase", classname=f"fabkit.drc.{f.code}",
-                             name=f"{f.code} {f.name}: {f.what}")
+        case = ET.SubElement(
+            suite, "testcase", classname=f"fabkit.drc.{f.code}", name=f"{f.code} {f.name}: {f.what}"
+        )
         if not f.passed and f.severity is Severity.ERROR:
             failure = ET.SubElement(case, "failure", message=f.message, type=f.severity.value)
             failure.text = f"{f.where}: {f.hint}"

@@ -42,10 +42,16 @@ class Check:
         return _RELATIONS[self.relation](self.value, self.limit)
 
     def sentence(self) -> str:
+        """What was found, as a true statement: a pass states the comparison that holds
+        ("longest link length 244 mm >= 230 mm"); a failure states the value and what is needed
+        ("longest link length 244 mm, needs >= 350 mm"), never a comparison that is false."""
         unit = f" {self.unit}" if self.unit else ""
         if not math.isfinite(self.value):
             return f"{self.what} is not defined for this design"
-        return f"{self.what} {_fmt(self.value)}{unit} {self.relation} {_fmt(self.limit)}{unit}"
+        found, needed = f"{_fmt(self.value)}{unit}", f"{_fmt(self.limit)}{unit}"
+        if self.ok:
+            return f"{self.what} {found} {self.relation} {needed}"
+        return f"{self.what} {found}, needs {self.relation} {needed}"
 
 
 def _fmt(x: float) -> str:
