@@ -8,12 +8,16 @@ design forced past its rule errors); 130 interrupted.
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import os
+import shutil
 import signal
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 EXIT_OK, EXIT_RULES, EXIT_INPUT, EXIT_OUTPUT, EXIT_BUILD, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
 
@@ -77,8 +81,7 @@ def cmd_new(args: argparse.Namespace) -> int:
     if path.exists() and not args.force:
         raise UsageError(f"{path} exists; use --force to overwrite it")
     _write_text(parameter_file(design), str(path))
-    print(f"wrote {path} (preset {design.meta.name}); check it with: fabkit check {path}",
-          file=sys.stderr)
+    print(f"wrote {path} (preset {design.meta.name}); check it with: fabkit check {path}", file=sys.stderr)
     return EXIT_OK
 
 
@@ -108,8 +111,7 @@ def cmd_build(args: argparse.Namespace) -> int:
     report = check_design(design)
     if not report.ok and not args.force:
         sys.stderr.write(report_text(report, source))
-        print("fabkit: design-rule errors; nothing written (use --force to build anyway)",
-              file=sys.stderr)
+        print("fabkit: design-rule errors; nothing written (use --force to build anyway)", file=sys.stderr)
         return EXIT_RULES
     target = Path(args.output) if args.output else Path("output") / design.meta.name
     groups = args.only or GROUPS
@@ -120,6 +122,7 @@ def cmd_build(args: argparse.Namespace) -> int:
         if not quiet:
             print(f"  [{time.perf_counter() - started:6.1f} s] {step}", file=sys.stderr)
 
+    INTERRUPTS.cleanups.append(lambda: _remove_own_partials(Path(os.path.abspath(target))))
     if not quiet:
         print(f"fabkit: building {design.meta.name} into {target}", file=sys.stderr)
     written = build(design, source, target, groups=groups, progress=progress, report=report)
@@ -131,7 +134,30 @@ def cmd_build(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def make_parser() -> argparse.ArgumentParser:
+# command groups whose modules import numpy and more: registered only when the command line names
+# them, so `fabkit check` costs little more than `import fabkit` (benchmarks/bench_check.py)
+LAZY_COMMANDS = {
+    "robot": ("fabkit.robot_cli", "add_robot_commands", "kinematics of the 2-DOF malleable robot"),
+    "reconfig": (
+        "fabkit.reconfig_cli",
+        "add_reconfig_commands",
+        "reconfigurable workspace and topology synthesis",
+    ),
+    "control": (
+        "fabkit.control_cli",
+        "add_control_commands",
+        "the tendon-driven continuum robot: model, learning, control",
+    ),
+}
+
+
+def _command_in(argv: list[str]) -> str | None:
+    """The subcommand an argument list names (its first word that is not an option)."""
+    return next((a for a in argv if not a.startswith("-")), None)
+
+
+def make_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    """The argument parser; ``argv`` decides which lazily registered command group is built."""
     from fabkit import __version__
 
     parser = _Parser(prog="fabkit", description=__doc__.split("\n")[0])
@@ -161,57 +187,113 @@ def make_parser() -> argparse.ArgumentParser:
     _design_arg(p)
     p.add_argument("-o", "--output", help="bundle folder (default: output/<design name>)")
     p.add_argument("--force", action="store_true", help="build despite design-rule errors")
-    p.add_argument("--only", action="append", choices=["core", "laser", "print", "docs"],
-                   help="build only these groups (repeatable); the core files (drc.json, "
-                        "parameters.toml, link-geometry.json, manifest.json) are always written")
+    p.add_argument(
+        "--only",
+        action="append",
+        choices=["core", "laser", "print", "docs"],
+        help="build only these groups (repeatable); the core files (drc.json, "
+        "parameters.toml, link-geometry.json, manifest.json) are always written",
+    )
     p.add_argument("-q", "--quiet", action="store_true", help="no progress messages")
     p.set_defaults(func=cmd_build)
 
-    from fabkit.robot_cli import add_robot_commands
-
-    add_robot_commands(sub)
-    from fabkit.reconfig_cli import add_reconfig_commands
-
-    add_reconfig_commands(sub)
-    from fabkit.control_cli import add_control_commands
-
-    add_control_commands(sub)
+    command = _command_in(sys.argv[1:] if argv is None else argv)
+    for name, (module, register, help_text) in LAZY_COMMANDS.items():
+        if command == name:
+            getattr(importlib.import_module(module), register)(sub)
+        else:  # a placeholder for the help listing; the real parser is built when asked for
+            sub.add_parser(name, help=help_text, add_help=False)
     return parser
 
 
-def _terminate(signum, frame):
-    raise KeyboardInterrupt
+class _Interrupts:
+    """SIGINT and SIGTERM at any moment: remembered, raised as KeyboardInterrupt, and reported as
+    an interrupt whatever the code that was running turned them into (an extension module's
+    import, for one, reports a KeyboardInterrupt in its initialisation as an ImportError)."""
+
+    def __init__(self) -> None:
+        self.seen = False
+        self.cleanups: list[Callable[[], None]] = []
+        self._previous: dict[int, Any] = {}
+
+    def _raise(self, signum: int, frame: object) -> None:
+        self.seen = True
+        raise KeyboardInterrupt
+
+    def __enter__(self) -> _Interrupts:
+        self.seen = False
+        self.cleanups.clear()
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            try:
+                self._previous[sig] = signal.signal(sig, self._raise)
+            except ValueError:  # not the main thread: leave the signals to the caller
+                pass
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+        self._previous.clear()
+
+    def report(self) -> int:
+        """Undo what the interrupted command had started, then say so; 130."""
+        for sig in self._previous:
+            signal.signal(sig, signal.SIG_IGN)  # a second Ctrl-C must not stop the cleanup
+        for cleanup in reversed(self.cleanups):
+            cleanup()
+        print("fabkit: interrupted; nothing left behind", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+INTERRUPTS = _Interrupts()
+
+
+def _remove_own_partials(target: Path) -> None:
+    """Remove the temporary folders this process made beside ``target`` and put back a bundle
+    that an interrupted swap had moved aside."""
+    parent, name, pid = target.parent, target.name, os.getpid()
+    for old in parent.glob(f".{name}.old-{pid}-*"):
+        if (old / "bundle").is_dir() and not target.exists():
+            os.rename(old / "bundle", target)
+        shutil.rmtree(old, ignore_errors=True)
+    for partial in parent.glob(f".{name}.partial-{pid}*"):
+        if partial.is_dir():
+            shutil.rmtree(partial, ignore_errors=True)
+        else:
+            partial.unlink(missing_ok=True)
+
+
+def _fail(message: str, code: int) -> int:
+    print(f"fabkit: error: {message}", file=sys.stderr)
+    return code
 
 
 def main(argv: list[str] | None = None) -> int:
-    from fabkit.bundle import BuildError
-    from fabkit.params.load import ParameterError
+    """Run one `fabkit` command; return its exit code (module docstring)."""
+    from fabkit.errors import BuildError, BundleError, InputError
 
-    signal.signal(signal.SIGTERM, _terminate)
-    parser = make_parser()
-    args = parser.parse_args(argv)
-    try:
-        return args.func(args)
-    except ParameterError as exc:
-        for message in exc.messages:
-            print(f"fabkit: error: {message}", file=sys.stderr)
-        return EXIT_INPUT
-    except BuildError as exc:
-        print(f"fabkit: error: {exc}", file=sys.stderr)
-        return EXIT_BUILD
-    except (UsageError, ValueError) as exc:
-        print(f"fabkit: error: {exc}", file=sys.stderr)
-        return EXIT_INPUT
-    except KeyboardInterrupt:
-        print("fabkit: interrupted; nothing left behind", file=sys.stderr)
-        return EXIT_INTERRUPTED
-    except Exception as exc:  # the bundle writer's refusals and file-system errors
-        from fabkit.bundle import BundleError
-
-        if isinstance(exc, BundleError | OSError):
-            print(f"fabkit: error: {exc}", file=sys.stderr)
-            return EXIT_OUTPUT
-        raise
+    with INTERRUPTS:
+        try:
+            args = make_parser(argv).parse_args(argv)
+            return args.func(args)
+        except SystemExit:
+            if INTERRUPTS.seen:
+                return INTERRUPTS.report()
+            raise
+        except BaseException as exc:
+            if INTERRUPTS.seen or isinstance(exc, KeyboardInterrupt):
+                return INTERRUPTS.report()
+            if isinstance(exc, InputError):
+                for message in exc.messages:
+                    print(f"fabkit: error: {message}", file=sys.stderr)
+                return EXIT_INPUT
+            if isinstance(exc, BuildError):
+                return _fail(str(exc), EXIT_BUILD)
+            if isinstance(exc, UsageError | ValueError):
+                return _fail(str(exc), EXIT_INPUT)
+            if isinstance(exc, BundleError | OSError):
+                return _fail(str(exc), EXIT_OUTPUT)
+            raise
 
 
 if __name__ == "__main__":

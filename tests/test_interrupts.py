@@ -1,0 +1,95 @@
+"""Ctrl-C at any moment of a real `python -m fabkit build`: exit 130, one line, nothing left."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("cadquery", reason="the CAD import is the moment under test (fabkit[print])")
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _start(cwd: Path) -> subprocess.Popen:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    return subprocess.Popen(
+        [sys.executable, "-m", "fabkit", "build", "--preset", "tutorial", "-o", "bundle"],
+        cwd=cwd,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def _read_until(proc: subprocess.Popen, marker: str) -> str:
+    seen = ""
+    deadline = time.monotonic() + 120
+    while marker not in seen and time.monotonic() < deadline:
+        line = proc.stderr.readline()
+        if not line:
+            break
+        seen += line
+    assert marker in seen, seen
+    return seen
+
+
+# (progress line to wait for, extra delay in s): the parameters step, 0.3 s and 1.2 s into the
+# cadquery import (it runs between "printed-parts" and the first part, 1 to 3.5 s into a build),
+# and the documents step
+MOMENTS = [("building", 0.0), ("printed-parts", 0.3), ("printed-parts", 1.2), ("documents", 0.2)]
+
+
+@pytest.mark.parametrize(("marker", "delay"), MOMENTS, ids=[f"{m}+{d}s" for m, d in MOMENTS])
+def test_sigint_exits_130_and_leaves_nothing(tmp_path, marker, delay):
+    proc = _start(tmp_path)
+    seen = _read_until(proc, marker)
+    time.sleep(delay)
+    proc.send_signal(signal.SIGINT)
+    rest = proc.stderr.read()
+    code = proc.wait(timeout=60)
+    stderr = seen + rest
+    assert code == 130, stderr
+    assert stderr.strip().splitlines()[-1] == "fabkit: interrupted; nothing left behind", stderr
+    assert "Error" not in stderr and "Traceback" not in stderr, stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+def test_sigint_during_the_cad_import_of_a_rebuild_keeps_the_old_bundle(tmp_path):
+    (tmp_path / "bundle").mkdir()
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "fabkit",
+            "build",
+            "--preset",
+            "tutorial",
+            "-o",
+            "bundle",
+            "-q",
+            "--only",
+            "laser",
+        ],
+        cwd=tmp_path,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+        capture_output=True,
+    )
+    assert proc.returncode == 0, proc.stderr
+    before = {
+        p.relative_to(tmp_path): p.read_bytes() for p in (tmp_path / "bundle").rglob("*") if p.is_file()
+    }
+    proc = _start(tmp_path)
+    _read_until(proc, "printed-parts")
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGINT)
+    assert proc.wait(timeout=60) == 130
+    after = {p.relative_to(tmp_path): p.read_bytes() for p in (tmp_path / "bundle").rglob("*") if p.is_file()}
+    assert after == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bundle"]
