@@ -74,14 +74,22 @@ def cmd_presets(args: argparse.Namespace) -> int:
 
 def cmd_new(args: argparse.Namespace) -> int:
     from fabkit.params import DEFAULT_PRESET, load_preset
-    from fabkit.params.document import parameter_file
+    from fabkit.params.document import design_name, parameter_file
 
-    design = load_preset(args.preset or DEFAULT_PRESET)
+    preset = load_preset(args.preset or DEFAULT_PRESET)
     path = Path(args.file)
+    # named after the file, so that `fabkit new a.toml` and `fabkit new b.toml` build into
+    # output/a and output/b instead of one replacing the other
+    meta = preset.meta.model_copy(update={"name": design_name(path.stem, preset.meta.name)})
+    design = preset.model_copy(update={"meta": meta})
     if path.exists() and not args.force:
         raise UsageError(f"{path} exists; use --force to overwrite it")
     _write_text(parameter_file(design), str(path))
-    print(f"wrote {path} (preset {design.meta.name}); check it with: fabkit check {path}", file=sys.stderr)
+    print(
+        f"wrote {path} (design {design.meta.name}, from preset {preset.meta.name}); "
+        f"check it with: fabkit check {path}",
+        file=sys.stderr,
+    )
     return EXIT_OK
 
 

@@ -5,8 +5,10 @@ All three are generated from the field declarations in :mod:`fabkit.params.model
 
 from __future__ import annotations
 
+import re
+import typing
 from collections.abc import Iterator
-from typing import Any
+from typing import Any, Literal
 
 import tomlkit
 from pydantic import BaseModel
@@ -34,8 +36,7 @@ def _submodel(info: FieldInfo) -> type[BaseModel] | None:
     return ann if isinstance(ann, type) and issubclass(ann, BaseModel) else None
 
 
-def iter_fields(model: type[BaseModel] = LinkDesign, prefix: str = "") -> Iterator[
-        tuple[str, FieldInfo]]:
+def iter_fields(model: type[BaseModel] = LinkDesign, prefix: str = "") -> Iterator[tuple[str, FieldInfo]]:
     """Every leaf field as (dotted name, info), sections in declaration order."""
     for name, info in model.model_fields.items():
         sub = _submodel(info)
@@ -47,9 +48,19 @@ def iter_fields(model: type[BaseModel] = LinkDesign, prefix: str = "") -> Iterat
             yield f"{prefix}{name}", info
 
 
+def choices(info: FieldInfo) -> tuple[Any, ...]:
+    """The values an enum (``Literal``) field accepts; empty for any other field."""
+    if typing.get_origin(info.annotation) is Literal:
+        return typing.get_args(info.annotation)
+    return ()
+
+
 def field_help(info: FieldInfo) -> str:
-    """``description [unit; bounds]``, as in `fabkit new` comments and the reference."""
+    """``description [unit; bounds]`` (or ``[one of "a", "b"]``), as in `fabkit new` comments."""
     unit, bounds = _unit(info), _bounds(info)
+    options = choices(info)
+    if options:
+        bounds = "one of " + ", ".join(f'"{c}"' for c in options)
     tail = "; ".join(x for x in (unit if unit not in ("", "1") else "", bounds) if x)
     text = " ".join((info.description or "").split())
     return f"{text} [{tail}]" if tail else text
@@ -73,18 +84,49 @@ def _add_section(table: Any, model: BaseModel, provenance: dict[str, str], prefi
         if dotted in provenance:
             table.add(tomlkit.comment(f"source: {provenance[dotted]}"))
         if value is None:
-            table.add(tomlkit.comment(f"{name} = (derived; give a value to set it)"))
+            set_instead = [
+                other
+                for other, other_info in type(model).model_fields.items()
+                if other != name
+                and getattr(model, other) is not None
+                and type(None) in typing.get_args(other_info.annotation)
+            ]
+            if set_instead:
+                given = " and ".join(set_instead)
+                table.add(
+                    tomlkit.comment(
+                        f"{name} = (derived from {given}, which is set in this section; to give "
+                        f"{name} instead, also delete {given}: only one of them may be set)"
+                    )
+                )
+            else:
+                table.add(tomlkit.comment(f"{name} = (derived; give a value to set it)"))
         else:
             table.add(name, value)
+
+
+def design_name(stem: str, fallback: str = "custom") -> str:
+    """A design name (``meta.name``'s pattern, at most 80 characters) made from a file's stem:
+    ``"my link (v2)"`` -> ``"my-link-v2"``; ``fallback`` when nothing usable is left."""
+    name = re.sub(r"[^A-Za-z0-9_.-]+", "-", stem).strip("-._")[:80].rstrip("-._")
+    return name or fallback
 
 
 def parameter_file(design: LinkDesign) -> str:
     """A complete, commented parameter file for ``design``."""
     doc = tomlkit.document()
-    doc.add(tomlkit.comment(f"fabkit link design '{design.meta.name}'. Lengths in mm, angles in "
-                            "degrees, pressure in kPa, force in N, density in g/cm3;"))
-    doc.add(tomlkit.comment('a value may also be written with its unit, e.g. "4.5 cm" or '
-                            '"0.8 bar". Check with: fabkit check FILE'))
+    doc.add(
+        tomlkit.comment(
+            f"fabkit link design '{design.meta.name}'. Lengths in mm, angles in "
+            "degrees, pressure in kPa, force in N, density in g/cm3;"
+        )
+    )
+    doc.add(
+        tomlkit.comment(
+            'a value may also be written with its unit, e.g. "4.5 cm" or '
+            '"0.8 bar". Check with: fabkit check FILE'
+        )
+    )
     meta = tomlkit.table()
     for key in ("name", "description"):
         meta.add(tomlkit.comment(field_help(Meta.model_fields[key])))
@@ -110,8 +152,14 @@ def _accept_unit_strings(node: Any) -> None:
             keep = {k: node[k] for k in ("title", "description", "default", "unit") if k in node}
             node.clear()
             node.update(keep)
-            node["anyOf"] = [number, {"type": "string", "pattern": r"^\s*[-+]?[0-9.eE+-]+\s*\S*\s*$",
-                                      "description": f"a number with a unit, e.g. '1.5 {unit}'"}]
+            node["anyOf"] = [
+                number,
+                {
+                    "type": "string",
+                    "pattern": r"^\s*[-+]?[0-9.eE+-]+\s*\S*\s*$",
+                    "description": f"a number with a unit, e.g. '1.5 {unit}'",
+                },
+            ]
             return
         for value in node.values():
             _accept_unit_strings(value)
@@ -131,15 +179,16 @@ def json_schema() -> dict:
 
 def reference_markdown() -> str:
     """The parameter reference table for the README."""
-    lines = ["| parameter | default (tutorial) | unit | bounds | meaning |",
-             "|---|---|---|---|---|"]
+    lines = ["| parameter | default (tutorial) | unit | bounds | meaning |", "|---|---|---|---|---|"]
     defaults = LinkDesign()
     for dotted, info in iter_fields():
         value: Any = defaults
         for part in dotted.split("."):
             value = getattr(value, part)
         unit = _unit(info)
-        lines.append(f"| `{dotted}` | {'(derived)' if value is None else value} | "
-                     f"{'' if unit in ('1',) else unit} | {_bounds(info)} | "
-                     f"{' '.join((info.description or '').split())} |")
+        lines.append(
+            f"| `{dotted}` | {'(derived)' if value is None else value} | "
+            f"{'' if unit in ('1',) else unit} | {_bounds(info)} | "
+            f"{' '.join((info.description or '').split())} |"
+        )
     return "\n".join(lines) + "\n"

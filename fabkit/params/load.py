@@ -52,8 +52,11 @@ def _unit_of(loc: tuple, root: type[BaseModel]) -> str:
 
 def _describe(error: dict, root: type[BaseModel]) -> str:
     # pydantic adds the union branch ("float", "none") or validator name for Optional fields
-    loc = tuple(p for p in error["loc"] if isinstance(p, str) and p not in ("float", "none", "int")
-                and not p.startswith("function-"))
+    loc = tuple(
+        p
+        for p in error["loc"]
+        if isinstance(p, str) and p not in ("float", "none", "int") and not p.startswith("function-")
+    )
     name = ".".join(loc) or "file"
     kind = error["type"]
     value = error.get("input")
@@ -75,12 +78,18 @@ def _describe(error: dict, root: type[BaseModel]) -> str:
         else:
             shown = with_unit(shown)
         return f"{name}: {shown} {words} {with_unit(error['ctx'][key])}"
+    if kind in ("model_type", "dict_type", "model_attributes_type"):
+        return (
+            f"{name}: {shown} is a single value, but [{name}] is a table (a section with its "
+            f"own keys): write [{name}] on a line of its own with its keys below it"
+        )
     if kind == "missing":
         return f"{name}: required value is missing"
     if kind.endswith(("_type", "_parsing", "_error")) and kind != "value_error":
         expected = error["msg"].removeprefix("Input should be ")
-        return f"{name}: {shown} is not valid: expected {expected}" + (
-            f" (unit: {unit})" if unit else "")
+        if kind == "literal_error":
+            return f"{name}: {shown} is not one of the choices: {expected}"
+        return f"{name}: {shown} is not valid: expected {expected}" + (f" (unit: {unit})" if unit else "")
     message = error["msg"].removeprefix("Value error, ")
     names_a_field = re.match(r"^[a-z_]+\.[a-z_]", message)
     return message if names_a_field else f"{name}: {message}"
@@ -107,10 +116,12 @@ def read_toml(path: str | Path) -> dict:
         raise ParameterError([f"{path}: cannot read the file ({exc.strerror})"], str(path)) from None
     if size > MAX_FILE_BYTES:
         raise ParameterError(
-            [f"{path}: {size} bytes is larger than a parameter file may be ({MAX_FILE_BYTES})"],
-            str(path))
+            [f"{path}: {size} bytes is larger than a parameter file may be ({MAX_FILE_BYTES})"], str(path)
+        )
     try:
-        text = path.read_bytes().decode("utf-8")
+        # utf-8-sig: a file saved by Windows Notepad starts with a byte-order mark; tomllib reads
+        # CRLF line ends itself
+        text = path.read_bytes().decode("utf-8-sig")
         data = tomllib.loads(text)
     except UnicodeDecodeError:
         raise ParameterError([f"{path}: not UTF-8 text"], str(path)) from None
@@ -135,8 +146,9 @@ def preset_text(name: str) -> str:
     if name not in preset_names():
         close = difflib.get_close_matches(name, preset_names(), n=1)
         hint = f"; did you mean '{close[0]}'?" if close else ""
-        raise ParameterError([f"preset: unknown preset {name!r}{hint} "
-                              f"(known: {', '.join(preset_names())})"], name)
+        raise ParameterError(
+            [f"preset: unknown preset {name!r}{hint} (known: {', '.join(preset_names())})"], name
+        )
     return (resources.files("fabkit.params") / "presets" / f"{name}.toml").read_text("utf-8")
 
 
@@ -145,4 +157,3 @@ def load_preset(name: str) -> LinkDesign:
 
 
 DEFAULT_PRESET = "tutorial"
-
