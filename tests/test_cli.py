@@ -85,7 +85,7 @@ def test_schema_is_json_and_accepts_unit_strings(run_cli):
     flaps = schema["$defs"]["Flaps"]["properties"]
     kinds = {b["type"] for b in flaps["diameter"]["anyOf"]}
     assert kinds == {"number", "string"}
-    assert flaps["turns"]["type"] == "integer"
+    assert {b["type"] for b in flaps["turns"]["anyOf"]} == {"integer", "string"}
     assert schema["$defs"]["Flaps"]["additionalProperties"] is False
 
 

@@ -15,6 +15,7 @@ from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 
 from fabkit.params.model import LinkDesign, Meta, field_metadata, field_unit
+from fabkit.params.units import unit_names
 
 
 def _unit(info: FieldInfo) -> str:
@@ -144,34 +145,61 @@ def parameter_file(design: LinkDesign) -> str:
     return tomlkit.dumps(doc)
 
 
-def _accept_unit_strings(node: Any) -> None:
-    if isinstance(node, dict):
-        if node.get("type") == "number" and "unit" in node:
-            unit = node["unit"]
-            number = {k: v for k, v in node.items() if k not in ("title", "description", "default")}
-            keep = {k: node[k] for k in ("title", "description", "default", "unit") if k in node}
-            node.clear()
-            node.update(keep)
-            node["anyOf"] = [
-                number,
-                {
-                    "type": "string",
-                    "pattern": r"^\s*[-+]?[0-9.eE+-]+\s*\S*\s*$",
-                    "description": f"a number with a unit, e.g. '1.5 {unit}'",
-                },
-            ]
-            return
-        for value in node.values():
-            _accept_unit_strings(value)
-    elif isinstance(node, list):
+# pydantic writes the bounds of a field whose validator wraps it under its own names; JSON Schema
+# (and every editor and validator) knows only these
+_JSON_SCHEMA_BOUNDS = {"gt": "exclusiveMinimum", "ge": "minimum", "lt": "exclusiveMaximum", "le": "maximum"}
+
+
+def _quantity_pattern(unit: str, signed: bool, integer: bool) -> str:
+    """A string with a number (a whole one for a count) and, optionally, one of the units ``unit``
+    may be written in; no minus sign where the bounds refuse negative values."""
+    units = "|".join(re.escape(u) for u in sorted(unit_names(unit), key=len, reverse=True))
+    sign = "[-+]?" if signed else "[+]?"
+    number = "[0-9]+" if integer else r"(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?"
+    return rf"^\s*{sign}{number}\s*(?:{units})?\s*$"
+
+
+def _standard_keywords(node: Any) -> None:
+    """Rename pydantic's bounds to JSON Schema's, and let every quantity (a number or integer with
+    a unit) also be written as a string with its unit."""
+    if isinstance(node, list):
         for value in node:
-            _accept_unit_strings(value)
+            _standard_keywords(value)
+        return
+    if not isinstance(node, dict):
+        return
+    for ours, standard in _JSON_SCHEMA_BOUNDS.items():
+        if ours in node:
+            node[standard] = node.pop(ours)
+    if node.get("type") in ("number", "integer") and "unit" in node:
+        unit = node["unit"]
+        number = {k: v for k, v in node.items() if k not in ("title", "description", "default")}
+        keep = {k: node[k] for k in ("title", "description", "default", "unit") if k in node}
+        lower = number.get("minimum", number.get("exclusiveMinimum"))
+        integer = node["type"] == "integer"
+        example = ("29" if integer else "1.5") + (f" {unit}" if unit != "1" else "")
+        node.clear()
+        node.update(keep)
+        node["anyOf"] = [
+            number,
+            {
+                "type": "string",
+                "pattern": _quantity_pattern(unit, lower is None or lower < 0, integer),
+                "description": f"a number with a unit, e.g. '{example}'",
+            },
+        ]
+        return
+    for value in node.values():
+        _standard_keywords(value)
 
 
 def json_schema() -> dict:
-    """JSON schema of a parameter file; quantities accept a number or a string with a unit."""
+    """JSON schema (draft 2020-12) of a parameter file, in standard keywords only (``minimum``,
+    ``exclusiveMinimum``, ``maximum``, ``exclusiveMaximum``, ``enum``); a quantity accepts a number
+    or a string with one of its units. Rules between fields (one of two cone angles, ordered
+    lengths) are the validator's and the design rules' business, not the schema's."""
     schema = LinkDesign.model_json_schema()
-    _accept_unit_strings(schema)
+    _standard_keywords(schema)
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "fabkit link design"
     return schema

@@ -30,6 +30,11 @@ _UNITS: dict[str, dict[str, float]] = {
 _QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([^\d\s].*?)?\s*$")
 
 
+def unit_names(unit: str) -> list[str]:
+    """Every unit a field in ``unit`` may be written in (``"mm"`` -> mm, cm, m, um, in)."""
+    return list(_UNITS.get(unit, {unit: 1.0}))
+
+
 class UnitError(ValueError):
     """A quantity string that cannot be read in the unit its field expects."""
 
