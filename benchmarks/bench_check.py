@@ -1,7 +1,9 @@
-"""`fabkit check --preset tutorial` against `python -c "import fabkit"` (the floor).
+"""`fabkit check --preset tutorial` against `python -c "import fabkit"` (the floor). Target: at most
+1.2 times (issue 12).
 
-Run: python benchmarks/bench_check.py [repeats]. Prints median wall times and their ratio; both are
-measured in this process as fresh interpreters, so machine noise hits both alike.
+Run: python benchmarks/bench_check.py [repeats]. Prints median wall times and their ratio. The two
+commands run alternately, as fresh interpreters in this process, so machine noise (a shared machine)
+hits both alike.
 """
 
 from __future__ import annotations
@@ -11,23 +13,28 @@ import subprocess
 import sys
 import time
 
+TARGET = 1.2
 
-def wall(cmd: list[str], repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        subprocess.run(cmd, check=False, stdout=subprocess.DEVNULL)
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+
+def _once(cmd: list[str]) -> float:
+    start = time.perf_counter()
+    subprocess.run(cmd, check=False, stdout=subprocess.DEVNULL)
+    return time.perf_counter() - start
 
 
 def main() -> None:
     repeats = int(sys.argv[1]) if len(sys.argv) > 1 else 15
-    base = wall([sys.executable, "-c", "import fabkit"], repeats)
-    check = wall([sys.executable, "-m", "fabkit", "check", "--preset", "tutorial"], repeats)
-    print(f"import fabkit                    {base * 1e3:8.1f} ms (median of {repeats})")
-    print(f"fabkit check --preset tutorial   {check * 1e3:8.1f} ms")
-    print(f"ratio check / import             {check / base:8.2f}")
+    floor_cmd = [sys.executable, "-c", "import fabkit"]
+    check_cmd = [sys.executable, "-m", "fabkit", "check", "--preset", "tutorial"]
+    _once(floor_cmd), _once(check_cmd)  # warm the file cache
+    base, check = [], []
+    for _ in range(repeats):
+        base.append(_once(floor_cmd))
+        check.append(_once(check_cmd))
+    b, c = statistics.median(base), statistics.median(check)
+    print(f"import fabkit                    {b * 1e3:8.1f} ms (median of {repeats})")
+    print(f"fabkit check --preset tutorial   {c * 1e3:8.1f} ms")
+    print(f"ratio check / import             {c / b:8.2f} (target <= {TARGET})")
 
 
 if __name__ == "__main__":

@@ -92,11 +92,20 @@ def test_schema_is_json_and_accepts_unit_strings(run_cli):
 def test_check_never_imports_cadquery_or_reportlab():
     code = ("import sys; from fabkit.cli import main; rc = main(['check', '--preset', 'tutorial',"
             " '--format', 'json', '-o', '/dev/null']);"
-            "heavy = [m for m in ('cadquery', 'OCP', 'reportlab', 'trimesh', 'ezdxf', 'matplotlib')"
-            " if m in sys.modules]; print(heavy); sys.exit(rc)")
+            "heavy = [m for m in ('cadquery', 'OCP', 'reportlab', 'trimesh', 'ezdxf', 'matplotlib',"
+            " 'numpy', 'fabkit.robot_cli', 'fabkit.reconfig_cli', 'fabkit.control_cli',"
+            " 'fabkit.kinematics', 'fabkit.reconfig', 'fabkit.control') if m in sys.modules];"
+            " print(heavy); sys.exit(rc)")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "[]"
+
+
+def test_lazy_command_groups_still_parse_and_list(run_cli):
+    code, out, _ = run_cli("--help")
+    assert code == 0 and all(name in out for name in ("robot", "reconfig", "control"))
+    code, out, _ = run_cli("robot", "--help")
+    assert code == 0 and "classify" in out
 
 
 def test_python_dash_m_works():
