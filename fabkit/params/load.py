@@ -104,6 +104,8 @@ def validate(model: type[M], data: Any, source: str = "") -> M:
 
 
 def design_from_dict(data: dict, source: str = "") -> LinkDesign:
+    """A validated design from the parsed contents of a parameter file (``source`` names it in
+    the messages of the :class:`ParameterError` raised for any problem)."""
     return validate(LinkDesign, data, source)
 
 
@@ -138,6 +140,7 @@ def load_design(path: str | Path) -> LinkDesign:
 
 
 def preset_names() -> list[str]:
+    """The names of the built-in presets, sorted."""
     folder = resources.files("fabkit.params") / "presets"
     return sorted(p.name.removesuffix(".toml") for p in folder.iterdir() if p.name.endswith(".toml"))
 
@@ -153,6 +156,7 @@ def preset_text(name: str) -> str:
 
 
 def load_preset(name: str) -> LinkDesign:
+    """A built-in preset (:func:`preset_names`) as a validated design."""
     return design_from_dict(tomllib.loads(preset_text(name)), f"preset:{name}")
 
 
