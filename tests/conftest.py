@@ -1,5 +1,7 @@
 from __future__ import annotations
 
+import os
+import sys
 from pathlib import Path
 
 import pytest
@@ -57,6 +59,8 @@ def chapter_laser_bundle(tmp_path_factory):
 @pytest.fixture(scope="session")
 def print_bundles(tmp_path_factory):
     """The printable parts of both presets, built once by the real command."""
+    if not has_cad_stack():
+        pytest.skip("the printed parts need the CAD stack: pip install 'fabkit[print]'")
     return {preset: _build_once(tmp_path_factory, preset, "print")
             for preset in ("tutorial", "chapter")}
 
@@ -64,4 +68,66 @@ def print_bundles(tmp_path_factory):
 @pytest.fixture(scope="session")
 def full_bundles(tmp_path_factory):
     """The complete bundle of both presets, built once by the real command."""
+    if not has_cad_stack():
+        pytest.skip("the complete bundle needs the CAD stack: pip install 'fabkit[print]'")
     return {preset: _build_once(tmp_path_factory, preset) for preset in ("tutorial", "chapter")}
+
+
+# --- the light install (issue 12): FABKIT_LIGHT=1 runs the suite as on `pip install fabkit` ------
+LIGHT_INSTALL_DIR = Path(__file__).parent / "light_install"
+LIGHT = os.environ.get("FABKIT_LIGHT") == "1"
+if LIGHT:
+    sys.path.insert(0, str(LIGHT_INSTALL_DIR))
+    import sitecustomize as _light  # noqa: E402  (the finder that refuses the extras' packages)
+
+    _light.install()
+    os.environ["PYTHONPATH"] = os.pathsep.join(
+        [str(LIGHT_INSTALL_DIR), *filter(None, [os.environ.get("PYTHONPATH")])])
+
+
+def missing_extra(exc: BaseException | str) -> str | None:
+    """The skip reason for a test that needs a package of an extra that is not installed."""
+    from tests.light_install.sitecustomize import EXTRA_OF
+
+    text = str(exc)
+    for top, extra in EXTRA_OF.items():
+        if f"No module named '{top}" in text:
+            return f"needs {top}: pip install 'fabkit[{extra}]'"
+    return None
+
+
+def has_cad_stack() -> bool:
+    """True when cadquery, lib3mf and trimesh import (fabkit[print])."""
+    import importlib.util
+
+    try:
+        return all(importlib.util.find_spec(m) is not None for m in ("cadquery", "lib3mf", "trimesh"))
+    except ImportError:
+        return False
+
+
+def pytest_configure(config):
+    config.addinivalue_line(
+        "markers", "cad: needs the CAD stack (cadquery, lib3mf, trimesh); skipped without it")
+
+
+def pytest_collection_modifyitems(config, items):
+    if has_cad_stack():
+        return
+    skip = pytest.mark.skip(reason="needs the CAD stack: pip install 'fabkit[print]'")
+    for item in items:
+        if "cad" in item.keywords:
+            item.add_marker(skip)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_make_collect_report(collector):
+    """A test module that imports a package of a missing extra is skipped, saying which."""
+    outcome = yield
+    report = outcome.get_result()
+    if report.failed:
+        reason = missing_extra(report.longrepr)
+        if reason:
+            report.outcome = "skipped"
+            report.longrepr = (str(collector.path), 0, f"Skipped: {reason}")
+            report.result = []
