@@ -1,0 +1,104 @@
+"""`pip install fabkit` without the CAD stack: the commands a CI job and a maker without CAD use
+work, each in a fresh interpreter where cadquery, lib3mf and trimesh cannot be imported."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tomllib
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+LIGHT = ROOT / "tests" / "light_install"
+CAD = ("cadquery", "OCP", "lib3mf", "trimesh")
+
+
+def light(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    """``python -m fabkit ARGS`` with the CAD stack hidden."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(LIGHT), str(ROOT)])}
+    return subprocess.run(
+        [sys.executable, "-m", "fabkit", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=300
+    )
+
+
+def test_the_blocker_hides_the_cad_stack(tmp_path):
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(LIGHT), str(ROOT)])}
+    for module in CAD:
+        result = subprocess.run(
+            [sys.executable, "-c", f"import {module}"], env=env, capture_output=True, text=True
+        )
+        assert result.returncode == 1 and "ModuleNotFoundError" in result.stderr, module
+
+
+def test_check_in_every_format(tmp_path):
+    result = light("check", "--preset", "tutorial", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "passed" in result.stdout.splitlines()[-1]
+    result = light("check", "--preset", "tutorial", "--format", "junit", "-o", "drc.xml", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    suite = ET.parse(tmp_path / "drc.xml").getroot()
+    assert suite.tag == "testsuite" and int(suite.get("tests")) > 0
+    result = light("check", "--preset", "chapter", "--format", "json", cwd=tmp_path)
+    assert result.returncode in (0, 1), result.stderr
+    assert json.loads(result.stdout)["schema"] == "fabkit.drc"
+
+
+def test_new_and_schema(tmp_path):
+    result = light("new", "link.toml", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert tomllib.loads((tmp_path / "link.toml").read_text())["meta"]["name"] == "link"
+    result = light("schema", cwd=tmp_path)
+    assert result.returncode == 0 and json.loads(result.stdout)["title"] == "fabkit link design"
+
+
+def test_laser_files_and_guides(tmp_path):
+    result = light("build", "--preset", "tutorial", "-o", "bundle", "--only", "laser", "-q", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    manifest = json.loads((tmp_path / "bundle" / "manifest.json").read_text())
+    paths = {f["path"] for f in manifest["files"]}
+    assert any(p.startswith("laser/") and p.endswith(".dxf") for p in paths), paths
+    assert any(p.endswith(".svg") for p in paths) and any(p.endswith(".pdf") for p in paths)
+    for p in paths:
+        assert (tmp_path / "bundle" / p).stat().st_size > 0
+
+
+def test_kinematics(tmp_path):
+    result = light("robot", "fk", "--phi1", "10", "--phi2", "20", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert len(json.loads(result.stdout)["end_effector_mm"]) == 3
+    result = light("robot", "classify", cwd=tmp_path)
+    assert result.returncode == 0 and json.loads(result.stdout)["topology_class"]
+
+
+def test_print_tests_skip_saying_why(tmp_path):
+    """The suite on the light install: a test module that needs the CAD stack is skipped, and
+    the reason names the extra to install."""
+    test = tmp_path / "test_needs_cad.py"
+    test.write_text("import cadquery\n\ndef test_part():\n    assert cadquery\n", "utf-8")
+    (tmp_path / "test_light.py").write_text("def test_rules():\n    assert True\n", "utf-8")
+    (tmp_path / "conftest.py").write_text(
+        "from tests.conftest import pytest_make_collect_report  # noqa: F401\n", "utf-8"
+    )
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(LIGHT), str(ROOT)]), "FABKIT_LIGHT": "1"}
+    result = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-rs", "-p", "no:cacheprovider", str(tmp_path)],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "1 passed, 1 skipped" in result.stdout
+    assert "needs cadquery: pip install 'fabkit[print]'" in result.stdout
+
+
+@pytest.mark.cad
+def test_the_cad_marker_runs_with_the_cad_stack():
+    import cadquery
+
+    assert cadquery.Workplane
