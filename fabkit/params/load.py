@@ -50,7 +50,7 @@ def _unit_of(loc: tuple, root: type[BaseModel]) -> str:
     return "" if unit in ("1", "count") else unit
 
 
-def _describe(error: dict, root: type[BaseModel]) -> str:
+def _describe(error: Any, root: type[BaseModel]) -> str:
     # pydantic adds the union branch ("float", "none") or validator name for Optional fields
     loc = tuple(
         p
