@@ -16,7 +16,7 @@ pytest.importorskip("cadquery", reason="the CAD import is the moment under test 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _start(cwd: Path) -> subprocess.Popen:
+def _start(cwd: Path, group: bool = False) -> subprocess.Popen:
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     return subprocess.Popen(
         [sys.executable, "-m", "fabkit", "build", "--preset", "tutorial", "-o", "bundle"],
@@ -25,6 +25,7 @@ def _start(cwd: Path) -> subprocess.Popen:
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
+        start_new_session=group,
     )
 
 
@@ -58,6 +59,20 @@ def test_sigint_exits_130_and_leaves_nothing(tmp_path, marker, delay):
     assert code == 130, stderr
     assert stderr.strip().splitlines()[-1] == "fabkit: interrupted; nothing left behind", stderr
     assert "Error" not in stderr and "Traceback" not in stderr, stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("delay", [0.3, 1.5])
+def test_ctrl_c_in_a_terminal_reaches_every_process_of_the_build(tmp_path, delay):
+    """A terminal sends SIGINT to the whole process group: the build's worker processes too."""
+    proc = _start(tmp_path, group=True)
+    seen = _read_until(proc, "parts")
+    time.sleep(delay)
+    os.killpg(proc.pid, signal.SIGINT)
+    rest = proc.stderr.read()
+    assert proc.wait(timeout=60) == 130, seen + rest
+    assert (seen + rest).strip().splitlines()[-1] == "fabkit: interrupted; nothing left behind"
+    assert "Traceback" not in rest and "Error" not in rest, rest
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
