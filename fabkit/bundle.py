@@ -8,6 +8,7 @@ when everything succeeded, so a failed or killed build leaves no partial bundle 
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import importlib
 import json
@@ -39,6 +40,7 @@ class Product:
     role: str
     path: str
     data: bytes
+    group: str = ""
 
 
 @dataclass
@@ -131,7 +133,7 @@ def manifest_bytes(ctx: BuildContext, products: list[Product]) -> bytes:
         "drc_ok": ctx.report.ok,
         "files": [
             {"role": p.role, "path": p.path, "sha256": hashlib.sha256(p.data).hexdigest(),
-             "bytes": len(p.data)}
+             "bytes": len(p.data), **({"group": p.group} if p.group else {})}
             for p in sorted(products, key=lambda p: p.path)
         ],
     }
@@ -149,8 +151,16 @@ def check_target(target: Path) -> None:
                 "refusing to overwrite it; choose another folder with -o")
 
 
-def write_bundle(target: Path, ctx: BuildContext, products: list[Product]) -> list[Product]:
-    """Write ``products`` and the manifest into ``target`` atomically; return what was written."""
+def write_bundle(target: Path, ctx: BuildContext, products: list[Product], *,
+                 groups: Iterable[str] = GROUPS, clean: bool = False, replace: bool = False,
+                 notice: Callable[[str], None] = lambda message: None) -> list[Product]:
+    """Write ``products`` and the manifest into ``target`` atomically; return what was written.
+
+    What is already in ``target`` is planned by :func:`fabkit.rebuild.plan_rebuild`: the files of
+    the groups not in ``groups`` are kept (one manifest lists them), the user's files are carried
+    over unless ``clean``, and a bundle of another design is replaced only with ``replace``."""
+    from fabkit.rebuild import carry_user_files, kept_notice, new_folder, plan_rebuild
+
     target = Path(os.path.abspath(target))
     check_target(target)
     parent = target.parent
@@ -162,16 +172,21 @@ def write_bundle(target: Path, ctx: BuildContext, products: list[Product]) -> li
         if rel in seen or rel == PurePosixPath("manifest.json"):
             raise BundleError(f"two outputs want to write {p.path}")
         seen.add(rel)
+    plan = plan_rebuild(target, design=ctx.design.meta.name, params_sha256=ctx.params_sha256,
+                        new_paths=[p.path for p in products], groups=groups, all_groups=GROUPS,
+                        clean=clean, replace=replace)
+    products = [*products, *(Product(k.role, k.path, k.data, k.group) for k in plan.keep)]
     manifest = Product("manifest", "manifest.json", manifest_bytes(ctx, products))
     written = [*products, manifest]
-    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.partial-{os.getpid()}-", dir=parent))
+    tmp = new_folder(parent, f".{target.name}.partial-{os.getpid()}-")
     try:
         for p in written:
             dest = tmp / _safe_relative(p.path)
             dest.parent.mkdir(parents=True, exist_ok=True)
             dest.write_bytes(p.data)
+        carry_user_files(target, tmp, plan.user_files)
         if target.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-{os.getpid()}-", dir=parent))
+            old = new_folder(parent, f".{target.name}.old-{os.getpid()}-")
             os.rename(target, old / "bundle")
             os.rename(tmp, target)
             shutil.rmtree(old, ignore_errors=True)
@@ -180,23 +195,27 @@ def write_bundle(target: Path, ctx: BuildContext, products: list[Product]) -> li
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+    if kept_notice(plan):
+        notice(kept_notice(plan))
     return written
 
 
 def build(design: LinkDesign, source: str, target: Path, *, groups: Iterable[str] = GROUPS,
           progress: Callable[[str], None] = lambda message: None,
-          report: Report | None = None) -> list[Product]:
+          report: Report | None = None, clean: bool = False, replace: bool = False,
+          notice: Callable[[str], None] = lambda message: None) -> list[Product]:
     """Run every registered output of ``groups`` and write the bundle to ``target``."""
     report = report if report is not None else check_design(design)
     ctx = BuildContext(design, report, source, progress)
     check_target(Path(os.path.abspath(target)))
     wanted = set(groups) | {"core"}
-    products: list[Product] = [Product("drc", "drc.json", report_json(report, source).encode())]
+    products: list[Product] = [Product("drc", "drc.json", report_json(report, source).encode(),
+                                       "core")]
     for out in load_outputs().values():
         if out.group in wanted:
             progress(f"{out.name}")
             try:
-                products.extend(out.make(ctx))
+                products.extend(dataclasses.replace(p, group=out.group) for p in out.make(ctx))
             except (KeyboardInterrupt, SystemExit, MemoryError):
                 raise
             except Exception as exc:
@@ -204,4 +223,5 @@ def build(design: LinkDesign, source: str, target: Path, *, groups: Iterable[str
                 why = f"; the design fails {failed}" if failed else ""
                 raise BuildError(f"{out.name} ({out.group}): {type(exc).__name__}: {exc}{why}; "
                                  "nothing written") from exc
-    return write_bundle(target, ctx, products)
+    return write_bundle(target, ctx, products, groups=wanted, clean=clean, replace=replace,
+                        notice=notice)

@@ -133,7 +133,17 @@ def cmd_build(args: argparse.Namespace) -> int:
     INTERRUPTS.cleanups.append(lambda: _remove_own_partials(Path(os.path.abspath(target))))
     if not quiet:
         print(f"fabkit: building {design.meta.name} into {target}", file=sys.stderr)
-    written = build(design, source, target, groups=groups, progress=progress, report=report)
+    written = build(
+        design,
+        source,
+        target,
+        groups=groups,
+        progress=progress,
+        report=report,
+        clean=args.clean,
+        replace=args.replace,
+        notice=lambda message: print(message, file=sys.stderr),
+    )
     width = max(len(p.path) for p in written)
     print(f"{'file':<{width}}  {'role':<22} {'bytes':>10}")
     for p in sorted(written, key=lambda p: p.path):
@@ -199,8 +209,20 @@ def make_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
         "--only",
         action="append",
         choices=["core", "laser", "print", "docs"],
-        help="build only these groups (repeatable); the core files (drc.json, "
-        "parameters.toml, link-geometry.json, manifest.json) are always written",
+        help="build only these groups (repeatable) inside the existing bundle, keeping the "
+        "others; the core files (drc.json, parameters.toml, link-geometry.json, manifest.json) "
+        "are always written",
+    )
+    p.add_argument(
+        "--clean",
+        action="store_true",
+        help="remove the files you added to the bundle and overwrite those you changed "
+        "(by default they are kept, or the build refuses)",
+    )
+    p.add_argument(
+        "--replace",
+        action="store_true",
+        help="replace a bundle of another design (another meta.name) in the output folder",
     )
     p.add_argument("-q", "--quiet", action="store_true", help="no progress messages")
     p.set_defaults(func=cmd_build)

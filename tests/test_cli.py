@@ -157,8 +157,10 @@ def test_build_never_overwrites_a_folder_that_is_not_a_bundle(run_cli, tmp_path)
 def test_rebuild_replaces_a_bundle(run_cli, tmp_path):
     target = tmp_path / "bundle"
     assert _core_build(run_cli, target)[0] == 0
-    (target / "stale.txt").write_text("from an older build")
+    (target / "stale.txt").write_text("a user's file")
     assert _core_build(run_cli, target)[0] == 0
+    assert (target / "stale.txt").read_text() == "a user's file"  # never removed unasked
+    assert _core_build(run_cli, target, "--clean")[0] == 0
     assert not (target / "stale.txt").exists()
     assert [p.name for p in tmp_path.iterdir()] == ["bundle"]
 
