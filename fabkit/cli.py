@@ -112,6 +112,8 @@ def cmd_schema(args: argparse.Namespace) -> int:
 
 def cmd_build(args: argparse.Namespace) -> int:
     from fabkit.bundle import GROUPS, build
+    from fabkit.bundle.run import cad_available
+    from fabkit.errors import BuildError
     from fabkit.checks.formats import report_text
     from fabkit.checks.report import check_design
 
@@ -123,6 +125,9 @@ def cmd_build(args: argparse.Namespace) -> int:
         return EXIT_RULES
     target = Path(args.output) if args.output else Path("output") / design.meta.name
     groups = args.only or GROUPS
+    if args.only and "print" in args.only and not cad_available():
+        raise BuildError("--only print: the printed parts need the CAD stack (cadquery, lib3mf): "
+                         "pip install 'fabkit[print]'; nothing written")
     started = time.perf_counter()
     quiet = args.quiet
 

@@ -126,7 +126,7 @@ def plan_rebuild(
         group = str(e.get("group") or "")
         # an entry of a manifest without groups (an older fabkit): kept when not rewritten
         other_group = group not in rebuilt if group else (partial and rel not in written)
-        if other_group and rel in on_disk and str(rel) not in changed:
+        if other_group and rel in on_disk and rel not in written and str(rel) not in changed:
             plan.keep.append(KeptFile(str(e.get("role", "")), str(rel), (target / rel).read_bytes(), group))
     if plan.keep and old.get("params_sha256") != params_sha256:
         raise BundleError(

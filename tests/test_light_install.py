@@ -102,3 +102,49 @@ def test_the_cad_marker_runs_with_the_cad_stack():
     import cadquery
 
     assert cadquery.Workplane
+
+
+def test_build_without_the_cad_stack_builds_the_rest_and_says_what_to_install(tmp_path):
+    result = light("build", "--preset", "tutorial", "-o", "bundle", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    said = [line for line in result.stderr.splitlines() if "fabkit[print]" in line]
+    assert len(said) == 1 and "pip install 'fabkit[print]'" in said[0] and "part-files" in said[0]
+    manifest = json.loads((tmp_path / "bundle" / "manifest.json").read_text())
+    paths = {f["path"] for f in manifest["files"]}
+    assert {"drc.json", "parameters.toml", "link-geometry.json"} <= paths
+    assert any(p.startswith("laser/") for p in paths) and any(p.startswith("guides/") for p in paths)
+    assert any(p.startswith("previews/flap-sheet") for p in paths)
+    assert not any(p.startswith("print/") for p in paths)
+    on_disk = {
+        p.relative_to(tmp_path / "bundle").as_posix() for p in (tmp_path / "bundle").rglob("*") if p.is_file()
+    }
+    assert on_disk - {"manifest.json"} == paths
+
+
+def test_only_print_without_the_cad_stack_exits_4_and_writes_nothing(tmp_path):
+    result = light("build", "--preset", "tutorial", "-o", "bundle", "--only", "print", "-q", cwd=tmp_path)
+    assert result.returncode == 4
+    assert result.stderr.strip().splitlines()[-1].endswith("pip install 'fabkit[print]'; nothing written")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.cad
+def test_a_light_rebuild_keeps_the_printed_parts_of_the_same_design(tmp_path, full_bundles):
+    import shutil
+
+    shutil.copytree(full_bundles["tutorial"], tmp_path / "bundle")
+    before = {
+        p.relative_to(tmp_path).as_posix(): p.read_bytes()
+        for p in (tmp_path / "bundle").rglob("*")
+        if p.is_file()
+    }
+    result = light("build", "--preset", "tutorial", "-o", "bundle", "-q", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    after = {
+        p.relative_to(tmp_path).as_posix(): p.read_bytes()
+        for p in (tmp_path / "bundle").rglob("*")
+        if p.is_file()
+    }
+    assert set(after) == set(before)
+    printed = [p for p in before if p.startswith("bundle/print/")]
+    assert printed and all(after[p] == before[p] for p in printed)

@@ -62,25 +62,53 @@ def producers() -> dict[str, Step]:
     return {artefact: s for s in STEPS.values() for artefact in s.makes}
 
 
-def plan(groups: Iterable[str]) -> list[Step]:
+CAD_ARTEFACTS = ("parts", "assembly")
+"""Artefacts only the CAD stack (``fabkit[print]``: cadquery, lib3mf, trimesh) makes; every step
+that needs one of them, directly or through another step, needs the CAD stack."""
+
+
+def plan(groups: Iterable[str], unavailable: Iterable[str] = ()) -> list[Step]:
     """The steps a build of ``groups`` runs, each after the steps it needs (declaration order
-    otherwise)."""
+    otherwise); file steps that need an ``unavailable`` artefact are left out
+    (:func:`left_out`)."""
+    return _plan(groups, unavailable)[0]
+
+
+def left_out(groups: Iterable[str], unavailable: Iterable[str]) -> list[Step]:
+    """The file steps of ``groups`` that cannot run without the ``unavailable`` artefacts."""
+    return _plan(groups, unavailable)[1]
+
+
+def _plan(groups: Iterable[str], unavailable: Iterable[str]) -> tuple[list[Step], list[Step]]:
     wanted = set(groups) | {"core"}
+    blocked = set(unavailable)
     made_by = producers()
+    runs: dict[str, bool] = {}
+
+    def can_run(s: Step) -> bool:
+        if s.name not in runs:
+            ok = not set(s.makes) & blocked
+            for artefact in s.needs:
+                if artefact in INPUTS:
+                    continue
+                if artefact not in made_by:
+                    raise ValueError(f"step {s.name!r} needs {artefact!r}, which no step makes")
+                ok = ok and artefact not in blocked and can_run(made_by[artefact])
+            runs[s.name] = ok
+        return runs[s.name]
+
     chosen: dict[str, Step] = {}
 
     def need(s: Step) -> None:
         if s.name in chosen:
             return
         for artefact in s.needs:
-            if artefact in INPUTS:
-                continue
-            if artefact not in made_by:
-                raise ValueError(f"step {s.name!r} needs {artefact!r}, which no step makes")
-            need(made_by[artefact])
+            if artefact not in INPUTS:
+                need(made_by[artefact])
         chosen[s.name] = s
 
-    for s in STEPS.values():
-        if s.writes_files and s.group in wanted:
+    files = [s for s in STEPS.values() if s.writes_files and s.group in wanted]
+    for s in files:
+        if can_run(s):
             need(s)
-    return list(chosen.values())
+    return list(chosen.values()), [s for s in files if not can_run(s)]

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import importlib.util
 import multiprocessing
 import os
 import threading
@@ -15,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from fabkit.bundle import steps as _steps  # noqa: F401  (declares the steps)
-from fabkit.bundle.graph import GROUPS, STEPS, Step, plan
+from fabkit.bundle.graph import CAD_ARTEFACTS, GROUPS, STEPS, Step, left_out, plan
 from fabkit.bundle.writer import Product, Provenance, check_target, write_bundle
 from fabkit.checks import Report, check_design
 from fabkit.errors import BuildError
@@ -116,15 +117,45 @@ def run_steps(steps: list[Step], inputs: dict[str, Any], report: Report, progres
     return products
 
 
+CAD_MODULES = ("cadquery", "lib3mf")
+
+
+def cad_available() -> bool:
+    """True when the CAD stack the printed parts need (``fabkit[print]``) can be imported."""
+    try:
+        return all(importlib.util.find_spec(m) is not None for m in CAD_MODULES)
+    except ImportError:
+        return False
+
+
+def without_cad(groups: Iterable[str], cad: bool | None = None) -> list[Step]:
+    """The file steps of ``groups`` that are left out because the CAD stack is not installed
+    (none when it is; ``cad`` None: find out)."""
+    if cad if cad is not None else cad_available():
+        return []
+    return left_out(groups, CAD_ARTEFACTS)
+
+
 def make_products(design: LinkDesign, source: str, report: Report | None = None, *,
                   groups: Iterable[str] = GROUPS, progress: Progress = lambda message: None,
-                  workers: int | None = None) -> list[Product]:
-    """Every file of the bundle of ``design`` for ``groups``, in memory (nothing is written)."""
+                  workers: int | None = None, cad: bool | None = None,
+                  notice: Progress = lambda message: None) -> list[Product]:
+    """Every file of the bundle of ``design`` for ``groups``, in memory (nothing is written).
+
+    Without the CAD stack (``cad`` False, or None and cadquery/lib3mf do not import) the steps
+    that need the printed parts are left out and ``notice`` is told, in one line, what to
+    install."""
     report = report if report is not None else check_design(design)
     provenance = Provenance(design.meta.name, source, params_sha256(design), report.ok)
     inputs = {"design": design, "derived": report.derived, "report": report, "source": source,
               "provenance": provenance}
-    steps = plan(groups)
+    groups = tuple(groups)
+    skipped = without_cad(groups, cad)
+    if skipped:
+        notice(f"fabkit: the CAD stack ({', '.join(CAD_MODULES)}) is not installed, so these were "
+               f"not built: {', '.join(s.name for s in skipped)}; for the printed parts: "
+               "pip install 'fabkit[print]'")
+    steps = plan(groups, CAD_ARTEFACTS if skipped else ())
     return run_steps(steps, inputs, report, progress,
                      default_workers() if workers is None else workers)
 
@@ -143,8 +174,11 @@ def build(design: LinkDesign, source: str, target: Path, *, groups: Iterable[str
     plan_rebuild(absolute, design=design.meta.name, params_sha256=params_sha256(design),
                  new_paths=[], groups=groups, all_groups=GROUPS, clean=clean, replace=replace)
     started = time.perf_counter()
+    skipped = without_cad(groups)
     products = make_products(design, source, report, groups=groups, progress=progress,
-                             workers=workers)
+                             workers=workers, cad=not skipped, notice=notice)
+    # a group left out in part keeps its files in the bundle (when the parameters are the same)
+    groups = tuple(g for g in groups if g not in {s.group for s in skipped})
     progress(f"write {len(products)} files ({time.perf_counter() - started:.1f} s)")
     provenance = Provenance(design.meta.name, source, params_sha256(design), report.ok)
     return write_bundle(target, provenance, products, groups=groups, clean=clean, replace=replace,
