@@ -113,9 +113,9 @@ def cmd_schema(args: argparse.Namespace) -> int:
 def cmd_build(args: argparse.Namespace) -> int:
     from fabkit.bundle import GROUPS, build
     from fabkit.bundle.run import cad_available
-    from fabkit.errors import BuildError
     from fabkit.checks.formats import report_text
     from fabkit.checks.report import check_design
+    from fabkit.errors import BuildError
 
     design, source = _load(args)
     report = check_design(design)
