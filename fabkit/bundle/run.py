@@ -22,7 +22,7 @@ from fabkit.checks import Report, check_design
 from fabkit.errors import BuildError
 from fabkit.params.hashing import params_sha256
 from fabkit.params.model import LinkDesign
-from fabkit.rebuild import plan_rebuild
+from fabkit.bundle.rebuild import plan_rebuild
 
 Progress = Callable[[str], None]
 
