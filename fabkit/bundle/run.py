@@ -17,12 +17,12 @@ from typing import Any
 
 from fabkit.bundle import steps as _steps  # noqa: F401  (declares the steps)
 from fabkit.bundle.graph import CAD_ARTEFACTS, GROUPS, STEPS, Step, left_out, plan
+from fabkit.bundle.rebuild import plan_rebuild
 from fabkit.bundle.writer import Product, Provenance, check_target, write_bundle
 from fabkit.checks import Report, check_design
 from fabkit.errors import BuildError
 from fabkit.params.hashing import params_sha256
 from fabkit.params.model import LinkDesign
-from fabkit.bundle.rebuild import plan_rebuild
 
 Progress = Callable[[str], None]
 

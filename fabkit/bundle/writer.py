@@ -16,8 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 
 from fabkit.bundle.graph import GROUPS
-from fabkit.errors import BundleError
 from fabkit.bundle.rebuild import carry_user_files, kept_notice, new_folder, plan_rebuild
+from fabkit.errors import BundleError
 from fabkit.version import __version__
 
 MANIFEST_SCHEMA = "fabkit.manifest"
@@ -45,12 +45,8 @@ class Provenance:
     drc_ok: bool
 
     def fields(self, **extra: str) -> dict[str, str]:
-        return {
-            "fabkit_version": __version__,
-            "design": self.design,
-            "params_sha256": self.params_sha256,
-            **extra,
-        }
+        return {"fabkit_version": __version__, "design": self.design,
+                "params_sha256": self.params_sha256, **extra}
 
 
 def _safe_relative(path: str) -> PurePosixPath:
@@ -89,13 +85,8 @@ def manifest_bytes(provenance: Provenance, products: list[Product]) -> bytes:
         "params_sha256": provenance.params_sha256,
         "drc_ok": provenance.drc_ok,
         "files": [
-            {
-                "role": p.role,
-                "path": p.path,
-                "sha256": hashlib.sha256(p.data).hexdigest(),
-                "bytes": len(p.data),
-                **({"group": p.group} if p.group else {}),
-            }
+            {"role": p.role, "path": p.path, "sha256": hashlib.sha256(p.data).hexdigest(),
+             "bytes": len(p.data), **({"group": p.group} if p.group else {})}
             for p in sorted(products, key=lambda p: p.path)
         ],
     }
@@ -110,20 +101,12 @@ def check_target(target: Path) -> None:
         if any(target.iterdir()) and not is_bundle(target):
             raise BundleError(
                 f"{target} is not empty and is not a fabkit bundle (no fabkit manifest.json); "
-                "refusing to overwrite it; choose another folder with -o"
-            )
+                "refusing to overwrite it; choose another folder with -o")
 
 
-def write_bundle(
-    target: Path,
-    provenance: Provenance,
-    products: list[Product],
-    *,
-    groups: Iterable[str] = GROUPS,
-    clean: bool = False,
-    replace: bool = False,
-    notice: Callable[[str], None] = lambda message: None,
-) -> list[Product]:
+def write_bundle(target: Path, provenance: Provenance, products: list[Product], *,
+                 groups: Iterable[str] = GROUPS, clean: bool = False, replace: bool = False,
+                 notice: Callable[[str], None] = lambda message: None) -> list[Product]:
     """Write ``products`` and the manifest into ``target`` atomically; return what was written.
 
     What is already in ``target`` is planned by :func:`fabkit.bundle.rebuild.plan_rebuild`: the files of
@@ -142,16 +125,9 @@ def write_bundle(
         if rel in seen or rel == PurePosixPath("manifest.json"):
             raise BundleError(f"two outputs want to write {p.path}")
         seen.add(rel)
-    plan = plan_rebuild(
-        target,
-        design=provenance.design,
-        params_sha256=provenance.params_sha256,
-        new_paths=[p.path for p in products],
-        groups=groups,
-        all_groups=GROUPS,
-        clean=clean,
-        replace=replace,
-    )
+    plan = plan_rebuild(target, design=provenance.design, params_sha256=provenance.params_sha256,
+                        new_paths=[p.path for p in products], groups=groups, all_groups=GROUPS,
+                        clean=clean, replace=replace)
     products = [*products, *(Product(k.role, k.path, k.data, k.group) for k in plan.keep)]
     manifest = Product("manifest", "manifest.json", manifest_bytes(provenance, products))
     written = [*products, manifest]
