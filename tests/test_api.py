@@ -99,3 +99,20 @@ def test_api_page_is_generated_from_the_docstrings():
     text = script.api_markdown()
     for name in ("load_design", "check_design", "build_bundle", "MalleableRobot", "FabkitError"):
         assert f"`{name}" in text or f"class {name}" in text
+
+
+def test_build_bundle_in_memory_and_to_a_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    design = fabkit.load_preset("tutorial")
+    files = fabkit.build_bundle(design, groups=("laser",))
+    paths = {f.path for f in files}
+    assert "drc.json" in paths and any(p.startswith("laser/") and p.endswith(".dxf") for p in paths)
+    assert list(tmp_path.iterdir()) == []  # in memory: nothing written
+    written = fabkit.build_bundle(design, tmp_path / "bundle", groups=("laser",))
+    on_disk = {
+        p.relative_to(tmp_path / "bundle").as_posix() for p in (tmp_path / "bundle").rglob("*") if p.is_file()
+    }
+    assert on_disk == {f.path for f in written} and paths <= on_disk
+    for f in written:
+        if f.path != "manifest.json":
+            assert (tmp_path / "bundle" / f.path).read_bytes() == f.data
