@@ -41,10 +41,10 @@ def _read_until(proc: subprocess.Popen, marker: str) -> str:
     return seen
 
 
-# (progress line to wait for, extra delay in s): the parameters step, 0.3 s and 1.2 s into the
-# cadquery import (it runs between "printed-parts" and the first part, 1 to 3.5 s into a build),
-# and the documents step
-MOMENTS = [("building", 0.0), ("printed-parts", 0.3), ("printed-parts", 1.2), ("documents", 0.2)]
+# (progress line to wait for, extra delay in s). The build imports cadquery once, before its first
+# step (workers fork from it), 1 to 3.5 s: "building" + 0 s and + 0.8 s land in that import;
+# "parts" + 0.3 s while the CAD workers run; "masses" + 0.1 s in the documents.
+MOMENTS = [("building", 0.0), ("building", 0.8), ("parts", 0.3), ("masses", 0.1)]
 
 
 @pytest.mark.parametrize(("marker", "delay"), MOMENTS, ids=[f"{m}+{d}s" for m, d in MOMENTS])
@@ -101,8 +101,8 @@ def test_sigint_during_the_cad_import_of_a_rebuild_keeps_the_old_bundle(tmp_path
         p.relative_to(tmp_path): p.read_bytes() for p in (tmp_path / "bundle").rglob("*") if p.is_file()
     }
     proc = _start(tmp_path)
-    _read_until(proc, "printed-parts")
-    time.sleep(0.5)
+    _read_until(proc, "building")
+    time.sleep(0.5)  # in the CAD import
     proc.send_signal(signal.SIGINT)
     assert proc.wait(timeout=60) == 130
     after = {p.relative_to(tmp_path): p.read_bytes() for p in (tmp_path / "bundle").rglob("*") if p.is_file()}

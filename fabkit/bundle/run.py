@@ -8,6 +8,7 @@ import importlib
 import importlib.util
 import multiprocessing
 import os
+import signal
 import threading
 import time
 from collections.abc import Callable, Iterable
@@ -52,6 +53,13 @@ def _context(steps: list[Step]) -> multiprocessing.context.BaseContext:
     return context
 
 
+def _worker_signals() -> None:
+    """In a worker: a Ctrl-C (sent by a terminal to the whole process group) is the parent's to
+    handle, which stops the workers; SIGTERM ends a worker at once, without a traceback."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 def _run(name: str, kwargs: dict[str, Any]) -> Any:
     s = STEPS[name]
     value = s.func(**kwargs)
@@ -89,7 +97,8 @@ def run_steps(steps: list[Step], inputs: dict[str, Any], report: Report, progres
         return products
     pending = list(steps)
     running: dict[Future[Any], Step] = {}
-    with ProcessPoolExecutor(max_workers=workers, mp_context=_context(steps)) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=_context(steps),
+                             initializer=_worker_signals) as pool:
         try:
             while pending or running:
                 for s in [s for s in pending if all(n in artefacts for n in s.needs)]:
