@@ -186,7 +186,8 @@ def test_failing_output_leaves_nothing(run_cli, tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("code", ["LC401", "SP210"])
+# SP210's failure is in the CAD parts: without the CAD stack those are not built at all
+@pytest.mark.parametrize("code", ["LC401", pytest.param("SP210", marks=pytest.mark.cad)])
 def test_forced_build_that_cannot_be_generated_exits_4_and_writes_nothing(code, run_cli,
                                                                           tmp_path):
     target = tmp_path / "bundle"

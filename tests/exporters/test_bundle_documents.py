@@ -137,6 +137,7 @@ def _build_until(tmp_path, marker: str):
     return proc, seen
 
 
+@pytest.mark.cad
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
 def test_a_build_killed_part_way_leaves_nothing(tmp_path, sig):
     proc, seen = _build_until(tmp_path, "part-meshes")

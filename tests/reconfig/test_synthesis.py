@@ -138,6 +138,7 @@ def test_valid_candidates_carry_a_link_shape_certificate(robot, robot_ws):
         assert abs(t @ (c.points[4] - c.points[3])) < 1e-6  # the distal axis is perpendicular to the end
 
 
+@pytest.mark.cad  # the workspace measures mesh with trimesh
 def test_ranking_score_and_workspace_measures(robot):
     p5, p6 = _targets(robot, 1, 5)[0]
     cands = synthesize_topologies(robot, p5, p6, n_dihedral=24, grid=32)
