@@ -22,8 +22,7 @@ from typing import Any
 EXIT_OK, EXIT_RULES, EXIT_INPUT, EXIT_OUTPUT, EXIT_BUILD, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
 
 
-class UsageError(Exception):
-    pass
+from fabkit.errors import UsageError  # noqa: E402
 
 
 class _Parser(argparse.ArgumentParser):
@@ -50,17 +49,9 @@ def _load(args: argparse.Namespace):
 
 
 def _write_text(text: str, dest: str | None) -> None:
-    if not dest or dest == "-":
-        sys.stdout.write(text)
-        return
-    path = Path(dest)
-    tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
-    try:
-        tmp.write_text(text, "utf-8")
-        os.replace(tmp, path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise OSError(f"{dest}: cannot write ({exc.strerror})") from None
+    from fabkit.bundle.writer import write_text
+
+    write_text(text, dest)
 
 
 def cmd_presets(args: argparse.Namespace) -> int:
@@ -96,9 +87,10 @@ def cmd_new(args: argparse.Namespace) -> int:
 def cmd_check(args: argparse.Namespace) -> int:
     from fabkit.checks.formats import FORMATS
     from fabkit.checks.report import check_design
+    from fabkit.sizing.hints import with_numbers
 
     design, source = _load(args)
-    report = check_design(design)
+    report = with_numbers(check_design(design))
     _write_text(FORMATS[args.format](report, source), args.output)
     return EXIT_OK if report.ok else EXIT_RULES
 
@@ -160,6 +152,11 @@ def cmd_build(args: argparse.Namespace) -> int:
 # command groups whose modules import numpy and more: registered only when the command line names
 # them, so `fabkit check` costs little more than `import fabkit` (benchmarks/bench_check.py)
 LAZY_COMMANDS = {
+    "size": ("fabkit.sizing_cli", "add_sizing_commands",
+             "choose a design's free parameters from requirements"),
+    "sweep": ("fabkit.sizing_cli", "add_sizing_commands", "evaluate a design space: a table and plots"),
+    "build-many": ("fabkit.sizing_cli", "add_sizing_commands",
+                   "build many bundles at once on Dask (DIR/<name>/ each)"),
     "robot": ("fabkit.robot_cli", "add_robot_commands", "kinematics of the 2-DOF malleable robot"),
     "reconfig": (
         "fabkit.reconfig_cli",
@@ -233,10 +230,12 @@ def make_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_build)
 
     command = _command_in(sys.argv[1:] if argv is None else argv)
+    asked = LAZY_COMMANDS.get(command or "", ("", "", ""))[:2]
+    if asked[0]:  # one module may register several commands (sizing: size, sweep, build-many)
+        getattr(importlib.import_module(asked[0]), asked[1])(sub)
     for name, (module, register, help_text) in LAZY_COMMANDS.items():
-        if command == name:
-            getattr(importlib.import_module(module), register)(sub)
-        else:  # a placeholder for the help listing; the real parser is built when asked for
+        if (module, register) != asked:
+            # a placeholder for the help listing; the real parser is built when asked for
             sub.add_parser(name, help=help_text, add_help=False)
     return parser
 

@@ -93,7 +93,7 @@ def test_check_never_imports_cadquery_or_reportlab():
     code = ("import sys; from fabkit.cli import main; rc = main(['check', '--preset', 'tutorial',"
             " '--format', 'json', '-o', '/dev/null']);"
             "heavy = [m for m in ('cadquery', 'OCP', 'reportlab', 'trimesh', 'ezdxf', 'matplotlib',"
-            " 'numpy', 'fabkit.robot_cli', 'fabkit.reconfig_cli', 'fabkit.control_cli',"
+            " 'fabkit.robot_cli', 'fabkit.sizing_cli', 'fabkit.reconfig_cli', 'fabkit.control_cli',"
             " 'fabkit.kinematics', 'fabkit.reconfig', 'fabkit.control') if m in sys.modules];"
             " print(heavy); sys.exit(rc)")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)

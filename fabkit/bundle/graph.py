@@ -27,6 +27,7 @@ class Step:
     makes: tuple[str, ...]
     func: Callable[..., Any]
     heavy: bool = False  # worth a process of its own (CAD, tessellation, rendering)
+    kind: str = "link"  # the kind of design the step builds: "link" or "continuum"
 
     @property
     def writes_files(self) -> bool:
@@ -37,10 +38,13 @@ STEPS: dict[str, Step] = {}
 
 
 def step(name: str, group: str, needs: Iterable[str], makes: Iterable[str] = (), *,
-         heavy: bool = False) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+         heavy: bool = False, kind: str = "link"
+         ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Declare a step. Its function takes the artefacts of ``needs`` as keyword arguments and
     returns a tuple of the artefacts of ``makes`` (in that order), or, when ``makes`` is empty, the
-    list of :class:`~fabkit.bundle.writer.Product` files it writes."""
+    list of :class:`~fabkit.bundle.writer.Product` files it writes. ``kind`` is the kind of design
+    whose build the step belongs to (``"link"``, ``"continuum"``); artefact names are unique within
+    a kind."""
     if group not in GROUPS:
         raise ValueError(f"unknown step group {group!r}")
 
@@ -49,17 +53,17 @@ def step(name: str, group: str, needs: Iterable[str], makes: Iterable[str] = (),
             raise ValueError(f"build step {name!r} is declared twice")
         made = tuple(makes)
         for other in STEPS.values():
-            if set(other.makes) & set(made):
+            if other.kind == kind and set(other.makes) & set(made):
                 raise ValueError(f"steps {other.name!r} and {name!r} both make "
                                  f"{sorted(set(other.makes) & set(made))}")
-        STEPS[name] = Step(name, group, tuple(needs), made, func, heavy)
+        STEPS[name] = Step(name, group, tuple(needs), made, func, heavy, kind)
         return func
 
     return register
 
 
-def producers() -> dict[str, Step]:
-    return {artefact: s for s in STEPS.values() for artefact in s.makes}
+def producers(kind: str = "link") -> dict[str, Step]:
+    return {artefact: s for s in STEPS.values() if s.kind == kind for artefact in s.makes}
 
 
 CAD_ARTEFACTS = ("parts", "assembly")
@@ -67,22 +71,23 @@ CAD_ARTEFACTS = ("parts", "assembly")
 that needs one of them, directly or through another step, needs the CAD stack."""
 
 
-def plan(groups: Iterable[str], unavailable: Iterable[str] = ()) -> list[Step]:
-    """The steps a build of ``groups`` runs, each after the steps it needs (declaration order
-    otherwise); file steps that need an ``unavailable`` artefact are left out
+def plan(groups: Iterable[str], kind: str = "link", unavailable: Iterable[str] = ()) -> list[Step]:
+    """The steps a build of ``groups`` of a ``kind`` of design runs, each after the steps it needs
+    (declaration order otherwise); file steps that need an ``unavailable`` artefact are left out
     (:func:`left_out`)."""
-    return _plan(groups, unavailable)[0]
+    return _plan(groups, kind, unavailable)[0]
 
 
-def left_out(groups: Iterable[str], unavailable: Iterable[str]) -> list[Step]:
+def left_out(groups: Iterable[str], unavailable: Iterable[str], kind: str = "link") -> list[Step]:
     """The file steps of ``groups`` that cannot run without the ``unavailable`` artefacts."""
-    return _plan(groups, unavailable)[1]
+    return _plan(groups, kind, unavailable)[1]
 
 
-def _plan(groups: Iterable[str], unavailable: Iterable[str]) -> tuple[list[Step], list[Step]]:
+def _plan(groups: Iterable[str], kind: str, unavailable: Iterable[str]
+          ) -> tuple[list[Step], list[Step]]:
     wanted = set(groups) | {"core"}
     blocked = set(unavailable)
-    made_by = producers()
+    made_by = producers(kind)
     runs: dict[str, bool] = {}
 
     def can_run(s: Step) -> bool:
@@ -107,7 +112,7 @@ def _plan(groups: Iterable[str], unavailable: Iterable[str]) -> tuple[list[Step]
                 need(made_by[artefact])
         chosen[s.name] = s
 
-    files = [s for s in STEPS.values() if s.writes_files and s.group in wanted]
+    files = [s for s in STEPS.values() if s.kind == kind and s.writes_files and s.group in wanted]
     for s in files:
         if can_run(s):
             need(s)

@@ -9,42 +9,61 @@ import importlib.util
 import multiprocessing
 import os
 import signal
-import threading
 import time
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any
 
+from fabkit.bundle import continuum_steps as _continuum_steps  # noqa: F401  (declares the steps)
 from fabkit.bundle import steps as _steps  # noqa: F401  (declares the steps)
 from fabkit.bundle.graph import CAD_ARTEFACTS, GROUPS, STEPS, Step, left_out, plan
 from fabkit.bundle.rebuild import plan_rebuild
 from fabkit.bundle.writer import Product, Provenance, check_target, write_bundle
 from fabkit.checks import Report, check_design
+from fabkit.control.params import ContinuumDesign
 from fabkit.errors import BuildError
 from fabkit.params.hashing import params_sha256
 from fabkit.params.model import LinkDesign
+
+Design = LinkDesign | ContinuumDesign
 
 Progress = Callable[[str], None]
 
 
 def default_workers() -> int:
-    """Worker processes for a build: ``FABKIT_WORKERS`` or the machine's cores (1: run inline)."""
+    """Worker processes for a build: ``FABKIT_WORKERS`` or the machine's cores (1: run inline).
+    Inside a daemonic process (a Dask or multiprocessing worker, which may not have children, and
+    whose pool already runs builds side by side) the steps run inline."""
+    if multiprocessing.current_process().daemon:
+        return 1
     value = os.environ.get("FABKIT_WORKERS", "")
     if value.isdigit() and int(value) >= 1:
         return int(value)
     return max(1, min(os.cpu_count() or 1, 4))
 
 
+def _single_threaded() -> bool:
+    """Whether this process runs one thread, native threads (OCCT's, a BLAS pool's) included."""
+    try:
+        status = Path("/proc/self/status").read_text()
+        return int(status.split("Threads:")[1].split()[0]) == 1
+    except (OSError, IndexError, ValueError):
+        return False
+
+
 def _context(steps: list[Step]) -> multiprocessing.context.BaseContext:
-    """Workers are forked from this process while it runs no other thread (the command line);
-    otherwise (a script with a Dask client, a test session) from a clean server process, since a
-    child forked from a threaded process can deadlock on a lock another thread held. The server
-    imports the steps and, when the build needs CAD, cadquery once for all workers."""
-    preload = ["fabkit.bundle.steps"]
+    """Workers are forked from this process while it runs no other thread, native ones included
+    (the command line); otherwise (a script with a Dask client, a test session that ran OCCT) from
+    a clean server process, since a child forked from a threaded process can deadlock on a lock
+    another thread held. The server imports the steps and, when the build needs CAD, cadquery once
+    for all workers."""
+    preload = ["fabkit.bundle.steps", "fabkit.bundle.continuum_steps"]
     if any(s.heavy for s in steps):
         preload += ["cadquery", "fabkit.generators.parts"]
-    if threading.active_count() == 1:
+        if any(s.kind == "continuum" for s in steps):
+            preload.append("fabkit.control.parts")
+    if _single_threaded():
         for module in preload:
             importlib.import_module(module)
         return multiprocessing.get_context("fork")
@@ -73,13 +92,15 @@ def _result(s: Step, value: Any, artefacts: dict[str, Any], products: list[Produ
         artefacts.update(zip(s.makes, value, strict=True))
 
 
-def _failure(s: Step, exc: BaseException, report: Report) -> BuildError:
-    failed = ", ".join(sorted({f.code for f in report.errors}))
+def _failure(s: Step, exc: BaseException, report: Any) -> BuildError:
+    errors = (report.errors if hasattr(report, "errors")  # the link's report; the continuum's:
+              else [f for f in report.findings if not f.passed and f.severity == "error"])
+    failed = ", ".join(sorted({f.code for f in errors}))
     why = f"; the design fails {failed}" if failed else ""
     return BuildError(f"{s.name} ({s.group}): {type(exc).__name__}: {exc}{why}; nothing written")
 
 
-def run_steps(steps: list[Step], inputs: dict[str, Any], report: Report, progress: Progress,
+def run_steps(steps: list[Step], inputs: dict[str, Any], report: Any, progress: Progress,
               workers: int) -> list[Product]:
     """Run ``steps`` (ordered so that each comes after what it needs) and return their files."""
     artefacts = dict(inputs)
@@ -137,58 +158,87 @@ def cad_available() -> bool:
         return False
 
 
-def without_cad(groups: Iterable[str], cad: bool | None = None) -> list[Step]:
+def without_cad(groups: Iterable[str], cad: bool | None = None, kind: str = "link") -> list[Step]:
     """The file steps of ``groups`` that are left out because the CAD stack is not installed
     (none when it is; ``cad`` None: find out)."""
     if cad if cad is not None else cad_available():
         return []
-    return left_out(groups, CAD_ARTEFACTS)
+    return left_out(groups, CAD_ARTEFACTS, kind)
 
 
-def make_products(design: LinkDesign, source: str, report: Report | None = None, *,
+def design_kind(design: Design) -> str:
+    """The kind of build a design takes: ``"continuum"`` for a :class:`ContinuumDesign`,
+    ``"link"`` otherwise."""
+    return "continuum" if isinstance(design, ContinuumDesign) else "link"
+
+
+def _check(design: Design) -> Any:
+    if isinstance(design, ContinuumDesign):
+        from fabkit.control.rules import check_continuum
+
+        return check_continuum(design)
+    return check_design(design)
+
+
+def _inputs(design: Design, source: str, report: Any) -> dict[str, Any]:
+    if isinstance(design, ContinuumDesign):
+        from fabkit.control.params import derive
+        from fabkit.control.params import params_sha256 as continuum_sha256
+
+        provenance = Provenance(design.meta.name, source, continuum_sha256(design), report.ok)
+        derived: Any = derive(design)
+    else:
+        provenance = Provenance(design.meta.name, source, params_sha256(design), report.ok)
+        derived = report.derived
+    return {"design": design, "derived": derived, "report": report, "source": source,
+            "provenance": provenance}
+
+
+def make_products(design: Design, source: str, report: Report | Any | None = None, *,
                   groups: Iterable[str] = GROUPS, progress: Progress = lambda message: None,
                   workers: int | None = None, cad: bool | None = None,
                   notice: Progress = lambda message: None) -> list[Product]:
-    """Every file of the bundle of ``design`` for ``groups``, in memory (nothing is written).
+    """Every file of the bundle of ``design`` for ``groups``, in memory (nothing is written). The
+    design's type decides the steps: a :class:`LinkDesign` builds the link, a
+    :class:`ContinuumDesign` the continuum robot (:mod:`fabkit.bundle.continuum_steps`).
 
     Without the CAD stack (``cad`` False, or None and cadquery/lib3mf do not import) the steps
     that need the printed parts are left out and ``notice`` is told, in one line, what to
     install."""
-    report = report if report is not None else check_design(design)
-    provenance = Provenance(design.meta.name, source, params_sha256(design), report.ok)
-    inputs = {"design": design, "derived": report.derived, "report": report, "source": source,
-              "provenance": provenance}
+    report = report if report is not None else _check(design)
+    inputs = _inputs(design, source, report)
     groups = tuple(groups)
-    skipped = without_cad(groups, cad)
+    kind = design_kind(design)
+    skipped = without_cad(groups, cad, kind)
     if skipped:
         notice(f"fabkit: the CAD stack ({', '.join(CAD_MODULES)}) is not installed, so these were "
                f"not built: {', '.join(s.name for s in skipped)}; for the printed parts: "
                "pip install 'fabkit[print]'")
-    steps = plan(groups, CAD_ARTEFACTS if skipped else ())
+    steps = plan(groups, kind, CAD_ARTEFACTS if skipped else ())
     return run_steps(steps, inputs, report, progress,
                      default_workers() if workers is None else workers)
 
 
-def build(design: LinkDesign, source: str, target: Path, *, groups: Iterable[str] = GROUPS,
-          progress: Progress = lambda message: None, report: Report | None = None,
+def build(design: Design, source: str, target: Path, *, groups: Iterable[str] = GROUPS,
+          progress: Progress = lambda message: None, report: Report | Any | None = None,
           workers: int | None = None, clean: bool = False, replace: bool = False,
           notice: Progress = lambda message: None) -> list[Product]:
     """Build the bundle of ``design`` for ``groups`` and write it to ``target`` atomically,
     keeping what the bundle already holds as :func:`~fabkit.bundle.writer.write_bundle` says."""
-    report = report if report is not None else check_design(design)
+    report = report if report is not None else _check(design)
     groups = tuple(groups)
+    provenance = _inputs(design, source, report)["provenance"]
     absolute = Path(os.path.abspath(target))
     check_target(absolute)
     # refuse before the work: another design's bundle, changed files, mixed parameters
-    plan_rebuild(absolute, design=design.meta.name, params_sha256=params_sha256(design),
+    plan_rebuild(absolute, design=provenance.design, params_sha256=provenance.params_sha256,
                  new_paths=[], groups=groups, all_groups=GROUPS, clean=clean, replace=replace)
     started = time.perf_counter()
-    skipped = without_cad(groups)
+    skipped = without_cad(groups, kind=design_kind(design))
     products = make_products(design, source, report, groups=groups, progress=progress,
                              workers=workers, cad=not skipped, notice=notice)
     # a group left out in part keeps its files in the bundle (when the parameters are the same)
     groups = tuple(g for g in groups if g not in {s.group for s in skipped})
     progress(f"write {len(products)} files ({time.perf_counter() - started:.1f} s)")
-    provenance = Provenance(design.meta.name, source, params_sha256(design), report.ok)
     return write_bundle(target, provenance, products, groups=groups, clean=clean, replace=replace,
                         notice=notice)
