@@ -83,7 +83,7 @@ def build_bundle(design: LinkDesign, target: str | Path | None = None, *,
         raise BuildError(f"{design.meta.name}: the design fails {codes}; nothing built")
     wanted = tuple(groups or GROUPS)
     if target is None:
-        from fabkit.bundle import make_products  # type: ignore[attr-defined]
+        from fabkit.bundle import make_products
 
         return make_products(design, source, report, groups=wanted)
     return build(design, source, Path(target), groups=wanted, report=report)
