@@ -85,18 +85,27 @@ def test_schema_is_json_and_accepts_unit_strings(run_cli):
     flaps = schema["$defs"]["Flaps"]["properties"]
     kinds = {b["type"] for b in flaps["diameter"]["anyOf"]}
     assert kinds == {"number", "string"}
-    assert flaps["turns"]["type"] == "integer"
+    assert {b["type"] for b in flaps["turns"]["anyOf"]} == {"integer", "string"}
     assert schema["$defs"]["Flaps"]["additionalProperties"] is False
 
 
 def test_check_never_imports_cadquery_or_reportlab():
     code = ("import sys; from fabkit.cli import main; rc = main(['check', '--preset', 'tutorial',"
             " '--format', 'json', '-o', '/dev/null']);"
-            "heavy = [m for m in ('cadquery', 'OCP', 'reportlab', 'trimesh', 'ezdxf', 'matplotlib')"
-            " if m in sys.modules]; print(heavy); sys.exit(rc)")
+            "heavy = [m for m in ('cadquery', 'OCP', 'reportlab', 'trimesh', 'ezdxf', 'matplotlib',"
+            " 'fabkit.robot_cli', 'fabkit.sizing_cli', 'fabkit.reconfig_cli', 'fabkit.control_cli',"
+            " 'fabkit.kinematics', 'fabkit.reconfig', 'fabkit.control') if m in sys.modules];"
+            " print(heavy); sys.exit(rc)")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "[]"
+
+
+def test_lazy_command_groups_still_parse_and_list(run_cli):
+    code, out, _ = run_cli("--help")
+    assert code == 0 and all(name in out for name in ("robot", "reconfig", "control"))
+    code, out, _ = run_cli("robot", "--help")
+    assert code == 0 and "classify" in out
 
 
 def test_python_dash_m_works():
@@ -148,8 +157,10 @@ def test_build_never_overwrites_a_folder_that_is_not_a_bundle(run_cli, tmp_path)
 def test_rebuild_replaces_a_bundle(run_cli, tmp_path):
     target = tmp_path / "bundle"
     assert _core_build(run_cli, target)[0] == 0
-    (target / "stale.txt").write_text("from an older build")
+    (target / "stale.txt").write_text("a user's file")
     assert _core_build(run_cli, target)[0] == 0
+    assert (target / "stale.txt").read_text() == "a user's file"  # never removed unasked
+    assert _core_build(run_cli, target, "--clean")[0] == 0
     assert not (target / "stale.txt").exists()
     assert [p.name for p in tmp_path.iterdir()] == ["bundle"]
 
@@ -175,7 +186,8 @@ def test_failing_output_leaves_nothing(run_cli, tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("code", ["LC401", "SP210"])
+# SP210's failure is in the CAD parts: without the CAD stack those are not built at all
+@pytest.mark.parametrize("code", ["LC401", pytest.param("SP210", marks=pytest.mark.cad)])
 def test_forced_build_that_cannot_be_generated_exits_4_and_writes_nothing(code, run_cli,
                                                                           tmp_path):
     target = tmp_path / "bundle"

@@ -3,10 +3,12 @@ once per build and handed to every step that needs it; then one atomic write."""
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
+import importlib.util
 import multiprocessing
 import os
-import threading
+import signal
 import time
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -15,7 +17,8 @@ from typing import Any
 
 from fabkit.bundle import continuum_steps as _continuum_steps  # noqa: F401  (declares the steps)
 from fabkit.bundle import steps as _steps  # noqa: F401  (declares the steps)
-from fabkit.bundle.graph import GROUPS, STEPS, Step, plan
+from fabkit.bundle.graph import CAD_ARTEFACTS, GROUPS, STEPS, Step, left_out, plan
+from fabkit.bundle.rebuild import plan_rebuild
 from fabkit.bundle.writer import Product, Provenance, check_target, write_bundle
 from fabkit.checks import Report, check_design
 from fabkit.control.params import ContinuumDesign
@@ -69,6 +72,13 @@ def _context(steps: list[Step]) -> multiprocessing.context.BaseContext:
     return context
 
 
+def _worker_signals() -> None:
+    """In a worker: a Ctrl-C (sent by a terminal to the whole process group) is the parent's to
+    handle, which stops the workers; SIGTERM ends a worker at once, without a traceback."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 def _run(name: str, kwargs: dict[str, Any]) -> Any:
     s = STEPS[name]
     value = s.func(**kwargs)
@@ -77,7 +87,7 @@ def _run(name: str, kwargs: dict[str, Any]) -> Any:
 
 def _result(s: Step, value: Any, artefacts: dict[str, Any], products: list[Product]) -> None:
     if s.writes_files:
-        products.extend(value)
+        products.extend(dataclasses.replace(p, group=s.group) for p in value)
     else:
         artefacts.update(zip(s.makes, value, strict=True))
 
@@ -108,7 +118,8 @@ def run_steps(steps: list[Step], inputs: dict[str, Any], report: Any, progress: 
         return products
     pending = list(steps)
     running: dict[Future[Any], Step] = {}
-    with ProcessPoolExecutor(max_workers=workers, mp_context=_context(steps)) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=_context(steps),
+                             initializer=_worker_signals) as pool:
         try:
             while pending or running:
                 for s in [s for s in pending if all(n in artefacts for n in s.needs)]:
@@ -134,6 +145,25 @@ def run_steps(steps: list[Step], inputs: dict[str, Any], report: Any, progress: 
             pool.shutdown(wait=False, cancel_futures=True)
             raise
     return products
+
+
+CAD_MODULES = ("cadquery", "lib3mf")
+
+
+def cad_available() -> bool:
+    """True when the CAD stack the printed parts need (``fabkit[print]``) can be imported."""
+    try:
+        return all(importlib.util.find_spec(m) is not None for m in CAD_MODULES)
+    except ImportError:
+        return False
+
+
+def without_cad(groups: Iterable[str], cad: bool | None = None, kind: str = "link") -> list[Step]:
+    """The file steps of ``groups`` that are left out because the CAD stack is not installed
+    (none when it is; ``cad`` None: find out)."""
+    if cad if cad is not None else cad_available():
+        return []
+    return left_out(groups, CAD_ARTEFACTS, kind)
 
 
 def design_kind(design: Design) -> str:
@@ -166,25 +196,49 @@ def _inputs(design: Design, source: str, report: Any) -> dict[str, Any]:
 
 def make_products(design: Design, source: str, report: Report | Any | None = None, *,
                   groups: Iterable[str] = GROUPS, progress: Progress = lambda message: None,
-                  workers: int | None = None) -> list[Product]:
+                  workers: int | None = None, cad: bool | None = None,
+                  notice: Progress = lambda message: None) -> list[Product]:
     """Every file of the bundle of ``design`` for ``groups``, in memory (nothing is written). The
     design's type decides the steps: a :class:`LinkDesign` builds the link, a
-    :class:`ContinuumDesign` the continuum robot (:mod:`fabkit.bundle.continuum_steps`)."""
+    :class:`ContinuumDesign` the continuum robot (:mod:`fabkit.bundle.continuum_steps`).
+
+    Without the CAD stack (``cad`` False, or None and cadquery/lib3mf do not import) the steps
+    that need the printed parts are left out and ``notice`` is told, in one line, what to
+    install."""
     report = report if report is not None else _check(design)
     inputs = _inputs(design, source, report)
-    steps = plan(groups, design_kind(design))
+    groups = tuple(groups)
+    kind = design_kind(design)
+    skipped = without_cad(groups, cad, kind)
+    if skipped:
+        notice(f"fabkit: the CAD stack ({', '.join(CAD_MODULES)}) is not installed, so these were "
+               f"not built: {', '.join(s.name for s in skipped)}; for the printed parts: "
+               "pip install 'fabkit[print]'")
+    steps = plan(groups, kind, CAD_ARTEFACTS if skipped else ())
     return run_steps(steps, inputs, report, progress,
                      default_workers() if workers is None else workers)
 
 
 def build(design: Design, source: str, target: Path, *, groups: Iterable[str] = GROUPS,
           progress: Progress = lambda message: None, report: Report | Any | None = None,
-          workers: int | None = None) -> list[Product]:
-    """Build the bundle of ``design`` for ``groups`` and write it to ``target`` atomically."""
+          workers: int | None = None, clean: bool = False, replace: bool = False,
+          notice: Progress = lambda message: None) -> list[Product]:
+    """Build the bundle of ``design`` for ``groups`` and write it to ``target`` atomically,
+    keeping what the bundle already holds as :func:`~fabkit.bundle.writer.write_bundle` says."""
     report = report if report is not None else _check(design)
-    check_target(Path(os.path.abspath(target)))
+    groups = tuple(groups)
+    provenance = _inputs(design, source, report)["provenance"]
+    absolute = Path(os.path.abspath(target))
+    check_target(absolute)
+    # refuse before the work: another design's bundle, changed files, mixed parameters
+    plan_rebuild(absolute, design=provenance.design, params_sha256=provenance.params_sha256,
+                 new_paths=[], groups=groups, all_groups=GROUPS, clean=clean, replace=replace)
     started = time.perf_counter()
+    skipped = without_cad(groups, kind=design_kind(design))
     products = make_products(design, source, report, groups=groups, progress=progress,
-                             workers=workers)
+                             workers=workers, cad=not skipped, notice=notice)
+    # a group left out in part keeps its files in the bundle (when the parameters are the same)
+    groups = tuple(g for g in groups if g not in {s.group for s in skipped})
     progress(f"write {len(products)} files ({time.perf_counter() - started:.1f} s)")
-    return write_bundle(target, _inputs(design, source, report)["provenance"], products)
+    return write_bundle(target, provenance, products, groups=groups, clean=clean, replace=replace,
+                        notice=notice)

@@ -11,10 +11,12 @@ import hashlib
 import json
 import os
 import shutil
-import tempfile
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 
+from fabkit.bundle.graph import GROUPS
+from fabkit.bundle.rebuild import carry_user_files, kept_notice, new_folder, plan_rebuild
 from fabkit.errors import BundleError
 from fabkit.version import __version__
 
@@ -28,6 +30,9 @@ class Product:
     role: str
     path: str
     data: bytes
+    group: str = ""
+    """The step group (core, laser, print, docs) that made it; recorded in the manifest so that a
+    partial rebuild (``--only``) knows which files to keep."""
 
 
 @dataclass(frozen=True)
@@ -98,7 +103,7 @@ def manifest_bytes(provenance: Provenance, products: list[Product]) -> bytes:
         "drc_ok": provenance.drc_ok,
         "files": [
             {"role": p.role, "path": p.path, "sha256": hashlib.sha256(p.data).hexdigest(),
-             "bytes": len(p.data)}
+             "bytes": len(p.data), **({"group": p.group} if p.group else {})}
             for p in sorted(products, key=lambda p: p.path)
         ],
     }
@@ -116,8 +121,16 @@ def check_target(target: Path) -> None:
                 "refusing to overwrite it; choose another folder with -o")
 
 
-def write_bundle(target: Path, provenance: Provenance, products: list[Product]) -> list[Product]:
-    """Write ``products`` and the manifest into ``target`` atomically; return what was written."""
+def write_bundle(target: Path, provenance: Provenance, products: list[Product], *,
+                 groups: Iterable[str] = GROUPS, clean: bool = False, replace: bool = False,
+                 notice: Callable[[str], None] = lambda message: None) -> list[Product]:
+    """Write ``products`` and the manifest into ``target`` atomically; return what was written.
+
+    What is already in ``target`` is planned by :func:`fabkit.bundle.rebuild.plan_rebuild`: the files of
+    the groups not in ``groups`` are kept under the one new manifest, the user's own files are
+    carried over unless ``clean`` (``notice`` is told which), a file the user changed is not
+    overwritten without ``clean``, and a bundle of another design is replaced only with
+    ``replace``. Folders get the permissions the umask gives."""
     target = Path(os.path.abspath(target))
     check_target(target)
     parent = target.parent
@@ -129,16 +142,21 @@ def write_bundle(target: Path, provenance: Provenance, products: list[Product]) 
         if rel in seen or rel == PurePosixPath("manifest.json"):
             raise BundleError(f"two outputs want to write {p.path}")
         seen.add(rel)
+    plan = plan_rebuild(target, design=provenance.design, params_sha256=provenance.params_sha256,
+                        new_paths=[p.path for p in products], groups=groups, all_groups=GROUPS,
+                        clean=clean, replace=replace)
+    products = [*products, *(Product(k.role, k.path, k.data, k.group) for k in plan.keep)]
     manifest = Product("manifest", "manifest.json", manifest_bytes(provenance, products))
     written = [*products, manifest]
-    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.partial-{os.getpid()}-", dir=parent))
+    tmp = new_folder(parent, f".{target.name}.partial-{os.getpid()}-")
     try:
         for p in written:
             dest = tmp / _safe_relative(p.path)
             dest.parent.mkdir(parents=True, exist_ok=True)
             dest.write_bytes(p.data)
+        carry_user_files(target, tmp, plan.user_files)
         if target.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-{os.getpid()}-", dir=parent))
+            old = new_folder(parent, f".{target.name}.old-{os.getpid()}-")
             os.rename(target, old / "bundle")
             os.rename(tmp, target)
             shutil.rmtree(old, ignore_errors=True)
@@ -147,4 +165,6 @@ def write_bundle(target: Path, provenance: Provenance, products: list[Product]) 
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+    if plan.user_files:
+        notice(kept_notice(plan))
     return written

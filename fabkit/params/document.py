@@ -5,14 +5,17 @@ All three are generated from the field declarations in :mod:`fabkit.params.model
 
 from __future__ import annotations
 
+import re
+import typing
 from collections.abc import Iterator
-from typing import Any
+from typing import Any, Literal
 
 import tomlkit
 from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 
 from fabkit.params.model import LinkDesign, Meta, field_metadata, field_unit
+from fabkit.params.units import unit_names
 
 
 def _unit(info: FieldInfo) -> str:
@@ -34,8 +37,7 @@ def _submodel(info: FieldInfo) -> type[BaseModel] | None:
     return ann if isinstance(ann, type) and issubclass(ann, BaseModel) else None
 
 
-def iter_fields(model: type[BaseModel] = LinkDesign, prefix: str = "") -> Iterator[
-        tuple[str, FieldInfo]]:
+def iter_fields(model: type[BaseModel] = LinkDesign, prefix: str = "") -> Iterator[tuple[str, FieldInfo]]:
     """Every leaf field as (dotted name, info), sections in declaration order."""
     for name, info in model.model_fields.items():
         sub = _submodel(info)
@@ -47,9 +49,19 @@ def iter_fields(model: type[BaseModel] = LinkDesign, prefix: str = "") -> Iterat
             yield f"{prefix}{name}", info
 
 
+def choices(info: FieldInfo) -> tuple[Any, ...]:
+    """The values an enum (``Literal``) field accepts; empty for any other field."""
+    if typing.get_origin(info.annotation) is Literal:
+        return typing.get_args(info.annotation)
+    return ()
+
+
 def field_help(info: FieldInfo) -> str:
-    """``description [unit; bounds]``, as in `fabkit new` comments and the reference."""
+    """``description [unit; bounds]`` (or ``[one of "a", "b"]``), as in `fabkit new` comments."""
     unit, bounds = _unit(info), _bounds(info)
+    options = choices(info)
+    if options:
+        bounds = "one of " + ", ".join(f'"{c}"' for c in options)
     tail = "; ".join(x for x in (unit if unit not in ("", "1") else "", bounds) if x)
     text = " ".join((info.description or "").split())
     return f"{text} [{tail}]" if tail else text
@@ -73,18 +85,49 @@ def _add_section(table: Any, model: BaseModel, provenance: dict[str, str], prefi
         if dotted in provenance:
             table.add(tomlkit.comment(f"source: {provenance[dotted]}"))
         if value is None:
-            table.add(tomlkit.comment(f"{name} = (derived; give a value to set it)"))
+            set_instead = [
+                other
+                for other, other_info in type(model).model_fields.items()
+                if other != name
+                and getattr(model, other) is not None
+                and type(None) in typing.get_args(other_info.annotation)
+            ]
+            if set_instead:
+                given = " and ".join(set_instead)
+                table.add(
+                    tomlkit.comment(
+                        f"{name} = (derived from {given}, which is set in this section; to give "
+                        f"{name} instead, also delete {given}: only one of them may be set)"
+                    )
+                )
+            else:
+                table.add(tomlkit.comment(f"{name} = (derived; give a value to set it)"))
         else:
             table.add(name, value)
+
+
+def design_name(stem: str, fallback: str = "custom") -> str:
+    """A design name (``meta.name``'s pattern, at most 80 characters) made from a file's stem:
+    ``"my link (v2)"`` -> ``"my-link-v2"``; ``fallback`` when nothing usable is left."""
+    name = re.sub(r"[^A-Za-z0-9_.-]+", "-", stem).strip("-._")[:80].rstrip("-._")
+    return name or fallback
 
 
 def parameter_file(design: LinkDesign) -> str:
     """A complete, commented parameter file for ``design``."""
     doc = tomlkit.document()
-    doc.add(tomlkit.comment(f"fabkit link design '{design.meta.name}'. Lengths in mm, angles in "
-                            "degrees, pressure in kPa, force in N, density in g/cm3;"))
-    doc.add(tomlkit.comment('a value may also be written with its unit, e.g. "4.5 cm" or '
-                            '"0.8 bar". Check with: fabkit check FILE'))
+    doc.add(
+        tomlkit.comment(
+            f"fabkit link design '{design.meta.name}'. Lengths in mm, angles in "
+            "degrees, pressure in kPa, force in N, density in g/cm3;"
+        )
+    )
+    doc.add(
+        tomlkit.comment(
+            'a value may also be written with its unit, e.g. "4.5 cm" or '
+            '"0.8 bar". Check with: fabkit check FILE'
+        )
+    )
     meta = tomlkit.table()
     for key in ("name", "description"):
         meta.add(tomlkit.comment(field_help(Meta.model_fields[key])))
@@ -102,28 +145,61 @@ def parameter_file(design: LinkDesign) -> str:
     return tomlkit.dumps(doc)
 
 
-def _accept_unit_strings(node: Any) -> None:
-    if isinstance(node, dict):
-        if node.get("type") == "number" and "unit" in node:
-            unit = node["unit"]
-            number = {k: v for k, v in node.items() if k not in ("title", "description", "default")}
-            keep = {k: node[k] for k in ("title", "description", "default", "unit") if k in node}
-            node.clear()
-            node.update(keep)
-            node["anyOf"] = [number, {"type": "string", "pattern": r"^\s*[-+]?[0-9.eE+-]+\s*\S*\s*$",
-                                      "description": f"a number with a unit, e.g. '1.5 {unit}'"}]
-            return
-        for value in node.values():
-            _accept_unit_strings(value)
-    elif isinstance(node, list):
+# pydantic writes the bounds of a field whose validator wraps it under its own names; JSON Schema
+# (and every editor and validator) knows only these
+_JSON_SCHEMA_BOUNDS = {"gt": "exclusiveMinimum", "ge": "minimum", "lt": "exclusiveMaximum", "le": "maximum"}
+
+
+def _quantity_pattern(unit: str, signed: bool, integer: bool) -> str:
+    """A string with a number (a whole one for a count) and, optionally, one of the units ``unit``
+    may be written in; no minus sign where the bounds refuse negative values."""
+    units = "|".join(re.escape(u) for u in sorted(unit_names(unit), key=len, reverse=True))
+    sign = "[-+]?" if signed else "[+]?"
+    number = "[0-9]+" if integer else r"(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?"
+    return rf"^\s*{sign}{number}\s*(?:{units})?\s*$"
+
+
+def _standard_keywords(node: Any) -> None:
+    """Rename pydantic's bounds to JSON Schema's, and let every quantity (a number or integer with
+    a unit) also be written as a string with its unit."""
+    if isinstance(node, list):
         for value in node:
-            _accept_unit_strings(value)
+            _standard_keywords(value)
+        return
+    if not isinstance(node, dict):
+        return
+    for ours, standard in _JSON_SCHEMA_BOUNDS.items():
+        if ours in node:
+            node[standard] = node.pop(ours)
+    if node.get("type") in ("number", "integer") and "unit" in node:
+        unit = node["unit"]
+        number = {k: v for k, v in node.items() if k not in ("title", "description", "default")}
+        keep = {k: node[k] for k in ("title", "description", "default", "unit") if k in node}
+        lower = number.get("minimum", number.get("exclusiveMinimum"))
+        integer = node["type"] == "integer"
+        example = ("29" if integer else "1.5") + (f" {unit}" if unit != "1" else "")
+        node.clear()
+        node.update(keep)
+        node["anyOf"] = [
+            number,
+            {
+                "type": "string",
+                "pattern": _quantity_pattern(unit, lower is None or lower < 0, integer),
+                "description": f"a number with a unit, e.g. '{example}'",
+            },
+        ]
+        return
+    for value in node.values():
+        _standard_keywords(value)
 
 
 def json_schema() -> dict:
-    """JSON schema of a parameter file; quantities accept a number or a string with a unit."""
+    """JSON schema (draft 2020-12) of a parameter file, in standard keywords only (``minimum``,
+    ``exclusiveMinimum``, ``maximum``, ``exclusiveMaximum``, ``enum``); a quantity accepts a number
+    or a string with one of its units. Rules between fields (one of two cone angles, ordered
+    lengths) are the validator's and the design rules' business, not the schema's."""
     schema = LinkDesign.model_json_schema()
-    _accept_unit_strings(schema)
+    _standard_keywords(schema)
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "fabkit link design"
     return schema
@@ -131,15 +207,16 @@ def json_schema() -> dict:
 
 def reference_markdown() -> str:
     """The parameter reference table for the README."""
-    lines = ["| parameter | default (tutorial) | unit | bounds | meaning |",
-             "|---|---|---|---|---|"]
+    lines = ["| parameter | default (tutorial) | unit | bounds | meaning |", "|---|---|---|---|---|"]
     defaults = LinkDesign()
     for dotted, info in iter_fields():
         value: Any = defaults
         for part in dotted.split("."):
             value = getattr(value, part)
         unit = _unit(info)
-        lines.append(f"| `{dotted}` | {'(derived)' if value is None else value} | "
-                     f"{'' if unit in ('1',) else unit} | {_bounds(info)} | "
-                     f"{' '.join((info.description or '').split())} |")
+        lines.append(
+            f"| `{dotted}` | {'(derived)' if value is None else value} | "
+            f"{'' if unit in ('1',) else unit} | {_bounds(info)} | "
+            f"{' '.join((info.description or '').split())} |"
+        )
     return "\n".join(lines) + "\n"

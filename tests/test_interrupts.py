@@ -1,0 +1,110 @@
+"""Ctrl-C at any moment of a real `python -m fabkit build`: exit 130, one line, nothing left."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("cadquery", reason="the CAD import is the moment under test (fabkit[print])")
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _start(cwd: Path, group: bool = False) -> subprocess.Popen:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    return subprocess.Popen(
+        [sys.executable, "-m", "fabkit", "build", "--preset", "tutorial", "-o", "bundle"],
+        cwd=cwd,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=group,
+    )
+
+
+def _read_until(proc: subprocess.Popen, marker: str) -> str:
+    seen = ""
+    deadline = time.monotonic() + 120
+    while marker not in seen and time.monotonic() < deadline:
+        line = proc.stderr.readline()
+        if not line:
+            break
+        seen += line
+    assert marker in seen, seen
+    return seen
+
+
+# (progress line to wait for, extra delay in s). The build imports cadquery once, before its first
+# step (workers fork from it), 1 to 3.5 s: "building" + 0 s and + 0.8 s land in that import;
+# "parts" + 0.3 s while the CAD workers run; "masses" + 0.1 s in the documents.
+MOMENTS = [("building", 0.0), ("building", 0.8), ("parts", 0.3), ("masses", 0.1)]
+
+
+@pytest.mark.parametrize(("marker", "delay"), MOMENTS, ids=[f"{m}+{d}s" for m, d in MOMENTS])
+def test_sigint_exits_130_and_leaves_nothing(tmp_path, marker, delay):
+    proc = _start(tmp_path)
+    seen = _read_until(proc, marker)
+    time.sleep(delay)
+    proc.send_signal(signal.SIGINT)
+    rest = proc.stderr.read()
+    code = proc.wait(timeout=60)
+    stderr = seen + rest
+    assert code == 130, stderr
+    assert stderr.strip().splitlines()[-1] == "fabkit: interrupted; nothing left behind", stderr
+    assert "Error" not in stderr and "Traceback" not in stderr, stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("delay", [0.3, 1.5])
+def test_ctrl_c_in_a_terminal_reaches_every_process_of_the_build(tmp_path, delay):
+    """A terminal sends SIGINT to the whole process group: the build's worker processes too."""
+    proc = _start(tmp_path, group=True)
+    seen = _read_until(proc, "parts")
+    time.sleep(delay)
+    os.killpg(proc.pid, signal.SIGINT)
+    rest = proc.stderr.read()
+    assert proc.wait(timeout=60) == 130, seen + rest
+    assert (seen + rest).strip().splitlines()[-1] == "fabkit: interrupted; nothing left behind"
+    assert "Traceback" not in rest and "Error" not in rest, rest
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+def test_sigint_during_the_cad_import_of_a_rebuild_keeps_the_old_bundle(tmp_path):
+    (tmp_path / "bundle").mkdir()
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "fabkit",
+            "build",
+            "--preset",
+            "tutorial",
+            "-o",
+            "bundle",
+            "-q",
+            "--only",
+            "laser",
+        ],
+        cwd=tmp_path,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+        capture_output=True,
+    )
+    assert proc.returncode == 0, proc.stderr
+    before = {
+        p.relative_to(tmp_path): p.read_bytes() for p in (tmp_path / "bundle").rglob("*") if p.is_file()
+    }
+    proc = _start(tmp_path)
+    _read_until(proc, "building")
+    time.sleep(0.5)  # in the CAD import
+    proc.send_signal(signal.SIGINT)
+    assert proc.wait(timeout=60) == 130
+    after = {p.relative_to(tmp_path): p.read_bytes() for p in (tmp_path / "bundle").rglob("*") if p.is_file()}
+    assert after == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bundle"]
