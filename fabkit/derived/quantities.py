@@ -10,6 +10,9 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
+import numpy as np
+
+from fabkit.derived import contact, envelope, stiffness, wrap
 from fabkit.derived.termination import TerminationLayout, termination_layout
 from fabkit.params.model import LinkDesign, Spine
 
@@ -99,12 +102,35 @@ class Derived:
     outer_membrane_width_mm: float
     outer_membrane_height_mm: float
 
-    termination: TerminationLayout
+    # layers in contact, honest friction area, inextensible wrap (contact.py, wrap.py)
+    radial_step_mm: float
+    loop_spread_mm: float
+    flap_area_mm2: float
+    friction_force_extended_n: float
+    hole_slot_offset_mm: float
+    slot_shift_deg: float
+    # the spine as a spring, the layers' holding moment (stiffness.py)
+    beam_axial_stiffness_n_per_mm: float
+    spine_axial_stiffness_n_per_mm: float
+    spine_bend_stiffness_nmm_per_rad: float
+    spine_force_to_min_n: float
+    spine_force_to_max_n: float
+    reshape_force_n: float
+    spine_bend_moment_nm: float
+    holding_moment_nm: float
 
-    def as_dict(self) -> dict[str, float | int | None]:
-        """The scalar quantities by name (NaN as None), as the JSON report lists them."""
-        return {k: (None if isinstance(v, float) and math.isnan(v) else v)
-                for k, v in asdict(self).items() if isinstance(v, int | float)}
+    termination: TerminationLayout
+    # (length mm, bend limit deg) from the shortest to the longest length (envelope.py)
+    envelope: tuple[tuple[float, float], ...] = ()
+
+    def as_dict(self) -> dict[str, object]:
+        """The scalar quantities by name (NaN as None), as the JSON report lists them, and the
+        length-bend envelope as a list of [length mm, bend limit deg] pairs."""
+        out: dict[str, object] = {
+            k: (None if isinstance(v, float) and math.isnan(v) else v)
+            for k, v in asdict(self).items() if isinstance(v, int | float)}
+        out["envelope"] = [list(pair) for pair in self.envelope]
+        return out
 
 
 def derive(design: LinkDesign) -> Derived:
@@ -116,7 +142,9 @@ def derive(design: LinkDesign) -> Derived:
         alpha = math.asin(f.strip_curvature / 360.0)
     sin_a = math.sin(alpha)
     s = radius / sin_a
-    delta = 2.0 * math.pi * sin_a / f.flaps_per_turn
+    # one turn of the strip spans the helix's arc length, not the cone's circumference (wrap.py)
+    psi_turn = float(wrap.turn_angle(radius, f.slot_hole_distance, s))
+    delta = psi_turn / f.flaps_per_turn
     half_chord = math.sin(delta / 2.0)
 
     r_inner_root = s - f.central_strip_height / 2.0
@@ -138,11 +166,13 @@ def derive(design: LinkDesign) -> Derived:
     axial_span = (f.central_strip_height + 2.0 * f.flap_length) * math.cos(alpha)
     overlap = math.floor(axial_span / f.slot_hole_distance)
     overlap_ext = math.floor(axial_span / (f.slot_hole_distance + f.slot_length / 2.0))
-    force = (j.friction_coefficient * overlap * j.pressure * 1e3
-             * (f.flap_width * 1e-3) * (f.flap_length * 1e-3))
+    area = float(contact.flap_area(f.flap_length, f.flap_width, f.flap_taper))
+    force = float(contact.friction_force(j.friction_coefficient, overlap, j.pressure, area))
+    force_ext = float(contact.friction_force(j.friction_coefficient, overlap_ext, j.pressure,
+                                             area))
     stack = overlap * f.sheet_thickness
 
-    span = f.turns_per_piece * 2.0 * math.pi * sin_a
+    span = f.turns_per_piece * psi_turn
     r_out = s + f.central_strip_height / 2.0 + f.flap_length
     piece_w, piece_h = sector_bbox(max(r_inner_tip, 0.0), r_out, span)
 
@@ -152,11 +182,24 @@ def derive(design: LinkDesign) -> Derived:
     central_gap = beam_tip_radius(sp, sp.compressed_gap)
     min_wall = design.printer.min_wall_lines * design.printer.nozzle
 
+    modulus = design.materials.flexible.modulus
+    beam_angle = _asin((sp.neutral_gap + half_w) / sp.beam_length)
+    k_beam = float(stiffness.beam_axial_stiffness(
+        math.nan if modulus is None else modulus, sp.beam_length, sp.beam_width,
+        sp.beam_thickness, beam_angle))
+    k_spine = float(stiffness.spine_axial_stiffness(k_beam, sp.ligaments_per_gap, gaps))
+    tip_neutral = beam_tip_radius(sp, sp.neutral_gap)
+    bend_k = float(stiffness.spine_bend_stiffness(
+        k_beam, sp.ligaments_per_gap, (sp.segment_diameter / 2.0 + tip_neutral) / 2.0, gaps))
+    spine_neutral = rigid + gaps * sp.neutral_gap
+    to_min = k_spine * abs(spine_neutral - l_min)
+    to_max = k_spine * abs(l_max - spine_neutral)
+
     return Derived(
         inclination_deg=math.degrees(alpha),
         strip_curvature_deg=360.0 * sin_a,
         development_radius_mm=s,
-        hole_pitch_mm=math.pi * f.diameter / f.flaps_per_turn,
+        hole_pitch_mm=psi_turn * s / f.flaps_per_turn,
         flap_pitch_deg=math.degrees(delta),
         flap_taper_min_deg=taper_min,
         flap_root_gap_mm=root_gap,
@@ -200,5 +243,21 @@ def derive(design: LinkDesign) -> Derived:
         + design.membranes.glue_overlap,
         outer_membrane_height_mm=l_neutral + 4 * design.terminations.seat_length,
         termination=termination_layout(design, radius, stack, min_wall),
+        radial_step_mm=float(contact.radial_step(f.slot_hole_distance, alpha)),
+        loop_spread_mm=float(contact.loop_spread(f.central_strip_height, f.flap_length, alpha)),
+        flap_area_mm2=area,
+        friction_force_extended_n=force_ext,
+        hole_slot_offset_mm=float(wrap.hole_slot_offset(radius, f.slot_hole_distance, alpha)),
+        slot_shift_deg=math.degrees(float(wrap.slot_shift(radius, f.slot_hole_distance, s))),
+        beam_axial_stiffness_n_per_mm=k_beam,
+        spine_axial_stiffness_n_per_mm=k_spine,
+        spine_bend_stiffness_nmm_per_rad=bend_k,
+        spine_force_to_min_n=to_min,
+        spine_force_to_max_n=to_max,
+        reshape_force_n=float(np.maximum(to_min, to_max)),
+        spine_bend_moment_nm=bend_k * bend * 1e-3,
+        holding_moment_nm=float(stiffness.holding_moment(np.minimum(force, force_ext), radius)),
+        envelope=envelope.envelope_pairs(l_min, l_max, loops, f.central_strip_height,
+                                         f.slot_hole_distance, f.slot_length, f.diameter),
     )
 

@@ -73,8 +73,11 @@ class FlapPattern:
         self.r_in = self.s - f.central_strip_height / 2
         self.r_out = self.s + f.central_strip_height / 2
         self.tip_width = derived.flap_tip_width_mm
-        # guide hole and slot offsets from the strip centre line (radial in the development)
-        self.hole_slot_distance = f.slot_hole_distance / math.cos(self.alpha)
+        # guide hole and slot offsets from the strip centre line (radial in the development), from
+        # the inextensible wrap (fabkit.derived.wrap): d N / cos(alpha) across the strip, and the
+        # slot leads its hole by slot_shift along it
+        self.hole_slot_distance = derived.hole_slot_offset_mm
+        self.slot_shift = math.radians(derived.slot_shift_deg)
         total = (self.hole_slot_distance + f.guide_hole_diameter / 2 + f.slot_length / 2
                  + f.slot_width / 2)
         self.y_hole = -total / 2 + f.guide_hole_diameter / 2
@@ -155,7 +158,7 @@ class FlapPattern:
         for j in range(self.n_flaps):
             if (j % f.flaps_per_turn) % every:
                 continue
-            psi = self.flap_angle(j)
+            psi = self.flap_angle(j) + self.slot_shift
             out.append(Slot(j // f.flaps_per_turn, j % f.flaps_per_turn,
                             tuple(_polar(self.s + self.y_slot, psi)), tuple(_er(psi)),
                             f.slot_length, f.slot_width))
@@ -176,18 +179,30 @@ class FlapPattern:
     def wrap(self, points: np.ndarray, piece: int = 0) -> np.ndarray:
         """Flat development points (..., 2) of ``piece`` -> 3D points (..., 3) on the tube, mm.
 
-        Azimuth psi / sin(alpha) (continuing across pieces), radius r sin(alpha), height
-        (r - s) cos(alpha) + d x (turns so far), so each turn advances the axial pitch d.
+        The inextensible wrap (fabkit.derived.wrap): the strip's centre line keeps its arc length
+        s psi (continuing across pieces) on the helix of radius R and pitch d, theta = s psi / L';
+        a point v = r - s across the strip goes along the cone's unit vector n perpendicular to
+        the helix, so distances along and across the centre line are preserved.
         """
+        f = self.design.flaps
         p = np.asarray(points, float)
         r = np.hypot(p[..., 0], p[..., 1])
         psi = np.arctan2(p[..., 1], p[..., 0])
         psi = np.where(psi < -1e-9, psi + 2 * np.pi, psi)
-        theta = psi / math.sin(self.alpha) + 2 * math.pi * piece * self.design.flaps.turns_per_piece
-        z = (r - self.s) * math.cos(self.alpha) + self.design.flaps.slot_hole_distance * theta / (
-            2 * math.pi)
-        rho = r * math.sin(self.alpha)
-        return np.stack([rho * np.cos(theta), rho * np.sin(theta), z], axis=-1)
+        radius, c = f.diameter / 2.0, f.slot_hole_distance / (2 * math.pi)
+        lead = math.hypot(radius, c)
+        turn = 2 * math.pi * lead / self.s
+        theta = (self.s * (psi + turn * piece * f.turns_per_piece)) / lead
+        v = r - self.s
+        ca, sa = math.cos(self.alpha), math.sin(self.alpha)
+        norm = math.sqrt(1.0 - (c * ca / lead) ** 2)
+        n_t, n_r, n_z = -c * radius * ca / lead**2 / norm, sa / norm, radius**2 * ca / lead**2 / norm
+        rho = radius + v * n_r
+        tang = v * n_t
+        x = rho * np.cos(theta) - tang * np.sin(theta)
+        y = rho * np.sin(theta) + tang * np.cos(theta)
+        z = c * theta + v * n_z
+        return np.stack([x, y, z], axis=-1)
 
 
 def pattern_pieces(design: LinkDesign, derived: Derived) -> list[FlapPattern]:

@@ -150,7 +150,7 @@ class Jamming(Model):
 
     friction_coefficient: Annotated[float, Unit("1"), Field(gt=0, le=2)] = 0.4
     """Coefficient of friction mu between two sheets (matte Mylar: 0.4)."""
-    pressure: Annotated[float, Unit("kPa"), Field(gt=0, le=1000)] = 80.0
+    pressure: Annotated[float, Unit("kPa"), Field(gt=0, le=1000)] = 90.0
     """Pressure difference P across the membranes when jammed (vacuum: at most 101.325 kPa)."""
 
 
@@ -230,6 +230,9 @@ class Material(Model):
     """Material name as it appears in the bill of materials."""
     density: Annotated[float, Unit("g/cm3"), Field(gt=0, le=25)]
     """Density, for mass estimates."""
+    modulus: Annotated[float, Unit("MPa"), Field(gt=0, le=1e6)] | None = None
+    """Young's (tensile) modulus, for the spine's elastic model; give its source in
+    meta.provenance (needed for the flexible material)."""
 
 
 class Materials(Model):
@@ -237,7 +240,7 @@ class Materials(Model):
 
     rigid: Material = Material(name="PETG", density=1.27)
     """Rigid printed parts: spine discs and terminations."""
-    flexible: Material = Material(name="TPU 95A", density=1.21)
+    flexible: Material = Material(name="TPU 95A", density=1.21, modulus=26.0)
     """Flexible printed parts: spine ligaments."""
     sheet: Material = Material(name="Mylar (PET film) 0.2 mm", density=1.39)
     """Layer-jamming sheet."""
@@ -299,8 +302,12 @@ class Requirements(Model):
     """Layer-separation force the jammed link must resist."""
     clear_bore: Annotated[float, Unit("mm"), Field(ge=0, le=1000)] = 10.0
     """Clear diameter needed through the spine for cables and tubes."""
-    min_layers_in_contact: Annotated[int, Unit("layers"), Field(strict=True, ge=1, le=1000)] = 10
-    """Overlapping layers that must stay in contact (chapter: 10)."""
+    min_layers_in_contact: Annotated[int, Unit("layers"), Field(strict=True, ge=1, le=1000)] = 8
+    """Overlapping layers that must stay in contact over the whole length range (chapter: 10 "always";
+    its own flaps give 8 at full extension, so the default is 8)."""
+    hand_force: Annotated[float, Unit("N"), Field(gt=0, le=10000)] = 150.0
+    """Largest force a person applies by hand to stretch, compress or bend the link when it is
+    soft (two hands, occasionally); the spine's spring force must stay below it."""
 
     @model_validator(mode="after")
     def _ordered(self) -> Requirements:

@@ -26,29 +26,44 @@ def test_tutorial_by_hand():
     assert d.inclination_deg == pytest.approx(1.75098, abs=1e-5)
     assert d.overlap_layers == 11
     assert d.overlap_layers_extended == 8  # floor(105.95 / 12)
-    # F = mu n P W L = 0.4 * 11 * 80e3 Pa * 0.012 m * 0.045 m
-    assert d.friction_force_n == pytest.approx(190.08)
+    # F = mu n P A with the tapered flap's area: tip 12 - 2 * 45 * tan(4 deg) = 5.7066 mm,
+    # A = 45 * (12 + 5.7066) / 2 = 398.40 mm2 (the chapter's W L = 540 mm2 is 36 % more)
+    tip = 12 - 90 * math.tan(math.radians(4))
+    assert d.flap_area_mm2 == pytest.approx(45 * (12 + tip) / 2) == pytest.approx(398.398, abs=1e-3)
+    assert d.friction_force_n == pytest.approx(0.4 * 11 * 90e3 * 398.398e-6, rel=1e-5)
+    assert d.friction_force_extended_n == pytest.approx(0.4 * 8 * 90e3 * 398.398e-6, rel=1e-5)
+    # layers in contact: radial step d sin(alpha) = 9.5 * 11/360, spread (h + 2L) sin(alpha)
+    assert d.radial_step_mm == pytest.approx(9.5 * 11 / 360)
+    assert d.loop_spread_mm == pytest.approx(106 * 11 / 360)
     assert d.rigid_total_mm == 14 * 8 + 2 * 10 == 132
     assert d.spine_length_min_mm == pytest.approx(132 + 15 * 1.0)
     assert d.spine_length_max_mm == pytest.approx(132 + 15 * 7.5)
     assert d.pieces == 10
     # development radius s = (phi/2)/sin(alpha) = 25 * 360/11
     assert d.development_radius_mm == pytest.approx(25 * 360 / 11)
-    assert d.hole_pitch_mm == pytest.approx(math.pi * 50 / 12)
+    # hole pitch along the helix of radius 25 and pitch 9.5: 2 pi sqrt(25^2 + (9.5/2pi)^2) / 12
+    assert d.hole_pitch_mm == pytest.approx(2 * math.pi * math.hypot(25, 9.5 / (2 * math.pi)) / 12)
 
 
 def test_chapter_by_hand():
     d = derive(load_preset("chapter"))
     assert d.bend_angle_max_deg == pytest.approx(19 * math.degrees(math.asin(5 / 57)))
-    assert d.strip_curvature_deg == pytest.approx(360 * math.sin(math.radians(12.75)))
-    # the chapter's "minimum of 10 overlapping layers": floor(106 cos(12.75 deg) / 9.5) = 10
-    assert d.overlap_layers == 10
-    assert d.friction_force_n == pytest.approx(0.4 * 10 * 80e3 * 0.013 * 0.045)
-    assert d.layer_stack_mm == pytest.approx(10 * 0.18)
+    assert d.strip_curvature_deg == pytest.approx(12.75)
+    # 12.75 deg read as the strip's curvature: alpha = asin(12.75/360) = 2.03 deg
+    assert d.inclination_deg == pytest.approx(math.degrees(math.asin(12.75 / 360)))
+    assert d.overlap_layers == 11  # floor(106 cos(2.03 deg) / 9.5)
+    tip = 13 - 90 * math.tan(math.radians(4))
+    assert d.friction_force_n == pytest.approx(0.4 * 11 * 80e3 * 45 * (13 + tip) / 2 * 1e-6)
+    assert d.layer_stack_mm == pytest.approx(11 * 0.18)
+    # loops 9.5 sin(2.03 deg) = 0.34 mm apart against 0.18 mm sheets (2.1 mm at 12.75 deg)
+    assert d.radial_step_mm == pytest.approx(9.5 * 12.75 / 360)
 
 
 def test_flap_taper_minimum_closes_the_tip_gap_to_one_web():
-    design = load_preset("chapter")
+    # a steep cone (the chapter's 12.75 deg read as the half-angle) needs a positive minimum taper
+    chapter = load_preset("chapter")
+    design = design_from_dict({**chapter.model_dump(), "flaps": {
+        **chapter.flaps.model_dump(), "strip_curvature": None, "inclination": 12.75}})
     d = derive(design)
     at_min = design_from_dict({**design.model_dump(), "flaps": {
         **design.flaps.model_dump(), "flap_taper": d.flap_taper_min_deg}})

@@ -68,11 +68,14 @@ def test_each_circumference_closes_after_its_holes(preset):
     assert theta[n] - theta[0] == pytest.approx(2 * math.pi, abs=1e-9)
     assert pts[n, 2] - pts[0, 2] == pytest.approx(design.flaps.slot_hole_distance, abs=1e-9)
     np.testing.assert_allclose(np.diff(theta[: n + 1]), 2 * math.pi / n, atol=1e-12)
-    # the strip centre line of one turn, wrapped, is one circumference around the tube
-    psi = np.linspace(0, 2 * math.pi * math.sin(pat.alpha), 2001)
+    # the strip centre line of one turn (n flap pitches), wrapped, is one circumference around
+    # the tube (its 3D length is the helix's, the flat arc's: nothing stretches)
+    psi = np.linspace(0, n * pat.delta, 2001)
     line = pat.wrap(np.column_stack([pat.s * np.cos(psi), pat.s * np.sin(psi)]))
     horizontal = np.linalg.norm(np.diff(line[:, :2], axis=0), axis=1).sum()
     assert horizontal == pytest.approx(math.pi * design.flaps.diameter, rel=1e-5)
+    length = np.linalg.norm(np.diff(line, axis=0), axis=1).sum()
+    assert length == pytest.approx(pat.s * n * pat.delta, rel=1e-5)
 
 
 @pytest.mark.parametrize("preset", ["tutorial", "chapter"])

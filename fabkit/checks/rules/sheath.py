@@ -6,6 +6,7 @@ import math
 
 from fabkit.checks.registry import Check, Severity, rule
 from fabkit.derived import VACUUM_LIMIT_KPA, Derived
+from fabkit.derived.contact import CONTACT_STEP_FACTOR, SPREAD_FACTOR
 from fabkit.params.model import LinkDesign
 
 E, W, NOTE = Severity.ERROR, Severity.WARNING, Severity.INFO
@@ -61,21 +62,28 @@ def overlap_layers(p: LinkDesign, d: Derived) -> Check:
                  p.requirements.min_layers_in_contact, "layers")
 
 
-@rule("LJ111", "overlap-extended", NOTE, "flaps.slot_length",
-      "at full extension the loops are d + D/2 apart and fewer layers overlap")
+@rule("LJ111", "overlap-extended", E, "flaps.slot_length",
+      "at full extension the loops are d + D/2 apart and fewer layers overlap: lengthen the "
+      "flaps or shorten the slots")
 def overlap_extended(p: LinkDesign, d: Derived) -> Check:
-    """Layers that still overlap at full extension: floor((h + 2L) cos(alpha) / (d + D/2))."""
+    """Layers that still overlap at full extension: floor((h + 2L) cos(alpha) / (d + D/2)). The
+    link goes there, so the chapter's "always in contact" is checked here too (an error since
+    issue 10; it was a note)."""
     return Check("overlapping layers at full extension", d.overlap_layers_extended, ">=",
                  p.requirements.min_layers_in_contact, "layers")
 
 
 @rule("LJ112", "holding-force", E, "jamming.pressure",
       "raise the vacuum, enlarge the flaps or add overlapping layers")
-def holding_force(p: LinkDesign, d: Derived) -> Check:
-    """The jammed layers resist the required force: F = mu n P W L (Kim et al. 2012, chapter),
-    mu friction coefficient, n overlapping layers, P pressure difference, W L flap area."""
-    return Check("layer friction force", d.friction_force_n, ">=", p.requirements.holding_force,
-                 "N")
+def holding_force(p: LinkDesign, d: Derived) -> list[Check]:
+    """The jammed layers resist the required force at neutral length and at full extension:
+    F = mu n P A (Kim et al. 2012, chapter), mu friction coefficient, n overlapping layers (fewer
+    at full extension), P pressure difference, A the real area of a tapered flap,
+    L (W + W_tip) / 2 (the chapter's W L counts the rectangle around it)."""
+    need = p.requirements.holding_force
+    return [Check("layer friction force at neutral length", d.friction_force_n, ">=", need, "N"),
+            Check("layer friction force at full extension", d.friction_force_extended_n, ">=",
+                  need, "N")]
 
 
 @rule("LJ113", "vacuum-limit", E, "jamming.pressure",
@@ -136,3 +144,23 @@ def overlap_covers_pitch(p: LinkDesign, d: Derived) -> Check:
     than the strip height h."""
     return Check("slot-hole distance", p.flaps.slot_hole_distance, "<",
                  p.flaps.central_strip_height, "mm")
+
+
+@rule("LJ130", "layer-contact", E, "flaps.inclination",
+      "reduce the cone's inclination (strip curvature) or the slot-hole distance")
+def layer_contact(p: LinkDesign, d: Derived) -> Check:
+    """Consecutive loops touch: nested cones of half-angle alpha, d apart along the axis, stand
+    d sin(alpha) apart radially; that step stays within 2 sheet thicknesses, a gap of at most one
+    sheet the vacuum closes (fabkit.derived.contact.CONTACT_STEP_FACTOR, docs/assembly.md)."""
+    return Check("radial step between loops", d.radial_step_mm, "<=",
+                 CONTACT_STEP_FACTOR * p.flaps.sheet_thickness, "mm")
+
+
+@rule("LJ131", "loop-spread", E, "flaps.inclination",
+      "reduce the cone's inclination (strip curvature) or shorten the flaps")
+def loop_spread(p: LinkDesign, d: Derived) -> Check:
+    """One loop's radial spread (h + 2L) sin(alpha) fits the annulus between the membranes, sized to
+    the jammed stack n t, with the latex taking up at most as much again at rest
+    (fabkit.derived.contact.SPREAD_FACTOR)."""
+    return Check("radial spread of one loop", d.loop_spread_mm, "<=",
+                 SPREAD_FACTOR * d.layer_stack_mm, "mm")

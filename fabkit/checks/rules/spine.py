@@ -99,3 +99,34 @@ def spine_fits_sheath(p: LinkDesign, d: Derived) -> Check:
     of thickness t centred on phi, inner membrane t_m)."""
     return Check("segment diameter", p.spine.segment_diameter, "<=", d.sheath_inner_diameter_mm,
                  "mm")
+
+
+@rule("SP220", "reshape-by-hand", E, "materials.flexible.modulus",
+      "thin or narrow the ligament beams, lengthen them, or use a softer flexible material")
+def reshape_by_hand(p: LinkDesign, d: Derived) -> list[Check]:
+    """A person reshapes the soft link by hand: the spine's spring force to reach the shortest and
+    the longest length, k_spine |l - l_spine,n|, stays below requirements.hand_force, and the
+    moment to reach the maximum bend, K_bend theta_max, below that force on a lever of half the
+    neutral length (the elastic model in fabkit.derived.stiffness, docs/assembly.md)."""
+    hand = p.requirements.hand_force
+    return [Check("spine force to reach the length range", d.reshape_force_n, "<=", hand, "N"),
+            Check("spine moment to reach the maximum bend", d.spine_bend_moment_nm, "<=",
+                  hand * d.length_neutral_mm / 2 * 1e-3, "N m")]
+
+
+@rule("SP221", "locked-holds-spring-back", E, "jamming.pressure",
+      "raise the vacuum, enlarge the flaps, or soften the spine")
+def locked_holds_spring_back(p: LinkDesign, d: Derived) -> list[Check]:
+    """A locked link stays where it was put: the jammed layers hold more than the spine springs
+    back with, at every shape. Axially, F = mu n P A at full extension against k_spine (l_max -
+    l_spine,n), and at neutral n (a lower bound for the compressed link, where more loops overlap)
+    against k_spine (l_spine,n - l_min); in bending, 2 F R / pi with the smaller F against
+    K_bend theta_max (fabkit.derived.stiffness)."""
+    return [
+        Check("holding force at full extension - spine pull", d.friction_force_extended_n
+              - d.spine_force_to_max_n, ">=", 0.0, "N"),
+        Check("holding force at full compression - spine push", d.friction_force_n
+              - d.spine_force_to_min_n, ">=", 0.0, "N"),
+        Check("holding moment - spine moment at the maximum bend", d.holding_moment_nm
+              - d.spine_bend_moment_nm, ">=", 0.0, "N m"),
+    ]
