@@ -34,9 +34,29 @@ class LinkGeometry:
     bend_angle_max_rad: float
     min_bend_radius_mm: float
     name: str = "link"
+    envelope: tuple[tuple[float, float], ...] = ()
+    """The coupled length-bend envelope: (length mm, bend limit deg) pairs in increasing length,
+    from the shortest to the longest length; empty when only the independent limits are known."""
 
     def as_dict(self) -> dict:
-        return {"schema": "fabkit.link-geometry", "schema_version": 1, **asdict(self)}
+        data = {"schema": "fabkit.link-geometry", "schema_version": 1, **asdict(self)}
+        data["envelope"] = [list(pair) for pair in self.envelope]
+        return data
+
+    def max_bend_deg(self, length_mm: float | np.ndarray) -> float | np.ndarray:
+        """Largest bend (deg) the link takes at ``length_mm`` (mm, scalar or array): the envelope
+        interpolated linearly, 0 outside the length range; without an envelope the independent
+        bending limit inside the range."""
+        length = np.asarray(length_mm, float)
+        inside = (length >= self.length_min_mm - 1e-9) & (length <= self.length_max_mm + 1e-9)
+        if self.envelope:
+            pairs = np.asarray(self.envelope, float)
+            limit = np.interp(length, pairs[:, 0], pairs[:, 1], left=0.0, right=0.0)
+            limit = np.minimum(limit, math.degrees(self.bend_angle_max_rad))
+        else:
+            limit = np.full(length.shape, math.degrees(self.bend_angle_max_rad))
+        out = np.where(inside, limit, 0.0)
+        return float(out) if out.ndim == 0 else out
 
     def to_json(self) -> str:
         return json.dumps(self.as_dict(), indent=2) + "\n"
@@ -47,11 +67,13 @@ class LinkGeometry:
             raise ValueError("not a fabkit link-geometry document (schema must be "
                              "'fabkit.link-geometry')")
         fields = {k: data[k] for k in cls.__dataclass_fields__ if k in data}
-        missing = set(cls.__dataclass_fields__) - set(fields) - {"name"}
+        missing = set(cls.__dataclass_fields__) - set(fields) - {"name", "envelope"}
         if missing:
             raise ValueError(f"link geometry lacks {', '.join(sorted(missing))}")
+        if "envelope" in fields:
+            fields["envelope"] = _envelope(fields["envelope"])
         for key, value in fields.items():
-            if key != "name" and not (isinstance(value, int | float) and math.isfinite(value)
+            if key not in ("name", "envelope") and not (isinstance(value, int | float) and math.isfinite(value)
                                       and value > 0):
                 raise ValueError(f"link geometry {key} must be a positive number, got {value!r}")
         geometry = cls(**fields)
@@ -72,10 +94,12 @@ class LinkGeometry:
                 raise LinkShapeError(f"the design has no {key}; the link cannot be handed over")
             return float(value)
 
+        envelope = derived.get("envelope")
         return cls(diameter_mm=diameter_mm, length_min_mm=number("length_min_mm"),
                    length_max_mm=number("length_max_mm"),
                    bend_angle_max_rad=math.radians(number("bend_angle_max_deg")),
-                   min_bend_radius_mm=number("min_bend_radius_mm"), name=name)
+                   min_bend_radius_mm=number("min_bend_radius_mm"), name=name,
+                   envelope=_envelope(envelope) if envelope else ())
 
     def check_shape(self, length_mm: float, bend_rad: float) -> None:
         """Raise LinkShapeError unless the link can take this length and bend."""
@@ -87,11 +111,35 @@ class LinkGeometry:
             raise LinkShapeError(
                 f"link.bend_angle: {math.degrees(bend_rad):g} deg exceeds the link's maximum "
                 f"bending angle {math.degrees(self.bend_angle_max_rad):g} deg")
+        limit = float(self.max_bend_deg(length_mm))
+        if self.envelope and abs(math.degrees(bend_rad)) > limit + 1e-9:
+            raise LinkShapeError(
+                f"link.bend_angle: {math.degrees(bend_rad):g} deg at {length_mm:g} mm is outside "
+                f"the link's envelope: at that length one side of the sheath would leave its "
+                f"{self.length_min_mm:g}-{self.length_max_mm:g} mm range; the limit there is "
+                f"{limit:.1f} deg")
         if bend_rad and length_mm / abs(bend_rad) < self.min_bend_radius_mm - 1e-9:
             raise LinkShapeError(
                 f"link.bend_angle: a {math.degrees(bend_rad):g} deg bend over {length_mm:g} mm "
                 f"has radius {length_mm / abs(bend_rad):.1f} mm, below the link's minimum "
                 f"{self.min_bend_radius_mm:.1f} mm")
+
+
+def _envelope(value: object) -> tuple[tuple[float, float], ...]:
+    """(length mm, bend deg) pairs from a JSON list, checked: finite, bends >= 0, lengths rising."""
+    if not isinstance(value, list | tuple):
+        raise ValueError("link geometry envelope must be a list of [length mm, bend deg] pairs")
+    pairs = []
+    for item in value:
+        if not (isinstance(item, list | tuple) and len(item) == 2
+                and all(isinstance(x, int | float) and math.isfinite(x) for x in item)
+                and item[1] >= 0):
+            raise ValueError(f"link geometry envelope entry {item!r} is not a [length mm, "
+                             f"bend deg >= 0] pair")
+        pairs.append((float(item[0]), float(item[1])))
+    if any(b[0] <= a[0] for a, b in zip(pairs, pairs[1:], strict=False)):
+        raise ValueError("link geometry envelope lengths must increase")
+    return tuple(pairs)
 
 
 CHAPTER_ROBOT_LINK = LinkGeometry(
