@@ -30,8 +30,7 @@ def radial_step(slot_hole_distance: ArrayLike, alpha_rad: ArrayLike) -> np.ndarr
     return np.asarray(slot_hole_distance) * np.sin(alpha_rad)
 
 
-def loop_spread(strip_height: ArrayLike, flap_length: ArrayLike, alpha_rad: ArrayLike
-                ) -> np.ndarray:
+def loop_spread(strip_height: ArrayLike, flap_length: ArrayLike, alpha_rad: ArrayLike) -> np.ndarray:
     """Radial extent (mm) of one loop: (h + 2L) sin(alpha)."""
     return (np.asarray(strip_height) + 2.0 * np.asarray(flap_length)) * np.sin(alpha_rad)
 
@@ -43,8 +42,8 @@ def flap_area(flap_length: ArrayLike, flap_width: ArrayLike, taper_deg: ArrayLik
     return length * (width + tip) / 2.0
 
 
-def friction_force(mu: ArrayLike, layers: ArrayLike, pressure_kpa: ArrayLike,
-                   area_mm2: ArrayLike) -> np.ndarray:
+def friction_force(
+    mu: ArrayLike, layers: ArrayLike, pressure_kpa: ArrayLike, area_mm2: ArrayLike
+) -> np.ndarray:
     """F = mu n P A (N), with P in kPa and the flap area A in mm2."""
-    return (np.asarray(mu) * np.asarray(layers) * np.asarray(pressure_kpa) * 1e3
-            * np.asarray(area_mm2) * 1e-6)
+    return np.asarray(mu) * np.asarray(layers) * np.asarray(pressure_kpa) * 1e3 * np.asarray(area_mm2) * 1e-6

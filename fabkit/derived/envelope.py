@@ -22,9 +22,14 @@ length, so 41 evenly spaced lengths (both ends and the neutral length included f
 and a symmetric range) keep linear interpolation within 0.5 deg for the presets."""
 
 
-def max_bend_rad(length_mm: ArrayLike, loops: ArrayLike, strip_height: ArrayLike,
-                 slot_hole_distance: ArrayLike, slot_length: ArrayLike, diameter: ArrayLike
-                 ) -> np.ndarray:
+def max_bend_rad(
+    length_mm: ArrayLike,
+    loops: ArrayLike,
+    strip_height: ArrayLike,
+    slot_hole_distance: ArrayLike,
+    slot_length: ArrayLike,
+    diameter: ArrayLike,
+) -> np.ndarray:
     """Largest bend (rad) at centre-line length ``length_mm``; 0 outside the length range."""
     n = np.asarray(loops, float)
     pitch = (np.asarray(length_mm, float) - np.asarray(strip_height)) / n
@@ -33,11 +38,16 @@ def max_bend_rad(length_mm: ArrayLike, loops: ArrayLike, strip_height: ArrayLike
     return n * np.arcsin(np.clip(2.0 * room / np.asarray(diameter), 0.0, 1.0))
 
 
-def envelope_pairs(length_min: float, length_max: float, loops: int, strip_height: float,
-                   slot_hole_distance: float, slot_length: float, diameter: float
-                   ) -> tuple[tuple[float, float], ...]:
+def envelope_pairs(
+    length_min: float,
+    length_max: float,
+    loops: int,
+    strip_height: float,
+    slot_hole_distance: float,
+    slot_length: float,
+    diameter: float,
+) -> tuple[tuple[float, float], ...]:
     """(length mm, bend limit deg) pairs from the shortest to the longest length."""
     lengths = np.linspace(length_min, length_max, ENVELOPE_SAMPLES)
-    bends = np.degrees(max_bend_rad(lengths, loops, strip_height, slot_hole_distance,
-                                    slot_length, diameter))
+    bends = np.degrees(max_bend_rad(lengths, loops, strip_height, slot_hole_distance, slot_length, diameter))
     return tuple((float(a), float(b)) for a, b in zip(lengths, bends, strict=True))

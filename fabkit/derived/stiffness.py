@@ -28,16 +28,16 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 
-def beam_axial_stiffness(modulus_mpa: ArrayLike, length: ArrayLike, width: ArrayLike,
-                         thickness: ArrayLike, angle_rad: ArrayLike) -> np.ndarray:
+def beam_axial_stiffness(
+    modulus_mpa: ArrayLike, length: ArrayLike, width: ArrayLike, thickness: ArrayLike, angle_rad: ArrayLike
+) -> np.ndarray:
     """Axial stiffness (N/mm) of one inclined clamped-clamped beam: E A/B sin^2 + 12 E I/B^3 cos^2.
 
     ``modulus_mpa`` in MPa (N/mm2), lengths in mm, ``angle_rad`` the beam's angle to the disc plane.
     """
     e, b, w, t = (np.asarray(x, float) for x in (modulus_mpa, length, width, thickness))
     area, inertia = w * t, w * t**3 / 12.0
-    return (e * area / b * np.sin(angle_rad) ** 2
-            + 12.0 * e * inertia / b**3 * np.cos(angle_rad) ** 2)
+    return e * area / b * np.sin(angle_rad) ** 2 + 12.0 * e * inertia / b**3 * np.cos(angle_rad) ** 2
 
 
 def spine_axial_stiffness(k_beam: ArrayLike, ligaments: ArrayLike, gaps: ArrayLike) -> np.ndarray:
@@ -45,11 +45,11 @@ def spine_axial_stiffness(k_beam: ArrayLike, ligaments: ArrayLike, gaps: ArrayLi
     return 2.0 * np.asarray(ligaments) * np.asarray(k_beam) / np.asarray(gaps)
 
 
-def spine_bend_stiffness(k_beam: ArrayLike, ligaments: ArrayLike, radius: ArrayLike,
-                         gaps: ArrayLike) -> np.ndarray:
+def spine_bend_stiffness(
+    k_beam: ArrayLike, ligaments: ArrayLike, radius: ArrayLike, gaps: ArrayLike
+) -> np.ndarray:
     """Bending stiffness (N mm/rad) of the spine: 2 k_beam r_l^2 n_l / 2 per gap, gaps in series."""
-    return (2.0 * np.asarray(k_beam) * np.asarray(radius) ** 2 * np.asarray(ligaments) / 2.0
-            / np.asarray(gaps))
+    return 2.0 * np.asarray(k_beam) * np.asarray(radius) ** 2 * np.asarray(ligaments) / 2.0 / np.asarray(gaps)
 
 
 def holding_moment(force_n: ArrayLike, tube_radius_mm: ArrayLike) -> np.ndarray:

@@ -44,5 +44,4 @@ def hole_slot_offset(radius: ArrayLike, pitch: ArrayLike, alpha_rad: ArrayLike) 
 def slot_shift(radius: ArrayLike, pitch: ArrayLike, development_radius: ArrayLike) -> np.ndarray:
     """Development angle (rad) by which a slot leads its hole: d c / (L' s)."""
     c = np.asarray(pitch, float) / (2 * np.pi)
-    return (np.asarray(pitch) * c / (helix_length(radius, pitch)
-                                     * np.asarray(development_radius)))
+    return np.asarray(pitch) * c / (helix_length(radius, pitch) * np.asarray(development_radius))

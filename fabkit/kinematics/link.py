@@ -73,8 +73,9 @@ class LinkGeometry:
         if "envelope" in fields:
             fields["envelope"] = _envelope(fields["envelope"])
         for key, value in fields.items():
-            if key not in ("name", "envelope") and not (isinstance(value, int | float) and math.isfinite(value)
-                                      and value > 0):
+            if key in ("name", "envelope"):
+                continue
+            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise ValueError(f"link geometry {key} must be a positive number, got {value!r}")
         geometry = cls(**fields)
         if geometry.length_min_mm > geometry.length_max_mm:

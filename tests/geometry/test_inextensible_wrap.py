@@ -24,8 +24,9 @@ from fabkit.params import design_from_dict, load_preset
 ALIGN_MM = 0.1
 
 
-def helix_wrap(flat: np.ndarray, offset_rad: float, s: float, radius: float, pitch: float,
-               alpha: float) -> np.ndarray:
+def helix_wrap(
+    flat: np.ndarray, offset_rad: float, s: float, radius: float, pitch: float, alpha: float
+) -> np.ndarray:
     """(x, y) flat points, ``offset_rad`` of development angle before this piece -> 3D (mm)."""
     r = math.hypot(*flat)
     psi = math.atan2(flat[1], flat[0]) % (2 * math.pi) + offset_rad
@@ -35,8 +36,9 @@ def helix_wrap(flat: np.ndarray, offset_rad: float, s: float, radius: float, pit
     centre = np.array([radius * math.cos(theta), radius * math.sin(theta), c * theta])
     tangent = np.array([-radius * math.sin(theta), radius * math.cos(theta), c])
     tangent /= np.linalg.norm(tangent)
-    generator = np.array([math.sin(alpha) * math.cos(theta), math.sin(alpha) * math.sin(theta),
-                          math.cos(alpha)])
+    generator = np.array(
+        [math.sin(alpha) * math.cos(theta), math.sin(alpha) * math.sin(theta), math.cos(alpha)]
+    )
     across = generator - generator.dot(tangent) * tangent
     across /= np.linalg.norm(across)
     return centre + (r - s) * across
@@ -53,18 +55,19 @@ def landing_errors(design, pattern_turn=None) -> list[float]:
     for p, pat in enumerate(pattern_pieces(design, derived)):
         for h in pat.holes:
             holes[(p * f.turns_per_piece + h.turn, h.flap)] = helix_wrap(
-                np.array(h.centre), offset, s, radius, f.slot_hole_distance, alpha)
+                np.array(h.centre), offset, s, radius, f.slot_hole_distance, alpha
+            )
         for sl in pat.slots:
             slots[(p * f.turns_per_piece + sl.turn, sl.flap)] = helix_wrap(
-                np.array(sl.centre), offset, s, radius, f.slot_hole_distance, alpha)
+                np.array(sl.centre), offset, s, radius, f.slot_hole_distance, alpha
+            )
         offset += pat.span
     errors = []
     for (loop, flap), slot in slots.items():
         hole = holes.get((loop + 1, flap))
         if hole is None:
             continue
-        dphi = math.remainder(math.atan2(hole[1], hole[0]) - math.atan2(slot[1], slot[0]),
-                              2 * math.pi)
+        dphi = math.remainder(math.atan2(hole[1], hole[0]) - math.atan2(slot[1], slot[0]), 2 * math.pi)
         errors.append(math.hypot(dphi * radius, hole[2] - slot[2]))
     return errors
 
@@ -89,14 +92,24 @@ def test_the_stretching_pattern_missed_by_a_third_of_a_millimetre():
     y_hole = 0.0
     y_slot = f.slot_hole_distance / math.cos(alpha)
     psi = 0.5 * delta
-    slot = helix_wrap(np.array([(s + y_slot) * math.cos(psi), (s + y_slot) * math.sin(psi)]),
-                      0.0, s, radius, f.slot_hole_distance, alpha)
+    slot = helix_wrap(
+        np.array([(s + y_slot) * math.cos(psi), (s + y_slot) * math.sin(psi)]),
+        0.0,
+        s,
+        radius,
+        f.slot_hole_distance,
+        alpha,
+    )
     psi_next = psi + f.flaps_per_turn * delta
-    hole = helix_wrap(np.array([(s + y_hole) * math.cos(psi_next),
-                                (s + y_hole) * math.sin(psi_next)]),
-                      0.0, s, radius, f.slot_hole_distance, alpha)
-    dphi = math.remainder(math.atan2(hole[1], hole[0]) - math.atan2(slot[1], slot[0]),
-                          2 * math.pi)
+    hole = helix_wrap(
+        np.array([(s + y_hole) * math.cos(psi_next), (s + y_hole) * math.sin(psi_next)]),
+        0.0,
+        s,
+        radius,
+        f.slot_hole_distance,
+        alpha,
+    )
+    dphi = math.remainder(math.atan2(hole[1], hole[0]) - math.atan2(slot[1], slot[0]), 2 * math.pi)
     miss = math.hypot(dphi * radius, hole[2] - slot[2])
     assert miss == pytest.approx(0.28, abs=0.02) and miss > 2 * ALIGN_MM
 
@@ -107,13 +120,21 @@ def valid_designs(draw):
     flaps = slots * draw(st.integers(2, 6))
     diameter = draw(st.floats(30, 90))
     pitch = math.pi * diameter / flaps
-    data = {"flaps": {
-        "diameter": diameter, "turns": draw(st.integers(3, 12)), "flaps_per_turn": flaps,
-        "slots_per_turn": slots, "flap_width": pitch - draw(st.floats(1.2, 4.0)),
-        "flap_length": draw(st.floats(20, 50)), "flap_taper": draw(st.floats(2, 12)),
-        "inclination": draw(st.floats(0.5, 6)), "turns_per_piece": draw(st.integers(1, 3)),
-        "slot_hole_distance": draw(st.floats(6, 10)), "slot_length": draw(st.floats(2, 4)),
-    }}
+    data = {
+        "flaps": {
+            "diameter": diameter,
+            "turns": draw(st.integers(3, 12)),
+            "flaps_per_turn": flaps,
+            "slots_per_turn": slots,
+            "flap_width": pitch - draw(st.floats(1.2, 4.0)),
+            "flap_length": draw(st.floats(20, 50)),
+            "flap_taper": draw(st.floats(2, 12)),
+            "inclination": draw(st.floats(0.5, 6)),
+            "turns_per_piece": draw(st.integers(1, 3)),
+            "slot_hole_distance": draw(st.floats(6, 10)),
+            "slot_length": draw(st.floats(2, 4)),
+        }
+    }
     return design_from_dict(data)
 
 

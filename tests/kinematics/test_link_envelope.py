@@ -43,10 +43,8 @@ def test_envelope_is_zero_at_both_ends_and_the_bend_limit_at_neutral(preset):
     link = link_geometry(design)
     assert link.max_bend_deg(link.length_min_mm) == pytest.approx(0.0, abs=1e-9)
     assert link.max_bend_deg(link.length_max_mm) == pytest.approx(0.0, abs=1e-9)
-    neutral = (design.flaps.turns - 1) * design.flaps.slot_hole_distance \
-        + design.flaps.central_strip_height
-    assert link.max_bend_deg(neutral) == pytest.approx(math.degrees(link.bend_angle_max_rad),
-                                                       abs=1e-6)
+    neutral = (design.flaps.turns - 1) * design.flaps.slot_hole_distance + design.flaps.central_strip_height
+    assert link.max_bend_deg(neutral) == pytest.approx(math.degrees(link.bend_angle_max_rad), abs=1e-6)
     for length, bend in link.envelope:
         assert bend == pytest.approx(largest_bend(design, length), abs=1e-6)
     lengths = np.linspace(link.length_min_mm, link.length_max_mm, 301)
