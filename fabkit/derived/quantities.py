@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from fabkit.derived import contact, envelope, stiffness, wrap
+from fabkit.derived import contact, envelope, stackup, stiffness, wrap
 from fabkit.derived.termination import TerminationLayout, termination_layout
 from fabkit.params.model import LinkDesign, Spine
 
@@ -118,6 +118,12 @@ class Derived:
     reshape_force_n: float
     spine_bend_moment_nm: float
     holding_moment_nm: float
+    # the axial stack-up of the assembled link (stackup.py), z from the proximal mounting face
+    spine_span_mm: float
+    link_length_mm: float
+    layer_tube_length_mm: float
+    layer_tube_untrimmed_mm: float
+    free_sheath_length_mm: float
 
     termination: TerminationLayout
     # (length mm, bend limit deg) from the shortest to the longest length (envelope.py)
@@ -195,6 +201,11 @@ def derive(design: LinkDesign) -> Derived:
     to_min = k_spine * abs(spine_neutral - l_min)
     to_max = k_spine * abs(l_max - spine_neutral)
 
+    layout = termination_layout(design, radius, stack, min_wall)
+    span = float(stackup.spine_span(sp.segment_count, sp.segment_height, sp.neutral_gap))
+    tube_length = float(stackup.layer_tube_length(span, design.terminations.length,
+                                                  layout.outer_seat_top))
+
     return Derived(
         inclination_deg=math.degrees(alpha),
         strip_curvature_deg=360.0 * sin_a,
@@ -238,11 +249,18 @@ def derive(design: LinkDesign) -> Derived:
         # seated a seat length further down each termination (chapter)
         inner_membrane_width_mm=math.pi * (f.diameter - stack - design.membranes.thickness)
         + design.membranes.glue_overlap,
-        inner_membrane_height_mm=l_neutral + 2 * design.terminations.seat_length,
+        inner_membrane_height_mm=tube_length,
         outer_membrane_width_mm=math.pi * (f.diameter + stack + design.membranes.thickness)
         + design.membranes.glue_overlap,
-        outer_membrane_height_mm=l_neutral + 4 * design.terminations.seat_length,
-        termination=termination_layout(design, radius, stack, min_wall),
+        outer_membrane_height_mm=float(stackup.layer_tube_length(span, design.terminations.length,
+                                                                 layout.collar_top)),
+        termination=layout,
+        spine_span_mm=span,
+        link_length_mm=span + 2.0 * design.terminations.length,
+        layer_tube_length_mm=tube_length,
+        layer_tube_untrimmed_mm=float(stackup.untrimmed_length(
+            loops, f.slot_hole_distance, f.central_strip_height, f.flap_length, alpha)),
+        free_sheath_length_mm=span + 2.0 * sp.end_support,
         radial_step_mm=float(contact.radial_step(f.slot_hole_distance, alpha)),
         loop_spread_mm=float(contact.loop_spread(f.central_strip_height, f.flap_length, alpha)),
         flap_area_mm2=area,

@@ -72,5 +72,5 @@ def test_codes_are_stable():
         "PR305": "spine-assembly-height", "LC401": "piece-fits-bed", "LC402": "hole-cuttable",
         "LC403": "web-vs-kerf", "LC404": "membrane-fits-bed", "TM501": "port-between-membranes",
         "TM502": "termination-length", "LJ130": "layer-contact", "LJ131": "loop-spread",
-        "SP220": "reshape-by-hand", "SP221": "locked-holds-spring-back",
+        "SP220": "reshape-by-hand", "SP221": "locked-holds-spring-back", "TM510": "stack-closes",
     }

@@ -33,3 +33,19 @@ def termination_length(p: LinkDesign, d: Derived) -> list[Check]:
     t = d.termination
     return Check("tube socket depth", t.socket_depth, ">=", p.terminations.port_outer_diameter,
                  "mm")
+
+
+@rule("TM510", "stack-closes", E, "spine.neutral_gap",
+      "match the spine's span to the sheath (neutral gap, segments) or lengthen the flaps")
+def stack_closes(p: LinkDesign, d: Derived) -> list[Check]:
+    """The assembled link closes axially (fabkit.derived.stackup, docs/assembly.md): the layer tube,
+    trimmed to span + 2 (seat + end support) so that it covers both layer seats, is no longer than
+    the sewn tube, (N - 1) d + (h + 2L) cos(alpha); and the free sheath between the seats, the
+    spine's span plus both end supports, lies within the sheath's length range, so that neither the
+    spine nor the layers are forced out of their range at rest."""
+    return [Check("trimmed layer tube", d.layer_tube_length_mm, "<=", d.layer_tube_untrimmed_mm,
+                  "mm"),
+            Check("free sheath length at rest", d.free_sheath_length_mm, ">=", d.length_min_mm,
+                  "mm"),
+            Check("free sheath length at rest", d.free_sheath_length_mm, "<=", d.length_max_mm,
+                  "mm")]
