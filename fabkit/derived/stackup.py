@@ -21,16 +21,18 @@ def spine_span(segments: ArrayLike, segment_height: ArrayLike, gap: ArrayLike) -
     return n * np.asarray(segment_height) + (n + 1.0) * np.asarray(gap)
 
 
-def layer_tube_length(span: ArrayLike, termination_length: ArrayLike, layer_seat_start: ArrayLike
-                      ) -> np.ndarray:
+def layer_tube_length(
+    span: ArrayLike, termination_length: ArrayLike, layer_seat_start: ArrayLike
+) -> np.ndarray:
     """Trimmed length (mm) of the layer tube: span + 2 (termination length - seat start), the
     seat start being the height of the layer seat's outer end on the termination."""
-    return np.asarray(span) + 2.0 * (np.asarray(termination_length)
-                                     - np.asarray(layer_seat_start))
+    return np.asarray(span) + 2.0 * (np.asarray(termination_length) - np.asarray(layer_seat_start))
 
 
-def untrimmed_length(loops: ArrayLike, pitch: ArrayLike, strip_height: ArrayLike,
-                     flap_length: ArrayLike, alpha_rad: ArrayLike) -> np.ndarray:
+def untrimmed_length(
+    loops: ArrayLike, pitch: ArrayLike, strip_height: ArrayLike, flap_length: ArrayLike, alpha_rad: ArrayLike
+) -> np.ndarray:
     """Axial extent (mm) of the sewn tube before trimming: (N - 1) d + (h + 2L) cos(alpha)."""
-    return (np.asarray(loops, float) * np.asarray(pitch)
-            + (np.asarray(strip_height) + 2.0 * np.asarray(flap_length)) * np.cos(alpha_rad))
+    return np.asarray(loops, float) * np.asarray(pitch) + (
+        np.asarray(strip_height) + 2.0 * np.asarray(flap_length)
+    ) * np.cos(alpha_rad)

@@ -1,0 +1,172 @@
+"""The assembled link, measured on the written STEP and GLB (issue 10, item 4).
+
+The STEP is read back by OCCT's XCAF reader (names from the file); volumes of intersection by
+BRepAlgoAPI_Common, contact by BRepExtrema_DistShapeShape, seats from the cylindrical faces of the
+termination read back. Expected lengths and radii are worked out here from the parameters.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import pytest
+
+from fabkit.params import load_preset
+
+NAMES = {"termination-proximal", "termination-distal", "spine", "layers", "membrane-inner", "membrane-outer"}
+
+
+def read_named_step(path):
+    from OCP.IFSelect import IFSelect_RetDone
+    from OCP.STEPCAFControl import STEPCAFControl_Reader
+    from OCP.TCollection import TCollection_ExtendedString
+    from OCP.TDataStd import TDataStd_Name
+    from OCP.TDF import TDF_LabelSequence
+    from OCP.TDocStd import TDocStd_Document
+    from OCP.XCAFDoc import XCAFDoc_DocumentTool
+
+    doc = TDocStd_Document(TCollection_ExtendedString("XmlOcaf"))
+    reader = STEPCAFControl_Reader()
+    reader.SetNameMode(True)
+    assert reader.ReadFile(str(path)) == IFSelect_RetDone
+    assert reader.Transfer(doc)
+    tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
+    free = TDF_LabelSequence()
+    tool.GetFreeShapes(free)
+    out = {}
+    for i in range(1, free.Length() + 1):
+        comps = TDF_LabelSequence()
+        tool.GetComponents_s(free.Value(i), comps)
+        for j in range(1, comps.Length() + 1):
+            c = comps.Value(j)
+            attr = TDataStd_Name()
+            assert c.FindAttribute(TDataStd_Name.GetID_s(), attr)
+            out[attr.Get().ToExtString()] = tool.GetShape_s(c)
+    return out
+
+
+def volume(shape) -> float:
+    from OCP.BRepGProp import BRepGProp
+    from OCP.GProp import GProp_GProps
+
+    props = GProp_GProps()
+    BRepGProp.VolumeProperties_s(shape, props)
+    return props.Mass()
+
+
+def common_volume(a, b) -> float:
+    from OCP.BRepAlgoAPI import BRepAlgoAPI_Common
+
+    op = BRepAlgoAPI_Common(a, b)
+    op.Build()
+    assert op.IsDone()
+    return volume(op.Shape())
+
+
+def distance(a, b) -> float:
+    from OCP.BRepExtrema import BRepExtrema_DistShapeShape
+
+    dist = BRepExtrema_DistShapeShape(a, b)
+    assert dist.IsDone()
+    return dist.Value()
+
+
+def z_range(shape) -> tuple[float, float]:
+    from OCP.Bnd import Bnd_Box
+    from OCP.BRepBndLib import BRepBndLib
+
+    box = Bnd_Box()
+    BRepBndLib.AddOptimal_s(shape, box, False, False)
+    b = box.Get()
+    return b[2], b[5]
+
+
+def cylinder_faces(shape, radius: float, tol: float = 1e-3):
+    """z ranges of the cylindrical faces of ``shape`` of radius ``radius`` about the z axis."""
+    from OCP.BRepAdaptor import BRepAdaptor_Surface
+    from OCP.GeomAbs import GeomAbs_Cylinder
+    from OCP.TopAbs import TopAbs_FACE
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopoDS import TopoDS
+
+    out = []
+    exp = TopExp_Explorer(shape, TopAbs_FACE)
+    while exp.More():
+        face = TopoDS.Face_s(exp.Current())
+        surf = BRepAdaptor_Surface(face)
+        if surf.GetType() == GeomAbs_Cylinder and abs(surf.Cylinder().Radius() - radius) < tol:
+            axis = surf.Cylinder().Axis()
+            if (
+                abs(abs(axis.Direction().Z()) - 1) < 1e-9
+                and math.hypot(axis.Location().X(), axis.Location().Y()) < 1e-6
+            ):
+                out.append(z_range(face))
+        exp.Next()
+    return out
+
+
+@pytest.fixture(scope="module", params=["tutorial", "chapter"])
+def written(request, tmp_path_factory):
+    from fabkit.derived import derive
+    from fabkit.exporters.assembly import assembly_glb_bytes, assembly_step_bytes
+    from fabkit.generators.assembly import link_assembly
+
+    design = load_preset(request.param)
+    parts = link_assembly(design, derive(design))
+    folder = tmp_path_factory.mktemp(request.param)
+    (folder / "link-assembly.step").write_bytes(assembly_step_bytes(parts))
+    (folder / "link-assembly.glb").write_bytes(assembly_glb_bytes(parts))
+    return design, folder, read_named_step(folder / "link-assembly.step")
+
+
+def test_names_and_length(written):
+    design, _, solids = written
+    assert set(solids) == NAMES
+    s, t = design.spine, design.terminations
+    span = s.segment_count * s.segment_height + (s.segment_count + 1) * s.neutral_gap
+    lo = min(z_range(v)[0] for v in solids.values())
+    hi = max(z_range(v)[1] for v in solids.values())
+    assert (lo, hi) == pytest.approx((0.0, 2 * t.length + span), abs=1e-4)
+
+
+def test_no_two_solids_share_volume(written):
+    _, _, solids = written
+    for a, b in itertools.combinations(sorted(solids), 2):
+        shared = common_volume(solids[a], solids[b])
+        assert shared < 1e-3, f"{a} and {b} share {shared:.4f} mm3"
+
+
+def test_each_termination_touches_the_layers_and_the_spine(written):
+    _, _, solids = written
+    for end in ("proximal", "distal"):
+        term = solids[f"termination-{end}"]
+        assert distance(term, solids["layers"]) < 1e-6
+        assert distance(term, solids["spine"]) < 1e-6
+        assert distance(term, solids["membrane-inner"]) < 1e-6
+        assert distance(term, solids["membrane-outer"]) < 1e-6
+
+
+def test_layer_tube_covers_the_seats(written):
+    design, _, solids = written
+    f, tm = design.flaps, design.membranes.thickness
+    alpha = math.radians(f.inclination) if f.inclination is not None else math.asin(f.strip_curvature / 360)
+    n = math.floor((f.central_strip_height + 2 * f.flap_length) * math.cos(alpha) / f.slot_hole_distance)
+    seat_radius = f.diameter / 2 - n * f.sheet_thickness / 2 - tm  # under the inner membrane
+    tube = z_range(solids["layers"])
+    for end in ("proximal", "distal"):
+        seats = cylinder_faces(solids[f"termination-{end}"], seat_radius)
+        assert seats, f"no layer seat of radius {seat_radius:.3f} mm on the {end} termination"
+        z0, z1 = min(s[0] for s in seats), max(s[1] for s in seats)
+        assert z1 - z0 == pytest.approx(design.terminations.seat_length, abs=1e-3)
+        covered = max(0.0, min(z1, tube[1]) - max(z0, tube[0]))
+        assert covered >= 0.9 * (z1 - z0)
+
+
+def test_glb_has_one_named_node_per_solid(written):
+    import trimesh
+
+    _, folder, _ = written
+    scene = trimesh.load(folder / "link-assembly.glb", force="scene")
+    assert NAMES <= set(scene.graph.nodes)
+    assert set(scene.geometry) == NAMES
