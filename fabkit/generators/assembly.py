@@ -5,9 +5,8 @@ to the distal one's (z = derived.link_length_mm); the stack-up is fabkit.derived
 solids, by name:
 
 - ``termination-proximal``: the printed part as it stands on its flange;
-- ``spine``: the discs and the ligaments at neutral gap, between the two end-support faces (the
-  terminations' end supports take the place of the spine's own, carrying the first and the last
-  gap's ligaments in their seats);
+- ``spine``: the end supports, discs and ligaments at neutral gap; each end support stands on the
+  floor of its termination's socket (with the fit clearance around it);
 - ``layers``: the layer tube, a ring of the jammed stack n t centred on phi/2, trimmed to cover both
   layer seats;
 - ``membrane-inner``: under the layers, on the layer seats;
@@ -53,7 +52,7 @@ def link_assembly(design: LinkDesign, derived: Derived) -> list[Part]:
         .translate(cq.Vector(0, 0, total))
     )
     rigid, ligaments, _ = spine_bodies(design, s.neutral_gap)
-    spine = cq.Compound.makeCompound(rigid[1:-1] + ligaments).translate(cq.Vector(0, 0, t.length))
+    spine = cq.Compound.makeCompound(rigid + ligaments).translate(cq.Vector(0, 0, t.length))
     seat_start, collar_top = lay.outer_seat_top, lay.collar_top
     tm = design.membranes.thickness
     layers = _ring(d.layer_outer_radius_mm, d.layer_inner_radius_mm, seat_start, total - seat_start)

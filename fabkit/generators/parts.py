@@ -37,13 +37,14 @@ class Assembly:
     bodies: list[Part] = field(default_factory=list)
 
 
-def beam_solid(design: LinkDesign, beam: Beam) -> cq.Shape:
-    """A beam as a box of length B, thickness t (in its radial-axial plane) and width b (tangential)."""
+def beam_solid(design: LinkDesign, beam: Beam, grow: float = 0.0) -> cq.Shape:
+    """A beam as a box of length B, thickness t (in its radial-axial plane) and width b
+    (tangential); ``grow`` (mm) enlarges its cross-section on every side (a seat with clearance)."""
     s = design.spine
     dr, dz = beam.end_r - beam.start_r, beam.end_z - beam.start_z
     length = math.hypot(dr, dz)
-    box = cq.Solid.makeBox(length, s.beam_width, s.beam_thickness,
-                           pnt=cq.Vector(0, -s.beam_width / 2, -s.beam_thickness / 2))
+    width, thick = s.beam_width + 2 * grow, s.beam_thickness + 2 * grow
+    box = cq.Solid.makeBox(length, width, thick, pnt=cq.Vector(0, -width / 2, -thick / 2))
     tilt = math.degrees(math.atan2(dz, dr))  # from +r towards +z
     box = box.rotate(cq.Vector(), cq.Vector(0, 1, 0), -tilt)
     box = box.translate(cq.Vector(beam.start_r, beam.offset, beam.start_z))
@@ -62,24 +63,31 @@ def _fuse(shapes: list[cq.Shape]) -> cq.Shape:
     return out
 
 
-def spine_bodies(design: LinkDesign, gap: float) -> tuple[list[cq.Shape], list[cq.Shape],
-                                                           SpineLayout]:
-    """Rigid bodies (end supports and discs, seated) and ligaments (beam pairs) at ``gap``.
+def spine_bodies(design: LinkDesign, gap: float, clearance: float = 0.0
+                 ) -> tuple[list[cq.Shape], list[cq.Shape], SpineLayout]:
+    """Rigid bodies (end supports and discs, seated) and ligaments (beam pairs) at ``gap``; the
+    seats are ``clearance`` (mm) larger than the beams on every side (the fit clearance for parts
+    printed apart; 0 for the pre-assembled multi-material print).
 
     Discs are identical, so one is modelled and copied; so is one beam pair per ligament angle."""
     s = design.spine
     layout = spine_layout(design, gap)
     r_out, r_in = s.segment_diameter / 2, s.bore / 2
-    pairs = [_fuse([beam_solid(design, b) for b in layout.beams[2 * k:2 * k + 2]])
-             for k in range(s.ligaments_per_gap)]  # the pairs of the first gap, at z from 0
+    first = [layout.beams[2 * k:2 * k + 2] for k in range(s.ligaments_per_gap)]
+    # a beam's box, tilted, pokes past the rim with one corner: clip it to the discs' cylinder
+    rim = cq.Solid.makeCylinder(r_out, 4 * (s.beam_length + s.segment_height),
+                                cq.Vector(0, 0, -2 * (s.beam_length + s.segment_height)))
+    pairs = [_fuse([beam_solid(design, b) for b in pair]).intersect(rim).clean() for pair in first]
+    seats = pairs if clearance <= 0 else [
+        _fuse([beam_solid(design, b, clearance) for b in pair]) for pair in first]
     pitch = s.segment_height + gap
 
-    def pairs_at(index: int) -> list[cq.Shape]:
-        return [p.translate(cq.Vector(0, 0, index * pitch)) for p in pairs]
+    def pairs_at(index: int, shapes: list[cq.Shape] = pairs) -> list[cq.Shape]:
+        return [p.translate(cq.Vector(0, 0, index * pitch)) for p in shapes]
 
     def seated(z0: float, height: float, gaps: list[int]) -> cq.Shape:
         body = _ring(r_out, r_in, z0, height)
-        cutters = [p for g in gaps for p in pairs_at(g)]
+        cutters = [p for g in gaps for p in pairs_at(g, seats)]
         return body.cut(*cutters).clean()
 
     rigid = [seated(-s.end_support, s.end_support, [0])]
@@ -92,11 +100,24 @@ def spine_bodies(design: LinkDesign, gap: float) -> tuple[list[cq.Shape], list[c
 
 
 def spine_disc(design: LinkDesign) -> Part:
+    """One disc, printed apart: its ligament seats carry the fit clearance."""
     s = design.spine
-    rigid, _, layout = spine_bodies(design, s.neutral_gap) if s.segment_count else ([], [], None)
+    fit = design.printer.fit_clearance
+    rigid, _, layout = spine_bodies(design, s.neutral_gap, fit)
     disc = rigid[1].translate(cq.Vector(0, 0, -layout.segment_bottoms[0]))
     return Part("spine-disc", "spine-disc", "rigid", disc, s.segment_count,
-                "flat on a face; seats for the ligaments at 120 deg")
+                f"flat on a face; seats for the ligaments at 120 deg, {fit:g} mm clearance")
+
+
+def spine_end_support(design: LinkDesign) -> Part:
+    """One end support, printed apart (two: the distal one is the same part turned over), with the
+    first gap's ligament seats (fit clearance); it goes into the termination's socket."""
+    s = design.spine
+    fit = design.printer.fit_clearance
+    rigid, _, _ = spine_bodies(design, s.neutral_gap, fit)
+    support = rigid[0].translate(cq.Vector(0, 0, s.end_support))
+    return Part("spine-end-support", "spine-end-support", "rigid", support, 2,
+                "on its outer face, seats up; glued into the termination's socket")
 
 
 def spine_ligament(design: LinkDesign) -> Part:
@@ -131,10 +152,13 @@ def spine_assembly(design: LinkDesign, gap: float | None = None) -> Assembly:
 
 
 def termination(design: LinkDesign, derived: Derived, end: str) -> Part:
-    """A termination standing on its flange: flange with the bolt circle, collar, outer-membrane
-    seat, layer and inner-membrane seat, the spine's end support with its ligament seats, the
-    central bore and, on the vacuum end, the tube socket and the channel into the sealed annulus."""
-    t, s = design.terminations, design.spine
+    """A termination standing on its flange (the mounting face on the bed): the flange with its
+    mounting (through holes, nut traps or insert bores, outside the collar), the collar, the
+    outer-membrane seat, the layer and inner-membrane seat, the ring that holds the spine's end
+    support in a socket with the fit clearance, the central bore and, on the vacuum end, the hose
+    socket on the collar's side with the channel up to its opening on the outer-membrane seat,
+    below the glued layer ends (docs/assembly.md)."""
+    t = design.terminations
     lay = derived.termination
     body = cq.Solid.makeCylinder(lay.flange_radius, lay.flange_top)
     steps = [(lay.collar_radius, lay.flange_top, lay.collar_top),
@@ -144,30 +168,71 @@ def termination(design: LinkDesign, derived: Derived, end: str) -> Part:
     for radius, z0, z1 in steps:
         body = body.fuse(cq.Solid.makeCylinder(radius, z1 - z0, cq.Vector(0, 0, z0)))
     body = body.cut(cq.Solid.makeCylinder(lay.bore / 2, lay.support_top))
-    if lay.pocket_radius > lay.bore / 2:  # hollow the body inside the bolt circle
+    body = body.cut(cq.Solid.makeCylinder(lay.support_socket_radius,
+                                          lay.support_top - lay.inner_seat_top,
+                                          cq.Vector(0, 0, lay.inner_seat_top)))
+    if lay.pocket_radius > lay.bore / 2:  # hollow the body inside the seats
         body = body.cut(cq.Solid.makeCylinder(lay.pocket_radius, lay.pocket_top))
-    # ligament seats in the end support: the first gap's beam pairs, placed on its face
-    _, ligaments, _ = spine_bodies(design, s.neutral_gap)
-    per_gap = s.ligaments_per_gap
-    for pair in ligaments[:per_gap]:
-        body = body.cut(pair.translate(cq.Vector(0, 0, lay.support_top)))
-    bolt_angles = [math.pi / t.bolt_count * (2 * k + 1) for k in range(t.bolt_count)]
-    for a in bolt_angles:
-        r = t.bolt_circle_diameter / 2
-        body = body.cut(cq.Solid.makeCylinder(t.bolt_diameter / 2, lay.bolt_depth,
-                                              cq.Vector(r * math.cos(a), r * math.sin(a), 0)))
+    for cutter in mounting_cutters(design, derived):
+        body = body.cut(cutter)
     if end == t.vacuum_end:
-        c = cq.Vector(lay.channel_radius, 0, 0)
-        body = body.cut(cq.Solid.makeCylinder(t.port_outer_diameter / 2, lay.socket_depth, c))
-        body = body.cut(cq.Solid.makeCylinder(lay.channel_diameter / 2, lay.outer_seat_top, c))
+        for cutter in port_cutters(design, derived):
+            body = body.cut(cutter)
     body = body.clean()
     port = "with the vacuum port" if end == t.vacuum_end else "without port"
     return Part(f"termination-{end}", f"termination-{end}", "rigid", body, 1,
-                f"standing on its flange ({port})")
+                f"standing on its flange, mounting face on the bed ({port}); no supports")
+
+
+def bolt_angles(design: LinkDesign) -> list[float]:
+    """Azimuths (rad) of the mounting bolts: between the axes, clear of the hose at azimuth 0."""
+    n = design.terminations.bolt_count
+    return [math.pi / n * (2 * k + 1) for k in range(n)]
+
+
+def mounting_cutters(design: LinkDesign, derived: Derived) -> list[cq.Shape]:
+    """What the mounting removes from the flange, per bolt: a clearance hole through the flange
+    (through, nut-trap), a hexagonal nut pocket in the flange top (nut-trap) or an insert bore from
+    the mounting face (insert)."""
+    t, lay, fit = design.terminations, derived.termination, design.printer.fit_clearance
+    out = []
+    for a in bolt_angles(design):
+        c = cq.Vector(lay.bolt_radius * math.cos(a), lay.bolt_radius * math.sin(a), 0)
+        if t.mounting == "insert":
+            depth = min(t.insert_length + 0.5, lay.flange_top)
+            out.append(cq.Solid.makeCylinder(t.insert_diameter / 2, depth, c))
+            out.append(cq.Solid.makeCylinder(t.bolt_diameter / 2, lay.flange_top, c))
+            continue
+        out.append(cq.Solid.makeCylinder(t.bolt_diameter / 2, lay.flange_top, c))
+        if t.mounting == "nut-trap":
+            depth = min(t.nut_thickness + fit, lay.flange_top)
+            hexagon = (cq.Workplane("XY").polygon(6, 2 * (t.nut_width / 2 + fit) / math.cos(
+                math.pi / 6)).extrude(depth).val())
+            out.append(hexagon.rotate(cq.Vector(), cq.Vector(0, 0, 1), math.degrees(a))
+                       .translate(c + cq.Vector(0, 0, lay.flange_top - depth)))
+    return out
+
+
+def port_cutters(design: LinkDesign, derived: Derived) -> list[cq.Shape]:
+    """The hose socket, radial into the collar's side at azimuth 0; the vertical channel from its
+    inner end up to the opening; the radial opening onto the outer-membrane seat."""
+    lay = derived.termination
+    x = cq.Vector(1, 0, 0)
+    socket = cq.Solid.makeCylinder(lay.hose_socket_diameter / 2,
+                                   lay.flange_radius - lay.hose_socket_inner_radius,
+                                   cq.Vector(lay.hose_socket_inner_radius, 0, lay.hose_socket_z), x)
+    channel = cq.Solid.makeCylinder(lay.channel_diameter / 2, lay.opening_z - lay.hose_socket_z,
+                                    cq.Vector(lay.channel_radius, 0, lay.hose_socket_z))
+    opening = cq.Solid.makeCylinder(lay.channel_diameter / 2,
+                                    lay.collar_radius - lay.channel_radius,
+                                    cq.Vector(lay.channel_radius, 0, lay.opening_z), x)
+    top = cq.Solid.makeSphere(lay.channel_diameter / 2, angleDegrees1=-90, angleDegrees2=90)
+    return [socket, channel, opening,
+            top.translate(cq.Vector(lay.channel_radius, 0, lay.opening_z))]
 
 
 def printable_parts(design: LinkDesign, derived: Derived) -> list[Part]:
-    return [spine_disc(design), spine_ligament(design),
+    return [spine_disc(design), spine_end_support(design), spine_ligament(design),
             termination(design, derived, "proximal"), termination(design, derived, "distal")]
 
 

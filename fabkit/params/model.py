@@ -206,7 +206,7 @@ class Terminations(Model):
     """Length of PVC tube from the link to the vacuum pump (bill of materials)."""
     vacuum_end: Literal["proximal", "distal"] = "proximal"
     """Which termination carries the vacuum port."""
-    bolt_circle_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=1000)] = 40.0
+    bolt_circle_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=1000)] = 68.0
     """Bolt circle of the mounting flange that joins the robot joint."""
     bolt_count: Annotated[int, Unit("bolts"), Field(strict=True, ge=2, le=24)] = 4
     """Bolts on the bolt circle."""
@@ -214,6 +214,29 @@ class Terminations(Model):
     """Clearance hole diameter of the mounting bolts (M3: 3.4 mm)."""
     flange_thickness: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 5.0
     """Thickness of the mounting flange."""
+    mounting: Literal["through", "nut-trap", "insert"] = "through"
+    """How the flange bolts to the joint: "through" (clearance holes, heads on the flange, threads
+    in the joint), "nut-trap" (bolts from the joint side into nuts held in hexagonal pockets on the
+    flange) or "insert" (bolts from the joint side into heat-set inserts pressed into the flange's
+    mounting face)."""
+    bolt_thread: Annotated[float, Unit("mm"), Field(gt=0, le=30)] = 3.0
+    """Nominal thread diameter of the mounting bolts (M3: 3 mm)."""
+    bolt_length: Annotated[float, Unit("mm"), Field(gt=0, le=300)] = 12.0
+    """Length of the mounting bolts under the head (bill of materials)."""
+    bolt_head_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=60)] = 5.5
+    """Head diameter of the mounting bolts (ISO 4762 M3 socket head: 5.5 mm)."""
+    nut_width: Annotated[float, Unit("mm"), Field(gt=0, le=60)] = 5.5
+    """Width across flats of the nuts (ISO 4032 M3: 5.5 mm), for mounting = "nut-trap"."""
+    nut_thickness: Annotated[float, Unit("mm"), Field(gt=0, le=30)] = 2.4
+    """Thickness of the nuts (ISO 4032 M3: 2.4 mm)."""
+    insert_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=30)] = 4.0
+    """Bore for the heat-set inserts (M3 x 5.7 mm inserts: 4.0 mm), for mounting = "insert"."""
+    insert_length: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 5.7
+    """Length of the heat-set inserts (bore depth)."""
+    thread_engagement: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 6.0
+    """Thread length the bolt must engage in the joint, nut or insert (about 2 x thread)."""
+    joint_plate_thickness: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 5.0
+    """Thickness of the joint's plate the flange bolts to (bolts from the joint side pass it)."""
 
 
 class Membranes(Model):
@@ -280,6 +303,10 @@ class Printer(Model):
     """Nozzle diameter."""
     min_wall_lines: Annotated[int, Unit("lines"), Field(strict=True, ge=1, le=10)] = 2
     """Extrusion lines a wall needs at least (minimum wall = lines x nozzle)."""
+    fit_clearance: Annotated[float, Unit("mm"), Field(ge=0, le=2)] = 0.2
+    """Radial clearance added to a seat, socket or bore where a separately made part goes in (a
+    TPU beam into a disc, a hose into its socket, a bolt or insert into the flange); none inside
+    the pre-assembled multi-material print. 0.2 mm suits a 0.4 mm nozzle on a tuned FDM printer."""
 
 
 class Documents(Model):

@@ -73,4 +73,6 @@ def test_codes_are_stable():
         "LC403": "web-vs-kerf", "LC404": "membrane-fits-bed", "TM501": "port-between-membranes",
         "TM502": "termination-length", "LJ130": "layer-contact", "LJ131": "loop-spread",
         "SP220": "reshape-by-hand", "SP221": "locked-holds-spring-back", "TM510": "stack-closes",
+        "TM511": "bolts-outside-collar", "TM512": "bolt-length", "TM513": "mounting-fits-flange",
+        "TM514": "port-walls", "TM515": "support-socket",
     }

@@ -152,7 +152,9 @@ def test_parts_in_print_orientation_and_the_vacuum_port():
     # the vacuum end has the tube socket: less material than the other end
     prox, dist = parts["termination-proximal"].solid, parts["termination-distal"].solid
     assert prox.Volume() < dist.Volume()
-    # the channel opens on the shoulder between the layer seat and the outer-membrane seat
+    # the channel opens on the outer-membrane seat, below the shoulder where the layers end
     lay = derive(design).termination
-    probe = cq.Vector(lay.channel_radius, 0, lay.outer_seat_top - 0.5)
+    probe = cq.Vector(lay.outer_seat_radius - 0.2, 0, lay.opening_z)
     assert not prox.isInside(probe) and dist.isInside(probe)
+    shoulder = cq.Vector(lay.channel_radius, 0, lay.outer_seat_top - 0.2)
+    assert prox.isInside(shoulder)
