@@ -7,7 +7,8 @@ Quantities and how they are computed (docs/walkthrough.md):
 - filament: the CAD volume of each printed part x its density x the count the link needs;
 - PVC tube: ``terminations.vacuum_tube_length``;
 - line: the sewing route measured on the 3D wrap, with slack and tie-offs;
-- M3 bolts: the bolt circle of both terminations;
+- bolts (with their length), and nuts or heat-set inserts by ``terminations.mounting``: the bolt
+  circle of both terminations;
 - adhesives: by joint (chapter, tutorial "Final Assembly").
 """
 
@@ -54,9 +55,10 @@ def bill_of_materials(design: LinkDesign, *, sheets: int, latex_area_mm2: float,
                "from the vacuum port to the pump"),
         BomRow("material", "Braided line 0.6 mm", round(line_mm / 1000, 2), "m",
                "sewing route + 10 % slack + 2 x 150 mm tie-off"),
-        BomRow("hardware", f"Bolt, {t.bolt_diameter:g} mm clearance (M3)", 2 * t.bolt_count, "pcs",
-               "mounting flanges of both terminations"),
+        *mounting_rows(design),
         BomRow("printed", "Spine disc", part_counts["spine-disc"], "pcs", m.rigid.name),
+        BomRow("printed", "Spine end support", part_counts.get("spine-end-support", 2), "pcs",
+               f"{m.rigid.name}; glued into the terminations' sockets"),
         BomRow("printed", "Spine ligament (beam pair)", part_counts["spine-ligament"], "pcs",
                f"{m.flexible.name}; or print the spine pre-assembled (spine-assembly.3mf)"),
         BomRow("printed", "Termination, proximal", 1, "pcs",
@@ -71,6 +73,25 @@ def bill_of_materials(design: LinkDesign, *, sheets: int, latex_area_mm2: float,
         BomRow("adhesive", "Latex adhesive (Copydex)", 2, "seams",
                f"close each membrane with a {design.membranes.glue_overlap:g} mm overlap"),
     ]
+    return rows
+
+
+def mounting_rows(design: LinkDesign) -> list[BomRow]:
+    """Bolts with their length, and the nuts or heat-set inserts the mounting needs (both ends)."""
+    t = design.terminations
+    n = 2 * t.bolt_count
+    thread = f"M{t.bolt_thread:g}"
+    where = {"through": "through the flanges into the joints' threads, heads on the flange",
+             "nut-trap": "from the joint side through each flange into a trapped nut",
+             "insert": "from the joint side into the heat-set inserts"}[t.mounting]
+    rows = [BomRow("hardware", f"Socket head bolt {thread} x {t.bolt_length:g} mm (ISO 4762)", n,
+                   "pcs", where)]
+    if t.mounting == "nut-trap":
+        rows.append(BomRow("hardware", f"Hex nut {thread} (ISO 4032), {t.nut_width:g} mm across "
+                           f"flats", n, "pcs", "pressed into the flanges' nut traps"))
+    if t.mounting == "insert":
+        rows.append(BomRow("hardware", f"Heat-set insert {thread} x {t.insert_length:g} mm", n,
+                           "pcs", f"{t.insert_diameter:g} mm bores in the mounting faces"))
     return rows
 
 
