@@ -124,6 +124,8 @@ class Derived:
     layer_tube_length_mm: float
     layer_tube_untrimmed_mm: float
     free_sheath_length_mm: float
+    trim_low_mm: float  # trim planes in the wrap's frame (fabkit.geometry.flap_pattern)
+    trim_high_mm: float
 
     termination: TerminationLayout
     # (length mm, bend limit deg) from the shortest to the longest length (envelope.py)
@@ -205,6 +207,7 @@ def derive(design: LinkDesign) -> Derived:
     span = float(stackup.spine_span(sp.segment_count, sp.segment_height, sp.neutral_gap))
     tube_length = float(stackup.layer_tube_length(span, design.terminations.length,
                                                   layout.outer_seat_top))
+    trim = stackup.trim_planes(f.turns, f.slot_hole_distance, tube_length)
 
     return Derived(
         inclination_deg=math.degrees(alpha),
@@ -261,6 +264,8 @@ def derive(design: LinkDesign) -> Derived:
         layer_tube_untrimmed_mm=float(stackup.untrimmed_length(
             loops, f.slot_hole_distance, f.central_strip_height, f.flap_length, alpha)),
         free_sheath_length_mm=span + 2.0 * sp.end_support,
+        trim_low_mm=float(trim[0]),
+        trim_high_mm=float(trim[1]),
         radial_step_mm=float(contact.radial_step(f.slot_hole_distance, alpha)),
         loop_spread_mm=float(contact.loop_spread(f.central_strip_height, f.flap_length, alpha)),
         flap_area_mm2=area,

@@ -36,3 +36,13 @@ def untrimmed_length(
     return np.asarray(loops, float) * np.asarray(pitch) + (
         np.asarray(strip_height) + 2.0 * np.asarray(flap_length)
     ) * np.cos(alpha_rad)
+
+
+def trim_planes(turns: ArrayLike, pitch: ArrayLike, tube_length: ArrayLike
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Heights (mm) of the two trim planes of the sewn tube, in the wrap's frame (z = 0 on the first
+    loop's strip centre line at its start): centred on the helix's middle N d / 2, tube length
+    apart."""
+    middle = np.asarray(turns, float) * np.asarray(pitch) / 2.0
+    half = np.asarray(tube_length) / 2.0
+    return middle - half, middle + half

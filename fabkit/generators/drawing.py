@@ -24,7 +24,9 @@ CUT_OUTER = Layer("CUT_OUTER", 1, "#ff0000", "outer cuts (grown by kerf/2)")
 CUT_INNER = Layer("CUT_INNER", 5, "#0000ff", "inner cuts: holes and slots (shrunk by kerf/2)")
 ENGRAVE = Layer("ENGRAVE", 3, "#00a000", "engraved labels and marks (not cut)")
 REFERENCE = Layer("REFERENCE", 6, "#ff00ff", "100 mm reference line: measure it after cutting")
-LAYERS = (CUT_OUTER, CUT_INNER, ENGRAVE, REFERENCE)
+TRIM = Layer("TRIM", 4, "#00a0a0", "trim line: where the sewn tube is cut to length with scissors "
+             "(not cut by the laser; engrave it or print it)", dash=(3.0, 2.0))
+LAYERS = (CUT_OUTER, CUT_INNER, ENGRAVE, REFERENCE, TRIM)
 
 # layers of printed guides (never sent to a cutter)
 GUIDE_PART = Layer("PART", 8, "#808080", "the cut piece, for orientation", width=0.3)

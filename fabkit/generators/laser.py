@@ -18,6 +18,7 @@ from fabkit.generators.drawing import (
     CUT_OUTER,
     ENGRAVE,
     REFERENCE,
+    TRIM,
     Circle,
     Drawing2D,
     Line,
@@ -27,7 +28,7 @@ from fabkit.generators.drawing import (
     transform_vertices,
 )
 from fabkit.geometry.contour import polyline_points
-from fabkit.geometry.flap_pattern import FlapPattern, pattern_pieces
+from fabkit.geometry.flap_pattern import FlapPattern, pattern_pieces, trim_lines
 from fabkit.geometry.nesting import nest
 from fabkit.params.model import LinkDesign
 
@@ -113,6 +114,9 @@ def piece_entities(piece: PlacedPiece, kerf: float) -> list:
     tip = np.array(piece.to_sheet(((label_r + 1.5) * math.cos(psi), (label_r + 1.5) * math.sin(psi))))
     base = np.array(piece.to_sheet(((label_r - 1.5) * math.cos(psi), (label_r - 1.5) * math.sin(psi))))
     out.append(Polyline(ENGRAVE, _arrow(tip, tip - base, 3.0)))  # points up the tube (distal)
+    for line in trim_lines(pat, piece.number - 1):  # issue 10: the trim line on its own layer
+        verts = tuple((float(x), float(y), 0.0) for x, y in line)
+        out.append(Polyline(TRIM, transform_vertices(verts, a, dx, dy), closed=False))
     return out
 
 

@@ -205,6 +205,33 @@ class FlapPattern:
         return np.stack([x, y, z], axis=-1)
 
 
+def trim_lines(pattern: FlapPattern, piece: int, samples: int = 400) -> list[np.ndarray]:
+    """Where the sewn tube is trimmed, on ``piece`` (0-based) of the link: flat polylines (k, 2) in
+    development coordinates, one per trim plane that crosses the piece (fabkit.derived.stackup).
+
+    On the inextensible wrap a flat point (psi, v = r - s) lands at height c theta + v n_z; the
+    plane z = z_t crosses the piece along v(psi) = (z_t - c theta(psi)) / n_z, kept where it lies on
+    the piece (|v| <= h/2 + L)."""
+    f, d = pattern.design.flaps, pattern.derived
+    radius, c = f.diameter / 2.0, f.slot_hole_distance / (2 * math.pi)
+    lead = math.hypot(radius, c)
+    ca = math.cos(pattern.alpha)
+    n_z = radius**2 * ca / lead**2 / math.sqrt(1.0 - (c * ca / lead) ** 2)
+    turn = 2 * math.pi * lead / pattern.s
+    psi = np.linspace(0.0, pattern.span, samples)
+    theta = pattern.s * (psi + turn * piece * f.turns_per_piece) / lead
+    reach = f.central_strip_height / 2 + f.flap_length
+    out = []
+    for z_t in (d.trim_low_mm, d.trim_high_mm):
+        v = (z_t - c * theta) / n_z
+        keep = np.abs(v) <= reach
+        if keep.sum() < 2:
+            continue
+        r = pattern.s + v[keep]
+        out.append(np.column_stack([r * np.cos(psi[keep]), r * np.sin(psi[keep])]))
+    return out
+
+
 def pattern_pieces(design: LinkDesign, derived: Derived) -> list[FlapPattern]:
     """Every cut piece the link needs: full pieces, and a shorter last one when N is not a multiple."""
     f = design.flaps

@@ -8,8 +8,10 @@ from fabkit.generators.bom import mounting_rows
 from fabkit.params import design_from_dict, load_preset
 
 
-@pytest.mark.parametrize(("mounting", "extra"), [("through", None), ("nut-trap", "Hex nut M3"),
-                                                 ("insert", "Heat-set insert M3 x 5.7 mm")])
+@pytest.mark.parametrize(
+    ("mounting", "extra"),
+    [("through", None), ("nut-trap", "Hex nut M3"), ("insert", "Heat-set insert M3 x 5.7 mm")],
+)
 def test_mounting_hardware(mounting, extra):
     data = load_preset("tutorial").model_dump()
     data["terminations"].update(mounting=mounting, bolt_length=16.0)

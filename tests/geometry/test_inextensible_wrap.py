@@ -29,7 +29,8 @@ def helix_wrap(
 ) -> np.ndarray:
     """(x, y) flat points, ``offset_rad`` of development angle before this piece -> 3D (mm)."""
     r = math.hypot(*flat)
-    psi = math.atan2(flat[1], flat[0]) % (2 * math.pi) + offset_rad
+    psi = math.atan2(flat[1], flat[0])  # a piece spans less than half a turn of the development
+    psi = (psi + 2 * math.pi if psi < -1e-6 else psi) + offset_rad
     c = pitch / (2 * math.pi)
     u = s * psi  # arc length along the centre line
     theta = u / math.sqrt(radius**2 + c**2)
