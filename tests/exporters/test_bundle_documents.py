@@ -34,12 +34,13 @@ def test_bom_quantities_by_hand(preset, full_bundles):
     rows = bom(full_bundles[preset])
     sheets = len(list((full_bundles[preset] / "laser").glob("flap-sheet-*.dxf")))
     assert int(rows[design.materials.sheet.name]["quantity"]) == sheets == {
-        "tutorial": 5, "chapter": 10}[preset]
-    # latex: two blanks, pi (phi -+ (n t + t_m)) + overlap wide, neutral length + seats long
+        "tutorial": 5, "chapter": 5}[preset]
+    # latex: two blanks, pi (phi -+ (n t + t_m)) + overlap wide; long as the stack-up: the spine's
+    # span 14 x 8 + 15 x 4.1 plus, at each end, end support + seat (inner) or + 2 seats (outer)
     stack, tm, seat = d.overlap_layers * design.flaps.sheet_thickness, 0.25, 8.0
-    area = ((math.pi * (design.flaps.diameter - stack - tm) + 10) * (d.length_neutral_mm + 2 * seat)
-            + (math.pi * (design.flaps.diameter + stack + tm) + 10) * (d.length_neutral_mm
-                                                                       + 4 * seat))
+    span = 14 * 8 + 15 * 4.1
+    area = ((math.pi * (design.flaps.diameter - stack - tm) + 10) * (span + 2 * (10 + seat))
+            + (math.pi * (design.flaps.diameter + stack + tm) + 10) * (span + 2 * (10 + 2 * seat)))
     assert float(rows[design.materials.membrane.name]["quantity"]) == pytest.approx(area / 100,
                                                                                     abs=0.06)
     # line: chords between the holes, whose row lies on the cone y_h below the strip centre line
@@ -96,7 +97,8 @@ def test_previews_of_every_part_and_sheet(preset, full_bundles):
     previews = {f["path"] for f in manifest["files"] if f["role"] == "preview"}
     sheets = {p.stem for p in (bundle / "laser").glob("flap-sheet-*.dxf")}
     expected = {f"previews/{s}.png" for s in sheets} | {f"previews/{n}.png" for n in (
-        "membranes", "sewing-route", "spine-disc", "spine-ligament", "termination-proximal",
+        "membranes", "sewing-route", "spine-disc", "spine-end-support", "spine-ligament",
+        "termination-proximal",
         "termination-distal", "spine-assembly", "link")}
     assert previews == expected
     for rel in previews:

@@ -48,8 +48,8 @@ def test_dxf_strict_read_audit_units_layers(bundle_name, request):
         assert doc.header["$INSUNITS"] == 4  # millimetres
         msp = doc.modelspace()
         assert not msp.query("SPLINE ELLIPSE")
-        for e in msp.query("LWPOLYLINE"):
-            assert e.closed, f"{path.name}: open contour on {e.dxf.layer}"
+        for e in msp.query("LWPOLYLINE"):  # the trim line is a mark, not a contour
+            assert e.closed or e.dxf.layer == "TRIM", f"{path.name}: open contour on {e.dxf.layer}"
         colours = {doc.layers.get(n).color for n in ("CUT_OUTER", "CUT_INNER", "ENGRAVE",
                                                        "REFERENCE")}
         assert len(colours) == 4
@@ -82,13 +82,14 @@ def test_no_two_segments_overlap_and_pieces_stay_inside_the_margins(bundle_name,
             assert a.is_valid and usable.contains(a)
             for b in polys[i + 1:]:
                 assert a.distance(b) >= lz.spacing - 1e-6
-        extents = bbox.extents(doc.modelspace().query("LWPOLYLINE CIRCLE"))
+        extents = bbox.extents(doc.modelspace().query("LWPOLYLINE[layer!='TRIM'] CIRCLE"))
         union = unary_union(polys).bounds
         assert extents.extmin.x == pytest.approx(union[0], abs=0.02)
         assert extents.extmax.y == pytest.approx(union[3], abs=0.02)
 
 
-@pytest.mark.parametrize("preset,pieces,sheet_count", [("tutorial", 10, 5), ("chapter", 10, 10)])
+# the chapter's pieces, on a 2 deg cone since issue 10, nest two to a sheet like the tutorial's
+@pytest.mark.parametrize("preset,pieces,sheet_count", [("tutorial", 10, 5), ("chapter", 10, 5)])
 def test_piece_and_sheet_counts(preset, pieces, sheet_count, request):
     bundle = request.getfixturevalue(f"{preset}_laser_bundle")
     files = sheets(bundle)
@@ -150,8 +151,11 @@ def test_membrane_blanks_by_hand(tutorial_laser_bundle):
     stack = 11 * 0.2
     assert inner.width == pytest.approx(math.pi * (50 - stack - 0.25) + 10)
     assert outer.width == pytest.approx(math.pi * (50 + stack + 0.25) + 10)
-    assert inner.height == pytest.approx(196.5 + 2 * 8) and outer.height == pytest.approx(
-        196.5 + 4 * 8)
+    # the stack-up: spine span 14 x 8 + 15 x 4.1 = 173.5 mm between the end-support faces; the
+    # inner membrane covers both layer seats (8 mm) and the end-support rings (10 mm) beyond them,
+    # the outer one also the outer-membrane seats (8 mm more at each end)
+    assert inner.height == pytest.approx(173.5 + 2 * (8 + 10)) and outer.height == pytest.approx(
+        173.5 + 2 * (8 + 8 + 10))
     doc = read_strict(tutorial_laser_bundle / "laser" / "membranes.dxf")
     cuts = sorted(outer_polygons(doc), key=lambda p: p.area)
     k = design.laser.kerf
