@@ -130,7 +130,9 @@ def spine_ligament(design: LinkDesign) -> Part:
     bb = on_side.BoundingBox()
     on_side = on_side.translate(cq.Vector(-bb.xmin, -bb.ymin, -bb.zmin))
     return Part("spine-ligament", "spine-ligament", "flexible", on_side,
-                (s.segment_count + 1) * s.ligaments_per_gap, "on its side")
+                (s.segment_count + 1) * s.ligaments_per_gap,
+                "on its side (chapter); the upper beam of the pair rests on the lower one only "
+                "where they cross: needs supports under it")
 
 
 def spine_assembly(design: LinkDesign, gap: float | None = None) -> Assembly:
