@@ -56,7 +56,7 @@ def test_bom_quantities_by_hand(preset, full_bundles):
     line = (chord * (n * f.turns - 1) + passes) * 1.1 + 300
     assert float(rows["Braided line 0.6 mm"]["quantity"]) * 1000 == pytest.approx(line, abs=6)
     assert rows["PVC hose 4 mm ID x 6 mm OD"]["quantity"] == "1000"
-    assert rows["Bolt, 3.4 mm clearance (M3)"]["quantity"] == "8"
+    assert rows["Socket head bolt M3 x 12 mm (ISO 4762)"]["quantity"] == "8"
     assert rows["Spine disc"]["quantity"] == "14"
     assert rows["Spine ligament (beam pair)"]["quantity"] == str(3 * 15)
     report = json.loads((full_bundles[preset] / "print" / "print-report.json").read_text())

@@ -82,7 +82,8 @@ def test_no_two_segments_overlap_and_pieces_stay_inside_the_margins(bundle_name,
             assert a.is_valid and usable.contains(a)
             for b in polys[i + 1:]:
                 assert a.distance(b) >= lz.spacing - 1e-6
-        extents = bbox.extents(doc.modelspace().query("LWPOLYLINE[layer!='TRIM'] CIRCLE"))
+        extents = bbox.extents([e for e in doc.modelspace().query("LWPOLYLINE CIRCLE")
+                                if e.dxf.layer != "TRIM"])
         union = unary_union(polys).bounds
         assert extents.extmin.x == pytest.approx(union[0], abs=0.02)
         assert extents.extmax.y == pytest.approx(union[3], abs=0.02)
