@@ -162,7 +162,7 @@ def termination(design: LinkDesign, derived: Derived, end: str) -> Part:
     below the glued layer ends (docs/assembly.md)."""
     t = design.terminations
     lay = derived.termination
-    body = cq.Solid.makeCylinder(lay.flange_radius, lay.flange_top)
+    body: cq.Shape = cq.Solid.makeCylinder(lay.flange_radius, lay.flange_top)
     steps = [(lay.collar_radius, lay.flange_top, lay.collar_top),
              (lay.outer_seat_radius, lay.collar_top, lay.outer_seat_top),
              (lay.inner_seat_radius, lay.outer_seat_top, lay.inner_seat_top),
@@ -197,7 +197,7 @@ def mounting_cutters(design: LinkDesign, derived: Derived) -> list[cq.Shape]:
     (through, nut-trap), a hexagonal nut pocket in the flange top (nut-trap) or an insert bore from
     the mounting face (insert)."""
     t, lay, fit = design.terminations, derived.termination, design.printer.fit_clearance
-    out = []
+    out: list[cq.Shape] = []
     for a in bolt_angles(design):
         c = cq.Vector(lay.bolt_radius * math.cos(a), lay.bolt_radius * math.sin(a), 0)
         if t.mounting == "insert":
@@ -208,8 +208,8 @@ def mounting_cutters(design: LinkDesign, derived: Derived) -> list[cq.Shape]:
         out.append(cq.Solid.makeCylinder(t.bolt_diameter / 2, lay.flange_top, c))
         if t.mounting == "nut-trap":
             depth = min(t.nut_thickness + fit, lay.flange_top)
-            hexagon = (cq.Workplane("XY").polygon(6, 2 * (t.nut_width / 2 + fit) / math.cos(
-                math.pi / 6)).extrude(depth).val())
+            hexagon = cq.Workplane("XY").polygon(6, 2 * (t.nut_width / 2 + fit) / math.cos(
+                math.pi / 6)).extrude(depth).findSolid()
             out.append(hexagon.rotate(cq.Vector(), cq.Vector(0, 0, 1), math.degrees(a))
                        .translate(c + cq.Vector(0, 0, lay.flange_top - depth)))
     return out

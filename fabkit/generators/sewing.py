@@ -76,6 +76,9 @@ def sewing_guide(design: LinkDesign, derived: Derived, metadata: dict[str, str])
         f"Piece k continues the numbering: its first stitch is {per_piece} (k - 1) + 1.",
         f"Line: {route.line_mm / 1000:.2f} m ({route.route_mm / 1000:.2f} m of route, "
         f"+10 % slack, +2 x {150:.0f} mm to tie off).",
-        "Finally trim the extra flaps at the top and bottom of the tube (chapter).",
+        f"Finally trim the extra flaps at the top and bottom of the tube (chapter) along the TRIM "
+        f"line of the cut files: the trimmed tube is {derived.layer_tube_length_mm:.1f} mm long, "
+        f"so that it covers both {design.terminations.seat_length:g} mm layer seats "
+        f"(docs/assembly.md).",
     ]
     return SewingGuide(d, route, notes)

@@ -26,7 +26,7 @@ def port_between_membranes(p: LinkDesign, d: Derived) -> list[Check]:
 
 @rule("TM502", "termination-length", E, "terminations.length",
       "lengthen the termination, or shorten its seats or end support")
-def termination_length(p: LinkDesign, d: Derived) -> list[Check]:
+def termination_length(p: LinkDesign, d: Derived) -> Check:
     """A termination holds, from the flange up, a collar that carries the tube socket, the outer
     membrane seat, the layer and inner membrane seat and the spine's end support:
     length - flange - 2 seats - end support >= the tube's outer diameter (socket depth)."""
