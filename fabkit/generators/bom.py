@@ -14,8 +14,6 @@ Quantities and how they are computed (docs/walkthrough.md):
 
 from __future__ import annotations
 
-import csv
-import io
 from dataclasses import dataclass
 
 from fabkit.params.model import LinkDesign
@@ -94,11 +92,3 @@ def mounting_rows(design: LinkDesign) -> list[BomRow]:
                            "pcs", f"{t.insert_diameter:g} mm bores in the mounting faces"))
     return rows
 
-
-def bom_csv(rows: list[BomRow]) -> bytes:
-    buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(["category", "item", "quantity", "unit", "notes"])
-    for r in rows:
-        writer.writerow([r.category, r.item, r.quantity_text(), r.unit, r.notes])
-    return buf.getvalue().encode("utf-8")
