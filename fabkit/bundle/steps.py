@@ -200,6 +200,24 @@ def assembly_step(assembly: Any) -> list[Product]:
                                [b.name for b in assembly.bodies]))]
 
 
+@step("link-assembly", "print", needs=("design", "derived"), makes=("link_assembly",), heavy=True)
+def link_assembly(design: LinkDesign, derived: Derived) -> tuple[Any]:
+    """The assembled link as six named solids, positioned as built (docs/assembly.md)."""
+    from fabkit.generators.assembly import link_assembly as make
+
+    return (make(design, derived),)
+
+
+@step("link-assembly-files", "print", needs=("link_assembly",), heavy=True)
+def link_assembly_files(link_assembly: list) -> list[Product]:
+    from fabkit.exporters.assembly import assembly_glb_bytes, assembly_step_bytes
+
+    return [Product("link-assembly", "print/link-assembly.step",
+                    assembly_step_bytes(link_assembly)),
+            Product("link-assembly", "print/link-assembly.glb",
+                    assembly_glb_bytes(link_assembly))]
+
+
 @step("print-report-file", "print", needs=("print_report",))
 def print_report_file(print_report: dict) -> list[Product]:
     return [Product("print-report", "print/print-report.json",

@@ -30,7 +30,7 @@ def assembly_glb_bytes(parts: list) -> bytes:
     """Named solids -> a GLB scene, one node (and mesh) per solid, in metres."""
     import trimesh
 
-    from fabkit.exporters.solids import ANGULAR_TOLERANCE_RAD, LINEAR_TOLERANCE_MM
+    from fabkit.generators.mesh import ANGULAR_TOLERANCE_RAD, LINEAR_TOLERANCE_MM
 
     scene = trimesh.Scene()
     for p in parts:
