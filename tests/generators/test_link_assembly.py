@@ -170,3 +170,14 @@ def test_glb_has_one_named_node_per_solid(written):
     scene = trimesh.load(folder / "link-assembly.glb", force="scene")
     assert NAMES <= set(scene.graph.nodes)
     assert set(scene.geometry) == NAMES
+
+
+@pytest.mark.parametrize("preset", ["tutorial", "chapter"])
+def test_the_bundle_writes_the_link_assembly(preset, print_bundles):
+    import json
+
+    bundle = print_bundles[preset]
+    manifest = json.loads((bundle / "manifest.json").read_text())
+    files = {f["path"]: f["role"] for f in manifest["files"]}
+    assert files["print/link-assembly.step"] == files["print/link-assembly.glb"] == "link-assembly"
+    assert set(read_named_step(bundle / "print" / "link-assembly.step")) == NAMES
