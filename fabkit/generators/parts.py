@@ -133,10 +133,35 @@ def spine_ligament(design: LinkDesign) -> Part:
     on_side = pair.rotate(cq.Vector(), cq.Vector(1, 0, 0), 90)
     bb = on_side.BoundingBox()
     on_side = on_side.translate(cq.Vector(-bb.xmin, -bb.ymin, -bb.zmin))
+    support = support_volume(on_side)
     return Part("spine-ligament", "spine-ligament", "flexible", on_side,
                 (s.segment_count + 1) * s.ligaments_per_gap,
                 "on its side (chapter); the upper beam of the pair rests on the lower one only "
-                "where they cross: needs supports under it")
+                f"where they cross: needs supports under it (at most {support:.0f} mm3 each)")
+
+
+SUPPORT_OVERHANG_DEG = 45.0
+"""A downward-facing surface tilted less than this from facing straight down needs support on an
+FDM printer (the usual 45 deg rule of thumb)."""
+
+
+def support_volume(shape: cq.Shape, overhang_deg: float = SUPPORT_OVERHANG_DEG) -> float:
+    """Upper estimate (mm3) of the support material a part needs in its print orientation (z up,
+    bed at its lowest point): for every facet facing down more steeply than ``overhang_deg`` from
+    vertical-down and above the bed, a column of its projected area down to the bed (columns that
+    would land on the part itself are counted in full: an upper bound)."""
+    import numpy as np
+
+    vertices, triangles = shape.tessellate(0.05, 0.2)
+    v = np.array([p.toTuple() for p in vertices])
+    f = np.array(triangles)
+    a, b, c = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
+    cross = np.cross(b - a, c - a) / 2.0  # area-weighted normals (outward: OCCT orientation)
+    area = np.linalg.norm(cross, axis=1)
+    nz = np.divide(cross[:, 2], area, out=np.zeros_like(area), where=area > 0)
+    height = (a[:, 2] + b[:, 2] + c[:, 2]) / 3.0 - v[:, 2].min()
+    down = (nz < -math.cos(math.radians(overhang_deg))) & (height > 1e-3)
+    return float(np.sum(-cross[down, 2] * height[down]))
 
 
 def spine_assembly(design: LinkDesign, gap: float | None = None) -> Assembly:
@@ -197,7 +222,13 @@ def termination(design: LinkDesign, derived: Derived, end: str) -> Part:
                                           lay.support_top - lay.inner_seat_top,
                                           cq.Vector(0, 0, lay.inner_seat_top)))
     if lay.pocket_radius > lay.bore / 2:  # hollow the body inside the seats
-        body = body.cut(cq.Solid.makeCylinder(lay.pocket_radius, lay.pocket_top))
+        # a conical roof 50 deg from the horizontal, so that the part prints on its mounting face
+        # without supports (steeper than the 45 deg rule, with a margin for facetting)
+        roof = (lay.pocket_radius - lay.bore / 2) * math.tan(math.radians(50.0))
+        wall_top = max(lay.pocket_top - roof, 0.0)
+        body = body.cut(cq.Solid.makeCylinder(lay.pocket_radius, wall_top))
+        body = body.cut(cq.Solid.makeCone(lay.pocket_radius, lay.bore / 2,
+                                          lay.pocket_top - wall_top, cq.Vector(0, 0, wall_top)))
     for cutter in mounting_cutters(design, derived):
         body = body.cut(cutter)
     if end == t.vacuum_end:
@@ -205,8 +236,12 @@ def termination(design: LinkDesign, derived: Derived, end: str) -> Part:
             body = body.cut(cutter)
     body = body.clean()
     port = "with the vacuum port" if end == t.vacuum_end else "without port"
+    support = support_volume(body)
+    supports = ("no supports" if support < 1.0 else
+                f"supports only in the hose socket's roof, at most {support:.0f} mm3 (a "
+                f"{lay.hose_socket_diameter:g} mm hole usually bridges)")
     return Part(f"termination-{end}", f"termination-{end}", "rigid", body, 1,
-                f"standing on its flange, mounting face on the bed ({port}); no supports")
+                f"standing on its flange, mounting face on the bed ({port}); {supports}")
 
 
 def bolt_angles(design: LinkDesign) -> list[float]:

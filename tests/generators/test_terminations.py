@@ -165,3 +165,23 @@ def test_nut_traps_and_inserts(tmp_path):
     for k in range(8):
         xy = c + r * np.array([math.cos(k * math.pi / 4), math.sin(k * math.pi / 4)])
         assert outside(shape, [(xy[0], xy[1], z) for z in zs]).all()
+
+
+def test_support_estimate_by_hand():
+    import cadquery as cq
+
+    from fabkit.generators.parts import spine_ligament, support_volume, termination
+
+    block = cq.Solid.makeBox(10, 10, 10)
+    assert support_volume(block) == pytest.approx(0.0, abs=1e-9)
+    # a table: a 10 x 10 x 2 top at z = 8 on four 1 x 1 legs: 96 mm2 of overhang, 8 mm high
+    table = cq.Solid.makeBox(10, 10, 2, cq.Vector(0, 0, 8))
+    for x, y in [(0, 0), (9, 0), (0, 9), (9, 9)]:
+        table = table.fuse(cq.Solid.makeBox(1, 1, 8, cq.Vector(x, y, 0)))
+    assert support_volume(table.clean()) == pytest.approx(96 * 8, rel=1e-6)
+    design = load_preset("tutorial")
+    lig = spine_ligament(design)
+    assert support_volume(lig.solid) > 0 and "mm3" in lig.orientation
+    # the terminations print on their mounting face: the pocket has a 50 deg conical roof
+    term = termination(design, derive(design), "distal")  # no socket
+    assert support_volume(term.solid) < 0.01 * term.solid.Volume()
