@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from fabkit.derived import contact, envelope, stackup, stiffness, wrap
 from fabkit.derived.arrays import DesignArrays
 from fabkit.derived.termination import TerminationLayout, termination_layout
 from fabkit.params.model import LinkDesign, Spine
@@ -141,17 +142,48 @@ class Derived:
     outer_membrane_width_mm: float
     outer_membrane_height_mm: float
 
-    termination: TerminationLayout
+    # layers in contact, honest friction area, inextensible wrap (contact.py, wrap.py)
+    radial_step_mm: float
+    loop_spread_mm: float
+    flap_area_mm2: float
+    friction_force_extended_n: float
+    hole_slot_offset_mm: float
+    slot_shift_deg: float
+    # the spine as a spring, the layers' holding moment (stiffness.py)
+    beam_axial_stiffness_n_per_mm: float
+    spine_axial_stiffness_n_per_mm: float
+    spine_bend_stiffness_nmm_per_rad: float
+    spine_force_to_min_n: float
+    spine_force_to_max_n: float
+    reshape_force_n: float
+    spine_bend_moment_nm: float
+    holding_moment_nm: float
+    # the axial stack-up of the assembled link (stackup.py), z from the proximal mounting face
+    spine_span_mm: float
+    link_length_mm: float
+    layer_tube_length_mm: float
+    layer_tube_untrimmed_mm: float
+    free_sheath_length_mm: float
+    trim_low_mm: float  # trim planes in the wrap's frame (fabkit.geometry.flap_pattern)
+    trim_high_mm: float
 
-    def as_dict(self) -> dict[str, float | int | None]:
-        """The scalar quantities by name (NaN as None), as the JSON report lists them."""
-        return {k: (None if isinstance(v, float) and math.isnan(v) else v)
-                for k, v in asdict(self).items() if isinstance(v, int | float)}
+    termination: TerminationLayout
+    # (length mm, bend limit deg) from the shortest to the longest length (envelope.py)
+    envelope: tuple[tuple[float, float], ...] = ()
+
+    def as_dict(self) -> dict[str, object]:
+        """The scalar quantities by name (NaN as None), as the JSON report lists them, and the
+        length-bend envelope as a list of [length mm, bend limit deg] pairs."""
+        out: dict[str, object] = {
+            k: (None if isinstance(v, float) and math.isnan(v) else v)
+            for k, v in asdict(self).items() if isinstance(v, int | float)}
+        out["envelope"] = [list(pair) for pair in self.envelope]
+        return out
 
     def columns(self) -> dict[str, np.ndarray]:
         """The quantities of a batch by name (the keys of :meth:`as_dict`), each an array."""
         return {f.name: np.asarray(getattr(self, f.name)) for f in dataclasses.fields(self)
-                if f.name != "termination"}
+                if f.name not in ("termination", "envelope")}
 
 
 def derive(design: LinkDesign | DesignArrays) -> Derived:
@@ -184,7 +216,8 @@ def _scalar(d: Derived) -> Derived:
     layout = TerminationLayout(**{f.name: float(getattr(t, f.name))
                                   for f in dataclasses.fields(TerminationLayout)})
     return Derived(**{f.name: py(f.name, getattr(d, f.name)) for f in dataclasses.fields(Derived)
-                      if f.name != "termination"}, termination=layout)
+                      if f.name not in ("termination", "envelope")},
+                   termination=layout, envelope=d.envelope)
 
 
 def derive_arrays(design: DesignArrays) -> Derived:
@@ -195,7 +228,9 @@ def derive_arrays(design: DesignArrays) -> Derived:
                      np.radians(f.inclination))
     sin_a = np.sin(alpha)
     s = radius / sin_a
-    delta = 2.0 * math.pi * sin_a / f.flaps_per_turn
+    # one turn of the strip spans the helix's arc length, not the cone's circumference (wrap.py)
+    psi_turn = wrap.turn_angle(radius, f.slot_hole_distance, s)
+    delta = psi_turn / f.flaps_per_turn
     half_chord = np.sin(delta / 2.0)
 
     r_inner_root = s - f.central_strip_height / 2.0
@@ -217,11 +252,12 @@ def derive_arrays(design: DesignArrays) -> Derived:
     axial_span = (f.central_strip_height + 2.0 * f.flap_length) * np.cos(alpha)
     overlap = np.floor(axial_span / f.slot_hole_distance)
     overlap_ext = np.floor(axial_span / (f.slot_hole_distance + f.slot_length / 2.0))
-    force = (j.friction_coefficient * overlap * j.pressure * 1e3
-             * (f.flap_width * 1e-3) * (f.flap_length * 1e-3))
+    area = contact.flap_area(f.flap_length, f.flap_width, f.flap_taper)
+    force = contact.friction_force(j.friction_coefficient, overlap, j.pressure, area)
+    force_ext = contact.friction_force(j.friction_coefficient, overlap_ext, j.pressure, area)
     stack = overlap * f.sheet_thickness
 
-    span = f.turns_per_piece * 2.0 * math.pi * sin_a
+    span = f.turns_per_piece * psi_turn
     r_out = s + f.central_strip_height / 2.0 + f.flap_length
     piece_w, piece_h = sector_bbox(np.maximum(r_inner_tip, 0.0), r_out, span)
 
@@ -241,11 +277,30 @@ def derive_arrays(design: DesignArrays) -> Derived:
     lig_axial = sp.neutral_gap + sp.segment_height + sp.beam_thickness * np.cos(phi)
     lig_radial = reach + sp.beam_thickness * np.sin(phi)
 
+    modulus = design.base.materials.flexible.modulus  # materials are the base design's
+    beam_angle = _asin((sp.neutral_gap + half_w) / sp.beam_length)
+    k_beam = (stiffness.beam_axial_stiffness(
+        np.nan if modulus is None else modulus, sp.beam_length, sp.beam_width,
+        sp.beam_thickness, beam_angle))
+    k_spine = stiffness.spine_axial_stiffness(k_beam, sp.ligaments_per_gap, gaps)
+    tip_neutral = beam_tip_radius(sp, sp.neutral_gap)
+    bend_k = (stiffness.spine_bend_stiffness(
+        k_beam, sp.ligaments_per_gap, (sp.segment_diameter / 2.0 + tip_neutral) / 2.0, gaps))
+    spine_neutral = rigid + gaps * sp.neutral_gap
+    to_min = k_spine * np.abs(spine_neutral - l_min)
+    to_max = k_spine * np.abs(l_max - spine_neutral)
+
+    layout = termination_layout(design, radius, stack, min_wall)
+    span = stackup.spine_span(sp.segment_count, sp.segment_height, sp.neutral_gap)
+    tube_length = (stackup.layer_tube_length(span, design.terminations.length,
+                                                  layout.outer_seat_top))
+    trim = stackup.trim_planes(f.turns, f.slot_hole_distance, tube_length)
+
     return Derived(
         inclination_deg=np.degrees(alpha),
         strip_curvature_deg=360.0 * sin_a,
         development_radius_mm=s,
-        hole_pitch_mm=math.pi * f.diameter / f.flaps_per_turn,
+        hole_pitch_mm=psi_turn * s / f.flaps_per_turn,
         flap_pitch_deg=np.degrees(delta),
         flap_taper_min_deg=taper_min,
         flap_root_gap_mm=root_gap,
@@ -287,10 +342,38 @@ def derive_arrays(design: DesignArrays) -> Derived:
         # seated a seat length further down each termination (chapter)
         inner_membrane_width_mm=math.pi * (f.diameter - stack - design.membranes.thickness)
         + design.membranes.glue_overlap,
-        inner_membrane_height_mm=l_neutral + 2 * design.terminations.seat_length,
+        inner_membrane_height_mm=tube_length,
         outer_membrane_width_mm=math.pi * (f.diameter + stack + design.membranes.thickness)
         + design.membranes.glue_overlap,
-        outer_membrane_height_mm=l_neutral + 4 * design.terminations.seat_length,
-        termination=termination_layout(design, radius, stack, min_wall),
+        outer_membrane_height_mm=(stackup.layer_tube_length(span, design.terminations.length,
+                                                                 layout.collar_top)),
+        termination=layout,
+        spine_span_mm=span,
+        link_length_mm=span + 2.0 * design.terminations.length,
+        layer_tube_length_mm=tube_length,
+        layer_tube_untrimmed_mm=(stackup.untrimmed_length(
+            loops, f.slot_hole_distance, f.central_strip_height, f.flap_length, alpha)),
+        free_sheath_length_mm=span + 2.0 * sp.end_support,
+        trim_low_mm=trim[0],
+        trim_high_mm=trim[1],
+        radial_step_mm=contact.radial_step(f.slot_hole_distance, alpha),
+        loop_spread_mm=contact.loop_spread(f.central_strip_height, f.flap_length, alpha),
+        flap_area_mm2=area,
+        friction_force_extended_n=force_ext,
+        hole_slot_offset_mm=wrap.hole_slot_offset(radius, f.slot_hole_distance, alpha),
+        slot_shift_deg=np.degrees(wrap.slot_shift(radius, f.slot_hole_distance, s)),
+        beam_axial_stiffness_n_per_mm=k_beam,
+        spine_axial_stiffness_n_per_mm=k_spine,
+        spine_bend_stiffness_nmm_per_rad=bend_k,
+        spine_force_to_min_n=to_min,
+        spine_force_to_max_n=to_max,
+        reshape_force_n=np.maximum(to_min, to_max),
+        spine_bend_moment_nm=bend_k * bend * 1e-3,
+        holding_moment_nm=stiffness.holding_moment(np.minimum(force, force_ext), radius),
+        # the envelope is a table per design: a batch leaves it empty (envelope.max_bend_rad
+        # evaluates it on arrays where a batch needs it)
+        envelope=envelope.envelope_pairs(l_min, l_max, loops, f.central_strip_height,
+                                         f.slot_hole_distance, f.slot_length, f.diameter)
+        if np.ndim(l_min) == 0 else (),
     )
 

@@ -25,8 +25,10 @@ CUT_INNER = Layer("CUT_INNER", 5, "#0000ff", "inner cuts: holes and slots (shrun
 ENGRAVE = Layer("ENGRAVE", 3, "#00a000", "engraved labels and marks (not cut)")
 REFERENCE = Layer("REFERENCE", 6, "#ff00ff", "100 mm reference line: measure it after cutting")
 SCORE = Layer("SCORE", 4, "#00c0c0", "score or pen line: the glue line on the latex (not cut)")
-LAYERS = (CUT_OUTER, CUT_INNER, ENGRAVE, SCORE, REFERENCE)
-CUT_ORDER = (ENGRAVE, SCORE, REFERENCE, CUT_INNER, CUT_OUTER)
+TRIM = Layer("TRIM", 30, "#ff7f00", "trim line: where the sewn tube is cut to length with scissors "
+             "(not cut by the laser; engrave it or print it)", dash=(3.0, 2.0))
+LAYERS = (CUT_OUTER, CUT_INNER, ENGRAVE, SCORE, REFERENCE, TRIM)
+CUT_ORDER = (ENGRAVE, SCORE, TRIM, REFERENCE, CUT_INNER, CUT_OUTER)
 """The order a laser runs the layers: marks first, then every hole and slot, then the outer
 contours, so that no piece drops or shifts before its holes are cut."""
 

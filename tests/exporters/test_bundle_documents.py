@@ -35,11 +35,12 @@ def test_bom_quantities_by_hand(preset, full_bundles):
     sheets = len(list((full_bundles[preset] / "laser").glob("flap-sheet-*.dxf")))
     assert int(rows[design.materials.sheet.name]["quantity"]) == sheets == {
         "tutorial": 5, "chapter": 5}[preset]  # the chapter's arcs nest two a sheet (issue 11)
-    # latex: two blanks, pi (phi -+ (n t + t_m)) + overlap wide, neutral length + seats long
+    # latex: two blanks, pi (phi -+ (n t + t_m)) + overlap wide; long as the stack-up: the spine's
+    # span 14 x 8 + 15 x 4.1 plus, at each end, end support + seat (inner) or + 2 seats (outer)
     stack, tm, seat = d.overlap_layers * design.flaps.sheet_thickness, 0.25, 8.0
-    area = ((math.pi * (design.flaps.diameter - stack - tm) + 10) * (d.length_neutral_mm + 2 * seat)
-            + (math.pi * (design.flaps.diameter + stack + tm) + 10) * (d.length_neutral_mm
-                                                                       + 4 * seat))
+    span = 14 * 8 + 15 * 4.1
+    area = ((math.pi * (design.flaps.diameter - stack - tm) + 10) * (span + 2 * (10 + seat))
+            + (math.pi * (design.flaps.diameter + stack + tm) + 10) * (span + 2 * (10 + 2 * seat)))
     assert float(rows[design.materials.membrane.name]["quantity"]) == pytest.approx(area / 100,
                                                                                     abs=0.06)
     # line: chords between the holes, whose row lies on the cone y_h below the strip centre line
@@ -55,7 +56,7 @@ def test_bom_quantities_by_hand(preset, full_bundles):
     line = (chord * (n * f.turns - 1) + passes) * 1.1 + 300
     assert float(rows["Braided line 0.6 mm"]["quantity"]) * 1000 == pytest.approx(line, abs=6)
     assert rows["PVC hose 4 mm ID x 6 mm OD"]["quantity"] == "1000"
-    assert rows["Bolt, 3.4 mm clearance (M3)"]["quantity"] == "8"
+    assert rows["Socket head bolt M3 x 12 mm (ISO 4762)"]["quantity"] == "8"
     assert rows["Spine disc"]["quantity"] == "14"
     assert rows["Spine ligament (beam pair)"]["quantity"] == str(3 * 15)
     report = json.loads((full_bundles[preset] / "print" / "print-report.json").read_text())
@@ -109,7 +110,8 @@ def test_previews_of_every_part_and_sheet(preset, full_bundles):
     previews = {f["path"] for f in manifest["files"] if f["role"] == "preview"}
     sheets = {p.stem for p in (bundle / "laser").glob("flap-sheet-*.dxf")}
     expected = {f"previews/{s}.png" for s in sheets} | {f"previews/{n}.png" for n in (
-        "membranes", "sewing-route", "spine-disc", "spine-ligament", "termination-proximal",
+        "membranes", "sewing-route", "spine-disc", "spine-end-support", "spine-ligament",
+        "termination-proximal",
         "termination-distal", "spine-assembly", "link")}
     assert previews == expected
     for rel in previews:
