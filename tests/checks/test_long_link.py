@@ -81,7 +81,7 @@ def test_membrane_blanks_are_turned_onto_the_sheet(design):
     [
         ("LC402", "flaps", {"slot_width": 0.3}, "flaps.slot_width"),
         ("LC402", "flaps", {"guide_hole_diameter": 0.3}, "flaps.guide_hole_diameter"),
-        ("LC404", "flaps", {"turns": 60}, "flaps.turns"),
+        ("LC404", "spine", {"segment_count": 60}, "spine.segment_count"),
         ("LC404", "flaps", {"diameter": 180.0, "flap_width": 30.0}, "flaps.diameter"),
         ("PR304", "terminations", {"length": 250.0}, "terminations.length"),
         ("PR304", "spine", {"segment_diameter": 230.0, "bore": 12.0}, "spine.segment_diameter"),

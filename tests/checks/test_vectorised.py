@@ -76,6 +76,8 @@ def test_derived_batch_equals_scalar(designs, batch):
     for i in range(0, N, 97):
         d = derive(designs[i]).as_dict()
         for key, value in d.items():
+            if key == "envelope":  # a table per design, evaluated on arrays by envelope.py
+                continue
             assert _same(cols[key][i], value), (i, key)
 
 
@@ -95,18 +97,27 @@ def test_reproduces_the_pre_vectorisation_table():
                 data[section][name] = int(value) if info.annotation is int else float(value)
         designs.append(design_from_dict(data))
     # one design at a time: the very same digits as before (byte-identical outputs follow)
+    # issue 10 redefined these on purpose: the pitch from the helix's arc length (an inextensible
+    # wrap), the friction on the tapered flap's real area, the membranes' length from the stack-up
+    moved = {"flap_pitch_deg", "flap_root_gap_mm", "flap_taper_min_deg", "flap_tip_gap_mm",
+             "friction_force_n", "hole_pitch_mm", "inner_membrane_height_mm",
+             "outer_membrane_height_mm", "piece_height_mm", "piece_width_mm"}
+    kept = [j for j, k in enumerate(ref["derived_keys"]) if str(k) not in moved]
     for i, design in enumerate(designs):
         d = derive(design).as_dict()
         got = np.array([np.nan if d[str(k)] is None else d[str(k)] for k in ref["derived_keys"]])
-        assert np.array_equal(got, ref["derived"][i], equal_nan=True), i
+        assert np.array_equal(got[kept], ref["derived"][i][kept], equal_nan=True), i
     batch = evaluate(DesignArrays.from_designs(designs))
     cols = batch.derived.columns()
     for j, key in enumerate(ref["derived_keys"]):
+        if str(key) in moved:
+            continue
         for i in range(len(designs)):
             assert _same(cols[str(key)][i], ref["derived"][i, j]), (i, key)
     # issue 11 redefined two comparisons that raised false errors: LC404 turns the membrane
     # blanks as the flap pieces are turned, PR304 checks the ligament as it is printed
-    redefined = ("LC404/", "PR304/ligament length")
+    # and issue 10 the terminations (mounting outside the collar) and the friction area
+    redefined = ("LC404/", "PR304/", "LJ112/", "LJ121/", "LJ122/", "LC401/", "PR303/", "TM5")
     old = [str(c) for c in ref["checks"] if not str(c).startswith(redefined)]
     now = {f"{c.code}/{c.what}": c for c in batch.checks}
     assert set(old) <= set(now)  # rules may be added, never lost

@@ -30,7 +30,7 @@ def membrane_fits_bed(p: LinkDesign, d: Derived) -> list[Check]:
     """Each membrane blank (circumference + overlap wide, neutral length + seats long) fits the
     laser bed inside its margins and above the label strip, turned as the flap pieces are: its
     longer side along the longer side of the usable bed. The finding names the parameter that
-    sets the blank's side: the tube diameter for its width, the number of loops for its length."""
+    sets the blank's side: the tube diameter for its width, the spine (the stack-up) for its length."""
     kerf = p.laser.kerf
     short_bed = np.minimum(d.laser_usable_width_mm, d.laser_usable_height_mm)
     long_bed = np.maximum(d.laser_usable_width_mm, d.laser_usable_height_mm)
@@ -39,14 +39,15 @@ def membrane_fits_bed(p: LinkDesign, d: Derived) -> list[Check]:
         ("inner", d.inner_membrane_width_mm, d.inner_membrane_height_mm),
         ("outer", d.outer_membrane_width_mm, d.outer_membrane_height_mm),
     ):
-        # the parameter behind each side (for a batch, the usual case: the circumference shorter)
-        width_short = bool(np.all(width <= length))
-        short_where, long_where = (("flaps.diameter", "flaps.turns") if width_short
-                                   else ("flaps.turns", "flaps.diameter"))
-        out.append(Check(f"{name} membrane shorter side (along the shorter bed side)",
+        # the parameter behind each side: the diameter sets the width, the spine (the stack-up)
+        # the length; a batch names them as for its usual case, the width the shorter side
+        wide = not bool(np.all(width <= length))
+        short_where, long_where = (("spine.segment_count", "flaps.diameter") if wide
+                                   else ("flaps.diameter", "spine.segment_count"))
+        out.append(Check(f"{name} membrane's shorter side (along the shorter bed side)",
                          np.minimum(width, length) + kerf, "<=", short_bed, "mm",
                          where=short_where))
-        out.append(Check(f"{name} membrane longer side (along the longer bed side)",
+        out.append(Check(f"{name} membrane's longer side (along the longer bed side)",
                          np.maximum(width, length) + kerf, "<=", long_bed, "mm",
                          where=long_where))
     return out
