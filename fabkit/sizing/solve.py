@@ -215,13 +215,20 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
             _floor(0.9 * (d.layer_stack_mm - d.min_wall_mm)), 0.3, 3.0
         )
     if "terminations.bolt_circle_diameter" not in pins:
-        cols["terminations.bolt_circle_diameter"] = np.round(0.8 * cols["flaps.diameter"])
+        # the bolts outside the collar, a head's (or nut's, insert's) room clear of it (TM511)
+        d2: Any = derive_arrays(DesignArrays({**cols, **_RELAXED}, base=base))
+        t2 = d2.termination
+        cols["terminations.bolt_circle_diameter"] = _ceil(
+            2.0 * (t2.collar_radius + t2.bolt_clear_radius) + 1.0, 1.0)
 
-    # the spine: discs 1 mm inside the inner membrane, the fewest segments whose beams reach
+    # the spine: discs 1 mm inside the inner membrane, and the end-support ring (disc, fit and
+    # wall) inside the layer seat (TM515); the fewest segments whose beams reach
+    ring = 2.0 * (d.termination.inner_seat_radius - base.printer.fit_clearance
+                  - base.terminations.wall)
     seg_d = cols["spine.segment_diameter"] = (
         np.full(n, float(pins["spine.segment_diameter"]))
         if "spine.segment_diameter" in pins
-        else _floor(d.sheath_inner_diameter_mm - 1.0, 0.5)
+        else _floor(np.minimum(d.sheath_inner_diameter_mm - 1.0, ring), 0.5)
     )
     bore = max(asked["clear_bore"], float(pins.get("spine.bore", sp.bore)))
     cols["spine.bore"] = np.full(n, bore)
