@@ -36,6 +36,7 @@ REQUIREMENTS: dict[str, tuple[str, str, str, str]] = {
     "bend_angle": ("bend_angle_max_deg", ">=", "deg", "bend angle"),
     "length_min": ("length_min_mm", "<=", "mm", "shortest length"),
     "length_max": ("length_max_mm", ">=", "mm", "longest length"),
+    # the jammed layers hold least at full extension (issue 10): the requirement holds at both
     "holding_force": ("friction_force_n", ">=", "N", "holding force"),
     "clear_bore": ("clear_bore_mm", ">=", "mm", "clear bore"),
 }
@@ -300,7 +301,7 @@ def _margins(ev: Evaluation, asked: dict[str, float]) -> dict[str, np.ndarray]:
         "bend_angle": d.bend_angle_max_deg,
         "length_min": d.length_min_mm,
         "length_max": d.length_max_mm,
-        "holding_force": d.friction_force_n,
+        "holding_force": np.minimum(d.friction_force_n, d.friction_force_extended_n),
         "clear_bore": clear,
     }
     out = {}
@@ -317,7 +318,7 @@ def _achieved(ev: Evaluation, i: int) -> dict[str, float]:
         "bend_angle": float(d.bend_angle_max_deg[i]),
         "length_min": float(d.length_min_mm[i]),
         "length_max": float(d.length_max_mm[i]),
-        "holding_force": float(d.friction_force_n[i]),
+        "holding_force": float(min(d.friction_force_n[i], d.friction_force_extended_n[i])),
         "clear_bore": float(min(2 * d.spine_central_gap_mm[i], ev.designs.column("spine.bore")[i])),
     }
 
@@ -536,6 +537,6 @@ def _achieved_arrays(ev: Evaluation) -> dict[str, np.ndarray]:
         "bend_angle": d.bend_angle_max_deg,
         "length_min": d.length_min_mm,
         "length_max": d.length_max_mm,
-        "holding_force": d.friction_force_n,
+        "holding_force": np.minimum(d.friction_force_n, d.friction_force_extended_n),
         "clear_bore": np.minimum(2 * d.spine_central_gap_mm, ev.designs.column("spine.bore")),
     }

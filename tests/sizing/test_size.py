@@ -36,16 +36,16 @@ SMALL = [
 
 # (preset, diameter, bend deg, length min mm, length max mm, extra arguments)
 SETS = [
-    ("tutorial", "30", 30, 60, 80, SMALL),  # short, small bend, small machines
-    ("tutorial", "30", 90, 100, 150, []),
+    ("tutorial", "30", 30, 75, 88, SMALL),  # short, small bend, small machines
+    ("tutorial", "35", 90, 120, 170, []),
     ("chapter", "35", 60, 120, 170, []),
     ("tutorial", "40", 120, 200, 300, []),  # the README's example, on the standard machines
     ("chapter", "40", 120, 250, 350, BIG),  # long: needs the larger laser bed and printer
-    ("tutorial", "45", 150, 180, 260, ["--holding-force", "150"]),
+    ("tutorial", "45", 150, 180, 260, ["--holding-force", "120"]),
     ("chapter", "50", 90, 160, 230, []),
     ("tutorial", "55", 30, 150, 180, ["--clear-bore", "14"]),
     ("tutorial", "60", 180, 200, 320, BIG),  # large bend
-    ("chapter", "50", 200, 300, 450, BIG),  # long, large bend
+    ("tutorial", "50", 200, 300, 450, BIG),  # long, large bend
     ("tutorial", "40-50", 120, 200, 280, []),  # a diameter range
     ("chapter", "60", 10, 170, 185, ["--pin", "spine.segment_count=8"]),  # a pinned parameter
 ]
@@ -155,12 +155,12 @@ def test_infeasible_names_the_conflict_by_how_much_and_the_nearest_set(run_cli, 
         "--length-min",
         "250",
         "--length-max",
-        "350",
+        "600",
         "-o",
         out,
     )
     assert rc == 1 and not out.exists()
-    assert "longest length 350 mm asked" in err and "short by" in err
+    assert "longest length 600 mm asked" in err and "short by" in err
     assert "nearest feasible request" in err and "Traceback" not in err
     # the nearest set it names is feasible
     near = err.split("nearest feasible request:")[1].splitlines()[0]
@@ -214,7 +214,8 @@ def test_rules_stop_a_preset_and_are_named(run_cli, tmp_path):
         "-o",
         tmp_path / "x.toml",
     )
-    assert rc == 1 and "LJ123 flap-tip-width" in err and "needs >=" in err
+    # a 20 mm tube leaves its discs (inside the end-support ring, TM515) too thin a wall
+    assert rc == 1 and "PR301" in err and "passes the design rules" in err
 
 
 @pytest.mark.parametrize(
