@@ -38,15 +38,27 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(repeats):
             floors.append(timed(FLOOR)[0])
-            t, _ = timed([sys.executable, "-m", "fabkit", "build", "--preset", preset, "-o",
-                          str(Path(tmp) / f"b{k}"), "-q"])
+            t, _ = timed(
+                [
+                    sys.executable,
+                    "-m",
+                    "fabkit",
+                    "build",
+                    "--preset",
+                    preset,
+                    "-o",
+                    str(Path(tmp) / f"b{k}"),
+                    "-q",
+                ]
+            )
             builds.append(t)
             memory.append(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
     t_build, t_floor = statistics.median(builds), statistics.median(floors)
     workers = os.environ.get("FABKIT_WORKERS", "the machine's cores")
     print(f"fabkit build --preset {preset} (complete bundle, workers: {workers})")
-    print(f"  build            {t_build:7.2f} s  (median of {repeats}: "
-          f"{', '.join(f'{t:.2f}' for t in builds)})")
+    print(
+        f"  build            {t_build:7.2f} s  (median of {repeats}: {', '.join(f'{t:.2f}' for t in builds)})"
+    )
     print(f"  import floor     {t_floor:7.2f} s  (python -c 'import cadquery, reportlab.pdfgen.canvas')")
     print(f"  ratio            {t_build / t_floor:7.2f}  (target <= 2)")
     print(f"  peak memory      {max(memory) / 1024:7.0f} MiB  (largest single process of the build)")

@@ -42,8 +42,13 @@ def rtb_model(robot):
     frame2[:3, :3] = np.column_stack([x2, np.cross(z2, x2), z2])
     frame2[:3, 3] = p[3]
     tool = np.linalg.inv(frame2) @ np.append(p[5], 1.0)
-    ets = (rtb.ET.Rz() * rtb.ET.SE3(SE3(frame2, check=False)) * rtb.ET.Rz()
-           * rtb.ET.tx(tool[0]) * rtb.ET.tz(tool[2]))
+    ets = (
+        rtb.ET.Rz()
+        * rtb.ET.SE3(SE3(frame2, check=False))
+        * rtb.ET.Rz()
+        * rtb.ET.tx(tool[0])
+        * rtb.ET.tz(tool[2])
+    )
     return rtb.Robot(ets), (f1, f2)
 
 
@@ -69,8 +74,10 @@ def main() -> None:
     print(f"fabkit scalar FK       {t_fk1 * 1e6:9.1f} us")
     print(f"fabkit scalar IK       {t_ik1 * 1e6:9.1f} us (all branches)")
     print(f"fabkit batched FK      {n_batch / t_fkb:12.3e} configurations/s (target 1e6)")
-    print(f"fabkit batched IK      {len(targets) / t_ikb:12.3e} targets/s, all branches "
-          f"(target 2e5); max |FK(IK(p)) - p| = {err:.2e} mm")
+    print(
+        f"fabkit batched IK      {len(targets) / t_ikb:12.3e} targets/s, all branches "
+        f"(target 2e5); max |FK(IK(p)) - p| = {err:.2e} mm"
+    )
     if model is None:
         return
     q = np.array([0.3 - f1, 0.7 - f2])
@@ -84,17 +91,22 @@ def main() -> None:
 
     def rtb_ik():
         for t in ik_targets:
-            model.ik_LM(np.eye(4) @ _translation(t), mask=mask, q0=np.zeros(2), ilimit=100,
-                        slimit=5)
+            model.ik_LM(np.eye(4) @ _translation(t), mask=mask, q0=np.zeros(2), ilimit=100, slimit=5)
 
     r_ik1 = best(rtb_ik, 2) / len(ik_targets)
     print(f"RTB scalar FK          {r_fk1 * 1e6:9.1f} us   ratio RTB/fabkit {r_fk1 / t_fk1:8.1f}")
-    print(f"RTB scalar IK (ik_LM)  {r_ik1 * 1e6:9.1f} us   ratio RTB/fabkit {r_ik1 / t_ik1:8.1f}"
-          "   (one numerical branch)")
-    print(f"RTB batched FK         {1 / r_fkb:12.3e} configurations/s   ratio fabkit/RTB "
-          f"{(n_batch / t_fkb) * r_fkb:8.1f}")
-    print(f"RTB batched IK         {1 / r_ik1:12.3e} targets/s   ratio fabkit/RTB "
-          f"{(len(targets) / t_ikb) * r_ik1:8.1f}")
+    print(
+        f"RTB scalar IK (ik_LM)  {r_ik1 * 1e6:9.1f} us   ratio RTB/fabkit {r_ik1 / t_ik1:8.1f}"
+        "   (one numerical branch)"
+    )
+    print(
+        f"RTB batched FK         {1 / r_fkb:12.3e} configurations/s   ratio fabkit/RTB "
+        f"{(n_batch / t_fkb) * r_fkb:8.1f}"
+    )
+    print(
+        f"RTB batched IK         {1 / r_ik1:12.3e} targets/s   ratio fabkit/RTB "
+        f"{(len(targets) / t_ikb) * r_ik1:8.1f}"
+    )
 
 
 def _translation(t):

@@ -42,9 +42,23 @@ def main() -> None:
     t4 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "fabkit", "build", "--preset", "tutorial", "-o",
-                        str(Path(tmp) / "b"), "--only", "print", "-q"], check=True,
-                       stdout=subprocess.DEVNULL)
+        subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "fabkit",
+                "build",
+                "--preset",
+                "tutorial",
+                "-o",
+                str(Path(tmp) / "b"),
+                "--only",
+                "print",
+                "-q",
+            ],
+            check=True,
+            stdout=subprocess.DEVNULL,
+        )
         whole = time.perf_counter() - start
     print(f"import cadquery (OCCT)          {t1 - t0:7.2f} s")
     print(f"modelling (parts + assembly)     {t3 - t2:7.2f} s")

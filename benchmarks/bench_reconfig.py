@@ -23,8 +23,8 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
-from fabkit.kinematics.robot import MalleableRobot  # noqa: E402
 from fabkit.api import load_robot as robot_from_file  # noqa: E402
+from fabkit.kinematics.robot import MalleableRobot  # noqa: E402
 from fabkit.reconfig import ReconfigurableWorkspace  # noqa: E402
 from fabkit.reconfig.synthesis import synthesize_topologies  # noqa: E402
 

@@ -14,10 +14,26 @@ from fabkit.version import __version__
 # fabkit.api imports the kinematics (numpy): loaded when a script first asks for one of these
 _API = ("build_bundle", "link_geometry", "load_robot")
 
-__all__ = ["BuildError", "BundleError", "Derived", "FabkitError", "InputError", "LinkDesign",
-           "ParameterError", "Report", "__version__", "build_bundle", "check_design", "derive",
-           "design_from_dict", "link_geometry", "load_design", "load_preset", "load_robot",
-           "preset_names"]
+__all__ = [
+    "BuildError",
+    "BundleError",
+    "Derived",
+    "FabkitError",
+    "InputError",
+    "LinkDesign",
+    "ParameterError",
+    "Report",
+    "__version__",
+    "build_bundle",
+    "check_design",
+    "derive",
+    "design_from_dict",
+    "link_geometry",
+    "load_design",
+    "load_preset",
+    "load_robot",
+    "preset_names",
+]
 
 
 def __getattr__(name: str) -> object:

@@ -30,8 +30,7 @@ if TYPE_CHECKING:
 
 def link_geometry(design: LinkDesign) -> LinkGeometry:
     """What the kinematics needs of a link design (the bundle's ``link-geometry.json``)."""
-    return LinkGeometry.from_design(design.meta.name, design.flaps.diameter,
-                                    derive(design).as_dict())
+    return LinkGeometry.from_design(design.meta.name, design.flaps.diameter, derive(design).as_dict())
 
 
 def resolve_link_geometry(spec: str, base: Path | None) -> LinkGeometry:
@@ -54,23 +53,33 @@ def load_robot(path: str | Path | None = None) -> tuple[MalleableRobot, RobotFil
     """(robot, robot file, link geometry) from a robot file, or the chapter's robot (``None``)."""
     data = read_toml(path) if path is not None else {}
     spec = validate(RobotFile, data, str(path or "builtin"))
-    geometry = resolve_link_geometry(spec.link.geometry,
-                                     Path(path).parent if path is not None else None)
+    geometry = resolve_link_geometry(spec.link.geometry, Path(path).parent if path is not None else None)
     try:
         points = robot_points(
-            geometry, length=spec.link.length, bend=math.radians(spec.link.bend_angle),
-            twist=math.radians(spec.link.twist), base_height=spec.base.height,
-            base_axis_points=spec.base.axis_points, base_offset=spec.base.offset,
-            joint_offset=spec.distal.joint_offset, reach=spec.distal.reach,
-            distal_axis_points=spec.distal.axis_points)
+            geometry,
+            length=spec.link.length,
+            bend=math.radians(spec.link.bend_angle),
+            twist=math.radians(spec.link.twist),
+            base_height=spec.base.height,
+            base_axis_points=spec.base.axis_points,
+            base_offset=spec.base.offset,
+            joint_offset=spec.distal.joint_offset,
+            reach=spec.distal.reach,
+            distal_axis_points=spec.distal.axis_points,
+        )
         return MalleableRobot.from_points(points), spec, geometry
     except (LinkShapeError, RobotGeometryError) as exc:
         raise ParameterError([str(exc)], str(path or "builtin")) from None
 
 
-def build_bundle(design: LinkDesign, target: str | Path | None = None, *,
-                 source: str = "api", groups: tuple[str, ...] | None = None,
-                 force: bool = False) -> list[Product]:
+def build_bundle(
+    design: LinkDesign,
+    target: str | Path | None = None,
+    *,
+    source: str = "api",
+    groups: tuple[str, ...] | None = None,
+    force: bool = False,
+) -> list[Product]:
     """Build the bundle of ``design``: into the folder ``target`` (atomically), or, with ``target``
     ``None``, in memory only. Returns the files (role, path, bytes). Raises
     :class:`fabkit.errors.BuildError` when the design fails its rules and ``force`` is not set."""
@@ -89,5 +98,12 @@ def build_bundle(design: LinkDesign, target: str | Path | None = None, *,
     return build(design, source, Path(target), groups=wanted, report=report)
 
 
-__all__ = ["Report", "build_bundle", "check_design", "link_geometry", "load_design", "load_robot",
-           "resolve_link_geometry"]
+__all__ = [
+    "Report",
+    "build_bundle",
+    "check_design",
+    "link_geometry",
+    "load_design",
+    "load_robot",
+    "resolve_link_geometry",
+]

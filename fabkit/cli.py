@@ -118,8 +118,10 @@ def cmd_build(args: argparse.Namespace) -> int:
     target = Path(args.output) if args.output else Path("output") / design.meta.name
     groups = args.only or GROUPS
     if args.only and "print" in args.only and not cad_available():
-        raise BuildError("--only print: the printed parts need the CAD stack (cadquery, lib3mf): "
-                         "pip install 'fabkit[print]'; nothing written")
+        raise BuildError(
+            "--only print: the printed parts need the CAD stack (cadquery, lib3mf): "
+            "pip install 'fabkit[print]'; nothing written"
+        )
     started = time.perf_counter()
     quiet = args.quiet
 
@@ -152,11 +154,17 @@ def cmd_build(args: argparse.Namespace) -> int:
 # command groups whose modules import numpy and more: registered only when the command line names
 # them, so `fabkit check` costs little more than `import fabkit` (benchmarks/bench_check.py)
 LAZY_COMMANDS = {
-    "size": ("fabkit.sizing_cli", "add_sizing_commands",
-             "choose a design's free parameters from requirements"),
+    "size": (
+        "fabkit.sizing_cli",
+        "add_sizing_commands",
+        "choose a design's free parameters from requirements",
+    ),
     "sweep": ("fabkit.sizing_cli", "add_sizing_commands", "evaluate a design space: a table and plots"),
-    "build-many": ("fabkit.sizing_cli", "add_sizing_commands",
-                   "build many bundles at once on Dask (DIR/<name>/ each)"),
+    "build-many": (
+        "fabkit.sizing_cli",
+        "add_sizing_commands",
+        "build many bundles at once on Dask (DIR/<name>/ each)",
+    ),
     "robot": ("fabkit.robot_cli", "add_robot_commands", "kinematics of the 2-DOF malleable robot"),
     "reconfig": (
         "fabkit.reconfig_cli",

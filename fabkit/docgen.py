@@ -17,9 +17,13 @@ from fabkit.params.document import reference_markdown
 ROOT = Path(__file__).resolve().parent.parent
 BEGIN, END = "<!-- parameter-reference:begin -->", "<!-- parameter-reference:end -->"
 
-_AREAS = {"LJ": "Layer-jamming sheath and flap pattern", "SP": "Flexible spine",
-          "PR": "Printing", "LC": "Laser cutting",
-          "TM": "Terminations"}
+_AREAS = {
+    "LJ": "Layer-jamming sheath and flap pattern",
+    "SP": "Flexible spine",
+    "PR": "Printing",
+    "LC": "Laser cutting",
+    "TM": "Terminations",
+}
 
 
 def rules_markdown() -> str:
@@ -39,7 +43,7 @@ def rules_markdown() -> str:
         "/ sin(alpha) development radius, delta = 2 pi sin(alpha) / flaps per turn, mu friction",
         "coefficient, P pressure difference, n overlapping layers, w segment height, D_s segment",
         "diameter, B beam length, G_c / G_n / G_e compressed / neutral / extended gap, g central gap.",
-        "Source: the chapter (Clark, Wang, Ranne, Rojas, \"Malleable Robots\"), with the corrections",
+        'Source: the chapter (Clark, Wang, Ranne, Rojas, "Malleable Robots"), with the corrections',
         "of ERRATA.md (sections quoted as ERRATA n.m).",
         "",
     ]
@@ -49,9 +53,15 @@ def rules_markdown() -> str:
         if code[:2] != area:
             area = code[:2]
             lines += [f"## {code[:2]}: {_AREAS[area]}", ""]
-        lines += [f"### {code} `{r.name}` ({r.severity.value})", "",
-                  " ".join(r.doc.split()), "",
-                  f"- parameter: `{r.where}`", f"- hint: {r.hint}", ""]
+        lines += [
+            f"### {code} `{r.name}` ({r.severity.value})",
+            "",
+            " ".join(r.doc.split()),
+            "",
+            f"- parameter: `{r.where}`",
+            f"- hint: {r.hint}",
+            "",
+        ]
     return "\n".join(lines)
 
 

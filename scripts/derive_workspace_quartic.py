@@ -23,8 +23,18 @@ def derive() -> dict[str, sp.Expr]:
     d12, R, z = sp.symbols("d12 R z")
     s15 = R
     s25 = R - 2 * d12 * z + d12**2
-    s = {(1, 2): d12**2, (1, 3): s13, (1, 4): s14, (1, 5): s15, (2, 3): s23, (2, 4): s24,
-         (2, 5): s25, (3, 4): s34, (3, 5): s35, (4, 5): s45}
+    s = {
+        (1, 2): d12**2,
+        (1, 3): s13,
+        (1, 4): s14,
+        (1, 5): s15,
+        (2, 3): s23,
+        (2, 4): s24,
+        (2, 5): s25,
+        (3, 4): s34,
+        (3, 5): s35,
+        (4, 5): s45,
+    }
     m = sp.zeros(6, 6)
     for a in range(1, 6):
         m[0, a] = m[a, 0] = 1
@@ -33,10 +43,11 @@ def derive() -> dict[str, sp.Expr]:
                 m[a, b] = s[(min(a, b), max(a, b))]
     gamma = sp.expand(sp.Rational(-1, 16) * m.det(method="berkowitz"))
     poly = sp.Poly(gamma, R, z)
-    c = {mon: poly.coeff_monomial(mon) for mon in
-         [R**2, R * z, R, z**2, z, 1]}
-    assert sp.expand(gamma - sum(k * v for k, v in zip(
-        [R**2, R * z, R, z**2, z, 1], c.values(), strict=True))) == 0
+    c = {mon: poly.coeff_monomial(mon) for mon in [R**2, R * z, R, z**2, z, 1]}
+    assert (
+        sp.expand(gamma - sum(k * v for k, v in zip([R**2, R * z, R, z**2, z, 1], c.values(), strict=True)))
+        == 0
+    )
     q = {
         "q0": c[R**2],
         "q1": sp.cancel(c[R * z] / d12),
@@ -45,8 +56,7 @@ def derive() -> dict[str, sp.Expr]:
         "q4": sp.cancel(c[z] / d12),
         "q5": c[1],
     }
-    return {k: sp.factor_terms(sp.expand(v.subs(d12**2, s12).subs(d12, sp.sqrt(s12))))
-            for k, v in q.items()}
+    return {k: sp.factor_terms(sp.expand(v.subs(d12**2, s12).subs(d12, sp.sqrt(s12)))) for k, v in q.items()}
 
 
 def render(q: dict[str, sp.Expr]) -> str:

@@ -25,9 +25,14 @@ from fabkit.derived import derive  # noqa: E402
 from fabkit.derived.envelope import max_bend_rad  # noqa: E402
 from fabkit.params import load_preset  # noqa: E402
 
-COLOURS = {"termination-proximal": "#1e6ec8", "termination-distal": "#1e6ec8",
-           "spine": "#f08c14", "layers": "#808080", "membrane-inner": "#c8a050",
-           "membrane-outer": "#c8a050"}
+COLOURS = {
+    "termination-proximal": "#1e6ec8",
+    "termination-distal": "#1e6ec8",
+    "spine": "#f08c14",
+    "layers": "#808080",
+    "membrane-inner": "#c8a050",
+    "membrane-outer": "#c8a050",
+}
 
 
 def section(shape, normal=(0.0, 1.0, 0.0), origin=(0.0, 0.0, 0.0)):
@@ -54,14 +59,16 @@ def assembly_section(design, derived, out: Path) -> None:
         for poly in section(p.solid):
             keep = poly[:, 1] <= 62
             if keep.any():
-                ax.fill(poly[:, 0], poly[:, 1], color=COLOURS[p.name], alpha=0.85, lw=0.3,
-                        ec="k")
+                ax.fill(poly[:, 0], poly[:, 1], color=COLOURS[p.name], alpha=0.85, lw=0.3, ec="k")
     lay = derived.termination
-    for z, label in [(0.0, "mounting face"), (lay.flange_top, "flange top"),
-                     (lay.collar_top, "outer-membrane seat"),
-                     (lay.outer_seat_top, "layer seat (inner membrane + layers)"),
-                     (lay.inner_seat_top, "end-support socket floor"),
-                     (lay.support_top, "spine starts (first gap)")]:
+    for z, label in [
+        (0.0, "mounting face"),
+        (lay.flange_top, "flange top"),
+        (lay.collar_top, "outer-membrane seat"),
+        (lay.outer_seat_top, "layer seat (inner membrane + layers)"),
+        (lay.inner_seat_top, "end-support socket floor"),
+        (lay.support_top, "spine starts (first gap)"),
+    ]:
         ax.axhline(z, color="k", lw=0.3, ls=":")
         ax.text(-lay.flange_radius - 2, z + 0.3, f"{label}  z = {z:g}", ha="right", fontsize=7)
     ax.set_xlim(-lay.flange_radius - 45, lay.flange_radius + 2)
@@ -69,8 +76,11 @@ def assembly_section(design, derived, out: Path) -> None:
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("z (mm), from the proximal mounting face")
-    ax.set_title(f"{design.meta.name}: the assembled link cut along its axis (proximal end)\n"
-                 "blue terminations, orange spine, grey layers, ochre membranes", fontsize=9)
+    ax.set_title(
+        f"{design.meta.name}: the assembled link cut along its axis (proximal end)\n"
+        "blue terminations, orange spine, grey layers, ochre membranes",
+        fontsize=9,
+    )
     fig.tight_layout()
     fig.savefig(out, dpi=150)
     plt.close(fig)
@@ -82,19 +92,31 @@ def termination_section(design, derived, out: Path) -> None:
     part = termination(design, derived, design.terminations.vacuum_end)
     a = bolt_angles(design)[0]
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
-    for ax, (normal, title) in zip(axes, [((0.0, 1.0, 0.0), "cut through the hose socket (y = 0)"),
-                                         ((-math.sin(a), math.cos(a), 0.0),
-                                          f"cut through a bolt ({math.degrees(a):.0f} deg)")],
-                                   strict=True):
+    for ax, (normal, title) in zip(
+        axes,
+        [
+            ((0.0, 1.0, 0.0), "cut through the hose socket (y = 0)"),
+            ((-math.sin(a), math.cos(a), 0.0), f"cut through a bolt ({math.degrees(a):.0f} deg)"),
+        ],
+        strict=True,
+    ):
         for poly in section(part.solid, normal):
-            ax.fill(poly[:, 0] if normal[0] == 0 else np.hypot(poly[:, 0], 0) * np.sign(
-                poly[:, 0]), poly[:, 1], color="#1e6ec8", alpha=0.85, lw=0.3, ec="k")
+            ax.fill(
+                poly[:, 0] if normal[0] == 0 else np.hypot(poly[:, 0], 0) * np.sign(poly[:, 0]),
+                poly[:, 1],
+                color="#1e6ec8",
+                alpha=0.85,
+                lw=0.3,
+                ec="k",
+            )
         ax.set_aspect("equal")
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("radius (mm)")
     axes[0].set_ylabel("z (mm), mounting face on the bed")
-    fig.suptitle(f"{design.meta.name}: termination with the vacuum port, M3 through holes outside "
-                 "the collar", fontsize=10)
+    fig.suptitle(
+        f"{design.meta.name}: termination with the vacuum port, M3 through holes outside the collar",
+        fontsize=10,
+    )
     fig.tight_layout()
     fig.savefig(out, dpi=150)
     plt.close(fig)
@@ -113,14 +135,16 @@ def spring_and_envelope(design, derived, out: Path) -> None:
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
     a1.plot(lengths, spring, label="spine spring-back k (l - l_n)")
     a1.step(lengths, hold, where="mid", label="layers' holding force mu n P A")
-    a1.axhline(design.requirements.hand_force, color="k", ls="--", lw=0.8,
-               label="hand-force requirement")
+    a1.axhline(design.requirements.hand_force, color="k", ls="--", lw=0.8, label="hand-force requirement")
     a1.set_xlabel("link length (mm)")
     a1.set_ylabel("force (N)")
     a1.legend(fontsize=7)
     a1.set_title("axial: what the spine pushes back with, what the layers hold", fontsize=9)
-    bend = np.degrees(max_bend_rad(lengths, f.turns - 1, f.central_strip_height,
-                                   f.slot_hole_distance, f.slot_length, f.diameter))
+    bend = np.degrees(
+        max_bend_rad(
+            lengths, f.turns - 1, f.central_strip_height, f.slot_hole_distance, f.slot_length, f.diameter
+        )
+    )
     a2.plot(lengths, bend)
     a2.axhline(d.bend_angle_max_deg, color="k", ls=":", lw=0.8, label="the old independent limit")
     a2.set_xlabel("link length (mm)")

@@ -46,42 +46,71 @@ def development_diagram(path: Path) -> None:
     ax.plot(pat.s * np.cos(psi), pat.s * np.sin(psi), "k--", lw=0.6, label="strip centre line, r = s")
     for j in (0, 1, 2):
         a = pat.flap_angle(j)
-        ax.plot([0, (pat.r_out + f.flap_length) * math.cos(a)],
-                [0, (pat.r_out + f.flap_length) * math.sin(a)], color="#888888", lw=0.5)
+        ax.plot(
+            [0, (pat.r_out + f.flap_length) * math.cos(a)],
+            [0, (pat.r_out + f.flap_length) * math.sin(a)],
+            color="#888888",
+            lw=0.5,
+        )
     ax.plot(0, 0, "ko")
-    ax.annotate("apex O of the developed cone", (0, 0), (-60, 20), fontsize=9,
-                arrowprops={"arrowstyle": "-", "lw": 0.5})
+    ax.annotate(
+        "apex O of the developed cone",
+        (0, 0),
+        (-60, 20),
+        fontsize=9,
+        arrowprops={"arrowstyle": "-", "lw": 0.5},
+    )
     a0 = pat.flap_angle(0)
-    ax.annotate(f"s = R / sin(alpha) = {pat.s:.0f} mm", (pat.s * math.cos(a0 / 2),
-                pat.s * math.sin(a0 / 2)), (60, -40), fontsize=9,
-                arrowprops={"arrowstyle": "->", "lw": 0.5})
-    ax.annotate(f"flap pitch delta = {d.flap_pitch_deg:.2f} deg\n(flap centre lines meet at O)",
-                (0.5 * pat.r_in * math.cos(pat.flap_angle(1)),
-                 0.5 * pat.r_in * math.sin(pat.flap_angle(1))), (-20, 80), fontsize=9,
-                arrowprops={"arrowstyle": "-", "lw": 0.5})
+    ax.annotate(
+        f"s = R / sin(alpha) = {pat.s:.0f} mm",
+        (pat.s * math.cos(a0 / 2), pat.s * math.sin(a0 / 2)),
+        (60, -40),
+        fontsize=9,
+        arrowprops={"arrowstyle": "->", "lw": 0.5},
+    )
+    ax.annotate(
+        f"flap pitch delta = {d.flap_pitch_deg:.2f} deg\n(flap centre lines meet at O)",
+        (0.5 * pat.r_in * math.cos(pat.flap_angle(1)), 0.5 * pat.r_in * math.sin(pat.flap_angle(1))),
+        (-20, 80),
+        fontsize=9,
+        arrowprops={"arrowstyle": "-", "lw": 0.5},
+    )
     h = pat.holes[f.flaps_per_turn + 4]
-    ax.annotate("guide hole (next loop)", h.centre, (h.centre[0] - 120, h.centre[1] + 40),
-                fontsize=9, arrowprops={"arrowstyle": "->", "lw": 0.5})
+    ax.annotate(
+        "guide hole (next loop)",
+        h.centre,
+        (h.centre[0] - 120, h.centre[1] + 40),
+        fontsize=9,
+        arrowprops={"arrowstyle": "->", "lw": 0.5},
+    )
     s0 = pat.slots[1]
-    ax.annotate(f"guide slot, d / cos(alpha) = {pat.hole_slot_distance:.2f} mm above the holes",
-                s0.centre, (s0.centre[0] + 20, s0.centre[1] + 70), fontsize=9,
-                arrowprops={"arrowstyle": "->", "lw": 0.5})
+    ax.annotate(
+        f"guide slot, d / cos(alpha) = {pat.hole_slot_distance:.2f} mm above the holes",
+        s0.centre,
+        (s0.centre[0] + 20, s0.centre[1] + 70),
+        fontsize=9,
+        arrowprops={"arrowstyle": "->", "lw": 0.5},
+    )
     ax.set_aspect("equal")
     ax.set_xlabel("mm")
     ax.legend(loc="upper right", fontsize=8)
-    ax.set_title("Flat development of one cut piece (chapter preset)\n"
-                 f"alpha = {d.inclination_deg:.2f} deg, strip curvature Psi = "
-                 f"{d.strip_curvature_deg:.1f} deg per turn, taper {f.flap_taper:g} deg (minimum "
-                 f"{d.flap_taper_min_deg:.2f} deg), {f.turns_per_piece} turns per piece",
-                 fontsize=10)
+    ax.set_title(
+        "Flat development of one cut piece (chapter preset)\n"
+        f"alpha = {d.inclination_deg:.2f} deg, strip curvature Psi = "
+        f"{d.strip_curvature_deg:.1f} deg per turn, taper {f.flap_taper:g} deg (minimum "
+        f"{d.flap_taper_min_deg:.2f} deg), {f.turns_per_piece} turns per piece",
+        fontsize=10,
+    )
     fig.savefig(path, metadata={"Software": None}, bbox_inches="tight")
     plt.close(fig)
 
 
 def bundle_figures(bundle: Path) -> None:
-    for name, target in (("link.png", "link-tutorial.png"),
-                         ("spine-assembly.png", "spine-assembly.png"),
-                         ("termination-proximal.png", "termination-proximal.png")):
+    for name, target in (
+        ("link.png", "link-tutorial.png"),
+        ("spine-assembly.png", "spine-assembly.png"),
+        ("termination-proximal.png", "termination-proximal.png"),
+    ):
         shutil.copy(bundle / "previews" / name, IMAGES / target)
     if shutil.which("pdftoppm"):
         for page, target in ((2, "assembly-guide-bom.png"), (4, "assembly-guide-page.png")):
@@ -91,18 +120,31 @@ def bundle_figures(bundle: Path) -> None:
 
 def _pdf_page(pdf: Path, page: int, target: Path) -> None:
     with tempfile.TemporaryDirectory() as tmp:
-        subprocess.run(["pdftoppm", "-r", "45", "-f", str(page), "-l", str(page), "-png",
-                        str(pdf), str(Path(tmp) / "p")], check=True)
+        subprocess.run(
+            [
+                "pdftoppm",
+                "-r",
+                "45",
+                "-f",
+                str(page),
+                "-l",
+                str(page),
+                "-png",
+                str(pdf),
+                str(Path(tmp) / "p"),
+            ],
+            check=True,
+        )
         shutil.copy(next(Path(tmp).glob("p-*.png")), target)
 
 
 def main() -> None:
+    from fabkit.api import load_robot
     from fabkit.cli import main as fabkit
     from fabkit.derived import derive
     from fabkit.exporters.plot import drawing_png, workspace_png
     from fabkit.generators.laser import flap_sheets
     from fabkit.params import load_preset
-    from fabkit.api import load_robot
 
     IMAGES.mkdir(parents=True, exist_ok=True)
     development_diagram(IMAGES / "flap-development.png")
@@ -113,16 +155,17 @@ def main() -> None:
     from fabkit.exporters.plot import scene_png
     from fabkit.generators.figures import spine_detail_scene
     from fabkit.generators.parts import assembly_meshes, spine_assembly
-    from fabkit.checks.report import check_design
 
     tutorial = load_preset("tutorial")
     assembly = spine_assembly(tutorial)
     (IMAGES / "spine-detail.png").write_bytes(
-        scene_png(spine_detail_scene(tutorial, assembly, assembly_meshes(assembly))))
+        scene_png(spine_detail_scene(tutorial, assembly, assembly_meshes(assembly)))
+    )
     robot, _, _ = load_robot(None)
     vertices, faces = robot.workspace_grid(48, 48)
     (IMAGES / "workspace-chapter-robot.png").write_bytes(
-        workspace_png(vertices, faces, robot.points, f"workspace ({robot.topology_class()})"))
+        workspace_png(vertices, faces, robot.points, f"workspace ({robot.topology_class()})")
+    )
     with tempfile.TemporaryDirectory() as tmp:
         bundle = Path(tmp) / "tutorial"
         assert fabkit(["build", "--preset", "tutorial", "-o", str(bundle), "-q"]) == 0

@@ -27,8 +27,11 @@ def run_cli(capsys):
 
 
 def pytest_addoption(parser):
-    parser.addoption("--regen-golden", action="store_true",
-                     help="rewrite tests/golden/ from the current code (and PNG previews)")
+    parser.addoption(
+        "--regen-golden",
+        action="store_true",
+        help="rewrite tests/golden/ from the current code (and PNG previews)",
+    )
 
 
 @pytest.fixture
@@ -61,8 +64,7 @@ def print_bundles(tmp_path_factory):
     """The printable parts of both presets, built once by the real command."""
     if not has_cad_stack():
         pytest.skip("the printed parts need the CAD stack: pip install 'fabkit[print]'")
-    return {preset: _build_once(tmp_path_factory, preset, "print")
-            for preset in ("tutorial", "chapter")}
+    return {preset: _build_once(tmp_path_factory, preset, "print") for preset in ("tutorial", "chapter")}
 
 
 @pytest.fixture(scope="session")
@@ -82,7 +84,8 @@ if LIGHT:
 
     _light.install()
     os.environ["PYTHONPATH"] = os.pathsep.join(
-        [str(LIGHT_INSTALL_DIR), *filter(None, [os.environ.get("PYTHONPATH")])])
+        [str(LIGHT_INSTALL_DIR), *filter(None, [os.environ.get("PYTHONPATH")])]
+    )
 
 
 def missing_extra(exc: BaseException | str) -> str | None:
@@ -108,7 +111,8 @@ def has_cad_stack() -> bool:
 
 def pytest_configure(config):
     config.addinivalue_line(
-        "markers", "cad: needs the CAD stack (cadquery, lib3mf, trimesh); skipped without it")
+        "markers", "cad: needs the CAD stack (cadquery, lib3mf, trimesh); skipped without it"
+    )
 
 
 def pytest_collection_modifyitems(config, items):

@@ -35,9 +35,11 @@ def dxf_summary(data: bytes) -> dict[str, Any]:
         elif e.dxftype() in ("TEXT", "MTEXT"):
             row["text"] = e.dxf.text if e.dxftype() == "TEXT" else e.text
         entities.append(row)
-    return {"units": doc.header.get("$INSUNITS"),
-            "layers": sorted(layer.dxf.name for layer in doc.layers),
-            "entities": entities}
+    return {
+        "units": doc.header.get("$INSUNITS"),
+        "layers": sorted(layer.dxf.name for layer in doc.layers),
+        "entities": entities,
+    }
 
 
 def svg_summary(data: bytes) -> dict[str, Any]:
@@ -58,9 +60,11 @@ def pdf_summary(data: bytes) -> dict[str, Any]:
     from pypdf import PdfReader
 
     reader = PdfReader(io.BytesIO(data))
-    return {"pages": len(reader.pages),
-            "sizes_pt": [[_r(p.mediabox.width, 2), _r(p.mediabox.height, 2)] for p in reader.pages],
-            "text": [" ".join(p.extract_text().split()) for p in reader.pages]}
+    return {
+        "pages": len(reader.pages),
+        "sizes_pt": [[_r(p.mediabox.width, 2), _r(p.mediabox.height, 2)] for p in reader.pages],
+        "text": [" ".join(p.extract_text().split()) for p in reader.pages],
+    }
 
 
 def step_summary(data: bytes) -> dict[str, Any]:
@@ -75,9 +79,12 @@ def step_summary(data: bytes) -> dict[str, Any]:
         shape = cq.importers.importStep(str(path)).val()
     solids = shape.Solids()
     bb = shape.BoundingBox()
-    return {"solids": len(solids), "faces": len(shape.Faces()),
-            "volume_mm3": _r(sum(s.Volume() for s in solids), 3),
-            "bbox_mm": [_r(v, 3) for v in (bb.xmin, bb.ymin, bb.zmin, bb.xmax, bb.ymax, bb.zmax)]}
+    return {
+        "solids": len(solids),
+        "faces": len(shape.Faces()),
+        "volume_mm3": _r(sum(s.Volume() for s in solids), 3),
+        "bbox_mm": [_r(v, 3) for v in (bb.xmin, bb.ymin, bb.zmin, bb.xmax, bb.ymax, bb.zmax)],
+    }
 
 
 def threemf_summary(data: bytes) -> dict[str, Any]:
@@ -102,18 +109,32 @@ def threemf_summary(data: bytes) -> dict[str, Any]:
         tris = np.array([t.Indices[0:3] for t in obj.GetTriangleIndices()], int)
         v = verts[tris]
         volume = float(np.einsum("ij,ij->i", v[:, 0], np.cross(v[:, 1], v[:, 2])).sum() / 6)
-        objects.append({"name": obj.GetName(), "triangles": len(tris),
-                        "volume_mm3": _r(volume, 1),
-                        "bbox_mm": [_r(x, 2) for x in (*verts.min(0), *verts.max(0))]})
+        objects.append(
+            {
+                "name": obj.GetName(),
+                "triangles": len(tris),
+                "volume_mm3": _r(volume, 1),
+                "bbox_mm": [_r(x, 2) for x in (*verts.min(0), *verts.max(0))],
+            }
+        )
     items = model.GetBuildItems()
     count = 0
     while items.MoveNext():
         count += 1
     meta = model.GetMetaDataGroup()
     keys = sorted(meta.GetMetaData(i).GetName() for i in range(meta.GetMetaDataCount()))
-    return {"unit": str(model.GetUnit()), "objects": sorted(objects, key=lambda o: o["name"]),
-            "build_items": count, "metadata_keys": keys}
+    return {
+        "unit": str(model.GetUnit()),
+        "objects": sorted(objects, key=lambda o: o["name"]),
+        "build_items": count,
+        "metadata_keys": keys,
+    }
 
 
-READERS = {".dxf": dxf_summary, ".svg": svg_summary, ".pdf": pdf_summary, ".step": step_summary,
-           ".3mf": threemf_summary}
+READERS = {
+    ".dxf": dxf_summary,
+    ".svg": svg_summary,
+    ".pdf": pdf_summary,
+    ".step": step_summary,
+    ".3mf": threemf_summary,
+}

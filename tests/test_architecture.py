@@ -14,9 +14,14 @@ LINT_IMPORTS = Path(sys.executable).with_name("lint-imports")
 
 def lint_imports(tree: Path) -> subprocess.CompletedProcess[str]:
     env = {"PATH": str(LINT_IMPORTS.parent), "PYTHONPATH": str(tree), "HOME": str(tree)}
-    return subprocess.run([str(LINT_IMPORTS), "--config", str(tree / "pyproject.toml"),
-                           "--no-cache"], cwd=tree, env=env, capture_output=True, text=True,
-                          timeout=300)
+    return subprocess.run(
+        [str(LINT_IMPORTS), "--config", str(tree / "pyproject.toml"), "--no-cache"],
+        cwd=tree,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
 
 
 def test_the_contracts_hold():
@@ -26,8 +31,7 @@ def test_the_contracts_hold():
 
 
 def test_a_back_edge_breaks_the_build(tmp_path):
-    shutil.copytree(ROOT / "fabkit", tmp_path / "fabkit",
-                    ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(ROOT / "fabkit", tmp_path / "fabkit", ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copy(ROOT / "pyproject.toml", tmp_path)
     units = tmp_path / "fabkit" / "params" / "units.py"
     units.write_text(units.read_text() + "\nimport fabkit.bundle  # a parameter reaching up\n")

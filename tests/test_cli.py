@@ -37,7 +37,7 @@ def test_new_writes_a_complete_commented_file_that_reads_back(run_cli, tmp_path,
     lines = text.splitlines()
     for i, line in enumerate(lines):
         if "=" in line and not line.startswith(("#", "[")) and not lines[i - 1].startswith("[meta"):
-            comments = [x for x in lines[max(0, i - 2):i] if x.startswith("#")]
+            comments = [x for x in lines[max(0, i - 2) : i] if x.startswith("#")]
             assert comments, f"no comment above {line!r}"
     assert "[mm; > 5, <= 1000]" in text
 
@@ -55,8 +55,14 @@ def test_check_json_has_the_documented_derived_keys(run_cli, tmp_path):
     assert code == 0 and out == ""
     data = json.loads(dest.read_text())
     assert data["schema"] == "fabkit.drc" and data["ok"] is True
-    for key in ("bend_angle_max_deg", "length_min_mm", "length_max_mm", "spine_central_gap_mm",
-                "friction_force_n", "overlap_layers"):
+    for key in (
+        "bend_angle_max_deg",
+        "length_min_mm",
+        "length_max_mm",
+        "spine_central_gap_mm",
+        "friction_force_n",
+        "overlap_layers",
+    ):
         assert isinstance(data["derived"][key], int | float)
     finding = data["findings"][0]
     assert set(finding) >= {"code", "severity", "passed", "value", "limit", "where", "hint"}
@@ -69,8 +75,9 @@ def test_check_junit_is_valid_xml_with_failures(run_cli):
     assert suite.tag == "testsuite"
     failures = suite.findall("testcase/failure")
     assert int(suite.get("failures")) == len(failures) >= 1
-    assert any("LJ101" in case.get("name") for case in suite.findall("testcase")
-               if case.find("failure") is not None)
+    assert any(
+        "LJ101" in case.get("name") for case in suite.findall("testcase") if case.find("failure") is not None
+    )
 
 
 def test_check_text_table(run_cli):
@@ -90,12 +97,14 @@ def test_schema_is_json_and_accepts_unit_strings(run_cli):
 
 
 def test_check_never_imports_cadquery_or_reportlab():
-    code = ("import sys; from fabkit.cli import main; rc = main(['check', '--preset', 'tutorial',"
-            " '--format', 'json', '-o', '/dev/null']);"
-            "heavy = [m for m in ('cadquery', 'OCP', 'reportlab', 'trimesh', 'ezdxf', 'matplotlib',"
-            " 'fabkit.robot_cli', 'fabkit.sizing_cli', 'fabkit.reconfig_cli', 'fabkit.control_cli',"
-            " 'fabkit.kinematics', 'fabkit.reconfig', 'fabkit.control') if m in sys.modules];"
-            " print(heavy); sys.exit(rc)")
+    code = (
+        "import sys; from fabkit.cli import main; rc = main(['check', '--preset', 'tutorial',"
+        " '--format', 'json', '-o', '/dev/null']);"
+        "heavy = [m for m in ('cadquery', 'OCP', 'reportlab', 'trimesh', 'ezdxf', 'matplotlib',"
+        " 'fabkit.robot_cli', 'fabkit.sizing_cli', 'fabkit.reconfig_cli', 'fabkit.control_cli',"
+        " 'fabkit.kinematics', 'fabkit.reconfig', 'fabkit.control') if m in sys.modules];"
+        " print(heavy); sys.exit(rc)"
+    )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "[]"
@@ -109,8 +118,7 @@ def test_lazy_command_groups_still_parse_and_list(run_cli):
 
 
 def test_python_dash_m_works():
-    result = subprocess.run([sys.executable, "-m", "fabkit", "presets"], capture_output=True,
-                            text=True)
+    result = subprocess.run([sys.executable, "-m", "fabkit", "presets"], capture_output=True, text=True)
     assert result.returncode == 0 and "tutorial" in result.stdout
 
 
@@ -139,8 +147,7 @@ def test_build_refuses_on_rule_error_unless_forced(run_cli, tmp_path):
     target = tmp_path / "bundle"
     code, _, err = run_cli("build", FIXTURES / "rules" / "LJ101.toml", "-o", target, "-q")
     assert code == 1 and not target.exists() and "nothing written" in err
-    code, _, _ = run_cli("build", FIXTURES / "rules" / "LJ101.toml", "-o", target, "-q",
-                         "--force")
+    code, _, _ = run_cli("build", FIXTURES / "rules" / "LJ101.toml", "-o", target, "-q", "--force")
     assert code == 0
     assert json.loads((target / "manifest.json").read_text())["drc_ok"] is False
 
@@ -173,6 +180,7 @@ def test_default_build_goes_to_output_preset(run_cli, tmp_path, monkeypatch):
 
 def test_failing_output_leaves_nothing(run_cli, tmp_path, monkeypatch):
     monkeypatch.setenv("FABKIT_WORKERS", "1")  # the test's step exists in this process only
+
     @step("exploding-test-output", "core", needs=("design",))
     def explode(design):
         yield Product("x", "x.txt", b"x")
@@ -188,10 +196,8 @@ def test_failing_output_leaves_nothing(run_cli, tmp_path, monkeypatch):
 
 # SP210's failure is in the CAD parts: without the CAD stack those are not built at all
 @pytest.mark.parametrize("code", ["LC401", pytest.param("SP210", marks=pytest.mark.cad)])
-def test_forced_build_that_cannot_be_generated_exits_4_and_writes_nothing(code, run_cli,
-                                                                          tmp_path):
+def test_forced_build_that_cannot_be_generated_exits_4_and_writes_nothing(code, run_cli, tmp_path):
     target = tmp_path / "bundle"
-    rc, _, err = run_cli("build", FIXTURES / "rules" / f"{code}.toml", "-o", target, "--force",
-                         "-q")
+    rc, _, err = run_cli("build", FIXTURES / "rules" / f"{code}.toml", "-o", target, "--force", "-q")
     assert rc == 4 and code in err and "nothing written" in err and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []

@@ -9,8 +9,7 @@ from fabkit.docgen import ROOT, readme_with_reference, rules_markdown
 
 
 def test_design_rules_doc_is_generated_from_the_registry():
-    assert (ROOT / "docs" / "design-rules.md").read_text() == rules_markdown(), \
-        "run python -m fabkit.docgen"
+    assert (ROOT / "docs" / "design-rules.md").read_text() == rules_markdown(), "run python -m fabkit.docgen"
 
 
 def test_readme_parameter_reference_is_current():
@@ -31,8 +30,20 @@ def test_public_contract_names_exist():
     from fabkit.params.document import iter_fields
 
     names = {name for name, _ in iter_fields()}
-    assert {"flaps.turns", "flaps.diameter", "flaps.slot_length", "flaps.slot_hole_distance",
-            "flaps.central_strip_height", "flaps.flap_length", "flaps.flap_width",
-            "flaps.flaps_per_turn", "jamming.friction_coefficient", "jamming.pressure",
-            "spine.segment_count", "spine.segment_height", "spine.segment_diameter",
-            "spine.beam_length", "spine.compressed_gap"} <= names
+    assert {
+        "flaps.turns",
+        "flaps.diameter",
+        "flaps.slot_length",
+        "flaps.slot_hole_distance",
+        "flaps.central_strip_height",
+        "flaps.flap_length",
+        "flaps.flap_width",
+        "flaps.flaps_per_turn",
+        "jamming.friction_coefficient",
+        "jamming.pressure",
+        "spine.segment_count",
+        "spine.segment_height",
+        "spine.segment_diameter",
+        "spine.beam_length",
+        "spine.compressed_gap",
+    } <= names

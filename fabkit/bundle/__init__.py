@@ -13,9 +13,22 @@ from fabkit.bundle.graph import GROUPS, Step, plan, step
 from fabkit.bundle.writer import MANIFEST_SCHEMA, Product, Provenance, is_bundle, write_bundle
 from fabkit.errors import BuildError, BundleError
 
-__all__ = ["GROUPS", "MANIFEST_SCHEMA", "STEPS", "BuildError", "BundleError", "Product",
-           "Provenance", "Step", "build", "is_bundle", "make_products", "plan", "step",
-           "write_bundle"]
+__all__ = [
+    "GROUPS",
+    "MANIFEST_SCHEMA",
+    "STEPS",
+    "BuildError",
+    "BundleError",
+    "Product",
+    "Provenance",
+    "Step",
+    "build",
+    "is_bundle",
+    "make_products",
+    "plan",
+    "step",
+    "write_bundle",
+]
 
 
 def __getattr__(name: str) -> Any:

@@ -37,9 +37,15 @@ class Step:
 STEPS: dict[str, Step] = {}
 
 
-def step(name: str, group: str, needs: Iterable[str], makes: Iterable[str] = (), *,
-         heavy: bool = False, kind: str = "link"
-         ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+def step(
+    name: str,
+    group: str,
+    needs: Iterable[str],
+    makes: Iterable[str] = (),
+    *,
+    heavy: bool = False,
+    kind: str = "link",
+) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Declare a step. Its function takes the artefacts of ``needs`` as keyword arguments and
     returns a tuple of the artefacts of ``makes`` (in that order), or, when ``makes`` is empty, the
     list of :class:`~fabkit.bundle.writer.Product` files it writes. ``kind`` is the kind of design
@@ -54,8 +60,9 @@ def step(name: str, group: str, needs: Iterable[str], makes: Iterable[str] = (),
         made = tuple(makes)
         for other in STEPS.values():
             if other.kind == kind and set(other.makes) & set(made):
-                raise ValueError(f"steps {other.name!r} and {name!r} both make "
-                                 f"{sorted(set(other.makes) & set(made))}")
+                raise ValueError(
+                    f"steps {other.name!r} and {name!r} both make {sorted(set(other.makes) & set(made))}"
+                )
         STEPS[name] = Step(name, group, tuple(needs), made, func, heavy, kind)
         return func
 
@@ -83,8 +90,7 @@ def left_out(groups: Iterable[str], unavailable: Iterable[str], kind: str = "lin
     return _plan(groups, kind, unavailable)[1]
 
 
-def _plan(groups: Iterable[str], kind: str, unavailable: Iterable[str]
-          ) -> tuple[list[Step], list[Step]]:
+def _plan(groups: Iterable[str], kind: str, unavailable: Iterable[str]) -> tuple[list[Step], list[Step]]:
     wanted = set(groups) | {"core"}
     blocked = set(unavailable)
     made_by = producers(kind)

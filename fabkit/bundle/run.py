@@ -93,15 +93,19 @@ def _result(s: Step, value: Any, artefacts: dict[str, Any], products: list[Produ
 
 
 def _failure(s: Step, exc: BaseException, report: Any) -> BuildError:
-    errors = (report.errors if hasattr(report, "errors")  # the link's report; the continuum's:
-              else [f for f in report.findings if not f.passed and f.severity == "error"])
+    errors = (
+        report.errors
+        if hasattr(report, "errors")  # the link's report; the continuum's:
+        else [f for f in report.findings if not f.passed and f.severity == "error"]
+    )
     failed = ", ".join(sorted({f.code for f in errors}))
     why = f"; the design fails {failed}" if failed else ""
     return BuildError(f"{s.name} ({s.group}): {type(exc).__name__}: {exc}{why}; nothing written")
 
 
-def run_steps(steps: list[Step], inputs: dict[str, Any], report: Any, progress: Progress,
-              workers: int) -> list[Product]:
+def run_steps(
+    steps: list[Step], inputs: dict[str, Any], report: Any, progress: Progress, workers: int
+) -> list[Product]:
     """Run ``steps`` (ordered so that each comes after what it needs) and return their files."""
     artefacts = dict(inputs)
     products: list[Product] = []
@@ -118,8 +122,9 @@ def run_steps(steps: list[Step], inputs: dict[str, Any], report: Any, progress: 
         return products
     pending = list(steps)
     running: dict[Future[Any], Step] = {}
-    with ProcessPoolExecutor(max_workers=workers, mp_context=_context(steps),
-                             initializer=_worker_signals) as pool:
+    with ProcessPoolExecutor(
+        max_workers=workers, mp_context=_context(steps), initializer=_worker_signals
+    ) as pool:
         try:
             while pending or running:
                 for s in [s for s in pending if all(n in artefacts for n in s.needs)]:
@@ -190,14 +195,26 @@ def _inputs(design: Design, source: str, report: Any) -> dict[str, Any]:
     else:
         provenance = Provenance(design.meta.name, source, params_sha256(design), report.ok)
         derived = report.derived
-    return {"design": design, "derived": derived, "report": report, "source": source,
-            "provenance": provenance}
+    return {
+        "design": design,
+        "derived": derived,
+        "report": report,
+        "source": source,
+        "provenance": provenance,
+    }
 
 
-def make_products(design: Design, source: str, report: Report | Any | None = None, *,
-                  groups: Iterable[str] = GROUPS, progress: Progress = lambda message: None,
-                  workers: int | None = None, cad: bool | None = None,
-                  notice: Progress = lambda message: None) -> list[Product]:
+def make_products(
+    design: Design,
+    source: str,
+    report: Report | Any | None = None,
+    *,
+    groups: Iterable[str] = GROUPS,
+    progress: Progress = lambda message: None,
+    workers: int | None = None,
+    cad: bool | None = None,
+    notice: Progress = lambda message: None,
+) -> list[Product]:
     """Every file of the bundle of ``design`` for ``groups``, in memory (nothing is written). The
     design's type decides the steps: a :class:`LinkDesign` builds the link, a
     :class:`ContinuumDesign` the continuum robot (:mod:`fabkit.bundle.continuum_steps`).
@@ -211,18 +228,28 @@ def make_products(design: Design, source: str, report: Report | Any | None = Non
     kind = design_kind(design)
     skipped = without_cad(groups, cad, kind)
     if skipped:
-        notice(f"fabkit: the CAD stack ({', '.join(CAD_MODULES)}) is not installed, so these were "
-               f"not built: {', '.join(s.name for s in skipped)}; for the printed parts: "
-               "pip install 'fabkit[print]'")
+        notice(
+            f"fabkit: the CAD stack ({', '.join(CAD_MODULES)}) is not installed, so these were "
+            f"not built: {', '.join(s.name for s in skipped)}; for the printed parts: "
+            "pip install 'fabkit[print]'"
+        )
     steps = plan(groups, kind, CAD_ARTEFACTS if skipped else ())
-    return run_steps(steps, inputs, report, progress,
-                     default_workers() if workers is None else workers)
+    return run_steps(steps, inputs, report, progress, default_workers() if workers is None else workers)
 
 
-def build(design: Design, source: str, target: Path, *, groups: Iterable[str] = GROUPS,
-          progress: Progress = lambda message: None, report: Report | Any | None = None,
-          workers: int | None = None, clean: bool = False, replace: bool = False,
-          notice: Progress = lambda message: None) -> list[Product]:
+def build(
+    design: Design,
+    source: str,
+    target: Path,
+    *,
+    groups: Iterable[str] = GROUPS,
+    progress: Progress = lambda message: None,
+    report: Report | Any | None = None,
+    workers: int | None = None,
+    clean: bool = False,
+    replace: bool = False,
+    notice: Progress = lambda message: None,
+) -> list[Product]:
     """Build the bundle of ``design`` for ``groups`` and write it to ``target`` atomically,
     keeping what the bundle already holds as :func:`~fabkit.bundle.writer.write_bundle` says."""
     report = report if report is not None else _check(design)
@@ -231,14 +258,31 @@ def build(design: Design, source: str, target: Path, *, groups: Iterable[str] = 
     absolute = Path(os.path.abspath(target))
     check_target(absolute)
     # refuse before the work: another design's bundle, changed files, mixed parameters
-    plan_rebuild(absolute, design=provenance.design, params_sha256=provenance.params_sha256,
-                 new_paths=[], groups=groups, all_groups=GROUPS, clean=clean, replace=replace)
+    plan_rebuild(
+        absolute,
+        design=provenance.design,
+        params_sha256=provenance.params_sha256,
+        new_paths=[],
+        groups=groups,
+        all_groups=GROUPS,
+        clean=clean,
+        replace=replace,
+    )
     started = time.perf_counter()
     skipped = without_cad(groups, kind=design_kind(design))
-    products = make_products(design, source, report, groups=groups, progress=progress,
-                             workers=workers, cad=not skipped, notice=notice)
+    products = make_products(
+        design,
+        source,
+        report,
+        groups=groups,
+        progress=progress,
+        workers=workers,
+        cad=not skipped,
+        notice=notice,
+    )
     # a group left out in part keeps its files in the bundle (when the parameters are the same)
     groups = tuple(g for g in groups if g not in {s.group for s in skipped})
     progress(f"write {len(products)} files ({time.perf_counter() - started:.1f} s)")
-    return write_bundle(target, provenance, products, groups=groups, clean=clean, replace=replace,
-                        notice=notice)
+    return write_bundle(
+        target, provenance, products, groups=groups, clean=clean, replace=replace, notice=notice
+    )

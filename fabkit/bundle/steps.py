@@ -60,10 +60,12 @@ def place_pieces(design: LinkDesign, derived: Derived) -> tuple[Any]:
     return (place(design, derived),)
 
 
-@step("flap-sheets", "laser", needs=("design", "derived", "provenance", "placed_pieces"),
-      makes=("flap_sheets",))
-def flap_sheets(design: LinkDesign, derived: Derived, provenance: Provenance,
-                placed_pieces: list) -> tuple[Any]:
+@step(
+    "flap-sheets", "laser", needs=("design", "derived", "provenance", "placed_pieces"), makes=("flap_sheets",)
+)
+def flap_sheets(
+    design: LinkDesign, derived: Derived, provenance: Provenance, placed_pieces: list
+) -> tuple[Any]:
     from fabkit.generators.laser import flap_sheets as make
 
     drawings = make(design, derived, provenance.fields(), placed_pieces)
@@ -72,8 +74,7 @@ def flap_sheets(design: LinkDesign, derived: Derived, provenance: Provenance,
     return (drawings,)
 
 
-@step("membrane-sheets", "laser", needs=("design", "derived", "provenance"),
-      makes=("membrane_sheets",))
+@step("membrane-sheets", "laser", needs=("design", "derived", "provenance"), makes=("membrane_sheets",))
 def membrane_sheets(design: LinkDesign, derived: Derived, provenance: Provenance) -> tuple[Any]:
     from fabkit.generators.laser import membrane_sheets as make
 
@@ -93,8 +94,10 @@ def _laser_files(role: str, kind: str, drawings: list) -> list[Product]:
 
     products = []
     for stem, drawing in zip(sheet_stems(kind, len(drawings)), drawings, strict=True):
-        products += [Product(role, f"laser/{stem}.dxf", export(drawing, "dxf")),
-                     Product(role, f"laser/{stem}.svg", export(drawing, "svg"))]
+        products += [
+            Product(role, f"laser/{stem}.dxf", export(drawing, "dxf")),
+            Product(role, f"laser/{stem}.svg", export(drawing, "svg")),
+        ]
     return products
 
 
@@ -114,9 +117,14 @@ def sewing_route_files(design: LinkDesign, provenance: Provenance, sewing: Any) 
     from fabkit.exporters.pdf import sewing_guide_pdf
 
     title = f"fabkit sewing route: {design.meta.name}"
-    return [Product("sewing-route", "guides/sewing-route.svg", export(sewing.drawing, "svg")),
-            Product("sewing-route", "guides/sewing-route.pdf",
-                    sewing_guide_pdf(sewing, design.documents.paper, provenance.fields(), title))]
+    return [
+        Product("sewing-route", "guides/sewing-route.svg", export(sewing.drawing, "svg")),
+        Product(
+            "sewing-route",
+            "guides/sewing-route.pdf",
+            sewing_guide_pdf(sewing, design.documents.paper, provenance.fields(), title),
+        ),
+    ]
 
 
 # --- print --------------------------------------------------------------------------------------
@@ -150,8 +158,13 @@ def assembly_meshes(assembly: Any) -> tuple[Any]:
     return (make(assembly),)
 
 
-@step("print-report", "print", needs=("design", "derived", "parts", "assembly"),
-      makes=("print_report",), heavy=True)
+@step(
+    "print-report",
+    "print",
+    needs=("design", "derived", "parts", "assembly"),
+    makes=("print_report",),
+    heavy=True,
+)
 def print_report(design: LinkDesign, derived: Derived, parts: list, assembly: Any) -> tuple[Any]:
     from fabkit.generators.print_report import print_report as make
 
@@ -159,8 +172,7 @@ def print_report(design: LinkDesign, derived: Derived, parts: list, assembly: An
 
 
 @step("part-files", "print", needs=("design", "provenance", "parts", "part_meshes"), heavy=True)
-def part_files(design: LinkDesign, provenance: Provenance, parts: list,
-               part_meshes: dict) -> list[Product]:
+def part_files(design: LinkDesign, provenance: Provenance, parts: list, part_meshes: dict) -> list[Product]:
     from fabkit.exporters.solids import step_bytes, stl_bytes, threemf_bytes
     from fabkit.generators.print_report import material_names
 
@@ -172,24 +184,31 @@ def part_files(design: LinkDesign, provenance: Provenance, parts: list,
         stem = f"print/{part.name}"
         products += [
             Product(part.role, f"{stem}.step", step_bytes([part.solid], [part.name])),
-            Product(part.role, f"{stem}.3mf",
-                    threemf_bytes([(part.name, part.material, mesh)], materials, meta)),
+            Product(
+                part.role, f"{stem}.3mf", threemf_bytes([(part.name, part.material, mesh)], materials, meta)
+            ),
             Product(part.role, f"{stem}.stl", stl_bytes(mesh)),
         ]
     return products
 
 
 @step("assembly-3mf", "print", needs=("design", "provenance", "assembly", "assembly_meshes"))
-def assembly_3mf(design: LinkDesign, provenance: Provenance, assembly: Any,
-                 assembly_meshes: dict) -> list[Product]:
+def assembly_3mf(
+    design: LinkDesign, provenance: Provenance, assembly: Any, assembly_meshes: dict
+) -> list[Product]:
     """One object made of parts, rigid on extruder 1 and flexible on extruder 2 (PrusaSlicer's
     project metadata), so that it loads as one object and slices at full height."""
     from fabkit.exporters.threemf import spine_assembly_3mf
     from fabkit.generators.print_report import material_names
 
     meta = provenance.fields(title="spine assembly (neutral length, pre-assembled)")
-    return [Product("spine-assembly", "print/spine-assembly.3mf",
-                    spine_assembly_3mf(assembly, material_names(design), meta, assembly_meshes))]
+    return [
+        Product(
+            "spine-assembly",
+            "print/spine-assembly.3mf",
+            spine_assembly_3mf(assembly, material_names(design), meta, assembly_meshes),
+        )
+    ]
 
 
 @step("plates", "print", needs=("design", "parts"), makes=("plates",), heavy=True)
@@ -200,19 +219,30 @@ def plates(design: LinkDesign, parts: list) -> tuple[Any]:
 
 
 @step("plate-files", "print", needs=("design", "provenance", "plates", "parts", "part_meshes"))
-def plate_files(design: LinkDesign, provenance: Provenance, plates: list, parts: list,
-                part_meshes: dict) -> list[Product]:
+def plate_files(
+    design: LinkDesign, provenance: Provenance, plates: list, parts: list, part_meshes: dict
+) -> list[Product]:
     """Print-ready plates: every copy of every part on the bed, one material per plate."""
     from fabkit.exporters.threemf import plate_3mf
     from fabkit.generators.print_report import material_names
 
     materials = material_names(design)
     meshes = {p.name: (p.material, part_meshes[p.name]) for p in parts}
-    return [Product("print-plate", f"print/{plate.name}.3mf",
-                    plate_3mf(plate, meshes, materials,
-                              provenance.fields(title=f"{plate.name} ({plate.number} of "
-                                                      f"{plate.of}, {materials[plate.material]})")))
-            for plate in plates]
+    return [
+        Product(
+            "print-plate",
+            f"print/{plate.name}.3mf",
+            plate_3mf(
+                plate,
+                meshes,
+                materials,
+                provenance.fields(
+                    title=f"{plate.name} ({plate.number} of {plate.of}, {materials[plate.material]})"
+                ),
+            ),
+        )
+        for plate in plates
+    ]
 
 
 @step("slicer-profiles", "print", needs=("design",))
@@ -220,12 +250,19 @@ def slicer_profiles(design: LinkDesign) -> list[Product]:
     """The PrusaSlicer profiles the plates and the assembly are meant for."""
     from fabkit.data import PROFILES, profile_text
 
-    return [Product("slicer-profile", f"print/prusaslicer/{name}.ini", profile_text(name).encode())
-            for name in PROFILES]
+    return [
+        Product("slicer-profile", f"print/prusaslicer/{name}.ini", profile_text(name).encode())
+        for name in PROFILES
+    ]
 
 
-@step("print-estimates", "print", needs=("design", "parts", "part_meshes"),
-      makes=("print_estimates",), heavy=True)
+@step(
+    "print-estimates",
+    "print",
+    needs=("design", "parts", "part_meshes"),
+    makes=("print_estimates",),
+    heavy=True,
+)
 def print_estimates(design: LinkDesign, parts: list, part_meshes: dict) -> tuple[Any]:
     """Filament and time of every part from the print model at the [printer] settings."""
     from fabkit.generators.plates import print_estimates as make
@@ -237,9 +274,13 @@ def print_estimates(design: LinkDesign, parts: list, part_meshes: dict) -> tuple
 def assembly_step(assembly: Any) -> list[Product]:
     from fabkit.exporters.solids import step_bytes
 
-    return [Product("spine-assembly", "print/spine-assembly.step",
-                    step_bytes([b.solid for b in assembly.bodies],
-                               [b.name for b in assembly.bodies]))]
+    return [
+        Product(
+            "spine-assembly",
+            "print/spine-assembly.step",
+            step_bytes([b.solid for b in assembly.bodies], [b.name for b in assembly.bodies]),
+        )
+    ]
 
 
 @step("link-assembly", "print", needs=("design", "derived"), makes=("link_assembly",), heavy=True)
@@ -254,23 +295,25 @@ def link_assembly(design: LinkDesign, derived: Derived) -> tuple[Any]:
 def link_assembly_files(link_assembly: list) -> list[Product]:
     from fabkit.exporters.assembly import assembly_glb_bytes, assembly_step_bytes
 
-    return [Product("link-assembly", "print/link-assembly.step",
-                    assembly_step_bytes(link_assembly)),
-            Product("link-assembly", "print/link-assembly.glb",
-                    assembly_glb_bytes(link_assembly))]
+    return [
+        Product("link-assembly", "print/link-assembly.step", assembly_step_bytes(link_assembly)),
+        Product("link-assembly", "print/link-assembly.glb", assembly_glb_bytes(link_assembly)),
+    ]
 
 
 @step("print-report-file", "print", needs=("print_report",))
 def print_report_file(print_report: dict) -> list[Product]:
-    return [Product("print-report", "print/print-report.json",
-                    (json.dumps(print_report, indent=2) + "\n").encode())]
+    return [
+        Product(
+            "print-report", "print/print-report.json", (json.dumps(print_report, indent=2) + "\n").encode()
+        )
+    ]
 
 
 # --- docs ---------------------------------------------------------------------------------------
 
 
-@step("sheet-previews", "docs", needs=("flap_sheets", "membrane_sheets", "sewing"),
-      makes=("sheet_previews",))
+@step("sheet-previews", "docs", needs=("flap_sheets", "membrane_sheets", "sewing"), makes=("sheet_previews",))
 def sheet_previews(flap_sheets: list, membrane_sheets: list, sewing: Any) -> tuple[Any]:
     from fabkit.exporters.plot import drawing_png
 
@@ -287,24 +330,33 @@ def sheet_preview_files(sheet_previews: dict) -> list[Product]:
     return [Product("preview", f"previews/{stem}.png", png) for stem, png in sheet_previews.items()]
 
 
-@step("part-previews", "docs", needs=("parts", "part_meshes", "assembly", "assembly_meshes"),
-      heavy=True)
-def part_previews(parts: list, part_meshes: dict, assembly: Any,
-                  assembly_meshes: dict) -> list[Product]:
+@step("part-previews", "docs", needs=("parts", "part_meshes", "assembly", "assembly_meshes"), heavy=True)
+def part_previews(parts: list, part_meshes: dict, assembly: Any, assembly_meshes: dict) -> list[Product]:
     from fabkit.exporters.plot import scene_png
     from fabkit.generators.figures import assembly_scene, part_scene
 
-    out = [Product("preview", f"previews/{p.name}.png", scene_png(part_scene(p, part_meshes[p.name])))
-           for p in parts]
-    out.append(Product("preview", "previews/spine-assembly.png",
-                       scene_png(assembly_scene(assembly, assembly_meshes))))
+    out = [
+        Product("preview", f"previews/{p.name}.png", scene_png(part_scene(p, part_meshes[p.name])))
+        for p in parts
+    ]
+    out.append(
+        Product(
+            "preview", "previews/spine-assembly.png", scene_png(assembly_scene(assembly, assembly_meshes))
+        )
+    )
     return out
 
 
-@step("link-picture", "docs", needs=("design", "derived", "part_meshes", "assembly",
-                                     "assembly_meshes"), makes=("link_png",), heavy=True)
-def link_picture(design: LinkDesign, derived: Derived, part_meshes: dict, assembly: Any,
-                 assembly_meshes: dict) -> tuple[Any]:
+@step(
+    "link-picture",
+    "docs",
+    needs=("design", "derived", "part_meshes", "assembly", "assembly_meshes"),
+    makes=("link_png",),
+    heavy=True,
+)
+def link_picture(
+    design: LinkDesign, derived: Derived, part_meshes: dict, assembly: Any, assembly_meshes: dict
+) -> tuple[Any]:
     from fabkit.exporters.plot import scene_png
     from fabkit.generators.figures import link_scene
 
@@ -316,20 +368,28 @@ def link_preview_file(link_png: bytes) -> list[Product]:
     return [Product("preview", "previews/link.png", link_png)]
 
 
-@step("guide-figures", "docs", needs=("design", "derived", "part_meshes", "assembly",
-                                      "assembly_meshes"), makes=("guide_figures",), heavy=True)
-def guide_figures(design: LinkDesign, derived: Derived, part_meshes: dict, assembly: Any,
-                  assembly_meshes: dict) -> tuple[Any]:
+@step(
+    "guide-figures",
+    "docs",
+    needs=("design", "derived", "part_meshes", "assembly", "assembly_meshes"),
+    makes=("guide_figures",),
+    heavy=True,
+)
+def guide_figures(
+    design: LinkDesign, derived: Derived, part_meshes: dict, assembly: Any, assembly_meshes: dict
+) -> tuple[Any]:
     from fabkit.exporters.plot import lines_png, scene_png
     from fabkit.generators import figures
     from fabkit.generators.guide_figures import guide_figures as step_figures
 
-    return ({
-        **step_figures(design, derived),
-        "wrap": lines_png(figures.wrap_lines(design, derived)),
-        "spine": scene_png(figures.spine_detail_scene(design, assembly, assembly_meshes)),
-        "exploded": scene_png(figures.exploded_termination_scene(design, derived, part_meshes)),
-    },)
+    return (
+        {
+            **step_figures(design, derived),
+            "wrap": lines_png(figures.wrap_lines(design, derived)),
+            "spine": scene_png(figures.spine_detail_scene(design, assembly, assembly_meshes)),
+            "exploded": scene_png(figures.exploded_termination_scene(design, derived, part_meshes)),
+        },
+    )
 
 
 @step("masses", "docs", needs=("design", "derived", "print_estimates"), makes=("masses",))
@@ -342,31 +402,44 @@ def masses(design: LinkDesign, derived: Derived, print_estimates: list) -> tuple
     from fabkit.geometry.contour import polyline_points
     from fabkit.geometry.flap_pattern import pattern_pieces
 
-    mylar_mm2 = sum(Polygon(polyline_points(p.outline())).area
-                    for p in pattern_pieces(design, derived))
+    mylar_mm2 = sum(Polygon(polyline_points(p.outline())).area for p in pattern_pieces(design, derived))
     latex_mm2 = sum(b.width * b.height for b in membrane_blanks(design, derived))
-    return (Masses(
-        printed_g=filament_by_material(design, print_estimates),
-        layers_g=mylar_mm2 * design.flaps.sheet_thickness * 1e-3 * design.materials.sheet.density,
-        membranes_g=latex_mm2 * design.membranes.thickness * 1e-3
-        * design.materials.membrane.density),)
+    return (
+        Masses(
+            printed_g=filament_by_material(design, print_estimates),
+            layers_g=mylar_mm2 * design.flaps.sheet_thickness * 1e-3 * design.materials.sheet.density,
+            membranes_g=latex_mm2 * design.membranes.thickness * 1e-3 * design.materials.membrane.density,
+        ),
+    )
 
 
-@step("bill-of-materials", "docs", needs=("design", "derived", "placed_pieces", "sewing",
-                                          "print_report", "masses"), makes=("bom_rows",))
-def bill_of_materials(design: LinkDesign, derived: Derived, placed_pieces: list, sewing: Any,
-                      print_report: dict, masses: Any) -> tuple[Any]:
+@step(
+    "bill-of-materials",
+    "docs",
+    needs=("design", "derived", "placed_pieces", "sewing", "print_report", "masses"),
+    makes=("bom_rows",),
+)
+def bill_of_materials(
+    design: LinkDesign, derived: Derived, placed_pieces: list, sewing: Any, print_report: dict, masses: Any
+) -> tuple[Any]:
     from fabkit.generators.bom import bill_of_materials as make
     from fabkit.generators.laser import membrane_blanks
 
     blanks = membrane_blanks(design, derived)
-    return (make(
-        design, sheets=len(placed_pieces),
-        latex_area_mm2=sum(b.width * b.height for b in blanks),
-        latex_sheet_mm=(sum(b.width for b in blanks) + design.laser.spacing,
-                        max(b.height for b in blanks)),
-        filament_g=masses.printed_g, line_mm=sewing.route.line_mm,
-        part_counts={p["name"]: p["count"] for p in print_report["parts"]}),)
+    return (
+        make(
+            design,
+            sheets=len(placed_pieces),
+            latex_area_mm2=sum(b.width * b.height for b in blanks),
+            latex_sheet_mm=(
+                sum(b.width for b in blanks) + design.laser.spacing,
+                max(b.height for b in blanks),
+            ),
+            filament_g=masses.printed_g,
+            line_mm=sewing.route.line_mm,
+            part_counts={p["name"]: p["count"] for p in print_report["parts"]},
+        ),
+    )
 
 
 @step("bom-file", "docs", needs=("bom_rows",))
@@ -376,33 +449,85 @@ def bom_file(bom_rows: list) -> list[Product]:
     return [Product("bom", "bom.csv", export(bom_rows, "csv"))]
 
 
-@step("assembly-guide", "docs", needs=("design", "derived", "report", "provenance", "bom_rows",
-                                       "link_png", "sheet_previews", "guide_figures",
-                                       "placed_pieces", "membrane_sheets", "print_report",
-                                       "masses", "sewing", "plates"), heavy=True)
-def assembly_guide(design: LinkDesign, derived: Derived, report: Report, provenance: Provenance,
-                   bom_rows: list, link_png: bytes, sheet_previews: dict, guide_figures: dict,
-                   placed_pieces: list, membrane_sheets: list, print_report: dict, masses: Any,
-                   sewing: Any, plates: list) -> list[Product]:
+@step(
+    "assembly-guide",
+    "docs",
+    needs=(
+        "design",
+        "derived",
+        "report",
+        "provenance",
+        "bom_rows",
+        "link_png",
+        "sheet_previews",
+        "guide_figures",
+        "placed_pieces",
+        "membrane_sheets",
+        "print_report",
+        "masses",
+        "sewing",
+        "plates",
+    ),
+    heavy=True,
+)
+def assembly_guide(
+    design: LinkDesign,
+    derived: Derived,
+    report: Report,
+    provenance: Provenance,
+    bom_rows: list,
+    link_png: bytes,
+    sheet_previews: dict,
+    guide_figures: dict,
+    placed_pieces: list,
+    membrane_sheets: list,
+    print_report: dict,
+    masses: Any,
+    sewing: Any,
+    plates: list,
+) -> list[Product]:
     from fabkit.exporters import export
     from fabkit.generators.guide import CutFile
     from fabkit.generators.guide import assembly_guide as make
     from fabkit.generators.plates import plate_rows
     from fabkit.generators.print_report import material_names
 
-    cut = [CutFile(f"laser/{stem}.dxf", design.materials.sheet.name,
-                   "pieces " + ", ".join(f"P{p.number}" for p in pieces))
-           for stem, pieces in zip(sheet_stems("flap-sheet", len(placed_pieces)), placed_pieces,
-                                   strict=True)]
+    cut = [
+        CutFile(
+            f"laser/{stem}.dxf",
+            design.materials.sheet.name,
+            "pieces " + ", ".join(f"P{p.number}" for p in pieces),
+        )
+        for stem, pieces in zip(sheet_stems("flap-sheet", len(placed_pieces)), placed_pieces, strict=True)
+    ]
     stems = sheet_stems("membranes", len(membrane_sheets))
-    cut += [CutFile(f"laser/{stem}.dxf", design.materials.membrane.name,
-                    "inner and outer membrane blanks" if len(stems) == 1 else "a membrane blank")
-            for stem in stems]
-    figures = {"link": link_png, "sheet": sheet_previews["flap-sheet-01"],
-               "sewing": sheet_previews["sewing-route"], "membranes": sheet_previews[stems[0]],
-               **guide_figures}
-    doc = make(design, derived, report, bom_rows, figures, cut, print_report["parts"], masses,
-               line_m=sewing.route.line_mm / 1000, sheets=len(placed_pieces),
-               metadata=provenance.fields(),
-               plate_rows=plate_rows(plates, material_names(design)))
+    cut += [
+        CutFile(
+            f"laser/{stem}.dxf",
+            design.materials.membrane.name,
+            "inner and outer membrane blanks" if len(stems) == 1 else "a membrane blank",
+        )
+        for stem in stems
+    ]
+    figures = {
+        "link": link_png,
+        "sheet": sheet_previews["flap-sheet-01"],
+        "sewing": sheet_previews["sewing-route"],
+        "membranes": sheet_previews[stems[0]],
+        **guide_figures,
+    }
+    doc = make(
+        design,
+        derived,
+        report,
+        bom_rows,
+        figures,
+        cut,
+        print_report["parts"],
+        masses,
+        line_m=sewing.route.line_mm / 1000,
+        sheets=len(placed_pieces),
+        metadata=provenance.fields(),
+        plate_rows=plate_rows(plates, material_names(design)),
+    )
     return [Product("assembly-guide", "assembly-guide.pdf", export(doc, "pdf"))]

@@ -45,8 +45,12 @@ class Provenance:
     drc_ok: bool
 
     def fields(self, **extra: str) -> dict[str, str]:
-        return {"fabkit_version": __version__, "design": self.design,
-                "params_sha256": self.params_sha256, **extra}
+        return {
+            "fabkit_version": __version__,
+            "design": self.design,
+            "params_sha256": self.params_sha256,
+            **extra,
+        }
 
 
 def write_text(text: str, dest: str | None) -> None:
@@ -102,8 +106,13 @@ def manifest_bytes(provenance: Provenance, products: list[Product]) -> bytes:
         "params_sha256": provenance.params_sha256,
         "drc_ok": provenance.drc_ok,
         "files": [
-            {"role": p.role, "path": p.path, "sha256": hashlib.sha256(p.data).hexdigest(),
-             "bytes": len(p.data), **({"group": p.group} if p.group else {})}
+            {
+                "role": p.role,
+                "path": p.path,
+                "sha256": hashlib.sha256(p.data).hexdigest(),
+                "bytes": len(p.data),
+                **({"group": p.group} if p.group else {}),
+            }
             for p in sorted(products, key=lambda p: p.path)
         ],
     }
@@ -118,12 +127,20 @@ def check_target(target: Path) -> None:
         if any(target.iterdir()) and not is_bundle(target):
             raise BundleError(
                 f"{target} is not empty and is not a fabkit bundle (no fabkit manifest.json); "
-                "refusing to overwrite it; choose another folder with -o")
+                "refusing to overwrite it; choose another folder with -o"
+            )
 
 
-def write_bundle(target: Path, provenance: Provenance, products: list[Product], *,
-                 groups: Iterable[str] = GROUPS, clean: bool = False, replace: bool = False,
-                 notice: Callable[[str], None] = lambda message: None) -> list[Product]:
+def write_bundle(
+    target: Path,
+    provenance: Provenance,
+    products: list[Product],
+    *,
+    groups: Iterable[str] = GROUPS,
+    clean: bool = False,
+    replace: bool = False,
+    notice: Callable[[str], None] = lambda message: None,
+) -> list[Product]:
     """Write ``products`` and the manifest into ``target`` atomically; return what was written.
 
     What is already in ``target`` is planned by :func:`fabkit.bundle.rebuild.plan_rebuild`: the files of
@@ -142,9 +159,16 @@ def write_bundle(target: Path, provenance: Provenance, products: list[Product], 
         if rel in seen or rel == PurePosixPath("manifest.json"):
             raise BundleError(f"two outputs want to write {p.path}")
         seen.add(rel)
-    plan = plan_rebuild(target, design=provenance.design, params_sha256=provenance.params_sha256,
-                        new_paths=[p.path for p in products], groups=groups, all_groups=GROUPS,
-                        clean=clean, replace=replace)
+    plan = plan_rebuild(
+        target,
+        design=provenance.design,
+        params_sha256=provenance.params_sha256,
+        new_paths=[p.path for p in products],
+        groups=groups,
+        all_groups=GROUPS,
+        clean=clean,
+        replace=replace,
+    )
     products = [*products, *(Product(k.role, k.path, k.data, k.group) for k in plan.keep)]
     manifest = Product("manifest", "manifest.json", manifest_bytes(provenance, products))
     written = [*products, manifest]

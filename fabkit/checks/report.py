@@ -28,10 +28,18 @@ class Finding:
 
     def as_dict(self) -> dict:
         return {
-            "code": self.code, "name": self.name, "severity": self.severity.value,
-            "passed": self.passed, "where": self.where, "what": self.what, "value": self.value,
-            "relation": self.relation, "limit": self.limit, "unit": self.unit,
-            "message": self.message, "hint": self.hint if not self.passed else "",
+            "code": self.code,
+            "name": self.name,
+            "severity": self.severity.value,
+            "passed": self.passed,
+            "where": self.where,
+            "what": self.what,
+            "value": self.value,
+            "relation": self.relation,
+            "limit": self.limit,
+            "unit": self.unit,
+            "message": self.message,
+            "hint": self.hint if not self.passed else "",
         }
 
 
@@ -43,8 +51,20 @@ def run_rule(r: Rule, design: LinkDesign, derived: Derived) -> list[Finding]:
     result = r.func(design, derived)
     checks = [result] if isinstance(result, Check) else list(result)
     return [
-        Finding(r.code, r.name, r.severity, c.ok, c.where or r.where, c.what, _clean(c.value), c.relation,
-                _clean(c.limit), c.unit, c.sentence(), r.hint)
+        Finding(
+            r.code,
+            r.name,
+            r.severity,
+            c.ok,
+            c.where or r.where,
+            c.what,
+            _clean(c.value),
+            c.relation,
+            _clean(c.limit),
+            c.unit,
+            c.sentence(),
+            r.hint,
+        )
         for c in checks
     ]
 

@@ -12,6 +12,8 @@ tip, length L; its area ``L (W + W_tip) / 2`` is the friction area of F = mu n P
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -25,25 +27,23 @@ SPREAD_FACTOR = 2.0
 (n t, the jammed stack): the latex takes up the rest at rest, the vacuum presses it back to n t."""
 
 
-def radial_step(slot_hole_distance: ArrayLike, alpha_rad: ArrayLike) -> np.ndarray:
+def radial_step(slot_hole_distance: ArrayLike, alpha_rad: ArrayLike) -> Any:
     """Radial step (mm) between two consecutive loops: d sin(alpha)."""
     return np.asarray(slot_hole_distance) * np.sin(alpha_rad)
 
 
-def loop_spread(strip_height: ArrayLike, flap_length: ArrayLike, alpha_rad: ArrayLike) -> np.ndarray:
+def loop_spread(strip_height: ArrayLike, flap_length: ArrayLike, alpha_rad: ArrayLike) -> Any:
     """Radial extent (mm) of one loop: (h + 2L) sin(alpha)."""
     return (np.asarray(strip_height) + 2.0 * np.asarray(flap_length)) * np.sin(alpha_rad)
 
 
-def flap_area(flap_length: ArrayLike, flap_width: ArrayLike, taper_deg: ArrayLike) -> np.ndarray:
+def flap_area(flap_length: ArrayLike, flap_width: ArrayLike, taper_deg: ArrayLike) -> Any:
     """Area (mm2) of one tapered flap: L (W + W - 2 L tan(taper/2)) / 2."""
     length, width = np.asarray(flap_length, float), np.asarray(flap_width, float)
     tip = width - 2.0 * length * np.tan(np.radians(taper_deg) / 2.0)
     return length * (width + tip) / 2.0
 
 
-def friction_force(
-    mu: ArrayLike, layers: ArrayLike, pressure_kpa: ArrayLike, area_mm2: ArrayLike
-) -> np.ndarray:
+def friction_force(mu: ArrayLike, layers: ArrayLike, pressure_kpa: ArrayLike, area_mm2: ArrayLike) -> Any:
     """F = mu n P A (N), with P in kPa and the flap area A in mm2."""
     return np.asarray(mu) * np.asarray(layers) * np.asarray(pressure_kpa) * 1e3 * np.asarray(area_mm2) * 1e-6

@@ -13,6 +13,8 @@ range. Broadcasts over numpy arrays.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -29,7 +31,7 @@ def max_bend_rad(
     slot_hole_distance: ArrayLike,
     slot_length: ArrayLike,
     diameter: ArrayLike,
-) -> np.ndarray:
+) -> Any:
     """Largest bend (rad) at centre-line length ``length_mm``; 0 outside the length range."""
     n = np.asarray(loops, float)
     pitch = (np.asarray(length_mm, float) - np.asarray(strip_height)) / n

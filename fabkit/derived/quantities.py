@@ -65,8 +65,7 @@ def beam_tip_radius(spine: Spine | Any, gap: Any) -> Any:
     """Radius (mm) of a ligament beam's tip across a gap ``gap``: D_s/2 - sqrt(B^2 - (G + w/2)^2);
     at G = G_c this is the chapter's central gap g (ERRATA 2.2). NaN when the beam is too short to
     span the gap (B <= G + w/2). Broadcasts over arrays."""
-    reach = np.asarray(_square(spine.beam_length) - _square(gap + spine.segment_height / 2.0),
-                       dtype=float)
+    reach = np.asarray(_square(spine.beam_length) - _square(gap + spine.segment_height / 2.0), dtype=float)
     tip = spine.segment_diameter / 2.0 - np.sqrt(np.where(reach > 0.0, reach, np.nan))
     return float(tip) if np.ndim(tip) == 0 else tip
 
@@ -176,14 +175,19 @@ class Derived:
         length-bend envelope as a list of [length mm, bend limit deg] pairs."""
         out: dict[str, object] = {
             k: (None if isinstance(v, float) and math.isnan(v) else v)
-            for k, v in asdict(self).items() if isinstance(v, int | float)}
+            for k, v in asdict(self).items()
+            if isinstance(v, int | float)
+        }
         out["envelope"] = [list(pair) for pair in self.envelope]
         return out
 
     def columns(self) -> dict[str, np.ndarray]:
         """The quantities of a batch by name (the keys of :meth:`as_dict`), each an array."""
-        return {f.name: np.asarray(getattr(self, f.name)) for f in dataclasses.fields(self)
-                if f.name not in ("termination", "envelope")}
+        return {
+            f.name: np.asarray(getattr(self, f.name))
+            for f in dataclasses.fields(self)
+            if f.name not in ("termination", "envelope")
+        }
 
 
 def derive(design: LinkDesign | DesignArrays) -> Derived:
@@ -213,19 +217,25 @@ def _scalar(d: Derived) -> Derived:
         return int(v) if kinds.get(name) == "int" else float(v)
 
     t = d.termination
-    layout = TerminationLayout(**{f.name: float(getattr(t, f.name))
-                                  for f in dataclasses.fields(TerminationLayout)})
-    return Derived(**{f.name: py(f.name, getattr(d, f.name)) for f in dataclasses.fields(Derived)
-                      if f.name not in ("termination", "envelope")},
-                   termination=layout, envelope=d.envelope)
+    layout = TerminationLayout(
+        **{f.name: float(getattr(t, f.name)) for f in dataclasses.fields(TerminationLayout)}
+    )
+    return Derived(
+        **{
+            f.name: py(f.name, getattr(d, f.name))
+            for f in dataclasses.fields(Derived)
+            if f.name not in ("termination", "envelope")
+        },
+        termination=layout,
+        envelope=d.envelope,
+    )
 
 
 def derive_arrays(design: DesignArrays) -> Derived:
     """:func:`derive` on a batch: every field an array of ``design.shape``."""
     f, sp, j, lz = design.flaps, design.spine, design.jamming, design.laser
     radius = f.diameter / 2.0
-    alpha = np.where(np.isnan(f.inclination), _asin(f.strip_curvature / 360.0),
-                     np.radians(f.inclination))
+    alpha = np.where(np.isnan(f.inclination), _asin(f.strip_curvature / 360.0), np.radians(f.inclination))
     sin_a = np.sin(alpha)
     s = radius / sin_a
     # one turn of the strip spans the helix's arc length, not the cone's circumference (wrap.py)
@@ -279,21 +289,21 @@ def derive_arrays(design: DesignArrays) -> Derived:
 
     modulus = design.base.materials.flexible.modulus  # materials are the base design's
     beam_angle = _asin((sp.neutral_gap + half_w) / sp.beam_length)
-    k_beam = (stiffness.beam_axial_stiffness(
-        np.nan if modulus is None else modulus, sp.beam_length, sp.beam_width,
-        sp.beam_thickness, beam_angle))
+    k_beam = stiffness.beam_axial_stiffness(
+        np.nan if modulus is None else modulus, sp.beam_length, sp.beam_width, sp.beam_thickness, beam_angle
+    )
     k_spine = stiffness.spine_axial_stiffness(k_beam, sp.ligaments_per_gap, gaps)
     tip_neutral = beam_tip_radius(sp, sp.neutral_gap)
-    bend_k = (stiffness.spine_bend_stiffness(
-        k_beam, sp.ligaments_per_gap, (sp.segment_diameter / 2.0 + tip_neutral) / 2.0, gaps))
+    bend_k = stiffness.spine_bend_stiffness(
+        k_beam, sp.ligaments_per_gap, (sp.segment_diameter / 2.0 + tip_neutral) / 2.0, gaps
+    )
     spine_neutral = rigid + gaps * sp.neutral_gap
     to_min = k_spine * np.abs(spine_neutral - l_min)
     to_max = k_spine * np.abs(l_max - spine_neutral)
 
     layout = termination_layout(design, radius, stack, min_wall)
     span = stackup.spine_span(sp.segment_count, sp.segment_height, sp.neutral_gap)
-    tube_length = (stackup.layer_tube_length(span, design.terminations.length,
-                                                  layout.outer_seat_top))
+    tube_length = stackup.layer_tube_length(span, design.terminations.length, layout.outer_seat_top)
     trim = stackup.trim_planes(f.turns, f.slot_hole_distance, tube_length)
 
     return Derived(
@@ -345,14 +355,18 @@ def derive_arrays(design: DesignArrays) -> Derived:
         inner_membrane_height_mm=tube_length,
         outer_membrane_width_mm=math.pi * (f.diameter + stack + design.membranes.thickness)
         + design.membranes.glue_overlap,
-        outer_membrane_height_mm=(stackup.layer_tube_length(span, design.terminations.length,
-                                                                 layout.collar_top)),
+        outer_membrane_height_mm=(
+            stackup.layer_tube_length(span, design.terminations.length, layout.collar_top)
+        ),
         termination=layout,
         spine_span_mm=span,
         link_length_mm=span + 2.0 * design.terminations.length,
         layer_tube_length_mm=tube_length,
-        layer_tube_untrimmed_mm=(stackup.untrimmed_length(
-            loops, f.slot_hole_distance, f.central_strip_height, f.flap_length, alpha)),
+        layer_tube_untrimmed_mm=(
+            stackup.untrimmed_length(
+                loops, f.slot_hole_distance, f.central_strip_height, f.flap_length, alpha
+            )
+        ),
         free_sheath_length_mm=span + 2.0 * sp.end_support,
         trim_low_mm=trim[0],
         trim_high_mm=trim[1],
@@ -372,8 +386,9 @@ def derive_arrays(design: DesignArrays) -> Derived:
         holding_moment_nm=stiffness.holding_moment(np.minimum(force, force_ext), radius),
         # the envelope is a table per design: a batch leaves it empty (envelope.max_bend_rad
         # evaluates it on arrays where a batch needs it)
-        envelope=envelope.envelope_pairs(l_min, l_max, loops, f.central_strip_height,
-                                         f.slot_hole_distance, f.slot_length, f.diameter)
-        if np.ndim(l_min) == 0 else (),
+        envelope=envelope.envelope_pairs(
+            l_min, l_max, loops, f.central_strip_height, f.slot_hole_distance, f.slot_length, f.diameter
+        )
+        if np.ndim(l_min) == 0
+        else (),
     )
-

@@ -11,19 +11,19 @@ the other's (over the layers and its own seats). Broadcasts over numpy arrays.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike
 
 
-def spine_span(segments: ArrayLike, segment_height: ArrayLike, gap: ArrayLike) -> np.ndarray:
+def spine_span(segments: ArrayLike, segment_height: ArrayLike, gap: ArrayLike) -> Any:
     """Free span (mm) of the spine between the end-support faces: n w + (n + 1) G."""
     n = np.asarray(segments, float)
     return n * np.asarray(segment_height) + (n + 1.0) * np.asarray(gap)
 
 
-def layer_tube_length(
-    span: ArrayLike, termination_length: ArrayLike, layer_seat_start: ArrayLike
-) -> np.ndarray:
+def layer_tube_length(span: ArrayLike, termination_length: ArrayLike, layer_seat_start: ArrayLike) -> Any:
     """Trimmed length (mm) of the layer tube: span + 2 (termination length - seat start), the
     seat start being the height of the layer seat's outer end on the termination."""
     return np.asarray(span) + 2.0 * (np.asarray(termination_length) - np.asarray(layer_seat_start))
@@ -31,15 +31,14 @@ def layer_tube_length(
 
 def untrimmed_length(
     loops: ArrayLike, pitch: ArrayLike, strip_height: ArrayLike, flap_length: ArrayLike, alpha_rad: ArrayLike
-) -> np.ndarray:
+) -> Any:
     """Axial extent (mm) of the sewn tube before trimming: (N - 1) d + (h + 2L) cos(alpha)."""
     return np.asarray(loops, float) * np.asarray(pitch) + (
         np.asarray(strip_height) + 2.0 * np.asarray(flap_length)
     ) * np.cos(alpha_rad)
 
 
-def trim_planes(turns: ArrayLike, pitch: ArrayLike, tube_length: ArrayLike
-                ) -> tuple[np.ndarray, np.ndarray]:
+def trim_planes(turns: ArrayLike, pitch: ArrayLike, tube_length: ArrayLike) -> tuple[Any, Any]:
     """Heights (mm) of the two trim planes of the sewn tube, in the wrap's frame (z = 0 on the first
     loop's strip centre line at its start): centred on the helix's middle N d / 2, tube length
     apart."""

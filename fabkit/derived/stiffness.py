@@ -24,13 +24,15 @@ tube of radius R, whose moment is M = (F / (2 pi R)) 4 R^2 = 2 F R / pi.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike
 
 
 def beam_axial_stiffness(
     modulus_mpa: ArrayLike, length: ArrayLike, width: ArrayLike, thickness: ArrayLike, angle_rad: ArrayLike
-) -> np.ndarray:
+) -> Any:
     """Axial stiffness (N/mm) of one inclined clamped-clamped beam: E A/B sin^2 + 12 E I/B^3 cos^2.
 
     ``modulus_mpa`` in MPa (N/mm2), lengths in mm, ``angle_rad`` the beam's angle to the disc plane.
@@ -40,18 +42,16 @@ def beam_axial_stiffness(
     return e * area / b * np.sin(angle_rad) ** 2 + 12.0 * e * inertia / b**3 * np.cos(angle_rad) ** 2
 
 
-def spine_axial_stiffness(k_beam: ArrayLike, ligaments: ArrayLike, gaps: ArrayLike) -> np.ndarray:
+def spine_axial_stiffness(k_beam: ArrayLike, ligaments: ArrayLike, gaps: ArrayLike) -> Any:
     """Axial stiffness (N/mm) of the spine: 2 n_l k_beam per gap, (G + 1) gaps in series."""
     return 2.0 * np.asarray(ligaments) * np.asarray(k_beam) / np.asarray(gaps)
 
 
-def spine_bend_stiffness(
-    k_beam: ArrayLike, ligaments: ArrayLike, radius: ArrayLike, gaps: ArrayLike
-) -> np.ndarray:
+def spine_bend_stiffness(k_beam: ArrayLike, ligaments: ArrayLike, radius: ArrayLike, gaps: ArrayLike) -> Any:
     """Bending stiffness (N mm/rad) of the spine: 2 k_beam r_l^2 n_l / 2 per gap, gaps in series."""
     return 2.0 * np.asarray(k_beam) * np.asarray(radius) ** 2 * np.asarray(ligaments) / 2.0 / np.asarray(gaps)
 
 
-def holding_moment(force_n: ArrayLike, tube_radius_mm: ArrayLike) -> np.ndarray:
+def holding_moment(force_n: ArrayLike, tube_radius_mm: ArrayLike) -> Any:
     """Bending moment (N m) the jammed layers hold: 2 F R / pi."""
     return 2.0 * np.asarray(force_n) * np.asarray(tube_radius_mm) * 1e-3 / np.pi

@@ -3,10 +3,11 @@ rules check them and the CAD generator builds from them."""
 
 from __future__ import annotations
 
-import numpy as np
-
 import math
 from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
 
 from fabkit.params.model import LinkDesign
 
@@ -58,8 +59,9 @@ def bolt_clearance_radius(design: LinkDesign) -> float:
     return t.bolt_head_diameter / 2.0 + fit
 
 
-def termination_layout(design: LinkDesign, radius: float, layer_stack: float, min_wall: float
-                       ) -> TerminationLayout:
+def termination_layout(
+    design: LinkDesign | Any, radius: float, layer_stack: float, min_wall: float
+) -> TerminationLayout:
     """The termination of ``design`` around a layer stack ``layer_stack`` (mm) thick centred on the
     tube radius ``radius`` (mm); ``min_wall`` is the printer's thinnest wall (mm). Broadcasts over
     a batch (:class:`~fabkit.derived.arrays.DesignArrays`): then every field is an array."""
@@ -80,19 +82,30 @@ def termination_layout(design: LinkDesign, radius: float, layer_stack: float, mi
     opening_z = outer_top - t.port_channel_diameter / 2 - min_wall
     socket_r = s.segment_diameter / 2 + fit
     return TerminationLayout(
-        flange_radius=flange, flange_top=t.flange_thickness, collar_radius=collar,
-        collar_top=collar_top, outer_seat_radius=outer_seat, outer_seat_top=outer_top,
-        inner_seat_radius=inner_seat, inner_seat_top=inner_top,
-        support_radius=socket_r + t.wall, support_top=support_top,
-        support_socket_radius=socket_r, bore=s.bore,
-        channel_radius=channel_r, channel_diameter=t.port_channel_diameter,
+        flange_radius=flange,
+        flange_top=t.flange_thickness,
+        collar_radius=collar,
+        collar_top=collar_top,
+        outer_seat_radius=outer_seat,
+        outer_seat_top=outer_top,
+        inner_seat_radius=inner_seat,
+        inner_seat_top=inner_top,
+        support_radius=socket_r + t.wall,
+        support_top=support_top,
+        support_socket_radius=socket_r,
+        bore=s.bore,
+        channel_radius=channel_r,
+        channel_diameter=t.port_channel_diameter,
         socket_depth=np.maximum(collar_top - t.wall, 0.0),
         bolt_depth=t.flange_thickness,
-        pocket_radius=np.minimum(channel_r - t.port_channel_diameter / 2 - t.wall,
-                                 inner_seat - 2 * t.wall),
+        pocket_radius=np.minimum(channel_r - t.port_channel_diameter / 2 - t.wall, inner_seat - 2 * t.wall),
         pocket_top=inner_top - t.wall,
-        bolt_radius=bolt_r, bolt_hole_diameter=t.bolt_diameter, bolt_clear_radius=clear,
-        hose_socket_diameter=hose, hose_socket_z=(t.flange_thickness + collar_top) / 2,
+        bolt_radius=bolt_r,
+        bolt_hole_diameter=t.bolt_diameter,
+        bolt_clear_radius=clear,
+        hose_socket_diameter=hose,
+        hose_socket_z=(t.flange_thickness + collar_top) / 2,
         hose_socket_inner_radius=channel_r - t.port_channel_diameter / 2,
         opening_z=opening_z,
-        outer_glue_top=opening_z - t.port_channel_diameter / 2 - min_wall)
+        outer_glue_top=opening_z - t.port_channel_diameter / 2 - min_wall,
+    )

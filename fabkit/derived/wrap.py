@@ -16,32 +16,34 @@ arrays.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike
 
 
-def helix_length(radius: ArrayLike, pitch: ArrayLike) -> np.ndarray:
+def helix_length(radius: ArrayLike, pitch: ArrayLike) -> Any:
     """L' = sqrt(R^2 + (d / 2 pi)^2) (mm): the helix's arc length per radian of turn."""
     return np.sqrt(np.asarray(radius, float) ** 2 + (np.asarray(pitch, float) / (2 * np.pi)) ** 2)
 
 
-def turn_angle(radius: ArrayLike, pitch: ArrayLike, development_radius: ArrayLike) -> np.ndarray:
+def turn_angle(radius: ArrayLike, pitch: ArrayLike, development_radius: ArrayLike) -> Any:
     """Development angle (rad) of one turn of the strip: 2 pi L' / s."""
     return 2 * np.pi * helix_length(radius, pitch) / np.asarray(development_radius)
 
 
-def across_norm(radius: ArrayLike, pitch: ArrayLike, alpha_rad: ArrayLike) -> np.ndarray:
+def across_norm(radius: ArrayLike, pitch: ArrayLike, alpha_rad: ArrayLike) -> Any:
     """N = sqrt(1 - c^2 cos^2(alpha) / L'^2)."""
     c = np.asarray(pitch, float) / (2 * np.pi)
     return np.sqrt(1.0 - (c * np.cos(alpha_rad) / helix_length(radius, pitch)) ** 2)
 
 
-def hole_slot_offset(radius: ArrayLike, pitch: ArrayLike, alpha_rad: ArrayLike) -> np.ndarray:
+def hole_slot_offset(radius: ArrayLike, pitch: ArrayLike, alpha_rad: ArrayLike) -> Any:
     """Distance (mm) across the strip from a guide hole to the slot it lands on: d N / cos(alpha)."""
     return np.asarray(pitch) * across_norm(radius, pitch, alpha_rad) / np.cos(alpha_rad)
 
 
-def slot_shift(radius: ArrayLike, pitch: ArrayLike, development_radius: ArrayLike) -> np.ndarray:
+def slot_shift(radius: ArrayLike, pitch: ArrayLike, development_radius: ArrayLike) -> Any:
     """Development angle (rad) by which a slot leads its hole: d c / (L' s)."""
     c = np.asarray(pitch, float) / (2 * np.pi)
     return np.asarray(pitch) * c / (helix_length(radius, pitch) * np.asarray(development_radius))

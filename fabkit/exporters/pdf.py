@@ -26,8 +26,9 @@ def _canvas(buf, paper: str, metadata: dict[str, str], title: str):
     c.setTitle(title)
     c.setAuthor("fabkit")
     c.setCreator(f"fabkit {metadata.get('fabkit_version', '')}".strip())
-    c.setSubject(f"design {metadata.get('design', '')}, parameters sha256 "
-                 f"{metadata.get('params_sha256', '')}")
+    c.setSubject(
+        f"design {metadata.get('design', '')}, parameters sha256 {metadata.get('params_sha256', '')}"
+    )
     c.setKeywords(" ".join(f"{k}={v}" for k, v in sorted(metadata.items())))
     return c
 
@@ -82,8 +83,7 @@ def scale_bar(c, x: float, y: float) -> None:
         tick = 3.0 if k in (0, 5, 10) else 1.5
         c.line((x + 10 * k) * MM, y * MM, (x + 10 * k) * MM, (y + tick) * MM)
     c.setFont("Helvetica", 7)
-    c.drawString((x + 102) * MM, (y - 1) * MM,
-                 "100 mm: measure this bar; print at 100 % (no 'fit to page')")
+    c.drawString((x + 102) * MM, (y - 1) * MM, "100 mm: measure this bar; print at 100 % (no 'fit to page')")
 
 
 def _mark(c, x: float, y: float) -> None:
@@ -96,8 +96,7 @@ def _mark(c, x: float, y: float) -> None:
     c.circle(x, y, 2, stroke=1, fill=0)
 
 
-def tiles(width: float, height: float, paper: str) -> tuple[list[tuple[float, float]], float,
-                                                            float, bool]:
+def tiles(width: float, height: float, paper: str) -> tuple[list[tuple[float, float]], float, float, bool]:
     """Tile origins (drawing mm) covering width x height, the tile size, and the orientation."""
     best = None
     for landscape in (False, True):
@@ -110,8 +109,9 @@ def tiles(width: float, height: float, paper: str) -> tuple[list[tuple[float, fl
             best = (key, nx, ny, tw, th, landscape)
     assert best is not None  # the loop above ran at least once
     _, nx, ny, tw, th, landscape = best
-    origins = [(i * (tw - TILE_OVERLAP), j * (th - TILE_OVERLAP))
-               for j in reversed(range(ny)) for i in range(nx)]
+    origins = [
+        (i * (tw - TILE_OVERLAP), j * (th - TILE_OVERLAP)) for j in reversed(range(ny)) for i in range(nx)
+    ]
     return origins, tw, th, landscape
 
 
@@ -121,18 +121,26 @@ def tiled_pages(c, drawing: Drawing2D, paper: str, heading: str) -> int:
     pw, ph = PAPER[paper][::-1] if landscape else PAPER[paper]
     xs = sorted({o[0] for o in origins})
     ys = sorted({o[1] for o in origins})
-    marks = [(x + TILE_OVERLAP / 2, y + TILE_OVERLAP / 2) for x in xs[1:] for y in
-             [*ys, ys[-1] + th - TILE_OVERLAP]] + [
-        (x + TILE_OVERLAP / 2, y + TILE_OVERLAP / 2) for y in ys[1:] for x in
-        [*xs, xs[-1] + tw - TILE_OVERLAP]]
+    marks = [
+        (x + TILE_OVERLAP / 2, y + TILE_OVERLAP / 2)
+        for x in xs[1:]
+        for y in [*ys, ys[-1] + th - TILE_OVERLAP]
+    ] + [
+        (x + TILE_OVERLAP / 2, y + TILE_OVERLAP / 2)
+        for y in ys[1:]
+        for x in [*xs, xs[-1] + tw - TILE_OVERLAP]
+    ]
     for n, (ox, oy) in enumerate(origins, start=1):
         c.setPageSize((pw * MM, ph * MM))
         c.setFont("Helvetica-Bold", 9)
         c.setFillColorRGB(0, 0, 0)
         col, row = xs.index(ox) + 1, len(ys) - ys.index(oy)
-        c.drawString(PAGE_MARGIN * MM, (ph - PAGE_MARGIN - 5) * MM,
-                     f"{heading}: tile {n} of {len(origins)} (row {row}, column {col}); "
-                     "overlap the cross-hairs of neighbouring tiles")
+        c.drawString(
+            PAGE_MARGIN * MM,
+            (ph - PAGE_MARGIN - 5) * MM,
+            f"{heading}: tile {n} of {len(origins)} (row {row}, column {col}); "
+            "overlap the cross-hairs of neighbouring tiles",
+        )
         x0, y0 = PAGE_MARGIN, PAGE_MARGIN + FOOTER
         c.saveState()
         c.setLineWidth(0.2)
@@ -183,10 +191,15 @@ def sewing_guide_pdf(guide, paper: str, metadata: dict[str, str], title: str) ->
             y -= 4.5
         y -= 1.5
     c.setFont("Helvetica-Oblique", 8)
-    c.drawString(PAGE_MARGIN * MM, (y - 2) * MM, "Overview of piece 1 (not to scale); the 1:1 "
-                 "tiles follow.")
-    fit_drawing(c, guide.drawing, PAGE_MARGIN, PAGE_MARGIN + FOOTER, pw - 2 * PAGE_MARGIN,
-                y - 8 - PAGE_MARGIN - FOOTER)
+    c.drawString(PAGE_MARGIN * MM, (y - 2) * MM, "Overview of piece 1 (not to scale); the 1:1 tiles follow.")
+    fit_drawing(
+        c,
+        guide.drawing,
+        PAGE_MARGIN,
+        PAGE_MARGIN + FOOTER,
+        pw - 2 * PAGE_MARGIN,
+        y - 8 - PAGE_MARGIN - FOOTER,
+    )
     scale_bar(c, PAGE_MARGIN, PAGE_MARGIN + 5)
     c.showPage()
     tiled_pages(c, guide.drawing, paper, "Sewing route, piece 1, 1:1")
@@ -196,7 +209,6 @@ def sewing_guide_pdf(guide, paper: str, metadata: dict[str, str], title: str) ->
 
 def page_count_for(drawing: Drawing2D, paper: str) -> int:
     return len(tiles(drawing.width, drawing.height, paper)[0])
-
 
 
 def _figure(data: bytes, width_mm: float, max_height_mm: float):
@@ -217,15 +229,21 @@ def _table(rows: list[list[str]], widths_mm: list[float], header: bool, font: fl
 
     style = ParagraphStyle("cell", fontName="Helvetica", fontSize=font, leading=font * 1.2)
     bold = ParagraphStyle("head", parent=style, fontName="Helvetica-Bold")
-    data = [[Paragraph(str(c), bold if (header and i == 0) else style) for c in row]
-            for i, row in enumerate(rows)]
+    data = [
+        [Paragraph(str(c), bold if (header and i == 0) else style) for c in row] for i, row in enumerate(rows)
+    ]
     t = Table(data, colWidths=[w * mm for w in widths_mm], repeatRows=1 if header else 0)
-    t.setStyle(TableStyle([
-        ("GRID", (0, 0), (-1, -1), 0.25, colors.HexColor("#bbbbbb")),
-        ("BACKGROUND", (0, 0), (-1, 0), colors.HexColor("#e8eef4") if header else colors.white),
-        ("VALIGN", (0, 0), (-1, -1), "TOP"),
-        ("TOPPADDING", (0, 0), (-1, -1), 1.5), ("BOTTOMPADDING", (0, 0), (-1, -1), 1.5),
-    ]))
+    t.setStyle(
+        TableStyle(
+            [
+                ("GRID", (0, 0), (-1, -1), 0.25, colors.HexColor("#bbbbbb")),
+                ("BACKGROUND", (0, 0), (-1, 0), colors.HexColor("#e8eef4") if header else colors.white),
+                ("VALIGN", (0, 0), (-1, -1), "TOP"),
+                ("TOPPADDING", (0, 0), (-1, -1), 1.5),
+                ("BOTTOMPADDING", (0, 0), (-1, -1), 1.5),
+            ]
+        )
+    )
     return t
 
 
@@ -243,17 +261,26 @@ def document_pdf(doc: Document) -> bytes:
     width_mm = page[0] / mm - 36
     buf = io.BytesIO()
     meta = doc.metadata
-    template = SimpleDocTemplate(buf, pagesize=page, invariant=1, title=doc.title, author="fabkit",
-                                 creator=f"fabkit {meta.get('fabkit_version', '')}",
-                                 subject=f"parameters sha256 {meta.get('params_sha256', '')}",
-                                 leftMargin=18 * mm, rightMargin=18 * mm, topMargin=16 * mm,
-                                 bottomMargin=16 * mm)
+    template = SimpleDocTemplate(
+        buf,
+        pagesize=page,
+        invariant=1,
+        title=doc.title,
+        author="fabkit",
+        creator=f"fabkit {meta.get('fabkit_version', '')}",
+        subject=f"parameters sha256 {meta.get('params_sha256', '')}",
+        leftMargin=18 * mm,
+        rightMargin=18 * mm,
+        topMargin=16 * mm,
+        bottomMargin=16 * mm,
+    )
     styles = getSampleStyleSheet()
     story: list = []
     for block in doc.blocks:
         if isinstance(block, Heading):
-            story.append(RLParagraph(block.text, styles["Title" if block.level == 1 else
-                                                         f"Heading{block.level}"]))
+            story.append(
+                RLParagraph(block.text, styles["Title" if block.level == 1 else f"Heading{block.level}"])
+            )
         elif isinstance(block, Paragraph):
             story.append(RLParagraph(block.text, styles["BodyText"]))
         elif isinstance(block, Table):

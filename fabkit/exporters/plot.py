@@ -10,8 +10,9 @@ from fabkit.generators.drawing import Drawing2D
 from fabkit.generators.mesh import Lines3D, Scene
 
 
-def workspace_png(vertices: np.ndarray, faces: np.ndarray, points: np.ndarray, title: str,
-                  size_px: int = 900) -> bytes:
+def workspace_png(
+    vertices: np.ndarray, faces: np.ndarray, points: np.ndarray, title: str, size_px: int = 900
+) -> bytes:
     """A shaded view of a workspace mesh with the robot's points P0..P5 drawn in."""
     import matplotlib
 
@@ -79,7 +80,7 @@ def drawing_png(drawing: Drawing2D, dpi: int = 60) -> bytes:
             label = Image.new("RGBA", (int(box[2]) + 2, int(box[3]) + 2), (255, 255, 255, 0))
             ImageDraw.Draw(label).text((1, 1), e.text, font=font, fill=e.layer.rgb)
             turned = label.rotate(e.rotation, expand=True, resample=Image.Resampling.BICUBIC)
-            (x, y), = to_px(np.array([e.position]))
+            ((x, y),) = to_px(np.array([e.position]))
             if e.centred:
                 x, y = x - turned.width / 2, y - turned.height / 2
             else:
@@ -90,8 +91,7 @@ def drawing_png(drawing: Drawing2D, dpi: int = 60) -> bytes:
     return buf.getvalue()
 
 
-def _frame_3d(ax, lo: np.ndarray, hi: np.ndarray, elevation: float, azimuth: float,
-              title: str) -> None:
+def _frame_3d(ax, lo: np.ndarray, hi: np.ndarray, elevation: float, azimuth: float, title: str) -> None:
     """True-proportion 3D axes around the box lo..hi (mm)."""
     for setter, a, b in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), lo, hi, strict=True):
         setter(a, b)
@@ -113,9 +113,15 @@ def _png(fig, **kwargs) -> bytes:
     return buf.getvalue()
 
 
-def meshes_png(meshes: list[tuple[np.ndarray, np.ndarray, str]], title: str, size_px: int = 700,
-               elevation: float = 20.0, azimuth: float = -60.0, max_faces: int = 60000,
-               labels: list[tuple[tuple[float, float, float], str]] | None = None) -> bytes:
+def meshes_png(
+    meshes: list[tuple[np.ndarray, np.ndarray, str]],
+    title: str,
+    size_px: int = 700,
+    elevation: float = 20.0,
+    azimuth: float = -60.0,
+    max_faces: int = 60000,
+    labels: list[tuple[tuple[float, float, float], str]] | None = None,
+) -> bytes:
     """A shaded 3D view of meshes ((vertices, faces, colour) each), equal axes, in mm."""
     import matplotlib
 
@@ -141,17 +147,22 @@ def meshes_png(meshes: list[tuple[np.ndarray, np.ndarray, str]], title: str, siz
         all_colours.append(shade[:, None] * np.array(mcolors.to_rgb(colour)))
         lo, hi = np.minimum(lo, vertices.min(0)), np.maximum(hi, vertices.max(0))
     # one collection, so that faces of different parts are depth-sorted together
-    ax.add_collection3d(Poly3DCollection(np.concatenate(all_tris),
-                                         facecolors=np.concatenate(all_colours),
-                                         edgecolors="none"))
+    ax.add_collection3d(
+        Poly3DCollection(np.concatenate(all_tris), facecolors=np.concatenate(all_colours), edgecolors="none")
+    )
     _frame_3d(ax, lo, hi, elevation, azimuth, title)
     for xyz, text in labels or []:
         ax.text(*xyz, text, fontsize=8, zorder=10)
     return _png(fig, bbox_inches="tight")
 
 
-def lines3d_png(lines: list[tuple[np.ndarray, str]], title: str, size_px: int = 700,
-                elevation: float = 15.0, azimuth: float = -60.0) -> bytes:
+def lines3d_png(
+    lines: list[tuple[np.ndarray, str]],
+    title: str,
+    size_px: int = 700,
+    elevation: float = 15.0,
+    azimuth: float = -60.0,
+) -> bytes:
     """3D polylines ((n, 3) points, colour), equal axes, in mm."""
     import matplotlib
 
@@ -185,7 +196,7 @@ def scene_png(scene: Scene, size_px: int = 700, supersample: int = 2) -> bytes:
         n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12)
         front = n @ eye > 0
         tris, n = tris[front], n[front]
-        rgb = np.array([int(item.colour[k:k + 2], 16) for k in (1, 3, 5)], float)
+        rgb = np.array([int(item.colour[k : k + 2], 16) for k in (1, 3, 5)], float)
         polys.append(np.stack([tris @ right, tris @ up], axis=-1))
         shades.append((0.45 + 0.55 * np.clip(n @ light, 0, 1))[:, None] * rgb)
         depths.append(tris.mean(axis=1) @ eye)
@@ -210,10 +221,14 @@ def scene_png(scene: Scene, size_px: int = 700, supersample: int = 2) -> bytes:
         font = ImageFont.load_default(size=11 * supersample)
         for xyz, text in scene.labels:
             q = (np.array([np.dot(xyz, right), np.dot(xyz, up)]) - centre) * scale
-            draw.text((q[0] + size / 2, (size + title_h) / 2 - q[1]), text, font=font,
-                      fill="black")
-    draw.text((size / 2, 12 * supersample), scene.title, font=ImageFont.load_default(
-        size=14 * supersample), fill="black", anchor="mt")
+            draw.text((q[0] + size / 2, (size + title_h) / 2 - q[1]), text, font=font, fill="black")
+    draw.text(
+        (size / 2, 12 * supersample),
+        scene.title,
+        font=ImageFont.load_default(size=14 * supersample),
+        fill="black",
+        anchor="mt",
+    )
     image = image.resize((size_px, size_px), Image.Resampling.LANCZOS)
     buf = io.BytesIO()
     image.save(buf, format="PNG")

@@ -50,8 +50,9 @@ def stl_bytes(mesh: Mesh) -> bytes:
     return header + np.uint32(len(tris)).tobytes() + record.tobytes()
 
 
-def threemf_bytes(bodies: list[tuple[str, str, Mesh]], materials: dict[str, str],
-                  metadata: dict[str, str]) -> bytes:
+def threemf_bytes(
+    bodies: list[tuple[str, str, Mesh]], materials: dict[str, str], metadata: dict[str, str]
+) -> bytes:
     """A 3MF (millimetres) of named bodies, each assigned a base material by kind.
 
     bodies: (name, material kind, mesh); materials: kind -> material name (rigid, flexible)."""
@@ -67,8 +68,11 @@ def threemf_bytes(bodies: list[tuple[str, str, Mesh]], materials: dict[str, str]
         index[kind] = group.AddMaterial(materials[kind], wrapper.RGBAToColor(r, g, b_, a))
     meta = model.GetMetaDataGroup()
     for key in ("Title", "Designer", "Application"):
-        value = {"Title": metadata.get("title", ""), "Designer": "fabkit",
-                 "Application": f"fabkit {metadata.get('fabkit_version', '')}"}[key]
+        value = {
+            "Title": metadata.get("title", ""),
+            "Designer": "fabkit",
+            "Application": f"fabkit {metadata.get('fabkit_version', '')}",
+        }[key]
         meta.AddMetaData("", key, value, "string", False)
     for key, value in sorted(metadata.items()):
         meta.AddMetaData("http://fabkit.invalid/3mf", key, str(value), "string", False)
@@ -90,9 +94,12 @@ def threemf_bytes(bodies: list[tuple[str, str, Mesh]], materials: dict[str, str]
     return bytes(writer.WriteToBuffer())
 
 
-def plate_threemf_bytes(bodies: list[tuple[str, str, Mesh]],
-                        items: list[tuple[str, float, float]], materials: dict[str, str],
-                        metadata: dict[str, str]) -> bytes:
+def plate_threemf_bytes(
+    bodies: list[tuple[str, str, Mesh]],
+    items: list[tuple[str, float, float]],
+    materials: dict[str, str],
+    metadata: dict[str, str],
+) -> bytes:
     """A 3MF print plate (millimetres): each body once as a mesh object, and one build item per
     copy, translated to its place on the bed.
 

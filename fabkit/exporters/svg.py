@@ -51,21 +51,25 @@ def path_data(vertices, closed: bool = True) -> str:
 
 def svg_bytes(drawing: Drawing2D) -> bytes:
     ET.register_namespace("", SVG_NS)
-    root = ET.Element(f"{{{SVG_NS}}}svg", {
-        "width": f"{_num(drawing.width)}mm", "height": f"{_num(drawing.height)}mm",
-        "viewBox": f"0 0 {_num(drawing.width)} {_num(drawing.height)}", "version": "1.1"})
+    root = ET.Element(
+        f"{{{SVG_NS}}}svg",
+        {
+            "width": f"{_num(drawing.width)}mm",
+            "height": f"{_num(drawing.height)}mm",
+            "viewBox": f"0 0 {_num(drawing.width)} {_num(drawing.height)}",
+            "version": "1.1",
+        },
+    )
     ET.SubElement(root, f"{{{SVG_NS}}}title").text = drawing.title
     meta = ET.SubElement(root, f"{{{SVG_NS}}}metadata")
     for key, value in sorted(drawing.metadata.items()):
         ET.SubElement(meta, f"{{{SVG_NS}}}desc", {"id": f"meta-{key}"}).text = value
-    flip = ET.SubElement(root, f"{{{SVG_NS}}}g",
-                         {"transform": f"matrix(1 0 0 -1 0 {_num(drawing.height)})"})
+    flip = ET.SubElement(root, f"{{{SVG_NS}}}g", {"transform": f"matrix(1 0 0 -1 0 {_num(drawing.height)})"})
     for layer in (*(x for x in CUT_ORDER if x in LAYERS), *GUIDE_LAYERS):
         entities = drawing.on(layer)
         if not entities:
             continue
-        style = {"id": layer.name, "stroke": layer.rgb, "fill": "none",
-                 "stroke-width": _num(layer.width)}
+        style = {"id": layer.name, "stroke": layer.rgb, "fill": "none", "stroke-width": _num(layer.width)}
         if layer.dash:
             style["stroke-dasharray"] = " ".join(_num(x) for x in layer.dash)
         g = ET.SubElement(flip, f"{{{SVG_NS}}}g", style)
@@ -73,25 +77,42 @@ def svg_bytes(drawing: Drawing2D) -> bytes:
             if isinstance(e, Polyline):
                 ET.SubElement(g, f"{{{SVG_NS}}}path", {"d": path_data(e.vertices, e.closed)})
             elif isinstance(e, Circle):
-                ET.SubElement(g, f"{{{SVG_NS}}}circle", {
-                    "cx": _num(e.centre[0]), "cy": _num(e.centre[1]), "r": _num(e.radius)})
+                ET.SubElement(
+                    g,
+                    f"{{{SVG_NS}}}circle",
+                    {"cx": _num(e.centre[0]), "cy": _num(e.centre[1]), "r": _num(e.radius)},
+                )
             elif isinstance(e, Line):
-                ET.SubElement(g, f"{{{SVG_NS}}}line", {
-                    "x1": _num(e.start[0]), "y1": _num(e.start[1]), "x2": _num(e.end[0]),
-                    "y2": _num(e.end[1])})
+                ET.SubElement(
+                    g,
+                    f"{{{SVG_NS}}}line",
+                    {
+                        "x1": _num(e.start[0]),
+                        "y1": _num(e.start[1]),
+                        "x2": _num(e.end[0]),
+                        "y2": _num(e.end[1]),
+                    },
+                )
             elif isinstance(e, Text) and layer in LAYERS:
                 for stroke in text_strokes(e.text, e.height, e.position, e.rotation, e.centred):
-                    ET.SubElement(g, f"{{{SVG_NS}}}path", {
-                        "d": path_data([(x, y, 0.0) for x, y in stroke], closed=False)})
+                    ET.SubElement(
+                        g,
+                        f"{{{SVG_NS}}}path",
+                        {"d": path_data([(x, y, 0.0) for x, y in stroke], closed=False)},
+                    )
             elif isinstance(e, Text):
                 x, y = e.position
-                ET.SubElement(g, f"{{{SVG_NS}}}text", {
-                    "transform": f"translate({_num(x)} {_num(y)}) rotate({_num(e.rotation)}) "
-                                 "scale(1 -1)",
-                    "font-size": _num(e.height * 1.4), "font-family": "sans-serif",
-                    "fill": layer.rgb, "stroke": "none",
-                    **({"text-anchor": "middle", "dominant-baseline": "middle"}
-                       if e.centred else {})}).text = e.text
+                ET.SubElement(
+                    g,
+                    f"{{{SVG_NS}}}text",
+                    {
+                        "transform": f"translate({_num(x)} {_num(y)}) rotate({_num(e.rotation)}) scale(1 -1)",
+                        "font-size": _num(e.height * 1.4),
+                        "font-family": "sans-serif",
+                        "fill": layer.rgb,
+                        "stroke": "none",
+                        **({"text-anchor": "middle", "dominant-baseline": "middle"} if e.centred else {}),
+                    },
+                ).text = e.text
     ET.indent(root)
-    return (b'<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="utf-8")
-            + b"\n")
+    return b'<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="utf-8") + b"\n"

@@ -12,16 +12,30 @@ import importlib
 from typing import Any
 
 _WHERE = {
-    "BomRow": "bom", "bill_of_materials": "bom",
-    "Document": "document", "Figure": "document", "Heading": "document", "Paragraph": "document",
+    "BomRow": "bom",
+    "bill_of_materials": "bom",
+    "Document": "document",
+    "Figure": "document",
+    "Heading": "document",
+    "Paragraph": "document",
     "Table": "document",
-    "Drawing2D": "drawing", "Layer": "drawing",
+    "Drawing2D": "drawing",
+    "Layer": "drawing",
     "assembly_guide": "guide",
-    "PlacedPiece": "laser", "flap_sheets": "laser", "membrane_sheets": "laser",
+    "PlacedPiece": "laser",
+    "flap_sheets": "laser",
+    "membrane_sheets": "laser",
     "place_pieces": "laser",
-    "Lines3D": "mesh", "Mesh": "mesh", "Scene": "mesh", "weld": "mesh",
-    "Assembly": "parts", "Part": "parts", "printable_parts": "parts", "spine_assembly": "parts",
-    "SewingGuide": "sewing", "sewing_guide": "sewing",
+    "Lines3D": "mesh",
+    "Mesh": "mesh",
+    "Scene": "mesh",
+    "weld": "mesh",
+    "Assembly": "parts",
+    "Part": "parts",
+    "printable_parts": "parts",
+    "spine_assembly": "parts",
+    "SewingGuide": "sewing",
+    "sewing_guide": "sewing",
 }
 
 __all__ = sorted(_WHERE)

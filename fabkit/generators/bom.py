@@ -33,45 +33,111 @@ class BomRow:
         return f"{q:.0f}" if float(q).is_integer() else f"{q:.1f}" if q >= 10 else f"{q:.2f}"
 
 
-def bill_of_materials(design: LinkDesign, *, sheets: int, latex_area_mm2: float,
-                      latex_sheet_mm: tuple[float, float], filament_g: dict[str, float],
-                      line_mm: float, part_counts: dict[str, int]) -> list[BomRow]:
+def bill_of_materials(
+    design: LinkDesign,
+    *,
+    sheets: int,
+    latex_area_mm2: float,
+    latex_sheet_mm: tuple[float, float],
+    filament_g: dict[str, float],
+    line_mm: float,
+    part_counts: dict[str, int],
+) -> list[BomRow]:
     m, t, lz = design.materials, design.terminations, design.laser
     rows = [
-        BomRow("material", m.sheet.name, sheets, "sheets",
-               f"{lz.bed_width:g} x {lz.bed_height:g} mm, one per laser file"),
-        BomRow("material", m.membrane.name, round(latex_area_mm2 / 100, 1), "cm2",
-               f"two blanks, from a sheet of at least {latex_sheet_mm[0]:.0f} x "
-               f"{latex_sheet_mm[1]:.0f} mm"),
+        BomRow(
+            "material",
+            m.sheet.name,
+            sheets,
+            "sheets",
+            f"{lz.bed_width:g} x {lz.bed_height:g} mm, one per laser file",
+        ),
+        BomRow(
+            "material",
+            m.membrane.name,
+            round(latex_area_mm2 / 100, 1),
+            "cm2",
+            f"two blanks, from a sheet of at least {latex_sheet_mm[0]:.0f} x {latex_sheet_mm[1]:.0f} mm",
+        ),
     ]
     for kind, name in (("rigid", m.rigid.name), ("flexible", m.flexible.name)):
-        rows.append(BomRow("material", f"{name} filament", round(filament_g.get(name, 0.0), 1),
-                           "g", f"{kind} printed parts (print model at "
-                                f"{design.printer.layer_height:g} mm layers, "
-                                f"{getattr(design.printer, kind + '_infill'):g} % infill)"))
+        rows.append(
+            BomRow(
+                "material",
+                f"{name} filament",
+                round(filament_g.get(name, 0.0), 1),
+                "g",
+                f"{kind} printed parts (print model at "
+                f"{design.printer.layer_height:g} mm layers, "
+                f"{getattr(design.printer, kind + '_infill'):g} % infill)",
+            )
+        )
     rows += [
-        BomRow("material", f"PVC hose {t.port_inner_diameter:g} mm ID x "
-               f"{t.port_outer_diameter:g} mm OD", t.vacuum_tube_length, "mm",
-               "from the vacuum port to the pump"),
-        BomRow("material", "Braided line 0.6 mm", round(line_mm / 1000, 2), "m",
-               "sewing route + 10 % slack + 2 x 150 mm tie-off"),
+        BomRow(
+            "material",
+            f"PVC hose {t.port_inner_diameter:g} mm ID x {t.port_outer_diameter:g} mm OD",
+            t.vacuum_tube_length,
+            "mm",
+            "from the vacuum port to the pump",
+        ),
+        BomRow(
+            "material",
+            "Braided line 0.6 mm",
+            round(line_mm / 1000, 2),
+            "m",
+            "sewing route + 10 % slack + 2 x 150 mm tie-off",
+        ),
         *mounting_rows(design),
         BomRow("printed", "Spine disc", part_counts["spine-disc"], "pcs", m.rigid.name),
-        BomRow("printed", "Spine end support", part_counts.get("spine-end-support", 2), "pcs",
-               f"{m.rigid.name}; glued into the terminations' sockets"),
-        BomRow("printed", "Spine ligament (beam pair)", part_counts["spine-ligament"], "pcs",
-               f"{m.flexible.name}; or print the spine pre-assembled (spine-assembly.3mf)"),
-        BomRow("printed", "Termination, proximal", 1, "pcs",
-               m.rigid.name + (", vacuum port" if t.vacuum_end == "proximal" else "")),
-        BomRow("printed", "Termination, distal", 1, "pcs",
-               m.rigid.name + (", vacuum port" if t.vacuum_end == "distal" else "")),
-        BomRow("adhesive", "Cyanoacrylate (superglue gel)", 1 + 2 * part_counts["spine-ligament"]
-               + 2 * design.spine.ligaments_per_gap, "joints",
-               "PVC hose in its socket; ligaments in their seats; spine to both terminations"),
-        BomRow("adhesive", "Epoxy (slow)", 6, "joints",
-               "inner membrane, layers and outer membrane on each termination"),
-        BomRow("adhesive", "Latex adhesive (Copydex)", 2, "seams",
-               f"close each membrane with a {design.membranes.glue_overlap:g} mm overlap"),
+        BomRow(
+            "printed",
+            "Spine end support",
+            part_counts.get("spine-end-support", 2),
+            "pcs",
+            f"{m.rigid.name}; glued into the terminations' sockets",
+        ),
+        BomRow(
+            "printed",
+            "Spine ligament (beam pair)",
+            part_counts["spine-ligament"],
+            "pcs",
+            f"{m.flexible.name}; or print the spine pre-assembled (spine-assembly.3mf)",
+        ),
+        BomRow(
+            "printed",
+            "Termination, proximal",
+            1,
+            "pcs",
+            m.rigid.name + (", vacuum port" if t.vacuum_end == "proximal" else ""),
+        ),
+        BomRow(
+            "printed",
+            "Termination, distal",
+            1,
+            "pcs",
+            m.rigid.name + (", vacuum port" if t.vacuum_end == "distal" else ""),
+        ),
+        BomRow(
+            "adhesive",
+            "Cyanoacrylate (superglue gel)",
+            1 + 2 * part_counts["spine-ligament"] + 2 * design.spine.ligaments_per_gap,
+            "joints",
+            "PVC hose in its socket; ligaments in their seats; spine to both terminations",
+        ),
+        BomRow(
+            "adhesive",
+            "Epoxy (slow)",
+            6,
+            "joints",
+            "inner membrane, layers and outer membrane on each termination",
+        ),
+        BomRow(
+            "adhesive",
+            "Latex adhesive (Copydex)",
+            2,
+            "seams",
+            f"close each membrane with a {design.membranes.glue_overlap:g} mm overlap",
+        ),
     ]
     return rows
 
@@ -81,16 +147,32 @@ def mounting_rows(design: LinkDesign) -> list[BomRow]:
     t = design.terminations
     n = 2 * t.bolt_count
     thread = f"M{t.bolt_thread:g}"
-    where = {"through": "through the flanges into the joints' threads, heads on the flange",
-             "nut-trap": "from the joint side through each flange into a trapped nut",
-             "insert": "from the joint side into the heat-set inserts"}[t.mounting]
-    rows = [BomRow("hardware", f"Socket head bolt {thread} x {t.bolt_length:g} mm (ISO 4762)", n,
-                   "pcs", where)]
+    where = {
+        "through": "through the flanges into the joints' threads, heads on the flange",
+        "nut-trap": "from the joint side through each flange into a trapped nut",
+        "insert": "from the joint side into the heat-set inserts",
+    }[t.mounting]
+    rows = [
+        BomRow("hardware", f"Socket head bolt {thread} x {t.bolt_length:g} mm (ISO 4762)", n, "pcs", where)
+    ]
     if t.mounting == "nut-trap":
-        rows.append(BomRow("hardware", f"Hex nut {thread} (ISO 4032), {t.nut_width:g} mm across "
-                           f"flats", n, "pcs", "pressed into the flanges' nut traps"))
+        rows.append(
+            BomRow(
+                "hardware",
+                f"Hex nut {thread} (ISO 4032), {t.nut_width:g} mm across flats",
+                n,
+                "pcs",
+                "pressed into the flanges' nut traps",
+            )
+        )
     if t.mounting == "insert":
-        rows.append(BomRow("hardware", f"Heat-set insert {thread} x {t.insert_length:g} mm", n,
-                           "pcs", f"{t.insert_diameter:g} mm bores in the mounting faces"))
+        rows.append(
+            BomRow(
+                "hardware",
+                f"Heat-set insert {thread} x {t.insert_length:g} mm",
+                n,
+                "pcs",
+                f"{t.insert_diameter:g} mm bores in the mounting faces",
+            )
+        )
     return rows
-

@@ -25,8 +25,14 @@ CUT_INNER = Layer("CUT_INNER", 5, "#0000ff", "inner cuts: holes and slots (shrun
 ENGRAVE = Layer("ENGRAVE", 3, "#00a000", "engraved labels and marks (not cut)")
 REFERENCE = Layer("REFERENCE", 6, "#ff00ff", "100 mm reference line: measure it after cutting")
 SCORE = Layer("SCORE", 4, "#00c0c0", "score or pen line: the glue line on the latex (not cut)")
-TRIM = Layer("TRIM", 30, "#ff7f00", "trim line: where the sewn tube is cut to length with scissors "
-             "(not cut by the laser; engrave it or print it)", dash=(3.0, 2.0))
+TRIM = Layer(
+    "TRIM",
+    30,
+    "#ff7f00",
+    "trim line: where the sewn tube is cut to length with scissors "
+    "(not cut by the laser; engrave it or print it)",
+    dash=(3.0, 2.0),
+)
 LAYERS = (CUT_OUTER, CUT_INNER, ENGRAVE, SCORE, REFERENCE, TRIM)
 CUT_ORDER = (ENGRAVE, SCORE, TRIM, REFERENCE, CUT_INNER, CUT_OUTER)
 """The order a laser runs the layers: marks first, then every hole and slot, then the outer
@@ -36,8 +42,9 @@ contours, so that no piece drops or shifts before its holes are cut."""
 GUIDE_PART = Layer("PART", 8, "#808080", "the cut piece, for orientation", width=0.3)
 GUIDE_HOLES = Layer("HOLES", 7, "#000000", "guide holes and slots", width=0.3)
 ROUTE_OUTSIDE = Layer("ROUTE_OUTSIDE", 3, "#00a000", "line on the outside of the tube", width=0.8)
-ROUTE_INSIDE = Layer("ROUTE_INSIDE", 3, "#00a000", "line on the inside of the tube",
-                     dash=(2.0, 1.5), width=0.8)
+ROUTE_INSIDE = Layer(
+    "ROUTE_INSIDE", 3, "#00a000", "line on the inside of the tube", dash=(2.0, 1.5), width=0.8
+)
 GUIDE_TEXT = Layer("TEXT", 7, "#000000", "stitch numbers and notes")
 GUIDE_LAYERS = (GUIDE_PART, GUIDE_HOLES, ROUTE_OUTSIDE, ROUTE_INSIDE, GUIDE_TEXT)
 
@@ -117,8 +124,7 @@ def entity_points(e: Entity) -> np.ndarray:
         return polyline_points(list(e.vertices))
     if isinstance(e, Circle):
         a = np.linspace(0, 2 * np.pi, 64, endpoint=False)
-        return np.column_stack([e.centre[0] + e.radius * np.cos(a),
-                                e.centre[1] + e.radius * np.sin(a)])
+        return np.column_stack([e.centre[0] + e.radius * np.cos(a), e.centre[1] + e.radius * np.sin(a)])
     if isinstance(e, Line):
         return np.array([e.start, e.end])
     return np.array([e.position])

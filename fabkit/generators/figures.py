@@ -15,12 +15,21 @@ from fabkit.generators.style import LAYER_GREY, MATERIAL_HEX, MEMBRANE
 from fabkit.params.model import LinkDesign
 
 
-def tube(r_in: float, r_out: float, z0: float, z1: float, start: float = 0.0,
-         sweep: float = 2 * math.pi, n: int = 72) -> tuple[np.ndarray, np.ndarray]:
+def tube(
+    r_in: float,
+    r_out: float,
+    z0: float,
+    z1: float,
+    start: float = 0.0,
+    sweep: float = 2 * math.pi,
+    n: int = 72,
+) -> tuple[np.ndarray, np.ndarray]:
     """A (partial) thick-walled tube as a triangle mesh, mm."""
     a = start + np.linspace(0, sweep, n + 1)
-    rings = [np.column_stack([r * np.cos(a), r * np.sin(a), np.full_like(a, z)])
-             for r, z in ((r_out, z0), (r_out, z1), (r_in, z1), (r_in, z0))]
+    rings = [
+        np.column_stack([r * np.cos(a), r * np.sin(a), np.full_like(a, z)])
+        for r, z in ((r_out, z0), (r_out, z1), (r_in, z1), (r_in, z0))
+    ]
     v = np.concatenate(rings)
     m = n + 1
     faces = []
@@ -33,8 +42,9 @@ def tube(r_in: float, r_out: float, z0: float, z1: float, start: float = 0.0,
     return v, np.array(faces)
 
 
-def _placed_terminations(design: LinkDesign, derived: Derived, meshes: dict[str, Mesh]
-                         ) -> list[tuple[np.ndarray, np.ndarray]]:
+def _placed_terminations(
+    design: LinkDesign, derived: Derived, meshes: dict[str, Mesh]
+) -> list[tuple[np.ndarray, np.ndarray]]:
     """Both terminations placed on the spine assembly (assembly frame, mm)."""
     t, s = design.terminations, design.spine
     layout_end = derived.spine_length_neutral_mm - s.end_support  # distal support face
@@ -44,27 +54,40 @@ def _placed_terminations(design: LinkDesign, derived: Derived, meshes: dict[str,
     return [(pv, prox.faces), (dv, dist.faces[:, ::-1])]
 
 
-def link_scene(design: LinkDesign, derived: Derived, part_meshes: dict[str, Mesh],
-               assembly: Assembly, assembly_meshes: dict[str, Mesh]) -> Scene:
+def link_scene(
+    design: LinkDesign,
+    derived: Derived,
+    part_meshes: dict[str, Mesh],
+    assembly: Assembly,
+    assembly_meshes: dict[str, Mesh],
+) -> Scene:
     """The assembled link, cut away: terminations, spine, and half of the layer tube."""
     s = design.spine
-    scene = Scene(f"{design.meta.name}: the assembled link (layers cut away)", elevation=10,
-                  azimuth=-30, max_faces=120000)
+    scene = Scene(
+        f"{design.meta.name}: the assembled link (layers cut away)",
+        elevation=10,
+        azimuth=-30,
+        max_faces=120000,
+    )
     for v, f in _placed_terminations(design, derived, part_meshes):
         scene.add(v, f, MATERIAL_HEX["rigid"])
     for b in assembly.bodies:
         if not b.name.startswith("end-support"):
             m = assembly_meshes[b.name]
             scene.add(m.vertices, m.faces, MATERIAL_HEX[b.material])
-    v, fc = tube(derived.layer_inner_radius_mm, derived.layer_outer_radius_mm, s.end_support,
-                 derived.spine_length_neutral_mm - s.end_support, start=math.radians(60),
-                 sweep=math.radians(180))
+    v, fc = tube(
+        derived.layer_inner_radius_mm,
+        derived.layer_outer_radius_mm,
+        s.end_support,
+        derived.spine_length_neutral_mm - s.end_support,
+        start=math.radians(60),
+        sweep=math.radians(180),
+    )
     scene.add(v, fc, LAYER_GREY)
     return scene
 
 
-def exploded_termination_scene(design: LinkDesign, derived: Derived,
-                               part_meshes: dict[str, Mesh]) -> Scene:
+def exploded_termination_scene(design: LinkDesign, derived: Derived, part_meshes: dict[str, Mesh]) -> Scene:
     """The termination stack from the inside out, pulled apart along the axis."""
     t, lay = design.terminations, derived.termination
     term = part_meshes["termination-proximal"]
@@ -86,13 +109,12 @@ def exploded_termination_scene(design: LinkDesign, derived: Derived,
     return scene
 
 
-def spine_detail_scene(design: LinkDesign, assembly: Assembly, assembly_meshes: dict[str, Mesh]
-                       ) -> Scene:
+def spine_detail_scene(design: LinkDesign, assembly: Assembly, assembly_meshes: dict[str, Mesh]) -> Scene:
     """Two gaps of the spine: the proximal end support, two discs and their beam pairs."""
     keep = {"end-support-proximal", "disc-01", "disc-02"} | {
-        f"ligament-{k + 1:02d}" for k in range(2 * design.spine.ligaments_per_gap)}
-    scene = Scene("two gaps: discs, seats and beam pairs", elevation=8, azimuth=-75,
-                  max_faces=200000)
+        f"ligament-{k + 1:02d}" for k in range(2 * design.spine.ligaments_per_gap)
+    }
+    scene = Scene("two gaps: discs, seats and beam pairs", elevation=8, azimuth=-75, max_faces=200000)
     for b in assembly.bodies:
         if b.name in keep:
             m = assembly_meshes[b.name]

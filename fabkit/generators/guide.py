@@ -15,55 +15,82 @@ from fabkit.generators.maker import adhesive_rows, bolt_length, laser_settings_r
 from fabkit.params.model import LinkDesign
 
 STEPS = [
-    ("Cut the layers", ("sheet",),
-     "Cut every flap-sheet file from {sheet_material} on the laser ({sheets} sheets, {pieces} "
-     "pieces), one sheet at a time, with the power and speed of each layer from the laser "
-     "settings table: ENGRAVE and REFERENCE only mark, CUT_INNER (holes and slots) is cut before "
-     "CUT_OUTER (the files list them in that order). Check the 100 mm reference line with a "
-     "ruler: kerf compensation ({kerf:g} mm) assumes the cutter is calibrated. Keep the pieces in "
-     "order: each is engraved P (piece) and L (loop)."),
-    ("Sew the layers into a tube", ("wrap-piece", "hole-over-slot", "sewing"),
-     "Wrap each piece into its loops, engraved side out, the arrow to the distal end. Tie the "
-     "line at stitch 1 of piece 1 and sew a running stitch through the guide holes in number "
-     "order, back and forth through the sheet, one circumference per loop. Curve the layers to "
-     "the tube diameter ({diameter:g} mm) so that each loop's holes lie on the slots of the loop "
-     "before, every 120 deg, and pass hole and slot together from the outside in. Tighten enough "
-     "to hold the shape while the layers can still slide. Line: {line_m:.2f} m "
-     "(guides/sewing-route.pdf, printed at 1:1)."),
-    ("Join the pieces", ("join-pieces",),
-     "Lay the first loop of piece k+1 over the last loop of piece k, P/L numbers in order, and "
-     "sew it on as if it were the next loop of the same piece: every slotted hole over a slot."),
-    ("Trim the end flaps", ("trim-line", "wrap"),
-     "Cut off the flaps that stand beyond the first and the last loop, flush with the layer "
-     "seat's shoulder, so that each end of the tube is flat where it meets its termination."),
-    ("Make the membranes", ("membrane-seam", "membranes"),
-     "Cut the inner and outer blanks from {membrane_material} (laser/membranes.dxf: the SCORE "
-     "line only marks the glue band, or cut by hand with the printed sizes). Close each into a "
-     "tube with latex adhesive over the marked {overlap:g} mm overlap; the seal must be airtight, "
-     "so overlap generously and let it cure (adhesives table)."),
-    ("Assemble the spine", ("spine",),
-     "Either print spine-assembly.3mf pre-assembled on a two-material printer (one object, "
-     "discs on extruder 1, ligaments on extruder 2; profile print/prusaslicer/assembly.ini), or "
-     "print the plates ({discs} discs and {ligaments} ligaments, on their side) and glue each "
-     "ligament into its seats with superglue. The spine's rigid length is {rigid:.0f} mm "
-     "({discs} x {w:g} mm + 2 x {e:g} mm of end support in the terminations)."),
-    ("Final assembly, from the inside out", ("termination-order", "exploded"),
-     "Superglue the PVC hose into the vacuum termination's socket. Fix the spine to that "
-     "termination only (superglue in the ligament seats). Slide the inner membrane over the spine "
-     "and glue it to the termination with slow epoxy: a continuous dark band through the latex "
-     "shows the seal. Slide the layers over the inner membrane and fix them with epoxy, keeping it "
-     "out of the rest of the layers. Fix the outer membrane further down the termination, on its "
-     "own seat. Then attach the other termination, from the centre outwards, with the same "
-     "adhesive for each part."),
-    ("Mount the link", (),
-     "Bolt each flange to its joint with {bolts} M3 x {bolt_length} socket-head screws, a washer "
-     "and a nut each ({bolt_count} per flange on the {bolt_circle:g} mm bolt circle), tightened "
-     "crosswise to about 0.5 N m: the printed flange creeps under more. Lead the PVC hose from "
-     "the port along the robot to the pump, with a clamp or cable tie on the barbed fitting."),
-    ("Vacuum test", ("link",),
-     "Apply vacuum to the hose: the link must stiffen; vent it and it must go flexible again. Bend "
-     "it in all four directions to check that nothing binds. A leak is almost always an incomplete "
-     "seal: add adhesive. Expected holding force at {pressure:g} kPa: {force:.0f} N."),
+    (
+        "Cut the layers",
+        ("sheet",),
+        "Cut every flap-sheet file from {sheet_material} on the laser ({sheets} sheets, {pieces} "
+        "pieces), one sheet at a time, with the power and speed of each layer from the laser "
+        "settings table: ENGRAVE and REFERENCE only mark, CUT_INNER (holes and slots) is cut before "
+        "CUT_OUTER (the files list them in that order). Check the 100 mm reference line with a "
+        "ruler: kerf compensation ({kerf:g} mm) assumes the cutter is calibrated. Keep the pieces in "
+        "order: each is engraved P (piece) and L (loop).",
+    ),
+    (
+        "Sew the layers into a tube",
+        ("wrap-piece", "hole-over-slot", "sewing"),
+        "Wrap each piece into its loops, engraved side out, the arrow to the distal end. Tie the "
+        "line at stitch 1 of piece 1 and sew a running stitch through the guide holes in number "
+        "order, back and forth through the sheet, one circumference per loop. Curve the layers to "
+        "the tube diameter ({diameter:g} mm) so that each loop's holes lie on the slots of the loop "
+        "before, every 120 deg, and pass hole and slot together from the outside in. Tighten enough "
+        "to hold the shape while the layers can still slide. Line: {line_m:.2f} m "
+        "(guides/sewing-route.pdf, printed at 1:1).",
+    ),
+    (
+        "Join the pieces",
+        ("join-pieces",),
+        "Lay the first loop of piece k+1 over the last loop of piece k, P/L numbers in order, and "
+        "sew it on as if it were the next loop of the same piece: every slotted hole over a slot.",
+    ),
+    (
+        "Trim the end flaps",
+        ("trim-line", "wrap"),
+        "Cut off the flaps that stand beyond the first and the last loop, flush with the layer "
+        "seat's shoulder, so that each end of the tube is flat where it meets its termination.",
+    ),
+    (
+        "Make the membranes",
+        ("membrane-seam", "membranes"),
+        "Cut the inner and outer blanks from {membrane_material} (laser/membranes.dxf: the SCORE "
+        "line only marks the glue band, or cut by hand with the printed sizes). Close each into a "
+        "tube with latex adhesive over the marked {overlap:g} mm overlap; the seal must be airtight, "
+        "so overlap generously and let it cure (adhesives table).",
+    ),
+    (
+        "Assemble the spine",
+        ("spine",),
+        "Either print spine-assembly.3mf pre-assembled on a two-material printer (one object, "
+        "discs on extruder 1, ligaments on extruder 2; profile print/prusaslicer/assembly.ini), or "
+        "print the plates ({discs} discs and {ligaments} ligaments, on their side) and glue each "
+        "ligament into its seats with superglue. The spine's rigid length is {rigid:.0f} mm "
+        "({discs} x {w:g} mm + 2 x {e:g} mm of end support in the terminations).",
+    ),
+    (
+        "Final assembly, from the inside out",
+        ("termination-order", "exploded"),
+        "Superglue the PVC hose into the vacuum termination's socket. Fix the spine to that "
+        "termination only (superglue in the ligament seats). Slide the inner membrane over the spine "
+        "and glue it to the termination with slow epoxy: a continuous dark band through the latex "
+        "shows the seal. Slide the layers over the inner membrane and fix them with epoxy, keeping it "
+        "out of the rest of the layers. Fix the outer membrane further down the termination, on its "
+        "own seat. Then attach the other termination, from the centre outwards, with the same "
+        "adhesive for each part.",
+    ),
+    (
+        "Mount the link",
+        (),
+        "Bolt each flange to its joint with {bolts} M3 x {bolt_length} socket-head screws, a washer "
+        "and a nut each ({bolt_count} per flange on the {bolt_circle:g} mm bolt circle), tightened "
+        "crosswise to about 0.5 N m: the printed flange creeps under more. Lead the PVC hose from "
+        "the port along the robot to the pump, with a clamp or cable tie on the barbed fitting.",
+    ),
+    (
+        "Vacuum test",
+        ("link",),
+        "Apply vacuum to the hose: the link must stiffen; vent it and it must go flexible again. Bend "
+        "it in all four directions to check that nothing binds. A leak is almost always an incomplete "
+        "seal: add adhesive. Expected holding force at {pressure:g} kPa: {force:.0f} N.",
+    ),
 ]
 
 
@@ -100,8 +127,9 @@ def _params_rows(design: LinkDesign) -> list[list[str]]:
         for part in dotted.split("."):
             value = getattr(value, part)
         unit = _unit(info)
-        rows.append([dotted, "(derived)" if value is None else str(value),
-                     "" if unit in ("1", "count") else unit])
+        rows.append(
+            [dotted, "(derived)" if value is None else str(value), "" if unit in ("1", "count") else unit]
+        )
     return rows
 
 
@@ -109,69 +137,125 @@ def key_figures(design: LinkDesign, d: Derived, masses: Masses) -> list[list[str
     return [
         ["length range", f"{d.length_min_mm:.0f} - {d.length_max_mm:.0f} mm"],
         ["maximum bending angle", f"{d.bend_angle_max_deg:.0f} deg"],
-        ["holding force", f"{d.friction_force_n:.0f} N at {design.jamming.pressure:g} kPa "
-                          f"({d.overlap_layers} layers in contact)"],
-        ["tube diameter", f"{design.flaps.diameter:g} mm, {design.flaps.turns} loops, "
-                          f"{d.pieces} cut pieces"],
-        ["mass", f"{masses.total_g:.0f} g (printed {masses.printed_total_g:.0f} g, layers "
-                 f"{masses.layers_g:.0f} g, membranes {masses.membranes_g:.0f} g)"],
+        [
+            "holding force",
+            f"{d.friction_force_n:.0f} N at {design.jamming.pressure:g} kPa "
+            f"({d.overlap_layers} layers in contact)",
+        ],
+        ["tube diameter", f"{design.flaps.diameter:g} mm, {design.flaps.turns} loops, {d.pieces} cut pieces"],
+        [
+            "mass",
+            f"{masses.total_g:.0f} g (printed {masses.printed_total_g:.0f} g, layers "
+            f"{masses.layers_g:.0f} g, membranes {masses.membranes_g:.0f} g)",
+        ],
     ]
 
 
-def assembly_guide(design: LinkDesign, d: Derived, report: Report, rows: list[BomRow],
-                   figures: dict[str, bytes], cut_files: list[CutFile], print_parts: list[dict],
-                   masses: Masses, line_m: float, sheets: int, metadata: dict[str, str],
-                   plate_rows: list[list[str]] | None = None) -> Document:
+def assembly_guide(
+    design: LinkDesign,
+    d: Derived,
+    report: Report,
+    rows: list[BomRow],
+    figures: dict[str, bytes],
+    cut_files: list[CutFile],
+    print_parts: list[dict],
+    masses: Masses,
+    line_m: float,
+    sheets: int,
+    metadata: dict[str, str],
+    plate_rows: list[list[str]] | None = None,
+) -> Document:
     """The assembly guide of ``design``: ``figures`` are PNG pictures by name (link, sheet,
     sewing, wrap, membranes, spine, exploded), ``print_parts`` the print report's parts."""
     counts = report.counts()
-    doc = Document(f"fabkit assembly guide: {design.meta.name}", design.documents.paper,
-                   dict(metadata))
-    doc.add(Heading(doc.title, 1), Paragraph(design.meta.description or ""), Space(4),
-            Figure(figures["link"], 130),
-            Table(key_figures(design, d, masses), [55, None], header=False, font_size=9),
-            Space(3),
-            Paragraph(f"Design-rule check: {'passed' if report.ok else 'FAILED'} "
-                      f"({counts['passed']} passed, {counts['errors']} errors,"
-                      f" {counts['warnings']} warnings). fabkit "
-                      f"{metadata.get('fabkit_version', '')}, parameters sha256 "
-                      f"{metadata.get('params_sha256', '')[:16]}..."),
-            PageBreak())
-    doc.add(Heading("Bill of materials"),
-            Table([["item", "quantity", "unit", "notes"]]
-                  + [[r.item, r.quantity_text(), r.unit, r.notes] for r in rows], [55, 18, 14, None]))
-    doc.add(Heading("Cut list"),
-            Table([["file", "material", "count", "notes"]]
-                  + [[c.path, c.material, "1", c.notes] for c in cut_files], [50, 50, 14, None]))
+    doc = Document(f"fabkit assembly guide: {design.meta.name}", design.documents.paper, dict(metadata))
+    doc.add(
+        Heading(doc.title, 1),
+        Paragraph(design.meta.description or ""),
+        Space(4),
+        Figure(figures["link"], 130),
+        Table(key_figures(design, d, masses), [55, None], header=False, font_size=9),
+        Space(3),
+        Paragraph(
+            f"Design-rule check: {'passed' if report.ok else 'FAILED'} "
+            f"({counts['passed']} passed, {counts['errors']} errors,"
+            f" {counts['warnings']} warnings). fabkit "
+            f"{metadata.get('fabkit_version', '')}, parameters sha256 "
+            f"{metadata.get('params_sha256', '')[:16]}..."
+        ),
+        PageBreak(),
+    )
+    doc.add(
+        Heading("Bill of materials"),
+        Table(
+            [["item", "quantity", "unit", "notes"]]
+            + [[r.item, r.quantity_text(), r.unit, r.notes] for r in rows],
+            [55, 18, 14, None],
+        ),
+    )
+    doc.add(
+        Heading("Cut list"),
+        Table(
+            [["file", "material", "count", "notes"]]
+            + [[c.path, c.material, "1", c.notes] for c in cut_files],
+            [50, 50, 14, None],
+        ),
+    )
     prints = [["file", "material", "count", "print orientation"]]
     for p in print_parts:
         prints.append([f"print/{p['name']}.3mf", p["material"], str(p["count"]), p["orientation"]])
-    prints.append(["print/spine-assembly.3mf", f"{design.materials.rigid.name} + "
-                   f"{design.materials.flexible.name}", "1",
-                   "standing; instead of the discs and ligaments, on a two-material printer"])
+    prints.append(
+        [
+            "print/spine-assembly.3mf",
+            f"{design.materials.rigid.name} + {design.materials.flexible.name}",
+            "1",
+            "standing; instead of the discs and ligaments, on a two-material printer",
+        ]
+    )
     doc.add(Heading("Print list"), Table(prints, [55, 40, 14, None]))
     if plate_rows:
-        doc.add(Heading("Print plates"),
-                Paragraph("Every copy the link needs, arranged on the bed: open a plate in "
-                          "PrusaSlicer with the profile of its material "
-                          "(print/prusaslicer/rigid.ini, flexible.ini) and print it as it is."),
-                Table(plate_rows, [55, 30, None]))
-    doc.add(PageBreak(), Heading("Laser settings"),
-            Paragraph("Starting values for a 50 W CO2 laser (ULS VLS 3.50); cut a test square "
-                      "first. The laser parameters of the design file set them."),
-            Table(laser_settings_rows(design), [38, 22, None, 16, 16, 12], font_size=8),
-            Heading("Tools"), Table(tool_list(design), [70, None], font_size=8),
-            Heading("Adhesives"),
-            Table(adhesive_rows(design, d), [45, 50, 18, 28, None], font_size=8), PageBreak())
+        doc.add(
+            Heading("Print plates"),
+            Paragraph(
+                "Every copy the link needs, arranged on the bed: open a plate in "
+                "PrusaSlicer with the profile of its material "
+                "(print/prusaslicer/rigid.ini, flexible.ini) and print it as it is."
+            ),
+            Table(plate_rows, [55, 30, None]),
+        )
+    doc.add(
+        PageBreak(),
+        Heading("Laser settings"),
+        Paragraph(
+            "Starting values for a 50 W CO2 laser (ULS VLS 3.50); cut a test square "
+            "first. The laser parameters of the design file set them."
+        ),
+        Table(laser_settings_rows(design), [38, 22, None, 16, 16, 12], font_size=8),
+        Heading("Tools"),
+        Table(tool_list(design), [70, None], font_size=8),
+        Heading("Adhesives"),
+        Table(adhesive_rows(design, d), [45, 50, 18, 28, None], font_size=8),
+        PageBreak(),
+    )
     values = {
-        "sheet_material": design.materials.sheet.name, "sheets": sheets, "pieces": d.pieces,
-        "kerf": design.laser.kerf, "diameter": design.flaps.diameter, "line_m": line_m,
+        "sheet_material": design.materials.sheet.name,
+        "sheets": sheets,
+        "pieces": d.pieces,
+        "kerf": design.laser.kerf,
+        "diameter": design.flaps.diameter,
+        "line_m": line_m,
         "membrane_material": design.materials.membrane.name,
-        "overlap": design.membranes.glue_overlap, "discs": design.spine.segment_count,
-        "ligaments": d.ligament_count, "rigid": d.rigid_total_mm, "w": design.spine.segment_height,
-        "e": design.spine.end_support, "pressure": design.jamming.pressure,
-        "force": d.friction_force_n, "bolts": 2 * design.terminations.bolt_count,
-        "bolt_count": design.terminations.bolt_count, "bolt_length": bolt_length(design),
+        "overlap": design.membranes.glue_overlap,
+        "discs": design.spine.segment_count,
+        "ligaments": d.ligament_count,
+        "rigid": d.rigid_total_mm,
+        "w": design.spine.segment_height,
+        "e": design.spine.end_support,
+        "pressure": design.jamming.pressure,
+        "force": d.friction_force_n,
+        "bolts": 2 * design.terminations.bolt_count,
+        "bolt_count": design.terminations.bolt_count,
+        "bolt_length": bolt_length(design),
         "bolt_circle": design.terminations.bolt_circle_diameter,
     }
     for n, (name, names, text) in enumerate(STEPS, start=1):
@@ -180,9 +264,20 @@ def assembly_guide(design: LinkDesign, d: Derived, report: Report, rows: list[Bo
             if figure in figures:
                 doc.add(Figure(figures[figure], 150 if len(names) == 1 else 115), Space(2))
         doc.add(PageBreak())
-    doc.add(PageBreak(), Heading("Design-rule report"),
-            Table([["code", "rule", "result", "comparison"]]
-                  + [[f.code, f.name, "ok" if f.passed else f.severity.value.upper(), f.message]
-                     for f in report.findings], [14, 38, 14, None], font_size=7),
-            PageBreak(), Heading("Parameters"), Table(_params_rows(design), [60, 40, 20], font_size=7))
+    doc.add(
+        PageBreak(),
+        Heading("Design-rule report"),
+        Table(
+            [["code", "rule", "result", "comparison"]]
+            + [
+                [f.code, f.name, "ok" if f.passed else f.severity.value.upper(), f.message]
+                for f in report.findings
+            ],
+            [14, 38, 14, None],
+            font_size=7,
+        ),
+        PageBreak(),
+        Heading("Parameters"),
+        Table(_params_rows(design), [60, 40, 20], font_size=7),
+    )
     return doc

@@ -49,8 +49,9 @@ class PlacedPiece:
         return transform_point(p, self.angle, self.dx, self.dy)
 
 
-def _piece_frame(pattern: FlapPattern, grow: float, usable: tuple[float, float]
-                 ) -> tuple[float, Polygon, np.ndarray]:
+def _piece_frame(
+    pattern: FlapPattern, grow: float, usable: tuple[float, float]
+) -> tuple[float, Polygon, np.ndarray]:
     """Rotation that puts the piece symmetric about +y (turned a quarter when only that fits the
     usable bed), its grown outline polygon at the origin, and the offset that moved it there."""
     upright = math.pi / 2 - pattern.span / 2
@@ -75,8 +76,14 @@ def place_pieces(design: LinkDesign, derived: Derived) -> list[list[PlacedPiece]
     patterns = pattern_pieces(design, derived)
     usable = (derived.laser_usable_width_mm, derived.laser_usable_height_mm)
     frames = [_piece_frame(p, lz.kerf / 2, usable) for p in patterns]
-    placements = nest_turning([f[1] for f in frames], lz.bed_width, lz.bed_height, lz.margin,
-                              lz.spacing, reserve_bottom=lz.label_strip)
+    placements = nest_turning(
+        [f[1] for f in frames],
+        lz.bed_width,
+        lz.bed_height,
+        lz.margin,
+        lz.spacing,
+        reserve_bottom=lz.label_strip,
+    )
     sheets: list[list[PlacedPiece]] = [[] for _ in range(max(p.sheet for p in placements) + 1)]
     for pl in placements:
         angle, _, shift = frames[pl.part]
@@ -85,8 +92,7 @@ def place_pieces(design: LinkDesign, derived: Derived) -> list[list[PlacedPiece]
         dx = c * shift[0] - s_ * shift[1] + pl.dx
         dy = s_ * shift[0] + c * shift[1] + pl.dy
         loop = 1 + pl.part * design.flaps.turns_per_piece
-        sheets[pl.sheet].append(PlacedPiece(pl.part + 1, loop, patterns[pl.part], angle + turn,
-                                            dx, dy))
+        sheets[pl.sheet].append(PlacedPiece(pl.part + 1, loop, patterns[pl.part], angle + turn, dx, dy))
     return sheets
 
 
@@ -95,8 +101,7 @@ def _arrow(tip: np.ndarray, along: np.ndarray, size: float) -> tuple:
     u = along / np.linalg.norm(along)
     v = np.array([-u[1], u[0]])
     base = tip - u * size
-    return tuple((float(x), float(y), 0.0) for x, y in
-                 (tip, base + v * size * 0.35, base - v * size * 0.35))
+    return tuple((float(x), float(y), 0.0) for x, y in (tip, base + v * size * 0.35, base - v * size * 0.35))
 
 
 def piece_entities(piece: PlacedPiece, kerf: float) -> list:
@@ -106,13 +111,14 @@ def piece_entities(piece: PlacedPiece, kerf: float) -> list:
     for hole in pat.holes:
         out.append(Circle(CUT_INNER, piece.to_sheet(hole.centre), hole.diameter / 2 - kerf / 2))
     for slot in pat.slots:
-        out.append(Polyline(CUT_INNER, transform_vertices(pat.slot_outline(slot, kerf / 2),
-                                                          a, dx, dy)))
+        out.append(Polyline(CUT_INNER, transform_vertices(pat.slot_outline(slot, kerf / 2), a, dx, dy)))
     out.append(Polyline(CUT_OUTER, transform_vertices(pat.outline(kerf / 2), a, dx, dy)))
     f = pat.design.flaps
     # the free band of the strip between the row of holes and the row of slots
-    label_r = pat.s + (pat.y_hole + f.guide_hole_diameter / 2
-                       + pat.y_slot - f.slot_length / 2 - f.slot_width / 2) / 2
+    label_r = (
+        pat.s
+        + (pat.y_hole + f.guide_hole_diameter / 2 + pat.y_slot - f.slot_length / 2 - f.slot_width / 2) / 2
+    )
     for turn in range(pat.turns):
         psi = (turn * f.flaps_per_turn + 3) * pat.delta  # between flaps 2 and 3: no slot there
         pos = piece.to_sheet((label_r * math.cos(psi), label_r * math.sin(psi)))
@@ -136,22 +142,31 @@ def _reference(drawing: Drawing2D, margin: float, label: str) -> None:
     drawing.add(Text(ENGRAVE, (margin + 110.0, y - 1.0), LABEL_HEIGHT_MM, label))
 
 
-def flap_sheets(design: LinkDesign, derived: Derived, metadata: dict[str, str],
-                sheets: list[list[PlacedPiece]] | None = None) -> list[Drawing2D]:
+def flap_sheets(
+    design: LinkDesign,
+    derived: Derived,
+    metadata: dict[str, str],
+    sheets: list[list[PlacedPiece]] | None = None,
+) -> list[Drawing2D]:
     """One Drawing2D per laser sheet of flap pieces (``sheets``: the placement, when known)."""
     lz = design.laser
     sheets = place_pieces(design, derived) if sheets is None else sheets
     drawings = []
     for number, pieces in enumerate(sheets, start=1):
-        d = Drawing2D(lz.bed_width, lz.bed_height, f"flap sheet {number} of {len(sheets)}",
-                      metadata=dict(metadata))
+        d = Drawing2D(
+            lz.bed_width, lz.bed_height, f"flap sheet {number} of {len(sheets)}", metadata=dict(metadata)
+        )
         for piece in pieces:
             for e in piece_entities(piece, lz.kerf):
                 d.add(e)
         names = ", ".join(f"P{p.number}" for p in pieces)
-        _reference(d, lz.margin, f"fabkit {design.meta.name}: sheet {number}/{len(sheets)} "
-                                 f"({names}); {design.flaps.sheet_thickness:g} mm "
-                                 f"{design.materials.sheet.name}; kerf {lz.kerf:g} mm")
+        _reference(
+            d,
+            lz.margin,
+            f"fabkit {design.meta.name}: sheet {number}/{len(sheets)} "
+            f"({names}); {design.flaps.sheet_thickness:g} mm "
+            f"{design.materials.sheet.name}; kerf {lz.kerf:g} mm",
+        )
         drawings.append(d)
     return drawings
 
@@ -167,10 +182,10 @@ class MembraneBlank:
 def membrane_blanks(design: LinkDesign, derived: Derived) -> list[MembraneBlank]:
     """Inner and outer latex blanks (mm), sized in :mod:`fabkit.derived`."""
     overlap = design.membranes.glue_overlap
-    return [MembraneBlank("inner", derived.inner_membrane_width_mm,
-                          derived.inner_membrane_height_mm, overlap),
-            MembraneBlank("outer", derived.outer_membrane_width_mm,
-                          derived.outer_membrane_height_mm, overlap)]
+    return [
+        MembraneBlank("inner", derived.inner_membrane_width_mm, derived.inner_membrane_height_mm, overlap),
+        MembraneBlank("outer", derived.outer_membrane_width_mm, derived.outer_membrane_height_mm, overlap),
+    ]
 
 
 def _blank_turned(blank: MembraneBlank, kerf: float, usable: tuple[float, float]) -> bool:
@@ -181,8 +196,7 @@ def _blank_turned(blank: MembraneBlank, kerf: float, usable: tuple[float, float]
     return not upright and h <= usable[0] and w <= usable[1]
 
 
-def membrane_sheets(design: LinkDesign, derived: Derived, metadata: dict[str, str]
-                    ) -> list[Drawing2D]:
+def membrane_sheets(design: LinkDesign, derived: Derived, metadata: dict[str, str]) -> list[Drawing2D]:
     """The membrane blanks, side by side on one laser sheet when they fit, else one per sheet;
     a blank longer than the usable bed height is turned a quarter, its length along the bed's
     width. The glue line of the seam is on the SCORE layer (a faint mark or a pen, never a cut)."""
@@ -190,36 +204,46 @@ def membrane_sheets(design: LinkDesign, derived: Derived, metadata: dict[str, st
     blanks = membrane_blanks(design, derived)
     usable = (derived.laser_usable_width_mm, derived.laser_usable_height_mm)
     turned = [_blank_turned(b, lz.kerf, usable) for b in blanks]
-    sizes = [((b.height, b.width) if t else (b.width, b.height)) for b, t in
-             zip(blanks, turned, strict=True)]
-    parts = [Polygon([(0, 0), (w + lz.kerf, 0), (w + lz.kerf, h + lz.kerf), (0, h + lz.kerf)])
-             for w, h in sizes]
-    placements = nest(parts, lz.bed_width, lz.bed_height, lz.margin, lz.spacing,
-                      reserve_bottom=lz.label_strip)
+    sizes = [((b.height, b.width) if t else (b.width, b.height)) for b, t in zip(blanks, turned, strict=True)]
+    parts = [
+        Polygon([(0, 0), (w + lz.kerf, 0), (w + lz.kerf, h + lz.kerf), (0, h + lz.kerf)]) for w, h in sizes
+    ]
+    placements = nest(
+        parts, lz.bed_width, lz.bed_height, lz.margin, lz.spacing, reserve_bottom=lz.label_strip
+    )
     count = max(p.sheet for p in placements) + 1
-    drawings = [Drawing2D(lz.bed_width, lz.bed_height, f"membrane blanks, sheet {n + 1} of {count}",
-                          metadata=dict(metadata)) for n in range(count)]
+    drawings = [
+        Drawing2D(
+            lz.bed_width, lz.bed_height, f"membrane blanks, sheet {n + 1} of {count}", metadata=dict(metadata)
+        )
+        for n in range(count)
+    ]
     k = lz.kerf / 2
     for pl, blank, turn in zip(placements, blanks, turned, strict=True):
         d = drawings[pl.sheet]
         x0, y0 = pl.dx + k, pl.dy + k
         w, h = blank.width, blank.height
 
-        def at(u: float, v: float, x0: float = x0, y0: float = y0, h: float = h,
-               turn: bool = turn) -> tuple[float, float]:
+        def at(
+            u: float, v: float, x0: float = x0, y0: float = y0, h: float = h, turn: bool = turn
+        ) -> tuple[float, float]:
             """Blank coordinates (u across, v along the blank) to the sheet."""
             return (x0 + h - v, y0 + u) if turn else (x0 + u, y0 + v)
 
         corners = [at(-k, -k), at(w + k, -k), at(w + k, h + k), at(-k, h + k)]
         glue = w - blank.overlap
         d.add(Line(SCORE, at(glue, 2), at(glue, h - 2)))
-        d.add(Text(ENGRAVE, at(glue + 1.5, 5), LABEL_HEIGHT_MM, "glue",
-                   0.0 if turn else 90.0))
-        d.add(Text(ENGRAVE, at(5, h - 8), LABEL_HEIGHT_MM + 1,
-                   f"{blank.name} membrane {w - blank.overlap:.1f} + {blank.overlap:g} "
-                   f"x {h:.1f} mm", 90.0 if turn else 0.0))
+        d.add(Text(ENGRAVE, at(glue + 1.5, 5), LABEL_HEIGHT_MM, "glue", 0.0 if turn else 90.0))
+        d.add(
+            Text(
+                ENGRAVE,
+                at(5, h - 8),
+                LABEL_HEIGHT_MM + 1,
+                f"{blank.name} membrane {w - blank.overlap:.1f} + {blank.overlap:g} x {h:.1f} mm",
+                90.0 if turn else 0.0,
+            )
+        )
         d.add(Polyline(CUT_OUTER, tuple((x, y, 0.0) for x, y in corners)))
     for d in drawings:
-        _reference(d, lz.margin, f"fabkit {design.meta.name}: latex "
-                                 f"{design.membranes.thickness:g} mm")
+        _reference(d, lz.margin, f"fabkit {design.meta.name}: latex {design.membranes.thickness:g} mm")
     return drawings

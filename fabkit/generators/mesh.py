@@ -40,8 +40,7 @@ def weld(vertices: np.ndarray, faces: np.ndarray) -> Mesh:
     keys = np.round(vertices / WELD_MM).astype(np.int64)
     _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
     faces = inverse.reshape(-1)[faces]
-    faces = faces[(faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2])
-                  & (faces[:, 2] != faces[:, 0])]
+    faces = faces[(faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 2] != faces[:, 0])]
     mesh = Mesh(vertices[first], faces.astype(np.int64))
     edges = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
     directed = np.unique(edges, axis=0)
@@ -56,8 +55,9 @@ def weld(vertices: np.ndarray, faces: np.ndarray) -> Mesh:
 def mesh_of(shape) -> Mesh:
     """A welded, watertight, outward-oriented triangle mesh of a cadquery solid."""
     vertices, triangles = shape.tessellate(LINEAR_TOLERANCE_MM, ANGULAR_TOLERANCE_RAD)
-    return weld(np.array([v.toTuple() for v in vertices], float),
-                np.array(triangles, np.int64).reshape(-1, 3))
+    return weld(
+        np.array([v.toTuple() for v in vertices], float), np.array(triangles, np.int64).reshape(-1, 3)
+    )
 
 
 @dataclass(frozen=True)

@@ -67,8 +67,9 @@ def _fuse(shapes: list[cq.Shape]) -> cq.Shape:
     return out
 
 
-def spine_bodies(design: LinkDesign, gap: float, clearance: float = 0.0
-                 ) -> tuple[list[cq.Shape], list[cq.Shape], SpineLayout]:
+def spine_bodies(
+    design: LinkDesign, gap: float, clearance: float = 0.0
+) -> tuple[list[cq.Shape], list[cq.Shape], SpineLayout]:
     """Rigid bodies (end supports and discs, seated) and ligaments (beam pairs) at ``gap``; the
     seats are ``clearance`` (mm) larger than the beams on every side (the fit clearance for parts
     printed apart; 0 for the pre-assembled multi-material print).
@@ -77,13 +78,19 @@ def spine_bodies(design: LinkDesign, gap: float, clearance: float = 0.0
     s = design.spine
     layout = spine_layout(design, gap)
     r_out, r_in = s.segment_diameter / 2, s.bore / 2
-    first = [layout.beams[2 * k:2 * k + 2] for k in range(s.ligaments_per_gap)]
+    first = [layout.beams[2 * k : 2 * k + 2] for k in range(s.ligaments_per_gap)]
     # a beam's box, tilted, pokes past the rim with one corner: clip it to the discs' cylinder
-    rim = cq.Solid.makeCylinder(r_out, 4 * (s.beam_length + s.segment_height),
-                                cq.Vector(0, 0, -2 * (s.beam_length + s.segment_height)))
+    rim = cq.Solid.makeCylinder(
+        r_out,
+        4 * (s.beam_length + s.segment_height),
+        cq.Vector(0, 0, -2 * (s.beam_length + s.segment_height)),
+    )
     pairs = [_fuse([beam_solid(design, b) for b in pair]).intersect(rim).clean() for pair in first]
-    seats = pairs if clearance <= 0 else [
-        _fuse([beam_solid(design, b, clearance) for b in pair]) for pair in first]
+    seats = (
+        pairs
+        if clearance <= 0
+        else [_fuse([beam_solid(design, b, clearance) for b in pair]) for pair in first]
+    )
     pitch = s.segment_height + gap
 
     def pairs_at(index: int, shapes: list[cq.Shape] = pairs) -> list[cq.Shape]:
@@ -109,8 +116,14 @@ def spine_disc(design: LinkDesign) -> Part:
     fit = design.printer.fit_clearance
     rigid, _, layout = spine_bodies(design, s.neutral_gap, fit)
     disc = rigid[1].translate(cq.Vector(0, 0, -layout.segment_bottoms[0]))
-    return Part("spine-disc", "spine-disc", "rigid", disc, s.segment_count,
-                f"flat on a face; seats for the ligaments at 120 deg, {fit:g} mm clearance")
+    return Part(
+        "spine-disc",
+        "spine-disc",
+        "rigid",
+        disc,
+        s.segment_count,
+        f"flat on a face; seats for the ligaments at 120 deg, {fit:g} mm clearance",
+    )
 
 
 def spine_end_support(design: LinkDesign) -> Part:
@@ -120,8 +133,14 @@ def spine_end_support(design: LinkDesign) -> Part:
     fit = design.printer.fit_clearance
     rigid, _, _ = spine_bodies(design, s.neutral_gap, fit)
     support = rigid[0].translate(cq.Vector(0, 0, s.end_support))
-    return Part("spine-end-support", "spine-end-support", "rigid", support, 2,
-                "on its outer face, seats up; glued into the termination's socket")
+    return Part(
+        "spine-end-support",
+        "spine-end-support",
+        "rigid",
+        support,
+        2,
+        "on its outer face, seats up; glued into the termination's socket",
+    )
 
 
 def spine_ligament(design: LinkDesign) -> Part:
@@ -134,10 +153,15 @@ def spine_ligament(design: LinkDesign) -> Part:
     bb = on_side.BoundingBox()
     on_side = on_side.translate(cq.Vector(-bb.xmin, -bb.ymin, -bb.zmin))
     support = support_volume(on_side)
-    return Part("spine-ligament", "spine-ligament", "flexible", on_side,
-                (s.segment_count + 1) * s.ligaments_per_gap,
-                "on its side (chapter); the upper beam of the pair rests on the lower one only "
-                f"where they cross: needs supports under it (at most {support:.0f} mm3 each)")
+    return Part(
+        "spine-ligament",
+        "spine-ligament",
+        "flexible",
+        on_side,
+        (s.segment_count + 1) * s.ligaments_per_gap,
+        "on its side (chapter); the upper beam of the pair rests on the lower one only "
+        f"where they cross: needs supports under it (at most {support:.0f} mm3 each)",
+    )
 
 
 SUPPORT_OVERHANG_DEG = 45.0
@@ -173,19 +197,37 @@ def spine_assembly(design: LinkDesign, gap: float | None = None) -> Assembly:
     lift = cq.Vector(0, 0, s.end_support)
     pitch = s.segment_height + gap
     a = Assembly("spine-assembly", "spine-assembly")
-    names = (["end-support-proximal"] + [f"disc-{k + 1:02d}" for k in range(s.segment_count)]
-             + ["end-support-distal"])
+    names = (
+        ["end-support-proximal"]
+        + [f"disc-{k + 1:02d}" for k in range(s.segment_count)]
+        + ["end-support-distal"]
+    )
     templates = ["end-support-proximal"] + ["disc"] * s.segment_count + ["end-support-distal"]
     offsets = [0.0] + [k * pitch for k in range(s.segment_count)] + [0.0]
     for name, body, template, dz in zip(names, rigid, templates, offsets, strict=True):
-        a.bodies.append(Part(name, "spine-assembly", "rigid", body.translate(lift),
-                             template=template, offset=(0.0, 0.0, dz + s.end_support)))
+        a.bodies.append(
+            Part(
+                name,
+                "spine-assembly",
+                "rigid",
+                body.translate(lift),
+                template=template,
+                offset=(0.0, 0.0, dz + s.end_support),
+            )
+        )
     per_gap = s.ligaments_per_gap
     for k, body in enumerate(ligaments):
         gap_index, angle = divmod(k, per_gap)
-        a.bodies.append(Part(f"ligament-{k + 1:02d}", "spine-assembly", "flexible",
-                             body.translate(lift), template=f"beam-pair-{angle}",
-                             offset=(0.0, 0.0, gap_index * pitch + s.end_support)))
+        a.bodies.append(
+            Part(
+                f"ligament-{k + 1:02d}",
+                "spine-assembly",
+                "flexible",
+                body.translate(lift),
+                template=f"beam-pair-{angle}",
+                offset=(0.0, 0.0, gap_index * pitch + s.end_support),
+            )
+        )
     return a
 
 
@@ -211,24 +253,33 @@ def termination(design: LinkDesign, derived: Derived, end: str) -> Part:
     t = design.terminations
     lay = derived.termination
     body: cq.Shape = cq.Solid.makeCylinder(lay.flange_radius, lay.flange_top)
-    steps = [(lay.collar_radius, lay.flange_top, lay.collar_top),
-             (lay.outer_seat_radius, lay.collar_top, lay.outer_seat_top),
-             (lay.inner_seat_radius, lay.outer_seat_top, lay.inner_seat_top),
-             (lay.support_radius, lay.inner_seat_top, lay.support_top)]
+    steps = [
+        (lay.collar_radius, lay.flange_top, lay.collar_top),
+        (lay.outer_seat_radius, lay.collar_top, lay.outer_seat_top),
+        (lay.inner_seat_radius, lay.outer_seat_top, lay.inner_seat_top),
+        (lay.support_radius, lay.inner_seat_top, lay.support_top),
+    ]
     for radius, z0, z1 in steps:
         body = body.fuse(cq.Solid.makeCylinder(radius, z1 - z0, cq.Vector(0, 0, z0)))
     body = body.cut(cq.Solid.makeCylinder(lay.bore / 2, lay.support_top))
-    body = body.cut(cq.Solid.makeCylinder(lay.support_socket_radius,
-                                          lay.support_top - lay.inner_seat_top,
-                                          cq.Vector(0, 0, lay.inner_seat_top)))
+    body = body.cut(
+        cq.Solid.makeCylinder(
+            lay.support_socket_radius,
+            lay.support_top - lay.inner_seat_top,
+            cq.Vector(0, 0, lay.inner_seat_top),
+        )
+    )
     if lay.pocket_radius > lay.bore / 2:  # hollow the body inside the seats
         # a conical roof 50 deg from the horizontal, so that the part prints on its mounting face
         # without supports (steeper than the 45 deg rule, with a margin for facetting)
         roof = (lay.pocket_radius - lay.bore / 2) * math.tan(math.radians(50.0))
         wall_top = max(lay.pocket_top - roof, 0.0)
         body = body.cut(cq.Solid.makeCylinder(lay.pocket_radius, wall_top))
-        body = body.cut(cq.Solid.makeCone(lay.pocket_radius, lay.bore / 2,
-                                          lay.pocket_top - wall_top, cq.Vector(0, 0, wall_top)))
+        body = body.cut(
+            cq.Solid.makeCone(
+                lay.pocket_radius, lay.bore / 2, lay.pocket_top - wall_top, cq.Vector(0, 0, wall_top)
+            )
+        )
     for cutter in mounting_cutters(design, derived):
         body = body.cut(cutter)
     if end == t.vacuum_end:
@@ -237,11 +288,20 @@ def termination(design: LinkDesign, derived: Derived, end: str) -> Part:
     body = body.clean()
     port = "with the vacuum port" if end == t.vacuum_end else "without port"
     support = support_volume(body)
-    supports = ("no supports" if support < 1.0 else
-                f"supports only in the hose socket's roof, at most {support:.0f} mm3 (a "
-                f"{lay.hose_socket_diameter:g} mm hole usually bridges)")
-    return Part(f"termination-{end}", f"termination-{end}", "rigid", body, 1,
-                f"standing on its flange, mounting face on the bed ({port}); {supports}")
+    supports = (
+        "no supports"
+        if support < 1.0
+        else f"supports only in the hose socket's roof, at most {support:.0f} mm3 (a "
+        f"{lay.hose_socket_diameter:g} mm hole usually bridges)"
+    )
+    return Part(
+        f"termination-{end}",
+        f"termination-{end}",
+        "rigid",
+        body,
+        1,
+        f"standing on its flange, mounting face on the bed ({port}); {supports}",
+    )
 
 
 def bolt_angles(design: LinkDesign) -> list[float]:
@@ -266,10 +326,17 @@ def mounting_cutters(design: LinkDesign, derived: Derived) -> list[cq.Shape]:
         out.append(cq.Solid.makeCylinder(t.bolt_diameter / 2, lay.flange_top, c))
         if t.mounting == "nut-trap":
             depth = min(t.nut_thickness + fit, lay.flange_top)
-            hexagon = cq.Workplane("XY").polygon(6, 2 * (t.nut_width / 2 + fit) / math.cos(
-                math.pi / 6)).extrude(depth).findSolid()
-            out.append(hexagon.rotate(cq.Vector(), cq.Vector(0, 0, 1), math.degrees(a))
-                       .translate(c + cq.Vector(0, 0, lay.flange_top - depth)))
+            hexagon = (
+                cq.Workplane("XY")
+                .polygon(6, 2 * (t.nut_width / 2 + fit) / math.cos(math.pi / 6))
+                .extrude(depth)
+                .findSolid()
+            )
+            out.append(
+                hexagon.rotate(cq.Vector(), cq.Vector(0, 0, 1), math.degrees(a)).translate(
+                    c + cq.Vector(0, 0, lay.flange_top - depth)
+                )
+            )
     return out
 
 
@@ -278,22 +345,35 @@ def port_cutters(design: LinkDesign, derived: Derived) -> list[cq.Shape]:
     inner end up to the opening; the radial opening onto the outer-membrane seat."""
     lay = derived.termination
     x = cq.Vector(1, 0, 0)
-    socket = cq.Solid.makeCylinder(lay.hose_socket_diameter / 2,
-                                   lay.flange_radius - lay.hose_socket_inner_radius,
-                                   cq.Vector(lay.hose_socket_inner_radius, 0, lay.hose_socket_z), x)
-    channel = cq.Solid.makeCylinder(lay.channel_diameter / 2, lay.opening_z - lay.hose_socket_z,
-                                    cq.Vector(lay.channel_radius, 0, lay.hose_socket_z))
-    opening = cq.Solid.makeCylinder(lay.channel_diameter / 2,
-                                    lay.collar_radius - lay.channel_radius,
-                                    cq.Vector(lay.channel_radius, 0, lay.opening_z), x)
+    socket = cq.Solid.makeCylinder(
+        lay.hose_socket_diameter / 2,
+        lay.flange_radius - lay.hose_socket_inner_radius,
+        cq.Vector(lay.hose_socket_inner_radius, 0, lay.hose_socket_z),
+        x,
+    )
+    channel = cq.Solid.makeCylinder(
+        lay.channel_diameter / 2,
+        lay.opening_z - lay.hose_socket_z,
+        cq.Vector(lay.channel_radius, 0, lay.hose_socket_z),
+    )
+    opening = cq.Solid.makeCylinder(
+        lay.channel_diameter / 2,
+        lay.collar_radius - lay.channel_radius,
+        cq.Vector(lay.channel_radius, 0, lay.opening_z),
+        x,
+    )
     top = cq.Solid.makeSphere(lay.channel_diameter / 2, angleDegrees1=-90, angleDegrees2=90)
-    return [socket, channel, opening,
-            top.translate(cq.Vector(lay.channel_radius, 0, lay.opening_z))]
+    return [socket, channel, opening, top.translate(cq.Vector(lay.channel_radius, 0, lay.opening_z))]
 
 
 def printable_parts(design: LinkDesign, derived: Derived) -> list[Part]:
-    return [spine_disc(design), spine_end_support(design), spine_ligament(design),
-            termination(design, derived, "proximal"), termination(design, derived, "distal")]
+    return [
+        spine_disc(design),
+        spine_end_support(design),
+        spine_ligament(design),
+        termination(design, derived, "proximal"),
+        termination(design, derived, "distal"),
+    ]
 
 
 def measured_central_gap(design: LinkDesign) -> float:

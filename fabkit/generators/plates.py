@@ -163,13 +163,19 @@ def print_settings(design: LinkDesign, kind: str):
     pr = design.printer
     ini = profile_settings("flexible" if kind == "flexible" else "rigid")
     return PrintSettings(
-        layer_height=pr.layer_height, extrusion_width=pr.extrusion_width,
-        perimeters=pr.perimeters, top_layers=pr.top_layers, bottom_layers=pr.bottom_layers,
+        layer_height=pr.layer_height,
+        extrusion_width=pr.extrusion_width,
+        perimeters=pr.perimeters,
+        top_layers=pr.top_layers,
+        bottom_layers=pr.bottom_layers,
         infill=(pr.flexible_infill if kind == "flexible" else pr.rigid_infill) / 100.0,
         filament_diameter=pr.filament_diameter,
-        perimeter_speed=float(ini["perimeter_speed"]), infill_speed=float(ini["infill_speed"]),
-        solid_speed=float(ini["solid_infill_speed"]), travel_speed=float(ini["travel_speed"]),
-        max_volumetric_speed=float(ini["filament_max_volumetric_speed"]))
+        perimeter_speed=float(ini["perimeter_speed"]),
+        infill_speed=float(ini["infill_speed"]),
+        solid_speed=float(ini["solid_infill_speed"]),
+        travel_speed=float(ini["travel_speed"]),
+        max_volumetric_speed=float(ini["filament_max_volumetric_speed"]),
+    )
 
 
 @dataclass(frozen=True)
@@ -185,8 +191,7 @@ class PartEstimate:
     time_s: float  # one copy
 
 
-def print_estimates(design: LinkDesign, meshes: dict[str, tuple[str, int, Any]]
-                    ) -> list[PartEstimate]:
+def print_estimates(design: LinkDesign, meshes: dict[str, tuple[str, int, Any]]) -> list[PartEstimate]:
     """The print model (:mod:`fabkit.geometry.printmodel`) on every printed part.
 
     ``meshes``: part name -> (material kind, copies the link needs, mesh with ``vertices`` and
@@ -198,8 +203,17 @@ def print_estimates(design: LinkDesign, meshes: dict[str, tuple[str, int, Any]]
         st = print_settings(design, kind)
         e = estimate(mesh.vertices, mesh.faces, st)
         density = (design.materials.flexible if kind == "flexible" else design.materials.rigid).density
-        out.append(PartEstimate(name, kind, count, e.volume_mm3, e.mass_g(density),
-                                e.length_mm(st.filament_diameter), e.time_s))
+        out.append(
+            PartEstimate(
+                name,
+                kind,
+                count,
+                e.volume_mm3,
+                e.mass_g(density),
+                e.length_mm(st.filament_diameter),
+                e.time_s,
+            )
+        )
     return out
 
 

@@ -83,8 +83,9 @@ def corner(a: Primitive, b: Primitive, near: np.ndarray) -> np.ndarray:
     raise ValueError("two consecutive arcs must be separated by a line")
 
 
-def vertices(primitives: list[Primitive], nominal: list[np.ndarray], offset: float = 0.0
-             ) -> list[tuple[float, float, float]]:
+def vertices(
+    primitives: list[Primitive], nominal: list[np.ndarray], offset: float = 0.0
+) -> list[tuple[float, float, float]]:
     """LWPOLYLINE vertices ``(x, y, bulge)`` of the contour, offset outward by ``offset`` mm.
 
     ``nominal[i]`` is the corner between primitive i and i+1 of the un-offset contour; it picks the
@@ -113,8 +114,7 @@ def nominal_corners(primitives: list[Primitive], guesses: list[np.ndarray]) -> l
     return [corner(primitives[i], primitives[(i + 1) % n], guesses[i]) for i in range(n)]
 
 
-def polyline_points(verts: list[tuple[float, float, float]], max_step_deg: float = 2.0
-                    ) -> np.ndarray:
+def polyline_points(verts: list[tuple[float, float, float]], max_step_deg: float = 2.0) -> np.ndarray:
     """The contour as a dense point list (arcs sampled), for area, overlap and packing checks."""
     pts = []
     n = len(verts)

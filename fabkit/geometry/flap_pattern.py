@@ -78,8 +78,7 @@ class FlapPattern:
         # slot leads its hole by slot_shift along it
         self.hole_slot_distance = derived.hole_slot_offset_mm
         self.slot_shift = math.radians(derived.slot_shift_deg)
-        total = (self.hole_slot_distance + f.guide_hole_diameter / 2 + f.slot_length / 2
-                 + f.slot_width / 2)
+        total = self.hole_slot_distance + f.guide_hole_diameter / 2 + f.slot_length / 2 + f.slot_width / 2
         self.y_hole = -total / 2 + f.guide_hole_diameter / 2
         self.y_slot = self.y_hole + self.hole_slot_distance
 
@@ -98,11 +97,19 @@ class FlapPattern:
         er, et = _er(psi), _et(psi)
         half_tip = self.tip_width / 2
         if outer:  # traversed towards +psi: right corner first
-            corners = [_polar(root, psi - beta), tip_r * er - half_tip * et,
-                       tip_r * er + half_tip * et, _polar(root, psi + beta)]
+            corners = [
+                _polar(root, psi - beta),
+                tip_r * er - half_tip * et,
+                tip_r * er + half_tip * et,
+                _polar(root, psi + beta),
+            ]
         else:  # inner arc traversed towards -psi
-            corners = [_polar(root, psi + beta), tip_r * er + half_tip * et,
-                       tip_r * er - half_tip * et, _polar(root, psi - beta)]
+            corners = [
+                _polar(root, psi + beta),
+                tip_r * er + half_tip * et,
+                tip_r * er - half_tip * et,
+                _polar(root, psi - beta),
+            ]
         rays = [Ray(tuple(corners[k]), tuple(corners[k + 1] - corners[k])) for k in range(3)]
         return rays, corners
 
@@ -125,12 +132,14 @@ class FlapPattern:
             prims.append(arc)
             guesses.append(end_corner)
 
-        edge_with_flaps(Arc(origin, self.r_out, True), range(self.n_flaps), True,
-                        _polar(self.r_out, self.span))
+        edge_with_flaps(
+            Arc(origin, self.r_out, True), range(self.n_flaps), True, _polar(self.r_out, self.span)
+        )
         prims.append(Ray(tuple(_polar(self.r_out, self.span)), tuple(-_er(self.span))))
         guesses.append(_polar(self.r_in, self.span))
-        edge_with_flaps(Arc(origin, self.r_in, False), reversed(range(self.n_flaps)), False,
-                        _polar(self.r_in, 0.0))
+        edge_with_flaps(
+            Arc(origin, self.r_in, False), reversed(range(self.n_flaps)), False, _polar(self.r_in, 0.0)
+        )
         return prims, nominal_corners(prims, guesses)
 
     def outline(self, grow: float = 0.0) -> list[tuple[float, float, float]]:
@@ -146,8 +155,7 @@ class FlapPattern:
         out = []
         for j in range(self.n_flaps):
             c = _polar(self.s + self.y_hole, self.flap_angle(j))
-            out.append(Hole(j, j // f.flaps_per_turn, j % f.flaps_per_turn, tuple(c),
-                            f.guide_hole_diameter))
+            out.append(Hole(j, j // f.flaps_per_turn, j % f.flaps_per_turn, tuple(c), f.guide_hole_diameter))
         return out
 
     @cached_property
@@ -159,9 +167,16 @@ class FlapPattern:
             if (j % f.flaps_per_turn) % every:
                 continue
             psi = self.flap_angle(j) + self.slot_shift
-            out.append(Slot(j // f.flaps_per_turn, j % f.flaps_per_turn,
-                            tuple(_polar(self.s + self.y_slot, psi)), tuple(_er(psi)),
-                            f.slot_length, f.slot_width))
+            out.append(
+                Slot(
+                    j // f.flaps_per_turn,
+                    j % f.flaps_per_turn,
+                    tuple(_polar(self.s + self.y_slot, psi)),
+                    tuple(_er(psi)),
+                    f.slot_length,
+                    f.slot_width,
+                )
+            )
         return out
 
     def slot_outline(self, slot: Slot, shrink: float = 0.0) -> list[tuple[float, float, float]]:
@@ -171,8 +186,12 @@ class FlapPattern:
         half = slot.width / 2 - shrink
         a, b = c - u * slot.length / 2, c + u * slot.length / 2
         # counter-clockwise: along +u on the -v side, half circle around b, back on +v side
-        return [(*(a - v * half), 0.0), (*(b - v * half), 1.0), (*(b + v * half), 0.0),
-                (*(a + v * half), 1.0)]
+        return [
+            (*(a - v * half), 0.0),
+            (*(b - v * half), 1.0),
+            (*(b + v * half), 0.0),
+            (*(a + v * half), 1.0),
+        ]
 
     # the wrap onto the tube ------------------------------------------------------------------
 

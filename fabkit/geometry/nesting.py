@@ -2,6 +2,7 @@
 upright parts in columns as closely as their real outlines allow (shapely distances);
 ``nest_turning`` also turns them (rotation-aware bottom-left placement on the real outlines), so
 that a curved piece's concave side takes its neighbour's convex side."""
+
 from __future__ import annotations
 
 import math
@@ -20,8 +21,7 @@ class Placement:
     dy: float
 
 
-def _lowest_clear_shift(poly: Polygon, below: Polygon, start: float, stop: float,
-                        spacing: float) -> float:
+def _lowest_clear_shift(poly: Polygon, below: Polygon, start: float, stop: float, spacing: float) -> float:
     """Smallest dy in [start, stop] with poly moved by dy at least ``spacing`` from ``below``.
 
     ``start`` puts poly on top of ``below`` (overlapping) and ``stop`` wholly above it."""
@@ -35,8 +35,14 @@ def _lowest_clear_shift(poly: Polygon, below: Polygon, start: float, stop: float
     return hi
 
 
-def nest(parts: list[Polygon], width: float, height: float, margin: float, spacing: float,
-         reserve_bottom: float = 0.0) -> list[Placement]:
+def nest(
+    parts: list[Polygon],
+    width: float,
+    height: float,
+    margin: float,
+    spacing: float,
+    reserve_bottom: float = 0.0,
+) -> list[Placement]:
     """Placements of ``parts`` (each with its bounding box at the origin) on width x height sheets.
 
     Raises ValueError when a part cannot fit an empty sheet.
@@ -50,8 +56,10 @@ def nest(parts: list[Polygon], width: float, height: float, margin: float, spaci
         minx, miny, maxx, maxy = part.bounds
         w, h = maxx - minx, maxy - miny
         if w > x1 - x0 or h > y1 - y0:
-            raise ValueError(f"part {index + 1} ({w:.1f} x {h:.1f} mm) does not fit the usable "
-                             f"bed ({x1 - x0:.1f} x {y1 - y0:.1f} mm)")
+            raise ValueError(
+                f"part {index + 1} ({w:.1f} x {h:.1f} mm) does not fit the usable "
+                f"bed ({x1 - x0:.1f} x {y1 - y0:.1f} mm)"
+            )
         while True:
             if prev is not None:
                 stacked = translate(part, col_x, 0)
@@ -89,9 +97,17 @@ def utilisation(parts: list[Polygon], sheets: int, width: float, height: float) 
     return sum(p.area for p in parts) / (sheets * width * height) if sheets else 0.0
 
 
-def nest_turning(parts: list[Polygon], width: float, height: float, margin: float,
-                 spacing: float, reserve_bottom: float = 0.0, angle_step: float = 15.0,
-                 grid: float = 4.0, tolerance: float = 0.3) -> list[TurnedPlacement]:
+def nest_turning(
+    parts: list[Polygon],
+    width: float,
+    height: float,
+    margin: float,
+    spacing: float,
+    reserve_bottom: float = 0.0,
+    angle_step: float = 15.0,
+    grid: float = 4.0,
+    tolerance: float = 0.3,
+) -> list[TurnedPlacement]:
     """Place ``parts`` on as few width x height sheets as a greedy, rotation-aware bottom-left
     search finds: each part goes on the first open sheet where some turn (0, 180 deg first,
     then every ``angle_step``) and some position on a ``grid`` mm lattice, scanned from the
@@ -105,8 +121,7 @@ def nest_turning(parts: list[Polygon], width: float, height: float, margin: floa
     from shapely.prepared import prep
 
     x0, y0, x1, y1 = margin, margin + reserve_bottom, width - margin, height - margin
-    angles = [0.0, 180.0] + [a for a in np.arange(angle_step, 360.0, angle_step)
-                             if a not in (0.0, 180.0)]
+    angles = [0.0, 180.0] + [a for a in np.arange(angle_step, 360.0, angle_step) if a not in (0.0, 180.0)]
     sheets: list[list[Polygon]] = []
     guards: list = []
     full: list[float] = []  # per sheet: area of the smallest part that found no room there
@@ -114,13 +129,17 @@ def nest_turning(parts: list[Polygon], width: float, height: float, margin: floa
     for index, part in enumerate(parts):
         simple = part.simplify(tolerance)
         turned = [(a, rotate(simple, a, origin=(0, 0))) for a in angles]
-        turned = [(a, t) for a, t in turned
-                  if t.bounds[2] - t.bounds[0] <= x1 - x0 + 1e-9
-                  and t.bounds[3] - t.bounds[1] <= y1 - y0 + 1e-9]
+        turned = [
+            (a, t)
+            for a, t in turned
+            if t.bounds[2] - t.bounds[0] <= x1 - x0 + 1e-9 and t.bounds[3] - t.bounds[1] <= y1 - y0 + 1e-9
+        ]
         if not turned:
             bx = part.bounds
-            raise ValueError(f"part {index + 1} ({bx[2] - bx[0]:.1f} x {bx[3] - bx[1]:.1f} mm) "
-                             f"fits the usable bed ({x1 - x0:.1f} x {y1 - y0:.1f} mm) in no turn")
+            raise ValueError(
+                f"part {index + 1} ({bx[2] - bx[0]:.1f} x {bx[3] - bx[1]:.1f} mm) "
+                f"fits the usable bed ({x1 - x0:.1f} x {y1 - y0:.1f} mm) in no turn"
+            )
         placed = None
         for s, guard in enumerate(guards):
             if part.area >= full[s] - 1e-6:  # a part as large failed here already

@@ -53,14 +53,15 @@ class SpineLayout:
         return self.distal_support[1] - self.proximal_support[0]
 
 
-def beam_pair(design: LinkDesign, lower_top: float, upper_bottom: float, angle: float
-              ) -> tuple[Beam, Beam]:
+def beam_pair(design: LinkDesign, lower_top: float, upper_bottom: float, angle: float) -> tuple[Beam, Beam]:
     s = design.spine
     gap = upper_bottom - lower_top
     r_rim, r_tip = s.segment_diameter / 2, beam_tip_radius(s, gap)
     if not math.isfinite(r_tip):
-        raise ValueError(f"a {s.beam_length:g} mm beam cannot span a {gap:g} mm gap "
-                         f"(it needs more than gap + segment height / 2)")
+        raise ValueError(
+            f"a {s.beam_length:g} mm beam cannot span a {gap:g} mm gap "
+            f"(it needs more than gap + segment height / 2)"
+        )
     half = s.segment_height / 2
     shift = (s.beam_width - PAIR_FUSION_MM) / 2
     rising = Beam(r_rim, lower_top - half, r_tip, upper_bottom, angle, -shift)
@@ -74,12 +75,13 @@ def spine_layout(design: LinkDesign, gap: float) -> SpineLayout:
     bottoms = tuple((k + 1) * gap + k * s.segment_height for k in range(s.segment_count))
     distal_start = s.segment_count * s.segment_height + (s.segment_count + 1) * gap
     faces = [(0.0, bottoms[0] if bottoms else distal_start)]
-    faces += [(b + s.segment_height, nxt) for b, nxt in
-              zip(bottoms, (*bottoms[1:], distal_start), strict=True)]
-    beams = []
+    faces += [
+        (b + s.segment_height, nxt) for b, nxt in zip(bottoms, (*bottoms[1:], distal_start), strict=True)
+    ]
+    beams: list[Beam] = []
     for lower_top, upper_bottom in faces:
         for k in range(s.ligaments_per_gap):
-            beams.extend(beam_pair(design, lower_top, upper_bottom,
-                                   2 * math.pi * k / s.ligaments_per_gap))
-    return SpineLayout(gap, bottoms, (-s.end_support, 0.0),
-                       (distal_start, distal_start + s.end_support), tuple(beams))
+            beams.extend(beam_pair(design, lower_top, upper_bottom, 2 * math.pi * k / s.ligaments_per_gap))
+    return SpineLayout(
+        gap, bottoms, (-s.end_support, 0.0), (distal_start, distal_start + s.end_support), tuple(beams)
+    )

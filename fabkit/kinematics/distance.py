@@ -69,15 +69,14 @@ def triangle_area(s_ij, s_ik, s_jk):
 
 def cm_bideterminant3(s_ij, s_ik, s_il, s_jk, s_jl, s_kl):
     """D(i,j,k; i,k,l) = (p_ij x p_ik) . (p_ik x p_il) in squared distances, mm^4."""
-    return (_dot(s_ij, s_ik, s_jk) * _dot(s_ik, s_il, s_kl)
-            - _dot(s_ij, s_il, s_jl) * s_ik)
+    return _dot(s_ij, s_ik, s_jk) * _dot(s_ik, s_il, s_kl) - _dot(s_ij, s_il, s_jl) * s_ik
 
 
 def cm_tetrahedron(s_ij, s_ik, s_il, s_jk, s_jl, s_kl):
     """D(i,j,k,l) = 36 V^2, the Gram determinant of p_ij, p_ik, p_il, mm^6."""
     ab, ac, bc = _dot(s_ij, s_ik, s_jk), _dot(s_ij, s_il, s_jl), _dot(s_ik, s_il, s_kl)
     aa, bb, cc = s_ij, s_ik, s_il
-    return (aa * (bb * cc - bc * bc) - ab * (ab * cc - bc * ac) + ac * (ab * bc - bb * ac))
+    return aa * (bb * cc - bc * bc) - ab * (ab * cc - bc * ac) + ac * (ab * bc - bb * ac)
 
 
 def oriented_volume(p_i, p_j, p_k, p_l) -> np.ndarray:
@@ -142,4 +141,3 @@ def place_by_dihedral(p_i, p_j, p_k, s_il, s_kl, phi) -> np.ndarray:
     gamma = (np.einsum("...k,...k->...", a, a) * bx - ab * ax) / four_a2_ijk
     c = six_v / four_a2_ijk
     return p_i + alpha[..., None] * a + gamma[..., None] * b + c[..., None] * n
-

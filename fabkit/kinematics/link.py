@@ -64,8 +64,7 @@ class LinkGeometry:
     @classmethod
     def from_dict(cls, data: dict) -> LinkGeometry:
         if data.get("schema") != "fabkit.link-geometry":
-            raise ValueError("not a fabkit link-geometry document (schema must be "
-                             "'fabkit.link-geometry')")
+            raise ValueError("not a fabkit link-geometry document (schema must be 'fabkit.link-geometry')")
         fields = {k: data[k] for k in cls.__dataclass_fields__ if k in data}
         missing = set(cls.__dataclass_fields__) - set(fields) - {"name", "envelope"}
         if missing:
@@ -83,8 +82,7 @@ class LinkGeometry:
         return geometry
 
     @classmethod
-    def from_design(cls, name: str, diameter_mm: float, derived: Mapping[str, object]
-                    ) -> LinkGeometry:
+    def from_design(cls, name: str, diameter_mm: float, derived: Mapping[str, object]) -> LinkGeometry:
         """The hand-off from a link design: its name, tube diameter (mm) and derived quantities
         (the ``derived`` object of a design-rule report: ``length_min_mm``, ``length_max_mm``,
         ``bend_angle_max_deg``, ``min_bend_radius_mm``)."""
@@ -96,34 +94,42 @@ class LinkGeometry:
             return float(value)
 
         envelope = derived.get("envelope")
-        return cls(diameter_mm=diameter_mm, length_min_mm=number("length_min_mm"),
-                   length_max_mm=number("length_max_mm"),
-                   bend_angle_max_rad=math.radians(number("bend_angle_max_deg")),
-                   min_bend_radius_mm=number("min_bend_radius_mm"), name=name,
-                   envelope=_envelope(envelope) if envelope else ())
+        return cls(
+            diameter_mm=diameter_mm,
+            length_min_mm=number("length_min_mm"),
+            length_max_mm=number("length_max_mm"),
+            bend_angle_max_rad=math.radians(number("bend_angle_max_deg")),
+            min_bend_radius_mm=number("min_bend_radius_mm"),
+            name=name,
+            envelope=_envelope(envelope) if envelope else (),
+        )
 
     def check_shape(self, length_mm: float, bend_rad: float) -> None:
         """Raise LinkShapeError unless the link can take this length and bend."""
         if not self.length_min_mm <= length_mm <= self.length_max_mm:
             raise LinkShapeError(
                 f"link.length: {length_mm:g} mm is outside the link's range "
-                f"{self.length_min_mm:g}-{self.length_max_mm:g} mm")
+                f"{self.length_min_mm:g}-{self.length_max_mm:g} mm"
+            )
         if abs(bend_rad) > self.bend_angle_max_rad + 1e-12:
             raise LinkShapeError(
                 f"link.bend_angle: {math.degrees(bend_rad):g} deg exceeds the link's maximum "
-                f"bending angle {math.degrees(self.bend_angle_max_rad):g} deg")
+                f"bending angle {math.degrees(self.bend_angle_max_rad):g} deg"
+            )
         limit = float(self.max_bend_deg(length_mm))
         if self.envelope and abs(math.degrees(bend_rad)) > limit + 1e-9:
             raise LinkShapeError(
                 f"link.bend_angle: {math.degrees(bend_rad):g} deg at {length_mm:g} mm is outside "
                 f"the link's envelope: at that length one side of the sheath would leave its "
                 f"{self.length_min_mm:g}-{self.length_max_mm:g} mm range; the limit there is "
-                f"{limit:.1f} deg")
+                f"{limit:.1f} deg"
+            )
         if bend_rad and length_mm / abs(bend_rad) < self.min_bend_radius_mm - 1e-9:
             raise LinkShapeError(
                 f"link.bend_angle: a {math.degrees(bend_rad):g} deg bend over {length_mm:g} mm "
                 f"has radius {length_mm / abs(bend_rad):.1f} mm, below the link's minimum "
-                f"{self.min_bend_radius_mm:.1f} mm")
+                f"{self.min_bend_radius_mm:.1f} mm"
+            )
 
 
 def _envelope(value: object) -> tuple[tuple[float, float], ...]:
@@ -132,11 +138,15 @@ def _envelope(value: object) -> tuple[tuple[float, float], ...]:
         raise ValueError("link geometry envelope must be a list of [length mm, bend deg] pairs")
     pairs = []
     for item in value:
-        if not (isinstance(item, list | tuple) and len(item) == 2
-                and all(isinstance(x, int | float) and math.isfinite(x) for x in item)
-                and item[1] >= 0):
-            raise ValueError(f"link geometry envelope entry {item!r} is not a [length mm, "
-                             f"bend deg >= 0] pair")
+        if not (
+            isinstance(item, list | tuple)
+            and len(item) == 2
+            and all(isinstance(x, int | float) and math.isfinite(x) for x in item)
+            and item[1] >= 0
+        ):
+            raise ValueError(
+                f"link geometry envelope entry {item!r} is not a [length mm, bend deg >= 0] pair"
+            )
         pairs.append((float(item[0]), float(item[1])))
     if any(b[0] <= a[0] for a, b in zip(pairs, pairs[1:], strict=False)):
         raise ValueError("link geometry envelope lengths must increase")
@@ -144,17 +154,32 @@ def _envelope(value: object) -> tuple[tuple[float, float], ...]:
 
 
 CHAPTER_ROBOT_LINK = LinkGeometry(
-    diameter_mm=50.0, length_min_mm=550.0, length_max_mm=700.0, bend_angle_max_rad=3.0,
-    min_bend_radius_mm=625.0 / 3.0, name="chapter-robot")
+    diameter_mm=50.0,
+    length_min_mm=550.0,
+    length_max_mm=700.0,
+    bend_angle_max_rad=3.0,
+    min_bend_radius_mm=625.0 / 3.0,
+    name="chapter-robot",
+)
 """The chapter's robot link: 550-700 mm (chapter, "Forming the Malleable Robot"). Its diameter and
 bending limit are not stated (the tutorial's numbers cannot give this length, ERRATA 1):
 reconstructed as 50 mm and theta = (l_max - l_min)/phi = 3 rad, the small-angle form of
 (N-1) asin(D/phi); the minimum bend radius is the neutral length over theta."""
 
 
-def robot_points(link: LinkGeometry, *, length: float, bend: float, twist: float,
-                 base_height: float, base_axis_points: float, base_offset: float,
-                 joint_offset: float, reach: float, distal_axis_points: float) -> np.ndarray:
+def robot_points(
+    link: LinkGeometry,
+    *,
+    length: float,
+    bend: float,
+    twist: float,
+    base_height: float,
+    base_axis_points: float,
+    base_offset: float,
+    joint_offset: float,
+    reach: float,
+    distal_axis_points: float,
+) -> np.ndarray:
     """P0..P5 (6, 3) mm of the robot whose link has ``length`` (mm), ``bend`` and ``twist`` (rad).
 
     P1, P2 = (0, 0, 0), (0, 0, base_axis_points); P0 = (base_offset, 0, 0); the distal joint centre
@@ -173,11 +198,13 @@ def robot_points(link: LinkGeometry, *, length: float, bend: float, twist: float
     axis2 = math.cos(twist) * normal + math.sin(twist) * np.array([0.0, 1.0, 0.0])
     joint = end + joint_offset * tangent
     half = distal_axis_points / 2
-    return np.array([
-        [base_offset, 0.0, 0.0],
-        [0.0, 0.0, 0.0],
-        [0.0, 0.0, base_axis_points],
-        joint - half * axis2,
-        joint + half * axis2,
-        joint + reach * tangent,
-    ])
+    return np.array(
+        [
+            [base_offset, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, base_axis_points],
+            joint - half * axis2,
+            joint + half * axis2,
+            joint + reach * tangent,
+        ]
+    )

@@ -86,24 +86,27 @@ class MalleableRobot:
         self.points = p
         self.points.setflags(write=False)
         self.sq = edm_from_points(p)
-        for name, (i, j, k) in {"P0 P1 P2": (0, 1, 2), "P1 P2 P3": (1, 2, 3),
-                                "P2 P3 P4": (2, 3, 4), "P3 P4 P5": (3, 4, 5),
-                                "P1 P3 P2": (1, 3, 2)}.items():
+        for name, (i, j, k) in {
+            "P0 P1 P2": (0, 1, 2),
+            "P1 P2 P3": (1, 2, 3),
+            "P2 P3 P4": (2, 3, 4),
+            "P3 P4 P5": (3, 4, 5),
+            "P1 P3 P2": (1, 3, 2),
+        }.items():
             twice_area = np.linalg.norm(np.cross(p[j] - p[i], p[k] - p[i]))
             if twice_area < tol.DEGENERATE_AREA_MM2 * max(1.0, float(self.sq.max())):
                 raise RobotGeometryError(
                     f"triangle {name} is degenerate (its points are collinear): choose the two "
-                    "points on each joint axis away from the other axis (ERRATA 3)")
+                    "points on each joint axis away from the other axis (ERRATA 3)"
+                )
         axes = self.axes_geometry()
         if axes.angle < tol.AXIS_PARALLEL_RAD and axes.distance < tol.AXES_MEET_MM:
-            raise RobotGeometryError("the two joint axes coincide: the robot has one degree of "
-                                     "freedom")
+            raise RobotGeometryError("the two joint axes coincide: the robot has one degree of freedom")
         self._six_v_1324 = 6.0 * float(oriented_volume(p[1], p[3], p[2], p[4]))
         self._phi_ref = self.joint_angles()
         self._bilinear = self._bilinear_form()
         self._circle = self._p5_circle()
-        self._bilinear_rows = tuple(tuple(float(x) for x in row)
-                                    for row in self._bilinear.reshape(9, 3))
+        self._bilinear_rows = tuple(tuple(float(x) for x in row) for row in self._bilinear.reshape(9, 3))
 
     # construction -----------------------------------------------------------------------------
 
@@ -113,10 +116,22 @@ class MalleableRobot:
         return cls(points)
 
     @classmethod
-    def from_distances(cls, d13: float, d14: float, d23: float, d24: float, *, d12: float,
-                       d34: float, d35: float, d45: float, d01: float = 100.0,
-                       phi1: float = 0.0, phi2: float = 0.0, mirror: bool = False
-                       ) -> MalleableRobot:
+    def from_distances(
+        cls,
+        d13: float,
+        d14: float,
+        d23: float,
+        d24: float,
+        *,
+        d12: float,
+        d34: float,
+        d35: float,
+        d45: float,
+        d01: float = 100.0,
+        phi1: float = 0.0,
+        phi2: float = 0.0,
+        mirror: bool = False,
+    ) -> MalleableRobot:
         """A robot from its topology distances (d13, d14, d23, d24) and constant dimensions (mm).
 
         P1 is the origin, P2 = (0, 0, d12), P0 = (d01, 0, 0). The topology distances fix P4 up to a
@@ -128,8 +143,9 @@ class MalleableRobot:
         z3 = (s13 - s23 + s12) / (2 * d12)
         rho3_sq = s13 - z3**2
         if not rho3_sq > 0:
-            raise RobotGeometryError(f"d13 = {d13:g} and d23 = {d23:g} mm put P3 on the base axis "
-                                     "or admit no triangle with d12")
+            raise RobotGeometryError(
+                f"d13 = {d13:g} and d23 = {d23:g} mm put P3 on the base axis or admit no triangle with d12"
+            )
         p3 = np.array([np.sqrt(rho3_sq), 0.0, z3])
         base = np.array([p0, p1, p2, p3])
         sign = -1.0 if mirror else 1.0
@@ -150,16 +166,14 @@ class MalleableRobot:
     def joint_angles(self) -> tuple[float, float]:
         """(phi1, phi2), rad in [0, 2 pi): phi_{1,0,2,3} and phi_{3,2,4,5}."""
         p = self.points
-        return (float(dihedral_angle(p[1], p[0], p[2], p[3])),
-                float(dihedral_angle(p[3], p[2], p[4], p[5])))
+        return (float(dihedral_angle(p[1], p[0], p[2], p[3])), float(dihedral_angle(p[3], p[2], p[4], p[5])))
 
     def fk_points(self, phi1, phi2) -> np.ndarray:
         """All six points for joint angles (phi1, phi2), rad; (...,) -> (..., 6, 3) mm."""
         phi1, phi2 = np.broadcast_arrays(np.asarray(phi1, float), np.asarray(phi2, float))
         p3, p4, p5 = self._chain(phi1, phi2)
         fixed = np.broadcast_to(self.points[:3], phi1.shape + (3, 3))
-        return np.concatenate([fixed, p3[..., None, :], p4[..., None, :], p5[..., None, :]],
-                              axis=-2)
+        return np.concatenate([fixed, p3[..., None, :], p4[..., None, :], p5[..., None, :]], axis=-2)
 
     def fk(self, phi1, phi2) -> np.ndarray:
         """End-effector position P5 (mm) for joint angles (rad); (...,) -> (..., 3).
@@ -182,8 +196,7 @@ class MalleableRobot:
         c1, s1, c2, s2 = math.cos(phi1), math.sin(phi1), math.cos(phi2), math.sin(phi2)
         weights = (1.0, c2, s2, c1, c1 * c2, c1 * s2, s1, s1 * c2, s1 * s2)
         rows = self._bilinear_rows
-        return np.array([sum(w * r[k] for w, r in zip(weights, rows, strict=True))
-                         for k in range(3)])
+        return np.array([sum(w * r[k] for w, r in zip(weights, rows, strict=True)) for k in range(3)])
 
     def _bilinear_form(self) -> np.ndarray:
         """M (3, 3, 3): P5 = sum_ij f_i(phi1) g_j(phi2) M[i, j] with f = g = (1, cos, sin)."""
@@ -224,11 +237,10 @@ class MalleableRobot:
         ratio = np.where(np.abs(ratio) <= 1.0 + k.slack, np.clip(ratio, -1.0, 1.0), np.nan)
         spread = np.arccos(ratio)
         phi2 = np.stack([k.base + spread, k.base - spread], axis=-1)
-        p5 = (c0 + c1 * np.cos(phi2)[..., None] + c2 * np.sin(phi2)[..., None])
+        p5 = c0 + c1 * np.cos(phi2)[..., None] + c2 * np.sin(phi2)[..., None]
         u = p5 - p1 - ((p5 - p1) @ e)[..., None] * e
         v = (t - p1 - h_t[..., None] * e)[..., None, :]
-        turn = np.arctan2(np.einsum("...k,...k->...", np.cross(u, v), e),
-                          np.einsum("...k,...k->...", u, v))
+        turn = np.arctan2(np.einsum("...k,...k->...", np.cross(u, v), e), np.einsum("...k,...k->...", u, v))
         phi1 = np.mod(self._phi_ref[0] + turn, TAU)
         phi2 = np.mod(phi2, TAU)
         sol = np.stack([phi1, phi2], axis=-1)
@@ -267,10 +279,8 @@ class MalleableRobot:
             p5 = [k.c0_t[i] + k.c1_t[i] * cs + k.c2_t[i] * sn - k.p1[i] for i in range(3)]
             h5 = p5[0] * e[0] + p5[1] * e[1] + p5[2] * e[2]
             u = [p5[i] - h5 * e[i] for i in range(3)]
-            cross = (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
-                     u[0] * v[1] - u[1] * v[0])
-            turn = math.atan2(sum(cross[i] * e[i] for i in range(3)),
-                              sum(u[i] * v[i] for i in range(3)))
+            cross = (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+            turn = math.atan2(sum(cross[i] * e[i] for i in range(3)), sum(u[i] * v[i] for i in range(3)))
             phi1 = (self._phi_ref[0] + turn) % TAU
             phi2 %= TAU
             reached = self._fk_scalar(phi1, phi2)
@@ -322,17 +332,26 @@ class MalleableRobot:
         pick = int(np.argmax(np.linalg.norm(rows, axis=1) / scale))
         a, b = rows[pick]
         return _IKConstants(
-            p1=p1, e=e, c0=c0, c1=c1, c2=c2, pick=pick, norm=float(np.hypot(a, b)),
-            base=float(np.arctan2(b, a)), h_off=float(off @ e),
+            p1=p1,
+            e=e,
+            c0=c0,
+            c1=c1,
+            c2=c2,
+            pick=pick,
+            norm=float(np.hypot(a, b)),
+            base=float(np.arctan2(b, a)),
+            h_off=float(off @ e),
             s_off=float(off @ off + c1 @ c1),
             slack=tol.ON_SURFACE_MM / max(float(np.linalg.norm(c1)), 1.0),
-            e_t=tuple(map(float, e)), c0_t=tuple(map(float, c0)), c1_t=tuple(map(float, c1)),
-            c2_t=tuple(map(float, c2)))
+            e_t=tuple(map(float, e)),
+            c0_t=tuple(map(float, c0)),
+            c1_t=tuple(map(float, c1)),
+            c2_t=tuple(map(float, c2)),
+        )
 
     def _p5_circle(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         p, s = self.points, self.sq
-        at = [place_by_dihedral(p[3], p[2], p[4], s[3, 5], s[4, 5], a)
-              for a in (0.0, np.pi / 2, np.pi)]
+        at = [place_by_dihedral(p[3], p[2], p[4], s[3, 5], s[4, 5], a) for a in (0.0, np.pi / 2, np.pi)]
         c0 = 0.5 * (at[0] + at[2])
         return c0, at[0] - c0, at[1] - c0
 
@@ -370,8 +389,7 @@ class MalleableRobot:
     def quartic(self) -> tuple[float, ...]:
         """(q0, ..., q5) of Gamma for this topology (scripts/derive_workspace_quartic.py)."""
         s = self.sq
-        return quartic_coefficients(s[1, 2], s[1, 3], s[1, 4], s[2, 3], s[2, 4], s[3, 4],
-                                    s[3, 5], s[4, 5])
+        return quartic_coefficients(s[1, 2], s[1, 3], s[1, 4], s[2, 3], s[2, 4], s[3, 4], s[3, 5], s[4, 5])
 
     def gamma(self, points) -> np.ndarray:
         """Gamma(x, y, z) = D(1,2,3,4,5) at ``points`` (..., 3) mm, in mm^8 (zero on the surface)."""
@@ -379,8 +397,7 @@ class MalleableRobot:
         q0, q1, q2, q3, q4, q5 = self.quartic()
         d12 = np.sqrt(self.sq[1, 2])
         big_r = r * r + z * z
-        return (q0 * big_r**2 + q1 * d12 * z * big_r + q2 * r * r + q3 * z * z + q4 * d12 * z
-                + q5)
+        return q0 * big_r**2 + q1 * d12 * z * big_r + q2 * r * r + q3 * z * z + q4 * d12 * z + q5
 
     def _radial(self, points) -> tuple[np.ndarray, np.ndarray]:
         x = np.asarray(points, float) - self.points[1]
@@ -436,8 +453,9 @@ class MalleableRobot:
         b = ((i + 1) % n1) * n2 + j
         c = ((i + 1) % n1) * n2 + (j + 1) % n2
         d = i * n2 + (j + 1) % n2
-        faces = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3),
-                                np.stack([a, c, d], -1).reshape(-1, 3)])
+        faces = np.concatenate(
+            [np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)]
+        )
         return vertices, faces
 
 

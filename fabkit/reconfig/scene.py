@@ -241,8 +241,9 @@ def scene_glb(scene: trimesh.Scene) -> bytes:
     return bytes(data)
 
 
-def region_bytes(workspace: ReconfigurableWorkspace, which: str, file_type: str,
-                 segments: int = 128) -> bytes:
+def region_bytes(
+    workspace: ReconfigurableWorkspace, which: str, file_type: str, segments: int = 128
+) -> bytes:
     """One region's mesh as bytes: ``file_type`` "stl", "ply" (mm) or "glb" (metres, +Y up as
     glTF requires)."""
     if file_type == "glb":

@@ -220,12 +220,12 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
         d2: Any = derive_arrays(DesignArrays({**cols, **_RELAXED}, base=base))
         t2 = d2.termination
         cols["terminations.bolt_circle_diameter"] = _ceil(
-            2.0 * (t2.collar_radius + t2.bolt_clear_radius) + 1.0, 1.0)
+            2.0 * (t2.collar_radius + t2.bolt_clear_radius) + 1.0, 1.0
+        )
 
     # the spine: discs 1 mm inside the inner membrane, and the end-support ring (disc, fit and
     # wall) inside the layer seat (TM515); the fewest segments whose beams reach
-    ring = 2.0 * (d.termination.inner_seat_radius - base.printer.fit_clearance
-                  - base.terminations.wall)
+    ring = 2.0 * (d.termination.inner_seat_radius - base.printer.fit_clearance - base.terminations.wall)
     seg_d = cols["spine.segment_diameter"] = (
         np.full(n, float(pins["spine.segment_diameter"]))
         if "spine.segment_diameter" in pins

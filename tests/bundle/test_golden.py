@@ -23,13 +23,19 @@ WRITERS = ("ezdxf", "reportlab")  # pinned in pyproject.toml's test extra
 
 def byte_files(bundle: Path) -> list[str]:
     """The files whose bytes are golden: the laser sheets and the sewing guide."""
-    return sorted(str(p.relative_to(bundle)) for p in bundle.rglob("*")
-                  if p.is_file() and p.parts[-2] in ("laser", "guides"))
+    return sorted(
+        str(p.relative_to(bundle))
+        for p in bundle.rglob("*")
+        if p.is_file() and p.parts[-2] in ("laser", "guides")
+    )
 
 
 def summaries(bundle: Path) -> dict:
-    return {str(p.relative_to(bundle)): READERS[p.suffix](p.read_bytes())
-            for p in sorted(bundle.rglob("*")) if p.is_file() and p.suffix in READERS}
+    return {
+        str(p.relative_to(bundle)): READERS[p.suffix](p.read_bytes())
+        for p in sorted(bundle.rglob("*"))
+        if p.is_file() and p.suffix in READERS
+    }
 
 
 def _regenerate(preset: str, bundle: Path) -> None:
@@ -44,8 +50,7 @@ def _regenerate(preset: str, bundle: Path) -> None:
         (golden / "previews").mkdir(parents=True, exist_ok=True)
         (golden / "previews" / png.name).write_bytes(png.read_bytes())
     (golden / "summaries.json").write_text(json.dumps(summaries(bundle), indent=1) + "\n")
-    (golden / "versions.json").write_text(
-        json.dumps({lib: version(lib) for lib in WRITERS}, indent=2) + "\n")
+    (golden / "versions.json").write_text(json.dumps({lib: version(lib) for lib in WRITERS}, indent=2) + "\n")
 
 
 @pytest.fixture(scope="module")
@@ -70,11 +75,14 @@ def test_laser_and_guide_bytes_match(goldens, preset):
     recorded = json.loads((GOLDEN / preset / "versions.json").read_text())
     installed = {lib: version(lib) for lib in WRITERS}
     assert installed == recorded, (
-        f"the test extra pins {recorded}; installed {installed} (the summaries still compare)")
+        f"the test extra pins {recorded}; installed {installed} (the summaries still compare)"
+    )
     bundle = goldens[preset]
     assert byte_files(bundle) == sorted(
-        str(p.relative_to(GOLDEN / preset)) for p in (GOLDEN / preset).rglob("*")
-        if p.is_file() and p.parts[-2] in ("laser", "guides"))
+        str(p.relative_to(GOLDEN / preset))
+        for p in (GOLDEN / preset).rglob("*")
+        if p.is_file() and p.parts[-2] in ("laser", "guides")
+    )
     for rel in byte_files(bundle):
         assert (bundle / rel).read_bytes() == (GOLDEN / preset / rel).read_bytes(), rel
 
@@ -84,8 +92,7 @@ def test_no_orphaned_goldens(goldens, preset):
     bundle = goldens[preset]
     wanted = set(byte_files(bundle)) | {"summaries.json", "versions.json"}
     wanted |= {f"previews/{p.name}" for p in (bundle / "previews").glob("*.png")}
-    present = {str(p.relative_to(GOLDEN / preset)) for p in (GOLDEN / preset).rglob("*")
-               if p.is_file()}
+    present = {str(p.relative_to(GOLDEN / preset)) for p in (GOLDEN / preset).rglob("*") if p.is_file()}
     assert present <= wanted, f"orphaned golden files: {sorted(present - wanted)}"
     assert {p.name for p in GOLDEN.iterdir()} <= set(PRESETS)
 

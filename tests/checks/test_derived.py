@@ -62,11 +62,16 @@ def test_chapter_by_hand():
 def test_flap_taper_minimum_closes_the_tip_gap_to_one_web():
     # a steep cone (the chapter's 12.75 deg read as the half-angle) needs a positive minimum taper
     chapter = load_preset("chapter")
-    design = design_from_dict({**chapter.model_dump(), "flaps": {
-        **chapter.flaps.model_dump(), "strip_curvature": None, "inclination": 12.75}})
+    design = design_from_dict(
+        {
+            **chapter.model_dump(),
+            "flaps": {**chapter.flaps.model_dump(), "strip_curvature": None, "inclination": 12.75},
+        }
+    )
     d = derive(design)
-    at_min = design_from_dict({**design.model_dump(), "flaps": {
-        **design.flaps.model_dump(), "flap_taper": d.flap_taper_min_deg}})
+    at_min = design_from_dict(
+        {**design.model_dump(), "flaps": {**design.flaps.model_dump(), "flap_taper": d.flap_taper_min_deg}}
+    )
     assert derive(at_min).flap_tip_gap_mm == pytest.approx(design.laser.min_web, abs=1e-9)
 
 

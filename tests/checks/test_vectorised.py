@@ -99,9 +99,18 @@ def test_reproduces_the_pre_vectorisation_table():
     # one design at a time: the very same digits as before (byte-identical outputs follow)
     # issue 10 redefined these on purpose: the pitch from the helix's arc length (an inextensible
     # wrap), the friction on the tapered flap's real area, the membranes' length from the stack-up
-    moved = {"flap_pitch_deg", "flap_root_gap_mm", "flap_taper_min_deg", "flap_tip_gap_mm",
-             "friction_force_n", "hole_pitch_mm", "inner_membrane_height_mm",
-             "outer_membrane_height_mm", "piece_height_mm", "piece_width_mm"}
+    moved = {
+        "flap_pitch_deg",
+        "flap_root_gap_mm",
+        "flap_taper_min_deg",
+        "flap_tip_gap_mm",
+        "friction_force_n",
+        "hole_pitch_mm",
+        "inner_membrane_height_mm",
+        "outer_membrane_height_mm",
+        "piece_height_mm",
+        "piece_width_mm",
+    }
     kept = [j for j, k in enumerate(ref["derived_keys"]) if str(k) not in moved]
     for i, design in enumerate(designs):
         d = derive(design).as_dict()

@@ -33,21 +33,26 @@ def test_bom_quantities_by_hand(preset, full_bundles):
     d = derive(design)
     rows = bom(full_bundles[preset])
     sheets = len(list((full_bundles[preset] / "laser").glob("flap-sheet-*.dxf")))
-    assert int(rows[design.materials.sheet.name]["quantity"]) == sheets == {
-        "tutorial": 5, "chapter": 5}[preset]  # the chapter's arcs nest two a sheet (issue 11)
+    assert (
+        int(rows[design.materials.sheet.name]["quantity"]) == sheets == {"tutorial": 5, "chapter": 5}[preset]
+    )  # the chapter's arcs nest two a sheet (issue 11)
     # latex: two blanks, pi (phi -+ (n t + t_m)) + overlap wide; long as the stack-up: the spine's
     # span 14 x 8 + 15 x 4.1 plus, at each end, end support + seat (inner) or + 2 seats (outer)
     stack, tm, seat = d.overlap_layers * design.flaps.sheet_thickness, 0.25, 8.0
     span = 14 * 8 + 15 * 4.1
-    area = ((math.pi * (design.flaps.diameter - stack - tm) + 10) * (span + 2 * (10 + seat))
-            + (math.pi * (design.flaps.diameter + stack + tm) + 10) * (span + 2 * (10 + 2 * seat)))
-    assert float(rows[design.materials.membrane.name]["quantity"]) == pytest.approx(area / 100,
-                                                                                    abs=0.06)
+    area = (math.pi * (design.flaps.diameter - stack - tm) + 10) * (span + 2 * (10 + seat)) + (
+        math.pi * (design.flaps.diameter + stack + tm) + 10
+    ) * (span + 2 * (10 + 2 * seat))
+    assert float(rows[design.materials.membrane.name]["quantity"]) == pytest.approx(area / 100, abs=0.06)
     # line: chords between the holes, whose row lies on the cone y_h below the strip centre line
     f = design.flaps
     alpha = math.radians(d.inclination_deg)
-    total = f.slot_hole_distance / math.cos(alpha) + f.guide_hole_diameter / 2 + \
-        f.slot_length / 2 + f.slot_width / 2
+    total = (
+        f.slot_hole_distance / math.cos(alpha)
+        + f.guide_hole_diameter / 2
+        + f.slot_length / 2
+        + f.slot_width / 2
+    )
     y_hole = -total / 2 + f.guide_hole_diameter / 2
     r_holes = (d.development_radius_mm + y_hole) * math.sin(alpha)
     n = f.flaps_per_turn
@@ -84,14 +89,23 @@ def test_assembly_guide_pdf(preset, full_bundles):
     assert f"{d.length_min_mm:.0f} - {d.length_max_mm:.0f} mm" in cover
     assert f"{d.friction_force_n:.0f} N" in cover and "maximum bending angle" in cover
     bom_page = next(i for i, t in enumerate(pages) if t.lstrip().startswith("Bill of materials"))
-    lists = " ".join(pages[bom_page:bom_page + 2])  # BOM, cut and print lists
+    lists = " ".join(pages[bom_page : bom_page + 2])  # BOM, cut and print lists
     for item, row in bom(full_bundles[preset]).items():  # the PDF's BOM agrees with bom.csv
         assert item.split(" (")[0] in lists and row["quantity"] in lists
-    steps = ["Cut the layers", "Sew the layers", "Join the pieces", "Trim the end flaps",
-             "Make the membranes", "Assemble the spine", "Final assembly", "Mount the link",
-             "Vacuum test"]
-    on_page = [next(i for i, t in enumerate(pages) if f"Step {n}: {s}" in t)
-               for n, s in enumerate(steps, start=1)]
+    steps = [
+        "Cut the layers",
+        "Sew the layers",
+        "Join the pieces",
+        "Trim the end flaps",
+        "Make the membranes",
+        "Assemble the spine",
+        "Final assembly",
+        "Mount the link",
+        "Vacuum test",
+    ]
+    on_page = [
+        next(i for i, t in enumerate(pages) if f"Step {n}: {s}" in t) for n, s in enumerate(steps, start=1)
+    ]
     assert on_page == sorted(on_page) and on_page[0] > bom_page  # the steps in order
     for n, page in enumerate(on_page):  # every step page carries its figure
         if steps[n] != "Mount the link":
@@ -109,10 +123,20 @@ def test_previews_of_every_part_and_sheet(preset, full_bundles):
     manifest = json.loads((bundle / "manifest.json").read_text())
     previews = {f["path"] for f in manifest["files"] if f["role"] == "preview"}
     sheets = {p.stem for p in (bundle / "laser").glob("flap-sheet-*.dxf")}
-    expected = {f"previews/{s}.png" for s in sheets} | {f"previews/{n}.png" for n in (
-        "membranes", "sewing-route", "spine-disc", "spine-end-support", "spine-ligament",
-        "termination-proximal",
-        "termination-distal", "spine-assembly", "link")}
+    expected = {f"previews/{s}.png" for s in sheets} | {
+        f"previews/{n}.png"
+        for n in (
+            "membranes",
+            "sewing-route",
+            "spine-disc",
+            "spine-end-support",
+            "spine-ligament",
+            "termination-proximal",
+            "termination-distal",
+            "spine-assembly",
+            "link",
+        )
+    }
     assert previews == expected
     for rel in previews:
         with Image.open(bundle / rel) as im:
@@ -131,9 +155,13 @@ def test_full_build_reproducible_documents(full_bundles, tmp_path):
 
 
 def _build_until(tmp_path, marker: str):
-    proc = subprocess.Popen([sys.executable, "-m", "fabkit", "build", "--preset", "tutorial",
-                             "-o", str(tmp_path / "bundle")], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "fabkit", "build", "--preset", "tutorial", "-o", str(tmp_path / "bundle")],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=tmp_path,
+    )
     seen = ""
     deadline = time.monotonic() + 120
     while marker not in seen and time.monotonic() < deadline:

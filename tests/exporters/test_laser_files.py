@@ -35,8 +35,10 @@ def read_strict(path):
 
 
 def outer_polygons(doc) -> list[Polygon]:
-    return [Polygon(np.array(list(make_path(e).flattening(0.01)))[:, :2])
-            for e in doc.modelspace().query("LWPOLYLINE[layer=='CUT_OUTER']")]
+    return [
+        Polygon(np.array(list(make_path(e).flattening(0.01)))[:, :2])
+        for e in doc.modelspace().query("LWPOLYLINE[layer=='CUT_OUTER']")
+    ]
 
 
 @pytest.mark.parametrize("bundle_name", ["tutorial_laser_bundle", "chapter_laser_bundle"])
@@ -50,8 +52,7 @@ def test_dxf_strict_read_audit_units_layers(bundle_name, request):
         assert not msp.query("SPLINE ELLIPSE")
         for e in msp.query("LWPOLYLINE[layer=='CUT_OUTER' | layer=='CUT_INNER']"):
             assert e.closed, f"{path.name}: open contour on {e.dxf.layer}"
-        colours = {doc.layers.get(n).color for n in ("CUT_OUTER", "CUT_INNER", "ENGRAVE",
-                                                       "REFERENCE")}
+        colours = {doc.layers.get(n).color for n in ("CUT_OUTER", "CUT_INNER", "ENGRAVE", "REFERENCE")}
         assert len(colours) == 4
         refs = msp.query("LINE[layer=='REFERENCE']")
         assert len(refs) == 1
@@ -70,20 +71,26 @@ def test_no_two_segments_overlap_and_pieces_stay_inside_the_margins(bundle_name,
         segments = []
         for e in doc.modelspace().query("LWPOLYLINE CIRCLE"):
             pts = np.array(list(make_path(e).flattening(0.005)))[:, :2]
-            segments += [LineString(pts[k:k + 2]) for k in range(len(pts) - 1)]
+            segments += [LineString(pts[k : k + 2]) for k in range(len(pts) - 1)]
         total = sum(s.length for s in segments)
         # overlapping or duplicated segments would make the union shorter than the sum
         assert unary_union(segments).length == pytest.approx(total, rel=1e-9)
         polys = outer_polygons(doc)
-        usable = Polygon([(lz.margin, lz.margin), (lz.bed_width - lz.margin, lz.margin),
-                          (lz.bed_width - lz.margin, lz.bed_height - lz.margin),
-                          (lz.margin, lz.bed_height - lz.margin)])
+        usable = Polygon(
+            [
+                (lz.margin, lz.margin),
+                (lz.bed_width - lz.margin, lz.margin),
+                (lz.bed_width - lz.margin, lz.bed_height - lz.margin),
+                (lz.margin, lz.bed_height - lz.margin),
+            ]
+        )
         for i, a in enumerate(polys):
             assert a.is_valid and usable.contains(a)
-            for b in polys[i + 1:]:
+            for b in polys[i + 1 :]:
                 assert a.distance(b) >= lz.spacing - 1e-6
-        extents = bbox.extents([e for e in doc.modelspace().query("LWPOLYLINE CIRCLE")
-                                if e.dxf.layer != "TRIM"])
+        extents = bbox.extents(
+            [e for e in doc.modelspace().query("LWPOLYLINE CIRCLE") if e.dxf.layer != "TRIM"]
+        )
         union = unary_union(polys).bounds
         assert extents.extmin.x == pytest.approx(union[0], abs=0.02)
         assert extents.extmax.y == pytest.approx(union[3], abs=0.02)
@@ -96,10 +103,12 @@ def test_piece_and_sheet_counts(preset, pieces, sheet_count, request):
     bundle = request.getfixturevalue(f"{preset}_laser_bundle")
     files = sheets(bundle)
     assert len(files) == sheet_count
-    assert sum(len(outer_polygons(read_strict(p))) for p in files) == pieces == \
-        derive(load_preset(preset)).pieces
-    holes = sum(len(read_strict(p).modelspace().query("CIRCLE[layer=='CUT_INNER']"))
-                for p in files)
+    assert (
+        sum(len(outer_polygons(read_strict(p))) for p in files)
+        == pieces
+        == derive(load_preset(preset)).pieces
+    )
+    holes = sum(len(read_strict(p).modelspace().query("CIRCLE[layer=='CUT_INNER']")) for p in files)
     assert holes == 12 * 20  # one guide hole per flap, 12 per loop, 20 loops
 
 
@@ -109,13 +118,17 @@ def test_kerf_compensation_measured_on_a_hole_and_an_outer_edge(tutorial_laser_b
     doc = read_strict(sheets(tutorial_laser_bundle)[0])
     circles = doc.modelspace().query("CIRCLE[layer=='CUT_INNER']")
     assert {round(c.dxf.radius, 9) for c in circles} == {
-        round(design.flaps.guide_hole_diameter / 2 - kerf / 2, 9)}
+        round(design.flaps.guide_hole_diameter / 2 - kerf / 2, 9)
+    }
     # the outer contour's flap tips: the grown tip edge lies kerf/2 beyond the drawn one
     from fabkit.geometry.flap_pattern import FlapPattern
 
     pat = FlapPattern(design, derive(design))
-    nominal = Polygon(np.array(list(make_path(
-        doc.modelspace().query("LWPOLYLINE[layer=='CUT_OUTER']")[0]).flattening(0.001)))[:, :2])
+    nominal = Polygon(
+        np.array(
+            list(make_path(doc.modelspace().query("LWPOLYLINE[layer=='CUT_OUTER']")[0]).flattening(0.001))
+        )[:, :2]
+    )
     grown_area = nominal.area
     from fabkit.geometry.contour import polyline_points
 
@@ -125,14 +138,19 @@ def test_kerf_compensation_measured_on_a_hole_and_an_outer_edge(tutorial_laser_b
     tip = pat.s + design.flaps.central_strip_height / 2 + design.flaps.flap_length
     psi = pat.flap_angle(5)
     grown = Polygon(polyline_points(pat.outline(kerf / 2), max_step_deg=0.05))
-    assert grown.exterior.distance(Point(tip * math.cos(psi), tip * math.sin(psi))) == \
-        pytest.approx(kerf / 2, abs=1e-6)
+    assert grown.exterior.distance(Point(tip * math.cos(psi), tip * math.sin(psi))) == pytest.approx(
+        kerf / 2, abs=1e-6
+    )
     # slots shrink: their width is the drawn width minus the kerf
     slot = pat.slots[0]
     stadium = Polygon(polyline_points(pat.slot_outline(slot, kerf / 2), max_step_deg=0.1))
     ux, uy = slot.direction
-    across = LineString([(slot.centre[0] - 5 * uy, slot.centre[1] + 5 * ux),
-                         (slot.centre[0] + 5 * uy, slot.centre[1] - 5 * ux)])
+    across = LineString(
+        [
+            (slot.centre[0] - 5 * uy, slot.centre[1] + 5 * ux),
+            (slot.centre[0] + 5 * uy, slot.centre[1] - 5 * ux),
+        ]
+    )
     assert stadium.intersection(across).length == pytest.approx(slot.width - kerf, abs=1e-6)
 
 
@@ -157,14 +175,14 @@ def test_membrane_blanks_by_hand(tutorial_laser_bundle):
     # inner membrane covers both layer seats (8 mm) and the end-support rings (10 mm) beyond them,
     # the outer one also the outer-membrane seats (8 mm more at each end)
     assert inner.height == pytest.approx(173.5 + 2 * (8 + 10)) and outer.height == pytest.approx(
-        173.5 + 2 * (8 + 8 + 10))
+        173.5 + 2 * (8 + 8 + 10)
+    )
     doc = read_strict(tutorial_laser_bundle / "laser" / "membranes.dxf")
     cuts = sorted(outer_polygons(doc), key=lambda p: p.area)
     k = design.laser.kerf
     for blank, poly in zip((inner, outer), cuts, strict=True):
         x0, y0, x1, y1 = poly.bounds
-        assert x1 - x0 == pytest.approx(blank.width + k) and y1 - y0 == pytest.approx(
-            blank.height + k)
+        assert x1 - x0 == pytest.approx(blank.width + k) and y1 - y0 == pytest.approx(blank.height + k)
     # the glue overlaps: a score (or pen) line of their own, never engraved into 0.25 mm latex
     assert len(doc.modelspace().query("LINE[layer=='SCORE']")) == 2
     assert not doc.modelspace().query("LINE[layer=='ENGRAVE']")
@@ -184,9 +202,11 @@ def test_sewing_pdf_pages_and_a_100_mm_scale_bar(tutorial_laser_bundle):
         w, h = float(page.mediabox.width), float(page.mediabox.height)
         assert sorted((round(w / MM), round(h / MM))) == [210, 297]
         ops = page.get_contents().get_data().decode("latin-1")
-        bars = [m for m in re.finditer(r"([-\d.]+) ([-\d.]+) m ([-\d.]+) ([-\d.]+) l", ops)
-                if abs(float(m[2]) - float(m[4])) < 1e-6
-                and abs(float(m[3]) - float(m[1]) - 100 * MM) < 0.01]
+        bars = [
+            m
+            for m in re.finditer(r"([-\d.]+) ([-\d.]+) m ([-\d.]+) ([-\d.]+) l", ops)
+            if abs(float(m[2]) - float(m[4])) < 1e-6 and abs(float(m[3]) - float(m[1]) - 100 * MM) < 0.01
+        ]
         assert bars, "no 100 mm scale bar on the page"
     assert pdf.metadata.title.startswith("fabkit sewing route")
 

@@ -14,8 +14,8 @@ from lxml import etree
 from shapely.geometry import MultiPoint, box
 
 from fabkit.derived import derive
-from fabkit.generators.mesh import mesh_of
 from fabkit.exporters.threemf import PRUSA_MODEL_CONFIG, plate_3mf
+from fabkit.generators.mesh import mesh_of
 from fabkit.generators.plates import (
     PLATE_MARGIN_MM,
     PLATE_SPACING_MM,

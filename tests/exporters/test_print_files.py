@@ -43,8 +43,11 @@ def test_step_reads_back_valid_with_the_same_volume_and_box(preset, print_bundle
         ref = parts[name].solid
         assert solid.Volume() == pytest.approx(ref.Volume(), rel=1e-6), name
         a, b = bounds(solid), bounds(ref)
-        np.testing.assert_allclose([a.xmin, a.ymin, a.zmin, a.xmax, a.ymax, a.zmax],
-                                   [b.xmin, b.ymin, b.zmin, b.xmax, b.ymax, b.zmax], atol=1e-4)
+        np.testing.assert_allclose(
+            [a.xmin, a.ymin, a.zmin, a.xmax, a.ymax, a.zmax],
+            [b.xmin, b.ymin, b.zmin, b.xmax, b.ymax, b.zmax],
+            atol=1e-4,
+        )
     step = cq.importers.importStep(str(print_bundles[preset] / "print" / "spine-assembly.step"))
     solids = step.solids().vals()
     assert len(solids) == len(assembly.bodies) and all(s.isValid() for s in solids)
@@ -72,8 +75,7 @@ def mesh_volume(obj) -> float:
 def test_3mf_lib3mf_no_warnings_manifold_positive_mm_materials(preset, print_bundles, models):
     design, parts, assembly = models[preset]
     names = {"rigid": design.materials.rigid.name, "flexible": design.materials.flexible.name}
-    for stem, expected in [*[(n, [parts[n]]) for n in PARTS],
-                           ("spine-assembly", assembly.bodies)]:
+    for stem, expected in [*[(n, [parts[n]]) for n in PARTS], ("spine-assembly", assembly.bodies)]:
         path = print_bundles[preset] / "print" / f"{stem}.3mf"
         wrapper, model, reader = read_3mf(path)
         assert reader.GetWarningCount() == 0, stem
@@ -115,8 +117,7 @@ def test_stl_watertight_and_volume(preset, print_bundles, models):
 @pytest.mark.parametrize("preset", PRESETS)
 def test_central_gap_measured_on_the_model_matches_the_rule(preset):
     design = load_preset(preset)
-    assert measured_central_gap(design) == pytest.approx(derive(design).spine_central_gap_mm,
-                                                         abs=0.1)
+    assert measured_central_gap(design) == pytest.approx(derive(design).spine_central_gap_mm, abs=0.1)
 
 
 @pytest.mark.parametrize("preset", PRESETS)
@@ -125,11 +126,12 @@ def test_rigid_length_is_segments_plus_end_supports(preset, print_bundles):
     report = json.loads((print_bundles[preset] / "print" / "print-report.json").read_text())
     s = design.spine
     assert report["spine_assembly"]["rigid_length_mm"] == pytest.approx(
-        s.segment_count * s.segment_height + 2 * s.end_support, abs=1e-3)
-    assert report["spine_assembly"]["bodies"] == s.segment_count + 2 + 2 * 3 * (
-        s.segment_count + 1) // 2
+        s.segment_count * s.segment_height + 2 * s.end_support, abs=1e-3
+    )
+    assert report["spine_assembly"]["bodies"] == s.segment_count + 2 + 2 * 3 * (s.segment_count + 1) // 2
     assert report["spine_assembly"]["height_mm"] == pytest.approx(
-        derive(design).spine_length_neutral_mm, abs=0.5)
+        derive(design).spine_length_neutral_mm, abs=0.5
+    )
 
 
 @pytest.mark.parametrize("preset", PRESETS)
@@ -137,8 +139,11 @@ def test_print_report_masses_and_fits(preset, print_bundles, models):
     design, parts, _ = models[preset]
     report = json.loads((print_bundles[preset] / "print" / "print-report.json").read_text())
     rigid = design.materials.rigid
-    expected_rigid = sum(p.solid.Volume() * p.count for p in parts.values()
-                         if p.material == "rigid") * 1e-3 * rigid.density
+    expected_rigid = (
+        sum(p.solid.Volume() * p.count for p in parts.values() if p.material == "rigid")
+        * 1e-3
+        * rigid.density
+    )
     assert report["filament_mass_g"][rigid.name] == pytest.approx(expected_rigid)
     assert all(p["fits_build_volume"] for p in report["parts"])
     assert report["spine_assembly"]["fits_build_volume"]

@@ -41,8 +41,7 @@ def hole_on_slot_errors(design) -> list[float]:
         if (loop + 1, flap) not in holes:
             continue  # the last loop's slots have no loop above them
         hole = holes[(loop + 1, flap)]
-        dtheta = math.remainder(math.atan2(hole[1], hole[0]) - math.atan2(slot[1], slot[0]),
-                                2 * math.pi)
+        dtheta = math.remainder(math.atan2(hole[1], hole[0]) - math.atan2(slot[1], slot[0]), 2 * math.pi)
         errors.append(math.hypot(dtheta * f.diameter / 2, hole[2] - slot[2]))
     return errors
 
@@ -86,8 +85,10 @@ def test_overlap_count_of_the_wrap_is_the_reported_one(preset):
     f = design.flaps
     half = (f.central_strip_height / 2 + f.flap_length) * math.cos(pat.alpha)
     # the loops' axial extents at one azimuth, from the wrap of each turn's strip centre line
-    centres = np.array([pat.wrap(np.array([pat.s * math.cos(psi), pat.s * math.sin(psi)]))[2]
-                        for psi in [0.0]]) + f.slot_hole_distance * np.arange(f.turns)[:, None]
+    centres = (
+        np.array([pat.wrap(np.array([pat.s * math.cos(psi), pat.s * math.sin(psi)]))[2] for psi in [0.0]])
+        + f.slot_hole_distance * np.arange(f.turns)[:, None]
+    )
     # stations far enough from both ends of the link that every loop that could cover them exists
     stations = np.linspace(centres[0, 0] + half, centres[-1, 0] - half, 997)
     counts = ((stations[None] >= centres - half) & (stations[None] <= centres + half)).sum(0)
@@ -100,13 +101,21 @@ def valid_designs(draw):
     flaps = slots * draw(st.integers(2, 6))
     diameter = draw(st.floats(30, 90))
     pitch = math.pi * diameter / flaps
-    data = {"flaps": {
-        "diameter": diameter, "turns": draw(st.integers(3, 12)), "flaps_per_turn": flaps,
-        "slots_per_turn": slots, "flap_width": pitch - draw(st.floats(1.2, 4.0)),
-        "flap_length": draw(st.floats(20, 50)), "flap_taper": draw(st.floats(2, 12)),
-        "inclination": draw(st.floats(0.5, 14)), "turns_per_piece": draw(st.integers(1, 3)),
-        "slot_hole_distance": draw(st.floats(6, 10)), "slot_length": draw(st.floats(2, 4)),
-    }}
+    data = {
+        "flaps": {
+            "diameter": diameter,
+            "turns": draw(st.integers(3, 12)),
+            "flaps_per_turn": flaps,
+            "slots_per_turn": slots,
+            "flap_width": pitch - draw(st.floats(1.2, 4.0)),
+            "flap_length": draw(st.floats(20, 50)),
+            "flap_taper": draw(st.floats(2, 12)),
+            "inclination": draw(st.floats(0.5, 14)),
+            "turns_per_piece": draw(st.integers(1, 3)),
+            "slot_hole_distance": draw(st.floats(6, 10)),
+            "slot_length": draw(st.floats(2, 4)),
+        }
+    }
     return design_from_dict(data)
 
 

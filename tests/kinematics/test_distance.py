@@ -25,23 +25,20 @@ def test_triangle_cm_is_four_area_squared():
     closed = dg.cm_triangle(S[:, I, J], S[:, I, K], S[:, J, K])
     np.testing.assert_allclose(det, 4 * area**2, rtol=1e-9)
     np.testing.assert_allclose(closed, 4 * area**2, rtol=1e-9)
-    np.testing.assert_allclose(dg.triangle_area(S[:, I, J], S[:, I, K], S[:, J, K]), area,
-                               rtol=1e-9)
+    np.testing.assert_allclose(dg.triangle_area(S[:, I, J], S[:, I, K], S[:, J, K]), area, rtol=1e-9)
 
 
 def test_tetrahedron_cm_is_36_volume_squared():
     v = dg.oriented_volume(P[:, I], P[:, J], P[:, K], P[:, L])
     det = dg.cayley_menger(S, [I, J, K, L])
-    closed = dg.cm_tetrahedron(S[:, I, J], S[:, I, K], S[:, I, L], S[:, J, K], S[:, J, L],
-                               S[:, K, L])
+    closed = dg.cm_tetrahedron(S[:, I, J], S[:, I, K], S[:, I, L], S[:, J, K], S[:, J, L], S[:, K, L])
     np.testing.assert_allclose(det, 36 * v**2, rtol=1e-7)
     np.testing.assert_allclose(closed, 36 * v**2, rtol=1e-7)
 
 
 def test_bideterminant_is_4AA_cos_phi():
     bi = dg.cayley_menger_bideterminant(S, [I, J, K], [I, K, L])
-    closed = dg.cm_bideterminant3(S[:, I, J], S[:, I, K], S[:, I, L], S[:, J, K], S[:, J, L],
-                                  S[:, K, L])
+    closed = dg.cm_bideterminant3(S[:, I, J], S[:, I, K], S[:, I, L], S[:, J, K], S[:, J, L], S[:, K, L])
     a1 = dg.triangle_area(S[:, I, J], S[:, I, K], S[:, J, K])
     a2 = dg.triangle_area(S[:, I, K], S[:, I, L], S[:, K, L])
     phi = dg.dihedral_angle(P[:, I], P[:, J], P[:, K], P[:, L])

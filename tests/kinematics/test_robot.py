@@ -64,8 +64,7 @@ def test_joint_angle_convention_is_right_handed():
     assert MalleableRobot(turned).joint_angles()[1] == pytest.approx((f2 + 0.3) % (2 * np.pi))
 
 
-@pytest.mark.parametrize("cls,branches", [("general", 1), ("spherical", 2), ("puma", 2),
-                                          ("scara", 2)])
+@pytest.mark.parametrize("cls,branches", [("general", 1), ("spherical", 2), ("puma", 2), ("scara", 2)])
 def test_ik_round_trip_and_branch_counts(cls, branches):
     rng = np.random.default_rng(SEED)
     counts, worst = [], 0.0
@@ -132,8 +131,9 @@ def test_class_specific_surfaces():
     np.testing.assert_allclose(r, np.linalg.norm(sph.points[5] - sph.points[1]), rtol=1e-12)
     puma = random_robot(rng, "puma")
     centre = puma.axes_geometry().foot_on_base_axis
-    np.testing.assert_allclose(np.linalg.norm(puma.fk(*phi) - centre, axis=-1),
-                               np.linalg.norm(puma.points[5] - centre), rtol=1e-9)
+    np.testing.assert_allclose(
+        np.linalg.norm(puma.fk(*phi) - centre, axis=-1), np.linalg.norm(puma.points[5] - centre), rtol=1e-9
+    )
     scara = random_robot(rng, "scara")
     np.testing.assert_allclose(scara.fk(*phi)[:, 2], scara.points[5, 2], atol=1e-9)
 
@@ -165,8 +165,7 @@ def test_generated_quartic_code_is_current():
     import importlib.util
 
     root = Path(__file__).resolve().parents[2]
-    spec = importlib.util.spec_from_file_location("derive", root / "scripts" /
-                                                  "derive_workspace_quartic.py")
+    spec = importlib.util.spec_from_file_location("derive", root / "scripts" / "derive_workspace_quartic.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     text = (root / "fabkit" / "kinematics" / "_quartic.py").read_text()
@@ -174,11 +173,13 @@ def test_generated_quartic_code_is_current():
 
 
 def test_from_distances_round_trip():
-    robot = MalleableRobot.from_distances(420.0, 470.0, 390.0, 430.0, d12=100.0, d34=100.0,
-                                          d35=450.0, d45=460.0, phi1=0.5, phi2=1.0)
+    robot = MalleableRobot.from_distances(
+        420.0, 470.0, 390.0, 430.0, d12=100.0, d34=100.0, d35=450.0, d45=460.0, phi1=0.5, phi2=1.0
+    )
     d = np.sqrt(robot.sq)
-    np.testing.assert_allclose([d[1, 3], d[1, 4], d[2, 3], d[2, 4], d[3, 5], d[4, 5]],
-                               [420, 470, 390, 430, 450, 460], rtol=1e-12)
+    np.testing.assert_allclose(
+        [d[1, 3], d[1, 4], d[2, 3], d[2, 4], d[3, 5], d[4, 5]], [420, 470, 390, 430, 450, 460], rtol=1e-12
+    )
     np.testing.assert_allclose(robot.joint_angles(), (0.5, 1.0), atol=1e-12)
 
 
@@ -189,29 +190,53 @@ def test_degenerate_robots_are_refused_clearly():
         MalleableRobot.from_points(p)
     with pytest.raises(RobotGeometryError, match="shape"):
         MalleableRobot.from_points(np.zeros((5, 3)))
-    q = np.array([[100, 0, 0], [0, 0, 0], [0, 0, 100], [0, 0, 300], [0, 0, 400], [100, 0, 350.]])
+    q = np.array([[100, 0, 0], [0, 0, 0], [0, 0, 100], [0, 0, 300], [0, 0, 400], [100, 0, 350.0]])
     with pytest.raises(RobotGeometryError):
         MalleableRobot.from_points(q)
 
 
 def test_link_shape_limits():
     with pytest.raises(LinkShapeError, match="link.length"):
-        robot_points(CHAPTER_ROBOT_LINK, length=800, bend=0.5, twist=0, base_height=60,
-                     base_axis_points=100, base_offset=100, joint_offset=40, reach=450,
-                     distal_axis_points=100)
+        robot_points(
+            CHAPTER_ROBOT_LINK,
+            length=800,
+            bend=0.5,
+            twist=0,
+            base_height=60,
+            base_axis_points=100,
+            base_offset=100,
+            joint_offset=40,
+            reach=450,
+            distal_axis_points=100,
+        )
     with pytest.raises(LinkShapeError, match="link.bend_angle"):
-        robot_points(CHAPTER_ROBOT_LINK, length=600, bend=math.radians(179), twist=0,
-                     base_height=60, base_axis_points=100, base_offset=100, joint_offset=40,
-                     reach=450, distal_axis_points=100)
+        robot_points(
+            CHAPTER_ROBOT_LINK,
+            length=600,
+            bend=math.radians(179),
+            twist=0,
+            base_height=60,
+            base_axis_points=100,
+            base_offset=100,
+            joint_offset=40,
+            reach=450,
+            distal_axis_points=100,
+        )
 
 
 def test_kinematics_imports_only_numpy_and_stdlib():
     folder = Path(__file__).resolve().parents[2] / "fabkit" / "kinematics"
     for path in folder.glob("*.py"):
         for node in ast.walk(ast.parse(path.read_text())):
-            names = ([a.name for a in node.names] if isinstance(node, ast.Import) else
-                     [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+            names = (
+                [a.name for a in node.names]
+                if isinstance(node, ast.Import)
+                else [node.module or ""]
+                if isinstance(node, ast.ImportFrom)
+                else []
+            )
             for name in names:
                 top = name.split(".")[0]
-                assert top == "numpy" or top in sys.stdlib_module_names \
-                    or name.startswith("fabkit.kinematics"), f"{path.name} imports {name}"
+                assert (
+                    top == "numpy" or top in sys.stdlib_module_names or name.startswith("fabkit.kinematics")
+                ), f"{path.name} imports {name}"

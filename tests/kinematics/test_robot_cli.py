@@ -17,8 +17,7 @@ def test_fk_then_ik_round_trip(run_cli):
     code, out, _ = run_cli("robot", "ik", "--target", *p5, "--tolerance", "1e-5")
     data = json.loads(out)
     assert code == 0 and data["reachable"]
-    assert any(abs(b["phi1_deg"] - 30) < 1e-6 and abs(b["phi2_deg"] - 45) < 1e-6
-               for b in data["branches"])
+    assert any(abs(b["phi1_deg"] - 30) < 1e-6 and abs(b["phi2_deg"] - 45) < 1e-6 for b in data["branches"])
 
 
 def test_unreachable_target_exit_1_with_message(run_cli):
@@ -80,7 +79,9 @@ def test_build_writes_link_geometry_that_a_robot_file_reads(run_cli, tmp_path):
     assert geometry.length_min_mm == 149 and geometry.length_max_mm == 244
     assert np.degrees(geometry.bend_angle_max_rad) > 109
     robot = tmp_path / "robot.toml"
-    robot.write_text('[link]\ngeometry = "bundle/link-geometry.json"\nlength = 200\n'
-                     "bend_angle = 45\n[distal]\nreach = 150\n")
+    robot.write_text(
+        '[link]\ngeometry = "bundle/link-geometry.json"\nlength = 200\n'
+        "bend_angle = 45\n[distal]\nreach = 150\n"
+    )
     code, out, _ = run_cli("robot", "classify", robot)
     assert code == 0 and json.loads(out)["link_geometry"]["name"] == "tutorial"

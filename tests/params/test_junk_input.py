@@ -11,11 +11,12 @@ from fabkit.checks.report import check_design
 from fabkit.cli import main
 from fabkit.params import LinkDesign, ParameterError, design_from_dict
 
-SECTIONS = {name: list(info.annotation.model_fields)
-            for name, info in LinkDesign.model_fields.items()}
+SECTIONS = {name: list(info.annotation.model_fields) for name, info in LinkDesign.model_fields.items()}
 
 scalars = st.one_of(
-    st.none(), st.booleans(), st.integers(-10**12, 10**12),
+    st.none(),
+    st.booleans(),
+    st.integers(-(10**12), 10**12),
     st.floats(allow_nan=True, allow_infinity=True),
     st.text(max_size=12),
     st.sampled_from(["4.5 cm", "0.8 bar", "12 deg", "3 kg", "nan mm", "1e400 mm", "-0 in", ""]),
@@ -29,8 +30,7 @@ def designs(draw):
     data = {}
     for section in draw(st.lists(sections, max_size=4, unique=True)):
         keys = SECTIONS.get(section, []) + ["diamter", "x"]
-        table = {k: draw(scalars) for k in draw(st.lists(st.sampled_from(keys), max_size=5,
-                                                         unique=True))}
+        table = {k: draw(scalars) for k in draw(st.lists(st.sampled_from(keys), max_size=5, unique=True))}
         data[section] = table if draw(st.integers(0, 9)) else draw(scalars)
     return data
 

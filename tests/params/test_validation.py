@@ -87,9 +87,13 @@ def test_unknown_option_is_usage_error(run_cli):
 
 
 def test_units_are_converted_to_canonical():
-    d = design_from_dict({"flaps": {"diameter": "4.5 cm", "strip_curvature": "0.2 rad"},
-                          "jamming": {"pressure": "0.8 bar"},
-                          "requirements": {"holding_force": "0.1 kN"}})
+    d = design_from_dict(
+        {
+            "flaps": {"diameter": "4.5 cm", "strip_curvature": "0.2 rad"},
+            "jamming": {"pressure": "0.8 bar"},
+            "requirements": {"holding_force": "0.1 kN"},
+        }
+    )
     assert d.flaps.diameter == pytest.approx(45.0)
     assert d.flaps.strip_curvature == pytest.approx(11.459, abs=1e-3)
     assert d.jamming.pressure == pytest.approx(80.0)

@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
+from fabkit.api import load_robot as robot_from_file
 from fabkit.kinematics.distance import dihedral_angle
 from fabkit.kinematics.robot import MalleableRobot
-from fabkit.api import load_robot as robot_from_file
 from fabkit.reconfig.synthesis import (
     SynthesisError,
     dihedral_frame,

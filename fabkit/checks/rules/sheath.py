@@ -12,25 +12,39 @@ from fabkit.params.model import LinkDesign
 E, W, NOTE = Severity.ERROR, Severity.WARNING, Severity.INFO
 
 
-@rule("LJ101", "bend-angle", E, "flaps.slot_length",
-      "lengthen the guide slots, add layer loops or reduce the tube diameter")
+@rule(
+    "LJ101",
+    "bend-angle",
+    E,
+    "flaps.slot_length",
+    "lengthen the guide slots, add layer loops or reduce the tube diameter",
+)
 def bend_angle(p: LinkDesign, d: Derived) -> Check:
     """The sheath reaches the required bending angle: theta = (N-1) asin(D/phi) (chapter, with the
     sinh misprint corrected: ERRATA 2.1), N layer loops, D slot length, phi tube diameter."""
-    return Check("maximum bending angle", d.bend_angle_max_deg, ">=", p.requirements.bend_angle,
-                 "deg")
+    return Check("maximum bending angle", d.bend_angle_max_deg, ">=", p.requirements.bend_angle, "deg")
 
 
-@rule("LJ102", "slot-within-diameter", E, "flaps.slot_length",
-      "a loop cannot tilt by more than asin(1): the slot must be shorter than the tube diameter")
+@rule(
+    "LJ102",
+    "slot-within-diameter",
+    E,
+    "flaps.slot_length",
+    "a loop cannot tilt by more than asin(1): the slot must be shorter than the tube diameter",
+)
 def slot_within_diameter(p: LinkDesign, d: Derived) -> Check:
     """The bending model needs D < phi: each loop tilts by asin(D/phi) when one side extends by
     D/2 and the opposite side compresses by D/2 (ERRATA 2.1)."""
     return Check("slot length", p.flaps.slot_length, "<", p.flaps.diameter, "mm")
 
 
-@rule("LJ103", "length-range", E, "flaps.turns",
-      "add layer loops, or lengthen the slots or the slot-hole distance")
+@rule(
+    "LJ103",
+    "length-range",
+    E,
+    "flaps.turns",
+    "add layer loops, or lengthen the slots or the slot-hole distance",
+)
 def length_range(p: LinkDesign, d: Derived) -> list[Check]:
     """The link's length range covers the required one: l_min, l_max = (N-1)(d -+ D/2) + h
     (chapter)."""
@@ -40,77 +54,115 @@ def length_range(p: LinkDesign, d: Derived) -> list[Check]:
     ]
 
 
-@rule("LJ104", "bend-length-consistency", NOTE, "flaps.slot_length",
-      "theta * phi and l_max - l_min agree only for small per-loop angles")
+@rule(
+    "LJ104",
+    "bend-length-consistency",
+    NOTE,
+    "flaps.slot_length",
+    "theta * phi and l_max - l_min agree only for small per-loop angles",
+)
 def bend_length_consistency(p: LinkDesign, d: Derived) -> Check:
     """Self-consistency of the two sheath models: l_max - l_min = (N-1) D, and theta * phi tends to
     it for small angles (ERRATA 2.3). Reported as the ratio theta*phi / (l_max - l_min), which
     stays within 5 % of 1 while asin(D/phi) ~ D/phi."""
-    ratio = np.radians(d.bend_angle_max_deg) * p.flaps.diameter / (
-        d.length_max_mm - d.length_min_mm)
+    ratio = np.radians(d.bend_angle_max_deg) * p.flaps.diameter / (d.length_max_mm - d.length_min_mm)
     return Check("theta*phi / (l_max - l_min)", ratio, "<=", 1.05)
 
 
-@rule("LJ110", "overlap-layers", E, "flaps.flap_length",
-      "lengthen the flaps or the central strip, or shorten the slot-hole distance")
+@rule(
+    "LJ110",
+    "overlap-layers",
+    E,
+    "flaps.flap_length",
+    "lengthen the flaps or the central strip, or shorten the slot-hole distance",
+)
 def overlap_layers(p: LinkDesign, d: Derived) -> Check:
     """Enough layers overlap at every station of the link at neutral length:
     n = floor((h + 2L) cos(alpha) / d), the loops that cover an axial station when each loop spans
     h + 2L along its cone (half-angle alpha) and the loops are d apart. This n is the one used in
     F. The chapter asks for at least 10 layers always in contact."""
-    return Check("overlapping layers", d.overlap_layers, ">=",
-                 p.requirements.min_layers_in_contact, "layers")
+    return Check("overlapping layers", d.overlap_layers, ">=", p.requirements.min_layers_in_contact, "layers")
 
 
-@rule("LJ111", "overlap-extended", E, "flaps.slot_length",
-      "at full extension the loops are d + D/2 apart and fewer layers overlap: lengthen the "
-      "flaps or shorten the slots")
+@rule(
+    "LJ111",
+    "overlap-extended",
+    E,
+    "flaps.slot_length",
+    "at full extension the loops are d + D/2 apart and fewer layers overlap: lengthen the "
+    "flaps or shorten the slots",
+)
 def overlap_extended(p: LinkDesign, d: Derived) -> Check:
     """Layers that still overlap at full extension: floor((h + 2L) cos(alpha) / (d + D/2)). The
     link goes there, so the chapter's "always in contact" is checked here too (an error since
     issue 10; it was a note)."""
-    return Check("overlapping layers at full extension", d.overlap_layers_extended, ">=",
-                 p.requirements.min_layers_in_contact, "layers")
+    return Check(
+        "overlapping layers at full extension",
+        d.overlap_layers_extended,
+        ">=",
+        p.requirements.min_layers_in_contact,
+        "layers",
+    )
 
 
-@rule("LJ112", "holding-force", E, "jamming.pressure",
-      "raise the vacuum, enlarge the flaps or add overlapping layers")
+@rule(
+    "LJ112",
+    "holding-force",
+    E,
+    "jamming.pressure",
+    "raise the vacuum, enlarge the flaps or add overlapping layers",
+)
 def holding_force(p: LinkDesign, d: Derived) -> list[Check]:
     """The jammed layers resist the required force at neutral length and at full extension:
     F = mu n P A (Kim et al. 2012, chapter), mu friction coefficient, n overlapping layers (fewer
     at full extension), P pressure difference, A the real area of a tapered flap,
     L (W + W_tip) / 2 (the chapter's W L counts the rectangle around it)."""
     need = p.requirements.holding_force
-    return [Check("layer friction force at neutral length", d.friction_force_n, ">=", need, "N"),
-            Check("layer friction force at full extension", d.friction_force_extended_n, ">=",
-                  need, "N")]
+    return [
+        Check("layer friction force at neutral length", d.friction_force_n, ">=", need, "N"),
+        Check("layer friction force at full extension", d.friction_force_extended_n, ">=", need, "N"),
+    ]
 
 
-@rule("LJ113", "vacuum-limit", E, "jamming.pressure",
-      "a vacuum presses with at most one atmosphere; use 101.325 kPa or less")
+@rule(
+    "LJ113",
+    "vacuum-limit",
+    E,
+    "jamming.pressure",
+    "a vacuum presses with at most one atmosphere; use 101.325 kPa or less",
+)
 def vacuum_limit(p: LinkDesign, d: Derived) -> Check:
     """The pressure difference of a vacuum is at most one standard atmosphere (ERRATA 2.4)."""
     return Check("pressure difference", p.jamming.pressure, "<=", VACUUM_LIMIT_KPA, "kPa")
 
 
-@rule("LJ120", "cone-apex", E, "flaps.inclination",
-      "reduce the inclination (or strip curvature), or shorten the flaps")
+@rule(
+    "LJ120",
+    "cone-apex",
+    E,
+    "flaps.inclination",
+    "reduce the inclination (or strip curvature), or shorten the flaps",
+)
 def cone_apex(p: LinkDesign, d: Derived) -> Check:
     """The inner flaps end before the apex of the developed cone: s - h/2 - L > 0, with the
     development radius s = (phi/2) / sin(alpha) (docs/flap-pattern.md)."""
     return Check("radius of the inner flap tips", d.inner_flap_tip_radius_mm, ">", 0.0, "mm")
 
 
-@rule("LJ121", "flap-root-gap", E, "flaps.flap_width",
-      "narrow the flaps, use fewer flaps per turn or a larger diameter")
+@rule(
+    "LJ121",
+    "flap-root-gap",
+    E,
+    "flaps.flap_width",
+    "narrow the flaps, use fewer flaps per turn or a larger diameter",
+)
 def flap_root_gap(p: LinkDesign, d: Derived) -> Check:
     """Neighbouring flaps stay apart at their roots by at least the laser's minimum web:
     2 (s - h/2) sin(delta/2) - W >= web, with delta = 2 pi sin(alpha) / flaps per turn."""
     return Check("gap between flap roots", d.flap_root_gap_mm, ">=", p.laser.min_web, "mm")
 
 
-@rule("LJ122", "flap-tip-gap", E, "flaps.flap_taper",
-      "increase the flap taper")
+@rule("LJ122", "flap-tip-gap", E, "flaps.flap_taper", "increase the flap taper")
 def flap_tip_gap(p: LinkDesign, d: Derived) -> Check:
     """The inner flaps, whose centre lines converge towards the cone apex, stay apart at their tips:
     2 (s - h/2 - L) sin(delta/2) - (W - 2 L tan(taper/2)) >= web (the chapter: flaps must only
@@ -118,49 +170,76 @@ def flap_tip_gap(p: LinkDesign, d: Derived) -> Check:
     return Check("gap between inner flap tips", d.flap_tip_gap_mm, ">=", p.laser.min_web, "mm")
 
 
-@rule("LJ123", "flap-tip-width", E, "flaps.flap_taper",
-      "reduce the flap taper or shorten the flaps")
+@rule("LJ123", "flap-tip-width", E, "flaps.flap_taper", "reduce the flap taper or shorten the flaps")
 def flap_tip_width(p: LinkDesign, d: Derived) -> Check:
     """A flap keeps a usable tip: W - 2 L tan(taper/2) >= 2 webs (the chapter: above a certain length
     the flaps are tapered to an insignificant width)."""
     return Check("flap tip width", d.flap_tip_width_mm, ">=", 2 * p.laser.min_web, "mm")
 
 
-@rule("LJ124", "strip-holds-hole-and-slot", E, "flaps.central_strip_height",
-      "raise the central strip, or shorten the slot or the slot-hole distance")
+@rule(
+    "LJ124",
+    "strip-holds-hole-and-slot",
+    E,
+    "flaps.central_strip_height",
+    "raise the central strip, or shorten the slot or the slot-hole distance",
+)
 def strip_holds_hole_and_slot(p: LinkDesign, d: Derived) -> Check:
     """The guide hole and the guide slot d above it both fit in the central strip with a web to
     each edge: h >= d + D/2 + slot width/2 + hole diameter/2 + 2 webs (docs/flap-pattern.md)."""
     f = p.flaps
-    need = (f.slot_hole_distance + f.slot_length / 2 + f.slot_width / 2
-            + f.guide_hole_diameter / 2 + 2 * p.laser.min_web)
+    need = (
+        f.slot_hole_distance
+        + f.slot_length / 2
+        + f.slot_width / 2
+        + f.guide_hole_diameter / 2
+        + 2 * p.laser.min_web
+    )
     return Check("central strip height", f.central_strip_height, ">=", need, "mm")
 
 
-@rule("LJ125", "overlap-covers-pitch", E, "flaps.slot_hole_distance",
-      "the strips of neighbouring loops must overlap for hole to meet slot")
+@rule(
+    "LJ125",
+    "overlap-covers-pitch",
+    E,
+    "flaps.slot_hole_distance",
+    "the strips of neighbouring loops must overlap for hole to meet slot",
+)
 def overlap_covers_pitch(p: LinkDesign, d: Derived) -> Check:
     """A loop's guide hole lands on the previous loop's slot only if the loop pitch d is smaller
     than the strip height h."""
-    return Check("slot-hole distance", p.flaps.slot_hole_distance, "<",
-                 p.flaps.central_strip_height, "mm")
+    return Check("slot-hole distance", p.flaps.slot_hole_distance, "<", p.flaps.central_strip_height, "mm")
 
 
-@rule("LJ130", "layer-contact", E, "flaps.inclination",
-      "reduce the cone's inclination (strip curvature) or the slot-hole distance")
+@rule(
+    "LJ130",
+    "layer-contact",
+    E,
+    "flaps.inclination",
+    "reduce the cone's inclination (strip curvature) or the slot-hole distance",
+)
 def layer_contact(p: LinkDesign, d: Derived) -> Check:
     """Consecutive loops touch: nested cones of half-angle alpha, d apart along the axis, stand
     d sin(alpha) apart radially; that step stays within 2 sheet thicknesses, a gap of at most one
     sheet the vacuum closes (fabkit.derived.contact.CONTACT_STEP_FACTOR, docs/assembly.md)."""
-    return Check("radial step between loops", d.radial_step_mm, "<=",
-                 CONTACT_STEP_FACTOR * p.flaps.sheet_thickness, "mm")
+    return Check(
+        "radial step between loops",
+        d.radial_step_mm,
+        "<=",
+        CONTACT_STEP_FACTOR * p.flaps.sheet_thickness,
+        "mm",
+    )
 
 
-@rule("LJ131", "loop-spread", E, "flaps.inclination",
-      "reduce the cone's inclination (strip curvature) or shorten the flaps")
+@rule(
+    "LJ131",
+    "loop-spread",
+    E,
+    "flaps.inclination",
+    "reduce the cone's inclination (strip curvature) or shorten the flaps",
+)
 def loop_spread(p: LinkDesign, d: Derived) -> Check:
     """One loop's radial spread (h + 2L) sin(alpha) fits the annulus between the membranes, sized to
     the jammed stack n t, with the latex taking up at most as much again at rest
     (fabkit.derived.contact.SPREAD_FACTOR)."""
-    return Check("radial spread of one loop", d.loop_spread_mm, "<=",
-                 SPREAD_FACTOR * d.layer_stack_mm, "mm")
+    return Check("radial spread of one loop", d.loop_spread_mm, "<=", SPREAD_FACTOR * d.layer_stack_mm, "mm")
