@@ -53,45 +53,9 @@ def stl_bytes(mesh: Mesh) -> bytes:
 def threemf_bytes(
     bodies: list[tuple[str, str, Mesh]], materials: dict[str, str], metadata: dict[str, str]
 ) -> bytes:
-    """A 3MF (millimetres) of named bodies, each assigned a base material by kind.
-
-    bodies: (name, material kind, mesh); materials: kind -> material name (rigid, flexible)."""
-    import lib3mf
-
-    wrapper = lib3mf.get_wrapper()
-    model = wrapper.CreateModel()
-    model.SetUnit(lib3mf.ModelUnit.MilliMeter)
-    group = model.AddBaseMaterialGroup()
-    index = {}
-    for kind in sorted({b[1] for b in bodies}):
-        r, g, b_, a = MATERIAL_RGBA.get(kind, (128, 128, 128, 255))
-        index[kind] = group.AddMaterial(materials[kind], wrapper.RGBAToColor(r, g, b_, a))
-    meta = model.GetMetaDataGroup()
-    for key in ("Title", "Designer", "Application"):
-        value = {
-            "Title": metadata.get("title", ""),
-            "Designer": "fabkit",
-            "Application": f"fabkit {metadata.get('fabkit_version', '')}",
-        }[key]
-        meta.AddMetaData("", key, value, "string", False)
-    for key, value in sorted(metadata.items()):
-        meta.AddMetaData("http://fabkit.invalid/3mf", key, str(value), "string", False)
-    for name, kind, mesh in bodies:
-        obj = model.AddMeshObject()
-        obj.SetName(name)
-        verts = (lib3mf.Position * len(mesh.vertices))()
-        flat = np.ascontiguousarray(mesh.vertices, dtype=np.float32)
-        ctypes.memmove(verts, flat.ctypes.data, flat.nbytes)
-        tris = (lib3mf.Triangle * len(mesh.faces))()
-        idx = np.ascontiguousarray(mesh.faces, dtype=np.uint32)
-        ctypes.memmove(tris, idx.ctypes.data, idx.nbytes)
-        obj.SetGeometry(verts, tris)
-        obj.SetObjectLevelProperty(group.GetUniqueResourceID(), index[kind])
-        if not obj.IsManifoldAndOriented():
-            raise MeshError(f"{name}: lib3mf finds the mesh not manifold and oriented")
-        model.AddBuildItem(obj, wrapper.GetIdentityTransform())
-    writer = model.QueryWriter("3mf")
-    return bytes(writer.WriteToBuffer())
+    """A 3MF (millimetres) of named bodies, each assigned a base material by kind, each once in
+    place. bodies: (name, material kind, mesh); materials: kind -> material name."""
+    return plate_threemf_bytes(bodies, [(name, 0.0, 0.0) for name, _, _ in bodies], materials, metadata)
 
 
 def plate_threemf_bytes(
@@ -114,7 +78,7 @@ def plate_threemf_bytes(
     for kind in sorted({b[1] for b in bodies}):
         r, g, b_, a = MATERIAL_RGBA.get(kind, (128, 128, 128, 255))
         index[kind] = group.AddMaterial(materials[kind], wrapper.RGBAToColor(r, g, b_, a))
-    meta = model.GetMetaDataGroup()
+    meta = model.GetMetaDataGroup()  # the core 3MF names first, then fabkit's provenance
     meta.AddMetaData("", "Title", metadata.get("title", ""), "string", False)
     meta.AddMetaData("", "Designer", "fabkit", "string", False)
     application = f"fabkit {metadata.get('fabkit_version', '')}"
@@ -137,6 +101,10 @@ def plate_threemf_bytes(
             raise MeshError(f"{name}: lib3mf finds the mesh not manifold and oriented")
         objects[name] = obj
     for name, x, y in items:
-        transform = wrapper.GetTranslationTransform(float(x), float(y), 0.0)
+        transform = (
+            wrapper.GetIdentityTransform()
+            if x == 0 and y == 0
+            else wrapper.GetTranslationTransform(float(x), float(y), 0.0)
+        )
         model.AddBuildItem(objects[name], transform)
     return bytes(model.QueryWriter("3mf").WriteToBuffer())
