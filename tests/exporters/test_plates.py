@@ -93,11 +93,13 @@ def test_every_copy_on_a_plate_of_its_material_without_overlap(tutorial_plates, 
         assert {group.GetName(i) for i in group.GetAllPropertyIDs()} == {MATERIALS[plate.material]}
         config = etree.fromstring(zipfile.ZipFile(io.BytesIO(data)).read(PRUSA_MODEL_CONFIG))
         assert {m.get("value") for m in config.iterfind(".//metadata[@key='extruder']")} == {"1"}
-    # the copies a maker needs: 14 discs, 45 ligaments, the two terminations (by hand: the
-    # tutorial's 14 segments, 15 gaps x 3 ligaments)
+    # the copies a maker needs: 14 discs, 45 ligaments, the two end supports (one in each
+    # termination's socket, issue 10), the two terminations (by hand: the tutorial's 14
+    # segments, 15 gaps x 3 ligaments)
     assert found == {
         "spine-disc": 14,
         "spine-ligament": 45,
+        "spine-end-support": 2,
         "termination-proximal": 1,
         "termination-distal": 1,
     }
