@@ -7,6 +7,8 @@ from importlib import resources
 
 PROFILES = ("rigid", "flexible", "assembly")
 
+__all__ = ["PROFILES", "profile_settings", "profile_text"]
+
 
 def profile_text(name: str) -> str:
     """The text of a shipped PrusaSlicer profile (rigid, flexible or assembly)."""

@@ -93,6 +93,13 @@ def test_3mf_lib3mf_no_warnings_manifold_positive_mm_materials(preset, print_bun
             resource, prop, has = obj.GetObjectLevelProperty()
             assert has and resource == group.GetUniqueResourceID()
             found.append((obj.GetName(), mesh_volume(obj), group.GetName(prop)))
+        if stem == "spine-assembly":
+            # one object made of parts, as PrusaSlicer loads it (issue 11): the parts' extruders are
+            # in its project metadata; in the 3MF core its mesh holds every body
+            assert [n for n, _, _ in found] == ["spine-assembly"]
+            total = sum(p.solid.Volume() for p in expected)
+            assert found[0][1] == pytest.approx(total, rel=5e-3)
+            continue
         assert [n for n, _, _ in found] == [p.name for p in expected]
         for (name, volume, material), part in zip(found, expected, strict=True):
             assert material == names[part.material], name

@@ -27,8 +27,8 @@ def piece_fits_bed(p: LinkDesign, d: Derived) -> list[Check]:
     "LC404",
     "membrane-fits-bed",
     E,
-    "flaps.turns",
-    "a larger laser bed, fewer turns or a smaller diameter, or cut the membranes by hand from "
+    "spine.segment_count",
+    "a larger laser bed, a shorter spine or a smaller diameter, or cut the membranes by hand from "
     "the printed sizes",
 )
 def membrane_fits_bed(p: LinkDesign, d: Derived) -> list[Check]:
