@@ -114,7 +114,8 @@ def test_build_without_the_cad_stack_builds_the_rest_and_says_what_to_install(tm
     assert {"drc.json", "parameters.toml", "link-geometry.json"} <= paths
     assert any(p.startswith("laser/") for p in paths) and any(p.startswith("guides/") for p in paths)
     assert any(p.startswith("previews/flap-sheet") for p in paths)
-    assert not any(p.startswith("print/") for p in paths)
+    # no printed part; the PrusaSlicer profiles (text) are written all the same
+    assert not any(p.startswith("print/") and not p.startswith("print/prusaslicer/") for p in paths)
     on_disk = {
         p.relative_to(tmp_path / "bundle").as_posix() for p in (tmp_path / "bundle").rglob("*") if p.is_file()
     }

@@ -73,7 +73,7 @@ def producers(kind: str = "link") -> dict[str, Step]:
     return {artefact: s for s in STEPS.values() if s.kind == kind for artefact in s.makes}
 
 
-CAD_ARTEFACTS = ("parts", "assembly")
+CAD_ARTEFACTS = ("parts", "assembly", "link_assembly")
 """Artefacts only the CAD stack (``fabkit[print]``: cadquery, lib3mf, trimesh) makes; every step
 that needs one of them, directly or through another step, needs the CAD stack."""
 
