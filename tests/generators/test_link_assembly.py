@@ -12,6 +12,8 @@ import math
 
 import pytest
 
+pytestmark = pytest.mark.cad  # the CAD models and their STEP files need fabkit[print]
+
 from fabkit.params import load_preset
 
 NAMES = {"termination-proximal", "termination-distal", "spine", "layers", "membrane-inner", "membrane-outer"}
