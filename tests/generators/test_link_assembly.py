@@ -12,9 +12,9 @@ import math
 
 import pytest
 
-pytestmark = pytest.mark.cad  # the CAD models and their STEP files need fabkit[print]
-
 from fabkit.params import load_preset
+
+pytestmark = pytest.mark.cad  # the CAD models and their STEP files need fabkit[print]
 
 NAMES = {"termination-proximal", "termination-distal", "spine", "layers", "membrane-inner", "membrane-outer"}
 

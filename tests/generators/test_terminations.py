@@ -12,10 +12,10 @@ import math
 import numpy as np
 import pytest
 
-pytestmark = pytest.mark.cad  # the CAD models and their STEP files need fabkit[print]
-
 from fabkit.derived import derive
 from fabkit.params import design_from_dict, load_preset
+
+pytestmark = pytest.mark.cad  # the CAD models and their STEP files need fabkit[print]
 
 
 def read_step(data: bytes, tmp_path):
