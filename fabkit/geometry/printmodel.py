@@ -138,8 +138,10 @@ def estimate(vertices: np.ndarray, faces: np.ndarray, settings: PrintSettings) -
             covered = covered.intersection(other)
             if covered.is_empty:
                 break
-        solid_region = filled[i].difference(covered)
-        if not solid_region.is_empty and st.solid_margin > 0:
+        # covered lies inside filled: equal areas mean no solid here (and spare shapely the
+        # slowest overlay there is, two identical polygons)
+        if filled[i].area - covered.area > 1e-6 and st.solid_margin > 0:
+            solid_region = filled[i].difference(covered)
             covered = covered.difference(solid_region.buffer(st.solid_margin))
         islands = list(covered.geoms) if isinstance(covered, MultiPolygon) else [covered]
         sparse_area = sum(p.area for p in islands if p.area >= st.solid_below_area)
