@@ -1,5 +1,10 @@
-"""`fabkit check --preset tutorial` against `python -c "import fabkit"` (the floor). Target: at most
-1.2 times (issue 12).
+"""`fabkit check --preset tutorial` against the import floor `python -c "import fabkit.checks"`.
+Target: at most 1.2 times (issue 12).
+
+The issue's floor was `python -c "import fabkit"`, which then imported the design side (params,
+derived, checks). `import fabkit` is lazy now (so the command line takes Ctrl-C from its first
+moment) and costs almost nothing; `import fabkit.checks` imports the same modules the old
+`import fabkit` did, so the ratio keeps its meaning.
 
 Run: python benchmarks/bench_check.py [repeats]. Prints median wall times and their ratio. The two
 commands run alternately, as fresh interpreters in this process, so machine noise (a shared machine)
@@ -24,7 +29,7 @@ def _once(cmd: list[str]) -> float:
 
 def main() -> None:
     repeats = int(sys.argv[1]) if len(sys.argv) > 1 else 15
-    floor_cmd = [sys.executable, "-c", "import fabkit"]
+    floor_cmd = [sys.executable, "-c", "import fabkit.checks"]
     check_cmd = [sys.executable, "-m", "fabkit", "check", "--preset", "tutorial"]
     _once(floor_cmd), _once(check_cmd)  # warm the file cache
     base, check = [], []
@@ -32,7 +37,7 @@ def main() -> None:
         base.append(_once(floor_cmd))
         check.append(_once(check_cmd))
     b, c = statistics.median(base), statistics.median(check)
-    print(f"import fabkit                    {b * 1e3:8.1f} ms (median of {repeats})")
+    print(f"import fabkit.checks             {b * 1e3:8.1f} ms (median of {repeats})")
     print(f"fabkit check --preset tutorial   {c * 1e3:8.1f} ms")
     print(f"ratio check / import             {c / b:8.2f} (target <= {TARGET})")
 

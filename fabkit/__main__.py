@@ -1,5 +1,46 @@
+"""`python -m fabkit` and the `fabkit` command.
+
+Ctrl-C (or SIGTERM) is taken from the command's first moment, before anything else is imported: an
+interrupt while the command line itself loads exits 130 with the same one line as one during a
+build. A Ctrl-C that the shell ignores (a background job) stays ignored.
+"""
+
+from __future__ import annotations
+
+import signal
 import sys
 
-from fabkit.cli import main
+INTERRUPTED = 130
+_seen: list[int] = []
 
-sys.exit(main())
+
+def _early(signum: int, frame: object) -> None:
+    _seen.append(signum)
+    raise KeyboardInterrupt
+
+
+def run() -> None:
+    """The console entry point: install the interrupt handler, then load and run the CLI."""
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        if signal.getsignal(sig) is not signal.SIG_IGN:  # a background job's ignored Ctrl-C stays so
+            signal.signal(sig, _early)
+    try:
+        from fabkit.cli import main
+
+        code = main()
+    except BaseException:
+        if not _seen:
+            raise
+        print("fabkit: interrupted; nothing left behind", file=sys.stderr)
+        code = INTERRUPTED
+    if code == INTERRUPTED:
+        # A KeyboardInterrupt that passed through code run from a string (a dataclass's generated
+        # __init__, a namedtuple) sets CPython's "unhandled interrupt" flag even when it was
+        # handled, and the interpreter then ends by killing itself with SIGINT instead of exiting
+        # 130. Running a string resets that flag.
+        exec("")
+    sys.exit(code)
+
+
+if __name__ == "__main__":
+    run()

@@ -266,6 +266,8 @@ class _Interrupts:
         self.seen = False
         self.cleanups.clear()
         for sig in (signal.SIGINT, signal.SIGTERM):
+            if signal.getsignal(sig) is signal.SIG_IGN:  # ignored by whoever started us
+                continue
             try:
                 self._previous[sig] = signal.signal(sig, self._raise)
             except ValueError:  # not the main thread: leave the signals to the caller

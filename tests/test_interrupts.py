@@ -17,7 +17,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _start(cwd: Path, group: bool = False) -> subprocess.Popen:
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    # faulthandler: should the crash below come back, the child prints where it happened
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "PYTHONFAULTHANDLER": "1"}
     return subprocess.Popen(
         [sys.executable, "-m", "fabkit", "build", "--preset", "tutorial", "-o", "bundle"],
         cwd=cwd,
@@ -42,21 +43,19 @@ def _read_until(proc: subprocess.Popen, marker: str) -> str:
 
 
 # (progress line to wait for, extra delay in s). The build imports cadquery once, before its first
-# step (workers fork from it), 1 to 3.5 s: "building" + 0 s and + 0.8 s land in that import;
-# "parts" + 0.3 s while the CAD workers run; "masses" + 0.1 s in the documents.
-# 0.8 s into a build, while the worker server starts and imports the CAD stack, the process has
-# once died of SIGSEGV (-11) instead of exiting 130 (CI, 2 loaded cores; not reproduced in five
-# reruns): a known open bug of issue 12, kept visible here rather than dropped
-CRASHES_SOMETIMES = pytest.mark.xfail(
-    strict=False, reason="an interrupt while the forkserver starts has once crashed (SIGSEGV)"
-)
+# step (workers fork from it, or from a server that imports it), 1 to 3.5 s: "building" + 0 s to
+# + 1.2 s land in that import and in the starting of the workers, where an interrupt used to leave
+# a half-started worker that printed a traceback after the build had exited (and, once on CI, a
+# SIGSEGV); "parts" + 0.3 s while the CAD workers run; "masses" + 0.1 s in the documents.
 MOMENTS = [
     ("building", 0.0),
-    pytest.param("building", 0.8, marks=CRASHES_SOMETIMES),
+    ("building", 0.4),
+    ("building", 0.8),
+    ("building", 1.2),
     ("parts", 0.3),
     ("masses", 0.1),
 ]
-IDS = ["building+0.0s", "building+0.8s", "parts+0.3s", "masses+0.1s"]
+IDS = [f"{marker}+{delay}s" for marker, delay in MOMENTS]
 
 
 @pytest.mark.parametrize(("marker", "delay"), MOMENTS, ids=IDS)
@@ -71,6 +70,19 @@ def test_sigint_exits_130_and_leaves_nothing(tmp_path, marker, delay):
     assert code == 130, stderr
     assert stderr.strip().splitlines()[-1] == "fabkit: interrupted; nothing left behind", stderr
     assert "Error" not in stderr and "Traceback" not in stderr, stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("delay", [0.05, 0.1, 0.2])
+def test_sigint_while_the_command_line_itself_loads(tmp_path, delay):
+    """Before the first progress line: while Python starts fabkit and imports the command line."""
+    proc = _start(tmp_path)
+    time.sleep(delay)
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    assert stderr.strip().splitlines()[-1] == "fabkit: interrupted; nothing left behind", stderr
+    assert "Traceback" not in stderr and "Error" not in stderr, stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 

@@ -3,14 +3,16 @@ once per build and handed to every step that needs it; then one atomic write."""
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import importlib
 import importlib.util
 import multiprocessing
 import os
 import signal
+import threading
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any
@@ -79,6 +81,29 @@ def _worker_signals() -> None:
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
+@contextlib.contextmanager
+def _uninterrupted() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM while the block runs, then deliver them to whatever handler was in
+    place. Starting a worker is a conversation between this process, the pipe and the new
+    process: cut in its middle, the worker is left half made and prints its own traceback after
+    this process has gone."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    held: list[int] = []
+    previous: dict[signal.Signals, Any] = {}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        if signal.getsignal(sig) is not signal.SIG_IGN:
+            previous[sig] = signal.signal(sig, lambda signum, frame: held.append(signum))
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+        for signum in dict.fromkeys(held):
+            signal.raise_signal(signum)
+
+
 def _run(name: str, kwargs: dict[str, Any]) -> Any:
     s = STEPS[name]
     value = s.func(**kwargs)
@@ -130,7 +155,8 @@ def run_steps(
                 for s in [s for s in pending if all(n in artefacts for n in s.needs)]:
                     pending.remove(s)
                     progress(s.name)
-                    running[pool.submit(_run, s.name, {n: artefacts[n] for n in s.needs})] = s
+                    with _uninterrupted():  # a submit may start a worker
+                        running[pool.submit(_run, s.name, {n: artefacts[n] for n in s.needs})] = s
                 if not running:
                     missing = {n for s in pending for n in s.needs if n not in artefacts}
                     raise BuildError(f"no step makes {', '.join(sorted(missing))}")
@@ -147,6 +173,12 @@ def run_steps(
         except BaseException:
             for process in list(getattr(pool, "_processes", {}).values()):
                 process.terminate()  # an interrupted or failed build stops its workers now
+            # A worker stopped in the middle of sending a result leaves half a message in the
+            # result pipe, and the pool's reader thread would wait for the rest for ever (and the
+            # interpreter's exit with it): this process's own write end of that pipe, which it
+            # never uses, is all that keeps the pipe open, and closing it ends the wait.
+            with contextlib.suppress(AttributeError, OSError):
+                pool._result_queue._writer.close()  # type: ignore[attr-defined]
             pool.shutdown(wait=False, cancel_futures=True)
             raise
     return products

@@ -30,14 +30,14 @@ def assembly_glb_bytes(parts: list) -> bytes:
     """Named solids -> a GLB scene, one node (and mesh) per solid, in metres."""
     import trimesh
 
-    from fabkit.generators.mesh import ANGULAR_TOLERANCE_RAD, LINEAR_TOLERANCE_MM
+    from fabkit.generators.mesh import LINEAR_TOLERANCE_MM, triangles_of
 
     scene = trimesh.Scene()
     for p in parts:
-        vertices, triangles = p.solid.tessellate(LINEAR_TOLERANCE_MM * 5, ANGULAR_TOLERANCE_RAD)
-        mesh = trimesh.Trimesh(
-            np.array([v.toTuple() for v in vertices]) * MM, np.array(triangles), process=False
-        )
+        corners, _ = triangles_of(p.solid, LINEAR_TOLERANCE_MM * 5)
+        # corners that OCCT made from one node are equal to the last bit: one vertex each
+        vertices, index = np.unique(corners, axis=0, return_inverse=True)
+        mesh = trimesh.Trimesh(vertices * MM, index.reshape(-1, 3), process=False)
         mesh.visual = trimesh.visual.ColorVisuals(mesh, face_colors=COLOURS.get(p.material, (128,) * 4))
         scene.add_geometry(mesh, node_name=p.name, geom_name=p.name)
     data = scene.export(file_type="glb")

@@ -52,12 +52,46 @@ def weld(vertices: np.ndarray, faces: np.ndarray) -> Mesh:
     return mesh
 
 
+STL_RECORD = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
+
+
+def triangles_of(shape, tolerance: float = LINEAR_TOLERANCE_MM) -> tuple[np.ndarray, np.ndarray]:
+    """The triangles of a cadquery shape as arrays: corners (3 m, 3) mm and faces (m, 3), each
+    triangle with its own three corners (not welded).
+
+    The shape is meshed as cadquery's ``tessellate`` meshes it (OCCT's BRepMesh, ``tolerance``
+    relative to each edge's size, ``ANGULAR_TOLERANCE_RAD``) and its triangles are read through
+    OCCT's binary STL writer: one C++ pass instead of a Python object per node, so the float32
+    corners are exact copies of the nodes OCCT made (a shared node has one value)."""
+    import os
+    import tempfile
+
+    from OCP.BRepMesh import BRepMesh_IncrementalMesh
+    from OCP.BRepTools import BRepTools
+    from OCP.StlAPI import StlAPI_Writer
+
+    if not BRepTools.Triangulation_s(shape.wrapped, tolerance):
+        BRepMesh_IncrementalMesh(shape.wrapped, tolerance, True, ANGULAR_TOLERANCE_RAD, True)
+    writer = StlAPI_Writer()
+    writer.ASCIIMode = False
+    fd, path = tempfile.mkstemp(suffix=".stl")
+    os.close(fd)
+    try:
+        if not writer.Write(shape.wrapped, path):
+            raise MeshError("OCCT could not write the shape's triangles")
+        with open(path, "rb") as f:
+            data = f.read()
+    finally:
+        os.unlink(path)
+    count = int(np.frombuffer(data, "<u4", 1, 80)[0])
+    records = np.frombuffer(data, STL_RECORD, count, 84)
+    corners = records["corners"].reshape(-1, 3).astype(float)
+    return corners, np.arange(len(corners), dtype=np.int64).reshape(-1, 3)
+
+
 def mesh_of(shape) -> Mesh:
     """A welded, watertight, outward-oriented triangle mesh of a cadquery solid."""
-    vertices, triangles = shape.tessellate(LINEAR_TOLERANCE_MM, ANGULAR_TOLERANCE_RAD)
-    return weld(
-        np.array([v.toTuple() for v in vertices], float), np.array(triangles, np.int64).reshape(-1, 3)
-    )
+    return weld(*triangles_of(shape))
 
 
 @dataclass(frozen=True)
