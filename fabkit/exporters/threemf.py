@@ -68,6 +68,8 @@ class PrintObject:
     name: str
     parts: tuple[Part, ...]
     placements: tuple[Placement, ...] = field(default=(Placement(),))
+    settings: tuple[tuple[str, str], ...] = ()
+    """PrusaSlicer settings of this object alone (object metadata), e.g. its support."""
 
 
 def _concatenate(parts: tuple[Part, ...]) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:
@@ -92,6 +94,8 @@ def model_config(
         lines.append(f' <object id="{oid}" instances_count="{len(obj.placements)}">')
         lines.append(f'  <metadata type="object" key="name" value={quoteattr(obj.name)}/>')
         lines.append(f'  <metadata type="object" key="extruder" value="{extruders[obj.parts[0].kind]}"/>')
+        for key, value in obj.settings:
+            lines.append(f'  <metadata type="object" key={quoteattr(key)} value={quoteattr(value)}/>')
         for part, (first, last) in zip(obj.parts, ranges, strict=True):
             lines.append(f'  <volume firstid="{first}" lastid="{last}">')
             lines.append(f'   <metadata type="volume" key="name" value={quoteattr(part.name)}/>')
@@ -228,7 +232,19 @@ def assembly_object(assembly, meshes: dict[str, Mesh] | None = None) -> PrintObj
 
     meshes = meshes or {}
     parts = tuple(Part(b.name, b.material, meshes.get(b.name) or mesh_of(b.solid)) for b in assembly.bodies)
-    return PrintObject(assembly.name, parts)
+    return PrintObject(assembly.name, parts, settings=ASSEMBLY_SUPPORT)
+
+
+ASSEMBLY_SUPPORT = (
+    ("support_material", "1"),
+    ("support_material_auto", "1"),
+    ("support_material_threshold", "45"),
+    ("support_material_extruder", "1"),
+    ("support_material_interface_extruder", "1"),
+)
+"""The pre-assembled spine stands on its end support and every disc overhangs its gap: the object
+turns on PrusaSlicer's support under overhangs steeper than 45 deg, in the rigid filament
+(breakaway; load a soluble filament on extruder 1's support settings for a cleaner gap)."""
 
 
 def spine_assembly_3mf(

@@ -2,8 +2,12 @@
 two terminations (docs/spine.md). Nothing is written here; exporters turn solids into STEP, 3MF
 and STL bytes.
 
-Every solid is in millimetres in its print orientation: discs and terminations stand on their
-end face (z up), a ligament lies on its side (the plane of its beams on the bed).
+Every solid is in millimetres in its print orientation, the one its STEP, 3MF, STL and plate files
+carry: z up, the bed at z = 0. Each part's orientation is chosen by :func:`orient_for_print` among
+the ways it can rest on a face: the one that needs the least support (:mod:`fabkit.geometry.support`).
+Discs and terminations stand on an end face, a ligament lies on its side (the plane of its beams
+on the bed), the end support stands on its outer face, seats up. ``Part.support`` is what the
+chosen orientation still needs (docs/assembly.md, "Print orientation and support").
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import numpy as np
 from fabkit.derived import Derived
 from fabkit.generators.mesh import Mesh, mesh_of
 from fabkit.geometry.spine import Beam, SpineLayout, spine_layout
+from fabkit.geometry.support import OVERHANG_DEG, SupportEstimate, support_estimate
 from fabkit.params.model import LinkDesign
 
 
@@ -32,6 +37,8 @@ class Part:
     orientation: str = ""
     template: str = ""  # bodies with the same template are one solid translated by ``offset``
     offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    support: SupportEstimate = field(default_factory=lambda: SupportEstimate(0.0, 0.0, 0.0))
+    """What the part needs in its print orientation (``solid`` as it stands)."""
 
 
 @dataclass
@@ -110,19 +117,81 @@ def spine_bodies(
     return rigid, ligaments, layout
 
 
+Rotation = tuple[tuple[float, float, float], float]
+"""A turn about an axis through the origin: (axis, degrees)."""
+
+MIN_BED_CONTACT_MM2 = 5.0
+"""A part must rest on a face at least this large (a line or a point does not hold it down)."""
+
+
+@dataclass(frozen=True)
+class Orientation:
+    """One way a part can stand on the bed, and the support it needs there."""
+
+    label: str
+    turns: tuple[Rotation, ...]
+    support: SupportEstimate
+
+
+def on_bed(shape: cq.Shape, turns: tuple[Rotation, ...] = ()) -> cq.Shape:
+    """``shape`` turned by ``turns`` (in order) and lifted so that its lowest point is at z = 0."""
+    for axis, degrees in turns:
+        shape = shape.rotate(cq.Vector(), cq.Vector(*axis), degrees)
+    return shape.translate(cq.Vector(0, 0, -bounds(shape).zmin))
+
+
+def support_of(shape: cq.Shape) -> SupportEstimate:
+    """The support a solid needs as it stands (its printed mesh, :mod:`fabkit.geometry.support`)."""
+    mesh = mesh_of(shape)
+    return support_estimate(mesh.vertices, mesh.faces)
+
+
+def orient_for_print(
+    shape: cq.Shape, candidates: dict[str, tuple[Rotation, ...]]
+) -> tuple[cq.Shape, Orientation, list[Orientation]]:
+    """The candidate orientation that rests on a face (at least :data:`MIN_BED_CONTACT_MM2`) and
+    needs the least support (the first of equals: candidates are listed in order of preference).
+
+    Returns the turned solid on the bed, the chosen orientation and every candidate evaluated."""
+    tried = [Orientation(label, turns, support_of(on_bed(shape, turns))) for label, turns in candidates.items()]
+    resting = [o for o in tried if o.support.bed_area_mm2 >= MIN_BED_CONTACT_MM2] or [
+        max(tried, key=lambda o: o.support.bed_area_mm2)
+    ]
+    least = min(o.support.volume_mm3 for o in resting)
+    best = next(o for o in resting if o.support.volume_mm3 <= least + 1e-6)
+    return on_bed(shape, best.turns), best, tried
+
+
+def support_note(support: SupportEstimate, where: str) -> str:
+    """How the print list states a part's support."""
+    if not support.needed:
+        return "no supports"
+    return (
+        f"needs supports {where}: {support.area_mm2:.0f} mm2 overhang more than {OVERHANG_DEG:g} deg, "
+        f"about {support.volume_mm3:.0f} mm3 of support each"
+    )
+
+
 def spine_disc(design: LinkDesign) -> Part:
-    """One disc, printed apart: its ligament seats carry the fit clearance."""
+    """One disc, printed apart: its ligament seats carry the fit clearance. It stands on an end
+    face (on its rim it needs five times the support); the seats run 45 deg into both faces, so
+    their ceilings overhang at the 45 deg limit and the slicer supports them."""
     s = design.spine
     fit = design.printer.fit_clearance
     rigid, _, layout = spine_bodies(design, s.neutral_gap, fit)
     disc = rigid[1].translate(cq.Vector(0, 0, -layout.segment_bottoms[0]))
+    solid, best, _ = orient_for_print(
+        disc, {"flat on an end face": (), "on its rim": (((1.0, 0.0, 0.0), 90.0),)}
+    )
     return Part(
         "spine-disc",
         "spine-disc",
         "rigid",
-        disc,
+        solid,
         s.segment_count,
-        f"flat on a face; seats for the ligaments at 120 deg, {fit:g} mm clearance",
+        f"{best.label}; seats for the ligaments at 120 deg, {fit:g} mm clearance; "
+        + support_note(best.support, "in the seats' ceilings"),
+        support=best.support,
     )
 
 
@@ -133,59 +202,69 @@ def spine_end_support(design: LinkDesign) -> Part:
     fit = design.printer.fit_clearance
     rigid, _, _ = spine_bodies(design, s.neutral_gap, fit)
     support = rigid[0].translate(cq.Vector(0, 0, s.end_support))
+    solid, best, _ = orient_for_print(
+        support,
+        {
+            "on its outer face, seats up": (),
+            "on its seat face, seats down": (((1.0, 0.0, 0.0), 180.0),),
+            "on its rim": (((1.0, 0.0, 0.0), 90.0),),
+        },
+    )
     return Part(
         "spine-end-support",
         "spine-end-support",
         "rigid",
-        support,
+        solid,
         2,
-        "on its outer face, seats up; glued into the termination's socket",
+        f"{best.label}; glued into the termination's socket; "
+        + support_note(best.support, "in the seats' ceilings"),
+        support=best.support,
     )
 
 
 def spine_ligament(design: LinkDesign) -> Part:
-    """One beam pair at neutral gap, laid on its side for printing (the chapter: TPU printed on its
-    side is strongest)."""
+    """One beam pair at neutral gap, printed on its side (the plane of its beams on the bed: the
+    chapter's strongest way, layers along the beams). Standing, it needs eight times the support;
+    on its tips it rests on an edge. On its side the upper beam of the pair rests on the lower one
+    only where they cross, so it needs supports under it."""
     s = design.spine
     layout = spine_layout(design, s.neutral_gap)
     pair = _fuse([beam_solid(design, b) for b in layout.beams[:2]])
-    on_side = pair.rotate(cq.Vector(), cq.Vector(1, 0, 0), 90)
-    bb = on_side.BoundingBox()
-    on_side = on_side.translate(cq.Vector(-bb.xmin, -bb.ymin, -bb.zmin))
-    support = support_volume(on_side)
+    x, y = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)
+    solid, best, _ = orient_for_print(
+        pair,
+        {
+            "on its side (the chapter's strongest)": ((x, 90.0),),
+            "standing, as in the spine": (),
+            "on its beam tips": ((x, 90.0), (y, 90.0)),
+            "on its seated ends": ((x, 90.0), (y, -90.0)),
+        },
+    )
+    bb = bounds(solid)
+    solid = solid.translate(cq.Vector(-bb.xmin, -bb.ymin, 0))
     return Part(
         "spine-ligament",
         "spine-ligament",
         "flexible",
-        on_side,
+        solid,
         (s.segment_count + 1) * s.ligaments_per_gap,
-        "on its side (chapter); the upper beam of the pair rests on the lower one only "
-        f"where they cross: needs supports under it (at most {support:.0f} mm3 each)",
+        f"{best.label}; the upper beam rests on the lower one only where they cross: "
+        + support_note(best.support, "under the upper beam"),
+        support=best.support,
     )
 
 
-SUPPORT_OVERHANG_DEG = 45.0
+SUPPORT_OVERHANG_DEG = OVERHANG_DEG
 """A downward-facing surface tilted less than this from facing straight down needs support on an
 FDM printer (the usual 45 deg rule of thumb)."""
 
 
 def support_volume(shape: cq.Shape, overhang_deg: float = SUPPORT_OVERHANG_DEG) -> float:
-    """Upper estimate (mm3) of the support material a part needs in its print orientation (z up,
-    bed at its lowest point): for every facet facing down more steeply than ``overhang_deg`` from
-    vertical-down and above the bed, a column of its projected area down to the bed (columns that
-    would land on the part itself are counted in full: an upper bound)."""
-    import numpy as np
-
-    vertices, triangles = shape.tessellate(0.05, 0.2)
-    v = np.array([p.toTuple() for p in vertices])
-    f = np.array(triangles)
-    a, b, c = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
-    cross = np.cross(b - a, c - a) / 2.0  # area-weighted normals (outward: OCCT orientation)
-    area = np.linalg.norm(cross, axis=1)
-    nz = np.divide(cross[:, 2], area, out=np.zeros_like(area), where=area > 0)
-    height = (a[:, 2] + b[:, 2] + c[:, 2]) / 3.0 - v[:, 2].min()
-    down = (nz < -math.cos(math.radians(overhang_deg))) & (height > 1e-3)
-    return float(np.sum(-cross[down, 2] * height[down]))
+    """The support (mm3) a part needs in its print orientation (z up, bed at its lowest point):
+    under every facet facing down more steeply than ``overhang_deg`` from the vertical and above
+    the bed, a column down to the part or the bed (:func:`fabkit.geometry.support.support_estimate`)."""
+    mesh = mesh_of(on_bed(shape))
+    return support_estimate(mesh.vertices, mesh.faces, overhang_deg).volume_mm3
 
 
 def spine_assembly(design: LinkDesign, gap: float | None = None) -> Assembly:
@@ -287,20 +366,18 @@ def termination(design: LinkDesign, derived: Derived, end: str) -> Part:
             body = body.cut(cutter)
     body = body.clean()
     port = "with the vacuum port" if end == t.vacuum_end else "without port"
-    support = support_volume(body)
-    supports = (
-        "no supports"
-        if support < 1.0
-        else f"supports only in the hose socket's roof, at most {support:.0f} mm3 (a "
-        f"{lay.hose_socket_diameter:g} mm hole usually bridges)"
-    )
+    # its only face large enough to hold it is the mounting face; the pocket's 50 deg roof and the
+    # collar's steps need no support there, the hose socket's roof (a horizontal hole) does
+    support = support_of(body)
+    where = f"in the hose socket's roof (a {lay.hose_socket_diameter:g} mm horizontal hole)"
     return Part(
         f"termination-{end}",
         f"termination-{end}",
         "rigid",
         body,
         1,
-        f"standing on its flange, mounting face on the bed ({port}); {supports}",
+        f"standing on its flange, mounting face on the bed ({port}); {support_note(support, where)}",
+        support=support,
     )
 
 
