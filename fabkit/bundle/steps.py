@@ -161,14 +161,16 @@ def assembly_meshes(assembly: Any) -> tuple[Any]:
 @step(
     "print-report",
     "print",
-    needs=("design", "derived", "parts", "assembly"),
+    needs=("design", "derived", "parts", "assembly", "plates", "assembly_meshes"),
     makes=("print_report",),
     heavy=True,
 )
-def print_report(design: LinkDesign, derived: Derived, parts: list, assembly: Any) -> tuple[Any]:
+def print_report(
+    design: LinkDesign, derived: Derived, parts: list, assembly: Any, plates: list, assembly_meshes: dict
+) -> tuple[Any]:
     from fabkit.generators.print_report import print_report as make
 
-    return (make(design, derived, parts, assembly),)
+    return (make(design, derived, parts, assembly, plates, assembly_meshes),)
 
 
 @step("part-files", "print", needs=("design", "provenance", "parts", "part_meshes"), heavy=True)
@@ -223,11 +225,12 @@ def plate_files(
     design: LinkDesign, provenance: Provenance, plates: list, parts: list, part_meshes: dict
 ) -> list[Product]:
     """Print-ready plates: every copy of every part on the bed, one material per plate."""
-    from fabkit.exporters.threemf import plate_3mf
+    from fabkit.exporters.threemf import PART_SUPPORT, plate_3mf
     from fabkit.generators.print_report import material_names
 
     materials = material_names(design)
     meshes = {p.name: (p.material, part_meshes[p.name]) for p in parts}
+    supported = {p.name: PART_SUPPORT for p in parts if p.support.needed}
     return [
         Product(
             "print-plate",
@@ -239,6 +242,7 @@ def plate_files(
                 provenance.fields(
                     title=f"{plate.name} ({plate.number} of {plate.of}, {materials[plate.material]})"
                 ),
+                supported,
             ),
         )
         for plate in plates
@@ -438,6 +442,7 @@ def bill_of_materials(
             filament_g=masses.printed_g,
             line_mm=sewing.route.line_mm,
             part_counts={p["name"]: p["count"] for p in print_report["parts"]},
+            support_g=print_report["support_mass_g"],
         ),
     )
 
@@ -528,6 +533,6 @@ def assembly_guide(
         line_m=sewing.route.line_mm / 1000,
         sheets=len(placed_pieces),
         metadata=provenance.fields(),
-        plate_rows=plate_rows(plates, material_names(design)),
+        plate_rows=plate_rows(plates, material_names(design), print_report["plates"]),
     )
     return [Product("assembly-guide", "assembly-guide.pdf", export(doc, "pdf"))]

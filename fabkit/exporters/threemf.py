@@ -255,19 +255,36 @@ def spine_assembly_3mf(
     return project_bytes([assembly_object(assembly, meshes)], materials, metadata)
 
 
+PART_SUPPORT = (
+    ("support_material", "1"),
+    ("support_material_auto", "1"),
+    ("support_material_threshold", "45"),
+)
+"""The settings of a plate's object that needs support (its print list says so): PrusaSlicer
+generates it under overhangs steeper than 45 deg, as fabkit counts it."""
+
+
 def plate_3mf(
-    plate, meshes: dict[str, tuple[str, Mesh]], materials: dict[str, str], metadata: dict[str, str]
+    plate,
+    meshes: dict[str, tuple[str, Mesh]],
+    materials: dict[str, str],
+    metadata: dict[str, str],
+    settings: dict[str, tuple[tuple[str, str], ...]] | None = None,
 ) -> bytes:
     """One print plate (:class:`fabkit.generators.plates.Plate`) as a 3MF: one object per part,
     one build item (PrusaSlicer: one instance) per copy at its place on the bed, all on extruder
     1 (a plate holds one material; load ``rigid.ini`` or ``flexible.ini``).
 
-    ``meshes``: part name -> (material kind, mesh in print orientation)."""
+    ``meshes``: part name -> (material kind, mesh in print orientation); ``settings``: part
+    name -> PrusaSlicer settings of its object (e.g. :data:`PART_SUPPORT`)."""
+    settings = settings or {}
     placements: dict[str, list[Placement]] = {}
     for item in plate.items:
         placements.setdefault(item.part, []).append(Placement(item.dx, item.dy, 0.0, item.angle))
     objects = [
-        PrintObject(name, (Part(name, meshes[name][0], meshes[name][1]),), tuple(places))
+        PrintObject(
+            name, (Part(name, meshes[name][0], meshes[name][1]),), tuple(places), settings.get(name, ())
+        )
         for name, places in placements.items()
     ]
     kinds = {meshes[name][0] for name in placements}

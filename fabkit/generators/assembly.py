@@ -14,12 +14,16 @@ solids, by name:
 - ``termination-distal``: the distal part turned end for end (a half turn about x).
 
 Parts touch where they are glued and never overlap; the tests read the written STEP back and
-measure it.
+measure it. :func:`placements` says where each printed part goes, from the frame it is printed in;
+the STEP and the link's picture (:func:`fabkit.generators.figures.link_scene`) both use it.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import cadquery as cq
+import numpy as np
 
 from fabkit.derived import Derived
 from fabkit.generators.parts import Part, spine_bodies, termination
@@ -40,23 +44,65 @@ def _ring(outer: float, inner: float, z0: float, z1: float) -> cq.Shape:
     return solid.cut(cq.Solid.makeCylinder(inner, z1 - z0, cq.Vector(0, 0, z0))).clean()
 
 
+@dataclass(frozen=True)
+class Placement:
+    """Where a part goes in the assembly frame from the frame it is printed (or modelled) in: a
+    half turn about x when ``flip`` (end for end), then a shift ``dz`` (mm) along the axis."""
+
+    flip: bool
+    dz: float
+
+    def points(self, v: np.ndarray) -> np.ndarray:
+        """Points (n, 3) mm in the part's frame -> assembly frame (a proper rotation: a mesh's
+        faces keep their orientation)."""
+        v = np.asarray(v, float) * (np.array([1.0, -1.0, -1.0]) if self.flip else 1.0)
+        return v + np.array([0.0, 0.0, self.dz])
+
+    def shape(self, shape: cq.Shape) -> cq.Shape:
+        if self.flip:
+            shape = shape.rotate(cq.Vector(), cq.Vector(1, 0, 0), 180)
+        return shape.translate(cq.Vector(0, 0, self.dz))
+
+
+def placements(design: LinkDesign, derived: Derived) -> dict[str, Placement]:
+    """The placements of the printed parts in the assembled link, by name:
+    ``termination-proximal`` and ``termination-distal`` from their print frame (standing on the
+    flange), ``spine`` from the pre-assembled spine's frame (standing on its proximal end support,
+    :func:`fabkit.generators.parts.spine_assembly`): its end support sits on the socket floor of
+    the proximal termination, ``terminations.length`` up."""
+    t, s = design.terminations, design.spine
+    return {
+        "termination-proximal": Placement(False, 0.0),
+        "termination-distal": Placement(True, derived.link_length_mm),
+        "spine": Placement(False, t.length - s.end_support),
+    }
+
+
+def layer_span(design: LinkDesign, derived: Derived) -> tuple[float, float]:
+    """The layer tube's ends in the assembly frame (mm): from the start of the proximal layer seat
+    to the end of the distal one."""
+    seat_start = derived.termination.outer_seat_top
+    return seat_start, derived.link_length_mm - seat_start
+
+
 def link_assembly(design: LinkDesign, derived: Derived) -> list[Part]:
     """The six named solids of the assembled link at neutral length, in the assembly frame."""
-    t, s, d = design.terminations, design.spine, derived
+    s, d = design.spine, derived
     lay = d.termination
     total = d.link_length_mm
-    proximal = termination(design, derived, "proximal").solid
-    distal = (
-        termination(design, derived, "distal")
-        .solid.rotate(cq.Vector(), cq.Vector(1, 0, 0), 180)
-        .translate(cq.Vector(0, 0, total))
-    )
+    at = placements(design, derived)
+    proximal = at["termination-proximal"].shape(termination(design, derived, "proximal").solid)
+    distal = at["termination-distal"].shape(termination(design, derived, "distal").solid)
     rigid, ligaments, _ = spine_bodies(design, s.neutral_gap)
-    spine = cq.Compound.makeCompound(rigid + ligaments).translate(cq.Vector(0, 0, t.length))
-    seat_start, collar_top = lay.outer_seat_top, lay.collar_top
+    # spine frame -> the pre-assembled print's frame (lifted by the end support) -> assembly
+    spine = at["spine"].shape(
+        cq.Compound.makeCompound(rigid + ligaments).translate(cq.Vector(0, 0, s.end_support))
+    )
+    collar_top = lay.collar_top
     tm = design.membranes.thickness
-    layers = _ring(d.layer_outer_radius_mm, d.layer_inner_radius_mm, seat_start, total - seat_start)
-    inner = _ring(d.layer_inner_radius_mm, d.layer_inner_radius_mm - tm, seat_start, total - seat_start)
+    seat_start, seat_end = layer_span(design, derived)
+    layers = _ring(d.layer_outer_radius_mm, d.layer_inner_radius_mm, seat_start, seat_end)
+    inner = _ring(d.layer_inner_radius_mm, d.layer_inner_radius_mm - tm, seat_start, seat_end)
     outer = _ring(d.layer_outer_radius_mm + tm, d.layer_outer_radius_mm, collar_top, total - collar_top)
     return [
         Part("termination-proximal", "link-assembly", "rigid", proximal),

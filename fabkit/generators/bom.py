@@ -42,6 +42,7 @@ def bill_of_materials(
     filament_g: dict[str, float],
     line_mm: float,
     part_counts: dict[str, int],
+    support_g: dict[str, float] | None = None,
 ) -> list[BomRow]:
     m, t, lz = design.materials, design.terminations, design.laser
     rows = [
@@ -61,15 +62,17 @@ def bill_of_materials(
         ),
     ]
     for kind, name in (("rigid", m.rigid.name), ("flexible", m.flexible.name)):
+        support = (support_g or {}).get(name, 0.0)
         rows.append(
             BomRow(
                 "material",
                 f"{name} filament",
-                round(filament_g.get(name, 0.0), 1),
+                round(filament_g.get(name, 0.0) + support, 1),
                 "g",
                 f"{kind} printed parts (print model at "
                 f"{design.printer.layer_height:g} mm layers, "
-                f"{getattr(design.printer, kind + '_infill'):g} % infill)",
+                f"{getattr(design.printer, kind + '_infill'):g} % infill)"
+                + (f", {support:.1f} g of it support (print report)" if support > 0 else ""),
             )
         )
     rows += [

@@ -42,18 +42,6 @@ def tube(
     return v, np.array(faces)
 
 
-def _placed_terminations(
-    design: LinkDesign, derived: Derived, meshes: dict[str, Mesh]
-) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Both terminations placed on the spine assembly (assembly frame, mm)."""
-    t, s = design.terminations, design.spine
-    layout_end = derived.spine_length_neutral_mm - s.end_support  # distal support face
-    prox, dist = meshes["termination-proximal"], meshes["termination-distal"]
-    pv = prox.vertices + np.array([0, 0, s.end_support - t.length])
-    dv = dist.vertices * np.array([1, -1, -1]) + np.array([0, 0, layout_end + t.length])
-    return [(pv, prox.faces), (dv, dist.faces[:, ::-1])]
-
-
 def link_scene(
     design: LinkDesign,
     derived: Derived,
@@ -61,25 +49,31 @@ def link_scene(
     assembly: Assembly,
     assembly_meshes: dict[str, Mesh],
 ) -> Scene:
-    """The assembled link, cut away: terminations, spine, and half of the layer tube."""
-    s = design.spine
+    """The assembled link, cut away: terminations, spine, and half of the layer tube, each where
+    the link assembly (print/link-assembly.step) puts it: the same placements
+    (:func:`fabkit.generators.assembly.placements`) and layer span."""
+    from fabkit.generators.assembly import layer_span, placements
+
+    at = placements(design, derived)
     scene = Scene(
         f"{design.meta.name}: the assembled link (layers cut away)",
         elevation=10,
         azimuth=-30,
         max_faces=120000,
     )
-    for v, f in _placed_terminations(design, derived, part_meshes):
-        scene.add(v, f, MATERIAL_HEX["rigid"])
+    for name in ("termination-proximal", "termination-distal"):
+        m = part_meshes[name]
+        scene.add(at[name].points(m.vertices), m.faces, MATERIAL_HEX["rigid"])
     for b in assembly.bodies:
-        if not b.name.startswith("end-support"):
+        if not b.name.startswith("end-support"):  # inside the terminations' sockets
             m = assembly_meshes[b.name]
-            scene.add(m.vertices, m.faces, MATERIAL_HEX[b.material])
+            scene.add(at["spine"].points(m.vertices), m.faces, MATERIAL_HEX[b.material])
+    z0, z1 = layer_span(design, derived)
     v, fc = tube(
         derived.layer_inner_radius_mm,
         derived.layer_outer_radius_mm,
-        s.end_support,
-        derived.spine_length_neutral_mm - s.end_support,
+        z0,
+        z1,
         start=math.radians(60),
         sweep=math.radians(180),
     )

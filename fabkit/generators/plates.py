@@ -145,11 +145,21 @@ def link_plates(design: LinkDesign, parts) -> list[Plate]:
     return plan_plates(footprints(design, parts), (pr.build_x, pr.build_y))
 
 
-def plate_rows(plates: list[Plate], materials: dict[str, str]) -> list[list[str]]:
-    """The plate list for the guide: file, material, what it holds, and how many of each."""
+def plate_rows(
+    plates: list[Plate], materials: dict[str, str], supports: list[dict] | None = None
+) -> list[list[str]]:
+    """The plate list for the guide: file, material, what it holds, how many of each and, from
+    the print report's plates (``supports``), the support it needs."""
+    by_file = {row["file"]: row for row in supports or []}
     rows = [["file", "material", "parts"]]
     for plate in plates:
         held = ", ".join(f"{n} x {name}" for name, n in sorted(plate.counts().items()))
+        row = by_file.get(f"print/{plate.name}.3mf")
+        if row and row["support_volume_mm3"] > 0:
+            held += (
+                f"; supports on (set in the file): about {row['support_volume_mm3'] / 1000:.1f} cm3, "
+                f"{row['support_mass_g']:.1f} g"
+            )
         rows.append([f"print/{plate.name}.3mf", materials[plate.material], held])
     return rows
 

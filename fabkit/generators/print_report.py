@@ -3,8 +3,13 @@ models (print/print-report.json, and the masses the bill of materials and the gu
 
 from __future__ import annotations
 
+from typing import Any
+
+import numpy as np
+
 from fabkit.derived import Derived
 from fabkit.generators.parts import Assembly, Part, bounds, measured_central_gap
+from fabkit.geometry.support import OVERHANG_DEG, SupportEstimate, support_estimate
 from fabkit.params.model import LinkDesign
 
 
@@ -13,8 +18,41 @@ def material_names(design: LinkDesign) -> dict[str, str]:
     return {"rigid": m.rigid.name, "flexible": m.flexible.name}
 
 
-def print_report(design: LinkDesign, derived: Derived, parts: list[Part], assembly: Assembly) -> dict:
-    """Volumes, masses, counts and fits of the printed parts, measured on the CAD models."""
+def support_row(support: SupportEstimate, density: float) -> dict:
+    """A part's support as the print report gives it: the volume of the columns under its steep
+    overhangs (fabkit.geometry.support) and that volume's mass in the part's filament (the
+    envelope filled solid: a slicer fills it sparsely but adds interface layers and a margin)."""
+    return {
+        "needed": support.needed,
+        "overhang_area_mm2": round(support.area_mm2, 3),
+        "volume_mm3": round(support.volume_mm3, 3),
+        "mass_g": round(support.volume_mm3 * 1e-3 * density, 4),
+    }
+
+
+def assembly_support(assembly: Assembly, meshes: dict[str, Any]) -> SupportEstimate:
+    """The support of the pre-assembled spine standing on its end support: every body's mesh
+    together (bodies touch, so a disc's underside needs support only where no ligament holds it)."""
+    vertices, faces, n = [], [], 0
+    for body in assembly.bodies:
+        m = meshes[body.name]
+        vertices.append(m.vertices)
+        faces.append(m.faces + n)
+        n += len(m.vertices)
+    return support_estimate(np.vstack(vertices), np.vstack(faces))
+
+
+def print_report(
+    design: LinkDesign,
+    derived: Derived,
+    parts: list[Part],
+    assembly: Assembly,
+    plates: list | None = None,
+    assembly_meshes: dict[str, Any] | None = None,
+) -> dict:
+    """Volumes, masses, counts, fits and support of the printed parts, measured on the CAD models
+    in their print orientation; per plate, what it holds and its support; the pre-assembled
+    spine's support when its meshes are given."""
     pr = design.printer
     names = material_names(design)
     density = {"rigid": design.materials.rigid.density, "flexible": design.materials.flexible.density}
@@ -34,24 +72,60 @@ def print_report(design: LinkDesign, derived: Derived, parts: list[Part], assemb
                 "mass_g": volume * 1e-3 * density[part.material],
                 "bounding_box_mm": list(bb.size),
                 "fits_build_volume": size[0] <= bed[0] and size[1] <= bed[1] and bb.size[2] <= pr.build_z,
+                "support": support_row(part.support, density[part.material]),
             }
         )
     totals: dict[str, float] = {}
+    support_totals: dict[str, float] = {}
     for p in rows:
         totals[p["material"]] = totals.get(p["material"], 0.0) + p["mass_g"] * p["count"]
+        support_totals[p["material"]] = (
+            support_totals.get(p["material"], 0.0) + p["support"]["mass_g"] * p["count"]
+        )
     boxes = [bounds(b.solid) for b in assembly.bodies]
     height = max(b.zmax for b in boxes) - min(b.zmin for b in boxes)
+    spine: dict[str, Any] = {
+        "bodies": len(assembly.bodies),
+        "rigid_length_mm": sum(bounds(b.solid).size[2] for b in assembly.bodies if b.material == "rigid"),
+        "height_mm": height,
+        "fits_build_volume": height <= pr.build_z,
+    }
+    if assembly_meshes is not None:
+        spine["support"] = {
+            **support_row(assembly_support(assembly, assembly_meshes), density["rigid"]),
+            "material": names["rigid"],
+            "how": "slicer support under every disc (the 3MF turns it on for the object), in the "
+            "rigid filament, broken away after printing; or a soluble support filament",
+        }
+    by_part = {p.name: p for p in parts}
+    plate_rows = []
+    for plate in plates or []:
+        held = plate.counts()
+        plate_rows.append(
+            {
+                "file": f"print/{plate.name}.3mf",
+                "material": names[plate.material],
+                "parts": held,
+                "support_volume_mm3": round(sum(by_part[k].support.volume_mm3 * n for k, n in held.items()), 3),
+                "support_mass_g": round(
+                    sum(
+                        by_part[k].support.volume_mm3 * 1e-3 * density[plate.material] * n
+                        for k, n in held.items()
+                    ),
+                    4,
+                ),
+            }
+        )
     return {
         "schema": "fabkit.print-report",
         "schema_version": 1,
+        "support_rule": f"support under surfaces overhanging more than {OVERHANG_DEG:g} deg from the "
+        "vertical and not on the bed: columns down to the part or the bed, mass at the filament's density",
         "parts": rows,
         "filament_mass_g": totals,
-        "spine_assembly": {
-            "bodies": len(assembly.bodies),
-            "rigid_length_mm": sum(bounds(b.solid).size[2] for b in assembly.bodies if b.material == "rigid"),
-            "height_mm": height,
-            "fits_build_volume": height <= pr.build_z,
-        },
+        "support_mass_g": support_totals,
+        "plates": plate_rows,
+        "spine_assembly": spine,
         "central_gap_mm": {
             "measured_on_model": measured_central_gap(design),
             "design_rule": derived.spine_central_gap_mm,
