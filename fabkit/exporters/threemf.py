@@ -239,12 +239,13 @@ ASSEMBLY_SUPPORT = (
     ("support_material", "1"),
     ("support_material_auto", "1"),
     ("support_material_threshold", "45"),
-    ("support_material_extruder", "1"),
-    ("support_material_interface_extruder", "1"),
+    ("support_material_extruder", "0"),
+    ("support_material_interface_extruder", "0"),
 )
 """The pre-assembled spine stands on its end support and every disc overhangs its gap: the object
-turns on PrusaSlicer's support under overhangs steeper than 45 deg, in the rigid filament
-(breakaway; load a soluble filament on extruder 1's support settings for a cleaner gap)."""
+turns on PrusaSlicer's support under overhangs steeper than 45 deg, breakaway, printed by the
+extruder of the layer (0: PrusaSlicer's wipe tower allows non-soluble support only without a tool
+change); a soluble support needs a third extruder."""
 
 
 def spine_assembly_3mf(

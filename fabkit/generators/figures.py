@@ -65,9 +65,8 @@ def link_scene(
         m = part_meshes[name]
         scene.add(at[name].points(m.vertices), m.faces, MATERIAL_HEX["rigid"])
     for b in assembly.bodies:
-        if not b.name.startswith("end-support"):  # inside the terminations' sockets
-            m = assembly_meshes[b.name]
-            scene.add(at["spine"].points(m.vertices), m.faces, MATERIAL_HEX[b.material])
+        m = assembly_meshes[b.name]
+        scene.add(at["spine"].points(m.vertices), m.faces, MATERIAL_HEX[b.material])
     z0, z1 = layer_span(design, derived)
     v, fc = tube(
         derived.layer_inner_radius_mm,

@@ -93,9 +93,10 @@ def print_report(
     if assembly_meshes is not None:
         spine["support"] = {
             **support_row(assembly_support(assembly, assembly_meshes), density["rigid"]),
-            "material": names["rigid"],
-            "how": "slicer support under every disc (the 3MF turns it on for the object), in the "
-            "rigid filament, broken away after printing; or a soluble support filament",
+            "material": f"{names['rigid']} and {names['flexible']} (the layer's extruder)",
+            "how": "slicer support under every disc (the 3MF turns it on for the object), printed "
+            "by the layer's extruder as the wipe tower requires, broken away after printing; the "
+            "mass is at the rigid filament's density",
         }
     by_part = {p.name: p for p in parts}
     plate_rows = []
