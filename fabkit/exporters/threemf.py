@@ -235,7 +235,7 @@ def assembly_object(assembly, meshes: dict[str, Mesh] | None = None) -> PrintObj
     return PrintObject(assembly.name, parts, settings=ASSEMBLY_SUPPORT)
 
 
-ASSEMBLY_SUPPORT = (
+ASSEMBLY_SUPPORT: tuple[tuple[str, str], ...] = (
     ("support_material", "1"),
     ("support_material_auto", "1"),
     ("support_material_threshold", "45"),
@@ -256,7 +256,7 @@ def spine_assembly_3mf(
     return project_bytes([assembly_object(assembly, meshes)], materials, metadata)
 
 
-PART_SUPPORT = (
+PART_SUPPORT: tuple[tuple[str, str], ...] = (
     ("support_material", "1"),
     ("support_material_auto", "1"),
     ("support_material_threshold", "45"),

@@ -153,7 +153,9 @@ def orient_for_print(
     needs the least support (the first of equals: candidates are listed in order of preference).
 
     Returns the turned solid on the bed, the chosen orientation and every candidate evaluated."""
-    tried = [Orientation(label, turns, support_of(on_bed(shape, turns))) for label, turns in candidates.items()]
+    tried = [
+        Orientation(label, turns, support_of(on_bed(shape, turns))) for label, turns in candidates.items()
+    ]
     resting = [o for o in tried if o.support.bed_area_mm2 >= MIN_BED_CONTACT_MM2] or [
         max(tried, key=lambda o: o.support.bed_area_mm2)
     ]

@@ -107,7 +107,9 @@ def print_report(
                 "file": f"print/{plate.name}.3mf",
                 "material": names[plate.material],
                 "parts": held,
-                "support_volume_mm3": round(sum(by_part[k].support.volume_mm3 * n for k, n in held.items()), 3),
+                "support_volume_mm3": round(
+                    sum(by_part[k].support.volume_mm3 * n for k, n in held.items()), 3
+                ),
                 "support_mass_g": round(
                     sum(
                         by_part[k].support.volume_mm3 * 1e-3 * density[plate.material] * n

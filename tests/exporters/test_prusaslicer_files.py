@@ -95,6 +95,8 @@ def test_prusaslicer_slices_the_assembly_with_two_filaments(assembly_file):
     height = derive(design).spine_length_neutral_mm
     assert result.extruders_used == (1, 2)
     assert result.top_z_mm == pytest.approx(height, abs=0.3)
-    assert result.layers == pytest.approx(height / 0.2, abs=2)
+    # the object's layers, plus the support's own layers under each disc (the 3MF turns the
+    # support on for the standing pre-assembled spine: every disc overhangs its gap)
+    assert result.layers >= height / 0.2 - 2
     assert all(v > 0 for v in result.filament_mm3)
     assert not math.isnan(result.time_s) and result.time_s > 0

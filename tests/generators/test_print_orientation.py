@@ -83,7 +83,9 @@ def test_parts_said_to_need_no_support_have_no_overhang_in_their_files(preset, p
             # positive, and at most the columns down to the bed (+ a grid cell's rim)
             assert 0 < v <= 1.05 * columns, name
             assert row["support"]["mass_g"] == pytest.approx(
-                v * 1e-3 * getattr(design.materials, "flexible" if name == "spine-ligament" else "rigid").density,
+                v
+                * 1e-3
+                * getattr(design.materials, "flexible" if name == "spine-ligament" else "rigid").density,
                 rel=1e-3,
             )
 
@@ -197,7 +199,12 @@ def test_prusaslicer_generates_support_exactly_where_the_print_list_says(print_b
         on = slice_3mf(
             data,
             profile,
-            {**base, "support_material": "1", "support_material_auto": "1", "support_material_threshold": "45"},
+            {
+                **base,
+                "support_material": "1",
+                "support_material_auto": "1",
+                "support_material_threshold": "45",
+            },
         ).filament_mm3[0]
         if rows[name]["support"]["needed"]:
             assert on > off, name
