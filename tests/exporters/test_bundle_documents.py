@@ -67,9 +67,12 @@ def test_bom_quantities_by_hand(preset, full_bundles):
     report = json.loads((full_bundles[preset] / "print" / "print-report.json").read_text())
     # filament from the print model (perimeters, solid layers, infill): less than the solid CAD
     # mass, more than a third of it for these small, wall-dominated parts (the model itself is
-    # checked against PrusaSlicer in tests/geometry/test_printmodel.py)
+    # checked against PrusaSlicer in tests/geometry/test_printmodel.py); plus the support the
+    # print report counts for the parts that need it (issue 10, item 9)
     for material, grams in report["filament_mass_g"].items():
-        assert 0.3 * grams < float(rows[f"{material} filament"]["quantity"]) <= 1.02 * grams + 0.05
+        support = report["support_mass_g"][material]
+        quantity = float(rows[f"{material} filament"]["quantity"])
+        assert 0.3 * grams + support < quantity <= 1.02 * grams + support + 0.05
     # the rigid filament by hand: discs are rings minus their seats, so at most the full rings
     ring = math.pi * ((32.5 / 2) ** 2 - (12 / 2) ** 2) * 8 * 14 * 1e-3 * design.materials.rigid.density
     disc_mass = next(p for p in report["parts"] if p["name"] == "spine-disc")["mass_g"] * 14
