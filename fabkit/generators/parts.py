@@ -122,6 +122,9 @@ Rotation = tuple[tuple[float, float, float], float]
 
 MIN_BED_CONTACT_MM2 = 5.0
 """A part must rest on a face at least this large (a line or a point does not hold it down)."""
+SUPPORT_EQUAL_REL = 0.02
+"""Two orientations whose support differs by less than this fraction are equal (the estimate's
+0.2 mm grid: a disc turned over on its other face, the same shape, differs by 0.8 %)."""
 
 
 @dataclass(frozen=True)
@@ -160,7 +163,7 @@ def orient_for_print(
         max(tried, key=lambda o: o.support.bed_area_mm2)
     ]
     least = min(o.support.volume_mm3 for o in resting)
-    best = next(o for o in resting if o.support.volume_mm3 <= least + 1e-6)
+    best = next(o for o in resting if o.support.volume_mm3 <= least * (1 + SUPPORT_EQUAL_REL) + 1e-6)
     return on_bed(shape, best.turns), best, tried
 
 

@@ -112,20 +112,18 @@ def test_ligament_support_by_hand():
     assert part.support.volume_mm3 == pytest.approx(area * (s.beam_width - 0.4), rel=0.06)
 
 
-def test_the_ligament_is_printed_the_way_that_needs_least_support_on_a_face():
-    import cadquery as cq
+@pytest.mark.parametrize("maker", ["spine_disc", "spine_end_support", "spine_ligament"])
+def test_each_spine_part_is_printed_the_way_that_needs_least_support_on_a_face(maker):
+    """Every quarter turn of the part as written, resting on a face, needs at least as much (to
+    the estimate's grid resolution, 2 %: the disc turned over is the same shape)."""
+    from fabkit.generators import parts as P
 
-    from fabkit.generators.parts import MIN_BED_CONTACT_MM2, on_bed, spine_ligament, support_of
-
-    design = load_preset("tutorial")
-    part = spine_ligament(design)
-    # every quarter-turn orientation of the printed part
-    for axis in ((1, 0, 0), (0, 1, 0)):
-        for angle in (90, 180, 270):
-            other = support_of(on_bed(part.solid, (((float(axis[0]), float(axis[1]), 0.0), float(angle)),)))
-            if other.bed_area_mm2 >= MIN_BED_CONTACT_MM2:
-                assert other.volume_mm3 >= part.support.volume_mm3 - 1e-6, (axis, angle)
-    assert isinstance(part.solid, cq.Shape)
+    part = getattr(P, maker)(load_preset("tutorial"))
+    for axis in ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0)):
+        for angle in (90.0, 180.0, 270.0):
+            other = P.support_of(P.on_bed(part.solid, ((axis, angle),)))
+            if other.bed_area_mm2 >= P.MIN_BED_CONTACT_MM2:
+                assert other.volume_mm3 >= 0.98 * part.support.volume_mm3 - 1e-6, (part.name, axis, angle)
 
 
 @pytest.mark.parametrize("preset", PRESETS)
