@@ -151,6 +151,8 @@ def support_estimate(
     wanted = np.zeros(n[0] * n[1], bool)
     wanted[steep_cells] = True
     facing = np.abs(nz) > 1e-9  # vertical facets never cross a vertical line (but at their edge)
+    lo, hi = tri[steep, :, :2].min(axis=(0, 1)), tri[steep, :, :2].max(axis=(0, 1))
+    facing &= (tri[:, :, :2].max(axis=1) >= lo).all(axis=1) & (tri[:, :, :2].min(axis=1) <= hi).all(axis=1)
     index = np.flatnonzero(facing)
     t_hit, c_hit, z_hit = _hits(tri[facing], cx, cy, cell, origin)
     keep = wanted[c_hit]
