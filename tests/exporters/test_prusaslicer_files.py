@@ -88,10 +88,15 @@ def test_prusaslicer_loads_the_assembly_as_one_object_at_full_height(assembly_fi
     assert float(objects[0]["size_z"]) == pytest.approx(expected_height, abs=0.5)
 
 
+@pytest.fixture(scope="module")
+def sliced_assembly(assembly_file):
+    return slice_3mf(assembly_file[2], "assembly")
+
+
 @needs_slicer
-def test_prusaslicer_slices_the_assembly_with_two_filaments(assembly_file):
+def test_prusaslicer_slices_the_assembly_with_two_filaments(assembly_file, sliced_assembly):
     design, _, data = assembly_file
-    result = slice_3mf(data, "assembly")
+    result = sliced_assembly
     height = derive(design).spine_length_neutral_mm
     assert result.extruders_used == (1, 2)
     assert result.top_z_mm == pytest.approx(height, abs=0.3)
@@ -100,3 +105,23 @@ def test_prusaslicer_slices_the_assembly_with_two_filaments(assembly_file):
     assert result.layers >= height / 0.2 - 2
     assert all(v > 0 for v in result.filament_mm3)
     assert not math.isnan(result.time_s) and result.time_s > 0
+
+
+@needs_slicer
+def test_the_standing_spine_support_agrees_with_prusaslicer(assembly_file, sliced_assembly):
+    """The 3MF turns support on for the standing spine: PrusaSlicer's extra filament against the
+    same object with it off is fabkit's estimate of the support (within 25 %: the slicer adds
+    interface layers and a margin, and fills the rest sparsely)."""
+    import dataclasses
+
+    from fabkit.exporters.threemf import assembly_object, project_bytes
+    from fabkit.generators.parts import assembly_meshes
+    from fabkit.generators.print_report import assembly_support
+
+    _, assembly, _ = assembly_file
+    off = dataclasses.replace(assembly_object(assembly), settings=(("support_material", "0"),))
+    data = project_bytes([off], {"rigid": "PETG", "flexible": "TPU 95A"}, {"title": "no support"})
+    without = slice_3mf(data, "assembly")
+    extra = sum(sliced_assembly.filament_mm3) - sum(without.filament_mm3)
+    estimate = assembly_support(assembly, assembly_meshes(assembly)).volume_mm3
+    assert extra == pytest.approx(estimate, rel=0.25)
