@@ -68,6 +68,8 @@ class PrintObject:
     name: str
     parts: tuple[Part, ...]
     placements: tuple[Placement, ...] = field(default=(Placement(),))
+    settings: tuple[tuple[str, str], ...] = ()
+    """PrusaSlicer settings of this object alone (object metadata), e.g. its support."""
 
 
 def _concatenate(parts: tuple[Part, ...]) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:
@@ -92,6 +94,8 @@ def model_config(
         lines.append(f' <object id="{oid}" instances_count="{len(obj.placements)}">')
         lines.append(f'  <metadata type="object" key="name" value={quoteattr(obj.name)}/>')
         lines.append(f'  <metadata type="object" key="extruder" value="{extruders[obj.parts[0].kind]}"/>')
+        for key, value in obj.settings:
+            lines.append(f'  <metadata type="object" key={quoteattr(key)} value={quoteattr(value)}/>')
         for part, (first, last) in zip(obj.parts, ranges, strict=True):
             lines.append(f'  <volume firstid="{first}" lastid="{last}">')
             lines.append(f'   <metadata type="volume" key="name" value={quoteattr(part.name)}/>')
@@ -228,7 +232,20 @@ def assembly_object(assembly, meshes: dict[str, Mesh] | None = None) -> PrintObj
 
     meshes = meshes or {}
     parts = tuple(Part(b.name, b.material, meshes.get(b.name) or mesh_of(b.solid)) for b in assembly.bodies)
-    return PrintObject(assembly.name, parts)
+    return PrintObject(assembly.name, parts, settings=ASSEMBLY_SUPPORT)
+
+
+ASSEMBLY_SUPPORT: tuple[tuple[str, str], ...] = (
+    ("support_material", "1"),
+    ("support_material_auto", "1"),
+    ("support_material_threshold", "45"),
+    ("support_material_extruder", "0"),
+    ("support_material_interface_extruder", "0"),
+)
+"""The pre-assembled spine stands on its end support and every disc overhangs its gap: the object
+turns on PrusaSlicer's support under overhangs steeper than 45 deg, breakaway, printed by the
+extruder of the layer (0: PrusaSlicer's wipe tower allows non-soluble support only without a tool
+change); a soluble support needs a third extruder."""
 
 
 def spine_assembly_3mf(
@@ -239,19 +256,36 @@ def spine_assembly_3mf(
     return project_bytes([assembly_object(assembly, meshes)], materials, metadata)
 
 
+PART_SUPPORT: tuple[tuple[str, str], ...] = (
+    ("support_material", "1"),
+    ("support_material_auto", "1"),
+    ("support_material_threshold", "45"),
+)
+"""The settings of a plate's object that needs support (its print list says so): PrusaSlicer
+generates it under overhangs steeper than 45 deg, as fabkit counts it."""
+
+
 def plate_3mf(
-    plate, meshes: dict[str, tuple[str, Mesh]], materials: dict[str, str], metadata: dict[str, str]
+    plate,
+    meshes: dict[str, tuple[str, Mesh]],
+    materials: dict[str, str],
+    metadata: dict[str, str],
+    settings: dict[str, tuple[tuple[str, str], ...]] | None = None,
 ) -> bytes:
     """One print plate (:class:`fabkit.generators.plates.Plate`) as a 3MF: one object per part,
     one build item (PrusaSlicer: one instance) per copy at its place on the bed, all on extruder
     1 (a plate holds one material; load ``rigid.ini`` or ``flexible.ini``).
 
-    ``meshes``: part name -> (material kind, mesh in print orientation)."""
+    ``meshes``: part name -> (material kind, mesh in print orientation); ``settings``: part
+    name -> PrusaSlicer settings of its object (e.g. :data:`PART_SUPPORT`)."""
+    settings = settings or {}
     placements: dict[str, list[Placement]] = {}
     for item in plate.items:
         placements.setdefault(item.part, []).append(Placement(item.dx, item.dy, 0.0, item.angle))
     objects = [
-        PrintObject(name, (Part(name, meshes[name][0], meshes[name][1]),), tuple(places))
+        PrintObject(
+            name, (Part(name, meshes[name][0], meshes[name][1]),), tuple(places), settings.get(name, ())
+        )
         for name, places in placements.items()
     ]
     kinds = {meshes[name][0] for name in placements}
