@@ -9,6 +9,7 @@ import importlib
 import importlib.util
 import multiprocessing
 import os
+import pickle
 import signal
 import threading
 import time
@@ -104,10 +105,27 @@ def _uninterrupted() -> Iterator[None]:
             signal.raise_signal(signum)
 
 
+@dataclasses.dataclass(frozen=True)
+class _Packed:
+    """An artefact as a worker pickled it. The parent hands it on to the next worker as it is:
+    unpickling a CAD solid in the parent would import cadquery there (seconds) for nothing."""
+
+    data: bytes
+
+
 def _run(name: str, kwargs: dict[str, Any]) -> Any:
     s = STEPS[name]
     value = s.func(**kwargs)
     return list(value) if s.writes_files else tuple(value)
+
+
+def _run_packed(name: str, kwargs: dict[str, Any]) -> Any:
+    """:func:`_run` in a worker: packed artefacts in, packed artefacts (or files) out."""
+    kwargs = {k: pickle.loads(v.data) if isinstance(v, _Packed) else v for k, v in kwargs.items()}
+    value = _run(name, kwargs)
+    if STEPS[name].writes_files:
+        return value
+    return tuple(_Packed(pickle.dumps(v, pickle.HIGHEST_PROTOCOL)) for v in value)
 
 
 def _result(s: Step, value: Any, artefacts: dict[str, Any], products: list[Product]) -> None:
@@ -156,7 +174,7 @@ def run_steps(
                     pending.remove(s)
                     progress(s.name)
                     with _uninterrupted():  # a submit may start a worker
-                        running[pool.submit(_run, s.name, {n: artefacts[n] for n in s.needs})] = s
+                        running[pool.submit(_run_packed, s.name, {n: artefacts[n] for n in s.needs})] = s
                 if not running:
                     missing = {n for s in pending for n in s.needs if n not in artefacts}
                     raise BuildError(f"no step makes {', '.join(sorted(missing))}")
