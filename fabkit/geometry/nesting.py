@@ -97,6 +97,16 @@ def utilisation(parts: list[Polygon], sheets: int, width: float, height: float) 
     return sum(p.area for p in parts) / (sheets * width * height) if sheets else 0.0
 
 
+def _translated(shape: Polygon, xs: np.ndarray, y: float) -> np.ndarray:
+    """Copies of ``shape`` moved by (x, y) for every x of ``xs``, as one array (shapely's
+    vectorised functions test them in one call)."""
+    import shapely
+
+    count = shapely.get_num_coordinates(shape)
+    offsets = np.repeat(np.column_stack([xs, np.full(len(xs), y)]), count, axis=0)
+    return shapely.transform(np.full(len(xs), shape, dtype=object), lambda c: c + offsets)
+
+
 def nest_turning(
     parts: list[Polygon],
     width: float,
@@ -116,9 +126,9 @@ def nest_turning(
     its flaps), simplified by ``tolerance`` mm and grown by that much for the clearance test.
 
     Raises ValueError when a part fits no empty sheet in any turn."""
+    import shapely
     from shapely.affinity import rotate
     from shapely.ops import unary_union
-    from shapely.prepared import prep
 
     x0, y0, x1, y1 = margin, margin + reserve_bottom, width - margin, height - margin
     angles = [0.0, 180.0] + [a for a in np.arange(angle_step, 360.0, angle_step) if a not in (0.0, 180.0)]
@@ -150,14 +160,10 @@ def nest_turning(
                 for y in np.arange(y0 - miny, y1 - maxy + 1e-9, grid):
                     if best is not None and y + maxy >= best[0]:
                         break
-                    hit = None
-                    for x in np.arange(x0 - minx, x1 - maxx + 1e-9, grid):
-                        candidate = translate(t, x, y)
-                        if not guard.intersects(candidate):
-                            hit = x
-                            break
-                    if hit is not None:
-                        best = (y + maxy, a, hit, y)
+                    xs = np.arange(x0 - minx, x1 - maxx + 1e-9, grid)
+                    free = ~shapely.intersects(guard, _translated(t, xs, y))
+                    if free.any():
+                        best = (y + maxy, a, float(xs[np.argmax(free)]), y)
                         break
             if best is not None:
                 placed = (s, best[1], best[2], best[3])
@@ -173,6 +179,7 @@ def nest_turning(
         s, a, dx, dy = placed
         sheets[s].append(translate(rotate(simple, a, origin=(0, 0)), dx, dy))
         # simplification moves each outline by at most ``tolerance``: keep 2 x that extra
-        guards[s] = prep(unary_union(sheets[s]).buffer(spacing + 2 * tolerance))
+        guards[s] = unary_union(sheets[s]).buffer(spacing + 2 * tolerance)
+        shapely.prepare(guards[s])
         out.append(TurnedPlacement(index, s, float(a), float(dx), float(dy)))
     return out
