@@ -20,7 +20,7 @@ from typing import Any
 
 from fabkit.bundle import continuum_steps as _continuum_steps  # noqa: F401  (declares the steps)
 from fabkit.bundle import steps as _steps  # noqa: F401  (declares the steps)
-from fabkit.bundle.graph import CAD_ARTEFACTS, GROUPS, STEPS, Step, left_out, plan
+from fabkit.bundle.graph import CAD_ARTEFACTS, GROUPS, INPUTS, STEPS, Step, left_out, plan
 from fabkit.bundle.rebuild import plan_rebuild
 from fabkit.bundle.writer import Product, Provenance, check_target, write_bundle
 from fabkit.checks import Report, check_design
@@ -55,24 +55,55 @@ def _single_threaded() -> bool:
         return False
 
 
-def _context(steps: list[Step]) -> multiprocessing.context.BaseContext:
-    """Workers are forked from this process while it runs no other thread, native ones included
-    (the command line); otherwise (a script with a Dask client, a test session that ran OCCT) from
-    a clean server process, since a child forked from a threaded process can deadlock on a lock
-    another thread held. The server imports the steps and, when the build needs CAD, cadquery once
-    for all workers."""
+def _context(steps: list[Step]) -> tuple[multiprocessing.context.BaseContext, list[str]]:
+    """The way workers start, and the modules to import before they do. Workers are forked from
+    this process while it runs no other thread, native ones included (the command line, which
+    then imports the modules itself); otherwise (a script with a Dask client, a test session that
+    ran OCCT, a BLAS thread pool) from a clean server process, since a child forked from a
+    threaded process can deadlock on a lock another thread held. The server is started here and
+    imports the steps and, when the build needs CAD, cadquery once for all workers, while this
+    process goes on."""
     preload = ["fabkit.bundle.steps", "fabkit.bundle.continuum_steps"]
     if any(s.heavy for s in steps):
-        preload += ["cadquery", "fabkit.generators.parts"]
+        preload += ["cadquery", "fabkit.generators.parts", "trimesh"]
         if any(s.kind == "continuum" for s in steps):
             preload.append("fabkit.control.parts")
     if _single_threaded():
-        for module in preload:
-            importlib.import_module(module)
-        return multiprocessing.get_context("fork")
+        return multiprocessing.get_context("fork"), preload
+    from multiprocessing import forkserver
+
     context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(preload)
-    return context
+    with _uninterrupted():
+        forkserver.ensure_running()
+    return context, []
+
+
+def _first_steps(steps: list[Step]) -> list[Step]:
+    """The steps this process runs itself while the workers' server starts (it would wait
+    otherwise): the light ones (not heavy) that need nothing but the build's inputs and what the
+    light steps before them make: the core files, the laser files, the sewing guide."""
+    made = set(INPUTS)
+    first = []
+    for s in steps:
+        if not s.heavy and all(n in made for n in s.needs):
+            first.append(s)
+            made.update(s.makes)
+    return first
+
+
+def _run_inline(
+    steps: list[Step], artefacts: dict[str, Any], products: list[Product], report: Any, progress: Progress
+) -> None:
+    for s in steps:
+        progress(s.name)
+        try:
+            value = _run(s.name, {n: artefacts[n] for n in s.needs})
+        except (KeyboardInterrupt, SystemExit, MemoryError):
+            raise
+        except Exception as exc:
+            raise _failure(s, exc, report) from exc
+        _result(s, value, artefacts, products)
 
 
 def _worker_signals() -> None:
@@ -153,24 +184,23 @@ def run_steps(
     artefacts = dict(inputs)
     products: list[Product] = []
     if workers <= 1:
-        for s in steps:
-            progress(s.name)
-            try:
-                value = _run(s.name, {n: artefacts[n] for n in s.needs})
-            except (KeyboardInterrupt, SystemExit, MemoryError):
-                raise
-            except Exception as exc:
-                raise _failure(s, exc, report) from exc
-            _result(s, value, artefacts, products)
+        _run_inline(steps, artefacts, products, report, progress)
         return products
-    pending = list(steps)
+    context, imports = _context(steps)
+    first = _first_steps(steps)
+    _run_inline(first, artefacts, products, report, progress)
+    for module in imports:  # forked workers: import once here, for all of them
+        importlib.import_module(module)
+    pending = [s for s in steps if s not in first]
     running: dict[Future[Any], Step] = {}
-    with ProcessPoolExecutor(
-        max_workers=workers, mp_context=_context(steps), initializer=_worker_signals
-    ) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_worker_signals) as pool:
         try:
             while pending or running:
-                for s in [s for s in pending if all(n in artefacts for n in s.needs)]:
+                ready = [s for s in pending if all(n in artefacts for n in s.needs)]
+                # as many as there are idle workers; the steps that make artefacts (which other
+                # steps wait for) before the ones that only write files
+                ready.sort(key=lambda s: s.writes_files)
+                for s in ready[: max(0, workers - len(running))]:
                     pending.remove(s)
                     progress(s.name)
                     with _uninterrupted():  # a submit may start a worker
