@@ -10,7 +10,7 @@ declared, in pipeline order, in :mod:`fabkit.bundle.steps`.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 GROUPS = ("core", "laser", "print", "docs")
@@ -28,6 +28,7 @@ class Step:
     func: Callable[..., Any]
     heavy: bool = False  # worth a process of its own (CAD, tessellation, rendering)
     kind: str = "link"  # the kind of design the step builds: "link" or "continuum"
+    optional: tuple[str, ...] = ()  # taken when the build can make them, else passed as None
 
     @property
     def writes_files(self) -> bool:
@@ -45,12 +46,14 @@ def step(
     *,
     heavy: bool = False,
     kind: str = "link",
+    optional: Iterable[str] = (),
 ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Declare a step. Its function takes the artefacts of ``needs`` as keyword arguments and
     returns a tuple of the artefacts of ``makes`` (in that order), or, when ``makes`` is empty, the
     list of :class:`~fabkit.bundle.writer.Product` files it writes. ``kind`` is the kind of design
     whose build the step belongs to (``"link"``, ``"continuum"``); artefact names are unique within
-    a kind."""
+    a kind. ``optional`` artefacts are taken when the build can make them (with the CAD stack,
+    say) and passed as None when it cannot: the step then makes what it can without them."""
     if group not in GROUPS:
         raise ValueError(f"unknown step group {group!r}")
 
@@ -63,7 +66,7 @@ def step(
                 raise ValueError(
                     f"steps {other.name!r} and {name!r} both make {sorted(set(other.makes) & set(made))}"
                 )
-        STEPS[name] = Step(name, group, tuple(needs), made, func, heavy, kind)
+        STEPS[name] = Step(name, group, tuple(needs), made, func, heavy, kind, tuple(optional))
         return func
 
     return register
@@ -81,7 +84,8 @@ that needs one of them, directly or through another step, needs the CAD stack.""
 def plan(groups: Iterable[str], kind: str = "link", unavailable: Iterable[str] = ()) -> list[Step]:
     """The steps a build of ``groups`` of a ``kind`` of design runs, each after the steps it needs
     (declaration order otherwise); file steps that need an ``unavailable`` artefact are left out
-    (:func:`left_out`)."""
+    (:func:`left_out`). In the planned steps, the optional artefacts the build makes are needs,
+    and ``optional`` holds the ones it cannot make."""
     return _plan(groups, kind, unavailable)[0]
 
 
@@ -110,13 +114,18 @@ def _plan(groups: Iterable[str], kind: str, unavailable: Iterable[str]) -> tuple
 
     chosen: dict[str, Step] = {}
 
+    def makeable(artefact: str) -> bool:
+        return artefact in made_by and artefact not in blocked and can_run(made_by[artefact])
+
     def need(s: Step) -> None:
         if s.name in chosen:
             return
-        for artefact in s.needs:
+        taken = tuple(a for a in s.optional if makeable(a))
+        for artefact in s.needs + taken:
             if artefact not in INPUTS:
                 need(made_by[artefact])
-        chosen[s.name] = s
+        missing = tuple(a for a in s.optional if a not in taken)
+        chosen[s.name] = replace(s, needs=s.needs + taken, optional=missing)
 
     files = [s for s in STEPS.values() if s.kind == kind and s.writes_files and s.group in wanted]
     for s in files:

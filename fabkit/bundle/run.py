@@ -98,7 +98,7 @@ def _run_inline(
     for s in steps:
         progress(s.name)
         try:
-            value = _run(s.name, {n: artefacts[n] for n in s.needs})
+            value = _run(s.name, _arguments(s, artefacts))
         except (KeyboardInterrupt, SystemExit, MemoryError):
             raise
         except Exception as exc:
@@ -142,6 +142,12 @@ class _Packed:
     unpickling a CAD solid in the parent would import cadquery there (seconds) for nothing."""
 
     data: bytes
+
+
+def _arguments(s: Step, artefacts: dict[str, Any]) -> dict[str, Any]:
+    """A planned step's arguments: what it needs, and None for the optional artefacts this build
+    does not make."""
+    return {n: artefacts[n] for n in s.needs} | dict.fromkeys(s.optional)
 
 
 def _run(name: str, kwargs: dict[str, Any]) -> Any:
@@ -204,7 +210,7 @@ def run_steps(
                     pending.remove(s)
                     progress(s.name)
                     with _uninterrupted():  # a submit may start a worker
-                        running[pool.submit(_run_packed, s.name, {n: artefacts[n] for n in s.needs})] = s
+                        running[pool.submit(_run_packed, s.name, _arguments(s, artefacts))] = s
                 if not running:
                     missing = {n for s in pending for n in s.needs if n not in artefacts}
                     raise BuildError(f"no step makes {', '.join(sorted(missing))}")
