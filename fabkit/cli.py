@@ -2,7 +2,8 @@
 
 Exit codes: 0 success; 1 design-rule errors; 2 invalid input or usage; 3 the output cannot be
 written where asked (not a fabkit bundle, not writable); 4 an output could not be generated (a
-design forced past its rule errors); 130 interrupted.
+design forced past its rule errors: `build --force` then writes every output that can be made,
+names the others and lists them in not-built.json); 130 interrupted.
 """
 
 from __future__ import annotations
@@ -107,9 +108,20 @@ def cmd_build(args: argparse.Namespace) -> int:
     from fabkit.bundle.run import cad_available
     from fabkit.checks.formats import report_text
     from fabkit.checks.report import check_design
-    from fabkit.errors import BuildError
+    from fabkit.errors import BuildError, PartialBuildError
 
     design, source = _load(args)
+    if args.slice:
+        from fabkit.slicing import EXECUTABLE, executable
+
+        if executable() is None:
+            raise UsageError(
+                f"--slice: {EXECUTABLE} is not on the PATH; install PrusaSlicer 2.5 or later "
+                "(Debian/Ubuntu: apt install prusa-slicer; or prusa3d.com) or build without "
+                "--slice; nothing written"
+            )
+        if args.only and not {"print", "docs"} & set(args.only):
+            raise UsageError("--slice slices the print plates: add --only print (or docs)")
     report = check_design(design)
     if not report.ok and not args.force:
         sys.stderr.write(report_text(report, source))
@@ -132,22 +144,30 @@ def cmd_build(args: argparse.Namespace) -> int:
     INTERRUPTS.cleanups.append(lambda: _remove_own_partials(Path(os.path.abspath(target))))
     if not quiet:
         print(f"fabkit: building {design.meta.name} into {target}", file=sys.stderr)
-    written = build(
-        design,
-        source,
-        target,
-        groups=groups,
-        progress=progress,
-        report=report,
-        clean=args.clean,
-        replace=args.replace,
-        notice=lambda message: print(message, file=sys.stderr),
-    )
+    partial: PartialBuildError | None = None
+    try:
+        written = build(
+            design,
+            source,
+            target,
+            groups=groups,
+            progress=progress,
+            report=report,
+            clean=args.clean,
+            replace=args.replace,
+            notice=lambda message: print(message, file=sys.stderr),
+            options={"slice": args.slice},
+            keep_going=args.force,
+        )
+    except PartialBuildError as exc:  # --force: the bundle holds everything that could be made
+        partial, written = exc, exc.written
     width = max(len(p.path) for p in written)
     print(f"{'file':<{width}}  {'role':<22} {'bytes':>10}")
     for p in sorted(written, key=lambda p: p.path):
         print(f"{p.path:<{width}}  {p.role:<22} {len(p.data):>10}")
     print(f"{len(written)} files in {target} ({time.perf_counter() - started:.1f} s)")
+    if partial is not None:
+        return _fail(str(partial), EXIT_BUILD)
     return EXIT_OK
 
 
@@ -214,7 +234,18 @@ def make_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p = sub.add_parser("build", help="build the fabrication bundle (default: output/<design>/)")
     _design_arg(p)
     p.add_argument("-o", "--output", help="bundle folder (default: output/<design name>)")
-    p.add_argument("--force", action="store_true", help="build despite design-rule errors")
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="build despite design-rule errors: write every output that can be made and name "
+        "the others (stderr, not-built.json; exit 4 when an output is missing)",
+    )
+    p.add_argument(
+        "--slice",
+        action="store_true",
+        help="slice the print plates with PrusaSlicer (prusa-slicer on the PATH) and report its "
+        "filament and time per plate (print/print-report.json, the guide)",
+    )
     p.add_argument(
         "--only",
         action="append",

@@ -34,3 +34,12 @@ class BundleError(FabkitError):
 
 class BuildError(FabkitError):
     """An output could not be generated for this design (exit 4)."""
+
+
+class PartialBuildError(BuildError):
+    """A forced build (``--force``) wrote every output it could make but not all (exit 4);
+    ``written`` holds the files written, ``not-built.json`` in the bundle names the others."""
+
+    def __init__(self, message: str, written: list) -> None:
+        super().__init__(message)
+        self.written = written

@@ -196,8 +196,40 @@ def test_failing_output_leaves_nothing(run_cli, tmp_path, monkeypatch):
 
 # SP210's failure is in the CAD parts: without the CAD stack those are not built at all
 @pytest.mark.parametrize("code", ["LC401", pytest.param("SP210", marks=pytest.mark.cad)])
-def test_forced_build_that_cannot_be_generated_exits_4_and_writes_nothing(code, run_cli, tmp_path):
+def test_forced_build_that_cannot_be_generated_exits_4_and_names_what_is_missing(code, run_cli, tmp_path):
     target = tmp_path / "bundle"
     rc, _, err = run_cli("build", FIXTURES / "rules" / f"{code}.toml", "-o", target, "--force", "-q")
-    assert rc == 4 and code in err and "nothing written" in err and "Traceback" not in err
-    assert list(tmp_path.iterdir()) == []
+    assert rc == 4 and code in err and "Traceback" not in err
+    missing = json.loads((target / "not-built.json").read_text())["outputs"]
+    lines = [line for line in err.splitlines() if line.startswith("fabkit: not built: ")]
+    assert len(lines) == len(missing) >= 1  # one line each on stderr
+    assert {m["step"] for m in missing} == {line.split()[3] for line in lines}
+    # the core files are always made, and the manifest lists the record of what is missing
+    manifest = json.loads((target / "manifest.json").read_text())
+    assert {"drc.json", "parameters.toml", "not-built.json"} <= {f["path"] for f in manifest["files"]}
+    assert [p.name for p in tmp_path.iterdir()] == ["bundle"]  # no temporary folder left
+
+
+@pytest.mark.cad
+def test_forced_build_writes_every_output_that_can_be_made(run_cli, tmp_path):
+    """PR304's fixture: a 40 x 40 mm bed holds no termination (78.7 mm across, measured in the
+    print files' own STL below), so no print plate can be planned; every other output is made."""
+    import trimesh
+
+    target = tmp_path / "bundle"
+    rc, out, err = run_cli("build", FIXTURES / "rules" / "PR304.toml", "-o", target, "--force", "-q")
+    assert rc == 4 and "PR304" in err and "Traceback" not in err
+    files = {p.relative_to(target).as_posix() for p in target.rglob("*") if p.is_file()}
+    # what does not need a plate is there: laser sheets, the sewing route, every printed part
+    assert {"laser/flap-sheet-01.dxf", "laser/membranes.dxf", "guides/sewing-route.pdf"} <= files
+    for part in ("spine-disc", "spine-ligament", "termination-proximal", "termination-distal"):
+        assert {f"print/{part}.3mf", f"print/{part}.step", f"print/{part}.stl"} <= files
+    assert {"print/spine-assembly.3mf", "bom.csv", "previews/link.png"} <= files
+    extent = trimesh.load(target / "print" / "termination-distal.stl").extents
+    assert min(extent[:2]) > 40 - 2 * 5  # does not fit the bed less its margins: no plate
+    assert not [f for f in files if f.startswith("print/plate-")]
+    missing = {m["step"] for m in json.loads((target / "not-built.json").read_text())["outputs"]}
+    assert "plate-files" in missing and "assembly-guide" in missing  # the guide lists the plates
+    for step_name in missing:
+        assert f"fabkit: not built: {step_name} " in err
+    assert "not-built.json" in out  # the closing table lists what was written

@@ -14,9 +14,10 @@ from dataclasses import dataclass
 from typing import Any
 
 GROUPS = ("core", "laser", "print", "docs")
-INPUTS = ("design", "derived", "report", "source", "provenance")
+INPUTS = ("design", "derived", "report", "source", "provenance", "options")
 """Artefacts every build starts with: the validated design, its derived quantities, the rule
-report, where the design came from, and the provenance every file carries."""
+report, where the design came from, the provenance every file carries, and the build's options
+(a dict: ``{"slice": True}`` for ``fabkit build --slice``)."""
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ from fabkit.bundle.rebuild import plan_rebuild
 from fabkit.bundle.writer import Product, Provenance, check_target, write_bundle
 from fabkit.checks import Report, check_design
 from fabkit.control.params import ContinuumDesign
-from fabkit.errors import BuildError
+from fabkit.errors import BuildError, PartialBuildError
 from fabkit.params.hashing import params_sha256
 from fabkit.params.model import LinkDesign
 
@@ -92,32 +92,68 @@ def _result(s: Step, value: Any, artefacts: dict[str, Any], products: list[Produ
         artefacts.update(zip(s.makes, value, strict=True))
 
 
-def _failure(s: Step, exc: BaseException, report: Any) -> BuildError:
+def _fails(report: Any) -> str:
+    """``"; the design fails LC401, ..."`` for a report with rule errors, else ``""``."""
     errors = (
         report.errors
         if hasattr(report, "errors")  # the link's report; the continuum's:
         else [f for f in report.findings if not f.passed and f.severity == "error"]
     )
     failed = ", ".join(sorted({f.code for f in errors}))
-    why = f"; the design fails {failed}" if failed else ""
-    return BuildError(f"{s.name} ({s.group}): {type(exc).__name__}: {exc}{why}; nothing written")
+    return f"; the design fails {failed}" if failed else ""
+
+
+def _failure(s: Step, exc: BaseException, report: Any) -> BuildError:
+    return BuildError(f"{s.name} ({s.group}): {type(exc).__name__}: {exc}{_fails(report)}; nothing written")
+
+
+Failed = Callable[[Step, str], None]
 
 
 def run_steps(
-    steps: list[Step], inputs: dict[str, Any], report: Any, progress: Progress, workers: int
+    steps: list[Step],
+    inputs: dict[str, Any],
+    report: Any,
+    progress: Progress,
+    workers: int,
+    failed: Failed | None = None,
 ) -> list[Product]:
-    """Run ``steps`` (ordered so that each comes after what it needs) and return their files."""
+    """Run ``steps`` (ordered so that each comes after what it needs) and return their files.
+
+    A step that raises stops the build with a :class:`BuildError`; with ``failed`` (``--force``:
+    keep going) it is reported instead, ``failed(step, reason)``, every step that needs what it
+    makes is skipped and reported the same way, and the other steps run."""
     artefacts = dict(inputs)
     products: list[Product] = []
+    lost: dict[str, str] = {}  # artefact a failed step did not make -> why
+
+    def fail(s: Step, exc: Exception) -> None:
+        if failed is None:
+            raise _failure(s, exc, report) from exc
+        why = f"{s.name} failed: {type(exc).__name__}: {exc}{_fails(report)}"
+        lost.update(dict.fromkeys(s.makes, why))
+        failed(s, why)
+
+    def skipped(s: Step) -> bool:
+        missing = [n for n in s.needs if n in lost]
+        if missing:
+            lost.update(dict.fromkeys(s.makes, lost[missing[0]]))
+            if failed is not None:
+                failed(s, f"needs {missing[0]}: {lost[missing[0]]}")
+        return bool(missing)
+
     if workers <= 1:
         for s in steps:
+            if skipped(s):
+                continue
             progress(s.name)
             try:
                 value = _run(s.name, {n: artefacts[n] for n in s.needs})
             except (KeyboardInterrupt, SystemExit, MemoryError):
                 raise
             except Exception as exc:
-                raise _failure(s, exc, report) from exc
+                fail(s, exc)
+                continue
             _result(s, value, artefacts, products)
         return products
     pending = list(steps)
@@ -127,6 +163,10 @@ def run_steps(
     ) as pool:
         try:
             while pending or running:
+                for s in [s for s in pending if skipped(s)]:
+                    pending.remove(s)
+                if not pending and not running:
+                    break
                 for s in [s for s in pending if all(n in artefacts for n in s.needs)]:
                     pending.remove(s)
                     progress(s.name)
@@ -142,7 +182,8 @@ def run_steps(
                     except (KeyboardInterrupt, SystemExit, MemoryError):
                         raise
                     except Exception as exc:
-                        raise _failure(s, exc, report) from exc
+                        fail(s, exc)
+                        continue
                     _result(s, value, artefacts, products)
         except BaseException:
             for process in list(getattr(pool, "_processes", {}).values()):
@@ -185,7 +226,9 @@ def _check(design: Design) -> Any:
     return check_design(design)
 
 
-def _inputs(design: Design, source: str, report: Any) -> dict[str, Any]:
+def _inputs(
+    design: Design, source: str, report: Any, options: dict[str, Any] | None = None
+) -> dict[str, Any]:
     if isinstance(design, ContinuumDesign):
         from fabkit.control.params import derive
         from fabkit.control.params import params_sha256 as continuum_sha256
@@ -201,6 +244,7 @@ def _inputs(design: Design, source: str, report: Any) -> dict[str, Any]:
         "report": report,
         "source": source,
         "provenance": provenance,
+        "options": dict(options or {}),
     }
 
 
@@ -214,16 +258,21 @@ def make_products(
     workers: int | None = None,
     cad: bool | None = None,
     notice: Progress = lambda message: None,
+    options: dict[str, Any] | None = None,
+    keep_going: bool = False,
 ) -> list[Product]:
     """Every file of the bundle of ``design`` for ``groups``, in memory (nothing is written). The
     design's type decides the steps: a :class:`LinkDesign` builds the link, a
     :class:`ContinuumDesign` the continuum robot (:mod:`fabkit.bundle.continuum_steps`).
+    ``options`` are the build's options, handed to the steps (``{"slice": True}``).
 
     Without the CAD stack (``cad`` False, or None and cadquery/lib3mf do not import) the steps
     that need the printed parts are left out and ``notice`` is told, in one line, what to
-    install."""
+    install. With ``keep_going`` (``--force``) a step that fails does not stop the build: the
+    outputs that cannot be made are named to ``notice``, one line each, and listed in
+    ``not-built.json`` (:data:`NOT_BUILT`), a file of the bundle."""
     report = report if report is not None else _check(design)
-    inputs = _inputs(design, source, report)
+    inputs = _inputs(design, source, report, options)
     groups = tuple(groups)
     kind = design_kind(design)
     skipped = without_cad(groups, cad, kind)
@@ -234,7 +283,37 @@ def make_products(
             "pip install 'fabkit[print]'"
         )
     steps = plan(groups, kind, CAD_ARTEFACTS if skipped else ())
-    return run_steps(steps, inputs, report, progress, default_workers() if workers is None else workers)
+    not_built: list[tuple[Step, str]] = []
+    products = run_steps(
+        steps,
+        inputs,
+        report,
+        progress,
+        default_workers() if workers is None else workers,
+        (lambda s, why: not_built.append((s, why))) if keep_going else None,
+    )
+    outputs = [(s, why) for s, why in not_built if s.writes_files]
+    for s, why in outputs:
+        notice(f"fabkit: not built: {s.name} ({s.group}): {why}")
+    if outputs:
+        products.append(Product("not-built", NOT_BUILT, _not_built_json(outputs, not_built), "core"))
+    return products
+
+
+NOT_BUILT = "not-built.json"
+"""The file of a bundle built with ``--force`` that lists the outputs that could not be made."""
+
+
+def _not_built_json(outputs: list[tuple[Step, str]], failed: list[tuple[Step, str]]) -> bytes:
+    import json
+
+    doc = {
+        "schema": "fabkit.not-built",
+        "schema_version": 1,
+        "outputs": [{"step": s.name, "group": s.group, "reason": why} for s, why in outputs],
+        "failed_steps": [{"step": s.name, "group": s.group, "reason": why} for s, why in failed],
+    }
+    return (json.dumps(doc, indent=2) + "\n").encode()
 
 
 def build(
@@ -249,9 +328,15 @@ def build(
     clean: bool = False,
     replace: bool = False,
     notice: Progress = lambda message: None,
+    options: dict[str, Any] | None = None,
+    keep_going: bool = False,
 ) -> list[Product]:
     """Build the bundle of ``design`` for ``groups`` and write it to ``target`` atomically,
-    keeping what the bundle already holds as :func:`~fabkit.bundle.writer.write_bundle` says."""
+    keeping what the bundle already holds as :func:`~fabkit.bundle.writer.write_bundle` says.
+
+    With ``keep_going`` (``--force``) every output that can be made is written and the others
+    are listed in ``not-built.json``; then :class:`~fabkit.errors.PartialBuildError` (a
+    :class:`BuildError`, exit 4) says so, with the files written."""
     report = report if report is not None else _check(design)
     groups = tuple(groups)
     provenance = _inputs(design, source, report)["provenance"]
@@ -279,10 +364,23 @@ def build(
         workers=workers,
         cad=not skipped,
         notice=notice,
+        options=options,
+        keep_going=keep_going,
     )
     # a group left out in part keeps its files in the bundle (when the parameters are the same)
     groups = tuple(g for g in groups if g not in {s.group for s in skipped})
     progress(f"write {len(products)} files ({time.perf_counter() - started:.1f} s)")
-    return write_bundle(
+    written = write_bundle(
         target, provenance, products, groups=groups, clean=clean, replace=replace, notice=notice
     )
+    missing = next((p for p in products if p.path == NOT_BUILT), None)
+    if missing is not None:
+        import json
+
+        names = [o["step"] for o in json.loads(missing.data)["outputs"]]
+        raise PartialBuildError(
+            f"{len(names)} outputs could not be made ({', '.join(names)}); everything else is "
+            f"written to {target}, and {NOT_BUILT} says why",
+            written,
+        )
+    return written

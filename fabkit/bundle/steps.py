@@ -218,31 +218,64 @@ def plates(design: LinkDesign, parts: list) -> tuple[Any]:
     return (link_plates(design, parts),)
 
 
-@step("plate-files", "print", needs=("design", "provenance", "plates", "parts", "part_meshes"))
-def plate_files(
+@step(
+    "plate-3mfs",
+    "print",
+    needs=("design", "provenance", "plates", "parts", "part_meshes"),
+    makes=("plate_3mfs",),
+)
+def plate_3mfs(
     design: LinkDesign, provenance: Provenance, plates: list, parts: list, part_meshes: dict
-) -> list[Product]:
-    """Print-ready plates: every copy of every part on the bed, one material per plate."""
+) -> tuple[Any]:
+    """Print-ready plates as 3MF bytes by plate name: every copy of every part on the bed, one
+    material per plate (the files, and what ``--slice`` hands to PrusaSlicer)."""
     from fabkit.exporters.threemf import plate_3mf
     from fabkit.generators.print_report import material_names
 
     materials = material_names(design)
     meshes = {p.name: (p.material, part_meshes[p.name]) for p in parts}
-    return [
-        Product(
-            "print-plate",
-            f"print/{plate.name}.3mf",
-            plate_3mf(
+    return (
+        {
+            plate.name: plate_3mf(
                 plate,
                 meshes,
                 materials,
                 provenance.fields(
                     title=f"{plate.name} ({plate.number} of {plate.of}, {materials[plate.material]})"
                 ),
-            ),
-        )
-        for plate in plates
-    ]
+            )
+            for plate in plates
+        },
+    )
+
+
+@step("plate-files", "print", needs=("plate_3mfs",))
+def plate_files(plate_3mfs: dict) -> list[Product]:
+    return [Product("print-plate", f"print/{name}.3mf", data) for name, data in plate_3mfs.items()]
+
+
+@step("slice-plates", "print", needs=("design", "options", "plates", "plate_3mfs"), makes=("sliced",))
+def slice_plates(design: LinkDesign, options: dict, plates: list, plate_3mfs: dict) -> tuple[Any]:
+    """``fabkit build --slice``: PrusaSlicer's figures of every plate (name -> SliceResult), with
+    the shipped profile of its material at the [printer] settings; None without ``--slice``."""
+    if not options.get("slice"):
+        return (None,)
+    from fabkit.slicing import slice_plates as run
+
+    return (run(design.printer, [(p.name, p.material, plate_3mfs[p.name]) for p in plates]),)
+
+
+@step(
+    "plate-figures",
+    "print",
+    needs=("design", "plates", "print_estimates", "sliced"),
+    makes=("plate_figures",),
+)
+def plate_figures(design: LinkDesign, plates: list, print_estimates: list, sliced: Any) -> tuple[Any]:
+    """Filament and time of every plate: the print model's, and PrusaSlicer's with ``--slice``."""
+    from fabkit.generators.guide import plate_figures as make
+
+    return (make(design, plates, print_estimates, sliced),)
 
 
 @step("slicer-profiles", "print", needs=("design",))
@@ -301,12 +334,12 @@ def link_assembly_files(link_assembly: list) -> list[Product]:
     ]
 
 
-@step("print-report-file", "print", needs=("print_report",))
-def print_report_file(print_report: dict) -> list[Product]:
+@step("print-report-file", "print", needs=("print_report", "plate_figures"))
+def print_report_file(print_report: dict, plate_figures: list) -> list[Product]:
+    """The print report with the plates' filament and time (each figure says its source)."""
+    report = {**print_report, "plates": plate_figures}
     return [
-        Product(
-            "print-report", "print/print-report.json", (json.dumps(print_report, indent=2) + "\n").encode()
-        )
+        Product("print-report", "print/print-report.json", (json.dumps(report, indent=2) + "\n").encode())
     ]
 
 
@@ -467,6 +500,7 @@ def bom_file(bom_rows: list) -> list[Product]:
         "masses",
         "sewing",
         "plates",
+        "plate_figures",
     ),
     heavy=True,
 )
@@ -485,6 +519,7 @@ def assembly_guide(
     masses: Any,
     sewing: Any,
     plates: list,
+    plate_figures: list,
 ) -> list[Product]:
     from fabkit.exporters import export
     from fabkit.generators.guide import CutFile
@@ -529,5 +564,6 @@ def assembly_guide(
         sheets=len(placed_pieces),
         metadata=provenance.fields(),
         plate_rows=plate_rows(plates, material_names(design)),
+        plate_figures=plate_figures,
     )
     return [Product("assembly-guide", "assembly-guide.pdf", export(doc, "pdf"))]

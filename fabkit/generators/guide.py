@@ -6,6 +6,7 @@ the bill of materials; the PDF exporter lays it out."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from fabkit.checks import Report
 from fabkit.derived import Derived
@@ -118,6 +119,65 @@ class Masses:
         return self.printed_total_g + self.layers_g + self.membranes_g
 
 
+PRUSASLICER = "PrusaSlicer"
+PRINT_MODEL = "print model"
+
+
+def plate_figures(design: LinkDesign, plates: list, estimates: list, sliced: dict | None) -> list[dict]:
+    """Filament (g) and print time (s) of every plate, each figure with its source.
+
+    ``plates``: :class:`fabkit.generators.plates.Plate`; ``estimates``: the print model's
+    :class:`~fabkit.generators.plates.PartEstimate` per part (one copy); ``sliced``: plate name
+    -> :class:`fabkit.slicing.SliceResult` from ``fabkit build --slice``, or None. The print
+    model's figure of a plate is the sum over its copies; PrusaSlicer's, when sliced, is the one
+    to trust and is the plate's ``filament_g`` / ``time_s``."""
+    by_part = {e.name: e for e in estimates}
+    names = {"rigid": design.materials.rigid.name, "flexible": design.materials.flexible.name}
+    out = []
+    for plate in plates:
+        counts = plate.counts()
+        model = {
+            "filament_g": sum(by_part[n].mass_g * k for n, k in counts.items()),
+            "time_s": sum(by_part[n].time_s * k for n, k in counts.items()),
+        }
+        result = (sliced or {}).get(plate.name)
+        slicer = (
+            None
+            if result is None
+            else {"filament_g": sum(result.filament_g), "time_s": result.time_s, "layers": result.layers}
+        )
+        chosen = slicer or model
+        out.append(
+            {
+                "name": plate.name,
+                "file": f"print/{plate.name}.3mf",
+                "material": names[plate.material],
+                "parts": dict(sorted(counts.items())),
+                "filament_g": chosen["filament_g"],
+                "time_s": chosen["time_s"],
+                "source": PRUSASLICER if slicer else PRINT_MODEL,
+                "print_model": model,
+                "prusaslicer": slicer,
+            }
+        )
+    return out
+
+
+def duration_text(seconds: float) -> str:
+    """A print time as a maker reads it: ``3 h 05 min``, ``42 min``."""
+    minutes = round(seconds / 60)
+    return f"{minutes // 60} h {minutes % 60:02d} min" if minutes >= 60 else f"{minutes} min"
+
+
+def plate_table(rows: list[list[str]], figures: list[dict[str, Any]]) -> list[list[str]]:
+    """The plate list (file, material, parts) with each plate's filament and time and where
+    they come from (PrusaSlicer with ``--slice``, fabkit's print model otherwise)."""
+    out = [[*rows[0], "filament", "time", "from"]]
+    for row, f in zip(rows[1:], figures, strict=True):
+        out.append([*row, f"{f['filament_g']:.1f} g", duration_text(f["time_s"]), f["source"]])
+    return out
+
+
 def _params_rows(design: LinkDesign) -> list[list[str]]:
     from fabkit.params.document import _unit, iter_fields
 
@@ -164,6 +224,7 @@ def assembly_guide(
     sheets: int,
     metadata: dict[str, str],
     plate_rows: list[list[str]] | None = None,
+    plate_figures: list[dict] | None = None,
 ) -> Document:
     """The assembly guide of ``design``: ``figures`` are PNG pictures by name (link, sheet,
     sewing, wrap, membranes, spine, exploded), ``print_parts`` the print report's parts."""
@@ -214,14 +275,32 @@ def assembly_guide(
     )
     doc.add(Heading("Print list"), Table(prints, [55, 40, 14, None]))
     if plate_rows:
+        sources = {f["source"] for f in plate_figures or []}
+        if sources == {PRUSASLICER}:
+            where = (
+                "Filament and time: PrusaSlicer's own figures (fabkit build --slice, with these "
+                "profiles at the design's [printer] settings)."
+            )
+        elif sources:
+            where = (
+                "Filament and time: fabkit's print model (perimeters, solid layers and infill at "
+                "the [printer] settings; filament within 10 % of PrusaSlicer, the time an "
+                "estimate). Build with --slice, PrusaSlicer installed, for the slicer's figures."
+            )
+        else:
+            where = ""
         doc.add(
             Heading("Print plates"),
             Paragraph(
                 "Every copy the link needs, arranged on the bed: open a plate in "
                 "PrusaSlicer with the profile of its material "
-                "(print/prusaslicer/rigid.ini, flexible.ini) and print it as it is."
+                f"(print/prusaslicer/rigid.ini, flexible.ini) and print it as it is. {where}"
             ),
-            Table(plate_rows, [55, 30, None]),
+            Table(
+                plate_table(plate_rows, plate_figures) if plate_figures else plate_rows,
+                [42, 18, None, 16, 21, 20] if plate_figures else [55, 30, None],
+                font_size=8,
+            ),
         )
     doc.add(
         PageBreak(),
