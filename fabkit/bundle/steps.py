@@ -354,7 +354,7 @@ def sheet_previews(flap_sheets: list, membrane_sheets: list, sewing: Any) -> tup
     for kind, sheets in (("flap-sheet", flap_sheets), ("membranes", membrane_sheets)):
         for stem, sheet in zip(sheet_stems(kind, len(sheets)), sheets, strict=True):
             pictures[stem] = drawing_png(sheet)
-    pictures["sewing-route"] = drawing_png(sewing.drawing, dpi=100)
+    pictures["sewing-route"] = drawing_png(sewing.drawing, dpi=60)  # every piece: 0.7 m square
     return (pictures,)
 
 

@@ -190,8 +190,13 @@ def sewing_guide_pdf(guide, paper: str, metadata: dict[str, str], title: str) ->
             c.drawString(PAGE_MARGIN * MM, y * MM, line)
             y -= 4.5
         y -= 1.5
+    pieces = list(guide.pieces) or [guide.drawing]
     c.setFont("Helvetica-Oblique", 8)
-    c.drawString(PAGE_MARGIN * MM, (y - 2) * MM, "Overview of piece 1 (not to scale); the 1:1 tiles follow.")
+    c.drawString(
+        PAGE_MARGIN * MM,
+        (y - 2) * MM,
+        f"Overview of the {len(pieces)} pieces (not to scale); each piece at 1:1 on the tiles that follow.",
+    )
     fit_drawing(
         c,
         guide.drawing,
@@ -202,7 +207,8 @@ def sewing_guide_pdf(guide, paper: str, metadata: dict[str, str], title: str) ->
     )
     scale_bar(c, PAGE_MARGIN, PAGE_MARGIN + 5)
     c.showPage()
-    tiled_pages(c, guide.drawing, paper, "Sewing route, piece 1, 1:1")
+    for k, piece in enumerate(pieces, start=1):
+        tiled_pages(c, piece, paper, f"Sewing route, piece {k} of {len(pieces)}, 1:1")
     c.save()
     return buf.getvalue()
 

@@ -195,7 +195,8 @@ def test_sewing_pdf_pages_and_a_100_mm_scale_bar(tutorial_laser_bundle):
 
     design = load_preset("tutorial")
     guide = sewing_guide(design, derive(design), {})
-    assert len(pdf.pages) == 1 + page_count_for(guide.drawing, "A4")
+    assert len(guide.pieces) == derive(design).pieces  # every piece, each at 1:1 on its tiles
+    assert len(pdf.pages) == 1 + sum(page_count_for(piece, "A4") for piece in guide.pieces)
     text = pdf.pages[0].extract_text()
     assert "running stitch" in text and f"{guide.route.line_mm / 1000:.2f} m" in text
     for page in pdf.pages:
