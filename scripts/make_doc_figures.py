@@ -113,7 +113,7 @@ def bundle_figures(bundle: Path) -> None:
     ):
         shutil.copy(bundle / "previews" / name, IMAGES / target)
     if shutil.which("pdftoppm"):
-        for page, target in ((2, "assembly-guide-bom.png"), (4, "assembly-guide-page.png")):
+        for page, target in ((2, "assembly-guide-bom.png"), (9, "assembly-guide-page.png")):
             _pdf_page(bundle / "assembly-guide.pdf", page, IMAGES / target)
         _pdf_page(bundle / "guides" / "sewing-route.pdf", 2, IMAGES / "sewing-route-tile.png")
 

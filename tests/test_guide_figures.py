@@ -1,32 +1,33 @@
-"""Step figures for the guide: valid PNGs at their size, drawn (not blank), reproducible."""
+"""Step figures for the guide: valid SVG (lxml) with their labels as text, drawn (not blank),
+reproducible."""
 
 from __future__ import annotations
 
-import io
-
 import pytest
-from PIL import Image
+from lxml import etree
 
 from fabkit.derived import derive
-from fabkit.generators.guide_figures import DPI, FIGURES, SIZE_IN, guide_figures
+from fabkit.generators.guide_figures import FIGURES, guide_figures
 from fabkit.params.load import load_preset
+
+SVG = "{http://www.w3.org/2000/svg}"
 
 
 @pytest.mark.parametrize("preset", ["tutorial", "chapter"])
-def test_every_step_figure_is_a_drawn_png(preset):
+def test_every_step_figure_is_a_drawn_svg_with_text_labels(preset):
     design = load_preset(preset)
     figures = guide_figures(design, derive(design))
     assert list(figures) == list(FIGURES)
     for name, data in figures.items():
-        image = Image.open(io.BytesIO(data))
-        assert image.format == "PNG"
-        assert image.size == (round(SIZE_IN[0] * DPI), round(SIZE_IN[1] * DPI)), name
-        grey = image.convert("L")
-        dark = sum(grey.histogram()[:128])
-        assert dark > 0.002 * image.size[0] * image.size[1], f"{name} is nearly blank"
+        root = etree.fromstring(data)
+        assert root.tag == f"{SVG}svg", name
+        texts = [t for t in root.iter(f"{SVG}text") if "".join(t.itertext()).strip()]
+        assert len(texts) >= 2, f"{name}: its labels are not text"
+        assert len(list(root.iter(f"{SVG}path"))) >= 3, f"{name} is nearly blank"
 
 
 def test_figures_are_reproducible():
     design = load_preset("tutorial")
     d = derive(design)
-    assert FIGURES["hole-over-slot"](design, d) == FIGURES["hole-over-slot"](design, d)
+    make = FIGURES["hole-over-slot"][1]
+    assert make(design, d) == make(design, d)

@@ -218,9 +218,23 @@ def page_count_for(drawing: Drawing2D, paper: str) -> int:
 
 
 def _figure(data: bytes, width_mm: float, max_height_mm: float):
+    """A picture as large as ``width_mm`` allows (at most ``max_height_mm`` tall): PNG as an image,
+    SVG (the step figures) as vector graphics whose text stays text (svglib)."""
     from PIL import Image as PILImage
     from reportlab.lib.units import mm
     from reportlab.platypus import Image
+
+    if data.lstrip()[:5] in (b"<?xml", b"<svg "):
+        from svglib.svglib import svg2rlg
+
+        drawing = svg2rlg(io.BytesIO(data))
+        if drawing is None:
+            raise ValueError("a figure's SVG could not be read")
+        scale = min(width_mm * mm / drawing.width, max_height_mm * mm / drawing.height)
+        drawing.scale(scale, scale)
+        drawing.width, drawing.height = drawing.width * scale, drawing.height * scale
+        drawing.hAlign = "CENTER"
+        return drawing
 
     w, h = PILImage.open(io.BytesIO(data)).size
     scale = min(width_mm / w, max_height_mm / h)

@@ -45,9 +45,11 @@ STEPS = [
     ),
     (
         "Trim the end flaps",
-        ("trim-line", "wrap"),
-        "Cut off the flaps that stand beyond the first and the last loop, flush with the layer "
-        "seat's shoulder, so that each end of the tube is flat where it meets its termination.",
+        ("trim-line",),
+        "Cut the sewn tube to length along the TRIM line of the flap sheets (orange, dashed: it "
+        "crosses the first and the last pieces), with scissors through all layers at once: the "
+        "trimmed tube is {tube:.1f} mm long, so that it covers both {seat:g} mm layer seats and "
+        "each end is flat where it meets its termination.",
     ),
     (
         "Make the membranes",
@@ -117,6 +119,32 @@ class Masses:
     @property
     def total_g(self) -> float:
         return self.printed_total_g + self.layers_g + self.membranes_g
+
+
+FIGURE_TITLES = {
+    "sheet": "a flap sheet as cut (laser/flap-sheet-01.dxf)",
+    "sewing": "the sewing route on every piece (guides/sewing-route.pdf, at 1:1)",
+    "membranes": "the membrane blanks (laser/membranes.dxf)",
+    "spine": "two gaps of the spine: discs, seats and beam pairs",
+    "exploded": "a termination and what goes on it, exploded",
+    "link": "the assembled link, layers cut away",
+}
+FIGURE_HEIGHT_MM = {"sewing": 150.0, "link": 150.0}
+"""Largest height of a figure (mm); each is as wide as the text unless that makes it taller."""
+
+
+def figure_numbers(step: int, count: int) -> list[str]:
+    """The numbers of the figures of step ``step``: ``4`` for its only figure, else ``2a``,
+    ``2b``, ... so that every figure carries the number of the step it belongs to."""
+    return [str(step)] if count == 1 else [f"{step}{'abcdefgh'[i]}" for i in range(count)]
+
+
+def figure_title(name: str) -> str:
+    from fabkit.generators.guide_figures import FIGURES
+
+    if name in FIGURES:
+        return FIGURES[name][0]
+    return FIGURE_TITLES.get(name, name)
 
 
 PRUSASLICER = "PrusaSlicer"
@@ -336,12 +364,18 @@ def assembly_guide(
         "bolt_count": design.terminations.bolt_count,
         "bolt_length": bolt_length(design),
         "bolt_circle": design.terminations.bolt_circle_diameter,
+        "tube": d.layer_tube_length_mm,
+        "seat": design.terminations.seat_length,
     }
     for n, (name, names, text) in enumerate(STEPS, start=1):
         doc.add(Heading(f"Step {n}: {name}"), Paragraph(text.format(**values)), Space(2))
-        for figure in names:
-            if figure in figures:
-                doc.add(Figure(figures[figure], 150 if len(names) == 1 else 115), Space(2))
+        shown = [figure for figure in names if figure in figures]
+        for number, figure in zip(figure_numbers(n, len(shown)), shown, strict=True):
+            doc.add(
+                Figure(figures[figure], FIGURE_HEIGHT_MM.get(figure, 125.0)),
+                Paragraph(f"<i>Figure {number}: {figure_title(figure)}</i>"),
+                Space(3),
+            )
         doc.add(PageBreak())
     doc.add(
         PageBreak(),

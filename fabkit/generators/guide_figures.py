@@ -2,10 +2,11 @@
 wrapping a piece, a guide hole over its slot, joining piece k to piece k + 1, the trim line, the
 seam of a membrane and the order of the parts on a termination.
 
-Each function returns PNG bytes (matplotlib, Agg backend, fixed size and metadata so that the same
-design gives the same bytes); :data:`FIGURES` lists them by name for the guide. Dimensions are the
-design's, in mm; the drawings are schematic (not to scale where a real scale would hide the step),
-and every label says what the hands do.
+Each function returns SVG bytes (matplotlib; text kept as text, so that the PDF guide holds it as
+text a reader can find and measure; fixed hash salt and no date, so that the same design gives the
+same bytes); :data:`FIGURES` lists them by name with their titles. The guide numbers them by the
+step they belong to. Dimensions are the design's, in mm; the drawings are schematic (not to scale
+where a real scale would hide the step), and every label says what the hands do.
 """
 
 from __future__ import annotations
@@ -20,27 +21,32 @@ from fabkit.derived import Derived
 from fabkit.params.model import LinkDesign
 
 SIZE_IN = (7.0, 4.6)
-DPI = 150
 INK, CUT, LINE, GLUE, GREY = "#202020", "#d02020", "#108040", "#0090b0", "#a0a0a0"
 
 
-def _figure():
+def _figure(ncols: int = 1, widths: tuple[float, ...] | None = None):
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=SIZE_IN, dpi=DPI)
-    ax.set_aspect("equal")
-    ax.axis("off")
-    return plt, fig, ax
+    fig, axes = plt.subplots(
+        1, ncols, figsize=SIZE_IN, gridspec_kw={"width_ratios": widths} if widths else None
+    )
+    for ax in np.atleast_1d(axes):
+        ax.set_aspect("equal")
+        ax.axis("off")
+    return plt, fig, axes
 
 
-def _png(plt, fig, title: str) -> bytes:
-    fig.suptitle(title, fontsize=13, x=0.02, ha="left")
-    fig.tight_layout()
+def _svg(plt, fig) -> bytes:
+    """The figure as SVG with its text as text (the guide's PDF keeps it searchable)."""
+    import matplotlib
+
+    fig.tight_layout(pad=0.3)
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", metadata={"Software": "fabkit"})
+    with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": "fabkit"}):
+        fig.savefig(buf, format="svg", metadata={"Date": None})
     plt.close(fig)
     return buf.getvalue()
 
@@ -57,46 +63,75 @@ def _label(ax, xy, text, xytext, **kw) -> None:
     )
 
 
+def _flat(pattern, angle: float, dy: float = 0.0):
+    """A piece's outline, guide holes and slots (development mm), turned by ``angle`` so that its
+    arc opens downwards and moved ``dy`` up: (outline (k, 2), holes [(centre, r)], slots [(k, 2)])."""
+    from fabkit.geometry.contour import polyline_points
+
+    c, s = math.cos(angle), math.sin(angle)
+    rot = np.array([[c, -s], [s, c]])
+
+    def place(pts) -> np.ndarray:
+        return np.asarray(pts, float)[..., :2] @ rot.T + np.array([0.0, dy])
+
+    outline = place(polyline_points(pattern.outline()))
+    holes = [(place(h.centre), h.diameter / 2) for h in pattern.holes]
+    slots = [place(polyline_points(pattern.slot_outline(sl))) for sl in pattern.slots]
+    return outline, holes, slots, place
+
+
+def _draw_flat(plt, ax, pattern, angle: float, dy: float, colour: str = INK) -> None:
+    outline, holes, slots, _ = _flat(pattern, angle, dy)
+    ax.fill(outline[:, 0], outline[:, 1], fc="#f6f6f6", ec=colour, lw=0.8)
+    for centre, r in holes:
+        ax.add_patch(plt.Circle(tuple(centre), r, fc="white", ec=CUT, lw=0.6))
+    for slot in slots:
+        ax.fill(slot[:, 0], slot[:, 1], fc="white", ec=CUT, lw=0.6)
+
+
 def wrap_piece(design: LinkDesign, derived: Derived) -> bytes:
-    """A flat piece (annular sector of the developed cone) rolled into a loop of the tube."""
-    plt, fig, ax = _figure()
+    """One loop of a flat piece (its real outline, holes and slots) and the loop it becomes."""
+    from fabkit.geometry.flap_pattern import FlapPattern
+
+    plt, fig, (ax, ax2) = _figure(2, (2.4, 1.0))
     f = design.flaps
-    s, span = derived.development_radius_mm, math.radians(derived.strip_curvature_deg)
-    r0, r1 = s - f.central_strip_height / 2, s + f.central_strip_height / 2
-    psi = np.linspace(math.pi / 2 - span / 2, math.pi / 2 + span / 2, 100)
-    for r in (r0, r1):
-        ax.plot(r * np.cos(psi), r * np.sin(psi) - s, color=INK, lw=1.5)
-    for r in (r0 - f.flap_length, r1 + f.flap_length):
-        ax.plot(r * np.cos(psi), r * np.sin(psi) - s, color=GREY, lw=0.8, ls="--")
+    pattern = FlapPattern(design, derived, turns=1)
+    angle = math.pi / 2 - pattern.span / 2
+    _draw_flat(plt, ax, pattern, angle, -derived.development_radius_mm)
+    outline = _flat(pattern, angle, -derived.development_radius_mm)[0]
+    x0, x1 = outline[:, 0].min(), outline[:, 0].max()
+    y0, y1 = outline[:, 1].min(), outline[:, 1].max()
+    ax.set_xlim(x0 - 2, x1 + 2)
+    ax.set_ylim(y0 - 0.32 * (y1 - y0), y1 + 0.12 * (y1 - y0))
     ax.text(
-        0, r1 + f.flap_length - s + 4, "one turn of the flat piece (flaps dashed)", ha="center", fontsize=9
-    )
-    # the tube, side view, to the right
-    x0, width, height = 1.6 * r1 * math.sin(span / 2) + 20, f.diameter, 1.4 * f.central_strip_height
-    ax.add_patch(plt.Rectangle((x0, -height), width, 2 * height, fill=False, ec=INK, lw=1.5))
-    ax.plot([x0, x0 + width], [0, 0], color=LINE, lw=2)
-    _label(
-        ax,
-        (x0 + width / 2, 0),
-        f"wrap it round: the strip's centre line\nbecomes a circle of {f.diameter:g} mm",
-        (x0 - 10, height + 15),
-    )
-    ax.annotate(
-        "",
-        xy=(x0 - 4, 0),
-        xytext=(r1 * math.sin(span / 2) + 4, 0),
-        arrowprops={"arrowstyle": "-|>", "color": INK, "lw": 1.5},
-    )
-    ax.text(
-        0,
-        -s + r0 - f.flap_length - 10 + s * (1 - math.cos(span / 2)),
-        f"engraved side out; arrow points to the distal end; cone half-angle "
-        f"{derived.inclination_deg:.2f} deg",
+        0.5,
+        0.02,
+        f"one loop of a piece, flat: {f.flaps_per_turn} flaps of {f.flap_length:g} mm on each side of\n"
+        f"the {f.central_strip_height:g} mm strip, guide holes and slots (red)",
+        transform=ax.transAxes,
         ha="center",
+        va="bottom",
         fontsize=9,
     )
-    ax.autoscale()
-    return _png(plt, fig, "1  Wrap a piece into a loop")
+    # the loop it becomes, side view
+    d, h = f.diameter, f.central_strip_height + 2 * f.flap_length
+    ax2.add_patch(plt.Rectangle((0, 0), d, h, fc="#f6f6f6", ec=INK, lw=1.2))
+    ax2.plot([0, d], [h / 2 - f.central_strip_height / 2] * 2, color=GREY, lw=0.6)
+    ax2.plot([0, d], [h / 2 + f.central_strip_height / 2] * 2, color=GREY, lw=0.6)
+    ax2.plot([0, d], [h / 2, h / 2], color=LINE, lw=2)
+    ax2.set_xlim(-0.25 * d, 1.25 * d)
+    ax2.set_ylim(-0.45 * h, 1.1 * h)
+    ax2.text(
+        0.5,
+        0.02,
+        f"wrapped round, engraved side out:\nthe strip's centre line (green)\nbecomes a circle "
+        f"of {f.diameter:g} mm;\nthe arrow points to the distal end",
+        transform=ax2.transAxes,
+        ha="center",
+        va="bottom",
+        fontsize=9,
+    )
+    return _svg(plt, fig)
 
 
 def hole_over_slot(design: LinkDesign, derived: Derived) -> bytes:
@@ -129,7 +164,7 @@ def hole_over_slot(design: LinkDesign, derived: Derived) -> bytes:
     )
     ax.set_xlim(-32, 45)
     ax.set_ylim(-strip / 2 - 12, d + strip / 2 + 8)
-    return _png(plt, fig, "2  A hole over its slot")
+    return _svg(plt, fig)
 
 
 def join_pieces(design: LinkDesign, derived: Derived) -> bytes:
@@ -137,72 +172,101 @@ def join_pieces(design: LinkDesign, derived: Derived) -> bytes:
     plt, fig, ax = _figure()
     f = design.flaps
     n = f.flaps_per_turn
-    pitch = derived.hole_pitch_mm
-    for row, (name, colour, y) in enumerate(
-        (("piece k, last loop", "#f4f4f4", 0.0), ("piece k+1, first loop", "#e6eef8", f.slot_hole_distance))
-    ):
-        ax.add_patch(plt.Rectangle((0, y - 4), n * pitch, 8, fc=colour, ec=INK, lw=1))
-        ax.text(-2, y, name, ha="right", va="center", fontsize=9)
+    every = n // f.slots_per_turn
+    width = n * 10.0  # schematic: one loop unrolled, 10 units a flap
+    rows = (("piece k, last loop", "#f4f4f4", 0.0), ("piece k+1, first loop", "#e6eef8", 14.0))
+    for row, (name, colour, y) in enumerate(rows):
+        ax.add_patch(plt.Rectangle((0, y - 5), width, 10, fc=colour, ec=INK, lw=1))
+        ax.text(
+            width / 2,
+            y + (6.5 if row else -6.5),
+            name,
+            ha="center",
+            va="bottom" if row else "top",
+            fontsize=9,
+        )
         for j in range(n):
-            x = (j + 0.5) * pitch
+            x = (j + 0.5) * 10.0
             if row == 1:
-                ax.add_patch(plt.Circle((x, y - 2), 0.6, fc="white", ec=CUT))
-            elif j % (n // f.slots_per_turn) == 0:
-                ax.add_patch(plt.Rectangle((x - 0.5, y + 1), 1.0, 3.0, fc="white", ec=CUT))
-    for j in range(0, n, n // f.slots_per_turn):
-        x = (j + 0.5) * pitch
-        ax.plot([x, x], [2, f.slot_hole_distance - 2], color=LINE, lw=2)
+                ax.add_patch(plt.Circle((x, y - 2.5), 1.0, fc="white", ec=CUT, lw=1))
+            elif j % every == 0:
+                ax.add_patch(plt.Rectangle((x - 0.9, y + 0.5), 1.8, 4.0, fc="white", ec=CUT, lw=1))
+    for j in range(0, n, every):
+        x = (j + 0.5) * 10.0
+        ax.plot([x, x], [2.0, 11.5], color=LINE, lw=2)
     ax.text(
-        n * pitch / 2,
-        -12,
-        f"every {n // f.slots_per_turn}th hole of piece k+1 over a slot "
-        "of piece k, P/L numbers in order:\nsew on as if it were the next loop of the same "
-        "piece",
+        width / 2,
+        -16,
+        f"every {every}th hole of piece k+1 (green) goes over a slot of piece k: lay the first loop "
+        f"of\npiece k+1 over the last loop of piece k, P/L numbers in order, and sew it on as the "
+        f"next loop.\nThe sewing route (guides/sewing-route.pdf) names the stitches: [25 P2] by "
+        f"a slot of P1.",
         ha="center",
         va="top",
         fontsize=9,
     )
-    ax.set_xlim(-45, n * pitch + 3)
-    ax.set_ylim(-24, f.slot_hole_distance + 7)
+    ax.set_xlim(-3, width + 3)
+    ax.set_ylim(-30, 24)
     ax.set_aspect("auto")
-    return _png(plt, fig, "3  Join piece k to piece k+1")
+    return _svg(plt, fig)
 
 
 def trim_line(design: LinkDesign, derived: Derived) -> bytes:
-    """Where the layer tube is trimmed at a termination: flush with the layer seat's top."""
-    plt, fig, ax = _figure()
-    lay = derived.termination
-    ax.add_patch(plt.Rectangle((0, 0), lay.inner_seat_radius, lay.inner_seat_top, fc="#dddddd", ec=INK))
-    x_layer, t_stack = lay.inner_seat_radius, derived.layer_stack_mm + 0.5
-    ax.add_patch(
-        plt.Rectangle(
-            (x_layer, lay.outer_seat_top),
-            t_stack,
-            lay.inner_seat_top - lay.outer_seat_top + 25,
-            fc="#b8d4f0",
-            ec=INK,
-        )
+    """The TRIM line of the cut files on the first piece, and the sewn tube cut to its trimmed
+    length (``derived.layer_tube_length_mm``) between the two trim planes."""
+    from fabkit.geometry.flap_pattern import pattern_pieces, trim_lines
+
+    plt, fig, (ax, ax2) = _figure(2, (2.2, 1.0))
+    f = design.flaps
+    pieces = pattern_pieces(design, derived)
+    crossed = [k + 1 for k, pattern in enumerate(pieces) if trim_lines(pattern, k)]
+    pattern = pieces[0]
+    angle = math.pi / 2 - pattern.span / 2
+    dy = -derived.development_radius_mm
+    _draw_flat(plt, ax, pattern, angle, dy, colour=GREY)
+    place = _flat(pattern, angle, dy)[3]
+    for line in trim_lines(pattern, 0):
+        pts = place(line)
+        ax.plot(pts[:, 0], pts[:, 1], color="#ff7f00", lw=2.2, ls=(0, (3, 2)))
+    outline = _flat(pattern, angle, dy)[0]
+    y0, y1 = outline[:, 1].min(), outline[:, 1].max()
+    ax.set_xlim(outline[:, 0].min() - 2, outline[:, 0].max() + 2)
+    ax.set_ylim(y0 - 0.6 * (y1 - y0), y1 + 0.05 * (y1 - y0))
+    ax.text(
+        0.5,
+        0.02,
+        "TRIM line (orange, dashed; layer TRIM of the flap sheets) on P1;\n"
+        f"it crosses pieces {', '.join(f'P{k}' for k in crossed)}. Sew first, then cut the\n"
+        "tube along it with scissors, all layers at once.",
+        transform=ax.transAxes,
+        ha="center",
+        va="bottom",
+        fontsize=9,
     )
-    ax.add_patch(
-        plt.Rectangle(
-            (x_layer, lay.outer_seat_top - 12), t_stack, 12, fc="white", ec=INK, ls=":", hatch="///"
-        )
+    # the sewn tube, side view, in the wrap's frame: z = 0 at the first loop's strip centre line
+    reach = (f.central_strip_height / 2 + f.flap_length) * math.cos(math.radians(derived.inclination_deg))
+    z0, z1 = -reach, -reach + derived.layer_tube_untrimmed_mm
+    lo, hi, d = derived.trim_low_mm, derived.trim_high_mm, f.diameter
+    ax2.add_patch(plt.Rectangle((0, lo), d, hi - lo, fc="#b8d4f0", ec=INK, lw=1))
+    for a, b in ((z0, lo), (hi, z1)):
+        ax2.add_patch(plt.Rectangle((0, a), d, b - a, fc="#fbe3cf", ec=INK, lw=0.6, ls=":"))
+        ax2.text(d * 1.08, (a + b) / 2, "cut off", va="center", fontsize=9)
+    for z in (lo, hi):
+        ax2.plot([-0.15 * d, 1.15 * d], [z, z], color="#ff7f00", lw=2, ls=(0, (3, 2)))
+    ax2.annotate("", xy=(-0.3 * d, hi), xytext=(-0.3 * d, lo), arrowprops={"arrowstyle": "<->", "lw": 1})
+    ax2.text(
+        -0.38 * d,
+        (lo + hi) / 2,
+        f"trimmed tube {derived.layer_tube_length_mm:.1f} mm",
+        rotation=90,
+        ha="right",
+        va="center",
+        fontsize=9,
     )
-    ax.text(x_layer + t_stack + 2, lay.outer_seat_top - 8, "excess: cut off", fontsize=9)
-    y = lay.outer_seat_top
-    ax.plot([-5, lay.collar_radius + 10], [y, y], color=CUT, lw=2, ls="--")
-    _label(
-        ax,
-        (lay.inner_seat_radius + 1, y),
-        "trim the layers here, flush with the seat's "
-        f"shoulder\n({lay.outer_seat_top:.0f} mm above the flange)",
-        (lay.inner_seat_radius + 8, y + 6),
-    )
-    ax.text(lay.inner_seat_radius + 4, lay.inner_seat_top + 10, "layer tube", fontsize=9)
-    ax.set_xlim(-8, lay.collar_radius + 40)
-    ax.set_ylim(y - 18, lay.inner_seat_top + 28)
-    ax.set_aspect("auto")
-    return _png(plt, fig, "4  The trim line")
+    ax2.set_xlim(-0.75 * d, 1.75 * d)
+    ax2.set_ylim(z0 - 0.02 * (z1 - z0), z1 + 0.02 * (z1 - z0))
+    ax2.set_aspect("auto")
+    return _svg(plt, fig)
 
 
 def membrane_seam(design: LinkDesign, derived: Derived) -> bytes:
@@ -225,13 +289,13 @@ def membrane_seam(design: LinkDesign, derived: Derived) -> bytes:
         xytext=(4, h * k + 6),
         arrowprops={"arrowstyle": "-|>", "connectionstyle": "arc3,rad=-0.3", "lw": 1.2},
     )
-    ax.text(w * k / 2, h * k + 14, "roll the blank and lay this edge over the band", ha="center", fontsize=9)
+    ax.text(w * k / 2, h * k + 22, "roll the blank and lay this edge over the band", ha="center", fontsize=9)
     ax.text(
         w * k + 15, h * k * 0.25, "press flat, no folds;\nwait until dry before the next step", fontsize=9
     )
     ax.set_xlim(-5, w * k + 90)
-    ax.set_ylim(-5, h * k + 22)
-    return _png(plt, fig, "5  The seam of a membrane")
+    ax.set_ylim(-5, h * k + 30)
+    return _svg(plt, fig)
 
 
 def termination_order(design: LinkDesign, derived: Derived) -> bytes:
@@ -289,20 +353,21 @@ def termination_order(design: LinkDesign, derived: Derived) -> bytes:
     ax.set_xlim(-2, lay.flange_radius + 95)
     ax.set_ylim(-12, lay.support_top + 16)
     ax.set_aspect("auto")
-    return _png(plt, fig, "6  The order of parts on a termination")
+    return _svg(plt, fig)
 
 
-FIGURES: dict[str, Callable[[LinkDesign, Derived], bytes]] = {
-    "wrap-piece": wrap_piece,
-    "hole-over-slot": hole_over_slot,
-    "join-pieces": join_pieces,
-    "trim-line": trim_line,
-    "membrane-seam": membrane_seam,
-    "termination-order": termination_order,
+FIGURES: dict[str, tuple[str, Callable[[LinkDesign, Derived], bytes]]] = {
+    "wrap-piece": ("Wrap a piece into a loop", wrap_piece),
+    "hole-over-slot": ("A hole over its slot", hole_over_slot),
+    "join-pieces": ("Join piece k to piece k+1", join_pieces),
+    "trim-line": ("The trim line", trim_line),
+    "membrane-seam": ("The seam of a membrane", membrane_seam),
+    "termination-order": ("The order of parts on a termination", termination_order),
 }
-"""The step figures by name, in the order of the guide."""
+"""The step figures by name: (title, function), in the order of the guide. The guide numbers each
+by the step it belongs to."""
 
 
 def guide_figures(design: LinkDesign, derived: Derived) -> dict[str, bytes]:
-    """Every step figure as PNG bytes, by name."""
-    return {name: make(design, derived) for name, make in FIGURES.items()}
+    """Every step figure as SVG bytes, by name."""
+    return {name: make(design, derived) for name, (_, make) in FIGURES.items()}
