@@ -10,7 +10,6 @@ from fabkit.derived import derive
 from fabkit.generators.maker import (
     adhesive_rows,
     adhesives,
-    bolt_length,
     hardware_rows,
     laser_settings_rows,
     tool_list,
@@ -19,19 +18,14 @@ from fabkit.params import design_from_dict
 from fabkit.params.load import load_preset
 
 
-def test_bolt_length_is_the_next_stock_length():
-    # 5 mm flange + 5 mm plate + 0.5 washer + 2.4 nut + 0.5 = 13.4 -> M3 x 16
-    assert bolt_length(load_preset("tutorial")) == 16
-    thin = design_from_dict({"terminations": {"flange_thickness": 2.0}})
-    assert bolt_length(thin) == 12  # 10.4 -> 12
-
-
 def test_hardware_rows_have_lengths_and_nuts():
-    design = load_preset("tutorial")
+    design = load_preset("tutorial")  # through-bolted: threads in the joint, washers under heads
     rows = {r.item: r for r in hardware_rows(design)}
-    assert rows["Socket head cap screw M3 x 16 (ISO 4762)"].quantity == 8
-    assert rows["Hex nut M3 (ISO 4032)"].quantity == 8
+    assert rows["Socket head bolt M3 x 12 mm (ISO 4762)"].quantity == 8
+    assert rows["Washer M3 (ISO 7089)"].quantity == 8
     assert any("Vacuum pump" in item for item in rows)
+    nuts = design_from_dict({"terminations": {"mounting": "nut-trap"}})
+    assert any(r.item.startswith("Hex nut M3") and r.quantity == 8 for r in hardware_rows(nuts))
 
 
 def test_adhesive_amounts_by_hand():
@@ -65,5 +59,5 @@ def test_laser_settings_table_names_every_layer_and_marks_are_weaker_than_cuts()
 
 def test_tool_list_has_the_needle_clamps_ruler_and_pump():
     text = " ".join(" ".join(r) for r in tool_list(load_preset("tutorial")))
-    for word in ("needle", "clamp", "ruler", "pump", "M3 x 16"):
+    for word in ("needle", "clamp", "ruler", "pump", "M3 x 12"):  # the design's bolt length
         assert word in text

@@ -449,25 +449,30 @@ def masses(design: LinkDesign, derived: Derived, print_estimates: list) -> tuple
 @step(
     "bill-of-materials",
     "docs",
-    needs=("design", "derived", "placed_pieces", "sewing", "print_report", "masses"),
+    needs=("design", "derived", "flap_sheets", "membrane_sheets", "sewing", "print_report", "masses"),
     makes=("bom_rows",),
 )
 def bill_of_materials(
-    design: LinkDesign, derived: Derived, placed_pieces: list, sewing: Any, print_report: dict, masses: Any
+    design: LinkDesign,
+    derived: Derived,
+    flap_sheets: list,
+    membrane_sheets: list,
+    sewing: Any,
+    print_report: dict,
+    masses: Any,
 ) -> tuple[Any]:
     from fabkit.generators.bom import bill_of_materials as make
+    from fabkit.generators.bom import layout_size
     from fabkit.generators.laser import membrane_blanks
 
-    blanks = membrane_blanks(design, derived)
+    margin = design.laser.margin
     return (
         make(
             design,
-            sheets=len(placed_pieces),
-            latex_area_mm2=sum(b.width * b.height for b in blanks),
-            latex_sheet_mm=(
-                sum(b.width for b in blanks) + design.laser.spacing,
-                max(b.height for b in blanks),
-            ),
+            derived,
+            sheet_layouts=[layout_size(sheet, margin) for sheet in flap_sheets],
+            latex_area_mm2=sum(b.width * b.height for b in membrane_blanks(design, derived)),
+            latex_layouts=[layout_size(sheet, margin) for sheet in membrane_sheets],
             filament_g=masses.printed_g,
             line_mm=sewing.route.line_mm,
             part_counts={p["name"]: p["count"] for p in print_report["parts"]},

@@ -12,7 +12,7 @@ from fabkit.checks import Report
 from fabkit.derived import Derived
 from fabkit.generators.bom import BomRow
 from fabkit.generators.document import Document, Figure, Heading, PageBreak, Paragraph, Space, Table
-from fabkit.generators.maker import adhesive_rows, bolt_length, laser_settings_rows, tool_list
+from fabkit.generators.maker import adhesive_rows, laser_settings_rows, tool_list
 from fabkit.params.model import LinkDesign
 
 STEPS = [
@@ -82,10 +82,10 @@ STEPS = [
     (
         "Mount the link",
         (),
-        "Bolt each flange to its joint with {bolts} M3 x {bolt_length} socket-head screws, a washer "
-        "and a nut each ({bolt_count} per flange on the {bolt_circle:g} mm bolt circle), tightened "
+        "Bolt each flange to its joint with {bolt_count} M{thread:g} x {bolt_length:g} socket-head "
+        "bolts on the {bolt_circle:g} mm bolt circle ({bolts} for the link), {mounting}, tightened "
         "crosswise to about 0.5 N m: the printed flange creeps under more. Lead the PVC hose from "
-        "the port along the robot to the pump, with a clamp or cable tie on the barbed fitting.",
+        "the port along the robot to the pump, with a clamp or cable tie on the barbed connector.",
     ),
     (
         "Vacuum test",
@@ -120,6 +120,14 @@ class Masses:
     def total_g(self) -> float:
         return self.printed_total_g + self.layers_g + self.membranes_g
 
+
+MOUNTING = {
+    "through": "through the flange's clearance holes into the joint's threads, a washer under each head",
+    "nut-trap": "from the joint side into nuts pressed into the flange's hexagonal traps",
+    "insert": "from the joint side into heat-set inserts, pressed into the flange's bores with a "
+    "soldering iron beforehand",
+}
+"""How the bolts go in, by ``terminations.mounting`` (the bill of materials lists the parts)."""
 
 FIGURE_TITLES = {
     "sheet": "a flap sheet as cut (laser/flap-sheet-01.dxf)",
@@ -362,7 +370,9 @@ def assembly_guide(
         "force": d.friction_force_n,
         "bolts": 2 * design.terminations.bolt_count,
         "bolt_count": design.terminations.bolt_count,
-        "bolt_length": bolt_length(design),
+        "bolt_length": design.terminations.bolt_length,
+        "thread": design.terminations.bolt_thread,
+        "mounting": MOUNTING[design.terminations.mounting],
         "bolt_circle": design.terminations.bolt_circle_diameter,
         "tube": d.layer_tube_length_mm,
         "seat": design.terminations.seat_length,

@@ -18,6 +18,7 @@ from PIL import Image
 from pypdf import PdfReader
 
 from fabkit.derived import derive
+from fabkit.generators.bom import SHEET_STOCK_MM
 from fabkit.params import load_preset
 
 PRESETS = ["tutorial", "chapter"]
@@ -34,9 +35,10 @@ def test_bom_quantities_by_hand(preset, full_bundles):
     d = derive(design)
     rows = bom(full_bundles[preset])
     sheets = len(list((full_bundles[preset] / "laser").glob("flap-sheet-*.dxf")))
-    assert (
-        int(rows[design.materials.sheet.name]["quantity"]) == sheets == {"tutorial": 5, "chapter": 5}[preset]
-    )  # the chapter's arcs nest two a sheet (issue 11)
+    assert sheets == {"tutorial": 5, "chapter": 5}[preset]  # the chapter's arcs nest two a sheet
+    mylar = rows[design.materials.sheet.name]
+    assert f"{sheets} laser files" in mylar["notes"] and 1 <= int(mylar["quantity"]) <= sheets
+    assert mylar["notes"].split(" (")[0].split(";")[0] in SHEET_STOCK_MM  # a size suppliers sell
     # latex: two blanks, pi (phi -+ (n t + t_m)) + overlap wide; long as the stack-up: the spine's
     # span 14 x 8 + 15 x 4.1 plus, at each end, end support + seat (inner) or + 2 seats (outer)
     stack, tm, seat = d.overlap_layers * design.flaps.sheet_thickness, 0.25, 8.0
@@ -44,7 +46,9 @@ def test_bom_quantities_by_hand(preset, full_bundles):
     area = (math.pi * (design.flaps.diameter - stack - tm) + 10) * (span + 2 * (10 + seat)) + (
         math.pi * (design.flaps.diameter + stack + tm) + 10
     ) * (span + 2 * (10 + 2 * seat))
-    assert float(rows[design.materials.membrane.name]["quantity"]) == pytest.approx(area / 100, abs=0.06)
+    latex = rows[design.materials.membrane.name]
+    assert latex["unit"] == "sheets"
+    assert float(re.search(r"(\d+) cm2", latex["notes"])[1]) == pytest.approx(area / 100, abs=0.6)
     # line: chords between the holes, whose row lies on the cone y_h below the strip centre line
     f = design.flaps
     alpha = math.radians(d.inclination_deg)
