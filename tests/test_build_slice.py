@@ -92,3 +92,14 @@ def test_guide_plate_list_says_where_its_figures_come_from(sliced_bundle):
     for p in report["plates"]:
         row = next(line for line in text.splitlines() if f"print/{p['name']}.3mf" in line)
         assert f"{p['filament_g']:.1f} g" in row and "PrusaSlicer" in row
+
+
+@needs_slicer
+def test_print_model_time_is_within_reason_of_prusaslicer_per_plate(sliced_bundle):
+    """The print model's time (acceleration, corners, retractions; fabkit.geometry.printmodel)
+    against PrusaSlicer's on the same plates: measured 0.88 (rigid) and 1.26 (flexible) of it;
+    the model that ignored acceleration gave about half on the rigid plate."""
+    report = json.loads((sliced_bundle / "print" / "print-report.json").read_text())
+    for p in report["plates"]:
+        ratio = p["print_model"]["time_s"] / p["prusaslicer"]["time_s"]
+        assert 0.7 < ratio < 1.35, (p["name"], ratio)

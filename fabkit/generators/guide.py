@@ -320,8 +320,8 @@ def assembly_guide(
         elif sources:
             where = (
                 "Filament and time: fabkit's print model (perimeters, solid layers and infill at "
-                "the [printer] settings; filament within 10 % of PrusaSlicer, the time an "
-                "estimate). Build with --slice, PrusaSlicer installed, for the slicer's figures."
+                "the [printer] settings; filament within 10 % of PrusaSlicer, time within "
+                "about 25 %). Build with --slice, PrusaSlicer installed, for the slicer's figures."
             )
         else:
             where = ""

@@ -18,10 +18,14 @@ The part is cut into layers of height h at their mid-heights. In each layer's cr
 - sparse infill at density rho lays rho h mm3 per mm2, solid infill h mm3 per mm2.
 
 The filament volume is the sum over layers; its length and mass follow from the filament
-diameter and density. The time is each feature's extruded length at its speed, capped by the
-filament's volumetric limit, plus one travel per island per layer; it ignores acceleration, so it
-is a lower bound: PrusaSlicer's estimate is about twice as long on these small parts (its
-acceleration limits dominate). The filament is within 5 % of PrusaSlicer 2.5 on every printed part
+diameter and density. The time (:func:`layer_time_s`) follows the machine as PrusaSlicer's
+estimator does: every line accelerates (``acceleration``) and slows at its ends and at the
+corners of a perimeter (``jerk``), the external perimeter and the first layer print slower, every
+travel costs a retraction. Against PrusaSlicer 2.5 on the tutorial's parts alone it gives 0.96
+(disc), 0.92 (end support), 0.91 (ligament), 0.82 and 0.81 (terminations) of PrusaSlicer's time;
+on the plates 0.88 (rigid) and 1.26 (flexible: PrusaSlicer's TPU profile does not retract and
+prints 45 ligaments a layer without a stop between loops). The model that ignored acceleration
+gave about half. The filament is within 5 % of PrusaSlicer 2.5 on every printed part
 of both presets (tests/geometry/test_printmodel.py); PrusaSlicer's infill anchors are off in the
 shipped profiles (infill_anchor = 0), the model has none.
 """
@@ -55,6 +59,12 @@ class PrintSettings:
     solid_speed: float = 80.0
     travel_speed: float = 180.0
     max_volumetric_speed: float = 8.0  # mm3/s
+    # the time model (layer_time_s): the machine's limits and the slower features
+    external_perimeter_speed: float = 25.0  # mm/s, at most perimeter_speed (MK3S profiles: 25)
+    first_layer_speed: float = 20.0  # mm/s, every feature of the first layer (MK3S profiles: 20)
+    acceleration: float = 1250.0  # mm/s2 (MK3S machine_max_acceleration_extruding and _travel)
+    jerk: float = 8.0  # mm/s, the speed change a junction takes without slowing (MK3S X/Y jerk)
+    retract_s: float = 2 * 0.8 / 35  # s per travel: retract and prime 0.8 mm at 35 mm/s
 
     @property
     def spacing(self) -> float:
@@ -149,13 +159,102 @@ def estimate(vertices: np.ndarray, faces: np.ndarray, settings: PrintSettings) -
         perimeter += band * h
         solid += solid_area * h
         sparse += sparse_area * h * st.infill
-        for vol, speed in (
-            (band * h, st.perimeter_speed),
-            (solid_area * h, st.solid_speed),
-            (sparse_area * h * st.infill, st.infill_speed),
-        ):
-            rate = min(speed * s * h, st.max_volumetric_speed)
-            time += vol / rate if rate > 0 else 0.0
-        parts = len(a.geoms) if isinstance(a, MultiPolygon) else 1
-        time += parts * math.sqrt(a.area) / st.travel_speed
+        time += layer_time_s(
+            a, band, filled[i], solid_area, [p for p in islands if p.area >= st.solid_below_area], st, i == 0
+        )
     return PrintEstimate(perimeter + solid + sparse, perimeter, solid, sparse, n, time)
+
+
+# --- time --------------------------------------------------------------------------------------
+
+
+def line_time_s(length: float, speed: float, acceleration: float, junction: float) -> float:
+    """Time (s) of a straight move of ``length`` mm that starts and ends at ``junction`` mm/s and
+    cruises at ``speed`` mm/s, accelerating at ``acceleration`` mm/s2 (a trapezoid; a triangle
+    when the move is too short to reach the speed)."""
+    v = max(speed, junction)
+    if length * acceleration >= v * v - junction * junction:
+        return length / v + (v - junction) ** 2 / (acceleration * v)
+    return 2.0 * (math.sqrt(junction * junction + acceleration * length) - junction) / acceleration
+
+
+def ring_time_s(coords, speeds: list[float], acceleration: float, jerk: float) -> tuple[list[float], float]:
+    """Times (s) along a closed polyline (k, 2) at each of ``speeds`` (mm/s), and its length (mm):
+    each vertex slows the move to the speed its turn allows (a velocity change of at most
+    ``jerk``: ``jerk / (2 sin(turn / 2))``), each segment a trapezoid between its vertices'
+    speeds."""
+    pts = np.asarray(coords, float)[:, :2]
+    seg = np.diff(pts, axis=0)
+    length = np.hypot(seg[:, 0], seg[:, 1])
+    keep = length > 1e-6
+    seg, length = seg[keep], length[keep]
+    total = float(length.sum())
+    if len(length) < 2:
+        return [total / v for v in speeds], total
+    u = seg / length[:, None]
+    cos_turn = np.clip((u * np.roll(u, -1, axis=0)).sum(axis=1), -1.0, 1.0)
+    allowed = jerk / np.maximum(2.0 * np.sqrt((1.0 - cos_turn) / 2.0), 1e-9)  # at each vertex
+    times = []
+    for v in speeds:
+        v1 = np.minimum(v, allowed)
+        v0 = np.roll(v1, 1)
+        peak = np.minimum(v, np.sqrt((2.0 * acceleration * length + v0**2 + v1**2) / 2.0))
+        ramps = (2.0 * peak**2 - v0**2 - v1**2) / (2.0 * acceleration)
+        t = (2.0 * peak - v0 - v1) / acceleration + np.maximum(length - ramps, 0.0) / peak
+        times.append(float(t.sum()))
+    return times, total
+
+
+def layer_time_s(
+    section, band: float, filled, solid_area: float, islands: list, st: PrintSettings, first: bool
+) -> float:
+    """Print time (s) of one layer from what the filament model found in it.
+
+    - perimeters: ``st.perimeters`` loops along the section's rings (the first at
+      ``external_perimeter_speed``), slowed at every vertex as :func:`ring_time_s` says, their
+      length that of the band (band / spacing; thin walls keep their loops);
+    - solid infill: lines of the mean chord pi A / P of the solid region (Cauchy's formula; A the
+      solid area, P the filled region's and the sparse islands' boundaries), each accelerating
+      from and braking to ``jerk`` at its ends (:func:`line_time_s`); sparse infill the same on
+      the islands, its length density x area / spacing;
+    - one travel (``travel_speed``, accelerated, plus ``retract_s``) to the start of every loop and
+      every infill line, over the section's size shared among them;
+    - the first layer at ``first_layer_speed``; every speed capped by ``max_volumetric_speed``.
+
+    It leaves out the slower top surfaces, bridges, gap fill and the curvature of gyroid lines:
+    about 10-20 % under PrusaSlicer 2.5's estimate on the printed parts (the filament model's
+    module documentation)."""
+    from shapely.geometry import MultiPolygon
+
+    s, h, a = st.spacing, st.layer_height, st.acceleration
+    cap = st.max_volumetric_speed / (s * h)
+
+    def speed(v: float) -> float:
+        return min(st.first_layer_speed if first else v, cap)
+
+    polygons = list(section.geoms) if isinstance(section, MultiPolygon) else [section]
+    rings = [r.coords for poly in polygons if not poly.is_empty for r in (poly.exterior, *poly.interiors)]
+    speeds = [speed(min(st.external_perimeter_speed, st.perimeter_speed))]
+    speeds += [speed(st.perimeter_speed)] * (st.perimeters - 1)
+    time, laid, loops = 0.0, 0.0, 0
+    for ring in rings:
+        times, length = ring_time_s(ring, speeds, a, st.jerk)
+        time, laid, loops = time + sum(times), laid + length * len(speeds), loops + len(speeds)
+    if laid > 0:
+        time *= max(1.0, band / s / laid)
+    moves = float(loops)
+    boundary = sum(p.length for p in islands)
+    if solid_area > 1e-6:
+        chord = max(math.pi * solid_area / max(filled.length + boundary, 1e-9), s)
+        lines = max(1.0, solid_area / s / chord)
+        time += lines * line_time_s(solid_area / s / lines, speed(st.solid_speed), a, st.jerk)
+        moves += 1
+    sparse_area = sum(p.area for p in islands)
+    if sparse_area > 1e-6:
+        chord = max(math.pi * sparse_area / boundary, s)
+        length = sparse_area * st.infill / s
+        lines = max(1.0, length / chord)
+        time += lines * line_time_s(length / lines, speed(st.infill_speed), a, st.jerk)
+        moves += lines
+    hop = math.sqrt(section.area) / max(moves, 1.0) + 1.0
+    return time + moves * (line_time_s(hop, st.travel_speed, a, st.jerk) + st.retract_s)
