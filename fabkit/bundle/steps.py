@@ -220,22 +220,27 @@ def plates(design: LinkDesign, parts: list) -> tuple[Any]:
     return (link_plates(design, parts),)
 
 
-@step("plate-files", "print", needs=("design", "provenance", "plates", "parts", "part_meshes"))
-def plate_files(
+@step(
+    "plate-3mfs",
+    "print",
+    needs=("design", "provenance", "plates", "parts", "part_meshes"),
+    makes=("plate_3mfs",),
+)
+def plate_3mfs(
     design: LinkDesign, provenance: Provenance, plates: list, parts: list, part_meshes: dict
-) -> list[Product]:
-    """Print-ready plates: every copy of every part on the bed, one material per plate."""
+) -> tuple[Any]:
+    """Print-ready plates as 3MF bytes by plate name: every copy of every part on the bed, one
+    material per plate, the slicer's support on for the parts that need it (the files, and what
+    ``--slice`` hands to PrusaSlicer)."""
     from fabkit.exporters.threemf import PART_SUPPORT, plate_3mf
     from fabkit.generators.print_report import material_names
 
     materials = material_names(design)
     meshes = {p.name: (p.material, part_meshes[p.name]) for p in parts}
     supported = {p.name: PART_SUPPORT for p in parts if p.support.needed}
-    return [
-        Product(
-            "print-plate",
-            f"print/{plate.name}.3mf",
-            plate_3mf(
+    return (
+        {
+            plate.name: plate_3mf(
                 plate,
                 meshes,
                 materials,
@@ -243,10 +248,39 @@ def plate_files(
                     title=f"{plate.name} ({plate.number} of {plate.of}, {materials[plate.material]})"
                 ),
                 supported,
-            ),
-        )
-        for plate in plates
-    ]
+            )
+            for plate in plates
+        },
+    )
+
+
+@step("plate-files", "print", needs=("plate_3mfs",))
+def plate_files(plate_3mfs: dict) -> list[Product]:
+    return [Product("print-plate", f"print/{name}.3mf", data) for name, data in plate_3mfs.items()]
+
+
+@step("slice-plates", "print", needs=("design", "options", "plates", "plate_3mfs"), makes=("sliced",))
+def slice_plates(design: LinkDesign, options: dict, plates: list, plate_3mfs: dict) -> tuple[Any]:
+    """``fabkit build --slice``: PrusaSlicer's figures of every plate (name -> SliceResult), with
+    the shipped profile of its material at the [printer] settings; None without ``--slice``."""
+    if not options.get("slice"):
+        return (None,)
+    from fabkit.slicing import slice_plates as run
+
+    return (run(design.printer, [(p.name, p.material, plate_3mfs[p.name]) for p in plates]),)
+
+
+@step(
+    "plate-figures",
+    "print",
+    needs=("design", "plates", "print_estimates", "sliced"),
+    makes=("plate_figures",),
+)
+def plate_figures(design: LinkDesign, plates: list, print_estimates: list, sliced: Any) -> tuple[Any]:
+    """Filament and time of every plate: the print model's, and PrusaSlicer's with ``--slice``."""
+    from fabkit.generators.guide import plate_figures as make
+
+    return (make(design, plates, print_estimates, sliced),)
 
 
 @step("slicer-profiles", "print", needs=("design",))
@@ -305,12 +339,12 @@ def link_assembly_files(link_assembly: list) -> list[Product]:
     ]
 
 
-@step("print-report-file", "print", needs=("print_report",))
-def print_report_file(print_report: dict) -> list[Product]:
+@step("print-report-file", "print", needs=("print_report", "plate_figures"))
+def print_report_file(print_report: dict, plate_figures: list) -> list[Product]:
+    """The print report with the plates' filament and time (each figure says its source)."""
+    report = {**print_report, "plates": plate_figures}
     return [
-        Product(
-            "print-report", "print/print-report.json", (json.dumps(print_report, indent=2) + "\n").encode()
-        )
+        Product("print-report", "print/print-report.json", (json.dumps(report, indent=2) + "\n").encode())
     ]
 
 
@@ -325,7 +359,7 @@ def sheet_previews(flap_sheets: list, membrane_sheets: list, sewing: Any) -> tup
     for kind, sheets in (("flap-sheet", flap_sheets), ("membranes", membrane_sheets)):
         for stem, sheet in zip(sheet_stems(kind, len(sheets)), sheets, strict=True):
             pictures[stem] = drawing_png(sheet)
-    pictures["sewing-route"] = drawing_png(sewing.drawing, dpi=100)
+    pictures["sewing-route"] = drawing_png(sewing.drawing, dpi=60)  # every piece: 0.7 m square
     return (pictures,)
 
 
@@ -420,25 +454,30 @@ def masses(design: LinkDesign, derived: Derived, print_estimates: list) -> tuple
 @step(
     "bill-of-materials",
     "docs",
-    needs=("design", "derived", "placed_pieces", "sewing", "print_report", "masses"),
+    needs=("design", "derived", "flap_sheets", "membrane_sheets", "sewing", "print_report", "masses"),
     makes=("bom_rows",),
 )
 def bill_of_materials(
-    design: LinkDesign, derived: Derived, placed_pieces: list, sewing: Any, print_report: dict, masses: Any
+    design: LinkDesign,
+    derived: Derived,
+    flap_sheets: list,
+    membrane_sheets: list,
+    sewing: Any,
+    print_report: dict,
+    masses: Any,
 ) -> tuple[Any]:
     from fabkit.generators.bom import bill_of_materials as make
+    from fabkit.generators.bom import layout_size
     from fabkit.generators.laser import membrane_blanks
 
-    blanks = membrane_blanks(design, derived)
+    margin = design.laser.margin
     return (
         make(
             design,
-            sheets=len(placed_pieces),
-            latex_area_mm2=sum(b.width * b.height for b in blanks),
-            latex_sheet_mm=(
-                sum(b.width for b in blanks) + design.laser.spacing,
-                max(b.height for b in blanks),
-            ),
+            derived,
+            sheet_layouts=[layout_size(sheet, margin) for sheet in flap_sheets],
+            latex_area_mm2=sum(b.width * b.height for b in membrane_blanks(design, derived)),
+            latex_layouts=[layout_size(sheet, margin) for sheet in membrane_sheets],
             filament_g=masses.printed_g,
             line_mm=sewing.route.line_mm,
             part_counts={p["name"]: p["count"] for p in print_report["parts"]},
@@ -472,6 +511,7 @@ def bom_file(bom_rows: list) -> list[Product]:
         "masses",
         "sewing",
         "plates",
+        "plate_figures",
     ),
     heavy=True,
 )
@@ -490,6 +530,7 @@ def assembly_guide(
     masses: Any,
     sewing: Any,
     plates: list,
+    plate_figures: list,
 ) -> list[Product]:
     from fabkit.exporters import export
     from fabkit.generators.guide import CutFile
@@ -534,5 +575,6 @@ def assembly_guide(
         sheets=len(placed_pieces),
         metadata=provenance.fields(),
         plate_rows=plate_rows(plates, material_names(design), print_report["plates"]),
+        plate_figures=plate_figures,
     )
     return [Product("assembly-guide", "assembly-guide.pdf", export(doc, "pdf"))]

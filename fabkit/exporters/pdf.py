@@ -190,8 +190,13 @@ def sewing_guide_pdf(guide, paper: str, metadata: dict[str, str], title: str) ->
             c.drawString(PAGE_MARGIN * MM, y * MM, line)
             y -= 4.5
         y -= 1.5
+    pieces = list(guide.pieces) or [guide.drawing]
     c.setFont("Helvetica-Oblique", 8)
-    c.drawString(PAGE_MARGIN * MM, (y - 2) * MM, "Overview of piece 1 (not to scale); the 1:1 tiles follow.")
+    c.drawString(
+        PAGE_MARGIN * MM,
+        (y - 2) * MM,
+        f"Overview of the {len(pieces)} pieces (not to scale); each piece at 1:1 on the tiles that follow.",
+    )
     fit_drawing(
         c,
         guide.drawing,
@@ -202,7 +207,8 @@ def sewing_guide_pdf(guide, paper: str, metadata: dict[str, str], title: str) ->
     )
     scale_bar(c, PAGE_MARGIN, PAGE_MARGIN + 5)
     c.showPage()
-    tiled_pages(c, guide.drawing, paper, "Sewing route, piece 1, 1:1")
+    for k, piece in enumerate(pieces, start=1):
+        tiled_pages(c, piece, paper, f"Sewing route, piece {k} of {len(pieces)}, 1:1")
     c.save()
     return buf.getvalue()
 
@@ -212,9 +218,23 @@ def page_count_for(drawing: Drawing2D, paper: str) -> int:
 
 
 def _figure(data: bytes, width_mm: float, max_height_mm: float):
+    """A picture as large as ``width_mm`` allows (at most ``max_height_mm`` tall): PNG as an image,
+    SVG (the step figures) as vector graphics whose text stays text (svglib)."""
     from PIL import Image as PILImage
     from reportlab.lib.units import mm
     from reportlab.platypus import Image
+
+    if data.lstrip()[:5] in (b"<?xml", b"<svg "):
+        from svglib.svglib import svg2rlg
+
+        drawing = svg2rlg(io.BytesIO(data))
+        if drawing is None:
+            raise ValueError("a figure's SVG could not be read")
+        scale = min(width_mm * mm / drawing.width, max_height_mm * mm / drawing.height)
+        drawing.scale(scale, scale)
+        drawing.width, drawing.height = drawing.width * scale, drawing.height * scale
+        drawing.hAlign = "CENTER"
+        return drawing
 
     w, h = PILImage.open(io.BytesIO(data)).size
     scale = min(width_mm / w, max_height_mm / h)

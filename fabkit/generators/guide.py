@@ -6,12 +6,13 @@ the bill of materials; the PDF exporter lays it out."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from fabkit.checks import Report
 from fabkit.derived import Derived
 from fabkit.generators.bom import BomRow
 from fabkit.generators.document import Document, Figure, Heading, PageBreak, Paragraph, Space, Table
-from fabkit.generators.maker import adhesive_rows, bolt_length, laser_settings_rows, tool_list
+from fabkit.generators.maker import adhesive_rows, laser_settings_rows, tool_list
 from fabkit.params.model import LinkDesign
 
 STEPS = [
@@ -44,9 +45,11 @@ STEPS = [
     ),
     (
         "Trim the end flaps",
-        ("trim-line", "wrap"),
-        "Cut off the flaps that stand beyond the first and the last loop, flush with the layer "
-        "seat's shoulder, so that each end of the tube is flat where it meets its termination.",
+        ("trim-line",),
+        "Cut the sewn tube to length along the TRIM line of the flap sheets (orange, dashed: it "
+        "crosses the first and the last pieces), with scissors through all layers at once: the "
+        "trimmed tube is {tube:.1f} mm long, so that it covers both {seat:g} mm layer seats and "
+        "each end is flat where it meets its termination.",
     ),
     (
         "Make the membranes",
@@ -79,10 +82,10 @@ STEPS = [
     (
         "Mount the link",
         (),
-        "Bolt each flange to its joint with {bolts} M3 x {bolt_length} socket-head screws, a washer "
-        "and a nut each ({bolt_count} per flange on the {bolt_circle:g} mm bolt circle), tightened "
+        "Bolt each flange to its joint with {bolt_count} M{thread:g} x {bolt_length:g} socket-head "
+        "bolts on the {bolt_circle:g} mm bolt circle ({bolts} for the link), {mounting}, tightened "
         "crosswise to about 0.5 N m: the printed flange creeps under more. Lead the PVC hose from "
-        "the port along the robot to the pump, with a clamp or cable tie on the barbed fitting.",
+        "the port along the robot to the pump, with a clamp or cable tie on the barbed connector.",
     ),
     (
         "Vacuum test",
@@ -116,6 +119,99 @@ class Masses:
     @property
     def total_g(self) -> float:
         return self.printed_total_g + self.layers_g + self.membranes_g
+
+
+MOUNTING = {
+    "through": "through the flange's clearance holes into the joint's threads, a washer under each head",
+    "nut-trap": "from the joint side into nuts pressed into the flange's hexagonal traps",
+    "insert": "from the joint side into heat-set inserts, pressed into the flange's bores with a "
+    "soldering iron beforehand",
+}
+"""How the bolts go in, by ``terminations.mounting`` (the bill of materials lists the parts)."""
+
+FIGURE_TITLES = {
+    "sheet": "a flap sheet as cut (laser/flap-sheet-01.dxf)",
+    "sewing": "the sewing route on every piece (guides/sewing-route.pdf, at 1:1)",
+    "membranes": "the membrane blanks (laser/membranes.dxf)",
+    "spine": "two gaps of the spine: discs, seats and beam pairs",
+    "exploded": "a termination and what goes on it, exploded",
+    "link": "the assembled link, layers cut away",
+}
+FIGURE_HEIGHT_MM = {"sewing": 150.0, "link": 150.0}
+"""Largest height of a figure (mm); each is as wide as the text unless that makes it taller."""
+
+
+def figure_numbers(step: int, count: int) -> list[str]:
+    """The numbers of the figures of step ``step``: ``4`` for its only figure, else ``2a``,
+    ``2b``, ... so that every figure carries the number of the step it belongs to."""
+    return [str(step)] if count == 1 else [f"{step}{'abcdefgh'[i]}" for i in range(count)]
+
+
+def figure_title(name: str) -> str:
+    from fabkit.generators.guide_figures import FIGURES
+
+    if name in FIGURES:
+        return FIGURES[name][0]
+    return FIGURE_TITLES.get(name, name)
+
+
+PRUSASLICER = "PrusaSlicer"
+PRINT_MODEL = "print model"
+
+
+def plate_figures(design: LinkDesign, plates: list, estimates: list, sliced: dict | None) -> list[dict]:
+    """Filament (g) and print time (s) of every plate, each figure with its source.
+
+    ``plates``: :class:`fabkit.generators.plates.Plate`; ``estimates``: the print model's
+    :class:`~fabkit.generators.plates.PartEstimate` per part (one copy); ``sliced``: plate name
+    -> :class:`fabkit.slicing.SliceResult` from ``fabkit build --slice``, or None. The print
+    model's figure of a plate is the sum over its copies; PrusaSlicer's, when sliced, is the one
+    to trust and is the plate's ``filament_g`` / ``time_s``."""
+    by_part = {e.name: e for e in estimates}
+    names = {"rigid": design.materials.rigid.name, "flexible": design.materials.flexible.name}
+    out = []
+    for plate in plates:
+        counts = plate.counts()
+        model = {
+            "filament_g": sum(by_part[n].mass_g * k for n, k in counts.items()),
+            "time_s": sum(by_part[n].time_s * k for n, k in counts.items()),
+        }
+        result = (sliced or {}).get(plate.name)
+        slicer = (
+            None
+            if result is None
+            else {"filament_g": sum(result.filament_g), "time_s": result.time_s, "layers": result.layers}
+        )
+        chosen = slicer or model
+        out.append(
+            {
+                "name": plate.name,
+                "file": f"print/{plate.name}.3mf",
+                "material": names[plate.material],
+                "parts": dict(sorted(counts.items())),
+                "filament_g": chosen["filament_g"],
+                "time_s": chosen["time_s"],
+                "source": PRUSASLICER if slicer else PRINT_MODEL,
+                "print_model": model,
+                "prusaslicer": slicer,
+            }
+        )
+    return out
+
+
+def duration_text(seconds: float) -> str:
+    """A print time as a maker reads it: ``3 h 05 min``, ``42 min``."""
+    minutes = round(seconds / 60)
+    return f"{minutes // 60} h {minutes % 60:02d} min" if minutes >= 60 else f"{minutes} min"
+
+
+def plate_table(rows: list[list[str]], figures: list[dict[str, Any]]) -> list[list[str]]:
+    """The plate list (file, material, parts) with each plate's filament and time and where
+    they come from (PrusaSlicer with ``--slice``, fabkit's print model otherwise)."""
+    out = [[*rows[0], "filament", "time", "from"]]
+    for row, f in zip(rows[1:], figures, strict=True):
+        out.append([*row, f"{f['filament_g']:.1f} g", duration_text(f["time_s"]), f["source"]])
+    return out
 
 
 def _params_rows(design: LinkDesign) -> list[list[str]]:
@@ -164,6 +260,7 @@ def assembly_guide(
     sheets: int,
     metadata: dict[str, str],
     plate_rows: list[list[str]] | None = None,
+    plate_figures: list[dict] | None = None,
 ) -> Document:
     """The assembly guide of ``design``: ``figures`` are PNG pictures by name (link, sheet,
     sewing, wrap, membranes, spine, exploded), ``print_parts`` the print report's parts."""
@@ -214,14 +311,32 @@ def assembly_guide(
     )
     doc.add(Heading("Print list"), Table(prints, [55, 40, 14, None]))
     if plate_rows:
+        sources = {f["source"] for f in plate_figures or []}
+        if sources == {PRUSASLICER}:
+            where = (
+                "Filament and time: PrusaSlicer's own figures (fabkit build --slice, with these "
+                "profiles at the design's [printer] settings)."
+            )
+        elif sources:
+            where = (
+                "Filament and time: fabkit's print model (perimeters, solid layers and infill at "
+                "the [printer] settings; filament within 10 % of PrusaSlicer, time within "
+                "about 25 %). Build with --slice, PrusaSlicer installed, for the slicer's figures."
+            )
+        else:
+            where = ""
         doc.add(
             Heading("Print plates"),
             Paragraph(
                 "Every copy the link needs, arranged on the bed: open a plate in "
                 "PrusaSlicer with the profile of its material "
-                "(print/prusaslicer/rigid.ini, flexible.ini) and print it as it is."
+                f"(print/prusaslicer/rigid.ini, flexible.ini) and print it as it is. {where}"
             ),
-            Table(plate_rows, [55, 30, None]),
+            Table(
+                plate_table(plate_rows, plate_figures) if plate_figures else plate_rows,
+                [42, 18, None, 16, 21, 20] if plate_figures else [55, 30, None],
+                font_size=8,
+            ),
         )
     doc.add(
         PageBreak(),
@@ -255,14 +370,22 @@ def assembly_guide(
         "force": d.friction_force_n,
         "bolts": 2 * design.terminations.bolt_count,
         "bolt_count": design.terminations.bolt_count,
-        "bolt_length": bolt_length(design),
+        "bolt_length": design.terminations.bolt_length,
+        "thread": design.terminations.bolt_thread,
+        "mounting": MOUNTING[design.terminations.mounting],
         "bolt_circle": design.terminations.bolt_circle_diameter,
+        "tube": d.layer_tube_length_mm,
+        "seat": design.terminations.seat_length,
     }
     for n, (name, names, text) in enumerate(STEPS, start=1):
         doc.add(Heading(f"Step {n}: {name}"), Paragraph(text.format(**values)), Space(2))
-        for figure in names:
-            if figure in figures:
-                doc.add(Figure(figures[figure], 150 if len(names) == 1 else 115), Space(2))
+        shown = [figure for figure in names if figure in figures]
+        for number, figure in zip(figure_numbers(n, len(shown)), shown, strict=True):
+            doc.add(
+                Figure(figures[figure], FIGURE_HEIGHT_MM.get(figure, 125.0)),
+                Paragraph(f"<i>Figure {number}: {figure_title(figure)}</i>"),
+                Space(3),
+            )
         doc.add(PageBreak())
     doc.add(
         PageBreak(),
