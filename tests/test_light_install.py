@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tomllib
@@ -120,6 +121,45 @@ def test_build_without_the_cad_stack_builds_the_rest_and_says_what_to_install(tm
         p.relative_to(tmp_path / "bundle").as_posix() for p in (tmp_path / "bundle").rglob("*") if p.is_file()
     }
     assert on_disk - {"manifest.json"} == paths
+    assert {"bom.csv", "assembly-guide.pdf"} <= paths
+
+
+def test_the_light_bill_of_materials_and_guide_say_what_is_missing(tmp_path):
+    """The BOM and the assembly guide are built without CAD: every row the design alone gives
+    (sheets, hardware, adhesives, part counts), and, where the print model would give the
+    filament, what to install."""
+    import csv
+
+    result = light("build", "--preset", "tutorial", "-o", "bundle", "-q", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    bundle = tmp_path / "bundle"
+    rows = list(csv.DictReader((bundle / "bom.csv").read_text("utf-8").splitlines()))
+    design = tomllib.loads((bundle / "parameters.toml").read_text("utf-8"))
+    by_item = {r["item"]: r for r in rows}
+    # counts from the design alone: discs, ligaments per gap x gaps, two end supports
+    spine = design["spine"]
+    assert by_item["Spine disc"]["quantity"] == str(spine["segment_count"])
+    per_gap = spine.get("ligaments_per_gap", 3)
+    assert by_item["Spine ligament (beam pair)"]["quantity"] == str((spine["segment_count"] + 1) * per_gap)
+    filament = [r for r in rows if r["item"].endswith("filament")]
+    assert len(filament) == 2
+    assert all(r["quantity"] == "" and "pip install 'fabkit[print]'" in r["notes"] for r in filament)
+    text = (
+        subprocess.run(
+            ["pdftotext", "-layout", str(bundle / "assembly-guide.pdf"), "-"], capture_output=True, text=True
+        ).stdout
+        if shutil.which("pdftotext")
+        else _pdf_text(bundle / "assembly-guide.pdf")
+    )
+    flat = " ".join(text.split())
+    assert "built without the CAD stack" in flat and "pip install 'fabkit[print]'" in flat
+    assert "Step 1" in flat and "Bill of materials" in flat
+
+
+def _pdf_text(path: Path) -> str:
+    from pypdf import PdfReader
+
+    return "\n".join(page.extract_text() for page in PdfReader(path).pages)
 
 
 def test_only_print_without_the_cad_stack_exits_4_and_writes_nothing(tmp_path):

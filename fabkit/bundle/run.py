@@ -26,6 +26,7 @@ from fabkit.bundle.writer import Product, Provenance, check_target, write_bundle
 from fabkit.checks import Report, check_design
 from fabkit.control.params import ContinuumDesign
 from fabkit.errors import BuildError, PartialBuildError
+from fabkit.generators.bom import CAD_INSTALL
 from fabkit.params.hashing import params_sha256
 from fabkit.params.model import LinkDesign
 
@@ -363,7 +364,7 @@ def make_products(
         notice(
             f"fabkit: the CAD stack ({', '.join(CAD_MODULES)}) is not installed, so these were "
             f"not built: {', '.join(s.name for s in skipped)}; for the printed parts: "
-            "pip install 'fabkit[print]'"
+            f"{CAD_INSTALL}"
         )
     steps = plan(groups, kind, CAD_ARTEFACTS if skipped else ())
     not_built: list[tuple[Step, str]] = []

@@ -406,6 +406,16 @@ def link_preview_file(link_png: bytes) -> list[Product]:
     return [Product("preview", "previews/link.png", link_png)]
 
 
+@step("step-figures", "docs", needs=("design", "derived"), makes=("step_figures",))
+def step_figures(design: LinkDesign, derived: Derived) -> tuple[Any]:
+    """The guide's 2D step figures and the wrap, drawn from the design (no CAD)."""
+    from fabkit.exporters.plot import lines_png
+    from fabkit.generators import figures
+    from fabkit.generators.guide_figures import guide_figures as make
+
+    return ({**make(design, derived), "wrap": lines_png(figures.wrap_lines(design, derived))},)
+
+
 @step(
     "guide-figures",
     "docs",
@@ -416,22 +426,21 @@ def link_preview_file(link_png: bytes) -> list[Product]:
 def guide_figures(
     design: LinkDesign, derived: Derived, part_meshes: dict, assembly: Any, assembly_meshes: dict
 ) -> tuple[Any]:
-    from fabkit.exporters.plot import lines_png, scene_png
+    """The guide's pictures of the printed parts: the spine in detail, the termination exploded."""
+    from fabkit.exporters.plot import scene_png
     from fabkit.generators import figures
-    from fabkit.generators.guide_figures import guide_figures as step_figures
 
     return (
         {
-            **step_figures(design, derived),
-            "wrap": lines_png(figures.wrap_lines(design, derived)),
             "spine": scene_png(figures.spine_detail_scene(design, assembly, assembly_meshes)),
             "exploded": scene_png(figures.exploded_termination_scene(design, derived, part_meshes)),
         },
     )
 
 
-@step("masses", "docs", needs=("design", "derived", "print_estimates"), makes=("masses",))
-def masses(design: LinkDesign, derived: Derived, print_estimates: list) -> tuple[Any]:
+@step("masses", "docs", needs=("design", "derived"), optional=("print_estimates",), makes=("masses",))
+def masses(design: LinkDesign, derived: Derived, print_estimates: list | None) -> tuple[Any]:
+    """The link's masses; the printed parts' only with the CAD stack (the print model)."""
     from shapely.geometry import Polygon
 
     from fabkit.generators.guide import Masses
@@ -444,7 +453,7 @@ def masses(design: LinkDesign, derived: Derived, print_estimates: list) -> tuple
     latex_mm2 = sum(b.width * b.height for b in membrane_blanks(design, derived))
     return (
         Masses(
-            printed_g=filament_by_material(design, print_estimates),
+            printed_g=None if print_estimates is None else filament_by_material(design, print_estimates),
             layers_g=mylar_mm2 * design.flaps.sheet_thickness * 1e-3 * design.materials.sheet.density,
             membranes_g=latex_mm2 * design.membranes.thickness * 1e-3 * design.materials.membrane.density,
         ),
@@ -454,7 +463,8 @@ def masses(design: LinkDesign, derived: Derived, print_estimates: list) -> tuple
 @step(
     "bill-of-materials",
     "docs",
-    needs=("design", "derived", "flap_sheets", "membrane_sheets", "sewing", "print_report", "masses"),
+    needs=("design", "derived", "flap_sheets", "membrane_sheets", "sewing", "masses"),
+    optional=("print_report",),
     makes=("bom_rows",),
 )
 def bill_of_materials(
@@ -463,8 +473,8 @@ def bill_of_materials(
     flap_sheets: list,
     membrane_sheets: list,
     sewing: Any,
-    print_report: dict,
     masses: Any,
+    print_report: dict | None,
 ) -> tuple[Any]:
     from fabkit.generators.bom import bill_of_materials as make
     from fabkit.generators.bom import layout_size
@@ -480,8 +490,10 @@ def bill_of_materials(
             latex_layouts=[layout_size(sheet, margin) for sheet in membrane_sheets],
             filament_g=masses.printed_g,
             line_mm=sewing.route.line_mm,
-            part_counts={p["name"]: p["count"] for p in print_report["parts"]},
-            support_g=print_report["support_mass_g"],
+            part_counts=(
+                None if print_report is None else {p["name"]: p["count"] for p in print_report["parts"]}
+            ),
+            support_g=None if print_report is None else print_report["support_mass_g"],
         ),
     )
 
@@ -493,6 +505,13 @@ def bom_file(bom_rows: list) -> list[Product]:
     return [Product("bom", "bom.csv", export(bom_rows, "csv"))]
 
 
+def _plate_rows(design: LinkDesign, plates: list, print_report: dict) -> list[list[str]]:
+    from fabkit.generators.plates import plate_rows
+    from fabkit.generators.print_report import material_names  # the CAD parts' module
+
+    return plate_rows(plates, material_names(design), print_report["plates"])
+
+
 @step(
     "assembly-guide",
     "docs",
@@ -502,17 +521,14 @@ def bom_file(bom_rows: list) -> list[Product]:
         "report",
         "provenance",
         "bom_rows",
-        "link_png",
         "sheet_previews",
-        "guide_figures",
+        "step_figures",
         "placed_pieces",
         "membrane_sheets",
-        "print_report",
         "masses",
         "sewing",
-        "plates",
-        "plate_figures",
     ),
+    optional=("link_png", "guide_figures", "print_report", "plates", "plate_figures"),
     heavy=True,
 )
 def assembly_guide(
@@ -521,22 +537,23 @@ def assembly_guide(
     report: Report,
     provenance: Provenance,
     bom_rows: list,
-    link_png: bytes,
     sheet_previews: dict,
-    guide_figures: dict,
+    step_figures: dict,
     placed_pieces: list,
     membrane_sheets: list,
-    print_report: dict,
     masses: Any,
     sewing: Any,
-    plates: list,
-    plate_figures: list,
+    link_png: bytes | None,
+    guide_figures: dict | None,
+    print_report: dict | None,
+    plates: list | None,
+    plate_figures: list | None,
 ) -> list[Product]:
+    """The assembly guide; without the CAD stack it has no pictures of the printed parts, no
+    print list and no plates, and says what to install for them."""
     from fabkit.exporters import export
     from fabkit.generators.guide import CutFile
     from fabkit.generators.guide import assembly_guide as make
-    from fabkit.generators.plates import plate_rows
-    from fabkit.generators.print_report import material_names
 
     cut = [
         CutFile(
@@ -556,11 +573,12 @@ def assembly_guide(
         for stem in stems
     ]
     figures = {
-        "link": link_png,
         "sheet": sheet_previews["flap-sheet-01"],
         "sewing": sheet_previews["sewing-route"],
         "membranes": sheet_previews[stems[0]],
-        **guide_figures,
+        **step_figures,
+        **(guide_figures or {}),
+        **({"link": link_png} if link_png is not None else {}),
     }
     doc = make(
         design,
@@ -569,12 +587,14 @@ def assembly_guide(
         bom_rows,
         figures,
         cut,
-        print_report["parts"],
+        None if print_report is None else print_report["parts"],
         masses,
         line_m=sewing.route.line_mm / 1000,
         sheets=len(placed_pieces),
         metadata=provenance.fields(),
-        plate_rows=plate_rows(plates, material_names(design), print_report["plates"]),
+        plate_rows=None
+        if plates is None or print_report is None
+        else _plate_rows(design, plates, print_report),
         plate_figures=plate_figures,
     )
     return [Product("assembly-guide", "assembly-guide.pdf", export(doc, "pdf"))]

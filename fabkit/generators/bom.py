@@ -209,16 +209,21 @@ def adhesives(design: LinkDesign, derived: Derived) -> list[Adhesive]:
     ]
 
 
+CAD_INSTALL = "pip install 'fabkit[print]'"
+
+
 @dataclass(frozen=True)
 class BomRow:
     category: str
     item: str
-    quantity: float
+    quantity: float | None  # None: not known in this build (its notes say why)
     unit: str
     notes: str
 
     def quantity_text(self) -> str:
         q = self.quantity
+        if q is None:
+            return ""
         return f"{q:.0f}" if float(q).is_integer() else f"{q:.1f}" if q >= 10 else f"{q:.2f}"
 
 
@@ -229,9 +234,9 @@ def bill_of_materials(
     sheet_layouts: list[tuple[float, float]],
     latex_area_mm2: float,
     latex_layouts: list[tuple[float, float]],
-    filament_g: dict[str, float],
+    filament_g: dict[str, float] | None,
     line_mm: float,
-    part_counts: dict[str, int],
+    part_counts: dict[str, int] | None,
     support_g: dict[str, float] | None = None,
 ) -> list[BomRow]:
     """Every row of the bill of materials.
@@ -239,7 +244,10 @@ def bill_of_materials(
     ``sheet_layouts`` / ``latex_layouts``: the size (w, h mm) each flap-sheet / membrane laser
     file needs on its stock (its pieces and marks plus the bed margin); ``latex_area_mm2``: the
     membrane blanks' area; ``filament_g``: per material name; ``line_mm``: the sewing line;
-    ``part_counts``: copies per printed part."""
+    ``part_counts``: copies per printed part. Without the CAD stack (``fabkit[print]``) there is
+    no print model and no print report: ``filament_g`` and ``part_counts`` are None, the filament
+    rows say what to install and the counts are the design's (discs, ligaments by
+    :attr:`Derived.ligament_count`, two end supports)."""
     m, t = design.materials, design.terminations
     (mylar, mylar_note), (latex, latex_note) = _stock_note(sheet_layouts), _stock_note(latex_layouts)
     biggest = max(sheet_layouts, key=lambda r: r[0] * r[1])
@@ -261,7 +269,25 @@ def bill_of_materials(
             f"{latex_layouts[0][0]:.0f} x {latex_layouts[0][1]:.0f} mm",
         ),
     ]
+    if part_counts is None:
+        part_counts = {
+            "spine-disc": design.spine.segment_count,
+            "spine-ligament": derived.ligament_count,
+            "spine-end-support": 2,
+        }
     for kind, name in (("rigid", m.rigid.name), ("flexible", m.flexible.name)):
+        if filament_g is None:
+            rows.append(
+                BomRow(
+                    "material",
+                    label(name, "filament"),
+                    None,
+                    "g",
+                    f"{kind} printed parts: estimated by the print model on the CAD parts, "
+                    f"which need the CAD stack: {CAD_INSTALL}",
+                )
+            )
+            continue
         support = (support_g or {}).get(name, 0.0)
         rows.append(
             BomRow(

@@ -5,14 +5,17 @@ exporter draws them."""
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from fabkit.derived import Derived
 from fabkit.generators.mesh import Lines3D, Mesh, Scene
-from fabkit.generators.parts import Assembly, Part
 from fabkit.generators.style import LAYER_GREY, MATERIAL_HEX, MEMBRANE
 from fabkit.params.model import LinkDesign
+
+if TYPE_CHECKING:  # the CAD parts (cadquery): the 2D figures here are drawn without them
+    from fabkit.generators.parts import Assembly, Part
 
 
 def tube(

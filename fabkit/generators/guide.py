@@ -10,7 +10,7 @@ from typing import Any
 
 from fabkit.checks import Report
 from fabkit.derived import Derived
-from fabkit.generators.bom import BomRow
+from fabkit.generators.bom import CAD_INSTALL, BomRow
 from fabkit.generators.document import Document, Figure, Heading, PageBreak, Paragraph, Space, Table
 from fabkit.generators.maker import adhesive_rows, laser_settings_rows, tool_list
 from fabkit.params.model import LinkDesign
@@ -108,18 +108,32 @@ class CutFile:
 class Masses:
     """Masses of the link's materials (g): printed per material name, layers, membranes."""
 
-    printed_g: dict[str, float]
+    printed_g: dict[str, float] | None  # None: no print model without the CAD stack
     layers_g: float
     membranes_g: float
 
     @property
-    def printed_total_g(self) -> float:
-        return sum(self.printed_g.values())
+    def printed_total_g(self) -> float | None:
+        return None if self.printed_g is None else sum(self.printed_g.values())
 
     @property
-    def total_g(self) -> float:
-        return self.printed_total_g + self.layers_g + self.membranes_g
+    def total_g(self) -> float | None:
+        printed = self.printed_total_g
+        return None if printed is None else printed + self.layers_g + self.membranes_g
 
+    def text(self) -> str:
+        """The masses in words, for the guide's key figures."""
+        sheets = f"layers {self.layers_g:.0f} g, membranes {self.membranes_g:.0f} g"
+        if self.total_g is None:
+            return f"{sheets}; printed parts: not estimated without the CAD stack ({CAD_INSTALL})"
+        return f"{self.total_g:.0f} g (printed {self.printed_total_g:.0f} g, {sheets})"
+
+
+NO_CAD = (
+    "This bundle was built without the CAD stack: the printed parts (spine, terminations), their "
+    "pictures, the print list and the plates are not in it. For them: "
+    f"<b>{CAD_INSTALL}</b>, then build again."
+)
 
 MOUNTING = {
     "through": "through the flange's clearance holes into the joint's threads, a washer under each head",
@@ -239,11 +253,7 @@ def key_figures(design: LinkDesign, d: Derived, masses: Masses) -> list[list[str
             f"({d.overlap_layers} layers in contact)",
         ],
         ["tube diameter", f"{design.flaps.diameter:g} mm, {design.flaps.turns} loops, {d.pieces} cut pieces"],
-        [
-            "mass",
-            f"{masses.total_g:.0f} g (printed {masses.printed_total_g:.0f} g, layers "
-            f"{masses.layers_g:.0f} g, membranes {masses.membranes_g:.0f} g)",
-        ],
+        ["mass", masses.text()],
     ]
 
 
@@ -254,7 +264,7 @@ def assembly_guide(
     rows: list[BomRow],
     figures: dict[str, bytes],
     cut_files: list[CutFile],
-    print_parts: list[dict],
+    print_parts: list[dict] | None,
     masses: Masses,
     line_m: float,
     sheets: int,
@@ -263,14 +273,16 @@ def assembly_guide(
     plate_figures: list[dict] | None = None,
 ) -> Document:
     """The assembly guide of ``design``: ``figures`` are PNG pictures by name (link, sheet,
-    sewing, wrap, membranes, spine, exploded), ``print_parts`` the print report's parts."""
+    sewing, wrap, membranes, spine, exploded), ``print_parts`` the print report's parts. Without
+    the CAD stack ``print_parts`` is None and the pictures of the printed parts are missing: the
+    guide says so where they would be, and what to install."""
     counts = report.counts()
     doc = Document(f"fabkit assembly guide: {design.meta.name}", design.documents.paper, dict(metadata))
     doc.add(
         Heading(doc.title, 1),
         Paragraph(design.meta.description or ""),
         Space(4),
-        Figure(figures["link"], 130),
+        Figure(figures["link"], 130) if "link" in figures else Paragraph(NO_CAD),
         Table(key_figures(design, d, masses), [55, None], header=False, font_size=9),
         Space(3),
         Paragraph(
@@ -299,7 +311,7 @@ def assembly_guide(
         ),
     )
     prints = [["file", "material", "count", "print orientation"]]
-    for p in print_parts:
+    for p in print_parts or []:
         prints.append([f"print/{p['name']}.3mf", p["material"], str(p["count"]), p["orientation"]])
     prints.append(
         [
@@ -309,7 +321,10 @@ def assembly_guide(
             "standing; instead of the discs and ligaments, on a two-material printer",
         ]
     )
-    doc.add(Heading("Print list"), Table(prints, [55, 40, 14, None]))
+    if print_parts is None:
+        doc.add(Heading("Print list"), Paragraph(NO_CAD))
+    else:
+        doc.add(Heading("Print list"), Table(prints, [55, 40, 14, None]))
     if plate_rows:
         sources = {f["source"] for f in plate_figures or []}
         if sources == {PRUSASLICER}:
