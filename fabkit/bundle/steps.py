@@ -408,12 +408,10 @@ def link_preview_file(link_png: bytes) -> list[Product]:
 
 @step("step-figures", "docs", needs=("design", "derived"), makes=("step_figures",))
 def step_figures(design: LinkDesign, derived: Derived) -> tuple[Any]:
-    """The guide's 2D step figures and the wrap, drawn from the design (no CAD)."""
-    from fabkit.exporters.plot import lines_png
-    from fabkit.generators import figures
+    """The guide's 2D step figures, drawn from the design (no CAD)."""
     from fabkit.generators.guide_figures import guide_figures as make
 
-    return ({**make(design, derived), "wrap": lines_png(figures.wrap_lines(design, derived))},)
+    return (make(design, derived),)
 
 
 @step(

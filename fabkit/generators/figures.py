@@ -130,16 +130,3 @@ def assembly_scene(assembly: Assembly, assembly_meshes: dict[str, Mesh]) -> Scen
         m = assembly_meshes[b.name]
         scene.add(m.vertices, m.faces, MATERIAL_HEX[b.material])
     return scene
-
-
-def wrap_lines(design: LinkDesign, derived: Derived) -> Lines3D:
-    """The first cut pieces wrapped onto the tube, from the geometry model's 3D wrap."""
-    from fabkit.geometry.contour import polyline_points
-    from fabkit.geometry.flap_pattern import pattern_pieces
-
-    pieces = pattern_pieces(design, derived)
-    figure = Lines3D("pieces 1 and 2 wrapped onto the tube (3D model)")
-    for p, colour in zip(range(min(2, len(pieces))), ("#c03030", "#3050c0"), strict=False):
-        pts = polyline_points(pieces[p].outline(), max_step_deg=0.2)
-        figure.lines.append((pieces[p].wrap(pts, piece=p), colour))
-    return figure
