@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from fabkit.derived import Derived
-from fabkit.generators.mesh import Lines3D, Mesh, Scene
+from fabkit.generators.mesh import Mesh, Scene
 from fabkit.generators.style import LAYER_GREY, MATERIAL_HEX, MEMBRANE
 from fabkit.params.model import LinkDesign
 
