@@ -341,8 +341,10 @@ def link_assembly_files(link_assembly: list) -> list[Product]:
 
 @step("print-report-file", "print", needs=("print_report", "plate_figures"))
 def print_report_file(print_report: dict, plate_figures: list) -> list[Product]:
-    """The print report with the plates' filament and time (each figure says its source)."""
-    report = {**print_report, "plates": plate_figures}
+    """The print report, each plate with its support and its filament and time (each figure
+    says its source)."""
+    figures = {f["file"]: f for f in plate_figures}
+    report = {**print_report, "plates": [{**p, **figures.get(p["file"], {})} for p in print_report["plates"]]}
     return [
         Product("print-report", "print/print-report.json", (json.dumps(report, indent=2) + "\n").encode())
     ]

@@ -159,19 +159,20 @@ def test_the_standing_spine_assembly_support_by_hand(print_bundles):
 
 
 def test_bom_filament_includes_the_support():
-    from fabkit.generators.bom import bill_of_materials
+    from fabkit.derived import derive
+    from fabkit.generators.bom import bill_of_materials, label
 
     design = load_preset("tutorial")
     kw = dict(
-        sheets=1,
+        sheet_layouts=[(300.0, 200.0)],
         latex_area_mm2=1.0,
-        latex_sheet_mm=(1.0, 1.0),
+        latex_layouts=[(100.0, 100.0)],
         filament_g={design.materials.rigid.name: 100.0, design.materials.flexible.name: 10.0},
         line_mm=1000.0,
         part_counts={n: 1 for n in PARTS},
     )
-    rows = bill_of_materials(design, **kw, support_g={design.materials.flexible.name: 2.5})
-    row = next(r for r in rows if r.item == f"{design.materials.flexible.name} filament")
+    rows = bill_of_materials(design, derive(design), **kw, support_g={design.materials.flexible.name: 2.5})
+    row = next(r for r in rows if r.item == label(design.materials.flexible.name, "filament"))
     assert row.quantity == pytest.approx(12.5) and "2.5 g of it support" in row.notes
 
 
