@@ -334,7 +334,15 @@ def cmd_build(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(f"fabkit: building {design.meta.name} into {target}", file=sys.stderr)
     groups = args.only or ("core", "print", "docs")
-    written = build(design, source, target, groups=groups, progress=progress, report=report)
+    written = build(
+        design,
+        source,
+        target,
+        groups=groups,
+        progress=progress,
+        report=report,
+        notice=lambda message: print(message, file=sys.stderr),
+    )
     width = max(len(p.path) for p in written)
     print(f"{'file':<{width}}  {'role':<16} {'bytes':>10}")
     for p in sorted(written, key=lambda p: p.path):

@@ -189,3 +189,28 @@ def test_a_light_rebuild_keeps_the_printed_parts_of_the_same_design(tmp_path, fu
     assert set(after) == set(before)
     printed = [p for p in before if p.startswith("bundle/print/")]
     assert printed and all(after[p] == before[p] for p in printed)
+
+
+def test_the_continuum_robot_builds_its_documents_without_the_cad_stack(tmp_path):
+    """`fabkit control build` on the light install: the rule report, the parameters, a parts list
+    whose counts come from the design, and a guide that says what the CAD stack would add."""
+    import csv
+
+    result = light("control", "build", "-o", "bundle", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    said = [line for line in result.stderr.splitlines() if "fabkit[print]" in line]
+    assert len(said) == 1, result.stderr
+    bundle = tmp_path / "bundle"
+    paths = {f["path"] for f in json.loads((bundle / "manifest.json").read_text())["files"]}
+    assert {"drc.json", "parameters.toml", "bom.csv", "assembly-guide.pdf"} <= paths
+    assert not any(p.startswith("print/") for p in paths)
+    design = tomllib.loads((bundle / "parameters.toml").read_text("utf-8"))
+    rows = {r["item"]: r for r in csv.DictReader((bundle / "bom.csv").read_text("utf-8").splitlines())}
+    # one disc fewer than the design's discs prints (the base plate is the first), a connector per tendon
+    assert rows["Spine disc"]["quantity"] == str(design["discs"]["count"] - 1)
+    assert rows["Tendon connector with cable tensioner"]["quantity"] == str(design["tendons"]["count"])
+    assert rows["Compressible spine"]["quantity"] == str(design["spines"]["count"])
+    filament = [r for r in rows.values() if r["item"].endswith("filament")]
+    assert filament and all(r["quantity"] == "" and "fabkit[print]" in r["notes"] for r in filament)
+    text = " ".join(_pdf_text(bundle / "assembly-guide.pdf").split())
+    assert "built without the CAD stack" in text and "Parts list" in text

@@ -139,24 +139,29 @@ def rest_lengths(design: ContinuumDesign) -> tuple[Any]:
 @step(
     "continuum-bom",
     "docs",
-    needs=("design", "parts", "rest_lengths"),
+    needs=("design", "rest_lengths"),
+    optional=("parts",),
     makes=("bom_rows",),
     heavy=True,
     kind=KIND,
 )
-def bom(design: ContinuumDesign, parts: list, rest_lengths: Any) -> tuple[Any]:
+def bom(design: ContinuumDesign, rest_lengths: Any, parts: list | None) -> tuple[Any]:
+    """The parts list; the filament is measured on the CAD solids, so only with the CAD stack."""
     from fabkit.control.fabrication import bill_of_materials, densities
+    from fabkit.control.params import printed_counts
 
-    rho = densities(design)
-    filament: dict[str, float] = {}
-    for p in parts:  # g = mm3 x g/cm3 / 1000
-        filament[p.kind] = filament.get(p.kind, 0.0) + p.solid.Volume() * p.count * rho[p.kind] / 1e3
+    filament: dict[str, float] | None = None
+    if parts is not None:
+        rho = densities(design)
+        filament = {}
+        for p in parts:  # g = mm3 x g/cm3 / 1000
+            filament[p.kind] = filament.get(p.kind, 0.0) + p.solid.Volume() * p.count * rho[p.kind] / 1e3
     return (
         bill_of_materials(
             design,
             rest_lengths_mm=rest_lengths,
             filament_g=filament,
-            part_counts={p.name: p.count for p in parts},
+            part_counts=printed_counts(design),
         ),
     )
 
@@ -229,17 +234,8 @@ def preview_files(figures: dict) -> list[Product]:
 @step(
     "continuum-guide",
     "docs",
-    needs=(
-        "design",
-        "derived",
-        "report",
-        "provenance",
-        "parts",
-        "plates",
-        "bom_rows",
-        "rest_lengths",
-        "figures",
-    ),
+    needs=("design", "derived", "report", "provenance", "bom_rows", "rest_lengths"),
+    optional=("parts", "plates", "figures"),
     heavy=True,
     kind=KIND,
 )
@@ -248,18 +244,20 @@ def guide(
     derived: Derived,
     report: Any,
     provenance: Provenance,
-    parts: list,
-    plates: list,
     bom_rows: list,
     rest_lengths: Any,
-    figures: dict,
+    parts: list | None,
+    plates: list | None,
+    figures: dict | None,
 ) -> list[Product]:
+    """The assembly guide; without the CAD stack it has no print list, plates or pictures of the
+    parts, and says what to install for them."""
     from fabkit.control import fabrication as fab
     from fabkit.exporters import export
 
-    prints = [[f"print/{p.name}.3mf", fab.MATERIALS[p.kind], str(p.count), p.role] for p in parts]
+    prints = [[f"print/{p.name}.3mf", fab.MATERIALS[p.kind], str(p.count), p.role] for p in parts or []]
     per_kind: dict[str, int] = {}
-    for plate in plates:
+    for plate in plates or []:
         per_kind[plate.kind] = per_kind.get(plate.kind, 0) + 1
         counts: dict[str, int] = {}
         for pl in plate.placements:
@@ -273,7 +271,7 @@ def guide(
             ]
         )
     wire = float(fab.wire_lengths_mm(design, rest_lengths).mean())
-    figures = {**figures, "connector": figures["connector-step"]}
+    figures = {**figures, "connector": figures["connector-step"]} if figures else {}
     doc = fab.assembly_guide(
         design,
         derived,

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from fabkit.control.params import ContinuumDesign, Derived
-from fabkit.generators.bom import BomRow
+from fabkit.generators.bom import CAD_INSTALL, BomRow
 from fabkit.generators.document import Document, Figure, Heading, PageBreak, Paragraph, Space, Table
 from fabkit.generators.mesh import Mesh, Scene
 from fabkit.generators.style import MATERIAL_HEX
@@ -39,7 +39,7 @@ def bill_of_materials(
     design: ContinuumDesign,
     *,
     rest_lengths_mm: np.ndarray,
-    filament_g: dict[str, float],
+    filament_g: dict[str, float] | None,
     part_counts: dict[str, int],
 ) -> list[BomRow]:
     """The continuum robot's bill of materials.
@@ -48,8 +48,9 @@ def bill_of_materials(
     ----------
     rest_lengths_mm : (tendons,) array
         Tendon lengths of the unloaded robot, base plate to motor side (mm).
-    filament_g : dict
-        Filament mass (g) by material kind, measured on the solids times the counts.
+    filament_g : dict or None
+        Filament mass (g) by material kind, measured on the solids times the counts; None without
+        the CAD stack (the rows then say what to install).
     part_counts : dict
         Copies to print by part name.
     """
@@ -87,6 +88,17 @@ def bill_of_materials(
         ),
     ]
     for kind, name in MATERIALS.items():
+        if filament_g is None:
+            rows.append(
+                BomRow(
+                    "material",
+                    f"{name} filament",
+                    None,
+                    "g",
+                    f"{kind} parts: measured on the CAD solids, which need the CAD stack: {CAD_INSTALL}",
+                )
+            )
+            continue
         rows.append(
             BomRow(
                 "material",
@@ -318,6 +330,12 @@ STEPS = [
 ]
 
 
+NO_CAD = (
+    "This bundle was built without the CAD stack: the printed parts, their pictures, the print "
+    f"list and the plates are not in it. For them: <b>{CAD_INSTALL}</b>, then build again."
+)
+
+
 def assembly_guide(
     design: ContinuumDesign,
     d: Derived,
@@ -339,7 +357,7 @@ def assembly_guide(
         Heading(doc.title, 1),
         Paragraph(design.meta.description or ""),
         Space(4),
-        Figure(figures["robot"], 140),
+        Figure(figures["robot"], 140) if "robot" in figures else Paragraph(NO_CAD),
         Paragraph(
             f"Design-rule check: {'passed' if report.ok else 'FAILED'} "
             f"({len(report.findings) - len(failed)} checks passed, {len(failed)} not). "
@@ -358,7 +376,9 @@ def assembly_guide(
     )
     doc.add(
         Heading("Print list"),
-        Table([["file", "material", "copies", "notes"], *prints], [55, 25, 16, None]),
+        Table([["file", "material", "copies", "notes"], *prints], [55, 25, 16, None])
+        if prints
+        else Paragraph(NO_CAD),
         PageBreak(),
     )
     values = {
@@ -388,7 +408,7 @@ def assembly_guide(
             Heading(f"Step {n}: {name}"),
             Paragraph(text.format(**values)),
             Space(2),
-            Figure(figures[figure], 150),
+            Figure(figures[figure], 150) if figure in figures else Space(0),
             PageBreak(),
         )
     doc.add(

@@ -365,6 +365,17 @@ DEFAULT_PRESET = "chapter-continuum"
 # writing
 
 
+def printed_counts(design: ContinuumDesign) -> dict[str, int]:
+    """Copies of each printed part the robot needs: the discs above the base, one base plate, the
+    spines, a connector per tendon."""
+    return {
+        "disc": design.discs.count - 1,
+        "base": 1,
+        "spine": design.spines.count,
+        "connector": design.tendons.count,
+    }
+
+
 def params_sha256(design: ContinuumDesign) -> str:
     """A stable hash of the parameters that decide the outputs (everything but [meta])."""
     import hashlib

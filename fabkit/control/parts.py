@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from fabkit.control.params import ContinuumDesign, derive
+from fabkit.control.params import ContinuumDesign, derive, printed_counts
 
 
 @dataclass(frozen=True)
@@ -132,15 +132,16 @@ def connector(design: ContinuumDesign) -> Any:
 
 def printed_parts(design: ContinuumDesign) -> list[Part]:
     """Every printed part of the robot with the number to print."""
+    n = printed_counts(design)
     return [
-        Part("disc", disc(design), "rigid", design.discs.count - 1, "spine disc (PETG)"),
-        Part("base", base(design), "rigid", 1, "base plate with Teflon-tube sockets (PETG)"),
-        Part("spine", spine(design), "flexible", design.spines.count, "compressible spine (TPU)"),
+        Part("disc", disc(design), "rigid", n["disc"], "spine disc (PETG)"),
+        Part("base", base(design), "rigid", n["base"], "base plate with Teflon-tube sockets (PETG)"),
+        Part("spine", spine(design), "flexible", n["spine"], "compressible spine (TPU)"),
         Part(
             "connector",
             connector(design),
             "rigid",
-            design.tendons.count,
+            n["connector"],
             "tendon-lead-screw connector with cable tensioner (PETG)",
         ),
     ]
