@@ -596,5 +596,6 @@ def assembly_guide(
         if plates is None or print_report is None
         else _plate_rows(design, plates, print_report),
         plate_figures=plate_figures,
+        spine_support=None if print_report is None else print_report["spine_assembly"]["support"],
     )
     return [Product("assembly-guide", "assembly-guide.pdf", export(doc, "pdf"))]

@@ -271,6 +271,7 @@ def assembly_guide(
     metadata: dict[str, str],
     plate_rows: list[list[str]] | None = None,
     plate_figures: list[dict] | None = None,
+    spine_support: dict | None = None,
 ) -> Document:
     """The assembly guide of ``design``: ``figures`` are PNG pictures by name (link, sheet,
     sewing, wrap, membranes, spine, exploded), ``print_parts`` the print report's parts. Without
@@ -318,7 +319,13 @@ def assembly_guide(
             "print/spine-assembly.3mf",
             f"{design.materials.rigid.name} + {design.materials.flexible.name}",
             "1",
-            "standing; instead of the discs and ligaments, on a two-material printer",
+            "standing; instead of the discs and ligaments, on a two-material printer"
+            + (
+                f"; supports on (set in the file) under every disc, about "
+                f"{spine_support['volume_mm3'] / 1000:.1f} cm3 ({spine_support['mass_g']:.0f} g)"
+                if spine_support and spine_support.get("needed")
+                else ""
+            ),
         ]
     )
     if print_parts is None:
