@@ -97,8 +97,11 @@ def test_guide_plate_list_says_where_its_figures_come_from(sliced_bundle):
 @needs_slicer
 def test_print_model_time_is_within_reason_of_prusaslicer_per_plate(sliced_bundle):
     """The print model's time (acceleration, corners, retractions; fabkit.geometry.printmodel)
-    against PrusaSlicer's on the same plates: measured 0.88 (rigid) and 1.26 (flexible) of it;
-    the model that ignored acceleration gave about half on the rigid plate."""
+    against PrusaSlicer's on the same plates, support included (the plates turn it on for the
+    parts that need it; the model extrudes the estimated support at the support speed): measured
+    0.84 (rigid) and 0.74 (flexible) of it, the flexible plate's support being about 40 % more in
+    PrusaSlicer than estimated; the model that ignored acceleration gave about half on the rigid
+    plate."""
     report = json.loads((sliced_bundle / "print" / "print-report.json").read_text())
     for p in report["plates"]:
         ratio = p["print_model"]["time_s"] / p["prusaslicer"]["time_s"]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import shutil
 import subprocess
 import sys
 import tomllib
@@ -229,7 +230,16 @@ def test_forced_build_writes_every_output_that_can_be_made(run_cli, tmp_path):
     assert min(extent[:2]) > 40 - 2 * 5  # does not fit the bed less its margins: no plate
     assert not [f for f in files if f.startswith("print/plate-")]
     missing = {m["step"] for m in json.loads((target / "not-built.json").read_text())["outputs"]}
-    assert "plate-files" in missing and "assembly-guide" in missing  # the guide lists the plates
+    assert "plate-files" in missing and "assembly-guide" not in missing
+    # the guide is made without the plates it cannot list (the plates are optional to it)
+    guide = (
+        subprocess.run(
+            ["pdftotext", str(target / "assembly-guide.pdf"), "-"], capture_output=True, text=True
+        ).stdout
+        if shutil.which("pdftotext")
+        else ""
+    )
+    assert "Print plates" not in guide and (not guide or "Print list" in guide)
     for step_name in missing:
         assert f"fabkit: not built: {step_name} " in err
     assert "not-built.json" in out  # the closing table lists what was written

@@ -134,7 +134,10 @@ class _Packed:
 def _arguments(s: Step, artefacts: dict[str, Any]) -> dict[str, Any]:
     """A planned step's arguments: what it needs, and None for the optional artefacts this build
     does not make."""
-    return {n: artefacts[n] for n in s.needs} | dict.fromkeys(s.optional)
+    optional = set(STEPS[s.name].optional)
+    return {n: artefacts[n] if n not in optional else artefacts.get(n) for n in s.needs} | dict.fromkeys(
+        s.optional
+    )
 
 
 def _run(name: str, kwargs: dict[str, Any]) -> Any:
@@ -202,7 +205,9 @@ def run_steps(
         failed(s, why)
 
     def skipped(s: Step) -> bool:
-        missing = [n for n in s.needs if n in lost]
+        # an optional artefact a failed step did not make is passed as None, as one the build
+        # cannot make at all; a needed one skips the step
+        missing = [n for n in s.needs if n in lost and n not in STEPS[s.name].optional]
         if missing:
             lost.update(dict.fromkeys(s.makes, lost[missing[0]]))
             if failed is not None:
@@ -240,7 +245,7 @@ def run_steps(
                     pending.remove(s)
                 if not pending and not running:
                     break
-                ready = [s for s in pending if all(n in artefacts for n in s.needs)]
+                ready = [s for s in pending if all(n in artefacts or n in lost for n in s.needs)]
                 # as many as there are idle workers; the steps that make artefacts (which other
                 # steps wait for) before the ones that only write files
                 ready.sort(key=lambda s: s.writes_files)

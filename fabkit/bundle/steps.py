@@ -161,13 +161,21 @@ def assembly_meshes(assembly: Any) -> tuple[Any]:
 @step(
     "print-report",
     "print",
-    needs=("design", "derived", "parts", "assembly", "plates", "assembly_meshes"),
+    needs=("design", "derived", "parts", "assembly", "assembly_meshes"),
+    optional=("plates",),
     makes=("print_report",),
     heavy=True,
 )
 def print_report(
-    design: LinkDesign, derived: Derived, parts: list, assembly: Any, plates: list, assembly_meshes: dict
+    design: LinkDesign,
+    derived: Derived,
+    parts: list,
+    assembly: Any,
+    assembly_meshes: dict,
+    plates: list | None,
 ) -> tuple[Any]:
+    """The print report: parts, support, the standing spine and, when there are plates, each
+    plate's support."""
     from fabkit.generators.print_report import print_report as make
 
     return (make(design, derived, parts, assembly, plates, assembly_meshes),)
@@ -305,7 +313,13 @@ def print_estimates(design: LinkDesign, parts: list, part_meshes: dict) -> tuple
     """Filament and time of every part from the print model at the [printer] settings."""
     from fabkit.generators.plates import print_estimates as make
 
-    return (make(design, {p.name: (p.material, p.count, part_meshes[p.name]) for p in parts}),)
+    return (
+        make(
+            design,
+            {p.name: (p.material, p.count, part_meshes[p.name]) for p in parts},
+            {p.name: p.support.volume_mm3 for p in parts},
+        ),
+    )
 
 
 @step("assembly-step", "print", needs=("assembly",), heavy=True)

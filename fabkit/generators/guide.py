@@ -186,9 +186,9 @@ def plate_figures(design: LinkDesign, plates: list, estimates: list, sliced: dic
     out = []
     for plate in plates:
         counts = plate.counts()
-        model = {
-            "filament_g": sum(by_part[n].mass_g * k for n, k in counts.items()),
-            "time_s": sum(by_part[n].time_s * k for n, k in counts.items()),
+        model = {  # the parts and the support the plate turns on for them
+            "filament_g": sum((by_part[n].mass_g + by_part[n].support_g) * k for n, k in counts.items()),
+            "time_s": sum((by_part[n].time_s + by_part[n].support_time_s) * k for n, k in counts.items()),
         }
         result = (sliced or {}).get(plate.name)
         slicer = (

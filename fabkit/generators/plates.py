@@ -185,6 +185,7 @@ def print_settings(design: LinkDesign, kind: str):
         solid_speed=float(ini["solid_infill_speed"]),
         travel_speed=float(ini["travel_speed"]),
         max_volumetric_speed=float(ini["filament_max_volumetric_speed"]),
+        support_speed=float(ini.get("support_material_speed", 60.0)),
     )
 
 
@@ -199,13 +200,18 @@ class PartEstimate:
     mass_g: float  # one copy
     length_mm: float  # one copy
     time_s: float  # one copy
+    support_g: float = 0.0  # one copy: the support it needs (print report), not in mass_g
+    support_time_s: float = 0.0  # one copy: extruding that support
 
 
-def print_estimates(design: LinkDesign, meshes: dict[str, tuple[str, int, Any]]) -> list[PartEstimate]:
+def print_estimates(
+    design: LinkDesign, meshes: dict[str, tuple[str, int, Any]], support_mm3: dict[str, float] | None = None
+) -> list[PartEstimate]:
     """The print model (:mod:`fabkit.geometry.printmodel`) on every printed part.
 
     ``meshes``: part name -> (material kind, copies the link needs, mesh with ``vertices`` and
-    ``faces`` in print orientation)."""
+    ``faces`` in print orientation); ``support_mm3``: part name -> the support one copy needs
+    (its filament and extrusion time are kept apart from the part's own)."""
     from fabkit.geometry.printmodel import estimate
 
     out = []
@@ -222,6 +228,8 @@ def print_estimates(design: LinkDesign, meshes: dict[str, tuple[str, int, Any]])
                 e.mass_g(density),
                 e.length_mm(st.filament_diameter),
                 e.time_s,
+                (support_mm3 or {}).get(name, 0.0) * 1e-3 * density,
+                st.support_time_s((support_mm3 or {}).get(name, 0.0)),
             )
         )
     return out

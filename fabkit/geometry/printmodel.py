@@ -59,12 +59,19 @@ class PrintSettings:
     solid_speed: float = 80.0
     travel_speed: float = 180.0
     max_volumetric_speed: float = 8.0  # mm3/s
+    support_speed: float = 60.0  # mm/s, PrusaSlicer 2.5's support_material_speed default
     # the time model (layer_time_s): the machine's limits and the slower features
     external_perimeter_speed: float = 25.0  # mm/s, at most perimeter_speed (MK3S profiles: 25)
     first_layer_speed: float = 20.0  # mm/s, every feature of the first layer (MK3S profiles: 20)
     acceleration: float = 1250.0  # mm/s2 (MK3S machine_max_acceleration_extruding and _travel)
     jerk: float = 8.0  # mm/s, the speed change a junction takes without slowing (MK3S X/Y jerk)
     retract_s: float = 2 * 0.8 / 35  # s per travel: retract and prime 0.8 mm at 35 mm/s
+
+    def support_time_s(self, volume_mm3: float) -> float:
+        """Time to extrude ``volume_mm3`` of support at ``support_speed``, capped by the
+        filament's volumetric limit (the support's own travels are not counted)."""
+        rate = min(self.support_speed * self.spacing * self.layer_height, self.max_volumetric_speed)
+        return volume_mm3 / rate
 
     @property
     def spacing(self) -> float:
