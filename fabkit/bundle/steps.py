@@ -335,12 +335,19 @@ def assembly_step(assembly: Any) -> list[Product]:
     ]
 
 
-@step("link-assembly", "print", needs=("design", "derived"), makes=("link_assembly",), heavy=True)
-def link_assembly(design: LinkDesign, derived: Derived) -> tuple[Any]:
-    """The assembled link as six named solids, positioned as built (docs/assembly.md)."""
+@step(
+    "link-assembly",
+    "print",
+    needs=("design", "derived", "parts", "assembly"),
+    makes=("link_assembly",),
+    heavy=True,
+)
+def link_assembly(design: LinkDesign, derived: Derived, parts: list, assembly: Any) -> tuple[Any]:
+    """The assembled link as six named solids, positioned as built (docs/assembly.md), from the
+    printed terminations and the pre-assembled spine's bodies."""
     from fabkit.generators.assembly import link_assembly as make
 
-    return (make(design, derived),)
+    return (make(design, derived, parts, assembly),)
 
 
 @step("link-assembly-files", "print", needs=("link_assembly",), heavy=True)

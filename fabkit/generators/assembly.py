@@ -26,7 +26,7 @@ import cadquery as cq
 import numpy as np
 
 from fabkit.derived import Derived
-from fabkit.generators.parts import Part, spine_bodies, termination
+from fabkit.generators.parts import Assembly, Part, spine_bodies, termination
 from fabkit.params.model import LinkDesign
 
 ASSEMBLY_NAMES = (
@@ -85,19 +85,38 @@ def layer_span(design: LinkDesign, derived: Derived) -> tuple[float, float]:
     return seat_start, derived.link_length_mm - seat_start
 
 
-def link_assembly(design: LinkDesign, derived: Derived) -> list[Part]:
-    """The six named solids of the assembled link at neutral length, in the assembly frame."""
+def link_assembly(
+    design: LinkDesign,
+    derived: Derived,
+    printed: list[Part] | None = None,
+    spine_print: Assembly | None = None,
+) -> list[Part]:
+    """The six named solids of the assembled link at neutral length, in the assembly frame.
+
+    ``printed`` (the printed parts, :func:`printable_parts`) and ``spine_print`` (the
+    pre-assembled spine, :func:`spine_assembly`), when given, lend their terminations and spine
+    bodies instead of building them again: the terminations are printed as built, standing on
+    their flange, and the pre-assembled spine is at neutral length."""
     s, d = design.spine, derived
     lay = d.termination
     total = d.link_length_mm
     at = placements(design, derived)
-    proximal = at["termination-proximal"].shape(termination(design, derived, "proximal").solid)
-    distal = at["termination-distal"].shape(termination(design, derived, "distal").solid)
-    rigid, ligaments, _ = spine_bodies(design, s.neutral_gap)
+    by_name = {p.name: p.solid for p in printed or []}
+    ends = {
+        end: by_name[f"termination-{end}"]
+        if f"termination-{end}" in by_name
+        else termination(design, derived, end).solid
+        for end in ("proximal", "distal")
+    }
+    proximal = at["termination-proximal"].shape(ends["proximal"])
+    distal = at["termination-distal"].shape(ends["distal"])
     # spine frame -> the pre-assembled print's frame (lifted by the end support) -> assembly
-    spine = at["spine"].shape(
-        cq.Compound.makeCompound(rigid + ligaments).translate(cq.Vector(0, 0, s.end_support))
-    )
+    if spine_print is not None:
+        bodies = [b.solid for b in spine_print.bodies]
+    else:
+        rigid, ligaments, _ = spine_bodies(design, s.neutral_gap)
+        bodies = [b.translate(cq.Vector(0, 0, s.end_support)) for b in rigid + ligaments]
+    spine = at["spine"].shape(cq.Compound.makeCompound(bodies))
     collar_top = lay.collar_top
     tm = design.membranes.thickness
     seat_start, seat_end = layer_span(design, derived)
