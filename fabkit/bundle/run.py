@@ -65,7 +65,7 @@ def _context(steps: list[Step]) -> tuple[multiprocessing.context.BaseContext, li
     imports the steps and, when the build needs CAD, cadquery once for all workers, while this
     process goes on."""
     preload = ["fabkit.bundle.steps", "fabkit.bundle.continuum_steps"]
-    if any(s.heavy for s in steps):
+    if any(set(s.makes) & set(CAD_ARTEFACTS) for s in steps):  # the build makes CAD parts
         preload += ["cadquery", "fabkit.generators.parts", "trimesh"]
         if any(s.kind == "continuum" for s in steps):
             preload.append("fabkit.control.parts")
