@@ -122,6 +122,11 @@ def cmd_build(args: argparse.Namespace) -> int:
             )
         if args.only and not {"print", "docs"} & set(args.only):
             raise UsageError("--slice slices the print plates: add --only print (or docs)")
+        if not cad_available():
+            raise UsageError(
+                "--slice slices the print plates, which need the CAD stack (cadquery, lib3mf): "
+                "pip install 'fabkit[print]'; nothing written"
+            )
     report = check_design(design)
     if not report.ok and not args.force:
         sys.stderr.write(report_text(report, source))

@@ -214,3 +214,12 @@ def test_the_continuum_robot_builds_its_documents_without_the_cad_stack(tmp_path
     assert filament and all(r["quantity"] == "" and "fabkit[print]" in r["notes"] for r in filament)
     text = " ".join(_pdf_text(bundle / "assembly-guide.pdf").split())
     assert "built without the CAD stack" in text and "Parts list" in text
+
+
+def test_slice_without_the_cad_stack_is_refused_and_writes_nothing(tmp_path):
+    result = light("build", "--preset", "tutorial", "--slice", "-o", "bundle", "-q", cwd=tmp_path)
+    if "not on the PATH" in result.stderr:
+        pytest.skip("prusa-slicer is not on the PATH: refused for that first")
+    assert result.returncode == 2, result.stderr
+    assert "need the CAD stack" in result.stderr and "pip install 'fabkit[print]'" in result.stderr
+    assert list(tmp_path.iterdir()) == []
