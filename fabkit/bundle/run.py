@@ -21,6 +21,7 @@ from typing import Any
 from fabkit.bundle import continuum_steps as _continuum_steps  # noqa: F401  (declares the steps)
 from fabkit.bundle import steps as _steps  # noqa: F401  (declares the steps)
 from fabkit.bundle.graph import CAD_ARTEFACTS, GROUPS, INPUTS, STEPS, Step, left_out, plan
+from fabkit.bundle.lifetime import die_with_parent
 from fabkit.bundle.rebuild import plan_rebuild
 from fabkit.bundle.writer import Product, Provenance, check_target, write_bundle
 from fabkit.checks import Report, check_design
@@ -47,37 +48,25 @@ def default_workers() -> int:
     return max(1, min(os.cpu_count() or 1, 4))
 
 
-def _single_threaded() -> bool:
-    """Whether this process runs one thread, native threads (OCCT's, a BLAS pool's) included."""
-    try:
-        status = Path("/proc/self/status").read_text()
-        return int(status.split("Threads:")[1].split()[0]) == 1
-    except (OSError, IndexError, ValueError):
-        return False
-
-
-def _context(steps: list[Step]) -> tuple[multiprocessing.context.BaseContext, list[str]]:
-    """The way workers start, and the modules to import before they do. Workers are forked from
-    this process while it runs no other thread, native ones included (the command line, which
-    then imports the modules itself); otherwise (a script with a Dask client, a test session that
-    ran OCCT, a BLAS thread pool) from a clean server process, since a child forked from a
-    threaded process can deadlock on a lock another thread held. The server is started here and
-    imports the steps and, when the build needs CAD, cadquery once for all workers, while this
-    process goes on."""
-    preload = ["fabkit.bundle.steps", "fabkit.bundle.continuum_steps"]
+def _context(steps: list[Step]) -> multiprocessing.context.BaseContext:
+    """The workers come from a server process (multiprocessing's forkserver), started here: it
+    imports the steps and, when the build makes CAD parts, cadquery and trimesh once for all
+    workers, while this process runs the light steps itself (:func:`_first_steps`). Forking the
+    workers from this process instead would make it import cadquery first, with nothing else
+    running (measured: 10.9 s against 8.9 s for the tutorial), and a child forked from a threaded
+    process (a BLAS pool, a Dask client) can deadlock on a lock another thread held."""
+    preload = ["fabkit.bundle.server", "fabkit.bundle.steps", "fabkit.bundle.continuum_steps"]
     if any(set(s.makes) & set(CAD_ARTEFACTS) for s in steps):  # the build makes CAD parts
         preload += ["cadquery", "fabkit.generators.parts", "trimesh"]
         if any(s.kind == "continuum" for s in steps):
             preload.append("fabkit.control.parts")
-    if _single_threaded():
-        return multiprocessing.get_context("fork"), preload
     from multiprocessing import forkserver
 
     context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(preload)
     with _uninterrupted():
         forkserver.ensure_running()
-    return context, []
+    return context
 
 
 def _first_steps(steps: list[Step]) -> list[Step]:
@@ -95,9 +84,12 @@ def _first_steps(steps: list[Step]) -> list[Step]:
 
 def _worker_signals() -> None:
     """In a worker: a Ctrl-C (sent by a terminal to the whole process group) is the parent's to
-    handle, which stops the workers; SIGTERM ends a worker at once, without a traceback."""
+    handle, which stops the workers; SIGTERM ends a worker at once, without a traceback. A worker
+    ends with the process that started it: the build, or the server the build started, which
+    itself ends with the build (:mod:`fabkit.bundle.lifetime`)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    die_with_parent()
 
 
 @contextlib.contextmanager
@@ -231,11 +223,9 @@ def run_steps(
     if workers <= 1:
         inline(steps)
         return products
-    context, imports = _context(steps)
+    context = _context(steps)
     first = _first_steps(steps)
     inline(first)
-    for module in imports:  # forked workers: import once here, for all of them
-        importlib.import_module(module)
     pending = [s for s in steps if s not in first]
     running: dict[Future[Any], Step] = {}
     with ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_worker_signals) as pool:

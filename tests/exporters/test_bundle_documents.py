@@ -181,6 +181,40 @@ def _build_until(tmp_path, marker: str):
 
 
 @pytest.mark.cad
+@pytest.mark.parametrize("blas_threads", ["1", ""], ids=["forked-workers", "worker-server"])
+def test_a_build_killed_outright_leaves_no_process_behind(tmp_path, blas_threads):
+    """kill -9 cannot be handled: the workers (forked from the build when it runs one thread, or
+    from the server it started otherwise) must end with it rather than wait for work for ever."""
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    if blas_threads:  # one BLAS thread: the build runs one thread and forks its workers
+        env["OPENBLAS_NUM_THREADS"] = blas_threads
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "fabkit", "build", "--preset", "tutorial", "-o", str(tmp_path / "bundle")],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=tmp_path,
+        env=env,
+        start_new_session=True,  # the build and every process it starts share its group
+    )
+    seen = ""
+    while "part-meshes" not in seen:
+        line = proc.stderr.readline()
+        assert line, seen
+        seen += line
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=60)
+    left = "?"
+    deadline = time.monotonic() + 30
+    while left and time.monotonic() < deadline:
+        time.sleep(0.5)
+        left = subprocess.run(
+            ["ps", "-o", "pid=,args=", "-g", str(proc.pid)], capture_output=True, text=True
+        ).stdout.strip()
+    assert left == "", left
+
+
+@pytest.mark.cad
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
 def test_a_build_killed_part_way_leaves_nothing(tmp_path, sig):
     proc, seen = _build_until(tmp_path, "part-meshes")
