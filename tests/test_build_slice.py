@@ -107,3 +107,20 @@ def test_print_model_time_is_within_reason_of_prusaslicer_per_plate(sliced_bundl
     for p in report["plates"]:
         ratio = p["print_model"]["time_s"] / p["prusaslicer"]["time_s"]
         assert 0.7 < ratio < 1.35, (p["name"], ratio)
+
+
+@needs_slicer
+def test_sliced_bill_of_materials_takes_prusaslicers_filament(sliced_bundle):
+    """With --slice the BOM's filament per material is the sum of PrusaSlicer's plates (support
+    included), read from the G-code figures in print-report.json, not the print model's."""
+    import csv
+
+    report = json.loads((sliced_bundle / "print" / "print-report.json").read_text())
+    per_material: dict[str, float] = {}
+    for p in report["plates"]:
+        per_material[p["material"]] = per_material.get(p["material"], 0.0) + p["prusaslicer"]["filament_g"]
+    rows = list(csv.DictReader((sliced_bundle / "bom.csv").read_text("utf-8").splitlines()))
+    for material, grams in per_material.items():
+        row = next(r for r in rows if r["item"].startswith(material) and r["item"].endswith("filament"))
+        assert float(row["quantity"]) == pytest.approx(grams, abs=0.051)
+        assert "PrusaSlicer" in row["notes"]

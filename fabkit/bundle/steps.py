@@ -485,7 +485,7 @@ def masses(design: LinkDesign, derived: Derived, print_estimates: list | None) -
     "bill-of-materials",
     "docs",
     needs=("design", "derived", "flap_sheets", "membrane_sheets", "sewing", "masses"),
-    optional=("print_report",),
+    optional=("print_report", "plate_figures"),
     makes=("bom_rows",),
 )
 def bill_of_materials(
@@ -496,7 +496,10 @@ def bill_of_materials(
     sewing: Any,
     masses: Any,
     print_report: dict | None,
+    plate_figures: list | None,
 ) -> tuple[Any]:
+    """The bill of materials; the filament is PrusaSlicer's when every plate was sliced
+    (``--slice``), the print model's otherwise."""
     from fabkit.generators.bom import bill_of_materials as make
     from fabkit.generators.bom import layout_size
     from fabkit.generators.laser import membrane_blanks
@@ -515,8 +518,19 @@ def bill_of_materials(
                 None if print_report is None else {p["name"]: p["count"] for p in print_report["parts"]}
             ),
             support_g=None if print_report is None else print_report["support_mass_g"],
+            sliced_g=_sliced_filament(plate_figures),
         ),
     )
+
+
+def _sliced_filament(plate_figures: list | None) -> dict[str, float] | None:
+    """PrusaSlicer's filament (g) per material name over the plates, when all were sliced."""
+    if not plate_figures or any(p["prusaslicer"] is None for p in plate_figures):
+        return None
+    out: dict[str, float] = {}
+    for p in plate_figures:
+        out[p["material"]] = out.get(p["material"], 0.0) + p["prusaslicer"]["filament_g"]
+    return out
 
 
 @step("bom-file", "docs", needs=("bom_rows",))

@@ -238,6 +238,7 @@ def bill_of_materials(
     line_mm: float,
     part_counts: dict[str, int] | None,
     support_g: dict[str, float] | None = None,
+    sliced_g: dict[str, float] | None = None,
 ) -> list[BomRow]:
     """Every row of the bill of materials.
 
@@ -247,7 +248,9 @@ def bill_of_materials(
     ``part_counts``: copies per printed part. Without the CAD stack (``fabkit[print]``) there is
     no print model and no print report: ``filament_g`` and ``part_counts`` are None, the filament
     rows say what to install and the counts are the design's (discs, ligaments by
-    :attr:`Derived.ligament_count`, two end supports)."""
+    :attr:`Derived.ligament_count`, two end supports). ``sliced_g``: PrusaSlicer's filament per
+    material name over every plate (``fabkit build --slice``, support included), which then
+    replaces the print model's figure."""
     m, t = design.materials, design.terminations
     (mylar, mylar_note), (latex, latex_note) = _stock_note(sheet_layouts), _stock_note(latex_layouts)
     biggest = max(sheet_layouts, key=lambda r: r[0] * r[1])
@@ -289,6 +292,19 @@ def bill_of_materials(
             )
             continue
         support = (support_g or {}).get(name, 0.0)
+        if sliced_g is not None and name in sliced_g:
+            rows.append(
+                BomRow(
+                    "material",
+                    label(name, "filament"),
+                    round(sliced_g[name], 1),
+                    "g",
+                    f"{kind} printed parts: PrusaSlicer's figure for the plates (fabkit build "
+                    f"--slice), support included; the print model gives "
+                    f"{filament_g.get(name, 0.0) + support:.1f} g",
+                )
+            )
+            continue
         rows.append(
             BomRow(
                 "material",

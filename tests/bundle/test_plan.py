@@ -21,7 +21,7 @@ def test_without_it_the_guide_and_the_bom_run_on_what_the_design_gives():
     guide, bom, masses = steps["assembly-guide"], steps["bill-of-materials"], steps["masses"]
     assert set(guide.optional) == {"link_png", "guide_figures", "print_report", "plates", "plate_figures"}
     assert not set(guide.needs) & set(guide.optional)
-    assert bom.optional == ("print_report",) and masses.optional == ("print_estimates",)
+    assert set(bom.optional) == {"print_report", "plate_figures"} and masses.optional == ("print_estimates",)
     # nothing that needs the CAD parts is planned
     made = {a for s in steps.values() for a in s.makes}
     assert not made & {"parts", "assembly", "link_assembly", "print_report", "print_estimates"}
