@@ -109,6 +109,7 @@ def cmd_build(args: argparse.Namespace) -> int:
     from fabkit.checks.formats import report_text
     from fabkit.checks.report import check_design
     from fabkit.errors import BuildError, PartialBuildError
+    from fabkit.generators.bom import CAD_INSTALL
 
     design, source = _load(args)
     if args.slice:
@@ -125,7 +126,7 @@ def cmd_build(args: argparse.Namespace) -> int:
         if not cad_available():
             raise UsageError(
                 "--slice slices the print plates, which need the CAD stack (cadquery, lib3mf): "
-                "pip install 'fabkit[print]'; nothing written"
+                f"{CAD_INSTALL}; nothing written"
             )
     report = check_design(design)
     if not report.ok and not args.force:
@@ -137,7 +138,7 @@ def cmd_build(args: argparse.Namespace) -> int:
     if args.only and "print" in args.only and not cad_available():
         raise BuildError(
             "--only print: the printed parts need the CAD stack (cadquery, lib3mf): "
-            "pip install 'fabkit[print]'; nothing written"
+            f"{CAD_INSTALL}; nothing written"
         )
     started = time.perf_counter()
     quiet = args.quiet

@@ -162,13 +162,16 @@ def test_full_build_reproducible_documents(full_bundles, tmp_path):
         assert (again / rel).read_bytes() == (full_bundles["tutorial"] / rel).read_bytes(), rel
 
 
-def _build_until(tmp_path, marker: str):
+def _build_until(tmp_path, marker: str, group: bool = False):
+    """Start a build and read its progress until ``marker``; ``group``: in a process group of its
+    own, which every process it starts shares."""
     proc = subprocess.Popen(
         [sys.executable, "-m", "fabkit", "build", "--preset", "tutorial", "-o", str(tmp_path / "bundle")],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
         cwd=tmp_path,
+        start_new_session=group,
     )
     seen = ""
     deadline = time.monotonic() + 120
@@ -181,27 +184,11 @@ def _build_until(tmp_path, marker: str):
 
 
 @pytest.mark.cad
-@pytest.mark.parametrize("blas_threads", ["1", ""], ids=["forked-workers", "worker-server"])
-def test_a_build_killed_outright_leaves_no_process_behind(tmp_path, blas_threads):
-    """kill -9 cannot be handled: the workers (forked from the build when it runs one thread, or
-    from the server it started otherwise) must end with it rather than wait for work for ever."""
-    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
-    if blas_threads:  # one BLAS thread: the build runs one thread and forks its workers
-        env["OPENBLAS_NUM_THREADS"] = blas_threads
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "fabkit", "build", "--preset", "tutorial", "-o", str(tmp_path / "bundle")],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        text=True,
-        cwd=tmp_path,
-        env=env,
-        start_new_session=True,  # the build and every process it starts share its group
-    )
-    seen = ""
-    while "part-meshes" not in seen:
-        line = proc.stderr.readline()
-        assert line, seen
-        seen += line
+def test_a_build_killed_outright_leaves_no_process_behind(tmp_path):
+    """kill -9 cannot be handled: the worker server and the workers it forks must end with the
+    build rather than wait for work for ever."""
+    proc, seen = _build_until(tmp_path, "part-meshes", group=True)
+    assert "part-meshes" in seen, seen
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait(timeout=60)
     left = "?"
