@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import cadquery as cq
 import numpy as np
 
-from fabkit.derived import Derived
+from fabkit.derived import Derived, derive
 from fabkit.generators.mesh import Mesh, mesh_of
 from fabkit.geometry.spine import Beam, SpineLayout, spine_layout
 from fabkit.geometry.support import OVERHANG_DEG, SupportEstimate, support_estimate
@@ -227,7 +227,7 @@ def spine_end_support(design: LinkDesign) -> Part:
     )
 
 
-def spine_ligament(design: LinkDesign) -> Part:
+def spine_ligament(design: LinkDesign, derived: Derived | None = None) -> Part:
     """One beam pair at neutral gap, printed on its side (the plane of its beams on the bed: the
     chapter's strongest way, layers along the beams). Standing, it needs eight times the support;
     on its tips it rests on an edge. On its side the upper beam of the pair rests on the lower one
@@ -252,7 +252,7 @@ def spine_ligament(design: LinkDesign) -> Part:
         "spine-ligament",
         "flexible",
         solid,
-        (s.segment_count + 1) * s.ligaments_per_gap,
+        (derived or derive(design)).ligament_count,
         f"{best.label}; the upper beam rests on the lower one only where they cross: "
         + support_note(best.support, "under the upper beam"),
         support=best.support,
@@ -452,7 +452,7 @@ def printable_parts(design: LinkDesign, derived: Derived) -> list[Part]:
     return [
         spine_disc(design),
         spine_end_support(design),
-        spine_ligament(design),
+        spine_ligament(design, derived),
         termination(design, derived, "proximal"),
         termination(design, derived, "distal"),
     ]
