@@ -12,10 +12,16 @@ The part is cut into layers of height h at their mid-heights. In each layer's cr
   the solid reaches ``solid_margin`` further into the sparse region (PrusaSlicer 2.5 grows top
   and bottom surfaces by a fixed 3 mm into the infill before it propagates them; clipped by the
   parts' walls, its effect on the discs and terminations of both presets is that of 1.5 mm,
-  the value used here, fitted on the tutorial preset and checked on the chapter preset);
+  the value used here, fitted on the tutorial preset and checked on the chapter preset; the
+  solid region is first opened by ``SLIVER_MM``, so the nanometre slivers between two nearly
+  equal sections do not count as surfaces);
   a sparse island smaller than ``solid_below_area`` becomes solid (PrusaSlicer's
   solid_infill_below_area);
 - sparse infill at density rho lays rho h mm3 per mm2, solid infill h mm3 per mm2.
+
+The sections come from the mesh's own edges (:func:`layer_sections`: every cut face one segment,
+chained edge to shared edge into loops oriented by the faces' winding), so layers that cut the
+same edges are the same polygon and are worked once.
 
 The filament volume is the sum over layers; its length and mass follow from the filament
 diameter and density. The time (:func:`layer_time_s`) follows the machine as PrusaSlicer's
@@ -34,6 +40,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -97,79 +104,213 @@ class PrintEstimate:
         return self.volume_mm3 * 1e-3 * density_g_cm3
 
 
-def layer_sections(vertices: np.ndarray, faces: np.ndarray, layer_height: float):
-    """Cross-sections (shapely geometries, mm) of a mesh at the mid-height of each layer.
+def layer_sections(vertices: np.ndarray, faces: np.ndarray, layer_height: float) -> list:
+    """Cross-sections (shapely geometries, mm) of a closed mesh at the mid-height of each layer.
 
     vertices : (n, 3) float, mm, the part in print orientation (on the bed at z = zmin);
-    faces : (m, 3) int."""
-    import trimesh
-    from shapely.geometry import MultiPolygon, Polygon
-    from shapely.ops import unary_union
+    faces : (m, 3) int, outward-oriented (counter-clockwise seen from outside), every edge shared
+    by two faces (the welded meshes of :mod:`fabkit.generators.mesh`).
 
-    mesh = trimesh.Trimesh(vertices, faces, process=False)
-    z0, z1 = float(vertices[:, 2].min()), float(vertices[:, 2].max())
+    Every face that a layer's plane crosses gives one segment, between the points where the plane
+    cuts two of its edges; a vertex counts as below the plane unless it is strictly above, so a
+    vertex or a horizontal face in the plane is never cut. A segment is oriented by its face's
+    winding (the solid on its left), so the segments chain, edge to shared edge, into loops that
+    turn counter-clockwise round material and clockwise round holes; each hole goes to the
+    smallest outer loop around it. Two layers that cut the same edges give identical
+    coordinates: a vertical edge's cut point is its vertices' x and y exactly."""
+    from shapely.geometry import MultiPolygon, Polygon
+
+    v = np.asarray(vertices, float)
+    f = np.asarray(faces, np.int64)
+    z = v[:, 2]
+    z0, z1 = float(z.min()), float(z.max())
     count = max(1, round((z1 - z0) / layer_height))
     heights = z0 + (np.arange(count) + 0.5) * (z1 - z0) / count
-    paths = mesh.section_multiplane([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], heights)
-    out = []
-    for path in paths:
-        if path is None:
-            out.append(Polygon())
-            continue
-        # closed loops combined even-odd: a loop inside another is a hole, inside that an island
-        geom = Polygon()
-        for loop in path.discrete:
-            if len(loop) >= 3:
-                ring = Polygon(loop).buffer(0)
-                if ring.area > 0:
-                    geom = geom.symmetric_difference(ring)
-        if not isinstance(geom, Polygon | MultiPolygon):
-            geom = unary_union([g for g in getattr(geom, "geoms", []) if g.area > 0])
-        out.append(geom)
-    return out
+    # every (face, layer) whose plane has a vertex of the face below and one above
+    fz = z[f]
+    lo = np.searchsorted(heights, fz.min(axis=1), "left")
+    crossings = np.searchsorted(heights, fz.max(axis=1), "left") - lo
+    face = np.repeat(np.arange(len(f)), crossings)
+    first = np.repeat(np.cumsum(crossings) - crossings, crossings)
+    layer = np.repeat(lo, crossings) + np.arange(len(face)) - first
+    h = heights[layer]
+    tri = f[face]
+    rows = np.arange(len(tri))
+    above = z[tri] > h[:, None]
+    lone = np.where(above.sum(axis=1) == 1, np.argmax(above, axis=1), np.argmin(above, axis=1))
+    mid = tri[rows, lone]
+    after = np.stack([mid, tri[rows, (lone + 1) % 3]], axis=1)  # the edge leaving the lone vertex
+    before = np.stack([tri[rows, (lone + 2) % 3], mid], axis=1)  # the edge reaching it
+    # solid on the left: from the edge after to the edge before when the lone vertex is above
+    up = above[rows, lone][:, None]
+    start, end = np.where(up, after, before), np.where(up, before, after)
+    n = len(v)
+
+    def node(edge: np.ndarray) -> np.ndarray:  # (layer, undirected edge) as one integer
+        return (layer * n + edge.min(axis=1)) * n + edge.max(axis=1)
+
+    starts, ends = node(start), node(end)
+    order = np.argsort(starts, kind="stable")
+    following = order[np.minimum(np.searchsorted(starts[order], ends), len(order) - 1)]
+    if not np.array_equal(starts[following], ends):
+        raise ValueError("layer_sections needs a closed mesh: a cut edge belongs to one face only")
+    a, b = start.min(axis=1), start.max(axis=1)
+    t = (h - z[a]) / (z[b] - z[a])
+    points = v[a, :2] + t[:, None] * (v[b, :2] - v[a, :2])
+    loops: list[list[list[int]]] = [[] for _ in range(count)]
+    following_l, layer_l, seen = following.tolist(), layer.tolist(), bytearray(len(face))
+    for s0 in range(len(face)):
+        if not seen[s0]:
+            loop, s = [], s0
+            while not seen[s]:
+                seen[s] = 1
+                loop.append(s)
+                s = following_l[s]
+            loops[layer_l[s0]].append(loop)
+    return [_section(points, layer_loops, Polygon, MultiPolygon) for layer_loops in loops]
+
+
+def _section(points: np.ndarray, loops: list[list[int]], Polygon: Any, MultiPolygon: Any) -> Any:
+    """One layer's loops (indices into ``points``) as a polygon or multipolygon."""
+    import shapely
+
+    shells, holes = [], []
+    for loop in loops:
+        xy = _corners(points[loop])
+        x, y = xy[:, 0], xy[:, 1]
+        area = 0.5 * float(x @ np.roll(y, -1) - y @ np.roll(x, -1))
+        if area > AREA_EPS:
+            shells.append((area, xy))
+        elif area < -AREA_EPS:
+            holes.append(xy)
+    if not shells:
+        return Polygon()
+    shells.sort(key=lambda item: item[0])  # smallest first: a hole's owner is the first around it
+    outlines = [Polygon(xy) for _, xy in shells]
+    owned: list[list[np.ndarray]] = [[] for _ in shells]
+    for xy in holes:
+        owner = next(
+            (k for k, o in enumerate(outlines) if shapely.contains_xy(o, xy[0, 0], xy[0, 1])),
+            None,
+        )
+        if owner is not None:
+            owned[owner].append(xy)
+    polygons = [Polygon(xy, owned[k]) for k, (_, xy) in enumerate(shells)]
+    polygons = [p if p.is_valid else p.buffer(0) for p in polygons]
+    if len(polygons) == 1:
+        return polygons[0]
+    if all(isinstance(p, Polygon) for p in polygons):
+        return MultiPolygon(polygons)
+    return shapely.unary_union(polygons)
+
+
+def _corners(xy: np.ndarray) -> np.ndarray:
+    """A loop without repeated points and without the points that lie on the line through
+    their neighbours (within :data:`STRAIGHT_MM`: where the plane cuts the diagonal of a flat
+    quad, a point that moves along the quad's chord from layer to layer while the outline stays
+    the same), starting from its least point (x, then y): one outline, one list of coordinates."""
+    moved = np.abs(xy - np.roll(xy, 1, axis=0)).max(axis=1) > 0  # a point and its copy: one
+    xy = xy[moved] if moved.sum() >= 3 else xy
+    before, after = np.roll(xy, 1, axis=0), np.roll(xy, -1, axis=0)
+    chord = after - before
+    cross = chord[:, 0] * (xy[:, 1] - before[:, 1]) - chord[:, 1] * (xy[:, 0] - before[:, 0])
+    keep = np.abs(cross) > STRAIGHT_MM * np.hypot(chord[:, 0], chord[:, 1])
+    xy = xy[keep] if keep.sum() >= 3 else xy
+    return np.roll(xy, -int(np.lexsort((xy[:, 1], xy[:, 0]))[0]), axis=0)  # from its least point
+
+
+STRAIGHT_MM = 1e-9
+"""A loop's point this close to the line through its neighbours is no corner (:func:`_corners`)."""
+
+AREA_EPS = 1e-12
+"""mm2: a loop of less area (a vertex touching the plane) is no outline."""
 
 
 def estimate(vertices: np.ndarray, faces: np.ndarray, settings: PrintSettings) -> PrintEstimate:
-    """Filament volume (mm3) and time (s) of one copy of a mesh at ``settings``."""
-    from shapely.geometry import MultiPolygon, Polygon
+    """Filament volume (mm3) and time (s) of one copy of a mesh at ``settings``.
+
+    Layers that cut the mesh alike have identical sections (:func:`layer_sections`): each distinct
+    section is offset once, and a layer whose own section and neighbourhood (the ``bottom``
+    layers below, the ``top`` above) repeat an earlier layer's repeats its figures."""
+    from shapely.geometry import Polygon
 
     st = settings
-    h, s = st.layer_height, st.spacing
+    h = st.layer_height
     sections = layer_sections(vertices, faces, h)
     n = len(sections)
-    inner = [a.buffer(-st.perimeters * s, join_style="mitre") for a in sections]
+    distinct: dict[bytes, int] = {}
+    ids = [distinct.setdefault(a.wkb, len(distinct)) for a in sections]
+    shapes = {k: sections[i] for i, k in reversed(list(enumerate(ids)))}
     # infill reaches ``infill_overlap`` widths into the innermost perimeter
-    reach = st.perimeters * s - st.infill_overlap * st.extrusion_width
-    filled = [a.buffer(-reach, join_style="mitre") for a in sections]
-    perimeter = solid = sparse = 0.0
-    time = 0.0
-    for i, a in enumerate(sections):
-        if a.is_empty:
+    reach = st.perimeters * st.spacing - st.infill_overlap * st.extrusion_width
+    inner = {k: a.buffer(-st.perimeters * st.spacing, join_style="mitre") for k, a in shapes.items()}
+    filled = {k: a.buffer(-reach, join_style="mitre") for k, a in shapes.items()}
+    empty = Polygon()
+    layers: dict[tuple, _Layer] = {}
+    perimeter = solid = sparse = time = 0.0
+    for i, k in enumerate(ids):
+        if sections[i].is_empty:
             continue
-        band = a.area - inner[i].area
-        covered = filled[i]
-        for j in range(i - st.bottom_layers, i + st.top_layers + 1):
-            if j == i:
-                continue
-            other = sections[j] if 0 <= j < n else Polygon()
-            covered = covered.intersection(other)
-            if covered.is_empty:
-                break
-        # covered lies inside filled: equal areas mean no solid here (and spare shapely the
-        # slowest overlay there is, two identical polygons)
-        if filled[i].area - covered.area > 1e-6 and st.solid_margin > 0:
-            solid_region = filled[i].difference(covered)
-            covered = covered.difference(solid_region.buffer(st.solid_margin))
-        islands = list(covered.geoms) if isinstance(covered, MultiPolygon) else [covered]
-        sparse_area = sum(p.area for p in islands if p.area >= st.solid_below_area)
-        solid_area = filled[i].area - sparse_area
-        perimeter += band * h
-        solid += solid_area * h
-        sparse += sparse_area * h * st.infill
-        time += layer_time_s(
-            a, band, filled[i], solid_area, [p for p in islands if p.area >= st.solid_below_area], st, i == 0
-        )
+        # the neighbours' distinct sections (outside the part: none, so nothing is covered)
+        window = [ids[j] if 0 <= j < n else -1 for j in range(i - st.bottom_layers, i + st.top_layers + 1)]
+        key = (k, frozenset(window) - {k}, i == 0)
+        if key not in layers:
+            layers[key] = _layer(
+                shapes[k], inner[k], filled[k], [shapes.get(j, empty) for j in key[1]], st, i == 0
+            )
+        layer = layers[key]
+        perimeter += layer.band * h
+        solid += layer.solid_area * h
+        sparse += layer.sparse_area * h * st.infill
+        time += layer.time_s
     return PrintEstimate(perimeter + solid + sparse, perimeter, solid, sparse, n, time)
+
+
+@dataclass(frozen=True)
+class _Layer:
+    band: float  # mm2, the perimeters' area
+    solid_area: float  # mm2
+    sparse_area: float  # mm2
+    time_s: float
+
+
+SLIVER_MM = 1e-3
+"""The solid region is opened by this much before it grows by ``solid_margin``: the difference of
+two nearly equal sections leaves slivers a few nanometres wide along their common edges, which
+no slicer prints and which would otherwise each grow into a 2 x ``solid_margin`` band of solid."""
+
+
+def _layer(section: Any, inner: Any, filled: Any, others: list, st: PrintSettings, first: bool) -> _Layer:
+    """One layer's figures: its section, the section offset by the perimeters (``inner``) and by
+    the infill's reach (``filled``), and the distinct sections of its neighbourhood (``others``:
+    the ``bottom`` layers below and the ``top`` above, without its own)."""
+    from shapely.geometry import MultiPolygon
+
+    covered = filled
+    for other in others:  # intersection is idempotent: each distinct neighbour once
+        covered = covered.intersection(other)
+        if covered.is_empty:
+            break
+    # covered lies inside filled: equal areas mean no solid here (and spare shapely the
+    # slowest overlay there is, two identical polygons)
+    if filled.area - covered.area > 1e-6 and st.solid_margin > 0:
+        solid_region = filled.difference(covered)
+        solid_region = solid_region.buffer(-SLIVER_MM, join_style="mitre").buffer(
+            SLIVER_MM, join_style="mitre"
+        )
+        if not solid_region.is_empty:
+            covered = covered.difference(solid_region.buffer(st.solid_margin))
+    islands = list(covered.geoms) if isinstance(covered, MultiPolygon) else [covered]
+    sparse_islands = [p for p in islands if p.area >= st.solid_below_area]
+    sparse_area = sum(p.area for p in sparse_islands)
+    solid_area = filled.area - sparse_area
+    band = section.area - inner.area
+    return _Layer(
+        band,
+        solid_area,
+        sparse_area,
+        layer_time_s(section, band, filled, solid_area, sparse_islands, st, first),
+    )
 
 
 # --- time --------------------------------------------------------------------------------------
