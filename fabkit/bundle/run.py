@@ -47,25 +47,39 @@ def default_workers() -> int:
     return max(1, min(os.cpu_count() or 1, 4))
 
 
-def _context(steps: list[Step]) -> multiprocessing.context.BaseContext:
+def _context(steps: list[Step]) -> tuple[multiprocessing.context.BaseContext, Callable[[], bool]]:
     """The workers come from a server process (multiprocessing's forkserver), started here: it
     imports the steps and, when the build makes CAD parts, cadquery and trimesh once for all
     workers, while this process runs the light steps itself (:func:`_first_steps`). Forking the
     workers from this process instead would make it import cadquery first, with nothing else
     running (measured: 10.9 s against 8.9 s for the tutorial), and a child forked from a threaded
-    process (a BLAS pool, a Dask client) can deadlock on a lock another thread held."""
+    process (a BLAS pool, a Dask client) can deadlock on a lock another thread held.
+
+    Returns the context and a test that is true once the server has imported its modules
+    (:mod:`fabkit.bundle.ready`): a worker asked for before then would keep this process
+    waiting."""
     preload = ["fabkit.bundle.server", "fabkit.bundle.steps", "fabkit.bundle.continuum_steps"]
     if any(set(s.makes) & set(CAD_ARTEFACTS) for s in steps):  # the build makes CAD parts
         preload += ["cadquery", "fabkit.generators.parts", "trimesh"]
         if any(s.kind == "continuum" for s in steps):
             preload.append("fabkit.control.parts")
-    from multiprocessing import forkserver
+    from multiprocessing import forkserver, util
 
+    # in multiprocessing's own temporary folder, removed with this process
+    marker = os.path.join(util.get_temp_dir(), "fabkit-server-ready")
     context = multiprocessing.get_context("forkserver")
-    context.set_forkserver_preload(preload)
-    with _uninterrupted():
-        forkserver.ensure_running()
-    return context
+    context.set_forkserver_preload([*preload, "fabkit.bundle.ready"])
+    previous = os.environ.get("FABKIT_SERVER_READY")
+    os.environ["FABKIT_SERVER_READY"] = marker
+    try:
+        with _uninterrupted():
+            forkserver.ensure_running()
+    finally:
+        if previous is None:
+            del os.environ["FABKIT_SERVER_READY"]
+        else:
+            os.environ["FABKIT_SERVER_READY"] = previous
+    return context, lambda: os.path.exists(marker)
 
 
 def _first_steps(steps: list[Step]) -> list[Step]:
@@ -222,31 +236,38 @@ def run_steps(
     if workers <= 1:
         inline(steps)
         return products
-    context = _context(steps)
+    context, server_ready = _context(steps)
     first = _first_steps(steps)
-    inline(first)
     pending = [s for s in steps if s not in first]
     running: dict[Future[Any], Step] = {}
     with ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_worker_signals) as pool:
         try:
-            while pending or running:
+            while pending or running or first:
                 for s in [s for s in pending if skipped(s)]:
                     pending.remove(s)
-                if not pending and not running:
+                if not pending and not running and not first:
                     break
-                ready = [s for s in pending if all(n in artefacts or n in lost for n in s.needs)]
-                # as many as there are idle workers; the steps that make artefacts (which other
-                # steps wait for) before the ones that only write files
-                ready.sort(key=lambda s: s.writes_files)
-                for s in ready[: max(0, workers - len(running))]:
-                    pending.remove(s)
-                    progress(s.name)
-                    with _uninterrupted():  # a submit may start a worker
-                        running[pool.submit(_run_packed, s.name, _arguments(s, artefacts))] = s
-                if not running:
+                # the workers get steps once their server can fork them (asking earlier would
+                # keep this process waiting); until then, and while they work, this process
+                # runs the light first steps, one at a time
+                if not first or server_ready():
+                    ready = [s for s in pending if all(n in artefacts or n in lost for n in s.needs)]
+                    # as many as there are idle workers; the steps that make artefacts (which
+                    # other steps wait for) before the ones that only write files
+                    ready.sort(key=lambda s: s.writes_files)
+                    for s in ready[: max(0, workers - len(running))]:
+                        pending.remove(s)
+                        progress(s.name)
+                        with _uninterrupted():  # a submit may start a worker
+                            running[pool.submit(_run_packed, s.name, _arguments(s, artefacts))] = s
+                if first:
+                    inline([first.pop(0)])
+                    done, _ = wait(running, timeout=0, return_when=FIRST_COMPLETED)
+                elif not running:
                     missing = {n for s in pending for n in s.needs if n not in artefacts}
                     raise BuildError(f"no step makes {', '.join(sorted(missing))}")
-                done, _ = wait(running, return_when=FIRST_COMPLETED)
+                else:
+                    done, _ = wait(running, return_when=FIRST_COMPLETED)
                 for future in done:
                     s = running.pop(future)
                     try:
