@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from shapely.affinity import translate
@@ -135,6 +136,7 @@ def nest_turning(
     sheets: list[list[Polygon]] = []
     guards: list = []
     full: list[float] = []  # per sheet: area of the smallest part that found no room there
+    searched: dict[tuple, tuple[float, float, float, float] | None] = {}
     out: list[TurnedPlacement] = []
     for index, part in enumerate(parts):
         simple = part.simplify(tolerance)
@@ -154,17 +156,12 @@ def nest_turning(
         for s, guard in enumerate(guards):
             if part.area >= full[s] - 1e-6:  # a part as large failed here already
                 continue
-            best = None
-            for a, t in turned:
-                minx, miny, maxx, maxy = t.bounds
-                for y in np.arange(y0 - miny, y1 - maxy + 1e-9, grid):
-                    if best is not None and y + maxy >= best[0]:
-                        break
-                    xs = np.arange(x0 - minx, x1 - maxx + 1e-9, grid)
-                    free = ~shapely.intersects(guard, _translated(t, xs, y))
-                    if free.any():
-                        best = (y + maxy, a, float(xs[np.argmax(free)]), y)
-                        break
+            # the search depends only on the part's outline and what the sheet holds: a sheet
+            # laid out like an earlier one (identical pieces, identical places) finds the same
+            key = (simple.wkb, tuple(p.wkb for p in sheets[s]))
+            if key not in searched:
+                searched[key] = _lowest_place(turned, guard, (x0, y0, x1, y1), grid)
+            best = searched[key]
             if best is not None:
                 placed = (s, best[1], best[2], best[3])
                 break
@@ -183,3 +180,27 @@ def nest_turning(
         shapely.prepare(guards[s])
         out.append(TurnedPlacement(index, s, float(a), float(dx), float(dy)))
     return out
+
+
+def _lowest_place(
+    turned: list[tuple[float, Polygon]], guard: Any, box: tuple[float, float, float, float], grid: float
+) -> tuple[float, float, float, float] | None:
+    """The place of a part on a sheet whose parts, grown by the clearance, are ``guard``: of its
+    turns (angle, outline), the one whose top is lowest when put in the lowest row of a ``grid``
+    mm lattice inside ``box`` (x0, y0, x1, y1) where it touches nothing, at the row's first such
+    x: (top, angle, dx, dy), or None when no turn fits."""
+    import shapely
+
+    x0, y0, x1, y1 = box
+    best = None
+    for a, t in turned:
+        minx, miny, maxx, maxy = t.bounds
+        for y in np.arange(y0 - miny, y1 - maxy + 1e-9, grid):
+            if best is not None and y + maxy >= best[0]:
+                break
+            xs = np.arange(x0 - minx, x1 - maxx + 1e-9, grid)
+            free = ~shapely.intersects(guard, _translated(t, xs, y))
+            if free.any():
+                best = (y + maxy, a, float(xs[np.argmax(free)]), y)
+                break
+    return best
