@@ -49,10 +49,10 @@ def default_workers() -> int:
 
 def _context(steps: list[Step]) -> tuple[multiprocessing.context.BaseContext, Callable[[], bool]]:
     """The workers come from a server process (multiprocessing's forkserver), started here: it
-    imports the steps and, when the build makes CAD parts, cadquery and trimesh once for all
-    workers, while this process runs the light steps itself (:func:`_first_steps`). Forking the
-    workers from this process instead would make it import cadquery first, with nothing else
-    running (measured: 10.9 s against 8.9 s for the tutorial), and a child forked from a threaded
+    imports the steps and, when the build makes CAD parts, cadquery once for all workers, while
+    this process runs the light steps itself (:func:`_first_steps`). Forking the workers from
+    this process instead would make it import cadquery first, with nothing else running
+    (measured: 10.9 s against 8.9 s for the tutorial), and a child forked from a threaded
     process (a BLAS pool, a Dask client) can deadlock on a lock another thread held.
 
     Returns the context and a test that is true once the server has imported its modules
@@ -60,7 +60,8 @@ def _context(steps: list[Step]) -> tuple[multiprocessing.context.BaseContext, Ca
     waiting."""
     preload = ["fabkit.bundle.server", "fabkit.bundle.steps", "fabkit.bundle.continuum_steps"]
     if any(set(s.makes) & set(CAD_ARTEFACTS) for s in steps):  # the build makes CAD parts
-        preload += ["cadquery", "fabkit.generators.parts", "trimesh"]
+        # not trimesh (0.5 s): only the link assembly's GLB, late in the build, needs it
+        preload += ["cadquery", "fabkit.generators.parts"]
         if any(s.kind == "continuum" for s in steps):
             preload.append("fabkit.control.parts")
     from multiprocessing import forkserver, util
