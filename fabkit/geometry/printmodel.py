@@ -157,17 +157,30 @@ def layer_sections(vertices: np.ndarray, faces: np.ndarray, layer_height: float)
     a, b = start.min(axis=1), start.max(axis=1)
     t = (h - z[a]) / (z[b] - z[a])
     points = v[a, :2] + t[:, None] * (v[b, :2] - v[a, :2])
-    loops: list[list[list[int]]] = [[] for _ in range(count)]
-    following_l, layer_l, seen = following.tolist(), layer.tolist(), bytearray(len(face))
-    for s0 in range(len(face)):
-        if not seen[s0]:
-            loop, s = [], s0
-            while not seen[s]:
-                seen[s] = 1
-                loop.append(s)
-                s = following_l[s]
-            loops[layer_l[s0]].append(loop)
+    loops: list[list[np.ndarray]] = [[] for _ in range(count)]
+    for loop in _cycles(following):
+        loops[layer[loop[0]]].append(loop)
     return [_section(points, layer_loops, Polygon, MultiPolygon) for layer_loops in loops]
+
+
+def _cycles(following: np.ndarray) -> list[np.ndarray]:
+    """The cycles of a permutation (``following[i]``: the element after i), each from its least
+    element, ordered by it: pointer jumping, ``log2(n)`` rounds of whole-array steps."""
+    n = len(following)
+    rounds = max(1, int(np.ceil(np.log2(max(n, 2)))))
+    start, ahead = np.arange(n), following.copy()
+    for _ in range(rounds):  # the least element within 2^k steps ahead, 2^k >= any cycle
+        start = np.minimum(start, start[ahead])
+        ahead = ahead[ahead]
+    last = following == start  # the element before its cycle's start
+    ahead = np.where(last, np.arange(n), following)
+    left = (~last).astype(np.int64)  # steps to the cycle's last element
+    for _ in range(rounds):
+        left = left + left[ahead]
+        ahead = ahead[ahead]
+    order = np.lexsort((-left, start))
+    cuts = np.flatnonzero(np.diff(start[order])) + 1
+    return np.split(order, cuts)
 
 
 def _section(points: np.ndarray, loops: list[list[int]], Polygon: Any, MultiPolygon: Any) -> Any:
