@@ -183,7 +183,7 @@ def _cycles(following: np.ndarray) -> list[np.ndarray]:
     return np.split(order, cuts)
 
 
-def _section(points: np.ndarray, loops: list[list[int]], Polygon: Any, MultiPolygon: Any) -> Any:
+def _section(points: np.ndarray, loops: list[np.ndarray], Polygon: Any, MultiPolygon: Any) -> Any:
     """One layer's loops (indices into ``points``) as a polygon or multipolygon."""
     import shapely
 
