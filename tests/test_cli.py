@@ -211,6 +211,36 @@ def test_forced_build_that_cannot_be_generated_exits_4_and_names_what_is_missing
     assert [p.name for p in tmp_path.iterdir()] == ["bundle"]  # no temporary folder left
 
 
+def test_a_partial_rebuild_keeps_the_record_of_what_is_still_missing(run_cli, tmp_path):
+    """LC401's pieces fit no laser bed, so its forced build lacks the flap sheets and what needs
+    them (laser and docs). Rebuilding only the core files leaves those missing: not-built.json
+    (a core file, always rewritten) still lists them, and the command says so; rebuilding the
+    laser group fails its sheets again (exit 4), the docs' record carried beside."""
+    target, fixture = tmp_path / "bundle", FIXTURES / "rules" / "LC401.toml"
+
+    def missing() -> list[tuple[str, str]]:
+        return sorted(
+            (m["step"], m["group"]) for m in json.loads((target / "not-built.json").read_text())["outputs"]
+        )
+
+    rc, _, _ = run_cli("build", fixture, "-o", target, "--force", "-q")
+    first = missing()
+    assert rc == 4 and {g for _, g in first} == {"laser", "docs"}
+    rc, _, err = run_cli("build", fixture, "-o", target, "--force", "-q", "--only", "core")
+    assert rc == 0 and missing() == first
+    still = [
+        line.split("): ")[1].split()[0]
+        for line in err.splitlines()
+        if line.startswith("fabkit: still not built")
+    ]
+    assert sorted(still) == [step for step, _ in first]
+    manifest = json.loads((target / "manifest.json").read_text())
+    assert "not-built.json" in {f["path"] for f in manifest["files"]}
+    rc, _, err = run_cli("build", fixture, "-o", target, "--force", "-q", "--only", "laser")
+    assert rc == 4 and missing() == first
+    assert "fabkit: not built: flap-sheet-files (laser)" in err
+
+
 @pytest.mark.cad
 def test_forced_build_writes_every_output_that_can_be_made(run_cli, tmp_path):
     """PR304's fixture: a 40 x 40 mm bed holds no termination (78.7 mm across, measured in the

@@ -405,15 +405,42 @@ NOT_BUILT = "not-built.json"
 
 
 def _not_built_json(outputs: list[tuple[Step, str]], failed: list[tuple[Step, str]]) -> bytes:
+    return _not_built_document(
+        [{"step": s.name, "group": s.group, "reason": why} for s, why in outputs],
+        [{"step": s.name, "group": s.group, "reason": why} for s, why in failed],
+    )
+
+
+def _not_built_document(outputs: list[dict[str, str]], failed: list[dict[str, str]]) -> bytes:
     import json
 
-    doc = {
-        "schema": "fabkit.not-built",
-        "schema_version": 1,
-        "outputs": [{"step": s.name, "group": s.group, "reason": why} for s, why in outputs],
-        "failed_steps": [{"step": s.name, "group": s.group, "reason": why} for s, why in failed],
-    }
+    doc = {"schema": "fabkit.not-built", "schema_version": 1, "outputs": outputs, "failed_steps": failed}
     return (json.dumps(doc, indent=2) + "\n").encode()
+
+
+def _carry_not_built(
+    target: Path, groups: tuple[str, ...], products: list[Product], notice: Progress
+) -> list[Product]:
+    """A rebuild of some groups (``--only``) keeps the record of the outputs an earlier
+    ``--force`` build could not make in the groups it does not rebuild (``core`` is always
+    rebuilt, and ``not-built.json`` with it): those are still missing, and ``notice`` says so."""
+    import json
+
+    rebuilt = set(groups) | {"core"}
+    try:
+        old = json.loads((target / NOT_BUILT).read_text("utf-8"))
+        carried = {k: [e for e in old[k] if e["group"] not in rebuilt] for k in ("outputs", "failed_steps")}
+    except (OSError, ValueError, KeyError, TypeError):
+        return products
+    if not carried["outputs"]:
+        return products
+    for e in carried["outputs"]:
+        notice(f"fabkit: still not built (by an earlier build): {e['step']} ({e['group']}): {e['reason']}")
+    new = next((p for p in products if p.path == NOT_BUILT), None)
+    doc = json.loads(new.data) if new is not None else {"outputs": [], "failed_steps": []}
+    merged = {k: [*doc[k], *carried[k]] for k in ("outputs", "failed_steps")}
+    data = _not_built_document(merged["outputs"], merged["failed_steps"])
+    return [p for p in products if p.path != NOT_BUILT] + [Product("not-built", NOT_BUILT, data, "core")]
 
 
 def build(
@@ -469,11 +496,12 @@ def build(
     )
     # a group left out in part keeps its files in the bundle (when the parameters are the same)
     groups = tuple(g for g in groups if g not in {s.group for s in skipped})
+    missing = next((p for p in products if p.path == NOT_BUILT), None)  # by this build
+    products = _carry_not_built(absolute, groups, products, notice)
     progress(f"write {len(products)} files ({time.perf_counter() - started:.1f} s)")
     written = write_bundle(
         target, provenance, products, groups=groups, clean=clean, replace=replace, notice=notice
     )
-    missing = next((p for p in products if p.path == NOT_BUILT), None)
     if missing is not None:
         import json
 
