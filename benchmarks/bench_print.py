@@ -20,6 +20,7 @@ def main() -> None:
 
     t1 = time.perf_counter()
     from fabkit.derived import derive
+    from fabkit.exporters.assembly import assembly_step_bytes
     from fabkit.exporters.solids import step_bytes, stl_bytes, threemf_bytes
     from fabkit.generators.mesh import mesh_of
     from fabkit.generators.parts import printable_parts, spine_assembly
@@ -38,7 +39,7 @@ def main() -> None:
         stl_bytes(m)
         threemf_bytes([(p.name, p.material, m)], materials, {})
     threemf_bytes([(b.name, b.material, mesh_of(b.solid)) for b in assembly.bodies], materials, {})
-    step_bytes([b.solid for b in assembly.bodies], [b.name for b in assembly.bodies])
+    assembly_step_bytes(assembly.bodies, assembly.name)
     t4 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()

@@ -324,13 +324,15 @@ def print_estimates(design: LinkDesign, parts: list, part_meshes: dict) -> tuple
 
 @step("assembly-step", "print", needs=("assembly",), heavy=True)
 def assembly_step(assembly: Any) -> list[Product]:
-    from fabkit.exporters.solids import step_bytes
+    """The pre-assembled spine as a STEP assembly: each disc and beam pair written once, every
+    body an instance of it under its own name."""
+    from fabkit.exporters.assembly import assembly_step_bytes
 
     return [
         Product(
             "spine-assembly",
             "print/spine-assembly.step",
-            step_bytes([b.solid for b in assembly.bodies], [b.name for b in assembly.bodies]),
+            assembly_step_bytes(assembly.bodies, assembly.name),
         )
     ]
 

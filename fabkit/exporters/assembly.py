@@ -1,16 +1,18 @@
 """The assembled link (named solids) to STEP and GLB bytes.
 
-STEP: an AP214 assembly whose components carry the solids' names (cadquery Assembly, OCCT's XCAF
-writer). GLB: a trimesh Scene with one node per named solid (metres, as glTF requires; +Y up is not
-applied: the link axis stays +Z, said in the node extras), each body tessellated on its own so that
-touching bodies do not weld.
+STEP: an AP214 assembly whose components carry the solids' names (OCCT's XCAF writer), repeated
+bodies written once and placed as instances. GLB: a trimesh Scene with one node per named solid
+(metres, as glTF requires; +Y up is not applied: the link axis stays +Z, said in the node extras),
+each body tessellated on its own so that touching bodies do not weld.
 """
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
-from fabkit.exporters.solids import step_bytes
+from fabkit.exporters.solids import StepComponent, step_assembly_bytes
 
 MM = 1e-3
 COLOURS = {
@@ -21,9 +23,17 @@ COLOURS = {
 }
 
 
-def assembly_step_bytes(parts: list) -> bytes:
-    """Named solids (``Part`` with ``name`` and ``solid``) -> one STEP assembly."""
-    return step_bytes([p.solid for p in parts], [p.name for p in parts])
+def _component(part: Any) -> StepComponent:
+    return StepComponent(
+        part.name, part.solid, part.template, part.offset, tuple(_component(b) for b in part.bodies)
+    )
+
+
+def assembly_step_bytes(parts: list, name: str = "link-assembly") -> bytes:
+    """Named solids (``Part``: ``name``, ``solid``, ``template``, ``offset``, ``bodies``) -> one
+    STEP assembly; a part with bodies is a sub-assembly of them, and bodies of one template (the
+    spine's discs, its beam pairs at each angle) are instances of one product named after it."""
+    return step_assembly_bytes(name, [_component(p) for p in parts])
 
 
 def assembly_glb_bytes(parts: list) -> bytes:

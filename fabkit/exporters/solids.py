@@ -11,6 +11,8 @@ from __future__ import annotations
 import ctypes
 import os
 import tempfile
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -22,18 +24,122 @@ def step_bytes(shapes: list, names: list[str]) -> bytes:
     """One STEP file (AP214) holding the given solids (an assembly when there are several)."""
     import cadquery as cq
 
-    if len(shapes) == 1:
-        obj = shapes[0]
-    else:
-        obj = cq.Assembly()
-        for shape, name in zip(shapes, names, strict=True):
-            obj.add(shape, name=name)
+    if len(shapes) > 1:
+        return step_assembly_bytes(
+            "assembly", [StepComponent(name, shape) for shape, name in zip(shapes, names, strict=True)]
+        )
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "part.step")
-        if isinstance(obj, cq.Assembly):
-            obj.export(path, exportType="STEP")
+        cq.exporters.export(shapes[0], path, exportType="STEP")
+        with open(path, "rb") as fh:
+            return fh.read()
+
+
+@dataclass(frozen=True)
+class StepComponent:
+    """One named component of a STEP assembly.
+
+    ``shape`` is a cadquery shape in the assembly's frame. Components with the same ``product``
+    are one solid translated: each is ``offset`` (mm) from the product's frame, so that the file
+    holds the solid once and places it again. Without ``product`` the component is a product of its
+    own. With ``bodies`` it is a sub-assembly of them: ``shape`` is the compound of the bodies'
+    shapes, located (``Shape.moved``) where the sub-assembly goes."""
+
+    name: str
+    shape: Any
+    product: str = ""
+    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    bodies: tuple[StepComponent, ...] = ()
+
+
+def step_assembly_bytes(name: str, components: list[StepComponent]) -> bytes:
+    """An AP214 STEP assembly (OCCT's XCAF writer, as cadquery's ``Assembly.export``) named
+    ``name``, one named component (a NEXT_ASSEMBLY_USAGE_OCCURRENCE) each.
+
+    Each product's solid is written once, in its own frame, and every component is an instance of
+    it placed by a location, as CAD tools write repeated parts: a reader (OCCT's XCAF reader, which
+    FreeCAD uses) finds every component under its name at its place. PrusaSlicer names the volumes
+    it imports after their product (``disc``), not the instance (``disc-03``)."""
+    from OCP.BRep import BRep_Tool
+    from OCP.gp import gp_Trsf, gp_Vec
+    from OCP.IFSelect import IFSelect_RetDone
+    from OCP.Interface import Interface_Static
+    from OCP.STEPCAFControl import STEPCAFControl_Writer
+    from OCP.STEPControl import STEPControl_StepModelType
+    from OCP.TCollection import TCollection_ExtendedString
+    from OCP.TDataStd import TDataStd_Name
+    from OCP.TDF import TDF_Label
+    from OCP.TDocStd import TDocStd_Document
+    from OCP.TopAbs import TopAbs_VERTEX
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopLoc import TopLoc_Location
+    from OCP.TopoDS import TopoDS, TopoDS_Iterator
+    from OCP.XCAFApp import XCAFApp_Application
+    from OCP.XCAFDoc import XCAFDoc_DocumentTool
+    from OCP.XSControl import XSControl_WorkSession
+
+    app = XCAFApp_Application.GetApplication_s()
+    doc = TDocStd_Document(TCollection_ExtendedString("XmlXCAF"))
+    app.InitDocument(doc)
+    tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
+    tool.SetAutoNaming_s(False)
+    products: dict[str, tuple[TDF_Label, Any, tuple[float, float, float]]] = {}
+
+    def named(label: TDF_Label, text: str) -> TDF_Label:
+        TDataStd_Name.Set_s(label, TCollection_ExtendedString(text))
+        return label
+
+    def first_point(shape: Any) -> Any:
+        return BRep_Tool.Pnt_s(TopoDS.Vertex_s(TopExp_Explorer(shape, TopAbs_VERTEX).Current()))
+
+    def placed(component: StepComponent) -> tuple[TDF_Label, Any]:
+        """The product of a solid and where this component puts it."""
+        wrapped = component.shape.wrapped
+        key = component.product or component.name
+        if key not in products:  # the solid in its own frame, placed by its location
+            label = named(tool.NewShape(), key)
+            tool.SetShape(label, wrapped.Located(TopLoc_Location()))
+            products[key] = (label, wrapped.Location(), component.offset)
+        label, first, offset = products[key]
+        shift = gp_Trsf()
+        shift.SetTranslation(gp_Vec(*(a - b for a, b in zip(component.offset, offset, strict=True))))
+        return label, TopLoc_Location(shift).Multiplied(first)
+
+    def add(parent: TDF_Label, component: StepComponent) -> None:
+        if component.bodies:
+            target = named(tool.NewShape(), component.product or component.name)
+            for body in component.bodies:
+                add(target, body)
+            loc = component.shape.wrapped.Location()
+            children = TopoDS_Iterator(component.shape.wrapped, True, True)
+            body = component.bodies[0].shape.wrapped
+            if not children.More() or (
+                first_point(children.Value()).Distance(first_point(body).Transformed(loc.Transformation()))
+                > 1e-6
+            ):
+                raise ValueError(f"{component.name}: its shape is not its bodies' compound, located")
         else:
-            cq.exporters.export(obj, path, exportType="STEP")
+            target, loc = placed(component)
+        named(tool.AddComponent(parent, target, loc), component.name)
+
+    root = named(tool.NewShape(), name)
+    for component in components:
+        add(root, component)
+    tool.UpdateAssemblies()
+
+    writer = STEPCAFControl_Writer(XSControl_WorkSession(), False)
+    writer.SetColorMode(True)
+    writer.SetLayerMode(True)
+    writer.SetNameMode(True)
+    Interface_Static.SetIVal_s("write.surfacecurve.mode", 1)
+    Interface_Static.SetIVal_s("write.precision.mode", 0)
+    Interface_Static.SetCVal_s("xstep.cascade.unit", "MM")
+    Interface_Static.SetCVal_s("write.step.unit", "MM")
+    writer.Transfer(doc, STEPControl_StepModelType.STEPControl_AsIs)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, f"{name}.step")
+        if writer.Write(path) != IFSelect_RetDone:
+            raise OSError(f"OCCT could not write the STEP assembly {name}")
         with open(path, "rb") as fh:
             return fh.read()
 

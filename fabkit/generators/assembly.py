@@ -26,7 +26,7 @@ import cadquery as cq
 import numpy as np
 
 from fabkit.derived import Derived
-from fabkit.generators.parts import Assembly, Part, spine_bodies, termination
+from fabkit.generators.parts import Assembly, Part, spine_assembly, termination
 from fabkit.params.model import LinkDesign
 
 ASSEMBLY_NAMES = (
@@ -59,9 +59,11 @@ class Placement:
         return v + np.array([0.0, 0.0, self.dz])
 
     def shape(self, shape: cq.Shape) -> cq.Shape:
+        """``shape`` placed: located (``Shape.moved``), sharing its B-rep with the printed part."""
+        loc = cq.Location(cq.Vector(0, 0, self.dz))
         if self.flip:
-            shape = shape.rotate(cq.Vector(), cq.Vector(1, 0, 0), 180)
-        return shape.translate(cq.Vector(0, 0, self.dz))
+            loc = loc * cq.Location(cq.Vector(), cq.Vector(1, 0, 0), 180)
+        return shape.moved(loc)
 
 
 def placements(design: LinkDesign, derived: Derived) -> dict[str, Placement]:
@@ -111,12 +113,8 @@ def link_assembly(
     proximal = at["termination-proximal"].shape(ends["proximal"])
     distal = at["termination-distal"].shape(ends["distal"])
     # spine frame -> the pre-assembled print's frame (lifted by the end support) -> assembly
-    if spine_print is not None:
-        bodies = [b.solid for b in spine_print.bodies]
-    else:
-        rigid, ligaments, _ = spine_bodies(design, s.neutral_gap)
-        bodies = [b.translate(cq.Vector(0, 0, s.end_support)) for b in rigid + ligaments]
-    spine = at["spine"].shape(cq.Compound.makeCompound(bodies))
+    bodies = (spine_print or spine_assembly(design, s.neutral_gap)).bodies
+    spine = at["spine"].shape(cq.Compound.makeCompound([b.solid for b in bodies]))
     collar_top = lay.collar_top
     tm = design.membranes.thickness
     seat_start, seat_end = layer_span(design, derived)
@@ -126,7 +124,7 @@ def link_assembly(
     return [
         Part("termination-proximal", "link-assembly", "rigid", proximal),
         Part("termination-distal", "link-assembly", "rigid", distal),
-        Part("spine", "link-assembly", "mixed", spine),
+        Part("spine", "link-assembly", "mixed", spine, bodies=list(bodies)),
         Part("layers", "link-assembly", "sheet", layers),
         Part("membrane-inner", "link-assembly", "membrane", inner),
         Part("membrane-outer", "link-assembly", "membrane", outer),

@@ -39,6 +39,9 @@ class Part:
     offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     support: SupportEstimate = field(default_factory=lambda: SupportEstimate(0.0, 0.0, 0.0))
     """What the part needs in its print orientation (``solid`` as it stands)."""
+    bodies: list[Part] = field(default_factory=list)
+    """An assembly within an assembly (the link's spine): its named bodies, in the frame they were
+    made in; ``solid`` is their compound, located (``Shape.moved``) where the part goes."""
 
 
 @dataclass
@@ -74,6 +77,12 @@ def _fuse(shapes: list[cq.Shape]) -> cq.Shape:
     return out
 
 
+def shifted(shape: cq.Shape, dz: float) -> cq.Shape:
+    """``shape`` moved ``dz`` (mm) along z, sharing its B-rep (a located copy, as a CAD tool's
+    instance of a repeated part: the STEP writes it once); ``shape`` itself when ``dz`` is 0."""
+    return shape if dz == 0 else shape.moved(cq.Location(cq.Vector(0, 0, dz)))
+
+
 def spine_bodies(
     design: LinkDesign, gap: float, clearance: float = 0.0
 ) -> tuple[list[cq.Shape], list[cq.Shape], SpineLayout]:
@@ -81,7 +90,8 @@ def spine_bodies(
     seats are ``clearance`` (mm) larger than the beams on every side (the fit clearance for parts
     printed apart; 0 for the pre-assembled multi-material print).
 
-    Discs are identical, so one is modelled and copied; so is one beam pair per ligament angle."""
+    Discs are identical, so one is modelled and placed again (:func:`shifted`: the copies share its
+    B-rep); so is one beam pair per ligament angle."""
     s = design.spine
     layout = spine_layout(design, gap)
     r_out, r_in = s.segment_diameter / 2, s.bore / 2
@@ -100,20 +110,18 @@ def spine_bodies(
     )
     pitch = s.segment_height + gap
 
-    def pairs_at(index: int, shapes: list[cq.Shape] = pairs) -> list[cq.Shape]:
-        return [p.translate(cq.Vector(0, 0, index * pitch)) for p in shapes]
-
     def seated(z0: float, height: float, gaps: list[int]) -> cq.Shape:
         body = _ring(r_out, r_in, z0, height)
-        cutters = [p for g in gaps for p in pairs_at(g, seats)]
+        # the seats cut as translated copies (a located cutter changes the cut at rounding level)
+        cutters = [p.translate(cq.Vector(0, 0, g * pitch)) for g in gaps for p in seats]
         return body.cut(*cutters).clean()
 
     rigid = [seated(-s.end_support, s.end_support, [0])]
     if s.segment_count:
         disc = seated(layout.segment_bottoms[0], s.segment_height, [0, 1])
-        rigid += [disc.translate(cq.Vector(0, 0, k * pitch)) for k in range(s.segment_count)]
+        rigid += [shifted(disc, k * pitch) for k in range(s.segment_count)]
     rigid.append(seated(layout.distal_support[0], s.end_support, [s.segment_count]))
-    ligaments = [p for g in range(s.segment_count + 1) for p in pairs_at(g)]
+    ligaments = [shifted(p, g * pitch) for g in range(s.segment_count + 1) for p in pairs]
     return rigid, ligaments, layout
 
 
@@ -278,7 +286,6 @@ def spine_assembly(design: LinkDesign, gap: float | None = None) -> Assembly:
     s = design.spine
     gap = s.neutral_gap if gap is None else gap
     rigid, ligaments, _ = spine_bodies(design, gap)
-    lift = cq.Vector(0, 0, s.end_support)
     pitch = s.segment_height + gap
     a = Assembly("spine-assembly", "spine-assembly")
     names = (
@@ -288,13 +295,23 @@ def spine_assembly(design: LinkDesign, gap: float | None = None) -> Assembly:
     )
     templates = ["end-support-proximal"] + ["disc"] * s.segment_count + ["end-support-distal"]
     offsets = [0.0] + [k * pitch for k in range(s.segment_count)] + [0.0]
+    seen: set[str] = set()
+
+    def lifted(body: cq.Shape, template: str) -> cq.Shape:
+        # the first of a template is a translated copy (the one assembly_meshes tessellates, as
+        # before); the others are located copies of the modelled one, sharing its B-rep
+        if template in seen:
+            return shifted(body, s.end_support)
+        seen.add(template)
+        return body.translate(cq.Vector(0, 0, s.end_support))
+
     for name, body, template, dz in zip(names, rigid, templates, offsets, strict=True):
         a.bodies.append(
             Part(
                 name,
                 "spine-assembly",
                 "rigid",
-                body.translate(lift),
+                lifted(body, template),
                 template=template,
                 offset=(0.0, 0.0, dz + s.end_support),
             )
@@ -307,7 +324,7 @@ def spine_assembly(design: LinkDesign, gap: float | None = None) -> Assembly:
                 f"ligament-{k + 1:02d}",
                 "spine-assembly",
                 "flexible",
-                body.translate(lift),
+                lifted(body, f"beam-pair-{angle}"),
                 template=f"beam-pair-{angle}",
                 offset=(0.0, 0.0, gap_index * pitch + s.end_support),
             )
