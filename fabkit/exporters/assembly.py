@@ -10,8 +10,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
 from fabkit.exporters.solids import StepComponent, step_assembly_bytes
 
 MM = 1e-3
@@ -40,14 +38,14 @@ def assembly_glb_bytes(parts: list) -> bytes:
     """Named solids -> a GLB scene, one node (and mesh) per solid, in metres."""
     import trimesh
 
-    from fabkit.generators.mesh import LINEAR_TOLERANCE_MM, triangles_of
+    from fabkit.generators.mesh import LINEAR_TOLERANCE_MM, triangles_of, unique_rows
 
     scene = trimesh.Scene()
     for p in parts:
         corners, _ = triangles_of(p.solid, LINEAR_TOLERANCE_MM * 5)
         # corners that OCCT made from one node are equal to the last bit: one vertex each
-        vertices, index = np.unique(corners, axis=0, return_inverse=True)
-        mesh = trimesh.Trimesh(vertices * MM, index.reshape(-1, 3), process=False)
+        first, index = unique_rows(corners)
+        mesh = trimesh.Trimesh(corners[first] * MM, index.reshape(-1, 3), process=False)
         mesh.visual = trimesh.visual.ColorVisuals(mesh, face_colors=COLOURS.get(p.material, (128,) * 4))
         scene.add_geometry(mesh, node_name=p.name, geom_name=p.name)
     data = scene.export(file_type="glb")

@@ -34,18 +34,35 @@ WELD_MM = 1e-6
 once, so their coordinates agree to rounding)."""
 
 
+def unique_rows(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct rows of an (n, k) array: the index of each one's first occurrence, in
+    lexicographic order of the rows, and for every row the index of its distinct row; what
+    ``np.unique(rows, axis=0, return_index=True, return_inverse=True)`` returns, from one lexsort
+    (five times faster: that one sorts the rows as structured records)."""
+    order = np.lexsort(rows.T[::-1])
+    ordered = rows[order]
+    new = np.empty(len(rows), bool)
+    new[:1] = True
+    np.any(ordered[1:] != ordered[:-1], axis=1, out=new[1:])
+    inverse = np.empty(len(rows), np.int64)
+    inverse[order] = np.cumsum(new) - 1
+    return order[new], inverse
+
+
 def weld(vertices: np.ndarray, faces: np.ndarray) -> Mesh:
     """Merge coincident vertices, drop faces that collapse, and check the result is a closed,
     consistently and outward-oriented surface (every edge used once in each direction)."""
     keys = np.round(vertices / WELD_MM).astype(np.int64)
-    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    faces = inverse.reshape(-1)[faces]
+    first, inverse = unique_rows(keys)
+    faces = inverse[faces]
     faces = faces[(faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 2] != faces[:, 0])]
     mesh = Mesh(vertices[first], faces.astype(np.int64))
+    # each directed edge (a, b) as one integer: once, and its reverse (b, a) among them
+    n = len(first)
     edges = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
-    directed = np.unique(edges, axis=0)
-    reverse = np.unique(edges[:, ::-1], axis=0)
-    if len(directed) != len(edges) or not np.array_equal(directed, reverse):
+    directed = np.sort(edges[:, 0] * n + edges[:, 1])
+    reverse = np.sort(edges[:, 1] * n + edges[:, 0])
+    if np.any(directed[1:] == directed[:-1]) or not np.array_equal(directed, reverse):
         raise MeshError("tessellation is not a closed, consistently oriented surface")
     if mesh.volume < 0:
         mesh = Mesh(mesh.vertices, mesh.faces[:, ::-1].copy())
