@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import cadquery as cq
 import numpy as np
@@ -83,46 +84,84 @@ def shifted(shape: cq.Shape, dz: float) -> cq.Shape:
     return shape if dz == 0 else shape.moved(cq.Location(cq.Vector(0, 0, dz)))
 
 
+class SpineBodies:
+    """The spine's bodies at ``gap``, each modelled when first asked for: the rigid bodies (end
+    supports and discs, seated) and the ligaments (beam pairs); the seats are ``clearance`` (mm)
+    larger than the beams on every side (the fit clearance for parts printed apart; 0 for the
+    pre-assembled multi-material print).
+
+    Discs are identical, so one is modelled and placed again (:func:`shifted`: the copies share its
+    B-rep); so is one beam pair per ligament angle. The parts printed apart ask for one disc and
+    the proximal end support only."""
+
+    def __init__(self, design: LinkDesign, gap: float, clearance: float = 0.0) -> None:
+        self.design, self.gap, self.clearance = design, gap, clearance
+        self.layout = spine_layout(design, gap)
+        s = design.spine
+        self.pitch = s.segment_height + gap
+        self._first = [self.layout.beams[2 * k : 2 * k + 2] for k in range(s.ligaments_per_gap)]
+
+    @cached_property
+    def pairs(self) -> list[cq.Shape]:
+        """One beam pair per ligament angle in the first gap, clipped to the discs' cylinder."""
+        s = self.design.spine
+        # a beam's box, tilted, pokes past the rim with one corner: clip it to the discs' cylinder
+        rim = cq.Solid.makeCylinder(
+            s.segment_diameter / 2,
+            4 * (s.beam_length + s.segment_height),
+            cq.Vector(0, 0, -2 * (s.beam_length + s.segment_height)),
+        )
+        return [
+            _fuse([beam_solid(self.design, b) for b in pair]).intersect(rim).clean() for pair in self._first
+        ]
+
+    @cached_property
+    def seats(self) -> list[cq.Shape]:
+        """What the first gap's beam pairs cut from the bodies beside it."""
+        if self.clearance <= 0:
+            return self.pairs
+        return [_fuse([beam_solid(self.design, b, self.clearance) for b in pair]) for pair in self._first]
+
+    def _seated(self, z0: float, height: float, gaps: list[int]) -> cq.Shape:
+        s = self.design.spine
+        body = _ring(s.segment_diameter / 2, s.bore / 2, z0, height)
+        # the seats cut as translated copies (a located cutter changes the cut at rounding level)
+        cutters = [p.translate(cq.Vector(0, 0, g * self.pitch)) for g in gaps for p in self.seats]
+        return body.cut(*cutters).clean()
+
+    @cached_property
+    def proximal(self) -> cq.Shape:
+        return self._seated(-self.design.spine.end_support, self.design.spine.end_support, [0])
+
+    @cached_property
+    def disc(self) -> cq.Shape:
+        """The first disc, seated for the gaps below and above it."""
+        return self._seated(self.layout.segment_bottoms[0], self.design.spine.segment_height, [0, 1])
+
+    @cached_property
+    def distal(self) -> cq.Shape:
+        s = self.design.spine
+        return self._seated(self.layout.distal_support[0], s.end_support, [s.segment_count])
+
+    @property
+    def rigid(self) -> list[cq.Shape]:
+        """The proximal end support, every disc, the distal end support, from the bottom."""
+        n = self.design.spine.segment_count
+        return [self.proximal, *(shifted(self.disc, k * self.pitch) for k in range(n)), self.distal]
+
+    @property
+    def ligaments(self) -> list[cq.Shape]:
+        """Every beam pair, gap by gap from the bottom, the ligament angles in order."""
+        n = self.design.spine.segment_count
+        return [shifted(p, g * self.pitch) for g in range(n + 1) for p in self.pairs]
+
+
 def spine_bodies(
     design: LinkDesign, gap: float, clearance: float = 0.0
 ) -> tuple[list[cq.Shape], list[cq.Shape], SpineLayout]:
-    """Rigid bodies (end supports and discs, seated) and ligaments (beam pairs) at ``gap``; the
-    seats are ``clearance`` (mm) larger than the beams on every side (the fit clearance for parts
-    printed apart; 0 for the pre-assembled multi-material print).
-
-    Discs are identical, so one is modelled and placed again (:func:`shifted`: the copies share its
-    B-rep); so is one beam pair per ligament angle."""
-    s = design.spine
-    layout = spine_layout(design, gap)
-    r_out, r_in = s.segment_diameter / 2, s.bore / 2
-    first = [layout.beams[2 * k : 2 * k + 2] for k in range(s.ligaments_per_gap)]
-    # a beam's box, tilted, pokes past the rim with one corner: clip it to the discs' cylinder
-    rim = cq.Solid.makeCylinder(
-        r_out,
-        4 * (s.beam_length + s.segment_height),
-        cq.Vector(0, 0, -2 * (s.beam_length + s.segment_height)),
-    )
-    pairs = [_fuse([beam_solid(design, b) for b in pair]).intersect(rim).clean() for pair in first]
-    seats = (
-        pairs
-        if clearance <= 0
-        else [_fuse([beam_solid(design, b, clearance) for b in pair]) for pair in first]
-    )
-    pitch = s.segment_height + gap
-
-    def seated(z0: float, height: float, gaps: list[int]) -> cq.Shape:
-        body = _ring(r_out, r_in, z0, height)
-        # the seats cut as translated copies (a located cutter changes the cut at rounding level)
-        cutters = [p.translate(cq.Vector(0, 0, g * pitch)) for g in gaps for p in seats]
-        return body.cut(*cutters).clean()
-
-    rigid = [seated(-s.end_support, s.end_support, [0])]
-    if s.segment_count:
-        disc = seated(layout.segment_bottoms[0], s.segment_height, [0, 1])
-        rigid += [shifted(disc, k * pitch) for k in range(s.segment_count)]
-    rigid.append(seated(layout.distal_support[0], s.end_support, [s.segment_count]))
-    ligaments = [shifted(p, g * pitch) for g in range(s.segment_count + 1) for p in pairs]
-    return rigid, ligaments, layout
+    """Rigid bodies and ligaments at ``gap`` (:class:`SpineBodies`), and the layout."""
+    bodies = SpineBodies(design, gap, clearance)
+    return bodies.rigid, bodies.ligaments, bodies.layout
 
 
 Rotation = tuple[tuple[float, float, float], float]
@@ -185,14 +224,21 @@ def support_note(support: SupportEstimate, where: str) -> str:
     )
 
 
-def spine_disc(design: LinkDesign) -> Part:
+def printed_apart(design: LinkDesign) -> SpineBodies:
+    """The spine's bodies at neutral gap with the fit clearance in their seats: those printed
+    apart (:func:`spine_disc`, :func:`spine_end_support`)."""
+    return SpineBodies(design, design.spine.neutral_gap, design.printer.fit_clearance)
+
+
+def spine_disc(design: LinkDesign, bodies: SpineBodies | None = None) -> Part:
     """One disc, printed apart: its ligament seats carry the fit clearance. It stands on an end
     face (on its rim it needs five times the support); the seats run 45 deg into both faces, so
-    their ceilings overhang at the 45 deg limit and the slicer supports them."""
+    their ceilings overhang at the 45 deg limit and the slicer supports them. ``bodies``: the
+    spine printed apart, when already at hand (:func:`printed_apart`)."""
     s = design.spine
     fit = design.printer.fit_clearance
-    rigid, _, layout = spine_bodies(design, s.neutral_gap, fit)
-    disc = rigid[1].translate(cq.Vector(0, 0, -layout.segment_bottoms[0]))
+    bodies = bodies or printed_apart(design)
+    disc = bodies.disc.translate(cq.Vector(0, 0, -bodies.layout.segment_bottoms[0]))
     solid, best, _ = orient_for_print(
         disc, {"flat on an end face": (), "on its rim": (((1.0, 0.0, 0.0), 90.0),)}
     )
@@ -208,13 +254,13 @@ def spine_disc(design: LinkDesign) -> Part:
     )
 
 
-def spine_end_support(design: LinkDesign) -> Part:
+def spine_end_support(design: LinkDesign, bodies: SpineBodies | None = None) -> Part:
     """One end support, printed apart (two: the distal one is the same part turned over), with the
-    first gap's ligament seats (fit clearance); it goes into the termination's socket."""
+    first gap's ligament seats (fit clearance); it goes into the termination's socket. ``bodies``:
+    the spine printed apart, when already at hand (:func:`printed_apart`)."""
     s = design.spine
-    fit = design.printer.fit_clearance
-    rigid, _, _ = spine_bodies(design, s.neutral_gap, fit)
-    support = rigid[0].translate(cq.Vector(0, 0, s.end_support))
+    bodies = bodies or printed_apart(design)
+    support = bodies.proximal.translate(cq.Vector(0, 0, s.end_support))
     solid, best, _ = orient_for_print(
         support,
         {
@@ -466,9 +512,12 @@ def port_cutters(design: LinkDesign, derived: Derived) -> list[cq.Shape]:
 
 
 def printable_parts(design: LinkDesign, derived: Derived) -> list[Part]:
+    """The parts printed apart; the disc and the end support from one model of the spine (fit
+    clearance in the seats)."""
+    apart = printed_apart(design)
     return [
-        spine_disc(design),
-        spine_end_support(design),
+        spine_disc(design, apart),
+        spine_end_support(design, apart),
         spine_ligament(design, derived),
         termination(design, derived, "proximal"),
         termination(design, derived, "distal"),
