@@ -67,31 +67,47 @@ def steep_down(vertices: np.ndarray, faces: np.ndarray, overhang_deg: float = OV
 
 
 def _hits(
-    tri: np.ndarray, centres_x: np.ndarray, centres_y: np.ndarray, cell: float, origin: np.ndarray
+    tri: np.ndarray,
+    centres_x: np.ndarray,
+    centres_y: np.ndarray,
+    cell: float,
+    origin: np.ndarray,
+    wanted: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Where vertical lines through grid cell centres cross triangles ``tri`` (k, 3, 3):
-    (triangle index, flat cell index, z) of every crossing."""
+    (triangle index, flat cell index, z) of every crossing; only in the cells ``wanted`` (a mask
+    over the flat cell indices) when given."""
     nx = len(centres_x)
     lo = np.floor((tri[:, :, :2].min(axis=1) - origin) / cell).astype(np.int64)
     hi = np.floor((tri[:, :, :2].max(axis=1) - origin) / cell).astype(np.int64)
     lo, hi = np.maximum(lo, 0), np.minimum(hi, [nx - 1, len(centres_y) - 1])
     span = np.maximum(hi - lo + 1, 0)
     counts = span[:, 0] * span[:, 1]
+    if wanted is not None:  # no cell of a triangle's box wanted: drop the triangle (a box sum)
+        table = np.zeros((len(centres_y) + 1, nx + 1), np.int64)
+        table[1:, 1:] = wanted.reshape(len(centres_y), nx).cumsum(axis=0).cumsum(axis=1)
+        x0, y0 = np.minimum(lo[:, 0], nx), np.minimum(lo[:, 1], len(centres_y))
+        x1, y1 = x0 + span[:, 0], y0 + span[:, 1]
+        boxed = table[y1, x1] - table[y0, x1] - table[y1, x0] + table[y0, x0]
+        counts = np.where((counts > 0) & (boxed > 0), counts, 0)
     out_t, out_c, out_z = [], [], []
     chunk = 2_000_000
+    todo = np.flatnonzero(counts)
+    cumulative = np.cumsum(counts[todo])
     start = 0
-    while start < len(tri):  # bounded memory: about ``chunk`` candidate cells at a time
-        stop = start + 1
-        total = counts[start]
-        while stop < len(tri) and total + counts[stop] <= chunk:
-            total += counts[stop]
-            stop += 1
-        sel = np.arange(start, stop)
+    while start < len(todo):  # bounded memory: about ``chunk`` candidate cells at a time
+        done = cumulative[start - 1] if start else 0
+        stop = max(int(np.searchsorted(cumulative, done + chunk, side="right")), start + 1)
+        sel = todo[start:stop]
         rep = np.repeat(sel, counts[sel])
         first = np.repeat(np.cumsum(counts[sel]) - counts[sel], counts[sel])
         local = np.arange(len(rep)) - first
         ix = lo[rep, 0] + local % span[rep, 0]
         iy = lo[rep, 1] + local // span[rep, 0]
+        flat = iy * nx + ix
+        if wanted is not None:  # skip the cells nobody asks about before the arithmetic
+            asked = wanted[flat]
+            rep, ix, iy, flat = rep[asked], ix[asked], iy[asked], flat[asked]
         px, py = centres_x[ix], centres_y[iy]
         t = tri[rep]
         x0, y0 = t[:, 0, 0], t[:, 0, 1]
@@ -105,7 +121,7 @@ def _hits(
         inside = ok & (u >= 0) & (v >= 0) & (u + v <= 1)
         z = t[:, 0, 2] + u * (t[:, 1, 2] - t[:, 0, 2]) + v * (t[:, 2, 2] - t[:, 0, 2])
         out_t.append(rep[inside])
-        out_c.append((iy * nx + ix)[inside])
+        out_c.append(flat[inside])
         out_z.append(z[inside])
         start = stop
     if not out_t:
@@ -154,9 +170,8 @@ def support_estimate(
     lo, hi = tri[steep, :, :2].min(axis=(0, 1)), tri[steep, :, :2].max(axis=(0, 1))
     facing &= (tri[:, :, :2].max(axis=1) >= lo).all(axis=1) & (tri[:, :, :2].min(axis=1) <= hi).all(axis=1)
     index = np.flatnonzero(facing)
-    t_hit, c_hit, z_hit = _hits(tri[facing], cx, cy, cell, origin)
-    keep = wanted[c_hit]
-    t_hit, c_hit, z_hit = index[t_hit[keep]], c_hit[keep], z_hit[keep]
+    t_hit, c_hit, z_hit = _hits(tri[facing], cx, cy, cell, origin, wanted)
+    t_hit = index[t_hit]
     up = nz[t_hit] > 0
     # by cell, then z (rounded: touching bodies' faces coincide), an upward face first
     order = np.lexsort((~up, np.round(z_hit / TOUCH_MM), c_hit))
