@@ -99,11 +99,29 @@ def _hits(
         done = cumulative[start - 1] if start else 0
         stop = max(int(np.searchsorted(cumulative, done + chunk, side="right")), start + 1)
         sel = todo[start:stop]
-        rep = np.repeat(sel, counts[sel])
-        first = np.repeat(np.cumsum(counts[sel]) - counts[sel], counts[sel])
-        local = np.arange(len(rep)) - first
-        ix = lo[rep, 0] + local % span[rep, 0]
-        iy = lo[rep, 1] + local // span[rep, 0]
+        # each row of cells a triangle's box spans, and the triangle's x extent on the row's
+        # centre line, a cell wider on each side: the cells whose centres may lie inside it
+        rows = span[sel, 1]
+        owner = np.repeat(sel, rows)
+        iy_row = lo[owner, 1] + np.arange(len(owner)) - np.repeat(np.cumsum(rows) - rows, rows)
+        py_row = centres_y[iy_row][:, None]
+        ax, ay = tri[owner, :, 0], tri[owner, :, 1]
+        bx, by = np.roll(ax, -1, axis=1), np.roll(ay, -1, axis=1)
+        slanted = ay != by
+        crosses = slanted & (np.minimum(ay, by) <= py_row) & (np.maximum(ay, by) >= py_row)
+        x = ax + (py_row - ay) * (bx - ax) / np.where(slanted, by - ay, 1.0)
+        xmin = np.where(crosses, x, np.inf).min(axis=1)
+        xmax = np.where(crosses, x, -np.inf).max(axis=1)
+        found = crosses.any(axis=1)
+        first_ix = np.where(found, np.floor((xmin - origin[0]) / cell - 0.5) - 1, 0).astype(np.int64)
+        last_ix = np.where(found, np.ceil((xmax - origin[0]) / cell - 0.5) + 1, -1).astype(np.int64)
+        first_ix = np.maximum(first_ix, lo[owner, 0])
+        last_ix = np.minimum(last_ix, hi[owner, 0])
+        cells = np.maximum(last_ix - first_ix + 1, 0)
+        row = np.repeat(np.arange(len(owner)), cells)
+        rep = owner[row]
+        ix = first_ix[row] + np.arange(len(row)) - np.repeat(np.cumsum(cells) - cells, cells)
+        iy = iy_row[row]
         flat = iy * nx + ix
         if wanted is not None:  # skip the cells nobody asks about before the arithmetic
             asked = wanted[flat]
