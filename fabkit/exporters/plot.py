@@ -215,9 +215,10 @@ def scene_png(scene: Scene, size_px: int = 700, supersample: int = 2) -> bytes:
         xy[..., 0] += size / 2
         xy[..., 1] = (size + title_h) / 2 - xy[..., 1]
         rgb = np.clip(colour, 0, 255).astype(np.uint8)
-        for k in order:
-            c = tuple(int(v) for v in rgb[k])
-            draw.polygon([tuple(p) for p in xy[k]], fill=c, outline=c)
+        # far to near; plain Python lists once (a numpy scalar a time costs more than the drawing)
+        for corners, c in zip(xy[order].reshape(-1, 6).tolist(), rgb[order].tolist(), strict=True):
+            fill = tuple(c)
+            draw.polygon(corners, fill=fill, outline=fill)
         font = ImageFont.load_default(size=11 * supersample)
         for xyz, text in scene.labels:
             q = (np.array([np.dot(xyz, right), np.dot(xyz, up)]) - centre) * scale
