@@ -390,14 +390,41 @@ def assembly_meshes(assembly: Assembly) -> dict[str, Mesh]:
     return out
 
 
-def termination(design: LinkDesign, derived: Derived, end: str) -> Part:
+def termination(design: LinkDesign, derived: Derived, end: str, body: cq.Shape | None = None) -> Part:
     """A termination standing on its flange (the mounting face on the bed): the flange with its
     mounting (through holes, nut traps or insert bores, outside the collar), the collar, the
     outer-membrane seat, the layer and inner-membrane seat, the ring that holds the spine's end
     support in a socket with the fit clearance, the central bore and, on the vacuum end, the hose
     socket on the collar's side with the channel up to its opening on the outer-membrane seat,
-    below the glued layer ends (docs/assembly.md)."""
+    below the glued layer ends (docs/assembly.md). ``body``: :func:`termination_body`, when
+    already at hand (both ends are the same body but for the port)."""
     t = design.terminations
+    lay = derived.termination
+    # a copy each: the two ends share no B-rep (nor the tessellation that meshing one attaches)
+    body = (termination_body(design, derived) if body is None else body).copy()
+    if end == t.vacuum_end:
+        for cutter in port_cutters(design, derived):
+            body = body.cut(cutter)
+    body = body.clean()
+    port = "with the vacuum port" if end == t.vacuum_end else "without port"
+    # its only face large enough to hold it is the mounting face; the pocket's 50 deg roof and the
+    # collar's steps need no support there, the hose socket's roof (a horizontal hole) does
+    support = support_of(body)
+    where = f"in the hose socket's roof (a {lay.hose_socket_diameter:g} mm horizontal hole)"
+    return Part(
+        f"termination-{end}",
+        f"termination-{end}",
+        "rigid",
+        body,
+        1,
+        f"standing on its flange, mounting face on the bed ({port}); {support_note(support, where)}",
+        support=support,
+    )
+
+
+def termination_body(design: LinkDesign, derived: Derived) -> cq.Shape:
+    """What both terminations are (:func:`termination`, before the vacuum end's port): the flange
+    and its mounting, the collar, the seats, the socket, the bore and the hollow inside the seats."""
     lay = derived.termination
     body: cq.Shape = cq.Solid.makeCylinder(lay.flange_radius, lay.flange_top)
     steps = [
@@ -429,24 +456,7 @@ def termination(design: LinkDesign, derived: Derived, end: str) -> Part:
         )
     for cutter in mounting_cutters(design, derived):
         body = body.cut(cutter)
-    if end == t.vacuum_end:
-        for cutter in port_cutters(design, derived):
-            body = body.cut(cutter)
-    body = body.clean()
-    port = "with the vacuum port" if end == t.vacuum_end else "without port"
-    # its only face large enough to hold it is the mounting face; the pocket's 50 deg roof and the
-    # collar's steps need no support there, the hose socket's roof (a horizontal hole) does
-    support = support_of(body)
-    where = f"in the hose socket's roof (a {lay.hose_socket_diameter:g} mm horizontal hole)"
-    return Part(
-        f"termination-{end}",
-        f"termination-{end}",
-        "rigid",
-        body,
-        1,
-        f"standing on its flange, mounting face on the bed ({port}); {support_note(support, where)}",
-        support=support,
-    )
+    return body
 
 
 def bolt_angles(design: LinkDesign) -> list[float]:
@@ -513,14 +523,15 @@ def port_cutters(design: LinkDesign, derived: Derived) -> list[cq.Shape]:
 
 def printable_parts(design: LinkDesign, derived: Derived) -> list[Part]:
     """The parts printed apart; the disc and the end support from one model of the spine (fit
-    clearance in the seats)."""
+    clearance in the seats), the two terminations from one body."""
     apart = printed_apart(design)
+    ends = termination_body(design, derived)
     return [
         spine_disc(design, apart),
         spine_end_support(design, apart),
         spine_ligament(design, derived),
-        termination(design, derived, "proximal"),
-        termination(design, derived, "distal"),
+        termination(design, derived, "proximal", ends),
+        termination(design, derived, "distal", ends),
     ]
 
 
