@@ -202,16 +202,38 @@ def orient_for_print(
     """The candidate orientation that rests on a face (at least :data:`MIN_BED_CONTACT_MM2`) and
     needs the least support (the first of equals: candidates are listed in order of preference).
 
-    Returns the turned solid on the bed, the chosen orientation and every candidate evaluated."""
-    tried = [
-        Orientation(label, turns, support_of(on_bed(shape, turns))) for label, turns in candidates.items()
-    ]
+    Returns the turned solid on the bed, the chosen orientation and every candidate evaluated.
+
+    The part is tessellated once as it stands and the candidates compared on that mesh turned
+    (one mesh for all: a shape turned over estimates alike); the chosen orientation's support is
+    then estimated on the turned solid's own mesh, the one its files carry."""
+    mesh = mesh_of(on_bed(shape))
+    tried = []
+    for label, turns in candidates.items():
+        v = _turned(mesh.vertices, turns)
+        tried.append(Orientation(label, turns, support_estimate(v, mesh.faces)))
     resting = [o for o in tried if o.support.bed_area_mm2 >= MIN_BED_CONTACT_MM2] or [
         max(tried, key=lambda o: o.support.bed_area_mm2)
     ]
     least = min(o.support.volume_mm3 for o in resting)
     best = next(o for o in resting if o.support.volume_mm3 <= least * (1 + SUPPORT_EQUAL_REL) + 1e-6)
-    return on_bed(shape, best.turns), best, tried
+    solid = on_bed(shape, best.turns)
+    if best.turns:
+        best = Orientation(best.label, best.turns, support_of(solid))
+    return solid, best, tried
+
+
+def _turned(vertices: np.ndarray, turns: tuple[Rotation, ...]) -> np.ndarray:
+    """Points (n, 3) mm turned as :func:`on_bed` turns a solid (the lift does not matter to the
+    support estimate, which stands the mesh on its lowest point)."""
+    v = np.asarray(vertices, float)
+    for axis, degrees in turns:
+        k = np.asarray(axis, float) / np.linalg.norm(axis)
+        a = math.radians(degrees)
+        cross = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+        rotation = np.eye(3) + math.sin(a) * cross + (1.0 - math.cos(a)) * cross @ cross
+        v = v @ rotation.T
+    return v
 
 
 def support_note(support: SupportEstimate, where: str) -> str:
