@@ -161,12 +161,11 @@ def project_bytes(
             mesh.SetObjectLevelProperty(resource, index[obj.parts[0].kind])
         else:
             props = (lib3mf.TriangleProperties * len(faces))()
+            # the packed records (ResourceID, PropertyIDs[3]) as a (faces, 4) uint32 view
+            fields = np.frombuffer(props, dtype=np.uint32).reshape(len(faces), 4)
+            fields[:, 0] = resource
             for part, (first, last) in zip(obj.parts, ranges, strict=True):
-                for i in range(first, last + 1):
-                    props[i].ResourceID = resource
-                    props[i].PropertyIDs[0] = props[i].PropertyIDs[1] = props[i].PropertyIDs[2] = index[
-                        part.kind
-                    ]
+                fields[first : last + 1, 1:] = index[part.kind]
             mesh.SetAllTriangleProperties(props)
             mesh.SetObjectLevelProperty(resource, index[obj.parts[0].kind])
         if not mesh.IsManifoldAndOriented():
