@@ -1,16 +1,16 @@
 """The assembled link (named solids) to STEP and GLB bytes.
 
-STEP: an AP214 assembly whose components carry the solids' names (cadquery Assembly, OCCT's XCAF
-writer). GLB: a trimesh Scene with one node per named solid (metres, as glTF requires; +Y up is not
-applied: the link axis stays +Z, said in the node extras), each body tessellated on its own so that
-touching bodies do not weld.
+STEP: an AP214 assembly whose components carry the solids' names (OCCT's XCAF writer), repeated
+bodies written once and placed as instances. GLB: a trimesh Scene with one node per named solid
+(metres, as glTF requires; +Y up is not applied: the link axis stays +Z, said in the node extras),
+each body tessellated on its own so that touching bodies do not weld.
 """
 
 from __future__ import annotations
 
-import numpy as np
+from typing import Any
 
-from fabkit.exporters.solids import step_bytes
+from fabkit.exporters.solids import StepComponent, step_assembly_bytes
 
 MM = 1e-3
 COLOURS = {
@@ -21,23 +21,31 @@ COLOURS = {
 }
 
 
-def assembly_step_bytes(parts: list) -> bytes:
-    """Named solids (``Part`` with ``name`` and ``solid``) -> one STEP assembly."""
-    return step_bytes([p.solid for p in parts], [p.name for p in parts])
+def _component(part: Any) -> StepComponent:
+    return StepComponent(
+        part.name, part.solid, part.template, part.offset, tuple(_component(b) for b in part.bodies)
+    )
+
+
+def assembly_step_bytes(parts: list, name: str = "link-assembly") -> bytes:
+    """Named solids (``Part``: ``name``, ``solid``, ``template``, ``offset``, ``bodies``) -> one
+    STEP assembly; a part with bodies is a sub-assembly of them, and bodies of one template (the
+    spine's discs, its beam pairs at each angle) are instances of one product named after it."""
+    return step_assembly_bytes(name, [_component(p) for p in parts])
 
 
 def assembly_glb_bytes(parts: list) -> bytes:
     """Named solids -> a GLB scene, one node (and mesh) per solid, in metres."""
     import trimesh
 
-    from fabkit.generators.mesh import LINEAR_TOLERANCE_MM, triangles_of
+    from fabkit.generators.mesh import LINEAR_TOLERANCE_MM, triangles_of, unique_rows
 
     scene = trimesh.Scene()
     for p in parts:
         corners, _ = triangles_of(p.solid, LINEAR_TOLERANCE_MM * 5)
         # corners that OCCT made from one node are equal to the last bit: one vertex each
-        vertices, index = np.unique(corners, axis=0, return_inverse=True)
-        mesh = trimesh.Trimesh(vertices * MM, index.reshape(-1, 3), process=False)
+        first, index = unique_rows(corners)
+        mesh = trimesh.Trimesh(corners[first] * MM, index.reshape(-1, 3), process=False)
         mesh.visual = trimesh.visual.ColorVisuals(mesh, face_colors=COLOURS.get(p.material, (128,) * 4))
         scene.add_geometry(mesh, node_name=p.name, geom_name=p.name)
     data = scene.export(file_type="glb")

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import cadquery as cq
 import numpy as np
@@ -39,6 +40,9 @@ class Part:
     offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     support: SupportEstimate = field(default_factory=lambda: SupportEstimate(0.0, 0.0, 0.0))
     """What the part needs in its print orientation (``solid`` as it stands)."""
+    bodies: list[Part] = field(default_factory=list)
+    """An assembly within an assembly (the link's spine): its named bodies, in the frame they were
+    made in; ``solid`` is their compound, located (``Shape.moved``) where the part goes."""
 
 
 @dataclass
@@ -74,47 +78,90 @@ def _fuse(shapes: list[cq.Shape]) -> cq.Shape:
     return out
 
 
+def shifted(shape: cq.Shape, dz: float) -> cq.Shape:
+    """``shape`` moved ``dz`` (mm) along z, sharing its B-rep (a located copy, as a CAD tool's
+    instance of a repeated part: the STEP writes it once); ``shape`` itself when ``dz`` is 0."""
+    return shape if dz == 0 else shape.moved(cq.Location(cq.Vector(0, 0, dz)))
+
+
+class SpineBodies:
+    """The spine's bodies at ``gap``, each modelled when first asked for: the rigid bodies (end
+    supports and discs, seated) and the ligaments (beam pairs); the seats are ``clearance`` (mm)
+    larger than the beams on every side (the fit clearance for parts printed apart; 0 for the
+    pre-assembled multi-material print).
+
+    Discs are identical, so one is modelled and placed again (:func:`shifted`: the copies share its
+    B-rep); so is one beam pair per ligament angle. The parts printed apart ask for one disc and
+    the proximal end support only."""
+
+    def __init__(self, design: LinkDesign, gap: float, clearance: float = 0.0) -> None:
+        self.design, self.gap, self.clearance = design, gap, clearance
+        self.layout = spine_layout(design, gap)
+        s = design.spine
+        self.pitch = s.segment_height + gap
+        self._first = [self.layout.beams[2 * k : 2 * k + 2] for k in range(s.ligaments_per_gap)]
+
+    @cached_property
+    def pairs(self) -> list[cq.Shape]:
+        """One beam pair per ligament angle in the first gap, clipped to the discs' cylinder."""
+        s = self.design.spine
+        # a beam's box, tilted, pokes past the rim with one corner: clip it to the discs' cylinder
+        rim = cq.Solid.makeCylinder(
+            s.segment_diameter / 2,
+            4 * (s.beam_length + s.segment_height),
+            cq.Vector(0, 0, -2 * (s.beam_length + s.segment_height)),
+        )
+        return [
+            _fuse([beam_solid(self.design, b) for b in pair]).intersect(rim).clean() for pair in self._first
+        ]
+
+    @cached_property
+    def seats(self) -> list[cq.Shape]:
+        """What the first gap's beam pairs cut from the bodies beside it."""
+        if self.clearance <= 0:
+            return self.pairs
+        return [_fuse([beam_solid(self.design, b, self.clearance) for b in pair]) for pair in self._first]
+
+    def _seated(self, z0: float, height: float, gaps: list[int]) -> cq.Shape:
+        s = self.design.spine
+        body = _ring(s.segment_diameter / 2, s.bore / 2, z0, height)
+        # the seats cut as translated copies (a located cutter changes the cut at rounding level)
+        cutters = [p.translate(cq.Vector(0, 0, g * self.pitch)) for g in gaps for p in self.seats]
+        return body.cut(*cutters).clean()
+
+    @cached_property
+    def proximal(self) -> cq.Shape:
+        return self._seated(-self.design.spine.end_support, self.design.spine.end_support, [0])
+
+    @cached_property
+    def disc(self) -> cq.Shape:
+        """The first disc, seated for the gaps below and above it."""
+        return self._seated(self.layout.segment_bottoms[0], self.design.spine.segment_height, [0, 1])
+
+    @cached_property
+    def distal(self) -> cq.Shape:
+        s = self.design.spine
+        return self._seated(self.layout.distal_support[0], s.end_support, [s.segment_count])
+
+    @property
+    def rigid(self) -> list[cq.Shape]:
+        """The proximal end support, every disc, the distal end support, from the bottom."""
+        n = self.design.spine.segment_count
+        return [self.proximal, *(shifted(self.disc, k * self.pitch) for k in range(n)), self.distal]
+
+    @property
+    def ligaments(self) -> list[cq.Shape]:
+        """Every beam pair, gap by gap from the bottom, the ligament angles in order."""
+        n = self.design.spine.segment_count
+        return [shifted(p, g * self.pitch) for g in range(n + 1) for p in self.pairs]
+
+
 def spine_bodies(
     design: LinkDesign, gap: float, clearance: float = 0.0
 ) -> tuple[list[cq.Shape], list[cq.Shape], SpineLayout]:
-    """Rigid bodies (end supports and discs, seated) and ligaments (beam pairs) at ``gap``; the
-    seats are ``clearance`` (mm) larger than the beams on every side (the fit clearance for parts
-    printed apart; 0 for the pre-assembled multi-material print).
-
-    Discs are identical, so one is modelled and copied; so is one beam pair per ligament angle."""
-    s = design.spine
-    layout = spine_layout(design, gap)
-    r_out, r_in = s.segment_diameter / 2, s.bore / 2
-    first = [layout.beams[2 * k : 2 * k + 2] for k in range(s.ligaments_per_gap)]
-    # a beam's box, tilted, pokes past the rim with one corner: clip it to the discs' cylinder
-    rim = cq.Solid.makeCylinder(
-        r_out,
-        4 * (s.beam_length + s.segment_height),
-        cq.Vector(0, 0, -2 * (s.beam_length + s.segment_height)),
-    )
-    pairs = [_fuse([beam_solid(design, b) for b in pair]).intersect(rim).clean() for pair in first]
-    seats = (
-        pairs
-        if clearance <= 0
-        else [_fuse([beam_solid(design, b, clearance) for b in pair]) for pair in first]
-    )
-    pitch = s.segment_height + gap
-
-    def pairs_at(index: int, shapes: list[cq.Shape] = pairs) -> list[cq.Shape]:
-        return [p.translate(cq.Vector(0, 0, index * pitch)) for p in shapes]
-
-    def seated(z0: float, height: float, gaps: list[int]) -> cq.Shape:
-        body = _ring(r_out, r_in, z0, height)
-        cutters = [p for g in gaps for p in pairs_at(g, seats)]
-        return body.cut(*cutters).clean()
-
-    rigid = [seated(-s.end_support, s.end_support, [0])]
-    if s.segment_count:
-        disc = seated(layout.segment_bottoms[0], s.segment_height, [0, 1])
-        rigid += [disc.translate(cq.Vector(0, 0, k * pitch)) for k in range(s.segment_count)]
-    rigid.append(seated(layout.distal_support[0], s.end_support, [s.segment_count]))
-    ligaments = [p for g in range(s.segment_count + 1) for p in pairs_at(g)]
-    return rigid, ligaments, layout
+    """Rigid bodies and ligaments at ``gap`` (:class:`SpineBodies`), and the layout."""
+    bodies = SpineBodies(design, gap, clearance)
+    return bodies.rigid, bodies.ligaments, bodies.layout
 
 
 Rotation = tuple[tuple[float, float, float], float]
@@ -155,16 +202,38 @@ def orient_for_print(
     """The candidate orientation that rests on a face (at least :data:`MIN_BED_CONTACT_MM2`) and
     needs the least support (the first of equals: candidates are listed in order of preference).
 
-    Returns the turned solid on the bed, the chosen orientation and every candidate evaluated."""
-    tried = [
-        Orientation(label, turns, support_of(on_bed(shape, turns))) for label, turns in candidates.items()
-    ]
+    Returns the turned solid on the bed, the chosen orientation and every candidate evaluated.
+
+    The part is tessellated once as it stands and the candidates compared on that mesh turned
+    (one mesh for all: a shape turned over estimates alike); the chosen orientation's support is
+    then estimated on the turned solid's own mesh, the one its files carry."""
+    mesh = mesh_of(on_bed(shape))
+    tried = []
+    for label, turns in candidates.items():
+        v = _turned(mesh.vertices, turns)
+        tried.append(Orientation(label, turns, support_estimate(v, mesh.faces)))
     resting = [o for o in tried if o.support.bed_area_mm2 >= MIN_BED_CONTACT_MM2] or [
         max(tried, key=lambda o: o.support.bed_area_mm2)
     ]
     least = min(o.support.volume_mm3 for o in resting)
     best = next(o for o in resting if o.support.volume_mm3 <= least * (1 + SUPPORT_EQUAL_REL) + 1e-6)
-    return on_bed(shape, best.turns), best, tried
+    solid = on_bed(shape, best.turns)
+    if best.turns:
+        best = Orientation(best.label, best.turns, support_of(solid))
+    return solid, best, tried
+
+
+def _turned(vertices: np.ndarray, turns: tuple[Rotation, ...]) -> np.ndarray:
+    """Points (n, 3) mm turned as :func:`on_bed` turns a solid (the lift does not matter to the
+    support estimate, which stands the mesh on its lowest point)."""
+    v = np.asarray(vertices, float)
+    for axis, degrees in turns:
+        k = np.asarray(axis, float) / np.linalg.norm(axis)
+        a = math.radians(degrees)
+        cross = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+        rotation = np.eye(3) + math.sin(a) * cross + (1.0 - math.cos(a)) * cross @ cross
+        v = v @ rotation.T
+    return v
 
 
 def support_note(support: SupportEstimate, where: str) -> str:
@@ -177,14 +246,21 @@ def support_note(support: SupportEstimate, where: str) -> str:
     )
 
 
-def spine_disc(design: LinkDesign) -> Part:
+def printed_apart(design: LinkDesign) -> SpineBodies:
+    """The spine's bodies at neutral gap with the fit clearance in their seats: those printed
+    apart (:func:`spine_disc`, :func:`spine_end_support`)."""
+    return SpineBodies(design, design.spine.neutral_gap, design.printer.fit_clearance)
+
+
+def spine_disc(design: LinkDesign, bodies: SpineBodies | None = None) -> Part:
     """One disc, printed apart: its ligament seats carry the fit clearance. It stands on an end
     face (on its rim it needs five times the support); the seats run 45 deg into both faces, so
-    their ceilings overhang at the 45 deg limit and the slicer supports them."""
+    their ceilings overhang at the 45 deg limit and the slicer supports them. ``bodies``: the
+    spine printed apart, when already at hand (:func:`printed_apart`)."""
     s = design.spine
     fit = design.printer.fit_clearance
-    rigid, _, layout = spine_bodies(design, s.neutral_gap, fit)
-    disc = rigid[1].translate(cq.Vector(0, 0, -layout.segment_bottoms[0]))
+    bodies = bodies or printed_apart(design)
+    disc = bodies.disc.translate(cq.Vector(0, 0, -bodies.layout.segment_bottoms[0]))
     solid, best, _ = orient_for_print(
         disc, {"flat on an end face": (), "on its rim": (((1.0, 0.0, 0.0), 90.0),)}
     )
@@ -200,13 +276,13 @@ def spine_disc(design: LinkDesign) -> Part:
     )
 
 
-def spine_end_support(design: LinkDesign) -> Part:
+def spine_end_support(design: LinkDesign, bodies: SpineBodies | None = None) -> Part:
     """One end support, printed apart (two: the distal one is the same part turned over), with the
-    first gap's ligament seats (fit clearance); it goes into the termination's socket."""
+    first gap's ligament seats (fit clearance); it goes into the termination's socket. ``bodies``:
+    the spine printed apart, when already at hand (:func:`printed_apart`)."""
     s = design.spine
-    fit = design.printer.fit_clearance
-    rigid, _, _ = spine_bodies(design, s.neutral_gap, fit)
-    support = rigid[0].translate(cq.Vector(0, 0, s.end_support))
+    bodies = bodies or printed_apart(design)
+    support = bodies.proximal.translate(cq.Vector(0, 0, s.end_support))
     solid, best, _ = orient_for_print(
         support,
         {
@@ -278,7 +354,6 @@ def spine_assembly(design: LinkDesign, gap: float | None = None) -> Assembly:
     s = design.spine
     gap = s.neutral_gap if gap is None else gap
     rigid, ligaments, _ = spine_bodies(design, gap)
-    lift = cq.Vector(0, 0, s.end_support)
     pitch = s.segment_height + gap
     a = Assembly("spine-assembly", "spine-assembly")
     names = (
@@ -288,13 +363,23 @@ def spine_assembly(design: LinkDesign, gap: float | None = None) -> Assembly:
     )
     templates = ["end-support-proximal"] + ["disc"] * s.segment_count + ["end-support-distal"]
     offsets = [0.0] + [k * pitch for k in range(s.segment_count)] + [0.0]
+    seen: set[str] = set()
+
+    def lifted(body: cq.Shape, template: str) -> cq.Shape:
+        # the first of a template is a translated copy (the one assembly_meshes tessellates, as
+        # before); the others are located copies of the modelled one, sharing its B-rep
+        if template in seen:
+            return shifted(body, s.end_support)
+        seen.add(template)
+        return body.translate(cq.Vector(0, 0, s.end_support))
+
     for name, body, template, dz in zip(names, rigid, templates, offsets, strict=True):
         a.bodies.append(
             Part(
                 name,
                 "spine-assembly",
                 "rigid",
-                body.translate(lift),
+                lifted(body, template),
                 template=template,
                 offset=(0.0, 0.0, dz + s.end_support),
             )
@@ -307,7 +392,7 @@ def spine_assembly(design: LinkDesign, gap: float | None = None) -> Assembly:
                 f"ligament-{k + 1:02d}",
                 "spine-assembly",
                 "flexible",
-                body.translate(lift),
+                lifted(body, f"beam-pair-{angle}"),
                 template=f"beam-pair-{angle}",
                 offset=(0.0, 0.0, gap_index * pitch + s.end_support),
             )
@@ -327,14 +412,41 @@ def assembly_meshes(assembly: Assembly) -> dict[str, Mesh]:
     return out
 
 
-def termination(design: LinkDesign, derived: Derived, end: str) -> Part:
+def termination(design: LinkDesign, derived: Derived, end: str, body: cq.Shape | None = None) -> Part:
     """A termination standing on its flange (the mounting face on the bed): the flange with its
     mounting (through holes, nut traps or insert bores, outside the collar), the collar, the
     outer-membrane seat, the layer and inner-membrane seat, the ring that holds the spine's end
     support in a socket with the fit clearance, the central bore and, on the vacuum end, the hose
     socket on the collar's side with the channel up to its opening on the outer-membrane seat,
-    below the glued layer ends (docs/assembly.md)."""
+    below the glued layer ends (docs/assembly.md). ``body``: :func:`termination_body`, when
+    already at hand (both ends are the same body but for the port)."""
     t = design.terminations
+    lay = derived.termination
+    # a copy each: the two ends share no B-rep (nor the tessellation that meshing one attaches)
+    body = (termination_body(design, derived) if body is None else body).copy()
+    if end == t.vacuum_end:
+        for cutter in port_cutters(design, derived):
+            body = body.cut(cutter)
+    body = body.clean()
+    port = "with the vacuum port" if end == t.vacuum_end else "without port"
+    # its only face large enough to hold it is the mounting face; the pocket's 50 deg roof and the
+    # collar's steps need no support there, the hose socket's roof (a horizontal hole) does
+    support = support_of(body)
+    where = f"in the hose socket's roof (a {lay.hose_socket_diameter:g} mm horizontal hole)"
+    return Part(
+        f"termination-{end}",
+        f"termination-{end}",
+        "rigid",
+        body,
+        1,
+        f"standing on its flange, mounting face on the bed ({port}); {support_note(support, where)}",
+        support=support,
+    )
+
+
+def termination_body(design: LinkDesign, derived: Derived) -> cq.Shape:
+    """What both terminations are (:func:`termination`, before the vacuum end's port): the flange
+    and its mounting, the collar, the seats, the socket, the bore and the hollow inside the seats."""
     lay = derived.termination
     body: cq.Shape = cq.Solid.makeCylinder(lay.flange_radius, lay.flange_top)
     steps = [
@@ -366,24 +478,7 @@ def termination(design: LinkDesign, derived: Derived, end: str) -> Part:
         )
     for cutter in mounting_cutters(design, derived):
         body = body.cut(cutter)
-    if end == t.vacuum_end:
-        for cutter in port_cutters(design, derived):
-            body = body.cut(cutter)
-    body = body.clean()
-    port = "with the vacuum port" if end == t.vacuum_end else "without port"
-    # its only face large enough to hold it is the mounting face; the pocket's 50 deg roof and the
-    # collar's steps need no support there, the hose socket's roof (a horizontal hole) does
-    support = support_of(body)
-    where = f"in the hose socket's roof (a {lay.hose_socket_diameter:g} mm horizontal hole)"
-    return Part(
-        f"termination-{end}",
-        f"termination-{end}",
-        "rigid",
-        body,
-        1,
-        f"standing on its flange, mounting face on the bed ({port}); {support_note(support, where)}",
-        support=support,
-    )
+    return body
 
 
 def bolt_angles(design: LinkDesign) -> list[float]:
@@ -449,12 +544,16 @@ def port_cutters(design: LinkDesign, derived: Derived) -> list[cq.Shape]:
 
 
 def printable_parts(design: LinkDesign, derived: Derived) -> list[Part]:
+    """The parts printed apart; the disc and the end support from one model of the spine (fit
+    clearance in the seats), the two terminations from one body."""
+    apart = printed_apart(design)
+    ends = termination_body(design, derived)
     return [
-        spine_disc(design),
-        spine_end_support(design),
+        spine_disc(design, apart),
+        spine_end_support(design, apart),
         spine_ligament(design, derived),
-        termination(design, derived, "proximal"),
-        termination(design, derived, "distal"),
+        termination(design, derived, "proximal", ends),
+        termination(design, derived, "distal", ends),
     ]
 
 
