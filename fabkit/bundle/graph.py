@@ -20,6 +20,10 @@ report, where the design came from, the provenance every file carries, and the b
 (a dict: ``{"slice": True}`` for ``fabkit build --slice``)."""
 
 
+LIGHT_COST = 0.05
+"""A step's CPU time (s) unless it says otherwise: a scheduling hint (:attr:`Step.cost`)."""
+
+
 @dataclass(frozen=True)
 class Step:
     name: str
@@ -30,6 +34,7 @@ class Step:
     heavy: bool = False  # worth a process of its own (CAD, tessellation, rendering)
     kind: str = "link"  # the kind of design the step builds: "link" or "continuum"
     optional: tuple[str, ...] = ()  # taken when the build can make them, else passed as None
+    cost: float = LIGHT_COST  # rough CPU seconds (the tutorial): the workers take the longest chains first
 
     @property
     def writes_files(self) -> bool:
@@ -48,13 +53,17 @@ def step(
     heavy: bool = False,
     kind: str = "link",
     optional: Iterable[str] = (),
+    cost: float = LIGHT_COST,
 ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Declare a step. Its function takes the artefacts of ``needs`` as keyword arguments and
     returns a tuple of the artefacts of ``makes`` (in that order), or, when ``makes`` is empty, the
     list of :class:`~fabkit.bundle.writer.Product` files it writes. ``kind`` is the kind of design
     whose build the step belongs to (``"link"``, ``"continuum"``); artefact names are unique within
     a kind. ``optional`` artefacts are taken when the build can make them (with the CAD stack,
-    say) and passed as None when it cannot: the step then makes what it can without them."""
+    say) and passed as None when it cannot: the step then makes what it can without them.
+    ``cost`` is the step's rough CPU time in seconds (the tutorial preset, measured with
+    ``benchmarks/bench_steps.py``): the build gives idle workers the steps with the costliest
+    chain of work still waiting on them first; a stale figure only reorders the work."""
     if group not in GROUPS:
         raise ValueError(f"unknown step group {group!r}")
 
@@ -67,7 +76,7 @@ def step(
                 raise ValueError(
                     f"steps {other.name!r} and {name!r} both make {sorted(set(other.makes) & set(made))}"
                 )
-        STEPS[name] = Step(name, group, tuple(needs), made, func, heavy, kind, tuple(optional))
+        STEPS[name] = Step(name, group, tuple(needs), made, func, heavy, kind, tuple(optional), cost)
         return func
 
     return register
@@ -77,7 +86,7 @@ def producers(kind: str = "link") -> dict[str, Step]:
     return {artefact: s for s in STEPS.values() if s.kind == kind for artefact in s.makes}
 
 
-CAD_ARTEFACTS = ("parts", "assembly", "link_assembly")
+CAD_ARTEFACTS = ("spine_parts", "terminations", "parts", "assembly", "link_assembly")
 """Artefacts only the CAD stack (``fabkit[print]``: cadquery, lib3mf, trimesh) makes; every step
 that needs one of them, directly or through another step, needs the CAD stack."""
 

@@ -137,6 +137,21 @@ class _Packed:
     data: bytes
 
 
+def _chains(steps: list[Step]) -> dict[str, float]:
+    """For every step, the costliest chain of steps from it to the end of the build (itself
+    included, by :attr:`Step.cost`): the steps that more work waits for go to a worker first."""
+    made_by = {a: s.name for s in steps for a in s.makes}
+    after: dict[str, set[str]] = {s.name: set() for s in steps}
+    for s in steps:
+        for n in s.needs:
+            if n in made_by:
+                after[made_by[n]].add(s.name)
+    chain: dict[str, float] = {}
+    for s in reversed(steps):  # each step comes after what it needs
+        chain[s.name] = s.cost + max((chain[t] for t in after[s.name]), default=0.0)
+    return chain
+
+
 def _arguments(s: Step, artefacts: dict[str, Any]) -> dict[str, Any]:
     """A planned step's arguments: what it needs, and None for the optional artefacts this build
     does not make."""
@@ -238,6 +253,7 @@ def run_steps(
         inline(steps)
         return products
     context, server_ready = _context(steps)
+    chain = _chains(steps)
     first = _first_steps(steps)
     pending = [s for s in steps if s not in first]
     running: dict[Future[Any], Step] = {}
@@ -253,9 +269,9 @@ def run_steps(
                 # runs the light first steps, one at a time
                 if not first or server_ready():
                     ready = [s for s in pending if all(n in artefacts or n in lost for n in s.needs)]
-                    # as many as there are idle workers; the steps that make artefacts (which
-                    # other steps wait for) before the ones that only write files
-                    ready.sort(key=lambda s: s.writes_files)
+                    # as many as there are idle workers, the costliest chain of work still to
+                    # come first (the build's critical path)
+                    ready.sort(key=lambda s: -chain[s.name])
                     for s in ready[: max(0, workers - len(running))]:
                         pending.remove(s)
                         progress(s.name)

@@ -53,7 +53,7 @@ def link_geometry(design: LinkDesign, derived: Derived) -> list[Product]:
 # --- laser --------------------------------------------------------------------------------------
 
 
-@step("place-pieces", "laser", needs=("design", "derived"), makes=("placed_pieces",))
+@step("place-pieces", "laser", needs=("design", "derived"), makes=("placed_pieces",), cost=0.26)
 def place_pieces(design: LinkDesign, derived: Derived) -> tuple[Any]:
     from fabkit.generators.laser import place_pieces as place
 
@@ -101,7 +101,7 @@ def _laser_files(role: str, kind: str, drawings: list) -> list[Product]:
     return products
 
 
-@step("flap-sheet-files", "laser", needs=("flap_sheets",))
+@step("flap-sheet-files", "laser", needs=("flap_sheets",), cost=0.23)
 def flap_sheet_files(flap_sheets: list) -> list[Product]:
     return _laser_files("flap-sheet", "flap-sheet", flap_sheets)
 
@@ -111,7 +111,7 @@ def membrane_files(membrane_sheets: list) -> list[Product]:
     return _laser_files("membrane", "membranes", membrane_sheets)
 
 
-@step("sewing-route-files", "laser", needs=("design", "provenance", "sewing"))
+@step("sewing-route-files", "laser", needs=("design", "provenance", "sewing"), cost=0.24)
 def sewing_route_files(design: LinkDesign, provenance: Provenance, sewing: Any) -> list[Product]:
     from fabkit.exporters import export
     from fabkit.exporters.pdf import sewing_guide_pdf
@@ -130,14 +130,28 @@ def sewing_route_files(design: LinkDesign, provenance: Provenance, sewing: Any) 
 # --- print --------------------------------------------------------------------------------------
 
 
-@step("parts", "print", needs=("design", "derived"), makes=("parts",), heavy=True)
-def parts(design: LinkDesign, derived: Derived) -> tuple[Any]:
-    from fabkit.generators.parts import printable_parts
+@step("spine-parts", "print", needs=("design", "derived"), makes=("spine_parts",), heavy=True, cost=0.27)
+def spine_parts(design: LinkDesign, derived: Derived) -> tuple[Any]:
+    from fabkit.generators.parts import spine_parts as make
 
-    return (printable_parts(design, derived),)
+    return (make(design, derived),)
 
 
-@step("spine-assembly", "print", needs=("design",), makes=("assembly",), heavy=True)
+@step("terminations", "print", needs=("design", "derived"), makes=("terminations",), heavy=True, cost=0.35)
+def terminations(design: LinkDesign, derived: Derived) -> tuple[Any]:
+    from fabkit.generators.parts import terminations as make
+
+    return (make(design, derived),)
+
+
+@step("parts", "print", needs=("spine_parts", "terminations"), makes=("parts",), heavy=True)
+def parts(spine_parts: list, terminations: list) -> tuple[Any]:
+    """The parts printed apart, in one list (:func:`fabkit.generators.parts.printable_parts`'s
+    order): the spine's and the terminations are made by two steps, side by side."""
+    return ([*spine_parts, *terminations],)
+
+
+@step("spine-assembly", "print", needs=("design",), makes=("assembly",), heavy=True, cost=0.25)
 def spine_assembly(design: LinkDesign) -> tuple[Any]:
     from fabkit.generators.parts import spine_assembly as make
 
@@ -149,6 +163,57 @@ def part_meshes(parts: list) -> tuple[Any]:
     from fabkit.generators.mesh import mesh_of
 
     return ({p.name: mesh_of(p.solid) for p in parts},)
+
+
+def _estimates(design: LinkDesign, parts: list, part_meshes: dict) -> tuple[Any]:
+    from fabkit.generators.plates import print_estimates as make
+
+    return (
+        make(
+            design,
+            {p.name: (p.material, p.count, part_meshes[p.name]) for p in parts},
+            {p.name: p.support.volume_mm3 for p in parts},
+        ),
+    )
+
+
+@step(
+    "spine-estimates",
+    "print",
+    needs=("design", "spine_parts", "part_meshes"),
+    makes=("spine_estimates",),
+    heavy=True,
+    cost=0.3,
+)
+def spine_estimates(design: LinkDesign, spine_parts: list, part_meshes: dict) -> tuple[Any]:
+    """The print model on the spine's parts (beside the terminations': two steps)."""
+    return _estimates(design, spine_parts, part_meshes)
+
+
+@step(
+    "termination-estimates",
+    "print",
+    needs=("design", "terminations", "part_meshes"),
+    makes=("termination_estimates",),
+    heavy=True,
+    cost=0.6,
+)
+def termination_estimates(design: LinkDesign, terminations: list, part_meshes: dict) -> tuple[Any]:
+    """The print model on the terminations."""
+    return _estimates(design, terminations, part_meshes)
+
+
+@step(
+    "print-estimates",
+    "print",
+    needs=("spine_estimates", "termination_estimates"),
+    makes=("print_estimates",),
+    heavy=True,
+)
+def print_estimates(spine_estimates: list, termination_estimates: list) -> tuple[Any]:
+    """Filament and time of every part from the print model at the [printer] settings, in the
+    parts' order."""
+    return ([*spine_estimates, *termination_estimates],)
 
 
 @step("assembly-meshes", "print", needs=("assembly",), makes=("assembly_meshes",), heavy=True)
@@ -165,6 +230,7 @@ def assembly_meshes(assembly: Any) -> tuple[Any]:
     optional=("plates",),
     makes=("print_report",),
     heavy=True,
+    cost=0.28,
 )
 def print_report(
     design: LinkDesign,
@@ -181,7 +247,7 @@ def print_report(
     return (make(design, derived, parts, assembly, plates, assembly_meshes),)
 
 
-@step("part-files", "print", needs=("design", "provenance", "parts", "part_meshes"), heavy=True)
+@step("part-files", "print", needs=("design", "provenance", "parts", "part_meshes"), heavy=True, cost=0.16)
 def part_files(design: LinkDesign, provenance: Provenance, parts: list, part_meshes: dict) -> list[Product]:
     from fabkit.exporters.solids import step_bytes, stl_bytes, threemf_bytes
     from fabkit.generators.print_report import material_names
@@ -202,7 +268,7 @@ def part_files(design: LinkDesign, provenance: Provenance, parts: list, part_mes
     return products
 
 
-@step("assembly-3mf", "print", needs=("design", "provenance", "assembly", "assembly_meshes"))
+@step("assembly-3mf", "print", needs=("design", "provenance", "assembly", "assembly_meshes"), cost=0.33)
 def assembly_3mf(
     design: LinkDesign, provenance: Provenance, assembly: Any, assembly_meshes: dict
 ) -> list[Product]:
@@ -233,6 +299,7 @@ def plates(design: LinkDesign, parts: list) -> tuple[Any]:
     "print",
     needs=("design", "provenance", "plates", "parts", "part_meshes"),
     makes=("plate_3mfs",),
+    cost=0.12,
 )
 def plate_3mfs(
     design: LinkDesign, provenance: Provenance, plates: list, parts: list, part_meshes: dict
@@ -302,26 +369,6 @@ def slicer_profiles(design: LinkDesign) -> list[Product]:
     ]
 
 
-@step(
-    "print-estimates",
-    "print",
-    needs=("design", "parts", "part_meshes"),
-    makes=("print_estimates",),
-    heavy=True,
-)
-def print_estimates(design: LinkDesign, parts: list, part_meshes: dict) -> tuple[Any]:
-    """Filament and time of every part from the print model at the [printer] settings."""
-    from fabkit.generators.plates import print_estimates as make
-
-    return (
-        make(
-            design,
-            {p.name: (p.material, p.count, part_meshes[p.name]) for p in parts},
-            {p.name: p.support.volume_mm3 for p in parts},
-        ),
-    )
-
-
 @step("assembly-step", "print", needs=("assembly",), heavy=True)
 def assembly_step(assembly: Any) -> list[Product]:
     """The pre-assembled spine as a STEP assembly: each disc and beam pair written once, every
@@ -352,7 +399,7 @@ def link_assembly(design: LinkDesign, derived: Derived, parts: list, assembly: A
     return (make(design, derived, parts, assembly),)
 
 
-@step("link-assembly-files", "print", needs=("link_assembly",), heavy=True)
+@step("link-assembly-files", "print", needs=("link_assembly",), heavy=True, cost=0.33)
 def link_assembly_files(link_assembly: list) -> list[Product]:
     from fabkit.exporters.assembly import assembly_glb_bytes, assembly_step_bytes
 
@@ -376,7 +423,13 @@ def print_report_file(print_report: dict, plate_figures: list) -> list[Product]:
 # --- docs ---------------------------------------------------------------------------------------
 
 
-@step("sheet-previews", "docs", needs=("flap_sheets", "membrane_sheets", "sewing"), makes=("sheet_previews",))
+@step(
+    "sheet-previews",
+    "docs",
+    needs=("flap_sheets", "membrane_sheets", "sewing"),
+    makes=("sheet_previews",),
+    cost=0.39,
+)
 def sheet_previews(flap_sheets: list, membrane_sheets: list, sewing: Any) -> tuple[Any]:
     from fabkit.exporters.plot import drawing_png
 
@@ -393,7 +446,13 @@ def sheet_preview_files(sheet_previews: dict) -> list[Product]:
     return [Product("preview", f"previews/{stem}.png", png) for stem, png in sheet_previews.items()]
 
 
-@step("part-previews", "docs", needs=("parts", "part_meshes", "assembly", "assembly_meshes"), heavy=True)
+@step(
+    "part-previews",
+    "docs",
+    needs=("parts", "part_meshes", "assembly", "assembly_meshes"),
+    heavy=True,
+    cost=0.32,
+)
 def part_previews(parts: list, part_meshes: dict, assembly: Any, assembly_meshes: dict) -> list[Product]:
     from fabkit.exporters.plot import scene_png
     from fabkit.generators.figures import assembly_scene, part_scene
@@ -416,6 +475,7 @@ def part_previews(parts: list, part_meshes: dict, assembly: Any, assembly_meshes
     needs=("design", "derived", "part_meshes", "assembly", "assembly_meshes"),
     makes=("link_png",),
     heavy=True,
+    cost=0.25,
 )
 def link_picture(
     design: LinkDesign, derived: Derived, part_meshes: dict, assembly: Any, assembly_meshes: dict
@@ -431,7 +491,7 @@ def link_preview_file(link_png: bytes) -> list[Product]:
     return [Product("preview", "previews/link.png", link_png)]
 
 
-@step("step-figures", "docs", needs=("design", "derived"), makes=("step_figures",))
+@step("step-figures", "docs", needs=("design", "derived"), makes=("step_figures",), cost=0.57)
 def step_figures(design: LinkDesign, derived: Derived) -> tuple[Any]:
     """The guide's 2D step figures, drawn from the design (no CAD)."""
     from fabkit.generators.guide_figures import guide_figures as make
@@ -445,6 +505,7 @@ def step_figures(design: LinkDesign, derived: Derived) -> tuple[Any]:
     needs=("design", "derived", "part_meshes", "assembly", "assembly_meshes"),
     makes=("guide_figures",),
     heavy=True,
+    cost=0.13,
 )
 def guide_figures(
     design: LinkDesign, derived: Derived, part_meshes: dict, assembly: Any, assembly_meshes: dict
@@ -567,6 +628,7 @@ def _plate_rows(design: LinkDesign, plates: list, print_report: dict) -> list[li
     ),
     optional=("link_png", "guide_figures", "print_report", "plates", "plate_figures"),
     heavy=True,
+    cost=0.53,
 )
 def assembly_guide(
     design: LinkDesign,

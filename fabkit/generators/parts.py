@@ -544,17 +544,22 @@ def port_cutters(design: LinkDesign, derived: Derived) -> list[cq.Shape]:
 
 
 def printable_parts(design: LinkDesign, derived: Derived) -> list[Part]:
-    """The parts printed apart; the disc and the end support from one model of the spine (fit
-    clearance in the seats), the two terminations from one body."""
+    """The parts printed apart: the spine's (:func:`spine_parts`), then the terminations
+    (:func:`terminations`)."""
+    return [*spine_parts(design, derived), *terminations(design, derived)]
+
+
+def spine_parts(design: LinkDesign, derived: Derived) -> list[Part]:
+    """The disc, the end support and the ligament, printed apart; the disc and the end support
+    from one model of the spine (fit clearance in the seats)."""
     apart = printed_apart(design)
+    return [spine_disc(design, apart), spine_end_support(design, apart), spine_ligament(design, derived)]
+
+
+def terminations(design: LinkDesign, derived: Derived) -> list[Part]:
+    """The proximal and the distal termination, from one body."""
     ends = termination_body(design, derived)
-    return [
-        spine_disc(design, apart),
-        spine_end_support(design, apart),
-        spine_ligament(design, derived),
-        termination(design, derived, "proximal", ends),
-        termination(design, derived, "distal", ends),
-    ]
+    return [termination(design, derived, "proximal", ends), termination(design, derived, "distal", ends)]
 
 
 def measured_central_gap(design: LinkDesign) -> float:
