@@ -6,6 +6,8 @@ from __future__ import annotations
 import os
 import time
 
+import pytest
+
 from fabkit.bundle.graph import GROUPS, INPUTS, plan
 from fabkit.bundle.run import _context, _first_steps
 
@@ -29,3 +31,29 @@ def test_the_first_steps_are_light_and_need_only_the_inputs_and_each_other():
         assert set(s.needs) <= made, s.name
         made |= set(s.makes)
     assert {"place-pieces", "sewing-guide"} <= {s.name for s in first}
+
+
+def test_workers_take_the_costliest_chain_first():
+    """The chain of a step is its cost plus the costliest chain of the steps that need what it
+    makes: worked by hand on a small graph, and on the tutorial's plan the print model outranks
+    the plates and the assembly guide outranks the other files."""
+    from fabkit.bundle.graph import Step
+    from fabkit.bundle.run import _chains
+
+    def s(name, needs=(), makes=(), cost=0.05):
+        return Step(name, "core", tuple(needs), tuple(makes), lambda: None, cost=cost)
+
+    steps = [
+        s("a", makes=("x",), cost=1.0),
+        s("b", needs=("x",), makes=("y",), cost=0.1),
+        s("c", makes=("z",), cost=0.5),
+        s("file-1", needs=("y",), cost=0.2),
+        s("file-2", needs=("y", "z"), cost=0.3),
+    ]
+    chain = _chains(steps)
+    assert chain["file-2"] == pytest.approx(0.3) and chain["b"] == pytest.approx(0.1 + 0.3)
+    assert chain["a"] == pytest.approx(1.0 + 0.1 + 0.3) and chain["c"] == pytest.approx(0.5 + 0.3)
+
+    real = _chains(plan(GROUPS, "link", ()))
+    assert real["termination-estimates"] > real["plates"] and real["spine-estimates"] > real["plate-3mfs"]
+    assert real["assembly-guide"] > max(real[n] for n in ("part-files", "plate-files", "bom-file"))
