@@ -191,7 +191,7 @@ def _section(points: np.ndarray, loops: list[np.ndarray], Polygon: Any, MultiPol
     for loop in loops:
         xy = _corners(points[loop])
         x, y = xy[:, 0], xy[:, 1]
-        area = 0.5 * float(x @ np.roll(y, -1) - y @ np.roll(x, -1))
+        area = 0.5 * float(x[:-1] @ y[1:] - y[:-1] @ x[1:] + x[-1] * y[0] - y[-1] * x[0])
         if area > AREA_EPS:
             shells.append((area, xy))
         elif area < -AREA_EPS:
@@ -222,14 +222,20 @@ def _corners(xy: np.ndarray) -> np.ndarray:
     their neighbours (within :data:`STRAIGHT_MM`: where the plane cuts the diagonal of a flat
     quad, a point that moves along the quad's chord from layer to layer while the outline stays
     the same), starting from its least point (x, then y): one outline, one list of coordinates."""
-    moved = np.abs(xy - np.roll(xy, 1, axis=0)).max(axis=1) > 0  # a point and its copy: one
+    moved = np.abs(xy - _shift(xy, 1)).max(axis=1) > 0  # a point and its copy: one
     xy = xy[moved] if moved.sum() >= 3 else xy
-    before, after = np.roll(xy, 1, axis=0), np.roll(xy, -1, axis=0)
+    before, after = _shift(xy, 1), _shift(xy, -1)
     chord = after - before
     cross = chord[:, 0] * (xy[:, 1] - before[:, 1]) - chord[:, 1] * (xy[:, 0] - before[:, 0])
     keep = np.abs(cross) > STRAIGHT_MM * np.hypot(chord[:, 0], chord[:, 1])
     xy = xy[keep] if keep.sum() >= 3 else xy
-    return np.roll(xy, -int(np.lexsort((xy[:, 1], xy[:, 0]))[0]), axis=0)  # from its least point
+    return _shift(xy, -int(np.lexsort((xy[:, 1], xy[:, 0]))[0]))  # from its least point
+
+
+def _shift(a: np.ndarray, k: int) -> np.ndarray:
+    """``np.roll(a, k, axis=0)`` without its overhead (called for every loop of every layer)."""
+    k %= len(a)
+    return np.concatenate((a[-k:], a[:-k])) if k else a
 
 
 STRAIGHT_MM = 1e-9
@@ -245,6 +251,7 @@ def estimate(vertices: np.ndarray, faces: np.ndarray, settings: PrintSettings) -
     Layers that cut the mesh alike have identical sections (:func:`layer_sections`): each distinct
     section is offset once, and a layer whose own section and neighbourhood (the ``bottom``
     layers below, the ``top`` above) repeat an earlier layer's repeats its figures."""
+    import shapely
     from shapely.geometry import Polygon
 
     st = settings
@@ -254,6 +261,8 @@ def estimate(vertices: np.ndarray, faces: np.ndarray, settings: PrintSettings) -
     distinct: dict[bytes, int] = {}
     ids = [distinct.setdefault(a.wkb, len(distinct)) for a in sections]
     shapes = {k: sections[i] for i, k in reversed(list(enumerate(ids)))}
+    for a in shapes.values():
+        shapely.prepare(a)  # tested against many layers' infill (_layer)
     # infill reaches ``infill_overlap`` widths into the innermost perimeter
     reach = st.perimeters * st.spacing - st.infill_overlap * st.extrusion_width
     inner = {k: a.buffer(-st.perimeters * st.spacing, join_style="mitre") for k, a in shapes.items()}
@@ -301,6 +310,8 @@ def _layer(section: Any, inner: Any, filled: Any, others: list, st: PrintSetting
 
     covered = filled
     for other in others:  # intersection is idempotent: each distinct neighbour once
+        if other.covers(covered):  # most neighbours hold the layer's infill whole
+            continue
         covered = covered.intersection(other)
         if covered.is_empty:
             break
