@@ -60,7 +60,7 @@ def _context(steps: list[Step]) -> tuple[multiprocessing.context.BaseContext, Ca
     waiting."""
     preload = ["fabkit.bundle.server", "fabkit.bundle.steps", "fabkit.bundle.continuum_steps"]
     if any(set(s.makes) & set(CAD_ARTEFACTS) for s in steps):  # the build makes CAD parts
-        # not trimesh (0.5 s): only the link assembly's GLB, late in the build, needs it
+        # nothing in a build imports trimesh (0.5 s): the GLB is written with pygltflib
         preload += ["cadquery", "fabkit.generators.parts"]
         if any(s.kind == "continuum" for s in steps):
             preload.append("fabkit.control.parts")

@@ -1,14 +1,16 @@
 """The assembled link (named solids) to STEP and GLB bytes.
 
 STEP: an AP214 assembly whose components carry the solids' names (OCCT's XCAF writer), repeated
-bodies written once and placed as instances. GLB: a trimesh Scene with one node per named solid
-(metres, as glTF requires; +Y up is not applied: the link axis stays +Z, said in the node extras),
-each body tessellated on its own so that touching bodies do not weld.
+bodies written once and placed as instances. GLB: one node per named solid (pygltflib; metres, as
+glTF requires; +Y up is not applied: the link axis stays +Z, said in the scene's extras), each body
+tessellated on its own so that touching bodies do not weld.
 """
 
 from __future__ import annotations
 
 from typing import Any
+
+import numpy as np
 
 from fabkit.exporters.solids import StepComponent, step_assembly_bytes
 
@@ -35,18 +37,69 @@ def assembly_step_bytes(parts: list, name: str = "link-assembly") -> bytes:
 
 
 def assembly_glb_bytes(parts: list) -> bytes:
-    """Named solids -> a GLB scene, one node (and mesh) per solid, in metres."""
-    import trimesh
+    """Named solids -> a GLB (pygltflib), one node and one mesh per solid under its name, in
+    metres, each solid tessellated on its own (touching bodies do not weld) and coloured by its
+    material (:data:`COLOURS`; translucent ones blended). The link's axis stays +Z: glTF's +Y up
+    is not applied (the scene's ``extras`` say so)."""
+    import pygltflib as gl
 
     from fabkit.generators.mesh import LINEAR_TOLERANCE_MM, triangles_of, unique_rows
 
-    scene = trimesh.Scene()
+    blob = bytearray()
+
+    def view(data: bytes, target: int) -> int:
+        blob.extend(b"\0" * (-len(blob) % 4))  # every view starts on a 4-byte boundary
+        gltf.bufferViews.append(
+            gl.BufferView(buffer=0, byteOffset=len(blob), byteLength=len(data), target=target)
+        )
+        blob.extend(data)
+        return len(gltf.bufferViews) - 1
+
+    gltf = gl.GLTF2(
+        asset=gl.Asset(generator="fabkit"),
+        scene=0,
+        scenes=[gl.Scene(nodes=list(range(len(parts))), extras={"units": "m", "up": "+Z, the link's axis"})],
+    )
+    materials: dict[str, int] = {}
     for p in parts:
         corners, _ = triangles_of(p.solid, LINEAR_TOLERANCE_MM * 5)
         # corners that OCCT made from one node are equal to the last bit: one vertex each
         first, index = unique_rows(corners)
-        mesh = trimesh.Trimesh(corners[first] * MM, index.reshape(-1, 3), process=False)
-        mesh.visual = trimesh.visual.ColorVisuals(mesh, face_colors=COLOURS.get(p.material, (128,) * 4))
-        scene.add_geometry(mesh, node_name=p.name, geom_name=p.name)
-    data = scene.export(file_type="glb")
-    return data if isinstance(data, bytes) else bytes(data)
+        vertices = (corners[first] * MM).astype(np.float32)
+        faces = index.astype(np.uint32)
+        kind = p.material if p.material in COLOURS else "other"
+        if kind not in materials:
+            rgba = [c / 255 for c in COLOURS.get(kind, (128,) * 4)]
+            blend = "BLEND" if rgba[3] < 1 else "OPAQUE"
+            pbr = gl.PbrMetallicRoughness(baseColorFactor=rgba, metallicFactor=0.0, roughnessFactor=0.8)
+            gltf.materials.append(gl.Material(name=kind, pbrMetallicRoughness=pbr, alphaMode=blend))
+            materials[kind] = len(gltf.materials) - 1
+        indices = len(gltf.accessors)
+        gltf.accessors.append(
+            gl.Accessor(
+                bufferView=view(faces.tobytes(), gl.ELEMENT_ARRAY_BUFFER),
+                componentType=gl.UNSIGNED_INT,
+                count=len(faces),
+                type=gl.SCALAR,
+                min=[int(faces.min())],
+                max=[int(faces.max())],
+            )
+        )
+        gltf.accessors.append(
+            gl.Accessor(
+                bufferView=view(vertices.tobytes(), gl.ARRAY_BUFFER),
+                componentType=gl.FLOAT,
+                count=len(vertices),
+                type=gl.VEC3,
+                min=vertices.min(axis=0).tolist(),
+                max=vertices.max(axis=0).tolist(),
+            )
+        )
+        primitive = gl.Primitive(
+            attributes=gl.Attributes(POSITION=indices + 1), indices=indices, material=materials[kind]
+        )
+        gltf.meshes.append(gl.Mesh(name=p.name, primitives=[primitive]))
+        gltf.nodes.append(gl.Node(name=p.name, mesh=len(gltf.meshes) - 1))
+    gltf.buffers.append(gl.Buffer(byteLength=len(blob)))
+    gltf.set_binary_blob(bytes(blob))
+    return b"".join(gltf.save_to_bytes())

@@ -10,6 +10,7 @@ from __future__ import annotations
 import itertools
 import math
 
+import numpy as np
 import pytest
 
 from fabkit.params import load_preset
@@ -183,3 +184,27 @@ def test_the_bundle_writes_the_link_assembly(preset, print_bundles):
     files = {f["path"]: f["role"] for f in manifest["files"]}
     assert files["print/link-assembly.step"] == files["print/link-assembly.glb"] == "link-assembly"
     assert set(read_named_step(bundle / "print" / "link-assembly.step")) == NAMES
+
+
+def test_glb_meshes_stand_where_the_step_solids_stand(written):
+    """The GLB read by trimesh (an independent reader): every mesh in metres within a
+    tessellation's tolerance of its solid's box in the STEP, coloured by its material, the
+    translucent sheets and membranes blended."""
+    import trimesh
+    from OCP.Bnd import Bnd_Box
+    from OCP.BRepBndLib import BRepBndLib
+
+    _, folder, solids = written
+    scene = trimesh.load(folder / "link-assembly.glb", force="scene")
+    for name, shape in solids.items():
+        box = Bnd_Box()
+        BRepBndLib.AddOptimal_s(shape, box, False, False)
+        lo, hi = np.array(box.Get()[:3]), np.array(box.Get()[3:])
+        mesh = scene.geometry[name]
+        assert mesh.bounds[0] * 1e3 == pytest.approx(lo, abs=0.1), name
+        assert mesh.bounds[1] * 1e3 == pytest.approx(hi, abs=0.1), name
+    import pygltflib
+
+    gltf = pygltflib.GLTF2.load_from_bytes((folder / "link-assembly.glb").read_bytes())
+    blended = {m.name: m.alphaMode for m in gltf.materials}
+    assert blended.get("membrane") == blended.get("sheet") == "BLEND" and blended.get("rigid") == "OPAQUE"
