@@ -25,21 +25,20 @@ INK, CUT, LINE, GLUE, GREY = "#202020", "#d02020", "#108040", "#0090b0", "#a0a0a
 
 
 def _figure(ncols: int = 1, widths: tuple[float, ...] | None = None):
-    import matplotlib
+    """matplotlib's patches module, a figure and its axes (a figure of its own, not pyplot's:
+    pyplot and its backends are not imported)."""
+    import matplotlib.patches as patches
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(
-        1, ncols, figsize=SIZE_IN, gridspec_kw={"width_ratios": widths} if widths else None
-    )
+    fig = Figure(figsize=SIZE_IN)
+    axes = fig.subplots(1, ncols, gridspec_kw={"width_ratios": widths} if widths else None)
     for ax in np.atleast_1d(axes):
         ax.set_aspect("equal")
         ax.axis("off")
-    return plt, fig, axes
+    return patches, fig, axes
 
 
-def _svg(plt, fig) -> bytes:
+def _svg(fig) -> bytes:
     """The figure as SVG with its text as text (the guide's PDF keeps it searchable)."""
     import matplotlib
 
@@ -47,7 +46,6 @@ def _svg(plt, fig) -> bytes:
     buf = io.BytesIO()
     with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": "fabkit"}):
         fig.savefig(buf, format="svg", metadata={"Date": None})
-    plt.close(fig)
     return buf.getvalue()
 
 
@@ -80,11 +78,11 @@ def _flat(pattern, angle: float, dy: float = 0.0):
     return outline, holes, slots, place
 
 
-def _draw_flat(plt, ax, pattern, angle: float, dy: float, colour: str = INK) -> None:
+def _draw_flat(patches, ax, pattern, angle: float, dy: float, colour: str = INK) -> None:
     outline, holes, slots, _ = _flat(pattern, angle, dy)
     ax.fill(outline[:, 0], outline[:, 1], fc="#f6f6f6", ec=colour, lw=0.8)
     for centre, r in holes:
-        ax.add_patch(plt.Circle(tuple(centre), r, fc="white", ec=CUT, lw=0.6))
+        ax.add_patch(patches.Circle(tuple(centre), r, fc="white", ec=CUT, lw=0.6))
     for slot in slots:
         ax.fill(slot[:, 0], slot[:, 1], fc="white", ec=CUT, lw=0.6)
 
@@ -93,11 +91,11 @@ def wrap_piece(design: LinkDesign, derived: Derived) -> bytes:
     """One loop of a flat piece (its real outline, holes and slots) and the loop it becomes."""
     from fabkit.geometry.flap_pattern import FlapPattern
 
-    plt, fig, (ax, ax2) = _figure(2, (2.4, 1.0))
+    patches, fig, (ax, ax2) = _figure(2, (2.4, 1.0))
     f = design.flaps
     pattern = FlapPattern(design, derived, turns=1)
     angle = math.pi / 2 - pattern.span / 2
-    _draw_flat(plt, ax, pattern, angle, -derived.development_radius_mm)
+    _draw_flat(patches, ax, pattern, angle, -derived.development_radius_mm)
     outline = _flat(pattern, angle, -derived.development_radius_mm)[0]
     x0, x1 = outline[:, 0].min(), outline[:, 0].max()
     y0, y1 = outline[:, 1].min(), outline[:, 1].max()
@@ -115,7 +113,7 @@ def wrap_piece(design: LinkDesign, derived: Derived) -> bytes:
     )
     # the loop it becomes, side view
     d, h = f.diameter, f.central_strip_height + 2 * f.flap_length
-    ax2.add_patch(plt.Rectangle((0, 0), d, h, fc="#f6f6f6", ec=INK, lw=1.2))
+    ax2.add_patch(patches.Rectangle((0, 0), d, h, fc="#f6f6f6", ec=INK, lw=1.2))
     ax2.plot([0, d], [h / 2 - f.central_strip_height / 2] * 2, color=GREY, lw=0.6)
     ax2.plot([0, d], [h / 2 + f.central_strip_height / 2] * 2, color=GREY, lw=0.6)
     ax2.plot([0, d], [h / 2, h / 2], color=LINE, lw=2)
@@ -131,20 +129,20 @@ def wrap_piece(design: LinkDesign, derived: Derived) -> bytes:
         va="bottom",
         fontsize=9,
     )
-    return _svg(plt, fig)
+    return _svg(fig)
 
 
 def hole_over_slot(design: LinkDesign, derived: Derived) -> bytes:
     """The guide hole of loop k + 1 laid over the slot of loop k, the line through both."""
-    plt, fig, ax = _figure()
+    patches, fig, ax = _figure()
     f = design.flaps
     D, d, w = f.slot_length, f.slot_hole_distance, f.slot_width
     strip = f.central_strip_height
-    ax.add_patch(plt.Rectangle((-30, -strip / 2), 60, strip, fc="#f4f4f4", ec=INK, lw=1))
-    ax.add_patch(plt.Rectangle((-30, -strip / 2 + d), 60, strip, fc="#e6eef8", ec=INK, lw=1, alpha=0.8))
-    slot = plt.Rectangle((-w / 2, -D / 2), w, D, fc="white", ec=CUT, lw=1.5)
+    ax.add_patch(patches.Rectangle((-30, -strip / 2), 60, strip, fc="#f4f4f4", ec=INK, lw=1))
+    ax.add_patch(patches.Rectangle((-30, -strip / 2 + d), 60, strip, fc="#e6eef8", ec=INK, lw=1, alpha=0.8))
+    slot = patches.Rectangle((-w / 2, -D / 2), w, D, fc="white", ec=CUT, lw=1.5)
     ax.add_patch(slot)
-    ax.add_patch(plt.Circle((0, 0), f.guide_hole_diameter / 2, fc="white", ec=CUT, lw=1.5))
+    ax.add_patch(patches.Circle((0, 0), f.guide_hole_diameter / 2, fc="white", ec=CUT, lw=1.5))
     ax.plot([0, 0], [-strip / 2 - 6, d + strip / 2 + 6], color=LINE, lw=2)
     _label(ax, (w / 2, D / 2), f"slot of loop k: {D:g} x {w:g} mm", (8, D / 2 + 3))
     _label(
@@ -164,19 +162,19 @@ def hole_over_slot(design: LinkDesign, derived: Derived) -> bytes:
     )
     ax.set_xlim(-32, 45)
     ax.set_ylim(-strip / 2 - 12, d + strip / 2 + 8)
-    return _svg(plt, fig)
+    return _svg(fig)
 
 
 def join_pieces(design: LinkDesign, derived: Derived) -> bytes:
     """Piece k's last loop and piece k + 1's first loop: the same hole-over-slot joint."""
-    plt, fig, ax = _figure()
+    patches, fig, ax = _figure()
     f = design.flaps
     n = f.flaps_per_turn
     every = n // f.slots_per_turn
     width = n * 10.0  # schematic: one loop unrolled, 10 units a flap
     rows = (("piece k, last loop", "#f4f4f4", 0.0), ("piece k+1, first loop", "#e6eef8", 14.0))
     for row, (name, colour, y) in enumerate(rows):
-        ax.add_patch(plt.Rectangle((0, y - 5), width, 10, fc=colour, ec=INK, lw=1))
+        ax.add_patch(patches.Rectangle((0, y - 5), width, 10, fc=colour, ec=INK, lw=1))
         ax.text(
             width / 2,
             y + (6.5 if row else -6.5),
@@ -188,9 +186,9 @@ def join_pieces(design: LinkDesign, derived: Derived) -> bytes:
         for j in range(n):
             x = (j + 0.5) * 10.0
             if row == 1:
-                ax.add_patch(plt.Circle((x, y - 2.5), 1.0, fc="white", ec=CUT, lw=1))
+                ax.add_patch(patches.Circle((x, y - 2.5), 1.0, fc="white", ec=CUT, lw=1))
             elif j % every == 0:
-                ax.add_patch(plt.Rectangle((x - 0.9, y + 0.5), 1.8, 4.0, fc="white", ec=CUT, lw=1))
+                ax.add_patch(patches.Rectangle((x - 0.9, y + 0.5), 1.8, 4.0, fc="white", ec=CUT, lw=1))
     for j in range(0, n, every):
         x = (j + 0.5) * 10.0
         ax.plot([x, x], [2.0, 11.5], color=LINE, lw=2)
@@ -208,7 +206,7 @@ def join_pieces(design: LinkDesign, derived: Derived) -> bytes:
     ax.set_xlim(-3, width + 3)
     ax.set_ylim(-30, 24)
     ax.set_aspect("auto")
-    return _svg(plt, fig)
+    return _svg(fig)
 
 
 def trim_line(design: LinkDesign, derived: Derived) -> bytes:
@@ -216,14 +214,14 @@ def trim_line(design: LinkDesign, derived: Derived) -> bytes:
     length (``derived.layer_tube_length_mm``) between the two trim planes."""
     from fabkit.geometry.flap_pattern import pattern_pieces, trim_lines
 
-    plt, fig, (ax, ax2) = _figure(2, (2.2, 1.0))
+    patches, fig, (ax, ax2) = _figure(2, (2.2, 1.0))
     f = design.flaps
     pieces = pattern_pieces(design, derived)
     crossed = [k + 1 for k, pattern in enumerate(pieces) if trim_lines(pattern, k)]
     pattern = pieces[0]
     angle = math.pi / 2 - pattern.span / 2
     dy = -derived.development_radius_mm
-    _draw_flat(plt, ax, pattern, angle, dy, colour=GREY)
+    _draw_flat(patches, ax, pattern, angle, dy, colour=GREY)
     place = _flat(pattern, angle, dy)[3]
     for line in trim_lines(pattern, 0):
         pts = place(line)
@@ -247,9 +245,9 @@ def trim_line(design: LinkDesign, derived: Derived) -> bytes:
     reach = (f.central_strip_height / 2 + f.flap_length) * math.cos(math.radians(derived.inclination_deg))
     z0, z1 = -reach, -reach + derived.layer_tube_untrimmed_mm
     lo, hi, d = derived.trim_low_mm, derived.trim_high_mm, f.diameter
-    ax2.add_patch(plt.Rectangle((0, lo), d, hi - lo, fc="#b8d4f0", ec=INK, lw=1))
+    ax2.add_patch(patches.Rectangle((0, lo), d, hi - lo, fc="#b8d4f0", ec=INK, lw=1))
     for a, b in ((z0, lo), (hi, z1)):
-        ax2.add_patch(plt.Rectangle((0, a), d, b - a, fc="#fbe3cf", ec=INK, lw=0.6, ls=":"))
+        ax2.add_patch(patches.Rectangle((0, a), d, b - a, fc="#fbe3cf", ec=INK, lw=0.6, ls=":"))
         ax2.text(d * 1.08, (a + b) / 2, "cut off", va="center", fontsize=9)
     for z in (lo, hi):
         ax2.plot([-0.15 * d, 1.15 * d], [z, z], color="#ff7f00", lw=2, ls=(0, (3, 2)))
@@ -266,17 +264,17 @@ def trim_line(design: LinkDesign, derived: Derived) -> bytes:
     ax2.set_xlim(-0.75 * d, 1.75 * d)
     ax2.set_ylim(z0 - 0.02 * (z1 - z0), z1 + 0.02 * (z1 - z0))
     ax2.set_aspect("auto")
-    return _svg(plt, fig)
+    return _svg(fig)
 
 
 def membrane_seam(design: LinkDesign, derived: Derived) -> bytes:
     """A membrane blank closed into a tube: glue on the scored band, overlap, press."""
-    plt, fig, ax = _figure()
+    patches, fig, ax = _figure()
     ov = design.membranes.glue_overlap
     w, h = derived.outer_membrane_width_mm, derived.outer_membrane_height_mm
     k = 0.35  # schematic: the blank shortened to fit the page
-    ax.add_patch(plt.Rectangle((0, 0), w * k, h * k, fill=False, ec=INK, lw=1.5))
-    ax.add_patch(plt.Rectangle((w * k - ov, 0), ov, h * k, fc=GLUE, alpha=0.4, ec=GLUE))
+    ax.add_patch(patches.Rectangle((0, 0), w * k, h * k, fill=False, ec=INK, lw=1.5))
+    ax.add_patch(patches.Rectangle((w * k - ov, 0), ov, h * k, fc=GLUE, alpha=0.4, ec=GLUE))
     _label(
         ax,
         (w * k - ov / 2, h * k / 2),
@@ -295,12 +293,12 @@ def membrane_seam(design: LinkDesign, derived: Derived) -> bytes:
     )
     ax.set_xlim(-5, w * k + 90)
     ax.set_ylim(-5, h * k + 30)
-    return _svg(plt, fig)
+    return _svg(fig)
 
 
 def termination_order(design: LinkDesign, derived: Derived) -> bytes:
     """Half section of a termination: the order the parts go on, numbered."""
-    plt, fig, ax = _figure()
+    patches, fig, ax = _figure()
     lay = derived.termination
     steps = [
         (0, lay.flange_radius, 0, lay.flange_top),
@@ -310,7 +308,7 @@ def termination_order(design: LinkDesign, derived: Derived) -> bytes:
         (0, lay.support_radius, lay.inner_seat_top, lay.support_top),
     ]
     for x0, x1, y0, y1 in steps:
-        ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, fc="#dddddd", ec=INK, lw=1))
+        ax.add_patch(patches.Rectangle((x0, y0), x1 - x0, y1 - y0, fc="#dddddd", ec=INK, lw=1))
     t_m = max(design.membranes.thickness, 0.6)
     parts: list[tuple[str, float, float, float | None]] = [
         ("1  spine end support, glued (cyanoacrylate)", lay.support_radius - 2, lay.support_top + 4, None),
@@ -337,7 +335,9 @@ def termination_order(design: LinkDesign, derived: Derived) -> bytes:
     for (_text, x, y0, top), c in zip(parts, colours, strict=True):
         if top is not None:
             ax.add_patch(
-                plt.Rectangle((x, y0), max(derived.layer_stack_mm / 2, t_m), top - y0, fc=c, ec=INK, lw=0.8)
+                patches.Rectangle(
+                    (x, y0), max(derived.layer_stack_mm / 2, t_m), top - y0, fc=c, ec=INK, lw=0.8
+                )
             )
     for i, (text, x, y0, top) in enumerate(parts):
         yy = (y0 + (top if top is not None else y0)) / 2
@@ -353,7 +353,7 @@ def termination_order(design: LinkDesign, derived: Derived) -> bytes:
     ax.set_xlim(-2, lay.flange_radius + 95)
     ax.set_ylim(-12, lay.support_top + 16)
     ax.set_aspect("auto")
-    return _svg(plt, fig)
+    return _svg(fig)
 
 
 FIGURES: dict[str, tuple[str, Callable[[LinkDesign, Derived], bytes]]] = {
