@@ -12,9 +12,11 @@ chosen orientation still needs (docs/assembly.md, "Print orientation and support
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import Any
 
 import cadquery as cq
 import numpy as np
@@ -44,12 +46,59 @@ class Part:
     """An assembly within an assembly (the link's spine): its named bodies, in the frame they were
     made in; ``solid`` is their compound, located (``Shape.moved``) where the part goes."""
 
+    def __getstate__(self) -> dict[str, Any]:
+        # the bodies' solids are the children of ``solid``: pickled once, with it
+        state = self.__dict__.copy()
+        if self.bodies:
+            state["bodies"] = [_unsolid(b) for b in self.bodies]
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        if self.bodies:
+            for body, solid in zip(self.bodies, children(self.solid), strict=True):
+                body.solid = solid
+
 
 @dataclass
 class Assembly:
     name: str
     role: str
     bodies: list[Part] = field(default_factory=list)
+
+    def __getstate__(self) -> dict[str, Any]:
+        # the bodies' solids in one compound: a B-rep the bodies share (located copies of one disc
+        # or beam pair) is pickled once, and shared again when unpickled
+        state = self.__dict__.copy()
+        state["bodies"] = [_unsolid(b) for b in self.bodies]
+        state["solids"] = cq.Compound.makeCompound([b.solid for b in self.bodies])
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        solids = children(state.pop("solids"))
+        self.__dict__.update(state)
+        for body, solid in zip(self.bodies, solids, strict=True):
+            body.solid = solid
+
+
+def _unsolid(part: Part) -> Part:
+    """A shallow copy of a part without its solid (pickled elsewhere)."""
+    out = copy.copy(part)
+    out.solid = None  # type: ignore[assignment]
+    return out
+
+
+def children(compound: cq.Shape) -> list[cq.Shape]:
+    """The shapes a compound was made of, in order, each with its own location (not the
+    compound's)."""
+    from OCP.TopoDS import TopoDS_Iterator
+
+    out = []
+    it = TopoDS_Iterator(compound.wrapped, True, False)
+    while it.More():
+        out.append(cq.Shape.cast(it.Value()))
+        it.Next()
+    return out
 
 
 def beam_solid(design: LinkDesign, beam: Beam, grow: float = 0.0) -> cq.Shape:

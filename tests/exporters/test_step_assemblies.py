@@ -207,3 +207,30 @@ def test_prusaslicer_imports_the_spine_assembly_step(print_bundles, spine_volume
     assert float(info["min_z"]) == pytest.approx(0.0, abs=1e-4)
     assert float(info["size_z"]) == pytest.approx(height, abs=1e-4)
     assert float(info["volume"]) == pytest.approx(sum(spine_volumes["tutorial"].values()), rel=1e-3)
+
+
+def test_the_spine_pickles_its_repeated_bodies_once():
+    """Between the build's workers the spine travels pickled: every body comes back at its place
+    with its volume, the repeated ones still sharing one B-rep (so written once in the STEP)."""
+    import pickle
+
+    from fabkit.derived import derive
+    from fabkit.generators.assembly import link_assembly
+    from fabkit.generators.parts import spine_assembly
+
+    design = load_preset("tutorial")
+    assembly = spine_assembly(design)
+    back = pickle.loads(pickle.dumps(assembly))
+    assert [b.name for b in back.bodies] == [b.name for b in assembly.bodies]
+    for old, new in zip(assembly.bodies, back.bodies, strict=True):
+        assert box(new.solid.wrapped) == pytest.approx(box(old.solid.wrapped), abs=1e-9), old.name
+        assert volume_and_centre(new.solid.wrapped)[0] == pytest.approx(
+            volume_and_centre(old.solid.wrapped)[0]
+        )
+    discs = [b.solid.wrapped for b in back.bodies if b.template == "disc"][1:]
+    assert all(d.IsPartner(discs[0]) for d in discs)
+    spine = next(p for p in link_assembly(design, derive(design), None, back) if p.name == "spine")
+    again = pickle.loads(pickle.dumps(spine))
+    assert [b.name for b in again.bodies] == [b.name for b in back.bodies]
+    for old, new in zip(back.bodies, again.bodies, strict=True):
+        assert box(new.solid.wrapped) == pytest.approx(box(old.solid.wrapped), abs=1e-9), old.name
