@@ -103,9 +103,25 @@ def cmd_schema(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _builds_cad(args: argparse.Namespace) -> bool:
+    """Whether ``fabkit build`` will make CAD parts: the print files, and the pictures of the
+    docs (a failing rule check or bad input stops it first: the server then ends with it)."""
+    return not args.only or bool({"print", "docs"} & set(args.only))
+
+
+def _workers_wanted() -> bool:
+    from fabkit.bundle.workers import default_workers
+
+    return default_workers() > 1
+
+
 def cmd_build(args: argparse.Namespace) -> int:
+    from fabkit.bundle.workers import cad_available, start_server
+
+    if _builds_cad(args) and cad_available() and _workers_wanted():
+        # cadquery's import in the workers' server runs while this process loads and checks
+        start_server(cad=True)
     from fabkit.bundle import GROUPS, build
-    from fabkit.bundle.run import cad_available
     from fabkit.checks.formats import report_text
     from fabkit.checks.report import check_design
     from fabkit.errors import BuildError, PartialBuildError

@@ -5,14 +5,12 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-import importlib.util
 import multiprocessing
 import os
 import pickle
 import signal
-import threading
 import time
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any
@@ -22,6 +20,7 @@ from fabkit.bundle import steps as _steps  # noqa: F401  (declares the steps)
 from fabkit.bundle.graph import CAD_ARTEFACTS, GROUPS, INPUTS, STEPS, Step, left_out, plan
 from fabkit.bundle.lifetime import die_with_parent
 from fabkit.bundle.rebuild import plan_rebuild
+from fabkit.bundle.workers import CAD_MODULES, cad_available, default_workers, start_server, uninterrupted
 from fabkit.bundle.writer import Product, Provenance, check_target, write_bundle
 from fabkit.checks import Report, check_design
 from fabkit.control.params import ContinuumDesign
@@ -35,52 +34,18 @@ Design = LinkDesign | ContinuumDesign
 Progress = Callable[[str], None]
 
 
-def default_workers() -> int:
-    """Worker processes for a build: ``FABKIT_WORKERS`` or the machine's cores (1: run inline).
-    Inside a daemonic process (a Dask or multiprocessing worker, which may not have children, and
-    whose pool already runs builds side by side) the steps run inline."""
-    if multiprocessing.current_process().daemon:
-        return 1
-    value = os.environ.get("FABKIT_WORKERS", "")
-    if value.isdigit() and int(value) >= 1:
-        return int(value)
-    return max(1, min(os.cpu_count() or 1, 4))
-
-
 def _context(steps: list[Step]) -> tuple[multiprocessing.context.BaseContext, Callable[[], bool]]:
-    """The workers come from a server process (multiprocessing's forkserver), started here: it
-    imports the steps and, when the build makes CAD parts, cadquery once for all workers, while
-    this process runs the light steps itself (:func:`_first_steps`). Forking the workers from
-    this process instead would make it import cadquery first, with nothing else running
-    (measured: 10.9 s against 8.9 s for the tutorial), and a child forked from a threaded
+    """The workers come from a server process (multiprocessing's forkserver,
+    :func:`fabkit.bundle.workers.start_server`; ``fabkit build`` starts it before it loads the
+    design): it imports the steps and, when the build makes CAD parts, cadquery once for all
+    workers, while this process runs the light steps itself (:func:`_first_steps`). Forking the
+    workers from this process instead would make it import cadquery first, with nothing else
+    running (measured: 10.9 s against 8.9 s for the tutorial), and a child forked from a threaded
     process (a BLAS pool, a Dask client) can deadlock on a lock another thread held.
 
-    Returns the context and a test that is true once the server has imported its modules
-    (:mod:`fabkit.bundle.ready`): a worker asked for before then would keep this process
-    waiting."""
-    preload = ["fabkit.bundle.server", "fabkit.bundle.steps", "fabkit.bundle.continuum_steps"]
-    if any(set(s.makes) & set(CAD_ARTEFACTS) for s in steps):  # the build makes CAD parts
-        # nothing in a build imports trimesh (0.5 s): the GLB is written with pygltflib
-        preload += ["cadquery", "fabkit.generators.parts"]
-        if any(s.kind == "continuum" for s in steps):
-            preload.append("fabkit.control.parts")
-    from multiprocessing import forkserver, util
-
-    # in multiprocessing's own temporary folder, removed with this process
-    marker = os.path.join(util.get_temp_dir(), "fabkit-server-ready")
-    context = multiprocessing.get_context("forkserver")
-    context.set_forkserver_preload([*preload, "fabkit.bundle.ready"])
-    previous = os.environ.get("FABKIT_SERVER_READY")
-    os.environ["FABKIT_SERVER_READY"] = marker
-    try:
-        with _uninterrupted():
-            forkserver.ensure_running()
-    finally:
-        if previous is None:
-            del os.environ["FABKIT_SERVER_READY"]
-        else:
-            os.environ["FABKIT_SERVER_READY"] = previous
-    return context, lambda: os.path.exists(marker)
+    Returns the context and a test that is true once the server has imported its modules."""
+    cad = any(set(s.makes) & set(CAD_ARTEFACTS) for s in steps)
+    return start_server(cad, continuum=any(s.kind == "continuum" for s in steps))
 
 
 def _first_steps(steps: list[Step]) -> list[Step]:
@@ -104,29 +69,6 @@ def _worker_signals() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     die_with_parent()
-
-
-@contextlib.contextmanager
-def _uninterrupted() -> Iterator[None]:
-    """Hold SIGINT and SIGTERM while the block runs, then deliver them to whatever handler was in
-    place. Starting a worker is a conversation between this process, the pipe and the new
-    process: cut in its middle, the worker is left half made and prints its own traceback after
-    this process has gone."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    held: list[int] = []
-    previous: dict[signal.Signals, Any] = {}
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        if signal.getsignal(sig) is not signal.SIG_IGN:
-            previous[sig] = signal.signal(sig, lambda signum, frame: held.append(signum))
-    try:
-        yield
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
-        for signum in dict.fromkeys(held):
-            signal.raise_signal(signum)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -235,13 +177,15 @@ def run_steps(
                 failed(s, f"needs {missing[0]}: {lost[missing[0]]}")
         return bool(missing)
 
-    def inline(todo: list[Step]) -> None:
+    def inline(todo: list[Step], roundtrip: bool = False) -> None:
         for s in todo:
             if skipped(s):
                 continue
             progress(s.name)
             try:
                 value = _run(s.name, _arguments(s, artefacts))
+                if roundtrip and not s.writes_files:
+                    value = tuple(pickle.loads(pickle.dumps(v, pickle.HIGHEST_PROTOCOL)) for v in value)
             except (KeyboardInterrupt, SystemExit, MemoryError):
                 raise
             except Exception as exc:
@@ -250,7 +194,9 @@ def run_steps(
             _result(s, value, artefacts, products)
 
     if workers <= 1:
-        inline(steps)
+        # every artefact as the next step would receive it from a worker (a CAD solid comes out
+        # of a pickle without its mesh, and OCCT meshes it afresh): the same files either way
+        inline(steps, roundtrip=True)
         return products
     context, server_ready = _context(steps)
     chain = _chains(steps)
@@ -275,7 +221,7 @@ def run_steps(
                     for s in ready[: max(0, workers - len(running))]:
                         pending.remove(s)
                         progress(s.name)
-                        with _uninterrupted():  # a submit may start a worker
+                        with uninterrupted():  # a submit may start a worker
                             running[pool.submit(_run_packed, s.name, _arguments(s, artefacts))] = s
                 if first:
                     inline([first.pop(0)])
@@ -307,17 +253,6 @@ def run_steps(
             pool.shutdown(wait=False, cancel_futures=True)
             raise
     return products
-
-
-CAD_MODULES = ("cadquery", "lib3mf")
-
-
-def cad_available() -> bool:
-    """True when the CAD stack the printed parts need (``fabkit[print]``) can be imported."""
-    try:
-        return all(importlib.util.find_spec(m) is not None for m in CAD_MODULES)
-    except ImportError:
-        return False
 
 
 def without_cad(groups: Iterable[str], cad: bool | None = None, kind: str = "link") -> list[Step]:

@@ -28,9 +28,64 @@ def step_bytes(shapes: list, names: list[str]) -> bytes:
         return step_assembly_bytes(
             "assembly", [StepComponent(name, shape) for shape, name in zip(shapes, names, strict=True)]
         )
+    from OCP.Interface import Interface_Static
+    from OCP.STEPCAFControl import STEPCAFControl_Writer
+    from OCP.STEPControl import STEPControl_StepModelType
+    from OCP.TCollection import TCollection_ExtendedString
+    from OCP.TDataStd import TDataStd_Name
+    from OCP.TDocStd import TDocStd_Document
+    from OCP.XCAFApp import XCAFApp_Application
+    from OCP.XCAFDoc import XCAFDoc_DocumentTool
+    from OCP.XSControl import XSControl_WorkSession
+
+    # one product named after the part, through the XCAF writer (OCCT's plain writer names it
+    # after its translator and a count of the shapes this process wrote before)
+    doc = TDocStd_Document(TCollection_ExtendedString("XmlXCAF"))
+    XCAFApp_Application.GetApplication_s().InitDocument(doc)
+    tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
+    tool.SetAutoNaming_s(False)
+    label = tool.AddShape(cq.Shape.cast(shapes[0].wrapped).wrapped, False)
+    TDataStd_Name.Set_s(label, TCollection_ExtendedString(names[0]))
+    writer = STEPCAFControl_Writer(XSControl_WorkSession(), False)
+    writer.SetNameMode(True)
+    Interface_Static.SetIVal_s("write.surfacecurve.mode", 1)  # as cadquery's exportStep
+    Interface_Static.SetIVal_s("write.precision.mode", 0)
+    Interface_Static.SetCVal_s("xstep.cascade.unit", "MM")
+    Interface_Static.SetCVal_s("write.step.unit", "MM")
+    writer.Transfer(doc, STEPControl_StepModelType.STEPControl_AsIs)
+    return _written(writer, writer.ChangeWriter().Model(), names[0])
+
+
+def step_timestamp() -> str:
+    """The time stamp a STEP header carries: ``SOURCE_DATE_EPOCH`` (the reproducible-builds
+    convention) when set, else the epoch itself. A bundle is a function of its parameters and
+    fabkit's version (its manifest records no time): the same design gives the same bytes."""
+    import datetime
+
+    epoch = int(os.environ.get("SOURCE_DATE_EPOCH", "0") or 0)
+    return datetime.datetime.fromtimestamp(epoch, datetime.UTC).strftime("%Y-%m-%dT%H:%M:%S")
+
+
+def _written(writer: Any, model: Any, name: str) -> bytes:
+    """Write a transferred STEP model with a reproducible header (:func:`step_timestamp`, the
+    file named after its content) and return the bytes. OCCT numbers the assembly usages
+    (NEXT_ASSEMBLY_USAGE_OCCURRENCE ids) on from the ones this process wrote before; they are
+    renumbered from 1 in the order they are written (an id only has to be unique in its file)."""
+    from OCP.APIHeaderSection import APIHeaderSection_MakeHeader
+    from OCP.IFSelect import IFSelect_RetDone
+    from OCP.StepRepr import StepRepr_NextAssemblyUsageOccurrence
+    from OCP.TCollection import TCollection_HAsciiString
+
+    usages = (model.Value(i) for i in range(1, model.NbEntities() + 1))
+    for k, usage in enumerate(u for u in usages if isinstance(u, StepRepr_NextAssemblyUsageOccurrence)):
+        usage.SetId(TCollection_HAsciiString(str(k + 1)))
+    header = APIHeaderSection_MakeHeader(model)
+    header.SetName(TCollection_HAsciiString(name))
+    header.SetTimeStamp(TCollection_HAsciiString(step_timestamp()))
     with tempfile.TemporaryDirectory() as tmp:
-        path = os.path.join(tmp, "part.step")
-        cq.exporters.export(shapes[0], path, exportType="STEP")
+        path = os.path.join(tmp, "model.step")
+        if writer.Write(path) != IFSelect_RetDone:
+            raise OSError(f"OCCT could not write the STEP file {name}")
         with open(path, "rb") as fh:
             return fh.read()
 
@@ -62,7 +117,6 @@ def step_assembly_bytes(name: str, components: list[StepComponent]) -> bytes:
     it imports after their product (``disc``), not the instance (``disc-03``)."""
     from OCP.BRep import BRep_Tool
     from OCP.gp import gp_Trsf, gp_Vec
-    from OCP.IFSelect import IFSelect_RetDone
     from OCP.Interface import Interface_Static
     from OCP.STEPCAFControl import STEPCAFControl_Writer
     from OCP.STEPControl import STEPControl_StepModelType
@@ -136,12 +190,7 @@ def step_assembly_bytes(name: str, components: list[StepComponent]) -> bytes:
     Interface_Static.SetCVal_s("xstep.cascade.unit", "MM")
     Interface_Static.SetCVal_s("write.step.unit", "MM")
     writer.Transfer(doc, STEPControl_StepModelType.STEPControl_AsIs)
-    with tempfile.TemporaryDirectory() as tmp:
-        path = os.path.join(tmp, f"{name}.step")
-        if writer.Write(path) != IFSelect_RetDone:
-            raise OSError(f"OCCT could not write the STEP assembly {name}")
-        with open(path, "rb") as fh:
-            return fh.read()
+    return _written(writer, writer.ChangeWriter().Model(), name)
 
 
 def stl_bytes(mesh: Mesh) -> bytes:
@@ -191,10 +240,14 @@ def plate_threemf_bytes(
     meta.AddMetaData("", "Application", application, "string", False)
     for key, value in sorted(metadata.items()):
         meta.AddMetaData("http://fabkit.invalid/3mf", key, str(value), "string", False)
+    from fabkit.exporters.threemf import stable_uuid
+
+    model.SetBuildUUID(stable_uuid(metadata, "build"))
     objects = {}
     for name, kind, mesh in bodies:
         obj = model.AddMeshObject()
         obj.SetName(name)
+        obj.SetUUID(stable_uuid(metadata, "object", name))
         verts = (lib3mf.Position * len(mesh.vertices))()
         flat = np.ascontiguousarray(mesh.vertices, dtype=np.float32)
         ctypes.memmove(verts, flat.ctypes.data, flat.nbytes)
@@ -206,11 +259,11 @@ def plate_threemf_bytes(
         if not obj.IsManifoldAndOriented():
             raise MeshError(f"{name}: lib3mf finds the mesh not manifold and oriented")
         objects[name] = obj
-    for name, x, y in items:
+    for k, (name, x, y) in enumerate(items):
         transform = (
             wrapper.GetIdentityTransform()
             if x == 0 and y == 0
             else wrapper.GetTranslationTransform(float(x), float(y), 0.0)
         )
-        model.AddBuildItem(objects[name], transform)
+        model.AddBuildItem(objects[name], transform).SetUUID(stable_uuid(metadata, "item", str(k)))
     return bytes(model.QueryWriter("3mf").WriteToBuffer())

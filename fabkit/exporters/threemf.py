@@ -146,10 +146,12 @@ def project_bytes(
         meta.AddMetaData(FABKIT_NAMESPACE, key, str(value), "string", False)
     written = []
     resource = group.GetResourceID()
+    model.SetBuildUUID(stable_uuid(metadata, "build"))
     for obj in objects:
         vertices, faces, ranges = _concatenate(obj.parts)
         mesh = model.AddMeshObject()
         mesh.SetName(obj.name)
+        mesh.SetUUID(stable_uuid(metadata, "object", obj.name))
         verts = (lib3mf.Position * len(vertices))()
         flat = np.ascontiguousarray(vertices, dtype=np.float32)
         ctypes.memmove(verts, flat.ctypes.data, flat.nbytes)
@@ -170,12 +172,12 @@ def project_bytes(
             mesh.SetObjectLevelProperty(resource, index[obj.parts[0].kind])
         if not mesh.IsManifoldAndOriented():
             raise MeshError(f"{obj.name}: lib3mf finds the mesh not manifold and oriented")
-        for placement in obj.placements:
+        for k, placement in enumerate(obj.placements):
             transform = lib3mf.Transform()
             for i, row in enumerate(placement.matrix()):
                 for j, v in enumerate(row):
                     transform.Fields[i][j] = float(v)
-            model.AddBuildItem(mesh, transform)
+            model.AddBuildItem(mesh, transform).SetUUID(stable_uuid(metadata, "item", obj.name, str(k)))
         written.append((mesh.GetModelResourceID(), obj, ranges))
     config = model.AddAttachment(
         f"/{PRUSA_MODEL_CONFIG}", "http://schemas.slic3r.org/3mf/2017/06/model-config"
@@ -189,6 +191,16 @@ def project_bytes(
     model.AddCustomContentType("config", "text/plain")
     writer = model.QueryWriter("3mf")
     return _prusa_prefix(bytes(writer.WriteToBuffer()))
+
+
+def stable_uuid(metadata: dict[str, str], *path: str) -> str:
+    """A UUID for a 3MF build, object or item from what it is (the file's provenance and the
+    object's name and placement), where lib3mf would draw a random one: the same design gives
+    the same file."""
+    import uuid
+
+    key = "/".join([metadata.get("params_sha256", ""), metadata.get("title", ""), *path])
+    return str(uuid.uuid5(uuid.NAMESPACE_URL, f"urn:fabkit:3mf:{key}"))
 
 
 def _prusa_prefix(data: bytes) -> bytes:

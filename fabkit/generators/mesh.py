@@ -66,7 +66,19 @@ def weld(vertices: np.ndarray, faces: np.ndarray) -> Mesh:
         raise MeshError("tessellation is not a closed, consistently oriented surface")
     if mesh.volume < 0:
         mesh = Mesh(mesh.vertices, mesh.faces[:, ::-1].copy())
-    return mesh
+    return Mesh(mesh.vertices, canonical_faces(mesh.faces))
+
+
+def canonical_faces(faces: np.ndarray) -> np.ndarray:
+    """The faces in one order whatever order they came in: each turned to start at its least
+    vertex (its orientation kept), then sorted. With the vertices in lexicographic order
+    (:func:`weld`), a mesh's arrays depend only on its triangles, not on the order OCCT meshed
+    the faces in (which differs between a solid and its copy unpickled in another worker)."""
+    if len(faces) == 0:
+        return faces
+    start = np.argmin(faces, axis=1)
+    turned = np.take_along_axis(faces, (start[:, None] + np.arange(3)) % 3, axis=1)
+    return turned[np.lexsort(turned.T[::-1])]
 
 
 STL_RECORD = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
@@ -87,8 +99,11 @@ def triangles_of(shape, tolerance: float = LINEAR_TOLERANCE_MM) -> tuple[np.ndar
     from OCP.BRepTools import BRepTools
     from OCP.StlAPI import StlAPI_Writer
 
-    if not BRepTools.Triangulation_s(shape.wrapped, tolerance):
-        BRepMesh_IncrementalMesh(shape.wrapped, tolerance, True, ANGULAR_TOLERANCE_RAD, True)
+    # always meshed afresh at these tolerances: a finer mesh left by an earlier use (say the
+    # support estimate's) would do, but a build's files must not depend on which steps ran in
+    # the same process (in a worker the shape arrives without its mesh: pickles drop it)
+    BRepTools.Clean_s(shape.wrapped)
+    BRepMesh_IncrementalMesh(shape.wrapped, tolerance, True, ANGULAR_TOLERANCE_RAD, True)
     writer = StlAPI_Writer()
     writer.ASCIIMode = False
     fd, path = tempfile.mkstemp(suffix=".stl")
