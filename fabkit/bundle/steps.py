@@ -160,9 +160,10 @@ def spine_assembly(design: LinkDesign) -> tuple[Any]:
 
 @step("part-meshes", "print", needs=("parts",), makes=("part_meshes",), heavy=True)
 def part_meshes(parts: list) -> tuple[Any]:
+    """Every part's printed mesh: the one made with the part (its support's), else made now."""
     from fabkit.generators.mesh import mesh_of
 
-    return ({p.name: mesh_of(p.solid) for p in parts},)
+    return ({p.name: p.mesh if p.mesh is not None else mesh_of(p.solid) for p in parts},)
 
 
 def _estimates(design: LinkDesign, parts: list, part_meshes: dict) -> tuple[Any]:

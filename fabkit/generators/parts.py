@@ -42,6 +42,9 @@ class Part:
     offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     support: SupportEstimate = field(default_factory=lambda: SupportEstimate(0.0, 0.0, 0.0))
     """What the part needs in its print orientation (``solid`` as it stands)."""
+    mesh: Mesh | None = None
+    """The printed mesh of ``solid`` (:func:`~fabkit.generators.mesh.mesh_of`), made with the
+    part, the one its support was estimated on and its STL and 3MF carry (None: mesh it)."""
     bodies: list[Part] = field(default_factory=list)
     """An assembly within an assembly (the link's spine): its named bodies, in the frame they were
     made in; ``solid`` is their compound, located (``Shape.moved``) where the part goes."""
@@ -241,17 +244,21 @@ def on_bed(shape: cq.Shape, turns: tuple[Rotation, ...] = ()) -> cq.Shape:
 
 def support_of(shape: cq.Shape) -> SupportEstimate:
     """The support a solid needs as it stands (its printed mesh, :mod:`fabkit.geometry.support`)."""
-    mesh = mesh_of(shape)
+    return _supported(mesh_of(shape))
+
+
+def _supported(mesh: Mesh) -> SupportEstimate:
     return support_estimate(mesh.vertices, mesh.faces)
 
 
 def orient_for_print(
     shape: cq.Shape, candidates: dict[str, tuple[Rotation, ...]]
-) -> tuple[cq.Shape, Orientation, list[Orientation]]:
+) -> tuple[cq.Shape, Orientation, list[Orientation], Mesh]:
     """The candidate orientation that rests on a face (at least :data:`MIN_BED_CONTACT_MM2`) and
     needs the least support (the first of equals: candidates are listed in order of preference).
 
-    Returns the turned solid on the bed, the chosen orientation and every candidate evaluated.
+    Returns the turned solid on the bed, the chosen orientation, every candidate evaluated and
+    the solid's printed mesh.
 
     The part is tessellated once as it stands and the candidates compared on that mesh turned
     (one mesh for all: a shape turned over estimates alike); the chosen orientation's support is
@@ -268,8 +275,9 @@ def orient_for_print(
     best = next(o for o in resting if o.support.volume_mm3 <= least * (1 + SUPPORT_EQUAL_REL) + 1e-6)
     solid = on_bed(shape, best.turns)
     if best.turns:
-        best = Orientation(best.label, best.turns, support_of(solid))
-    return solid, best, tried
+        mesh = mesh_of(solid)
+        best = Orientation(best.label, best.turns, _supported(mesh))
+    return solid, best, tried, mesh
 
 
 def _turned(vertices: np.ndarray, turns: tuple[Rotation, ...]) -> np.ndarray:
@@ -310,7 +318,7 @@ def spine_disc(design: LinkDesign, bodies: SpineBodies | None = None) -> Part:
     fit = design.printer.fit_clearance
     bodies = bodies or printed_apart(design)
     disc = bodies.disc.translate(cq.Vector(0, 0, -bodies.layout.segment_bottoms[0]))
-    solid, best, _ = orient_for_print(
+    solid, best, _, mesh = orient_for_print(
         disc, {"flat on an end face": (), "on its rim": (((1.0, 0.0, 0.0), 90.0),)}
     )
     return Part(
@@ -322,6 +330,7 @@ def spine_disc(design: LinkDesign, bodies: SpineBodies | None = None) -> Part:
         f"{best.label}; seats for the ligaments at 120 deg, {fit:g} mm clearance; "
         + support_note(best.support, "in the seats' ceilings"),
         support=best.support,
+        mesh=mesh,
     )
 
 
@@ -332,7 +341,7 @@ def spine_end_support(design: LinkDesign, bodies: SpineBodies | None = None) -> 
     s = design.spine
     bodies = bodies or printed_apart(design)
     support = bodies.proximal.translate(cq.Vector(0, 0, s.end_support))
-    solid, best, _ = orient_for_print(
+    solid, best, _, mesh = orient_for_print(
         support,
         {
             "on its outer face, seats up": (),
@@ -349,6 +358,7 @@ def spine_end_support(design: LinkDesign, bodies: SpineBodies | None = None) -> 
         f"{best.label}; glued into the termination's socket; "
         + support_note(best.support, "in the seats' ceilings"),
         support=best.support,
+        mesh=mesh,
     )
 
 
@@ -361,7 +371,7 @@ def spine_ligament(design: LinkDesign, derived: Derived | None = None) -> Part:
     layout = spine_layout(design, s.neutral_gap)
     pair = _fuse([beam_solid(design, b) for b in layout.beams[:2]])
     x, y = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)
-    solid, best, _ = orient_for_print(
+    solid, best, _, mesh = orient_for_print(
         pair,
         {
             "on its side (the chapter's strongest)": ((x, 90.0),),
@@ -372,6 +382,7 @@ def spine_ligament(design: LinkDesign, derived: Derived | None = None) -> Part:
     )
     bb = bounds(solid)
     solid = solid.translate(cq.Vector(-bb.xmin, -bb.ymin, 0))
+    mesh = mesh.moved((-bb.xmin, -bb.ymin, 0.0))
     return Part(
         "spine-ligament",
         "spine-ligament",
@@ -381,6 +392,7 @@ def spine_ligament(design: LinkDesign, derived: Derived | None = None) -> Part:
         f"{best.label}; the upper beam rests on the lower one only where they cross: "
         + support_note(best.support, "under the upper beam"),
         support=best.support,
+        mesh=mesh,
     )
 
 
@@ -480,7 +492,8 @@ def termination(design: LinkDesign, derived: Derived, end: str, body: cq.Shape |
     port = "with the vacuum port" if end == t.vacuum_end else "without port"
     # its only face large enough to hold it is the mounting face; the pocket's 50 deg roof and the
     # collar's steps need no support there, the hose socket's roof (a horizontal hole) does
-    support = support_of(body)
+    mesh = mesh_of(body)
+    support = _supported(mesh)
     where = f"in the hose socket's roof (a {lay.hose_socket_diameter:g} mm horizontal hole)"
     return Part(
         f"termination-{end}",
@@ -490,6 +503,7 @@ def termination(design: LinkDesign, derived: Derived, end: str, body: cq.Shape |
         1,
         f"standing on its flange, mounting face on the bed ({port}); {support_note(support, where)}",
         support=support,
+        mesh=mesh,
     )
 
 

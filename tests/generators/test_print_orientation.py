@@ -253,3 +253,19 @@ def test_the_link_picture_puts_the_parts_where_the_step_does(preset, tmp_path):
     from fabkit.generators.mesh import Mesh
 
     assert Mesh(distal.vertices, distal.faces).volume > 0
+
+
+def test_each_part_carries_the_mesh_of_its_solid_as_it_prints():
+    """The mesh a part is made with (its support's, its STL's and 3MF's) is the solid as it
+    stands on the bed: the same box as the solid (within the tessellation) and its volume."""
+    from fabkit.derived import derive
+    from fabkit.generators.parts import bounds, printable_parts
+
+    design = load_preset("tutorial")
+    for part in printable_parts(design, derive(design)):
+        assert part.mesh is not None, part.name
+        box = bounds(part.solid)
+        lo, hi = part.mesh.vertices.min(axis=0), part.mesh.vertices.max(axis=0)
+        assert np.allclose(lo, (box.xmin, box.ymin, box.zmin), atol=0.02), part.name
+        assert np.allclose(hi, (box.xmax, box.ymax, box.zmax), atol=0.02), part.name
+        assert part.mesh.volume == pytest.approx(part.solid.Volume(), rel=2e-3), part.name
