@@ -212,12 +212,13 @@ def print_estimates(
     ``meshes``: part name -> (material kind, copies the link needs, mesh with ``vertices`` and
     ``faces`` in print orientation); ``support_mm3``: part name -> the support one copy needs
     (its filament and extrusion time are kept apart from the part's own)."""
-    from fabkit.geometry.printmodel import estimate
+    from fabkit.geometry.printmodel import Worked, estimate
 
     out = []
+    worked: dict[str, Worked] = {}  # by material: the parts printed at the same settings
     for name, (kind, count, mesh) in meshes.items():
         st = print_settings(design, kind)
-        e = estimate(mesh.vertices, mesh.faces, st)
+        e = estimate(mesh.vertices, mesh.faces, st, worked.setdefault(kind, Worked()))
         density = (design.materials.flexible if kind == "flexible" else design.materials.rigid).density
         out.append(
             PartEstimate(

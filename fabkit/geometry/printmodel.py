@@ -39,7 +39,7 @@ shipped profiles (infill_anchor = 0), the model has none.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -245,30 +245,58 @@ AREA_EPS = 1e-12
 """mm2: a loop of less area (a vertex touching the plane) is no outline."""
 
 
-def estimate(vertices: np.ndarray, faces: np.ndarray, settings: PrintSettings) -> PrintEstimate:
+@dataclass(frozen=True)
+class _Layer:
+    band: float  # mm2, the perimeters' area
+    solid_area: float  # mm2
+    sparse_area: float  # mm2
+    time_s: float
+
+
+@dataclass
+class Worked:
+    """What :func:`estimate` worked out, kept to be used again for more parts at the same
+    settings: the distinct sections met so far (numbered), their offsets, and the figures of
+    every layer by its section and neighbourhood. The two terminations differ only by the vacuum
+    port: the other's layers are found here."""
+
+    ids: dict[bytes, int] = field(default_factory=dict)
+    shapes: dict[int, Any] = field(default_factory=dict)
+    inner: dict[int, Any] = field(default_factory=dict)
+    filled: dict[int, Any] = field(default_factory=dict)
+    layers: dict[tuple, _Layer] = field(default_factory=dict)
+
+
+def estimate(
+    vertices: np.ndarray, faces: np.ndarray, settings: PrintSettings, worked: Worked | None = None
+) -> PrintEstimate:
     """Filament volume (mm3) and time (s) of one copy of a mesh at ``settings``.
 
     Layers that cut the mesh alike have identical sections (:func:`layer_sections`): each distinct
     section is offset once, and a layer whose own section and neighbourhood (the ``bottom``
-    layers below, the ``top`` above) repeat an earlier layer's repeats its figures."""
+    layers below, the ``top`` above) repeat an earlier layer's repeats its figures; ``worked``
+    (:class:`Worked`, for one ``settings``) carries them from part to part."""
     import shapely
     from shapely.geometry import Polygon
 
     st = settings
     h = st.layer_height
+    w = Worked() if worked is None else worked
     sections = layer_sections(vertices, faces, h)
     n = len(sections)
-    distinct: dict[bytes, int] = {}
-    ids = [distinct.setdefault(a.wkb, len(distinct)) for a in sections]
-    shapes = {k: sections[i] for i, k in reversed(list(enumerate(ids)))}
-    for a in shapes.values():
-        shapely.prepare(a)  # tested against many layers' infill (_layer)
-    # infill reaches ``infill_overlap`` widths into the innermost perimeter
-    reach = st.perimeters * st.spacing - st.infill_overlap * st.extrusion_width
-    inner = {k: a.buffer(-st.perimeters * st.spacing, join_style="mitre") for k, a in shapes.items()}
-    filled = {k: a.buffer(-reach, join_style="mitre") for k, a in shapes.items()}
+    ids = []
+    for a in sections:
+        key = a.wkb
+        if key not in w.ids:
+            k = w.ids[key] = len(w.ids)
+            shapely.prepare(a)  # tested against many layers' infill (_layer)
+            w.shapes[k] = a
+            # infill reaches ``infill_overlap`` widths into the innermost perimeter
+            reach = st.perimeters * st.spacing - st.infill_overlap * st.extrusion_width
+            w.inner[k] = a.buffer(-st.perimeters * st.spacing, join_style="mitre")
+            w.filled[k] = a.buffer(-reach, join_style="mitre")
+        ids.append(w.ids[key])
     empty = Polygon()
-    layers: dict[tuple, _Layer] = {}
     perimeter = solid = sparse = time = 0.0
     for i, k in enumerate(ids):
         if sections[i].is_empty:
@@ -276,24 +304,15 @@ def estimate(vertices: np.ndarray, faces: np.ndarray, settings: PrintSettings) -
         # the neighbours' distinct sections (outside the part: none, so nothing is covered)
         window = [ids[j] if 0 <= j < n else -1 for j in range(i - st.bottom_layers, i + st.top_layers + 1)]
         key = (k, frozenset(window) - {k}, i == 0)
-        if key not in layers:
-            layers[key] = _layer(
-                shapes[k], inner[k], filled[k], [shapes.get(j, empty) for j in key[1]], st, i == 0
-            )
-        layer = layers[key]
+        if key not in w.layers:
+            others = [w.shapes.get(j, empty) for j in sorted(key[1])]
+            w.layers[key] = _layer(w.shapes[k], w.inner[k], w.filled[k], others, st, i == 0)
+        layer = w.layers[key]
         perimeter += layer.band * h
         solid += layer.solid_area * h
         sparse += layer.sparse_area * h * st.infill
         time += layer.time_s
     return PrintEstimate(perimeter + solid + sparse, perimeter, solid, sparse, n, time)
-
-
-@dataclass(frozen=True)
-class _Layer:
-    band: float  # mm2, the perimeters' area
-    solid_area: float  # mm2
-    sparse_area: float  # mm2
-    time_s: float
 
 
 SLIVER_MM = 1e-3

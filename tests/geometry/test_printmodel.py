@@ -76,3 +76,20 @@ def test_filament_within_10_percent_of_prusaslicer_for_every_part(preset, part_m
         profile = "flexible" if part.material == "flexible" else "rigid"
         result = slice_3mf(data, profile, {**printer_settings(design.printer, profile), "skirts": "0"})
         assert e.volume_mm3 == pytest.approx(result.filament_mm3[0], rel=0.10), part.name
+
+
+def test_work_carried_from_part_to_part_changes_no_figure(part_meshes):
+    """The terminations share every layer but the vacuum port's: estimated with the work of the
+    other carried over (Worked), each gives the figures it gives alone."""
+    from fabkit.geometry.printmodel import Worked
+
+    design, parts = part_meshes["tutorial"]
+    ends = [m for p, m in parts if p.name.startswith("termination")]
+    st = PrintSettings()
+    worked, each = Worked(), []
+    for mesh in ends:
+        own = Worked()
+        alone = estimate(mesh.vertices, mesh.faces, st, own)
+        assert estimate(mesh.vertices, mesh.faces, st, worked) == alone
+        each.append(len(own.ids))
+    assert len(worked.ids) < 0.7 * sum(each)  # most sections are both ends' and worked once
