@@ -100,6 +100,21 @@ def test_ctrl_c_in_a_terminal_reaches_every_process_of_the_build(tmp_path, delay
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
+@pytest.mark.parametrize("delay", [0.3, 1.0])
+def test_ctrl_c_in_a_terminal_while_the_worker_server_imports_cadquery(tmp_path, delay):
+    """``fabkit build`` starts the workers' server first thing; a terminal's Ctrl-C reaches it
+    too, in the middle of its imports: the build handles it, the server prints nothing."""
+    proc = _start(tmp_path, group=True)
+    time.sleep(delay)
+    os.killpg(proc.pid, signal.SIGINT)
+    rest = proc.stderr.read()
+    assert proc.wait(timeout=60) == 130, rest
+    time.sleep(0.5)  # what a server would print comes after the build has gone
+    assert rest.strip().splitlines()[-1] == "fabkit: interrupted; nothing left behind", rest
+    assert "Traceback" not in rest and "Error" not in rest, rest
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
 def test_sigint_during_the_cad_import_of_a_rebuild_keeps_the_old_bundle(tmp_path):
     (tmp_path / "bundle").mkdir()
     proc = subprocess.run(

@@ -8,11 +8,14 @@ Before that, everything the server imported is moved out of the garbage collecto
 no longer walk cadquery's and the steps' objects (about 0.15 s each), and the pages that hold
 them stay shared with the server."""
 
+import contextlib
 import gc
 import os
 
 gc.freeze()
 _path = os.environ.get("FABKIT_SERVER_READY")
 if _path:
-    with open(_path, "w"):
+    # a build interrupted while its server imported has gone, and its temporary folder with it:
+    # nobody waits for the file (and the server ends with the build)
+    with contextlib.suppress(OSError), open(_path, "w"):
         pass
