@@ -230,7 +230,9 @@ def scene_png(scene: Scene, size_px: int = 700, supersample: int = 2) -> bytes:
         fill="black",
         anchor="mt",
     )
-    image = image.resize((size_px, size_px), Image.Resampling.LANCZOS)
+    # each output pixel the mean of its supersample x supersample block (what supersampling means;
+    # a Lanczos resize cost six times as long for no visible difference)
+    image = image.reduce(supersample) if supersample > 1 else image
     buf = io.BytesIO()
     image.save(buf, format="PNG")
     return buf.getvalue()
