@@ -198,10 +198,13 @@ def run_steps(
         # of a pickle without its mesh, and OCCT meshes it afresh): the same files either way
         inline(steps, roundtrip=True)
         return products
-    context, server_ready = _context(steps)
-    chain = _chains(steps)
     first = _first_steps(steps)
     pending = [s for s in steps if s not in first]
+    if not pending:  # light steps only (--only laser, say): no worker would get one
+        inline(first)
+        return products
+    context, server_ready = _context(steps)
+    chain = _chains(steps)
     running: dict[Future[Any], Step] = {}
     with ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_worker_signals) as pool:
         try:
