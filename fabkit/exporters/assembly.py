@@ -55,6 +55,20 @@ def assembly_glb_bytes(parts: list) -> bytes:
         blob.extend(data)
         return len(gltf.bufferViews) - 1
 
+    def accessor(values: np.ndarray, target: int, component: int, kind: str, lo: list, hi: list) -> int:
+        """``values`` as a buffer view and its accessor (its index), with the bounds glTF asks."""
+        gltf.accessors.append(
+            gl.Accessor(
+                bufferView=view(values.tobytes(), target),
+                componentType=component,
+                count=len(values),
+                type=kind,
+                min=lo,
+                max=hi,
+            )
+        )
+        return len(gltf.accessors) - 1
+
     gltf = gl.GLTF2(
         asset=gl.Asset(generator="fabkit"),
         scene=0,
@@ -74,29 +88,12 @@ def assembly_glb_bytes(parts: list) -> bytes:
             pbr = gl.PbrMetallicRoughness(baseColorFactor=rgba, metallicFactor=0.0, roughnessFactor=0.8)
             gltf.materials.append(gl.Material(name=kind, pbrMetallicRoughness=pbr, alphaMode=blend))
             materials[kind] = len(gltf.materials) - 1
-        indices = len(gltf.accessors)
-        gltf.accessors.append(
-            gl.Accessor(
-                bufferView=view(faces.tobytes(), gl.ELEMENT_ARRAY_BUFFER),
-                componentType=gl.UNSIGNED_INT,
-                count=len(faces),
-                type=gl.SCALAR,
-                min=[int(faces.min())],
-                max=[int(faces.max())],
-            )
-        )
-        gltf.accessors.append(
-            gl.Accessor(
-                bufferView=view(vertices.tobytes(), gl.ARRAY_BUFFER),
-                componentType=gl.FLOAT,
-                count=len(vertices),
-                type=gl.VEC3,
-                min=vertices.min(axis=0).tolist(),
-                max=vertices.max(axis=0).tolist(),
-            )
-        )
+        lo, hi = [int(faces.min())], [int(faces.max())]
+        indices = accessor(faces, gl.ELEMENT_ARRAY_BUFFER, gl.UNSIGNED_INT, gl.SCALAR, lo, hi)
+        lo, hi = vertices.min(axis=0).tolist(), vertices.max(axis=0).tolist()
+        positions = accessor(vertices, gl.ARRAY_BUFFER, gl.FLOAT, gl.VEC3, lo, hi)
         primitive = gl.Primitive(
-            attributes=gl.Attributes(POSITION=indices + 1), indices=indices, material=materials[kind]
+            attributes=gl.Attributes(POSITION=positions), indices=indices, material=materials[kind]
         )
         gltf.meshes.append(gl.Mesh(name=p.name, primitives=[primitive]))
         gltf.nodes.append(gl.Node(name=p.name, mesh=len(gltf.meshes) - 1))
