@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from fabkit.exporters.threemf import stable_uuid
 from fabkit.generators.mesh import Mesh, MeshError
 from fabkit.generators.style import MATERIAL_RGBA
 
@@ -28,32 +29,51 @@ def step_bytes(shapes: list, names: list[str]) -> bytes:
         return step_assembly_bytes(
             "assembly", [StepComponent(name, shape) for shape, name in zip(shapes, names, strict=True)]
         )
-    from OCP.Interface import Interface_Static
-    from OCP.STEPCAFControl import STEPCAFControl_Writer
-    from OCP.STEPControl import STEPControl_StepModelType
     from OCP.TCollection import TCollection_ExtendedString
     from OCP.TDataStd import TDataStd_Name
-    from OCP.TDocStd import TDocStd_Document
-    from OCP.XCAFApp import XCAFApp_Application
-    from OCP.XCAFDoc import XCAFDoc_DocumentTool
-    from OCP.XSControl import XSControl_WorkSession
 
     # one product named after the part, through the XCAF writer (OCCT's plain writer names it
     # after its translator and a count of the shapes this process wrote before)
+    doc, tool = _xcaf_document()
+    label = tool.AddShape(cq.Shape.cast(shapes[0].wrapped).wrapped, False)
+    TDataStd_Name.Set_s(label, TCollection_ExtendedString(names[0]))
+    return _step_of(doc, names[0], colours=False)
+
+
+def _xcaf_document() -> tuple[Any, Any]:
+    """An empty XCAF document and its shape tool (names set by fabkit, not made up by OCCT)."""
+    from OCP.TCollection import TCollection_ExtendedString
+    from OCP.TDocStd import TDocStd_Document
+    from OCP.XCAFApp import XCAFApp_Application
+    from OCP.XCAFDoc import XCAFDoc_DocumentTool
+
     doc = TDocStd_Document(TCollection_ExtendedString("XmlXCAF"))
     XCAFApp_Application.GetApplication_s().InitDocument(doc)
     tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
     tool.SetAutoNaming_s(False)
-    label = tool.AddShape(cq.Shape.cast(shapes[0].wrapped).wrapped, False)
-    TDataStd_Name.Set_s(label, TCollection_ExtendedString(names[0]))
+    return doc, tool
+
+
+def _step_of(doc: Any, name: str, colours: bool) -> bytes:
+    """An XCAF document as AP214 STEP bytes, with cadquery's ``exportStep`` settings (pcurves,
+    precision mode 0, millimetres), its labels' names and, with ``colours``, its colour and
+    layer attributes (an assembly's, as cadquery's ``Assembly.export`` writes them)."""
+    from OCP.Interface import Interface_Static
+    from OCP.STEPCAFControl import STEPCAFControl_Writer
+    from OCP.STEPControl import STEPControl_StepModelType
+    from OCP.XSControl import XSControl_WorkSession
+
     writer = STEPCAFControl_Writer(XSControl_WorkSession(), False)
+    if colours:
+        writer.SetColorMode(True)
+        writer.SetLayerMode(True)
     writer.SetNameMode(True)
-    Interface_Static.SetIVal_s("write.surfacecurve.mode", 1)  # as cadquery's exportStep
+    Interface_Static.SetIVal_s("write.surfacecurve.mode", 1)
     Interface_Static.SetIVal_s("write.precision.mode", 0)
     Interface_Static.SetCVal_s("xstep.cascade.unit", "MM")
     Interface_Static.SetCVal_s("write.step.unit", "MM")
     writer.Transfer(doc, STEPControl_StepModelType.STEPControl_AsIs)
-    return _written(writer, writer.ChangeWriter().Model(), names[0])
+    return _written(writer, writer.ChangeWriter().Model(), name)
 
 
 def step_timestamp() -> str:
@@ -117,26 +137,15 @@ def step_assembly_bytes(name: str, components: list[StepComponent]) -> bytes:
     it imports after their product (``disc``), not the instance (``disc-03``)."""
     from OCP.BRep import BRep_Tool
     from OCP.gp import gp_Trsf, gp_Vec
-    from OCP.Interface import Interface_Static
-    from OCP.STEPCAFControl import STEPCAFControl_Writer
-    from OCP.STEPControl import STEPControl_StepModelType
     from OCP.TCollection import TCollection_ExtendedString
     from OCP.TDataStd import TDataStd_Name
     from OCP.TDF import TDF_Label
-    from OCP.TDocStd import TDocStd_Document
     from OCP.TopAbs import TopAbs_VERTEX
     from OCP.TopExp import TopExp_Explorer
     from OCP.TopLoc import TopLoc_Location
     from OCP.TopoDS import TopoDS, TopoDS_Iterator
-    from OCP.XCAFApp import XCAFApp_Application
-    from OCP.XCAFDoc import XCAFDoc_DocumentTool
-    from OCP.XSControl import XSControl_WorkSession
 
-    app = XCAFApp_Application.GetApplication_s()
-    doc = TDocStd_Document(TCollection_ExtendedString("XmlXCAF"))
-    app.InitDocument(doc)
-    tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
-    tool.SetAutoNaming_s(False)
+    doc, tool = _xcaf_document()
     products: dict[str, tuple[TDF_Label, Any, tuple[float, float, float]]] = {}
 
     def named(label: TDF_Label, text: str) -> TDF_Label:
@@ -180,17 +189,7 @@ def step_assembly_bytes(name: str, components: list[StepComponent]) -> bytes:
     for component in components:
         add(root, component)
     tool.UpdateAssemblies()
-
-    writer = STEPCAFControl_Writer(XSControl_WorkSession(), False)
-    writer.SetColorMode(True)
-    writer.SetLayerMode(True)
-    writer.SetNameMode(True)
-    Interface_Static.SetIVal_s("write.surfacecurve.mode", 1)
-    Interface_Static.SetIVal_s("write.precision.mode", 0)
-    Interface_Static.SetCVal_s("xstep.cascade.unit", "MM")
-    Interface_Static.SetCVal_s("write.step.unit", "MM")
-    writer.Transfer(doc, STEPControl_StepModelType.STEPControl_AsIs)
-    return _written(writer, writer.ChangeWriter().Model(), name)
+    return _step_of(doc, name, colours=True)
 
 
 def stl_bytes(mesh: Mesh) -> bytes:
@@ -240,8 +239,6 @@ def plate_threemf_bytes(
     meta.AddMetaData("", "Application", application, "string", False)
     for key, value in sorted(metadata.items()):
         meta.AddMetaData("http://fabkit.invalid/3mf", key, str(value), "string", False)
-    from fabkit.exporters.threemf import stable_uuid
-
     model.SetBuildUUID(stable_uuid(metadata, "build"))
     objects = {}
     for name, kind, mesh in bodies:
