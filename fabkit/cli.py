@@ -109,16 +109,10 @@ def _builds_cad(args: argparse.Namespace) -> bool:
     return not args.only or bool({"print", "docs"} & set(args.only))
 
 
-def _workers_wanted() -> bool:
-    from fabkit.bundle.workers import default_workers
-
-    return default_workers() > 1
-
-
 def cmd_build(args: argparse.Namespace) -> int:
-    from fabkit.bundle.workers import cad_available, start_server
+    from fabkit.bundle.workers import cad_available, default_workers, start_server
 
-    if _builds_cad(args) and cad_available() and _workers_wanted():
+    if _builds_cad(args) and cad_available() and default_workers() > 1:
         # cadquery's import in the workers' server runs while this process loads and checks
         start_server(cad=True)
     from fabkit.bundle import GROUPS, build
@@ -137,7 +131,7 @@ def cmd_build(args: argparse.Namespace) -> int:
                 "(Debian/Ubuntu: apt install prusa-slicer; or prusa3d.com) or build without "
                 "--slice; nothing written"
             )
-        if args.only and not {"print", "docs"} & set(args.only):
+        if not _builds_cad(args):
             raise UsageError("--slice slices the print plates: add --only print (or docs)")
         if not cad_available():
             raise UsageError(

@@ -257,8 +257,8 @@ class _Layer:
 class Worked:
     """What :func:`estimate` worked out, kept to be used again for more parts at the same
     settings: the distinct sections met so far (numbered), their offsets, and the figures of
-    every layer by its section and neighbourhood. The two terminations differ only by the vacuum
-    port: the other's layers are found here."""
+    every layer by its section and neighbourhood. The two terminations are one body but for the
+    vacuum port: the layers the second cuts as the first did are found here."""
 
     ids: dict[bytes, int] = field(default_factory=dict)
     shapes: dict[int, Any] = field(default_factory=dict)
@@ -282,6 +282,8 @@ def estimate(
     st = settings
     h = st.layer_height
     w = Worked() if worked is None else worked
+    # infill reaches ``infill_overlap`` widths into the innermost perimeter
+    reach = st.perimeters * st.spacing - st.infill_overlap * st.extrusion_width
     sections = layer_sections(vertices, faces, h)
     n = len(sections)
     ids = []
@@ -291,8 +293,6 @@ def estimate(
             k = w.ids[key] = len(w.ids)
             shapely.prepare(a)  # tested against many layers' infill (_layer)
             w.shapes[k] = a
-            # infill reaches ``infill_overlap`` widths into the innermost perimeter
-            reach = st.perimeters * st.spacing - st.infill_overlap * st.extrusion_width
             w.inner[k] = a.buffer(-st.perimeters * st.spacing, join_style="mitre")
             w.filled[k] = a.buffer(-reach, join_style="mitre")
         ids.append(w.ids[key])
