@@ -14,39 +14,11 @@ import numpy as np
 import pytest
 
 from fabkit.params import load_preset
+from tests.step_files import named_solids
 
 pytestmark = pytest.mark.cad  # the CAD models and their STEP files need fabkit[print]
 
 NAMES = {"termination-proximal", "termination-distal", "spine", "layers", "membrane-inner", "membrane-outer"}
-
-
-def read_named_step(path):
-    from OCP.IFSelect import IFSelect_RetDone
-    from OCP.STEPCAFControl import STEPCAFControl_Reader
-    from OCP.TCollection import TCollection_ExtendedString
-    from OCP.TDataStd import TDataStd_Name
-    from OCP.TDF import TDF_LabelSequence
-    from OCP.TDocStd import TDocStd_Document
-    from OCP.XCAFDoc import XCAFDoc_DocumentTool
-
-    doc = TDocStd_Document(TCollection_ExtendedString("XmlOcaf"))
-    reader = STEPCAFControl_Reader()
-    reader.SetNameMode(True)
-    assert reader.ReadFile(str(path)) == IFSelect_RetDone
-    assert reader.Transfer(doc)
-    tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
-    free = TDF_LabelSequence()
-    tool.GetFreeShapes(free)
-    out = {}
-    for i in range(1, free.Length() + 1):
-        comps = TDF_LabelSequence()
-        tool.GetComponents_s(free.Value(i), comps)
-        for j in range(1, comps.Length() + 1):
-            c = comps.Value(j)
-            attr = TDataStd_Name()
-            assert c.FindAttribute(TDataStd_Name.GetID_s(), attr)
-            out[attr.Get().ToExtString()] = tool.GetShape_s(c)
-    return out
 
 
 def volume(shape) -> float:
@@ -120,7 +92,7 @@ def written(request, tmp_path_factory):
     folder = tmp_path_factory.mktemp(request.param)
     (folder / "link-assembly.step").write_bytes(assembly_step_bytes(parts))
     (folder / "link-assembly.glb").write_bytes(assembly_glb_bytes(parts))
-    return design, folder, read_named_step(folder / "link-assembly.step")
+    return design, folder, named_solids(folder / "link-assembly.step")
 
 
 def test_names_and_length(written):
@@ -183,7 +155,7 @@ def test_the_bundle_writes_the_link_assembly(preset, print_bundles):
     manifest = json.loads((bundle / "manifest.json").read_text())
     files = {f["path"]: f["role"] for f in manifest["files"]}
     assert files["print/link-assembly.step"] == files["print/link-assembly.glb"] == "link-assembly"
-    assert set(read_named_step(bundle / "print" / "link-assembly.step")) == NAMES
+    assert set(named_solids(bundle / "print" / "link-assembly.step")) == NAMES
 
 
 def test_glb_meshes_stand_where_the_step_solids_stand(written):

@@ -224,7 +224,7 @@ def test_the_link_picture_puts_the_parts_where_the_step_does(preset, tmp_path):
     from fabkit.generators.figures import link_scene
     from fabkit.generators.mesh import mesh_of
     from fabkit.generators.parts import assembly_meshes, printable_parts, spine_assembly
-    from tests.generators.test_link_assembly import read_named_step
+    from tests.step_files import named_solids
 
     design = load_preset(preset)
     derived = derive(design)
@@ -233,7 +233,7 @@ def test_the_link_picture_puts_the_parts_where_the_step_does(preset, tmp_path):
     assembly = spine_assembly(design)
     scene = link_scene(design, derived, meshes, assembly, assembly_meshes(assembly))
     (tmp_path / "link.step").write_bytes(assembly_step_bytes(link_assembly(design, derived)))
-    solids = read_named_step(tmp_path / "link.step")
+    solids = named_solids(tmp_path / "link.step")
 
     def box(shape):
         b = Bnd_Box()
