@@ -8,7 +8,6 @@ vertices, and checked watertight and outward-oriented before they are written.
 
 from __future__ import annotations
 
-import ctypes
 import os
 import tempfile
 from dataclasses import dataclass
@@ -16,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from fabkit.exporters.threemf import stable_uuid
+from fabkit.exporters.threemf import lib3mf_wrapper, set_mesh, stable_uuid
 from fabkit.generators.mesh import Mesh, MeshError
 from fabkit.generators.style import MATERIAL_RGBA
 
@@ -224,7 +223,7 @@ def plate_threemf_bytes(
     bodies: (name, material kind, mesh in print orientation); items: (body name, x mm, y mm)."""
     import lib3mf
 
-    wrapper = lib3mf.get_wrapper()
+    wrapper = lib3mf_wrapper()
     model = wrapper.CreateModel()
     model.SetUnit(lib3mf.ModelUnit.MilliMeter)
     group = model.AddBaseMaterialGroup()
@@ -245,13 +244,7 @@ def plate_threemf_bytes(
         obj = model.AddMeshObject()
         obj.SetName(name)
         obj.SetUUID(stable_uuid(metadata, "object", name))
-        verts = (lib3mf.Position * len(mesh.vertices))()
-        flat = np.ascontiguousarray(mesh.vertices, dtype=np.float32)
-        ctypes.memmove(verts, flat.ctypes.data, flat.nbytes)
-        tris = (lib3mf.Triangle * len(mesh.faces))()
-        idx = np.ascontiguousarray(mesh.faces, dtype=np.uint32)
-        ctypes.memmove(tris, idx.ctypes.data, idx.nbytes)
-        obj.SetGeometry(verts, tris)
+        set_mesh(obj, mesh.vertices, mesh.faces)
         obj.SetObjectLevelProperty(group.GetUniqueResourceID(), index[kind])
         if not obj.IsManifoldAndOriented():
             raise MeshError(f"{name}: lib3mf finds the mesh not manifold and oriented")

@@ -18,6 +18,7 @@ materials, PrusaSlicer sees one object made of parts on extruders 1 and 2.
 from __future__ import annotations
 
 import ctypes
+import functools
 import io
 import math
 import zipfile
@@ -85,6 +86,49 @@ def _concatenate(parts: tuple[Part, ...]) -> tuple[np.ndarray, np.ndarray, list[
     return np.vstack(vertices), np.vstack(faces), ranges
 
 
+@functools.cache
+def lib3mf_wrapper():
+    """lib3mf's wrapper, loaded once per process (loading its function table costs 4 ms a call)."""
+    import lib3mf
+
+    return lib3mf.get_wrapper()
+
+
+def set_mesh(
+    mesh_object, vertices: np.ndarray, faces: np.ndarray, properties: np.ndarray | None = None
+) -> None:
+    """Give a lib3mf mesh object its vertices (n, 3), triangles (m, 3) and, when given, the
+    per-triangle property records (m, 4: resource id and the three corners' property ids).
+
+    The arrays go to lib3mf's C functions as ctypes buffers filled from numpy in one copy. The
+    Python binding's ``SetGeometry`` and ``SetAllTriangleProperties`` rebuild each buffer element
+    by element (60 ms for a mesh of 40,000 triangles, where the C call takes 1 ms)."""
+    import lib3mf
+
+    def buffer(kind, rows: np.ndarray, dtype):
+        out = (kind * len(rows))()
+        flat = np.ascontiguousarray(rows, dtype=dtype)
+        ctypes.memmove(out, flat.ctypes.data, flat.nbytes)
+        return out
+
+    lib, check = mesh_object._wrapper.lib, mesh_object._wrapper.checkError
+    verts = buffer(lib3mf.Position, vertices, np.float32)
+    tris = buffer(lib3mf.Triangle, faces, np.uint32)
+    count = ctypes.c_uint64
+    check(
+        mesh_object,
+        lib.lib3mf_meshobject_setgeometry(
+            mesh_object._handle, count(len(verts)), verts, count(len(tris)), tris
+        ),
+    )
+    if properties is not None:
+        props = buffer(lib3mf.TriangleProperties, properties, np.uint32)
+        check(
+            mesh_object,
+            lib.lib3mf_meshobject_setalltriangleproperties(mesh_object._handle, count(len(props)), props),
+        )
+
+
 def model_config(
     objects: list[tuple[int, PrintObject, list[tuple[int, int]]]], extruders: dict[str, int]
 ) -> str:
@@ -128,7 +172,7 @@ def project_bytes(
     import lib3mf
 
     extruders = dict(EXTRUDERS if extruders is None else extruders)
-    wrapper = lib3mf.get_wrapper()
+    wrapper = lib3mf_wrapper()
     model = wrapper.CreateModel()
     model.SetUnit(lib3mf.ModelUnit.MilliMeter)
     group = model.AddBaseMaterialGroup()
@@ -152,24 +196,16 @@ def project_bytes(
         mesh = model.AddMeshObject()
         mesh.SetName(obj.name)
         mesh.SetUUID(stable_uuid(metadata, "object", obj.name))
-        verts = (lib3mf.Position * len(vertices))()
-        flat = np.ascontiguousarray(vertices, dtype=np.float32)
-        ctypes.memmove(verts, flat.ctypes.data, flat.nbytes)
-        tris = (lib3mf.Triangle * len(faces))()
-        idx = np.ascontiguousarray(faces, dtype=np.uint32)
-        ctypes.memmove(tris, idx.ctypes.data, idx.nbytes)
-        mesh.SetGeometry(verts, tris)
         if len({p.kind for p in obj.parts}) == 1:
-            mesh.SetObjectLevelProperty(resource, index[obj.parts[0].kind])
+            set_mesh(mesh, vertices, faces)
         else:
-            props = (lib3mf.TriangleProperties * len(faces))()
-            # the packed records (ResourceID, PropertyIDs[3]) as a (faces, 4) uint32 view
-            fields = np.frombuffer(props, dtype=np.uint32).reshape(len(faces), 4)
-            fields[:, 0] = resource
+            # the packed records (ResourceID, PropertyIDs[3]), one a triangle
+            props = np.zeros((len(faces), 4), dtype=np.uint32)
+            props[:, 0] = resource
             for part, (first, last) in zip(obj.parts, ranges, strict=True):
-                fields[first : last + 1, 1:] = index[part.kind]
-            mesh.SetAllTriangleProperties(props)
-            mesh.SetObjectLevelProperty(resource, index[obj.parts[0].kind])
+                props[first : last + 1, 1:] = index[part.kind]
+            set_mesh(mesh, vertices, faces, props)
+        mesh.SetObjectLevelProperty(resource, index[obj.parts[0].kind])
         if not mesh.IsManifoldAndOriented():
             raise MeshError(f"{obj.name}: lib3mf finds the mesh not manifold and oriented")
         for k, placement in enumerate(obj.placements):
