@@ -8,7 +8,9 @@ import dataclasses
 import multiprocessing
 import os
 import pickle
+import queue
 import signal
+import threading
 import time
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -140,6 +142,82 @@ def _failure(s: Step, exc: BaseException, report: Any) -> BuildError:
     return BuildError(f"{s.name} ({s.group}): {type(exc).__name__}: {exc}{_fails(report)}; nothing written")
 
 
+_POLL_S = 0.005
+"""How often the build looks for a light step's outcome while it waits on its workers (s)."""
+_STARTED = object()
+"""A light step has started (its progress line is the build loop's to print)."""
+_SKIPPED = object()
+"""A light step's outcome when a light step before it failed and left out what it needs."""
+
+
+class _LightSteps:
+    """The light first steps (:func:`_first_steps`), run one after another in a thread of the
+    build's process while the workers' server imports cadquery and the workers run what is
+    ready. The build hands out work as soon as a worker is idle, whatever light step is running
+    (run in the build's own loop, a long one kept the workers idle until it ended).
+
+    The thread keeps its own artefacts (the build's inputs and what its steps make) and reports
+    each step's outcome to :meth:`done`, which the build reads: the build's artefacts, files
+    and failures are the build loop's alone."""
+
+    def __init__(self, steps: list[Step], inputs: dict[str, Any]) -> None:
+        self._steps = list(steps)
+        self._inputs = dict(inputs)
+        self._outcomes: queue.SimpleQueue[tuple[Step, Any, Any]] = queue.SimpleQueue()
+        self._stopped = threading.Event()
+        self._posted = threading.Event()
+        self._thread = threading.Thread(target=self._run, name="fabkit-light-steps", daemon=True)
+        self.left = len(self._steps)
+
+    def start(self) -> None:
+        self._thread.start()
+
+    def stop(self) -> None:
+        """No light step starts after this one (a failed or interrupted build)."""
+        self._stopped.set()
+
+    def _run(self) -> None:
+        artefacts: dict[str, Any] = self._inputs
+        missing: set[str] = set()
+        for s in self._steps:
+            if self._stopped.is_set():
+                return
+            if any(n in missing and n not in STEPS[s.name].optional for n in s.needs):
+                missing.update(s.makes)
+                self._post(s, None, _SKIPPED)
+                continue
+            self._post(s, None, _STARTED)
+            try:
+                value = _run(s.name, _arguments(s, artefacts))
+            except BaseException as exc:  # handed to the build, which decides
+                missing.update(s.makes)
+                self._post(s, None, exc)
+                continue
+            if not s.writes_files:
+                artefacts.update(zip(s.makes, value, strict=True))
+            self._post(s, value, None)
+
+    def _post(self, s: Step, value: Any, outcome: Any) -> None:
+        self._outcomes.put((s, value, outcome))
+        self._posted.set()
+
+    def wait(self, timeout: float) -> None:
+        """Until a light step starts or ends, or ``timeout`` (s)."""
+        self._posted.wait(timeout)
+
+    def done(self) -> list[tuple[Step, Any, Any]]:
+        """What happened since the last call, in the steps' order: (step, None,
+        :data:`_STARTED`), then (step, value, None), or (step, None, the exception it raised); or
+        (step, None, :data:`_SKIPPED`)."""
+        self._posted.clear()
+        out = []
+        with contextlib.suppress(queue.Empty):
+            while True:
+                out.append(self._outcomes.get_nowait())
+        self.left -= sum(outcome is not _STARTED for _, _, outcome in out)
+        return out
+
+
 Failed = Callable[[Step, str], None]
 
 
@@ -206,17 +284,29 @@ def run_steps(
     context, server_ready = _context(steps)
     chain = _chains(steps)
     running: dict[Future[Any], Step] = {}
+    light = _LightSteps(first, inputs)
     with ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_worker_signals) as pool:
         try:
-            while pending or running or first:
+            light.start()
+            while pending or running or light.left:
+                # the light first steps run in a thread of this process meanwhile (the workers'
+                # server imports cadquery); what they make or how they fail is taken here
+                for s, value, outcome in light.done():
+                    if outcome is _STARTED:
+                        progress(s.name)
+                    elif outcome is _SKIPPED:
+                        skipped(s)
+                    elif outcome is not None:
+                        if isinstance(outcome, KeyboardInterrupt | SystemExit | MemoryError):
+                            raise outcome
+                        fail(s, outcome)
+                    else:
+                        _result(s, value, artefacts, products)
                 for s in [s for s in pending if skipped(s)]:
                     pending.remove(s)
-                if not pending and not running and not first:
-                    break
                 # the workers get steps once their server can fork them (asking earlier would
-                # keep this process waiting); until then, and while they work, this process
-                # runs the light first steps, one at a time
-                if not first or server_ready():
+                # keep this process waiting on the server's imports)
+                if not light.left or server_ready():
                     ready = [s for s in pending if all(n in artefacts or n in lost for n in s.needs)]
                     # as many as there are idle workers, the costliest chain of work still to
                     # come first (the build's critical path)
@@ -226,10 +316,16 @@ def run_steps(
                         progress(s.name)
                         with uninterrupted():  # a submit may start a worker
                             running[pool.submit(_run_packed, s.name, _arguments(s, artefacts))] = s
-                if first:
-                    inline([first.pop(0)])
-                    done, _ = wait(running, timeout=0, return_when=FIRST_COMPLETED)
+                if light.left:
+                    # a short wait: what a light step makes may be what a waiting step needs
+                    if running:
+                        done, _ = wait(running, timeout=_POLL_S, return_when=FIRST_COMPLETED)
+                    else:
+                        done = set()
+                        light.wait(_POLL_S)
                 elif not running:
+                    if not pending:
+                        break
                     missing = {n for s in pending for n in s.needs if n not in artefacts}
                     raise BuildError(f"no step makes {', '.join(sorted(missing))}")
                 else:
@@ -245,6 +341,7 @@ def run_steps(
                         continue
                     _result(s, value, artefacts, products)
         except BaseException:
+            light.stop()
             for process in list(getattr(pool, "_processes", {}).values()):
                 process.terminate()  # an interrupted or failed build stops its workers now
             # A worker stopped in the middle of sending a result leaves half a message in the
