@@ -9,6 +9,7 @@ import math
 
 from fabkit.generators.document import Document, Figure, Heading, PageBreak, Paragraph, Space, Table
 from fabkit.generators.drawing import Circle, Drawing2D, Line, Polyline, Text, entity_points
+from fabkit.generators.schematic import Arrow, Callout, Disc, Label, Panel, Poly, Schematic, Style
 
 MM = 72.0 / 25.4  # points per millimetre
 PAGE_MARGIN = 10.0
@@ -217,28 +218,202 @@ def page_count_for(drawing: Drawing2D, paper: str) -> int:
     return len(tiles(drawing.width, drawing.height, paper)[0])
 
 
-def _figure(data: bytes, width_mm: float, max_height_mm: float):
-    """A picture as large as ``width_mm`` allows (at most ``max_height_mm`` tall): PNG as an image,
-    SVG (the step figures) as vector graphics whose text stays text (svglib)."""
+def _figure(picture: bytes | Schematic, width_mm: float, max_height_mm: float):
+    """A picture as large as ``width_mm`` allows (at most ``max_height_mm`` tall): PNG as an
+    image, a :class:`~fabkit.generators.schematic.Schematic` (the step figures) as vector
+    graphics whose text stays text."""
     from PIL import Image as PILImage
     from reportlab.lib.units import mm
     from reportlab.platypus import Image
 
-    if data.lstrip()[:5] in (b"<?xml", b"<svg "):
-        from svglib.svglib import svg2rlg
-
-        drawing = svg2rlg(io.BytesIO(data))
-        if drawing is None:
-            raise ValueError("a figure's SVG could not be read")
-        scale = min(width_mm * mm / drawing.width, max_height_mm * mm / drawing.height)
-        drawing.scale(scale, scale)
-        drawing.width, drawing.height = drawing.width * scale, drawing.height * scale
+    if isinstance(picture, Schematic):
+        w, h = (v * 72.0 for v in picture.size_in)
+        scale = min(width_mm * mm / w, max_height_mm * mm / h)
+        drawing = schematic_drawing(picture, scale)
         drawing.hAlign = "CENTER"
         return drawing
-
-    w, h = PILImage.open(io.BytesIO(data)).size
+    w, h = PILImage.open(io.BytesIO(picture)).size
     scale = min(width_mm / w, max_height_mm / h)
-    return Image(io.BytesIO(data), width=w * scale * mm, height=h * scale * mm)
+    return Image(io.BytesIO(picture), width=w * scale * mm, height=h * scale * mm)
+
+
+SCHEMATIC_PAD_PT = 4.0
+"""Margin round a schematic and between its panels (pt)."""
+ARROW_HEAD_PT = (6.0, 0.36)
+"""An arrow head's length (pt) and half-angle (rad): an open V, as matplotlib's ``->``."""
+LINE_SPACING = 1.2
+"""Baseline to baseline, in text sizes."""
+
+
+def schematic_drawing(schematic: Schematic, scale: float = 1.0):
+    """A :class:`~fabkit.generators.schematic.Schematic` as a reportlab Drawing (a flowable, its
+    text as text), ``scale`` times its natural size (``size_in``): panels side by side in
+    proportion to their ``share``, each panel's view fitted into its box (one scale for both axes
+    when ``equal``, centred), line widths and text sizes in points."""
+    from reportlab.graphics.shapes import Drawing, Group
+
+    width, height = (v * 72.0 for v in schematic.size_in)
+    pad = SCHEMATIC_PAD_PT
+    total = sum(p.share for p in schematic.panels)
+    usable = width - pad * (len(schematic.panels) + 1)
+    root = Group()
+    root.scale(scale, scale)
+    x = pad
+    for panel in schematic.panels:
+        box = (x, pad, usable * panel.share / total, height - 2 * pad)
+        root.add(_panel_group(panel, box))
+        x += box[2] + pad
+    drawing = Drawing(width * scale, height * scale)
+    drawing.add(root)
+    return drawing
+
+
+def _panel_group(panel: Panel, box: tuple[float, float, float, float]):
+    from reportlab.graphics.shapes import Circle as RLCircle
+    from reportlab.graphics.shapes import Group, Polygon, PolyLine
+    from reportlab.lib.colors import HexColor
+
+    bx, by, bw, bh = box
+    (x0, x1), (y0, y1) = panel.xlim, panel.ylim
+    sx, sy = bw / (x1 - x0), bh / (y1 - y0)
+    if panel.equal:
+        sx = sy = min(sx, sy)
+    ox = bx + (bw - sx * (x1 - x0)) / 2 - sx * x0
+    oy = by + (bh - sy * (y1 - y0)) / 2 - sy * y0
+
+    def to_pt(p: tuple[float, float]) -> tuple[float, float]:
+        return ox + sx * p[0], oy + sy * p[1]
+
+    def styled(shape, style: Style):
+        shape.strokeColor = HexColor(style.stroke) if style.stroke else None
+        shape.strokeWidth = style.width
+        shape.strokeDashArray = list(style.dash) or None
+        if not isinstance(shape, PolyLine):  # an open line has no inside
+            shape.fillColor = HexColor(style.fill) if style.fill else None
+            shape.fillOpacity = style.opacity
+        return shape
+
+    group = Group()
+    for item in panel.items:
+        if isinstance(item, Poly):
+            flat = [c for p in item.points for c in to_pt(p)]
+            group.add(styled(Polygon(flat) if item.closed else PolyLine(flat), item.style))
+        elif isinstance(item, Disc):
+            cx, cy = to_pt(item.centre)
+            group.add(styled(RLCircle(cx, cy, item.radius * sx), item.style))
+        elif isinstance(item, Arrow):
+            _arrow(group, to_pt(item.start), to_pt(item.end), item.bend, item.both, item.colour, item.width)
+        elif isinstance(item, Label):
+            at = (bx + item.at[0] * bw, by + item.at[1] * bh) if item.in_panel else to_pt(item.at)
+            group.add(_text_block(item, at))
+        elif isinstance(item, Callout):
+            at = to_pt(item.label.at)
+            group.add(_text_block(item.label, at))
+            target = to_pt(item.target)
+            start = _block_edge(_text_box(item.label, at), target, CALLOUT_GAP_PT)
+            _arrow(group, start, target, 0.0, False, item.label.colour, item.width)
+    return group
+
+
+def _arrow(group, start, end, bend: float, both: bool, colour: str, width: float) -> None:
+    from reportlab.graphics.shapes import Path
+    from reportlab.lib.colors import HexColor
+
+    ink = HexColor(colour)
+    path = Path(strokeColor=ink, strokeWidth=width, fillColor=None)
+    path.moveTo(*start)
+    # matplotlib's arc3: a quadratic curve through the control point, written as a cubic
+    mx, my = (start[0] + end[0]) / 2, (start[1] + end[1]) / 2
+    dx, dy = end[0] - start[0], end[1] - start[1]
+    q = (mx - bend * dy, my + bend * dx)
+    c1 = (start[0] + 2 / 3 * (q[0] - start[0]), start[1] + 2 / 3 * (q[1] - start[1]))
+    c2 = (end[0] + 2 / 3 * (q[0] - end[0]), end[1] + 2 / 3 * (q[1] - end[1]))
+    path.curveTo(*c1, *c2, *end)
+    group.add(path)
+    for tip in [end, start] if both else [end]:
+        group.add(_arrow_head(tip, q, ink, width))
+
+
+CALLOUT_GAP_PT = 2.0
+"""Space between a callout's text and the start of its arrow (pt)."""
+
+
+def _text_box(label: Label, at: tuple[float, float]) -> tuple[float, float, float, float]:
+    """The (unrotated) label's block on the page: x0, y0, x1, y1 (pt)."""
+    from reportlab.pdfbase.pdfmetrics import stringWidth
+
+    lines = label.text.split("\n")
+    width = max(stringWidth(line, "Helvetica", label.size) for line in lines)
+    first, step, ascent, descent = _baselines(label)
+    top = at[1] + first + ascent
+    bottom = at[1] + first - step * (len(lines) - 1) - descent
+    left = at[0] - {"left": 0.0, "center": width / 2, "right": width}[label.ha]
+    return left, bottom, left + width, top
+
+
+def _block_edge(box: tuple[float, float, float, float], target: tuple[float, float], gap: float):
+    """Where the line from the middle of ``box`` to ``target`` leaves the box grown by ``gap``
+    (the box's middle when the target is inside it)."""
+    x0, y0, x1, y1 = box[0] - gap, box[1] - gap, box[2] + gap, box[3] + gap
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    dx, dy = target[0] - cx, target[1] - cy
+    t = min(
+        (x1 - cx) / dx if dx > 0 else (x0 - cx) / dx if dx < 0 else math.inf,
+        (y1 - cy) / dy if dy > 0 else (y0 - cy) / dy if dy < 0 else math.inf,
+    )
+    if t >= 1.0:
+        return cx, cy
+    return cx + t * dx, cy + t * dy
+
+
+def _arrow_head(tip: tuple[float, float], towards: tuple[float, float], colour, width: float):
+    from reportlab.graphics.shapes import PolyLine
+
+    length, half = ARROW_HEAD_PT
+    angle = math.atan2(towards[1] - tip[1], towards[0] - tip[0])
+    wings = [
+        (tip[0] + length * math.cos(angle + side * half), tip[1] + length * math.sin(angle + side * half))
+        for side in (-1, 1)
+    ]
+    points = [*wings[0], *tip, *wings[1]]
+    return PolyLine(points, strokeColor=colour, strokeWidth=width)
+
+
+def _baselines(label: Label) -> tuple[float, float, float, float]:
+    """The first line's baseline from the label's anchor, the step between baselines, and the
+    ascent and descent of a line (pt)."""
+    lines = label.text.count("\n") + 1
+    step = label.size * LINE_SPACING
+    ascent, descent = 0.72 * label.size, 0.22 * label.size
+    height = step * (lines - 1) + ascent + descent
+    first = {"top": -ascent, "center": height / 2 - ascent, "bottom": descent + step * (lines - 1)}
+    return first[label.va], step, ascent, descent
+
+
+def _text_block(label: Label, at: tuple[float, float]):
+    """The label's lines, each a String, the block anchored at ``at`` (pt) as the label says."""
+    from reportlab.graphics.shapes import Group, String
+    from reportlab.lib.colors import HexColor
+
+    lines = label.text.split("\n")
+    first, step, _, _ = _baselines(label)
+    anchor = {"left": "start", "center": "middle", "right": "end"}[label.ha]
+    group = Group()
+    group.translate(*at)
+    group.rotate(label.rotation)
+    for k, line in enumerate(lines):
+        group.add(
+            String(
+                0,
+                first - k * step,
+                line,
+                fontName="Helvetica",
+                fontSize=label.size,
+                fillColor=HexColor(label.colour),
+                textAnchor=anchor,
+            )
+        )
+    return group
 
 
 def _table(rows: list[list[str]], widths_mm: list[float], header: bool, font: float):
@@ -308,7 +483,7 @@ def document_pdf(doc: Document) -> bytes:
             widths = [width_mm - fixed if w is None else w for w in block.widths_mm]
             story.append(_table(block.rows, widths, block.header, block.font_size))
         elif isinstance(block, Figure):
-            story.append(_figure(block.png, width_mm, block.max_height_mm))
+            story.append(_figure(block.picture, width_mm, block.max_height_mm))
         elif isinstance(block, Space):
             story.append(Spacer(1, block.height_mm * mm))
         elif isinstance(block, PageBreak):

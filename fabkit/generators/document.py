@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from fabkit.generators.schematic import Schematic
+
 
 @dataclass(frozen=True)
 class Heading:
@@ -27,7 +29,7 @@ class Table:
 
 @dataclass(frozen=True)
 class Figure:
-    png: bytes
+    picture: bytes | Schematic  # PNG bytes, or a schematic drawn as vector graphics
     max_height_mm: float = 110.0
 
 
