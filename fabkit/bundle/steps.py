@@ -388,16 +388,18 @@ def assembly_step(assembly: Any) -> list[Product]:
 @step(
     "link-assembly",
     "print",
-    needs=("design", "derived", "parts", "assembly"),
+    needs=("design", "derived", "parts", "assembly", "assembly_meshes"),
     makes=("link_assembly",),
     heavy=True,
 )
-def link_assembly(design: LinkDesign, derived: Derived, parts: list, assembly: Any) -> tuple[Any]:
+def link_assembly(
+    design: LinkDesign, derived: Derived, parts: list, assembly: Any, assembly_meshes: dict
+) -> tuple[Any]:
     """The assembled link as six named solids, positioned as built (docs/assembly.md), from the
-    printed terminations and the pre-assembled spine's bodies."""
+    printed terminations and the pre-assembled spine's bodies, with their meshes."""
     from fabkit.generators.assembly import link_assembly as make
 
-    return (make(design, derived, parts, assembly),)
+    return (make(design, derived, parts, assembly, assembly_meshes),)
 
 
 @step("link-assembly-files", "print", needs=("link_assembly",), heavy=True, cost=0.33)

@@ -38,7 +38,8 @@ def assembly_step_bytes(parts: list, name: str = "link-assembly") -> bytes:
 
 def assembly_glb_bytes(parts: list) -> bytes:
     """Named solids -> a GLB (pygltflib), one node and one mesh per solid under its name, in
-    metres, each solid tessellated on its own (touching bodies do not weld) and coloured by its
+    metres, each solid's mesh (the print's, when the part carries it: ``Part.mesh``; else the solid
+    tessellated on its own: touching bodies do not weld) coloured by its
     material (:data:`COLOURS`; translucent ones blended). The link's axis stays +Z: glTF's +Y up
     is not applied (the scene's ``extras`` say so)."""
     import pygltflib as gl
@@ -76,11 +77,15 @@ def assembly_glb_bytes(parts: list) -> bytes:
     )
     materials: dict[str, int] = {}
     for p in parts:
-        corners, _ = triangles_of(p.solid, LINEAR_TOLERANCE_MM * 5)
-        # corners that OCCT made from one node are equal to the last bit: one vertex each
-        first, index = unique_rows(corners)
-        vertices = (corners[first] * MM).astype(np.float32)
-        faces = index.astype(np.uint32)
+        if p.mesh is not None:  # the print's mesh, placed
+            vertices = (p.mesh.vertices * MM).astype(np.float32)
+            faces = p.mesh.faces.astype(np.uint32).reshape(-1)
+        else:
+            corners, _ = triangles_of(p.solid, LINEAR_TOLERANCE_MM * 5)
+            # corners that OCCT made from one node are equal to the last bit: one vertex each
+            first, index = unique_rows(corners)
+            vertices = (corners[first] * MM).astype(np.float32)
+            faces = index.astype(np.uint32)
         kind = p.material if p.material in COLOURS else "other"
         if kind not in materials:
             rgba = [c / 255 for c in COLOURS.get(kind, (128,) * 4)]

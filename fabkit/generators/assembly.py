@@ -26,6 +26,7 @@ import cadquery as cq
 import numpy as np
 
 from fabkit.derived import Derived
+from fabkit.generators.mesh import Mesh, joined
 from fabkit.generators.parts import Assembly, Part, spine_assembly, termination
 from fabkit.params.model import LinkDesign
 
@@ -57,6 +58,10 @@ class Placement:
         faces keep their orientation)."""
         v = np.asarray(v, float) * (np.array([1.0, -1.0, -1.0]) if self.flip else 1.0)
         return v + np.array([0.0, 0.0, self.dz])
+
+    def mesh(self, mesh: Mesh) -> Mesh:
+        """``mesh`` placed (its faces keep their orientation: the placement is a rotation)."""
+        return Mesh(self.points(mesh.vertices), mesh.faces)
 
     def shape(self, shape: cq.Shape) -> cq.Shape:
         """``shape`` placed: located (``Shape.moved``), sharing its B-rep with the printed part."""
@@ -92,29 +97,39 @@ def link_assembly(
     derived: Derived,
     printed: list[Part] | None = None,
     spine_print: Assembly | None = None,
+    spine_meshes: dict[str, Mesh] | None = None,
 ) -> list[Part]:
     """The six named solids of the assembled link at neutral length, in the assembly frame.
 
     ``printed`` (the printed parts, :func:`printable_parts`) and ``spine_print`` (the
     pre-assembled spine, :func:`spine_assembly`), when given, lend their terminations and spine
     bodies instead of building them again: the terminations are printed as built, standing on
-    their flange, and the pre-assembled spine is at neutral length."""
+    their flange, and the pre-assembled spine is at neutral length. The printed terminations'
+    meshes, and the spine's bodies' (``spine_meshes``, by body name: :func:`assembly_meshes`),
+    go with them, placed as their solids: the GLB draws the link from them instead of
+    tessellating it again."""
     s, d = design.spine, derived
     lay = d.termination
     total = d.link_length_mm
     at = placements(design, derived)
-    by_name = {p.name: p.solid for p in printed or []}
+    by_name = {p.name: p for p in printed or []}
     ends = {
-        end: by_name[f"termination-{end}"]
-        if f"termination-{end}" in by_name
-        else termination(design, derived, end).solid
+        end: by_name.get(f"termination-{end}") or termination(design, derived, end)
         for end in ("proximal", "distal")
     }
-    proximal = at["termination-proximal"].shape(ends["proximal"])
-    distal = at["termination-distal"].shape(ends["distal"])
+    placed = {
+        f"termination-{end}": (
+            at[f"termination-{end}"].shape(part.solid),
+            None if part.mesh is None else at[f"termination-{end}"].mesh(part.mesh),
+        )
+        for end, part in ends.items()
+    }
     # spine frame -> the pre-assembled print's frame (lifted by the end support) -> assembly
     bodies = (spine_print or spine_assembly(design, s.neutral_gap)).bodies
     spine = at["spine"].shape(cq.Compound.makeCompound([b.solid for b in bodies]))
+    spine_mesh = None
+    if spine_meshes is not None and all(b.name in spine_meshes for b in bodies):
+        spine_mesh = at["spine"].mesh(joined([spine_meshes[b.name] for b in bodies]))
     collar_top = lay.collar_top
     tm = design.membranes.thickness
     seat_start, seat_end = layer_span(design, derived)
@@ -122,9 +137,8 @@ def link_assembly(
     inner = _ring(d.layer_inner_radius_mm, d.layer_inner_radius_mm - tm, seat_start, seat_end)
     outer = _ring(d.layer_outer_radius_mm + tm, d.layer_outer_radius_mm, collar_top, total - collar_top)
     return [
-        Part("termination-proximal", "link-assembly", "rigid", proximal),
-        Part("termination-distal", "link-assembly", "rigid", distal),
-        Part("spine", "link-assembly", "mixed", spine, bodies=list(bodies)),
+        *(Part(name, "link-assembly", "rigid", solid, mesh=mesh) for name, (solid, mesh) in placed.items()),
+        Part("spine", "link-assembly", "mixed", spine, bodies=list(bodies), mesh=spine_mesh),
         Part("layers", "link-assembly", "sheet", layers),
         Part("membrane-inner", "link-assembly", "membrane", inner),
         Part("membrane-outer", "link-assembly", "membrane", outer),

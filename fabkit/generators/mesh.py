@@ -29,6 +29,16 @@ class Mesh:
         return Mesh(self.vertices + np.asarray(offset, float), self.faces)
 
 
+def joined(meshes: list[Mesh]) -> Mesh:
+    """One mesh of several, their triangles one after another (vertices not merged: touching
+    bodies stay apart)."""
+    starts = np.cumsum([0] + [len(m.vertices) for m in meshes[:-1]])
+    return Mesh(
+        np.vstack([m.vertices for m in meshes]),
+        np.vstack([m.faces + k for m, k in zip(meshes, starts, strict=True)]),
+    )
+
+
 WELD_MM = 1e-6
 """Vertices of neighbouring faces closer than this are one vertex (OCCT discretises a shared edge
 once, so their coordinates agree to rounding)."""

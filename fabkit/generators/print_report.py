@@ -5,9 +5,8 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
 from fabkit.derived import Derived
+from fabkit.generators.mesh import joined
 from fabkit.generators.parts import Assembly, Part, bounds, measured_central_gap
 from fabkit.geometry.support import OVERHANG_DEG, SupportEstimate, support_estimate
 from fabkit.params.model import LinkDesign
@@ -38,13 +37,8 @@ so a coarser grid than a single part's changes it by less than 0.5 % and is six 
 def assembly_support(assembly: Assembly, meshes: dict[str, Any]) -> SupportEstimate:
     """The support of the pre-assembled spine standing on its end support: every body's mesh
     together (bodies touch, so a disc's underside needs support only where no ligament holds it)."""
-    vertices, faces, n = [], [], 0
-    for body in assembly.bodies:
-        m = meshes[body.name]
-        vertices.append(m.vertices)
-        faces.append(m.faces + n)
-        n += len(m.vertices)
-    return support_estimate(np.vstack(vertices), np.vstack(faces), cell=ASSEMBLY_SUPPORT_CELL_MM)
+    mesh = joined([meshes[body.name] for body in assembly.bodies])
+    return support_estimate(mesh.vertices, mesh.faces, cell=ASSEMBLY_SUPPORT_CELL_MM)
 
 
 def print_report(
