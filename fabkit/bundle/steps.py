@@ -111,7 +111,7 @@ def membrane_files(membrane_sheets: list) -> list[Product]:
     return _laser_files("membrane", "membranes", membrane_sheets)
 
 
-@step("sewing-route-files", "laser", needs=("design", "provenance", "sewing"), cost=0.24)
+@step("sewing-route-files", "laser", needs=("design", "provenance", "sewing"), cost=0.25)
 def sewing_route_files(design: LinkDesign, provenance: Provenance, sewing: Any) -> list[Product]:
     from fabkit.exporters import export
     from fabkit.exporters.pdf import sewing_guide_pdf
@@ -130,14 +130,14 @@ def sewing_route_files(design: LinkDesign, provenance: Provenance, sewing: Any) 
 # --- print --------------------------------------------------------------------------------------
 
 
-@step("spine-parts", "print", needs=("design", "derived"), makes=("spine_parts",), heavy=True, cost=0.27)
+@step("spine-parts", "print", needs=("design", "derived"), makes=("spine_parts",), heavy=True, cost=0.32)
 def spine_parts(design: LinkDesign, derived: Derived) -> tuple[Any]:
     from fabkit.generators.parts import spine_parts as make
 
     return (make(design, derived),)
 
 
-@step("terminations", "print", needs=("design", "derived"), makes=("terminations",), heavy=True, cost=0.35)
+@step("terminations", "print", needs=("design", "derived"), makes=("terminations",), heavy=True, cost=0.31)
 def terminations(design: LinkDesign, derived: Derived) -> tuple[Any]:
     from fabkit.generators.parts import terminations as make
 
@@ -151,7 +151,7 @@ def parts(spine_parts: list, terminations: list) -> tuple[Any]:
     return ([*spine_parts, *terminations],)
 
 
-@step("spine-assembly", "print", needs=("design",), makes=("assembly",), heavy=True, cost=0.25)
+@step("spine-assembly", "print", needs=("design",), makes=("assembly",), heavy=True, cost=0.32)
 def spine_assembly(design: LinkDesign) -> tuple[Any]:
     from fabkit.generators.parts import spine_assembly as make
 
@@ -184,7 +184,7 @@ def _estimates(design: LinkDesign, parts: list, part_meshes: dict) -> tuple[Any]
     needs=("design", "spine_parts", "part_meshes"),
     makes=("spine_estimates",),
     heavy=True,
-    cost=0.3,
+    cost=0.23,
 )
 def spine_estimates(design: LinkDesign, spine_parts: list, part_meshes: dict) -> tuple[Any]:
     """The print model on the spine's parts (beside the terminations': two steps)."""
@@ -197,7 +197,7 @@ def spine_estimates(design: LinkDesign, spine_parts: list, part_meshes: dict) ->
     needs=("design", "terminations", "part_meshes"),
     makes=("termination_estimates",),
     heavy=True,
-    cost=0.6,
+    cost=0.42,
 )
 def termination_estimates(design: LinkDesign, terminations: list, part_meshes: dict) -> tuple[Any]:
     """The print model on the terminations."""
@@ -231,7 +231,7 @@ def assembly_meshes(assembly: Any) -> tuple[Any]:
     optional=("plates",),
     makes=("print_report",),
     heavy=True,
-    cost=0.28,
+    cost=0.2,
 )
 def print_report(
     design: LinkDesign,
@@ -269,7 +269,7 @@ def part_files(design: LinkDesign, provenance: Provenance, parts: list, part_mes
     return products
 
 
-@step("assembly-3mf", "print", needs=("design", "provenance", "assembly", "assembly_meshes"), cost=0.33)
+@step("assembly-3mf", "print", needs=("design", "provenance", "assembly", "assembly_meshes"), cost=0.12)
 def assembly_3mf(
     design: LinkDesign, provenance: Provenance, assembly: Any, assembly_meshes: dict
 ) -> list[Product]:
@@ -300,7 +300,7 @@ def plates(design: LinkDesign, parts: list) -> tuple[Any]:
     "print",
     needs=("design", "provenance", "plates", "parts", "part_meshes"),
     makes=("plate_3mfs",),
-    cost=0.12,
+    cost=0.09,
 )
 def plate_3mfs(
     design: LinkDesign, provenance: Provenance, plates: list, parts: list, part_meshes: dict
@@ -402,7 +402,7 @@ def link_assembly(
     return (make(design, derived, parts, assembly, assembly_meshes),)
 
 
-@step("link-assembly-files", "print", needs=("link_assembly",), heavy=True, cost=0.33)
+@step("link-assembly-files", "print", needs=("link_assembly",), heavy=True, cost=0.15)
 def link_assembly_files(link_assembly: list) -> list[Product]:
     from fabkit.exporters.assembly import assembly_glb_bytes, assembly_step_bytes
 
@@ -431,7 +431,7 @@ def print_report_file(print_report: dict, plate_figures: list) -> list[Product]:
     "docs",
     needs=("flap_sheets", "membrane_sheets", "sewing"),
     makes=("sheet_previews",),
-    cost=0.39,
+    cost=0.37,
 )
 def sheet_previews(flap_sheets: list, membrane_sheets: list, sewing: Any) -> tuple[Any]:
     from fabkit.exporters.plot import drawing_png
@@ -478,7 +478,7 @@ def part_previews(parts: list, part_meshes: dict, assembly: Any, assembly_meshes
     needs=("design", "derived", "part_meshes", "assembly", "assembly_meshes"),
     makes=("link_png",),
     heavy=True,
-    cost=0.25,
+    cost=0.08,
 )
 def link_picture(
     design: LinkDesign, derived: Derived, part_meshes: dict, assembly: Any, assembly_meshes: dict
@@ -494,7 +494,7 @@ def link_preview_file(link_png: bytes) -> list[Product]:
     return [Product("preview", "previews/link.png", link_png)]
 
 
-@step("step-figures", "docs", needs=("design", "derived"), makes=("step_figures",), cost=0.57)
+@step("step-figures", "docs", needs=("design", "derived"), makes=("step_figures",), cost=0.02)
 def step_figures(design: LinkDesign, derived: Derived) -> tuple[Any]:
     """The guide's 2D step figures, drawn from the design (no CAD)."""
     from fabkit.generators.guide_figures import guide_figures as make
@@ -508,7 +508,7 @@ def step_figures(design: LinkDesign, derived: Derived) -> tuple[Any]:
     needs=("design", "derived", "part_meshes", "assembly", "assembly_meshes"),
     makes=("guide_figures",),
     heavy=True,
-    cost=0.13,
+    cost=0.08,
 )
 def guide_figures(
     design: LinkDesign, derived: Derived, part_meshes: dict, assembly: Any, assembly_meshes: dict
@@ -631,7 +631,7 @@ def _plate_rows(design: LinkDesign, plates: list, print_report: dict) -> list[li
     ),
     optional=("link_png", "guide_figures", "print_report", "plates", "plate_figures"),
     heavy=True,
-    cost=0.53,
+    cost=0.34,
 )
 def assembly_guide(
     design: LinkDesign,
