@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+from typing import Any
 
 import numpy as np
 
@@ -62,8 +63,11 @@ def drawing_png(drawing: Drawing2D, dpi: int = 60) -> bytes:
     image = Image.new("RGB", (width, height), "white")
     draw = ImageDraw.Draw(image)
 
-    def to_px(pts: np.ndarray) -> list[tuple[float, float]]:
-        return [(float(x * px), float(height - y * px)) for x, y in pts]
+    def to_px(pts: np.ndarray) -> list[float]:
+        """Points (k, 2) mm -> x0, y0, x1, y1, ... px (Pillow takes a flat sequence)."""
+        return (np.asarray(pts, float)[:, :2] * (px, -px) + (0.0, height)).ravel().tolist()
+
+    fonts: dict[int, Any] = {}
 
     draw.rectangle((0, 0, width - 1, height - 1), outline="#999999")
     for e in drawing.entities:
@@ -75,12 +79,13 @@ def drawing_png(drawing: Drawing2D, dpi: int = 60) -> bytes:
         elif isinstance(e, Line):
             draw.line(to_px(np.array([e.start, e.end])), fill=e.layer.rgb, width=1)
         elif isinstance(e, Text):
-            font = ImageFont.load_default(size=max(6, round(e.height * px * 1.4)))
+            size = max(6, round(e.height * px * 1.4))
+            font = fonts.get(size) or fonts.setdefault(size, ImageFont.load_default(size=size))
             box = draw.textbbox((0, 0), e.text, font=font)
             label = Image.new("RGBA", (int(box[2]) + 2, int(box[3]) + 2), (255, 255, 255, 0))
             ImageDraw.Draw(label).text((1, 1), e.text, font=font, fill=e.layer.rgb)
             turned = label.rotate(e.rotation, expand=True, resample=Image.Resampling.BICUBIC)
-            ((x, y),) = to_px(np.array([e.position]))
+            x, y = to_px(np.array([e.position]))
             if e.centred:
                 x, y = x - turned.width / 2, y - turned.height / 2
             else:
