@@ -7,6 +7,7 @@ build. A Ctrl-C that the shell ignores (a background job) stays ignored.
 
 from __future__ import annotations
 
+import gc
 import signal
 import sys
 
@@ -39,6 +40,9 @@ def run() -> None:
         # handled, and the interpreter then ends by killing itself with SIGINT instead of exiting
         # 130. Running a string resets that flag.
         exec("")
+    # what the command made is written and goes with the process: the garbage collector's last
+    # pass at exit need not walk it (a full build's objects: 0.1 s)
+    gc.freeze()
     sys.exit(code)
 
 
