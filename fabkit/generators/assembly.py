@@ -27,7 +27,7 @@ import numpy as np
 
 from fabkit.derived import Derived
 from fabkit.generators.mesh import Mesh, joined
-from fabkit.generators.parts import Assembly, Part, spine_assembly, termination
+from fabkit.generators.parts import Assembly, Part, cut, spine_assembly, termination
 from fabkit.params.model import LinkDesign
 
 ASSEMBLY_NAMES = (
@@ -42,7 +42,7 @@ ASSEMBLY_NAMES = (
 
 def _ring(outer: float, inner: float, z0: float, z1: float) -> cq.Shape:
     solid = cq.Solid.makeCylinder(outer, z1 - z0, cq.Vector(0, 0, z0))
-    return solid.cut(cq.Solid.makeCylinder(inner, z1 - z0, cq.Vector(0, 0, z0))).clean()
+    return cut(solid, cq.Solid.makeCylinder(inner, z1 - z0, cq.Vector(0, 0, z0))).clean()
 
 
 @dataclass(frozen=True)

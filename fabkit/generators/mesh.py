@@ -99,7 +99,7 @@ def triangles_of(shape, tolerance: float = LINEAR_TOLERANCE_MM) -> tuple[np.ndar
     triangle with its own three corners (not welded).
 
     The shape is meshed as cadquery's ``tessellate`` meshes it (OCCT's BRepMesh, ``tolerance``
-    relative to each edge's size, ``ANGULAR_TOLERANCE_RAD``) and its triangles are read through
+    relative to each edge's size, ``ANGULAR_TOLERANCE_RAD``; on one thread) and its triangles are read through
     OCCT's binary STL writer: one C++ pass instead of a Python object per node, so the float32
     corners are exact copies of the nodes OCCT made (a shared node has one value)."""
     import os
@@ -113,7 +113,9 @@ def triangles_of(shape, tolerance: float = LINEAR_TOLERANCE_MM) -> tuple[np.ndar
     # support estimate's) would do, but a build's files must not depend on which steps ran in
     # the same process (in a worker the shape arrives without its mesh: pickles drop it)
     BRepTools.Clean_s(shape.wrapped)
-    BRepMesh_IncrementalMesh(shape.wrapped, tolerance, True, ANGULAR_TOLERANCE_RAD, True)
+    # on one thread: a build keeps every core busy with its workers, and OCCT's parallel meshing
+    # costs 40 % more CPU for the same triangles (measured on the tutorial's parts)
+    BRepMesh_IncrementalMesh(shape.wrapped, tolerance, True, ANGULAR_TOLERANCE_RAD, False)
     writer = StlAPI_Writer()
     writer.ASCIIMode = False
     fd, path = tempfile.mkstemp(suffix=".stl")

@@ -118,15 +118,38 @@ def beam_solid(design: LinkDesign, beam: Beam, grow: float = 0.0) -> cq.Shape:
     return box.rotate(cq.Vector(), cq.Vector(0, 0, 1), math.degrees(beam.angle))
 
 
+def cut(shape: cq.Shape, *tools: cq.Shape) -> cq.Shape:
+    """``shape`` less ``tools``: cadquery's boolean (``Shape.cut``) run on one thread. A build
+    keeps every core busy with its workers, and OCCT's parallel booleans cost 15 % more CPU there
+    for the same solids (measured on the tutorial's parts)."""
+    from OCP.BRepAlgoAPI import BRepAlgoAPI_Cut
+
+    return shape._bool_op((shape,), tools, BRepAlgoAPI_Cut(), parallel=False)
+
+
+def fuse(shape: cq.Shape, *others: cq.Shape) -> cq.Shape:
+    """``shape`` joined with ``others`` (``Shape.fuse``), on one thread (:func:`cut`)."""
+    from OCP.BRepAlgoAPI import BRepAlgoAPI_Fuse
+
+    return shape._bool_op((shape,), others, BRepAlgoAPI_Fuse(), parallel=False)
+
+
+def common(shape: cq.Shape, other: cq.Shape) -> cq.Shape:
+    """What ``shape`` and ``other`` share (``Shape.intersect``), on one thread (:func:`cut`)."""
+    from OCP.BRepAlgoAPI import BRepAlgoAPI_Common
+
+    return shape._bool_op((shape,), (other,), BRepAlgoAPI_Common(), parallel=False)
+
+
 def _ring(outer: float, inner: float, z0: float, height: float) -> cq.Shape:
     solid = cq.Solid.makeCylinder(outer, height, cq.Vector(0, 0, z0))
-    return solid.cut(cq.Solid.makeCylinder(inner, height, cq.Vector(0, 0, z0)))
+    return cut(solid, cq.Solid.makeCylinder(inner, height, cq.Vector(0, 0, z0)))
 
 
 def _fuse(shapes: list[cq.Shape]) -> cq.Shape:
     out = shapes[0]
     if len(shapes) > 1:
-        out = out.fuse(*shapes[1:]).clean()
+        out = fuse(out, *shapes[1:]).clean()
     return out
 
 
@@ -164,7 +187,7 @@ class SpineBodies:
             cq.Vector(0, 0, -2 * (s.beam_length + s.segment_height)),
         )
         return [
-            _fuse([beam_solid(self.design, b) for b in pair]).intersect(rim).clean() for pair in self._first
+            common(_fuse([beam_solid(self.design, b) for b in pair]), rim).clean() for pair in self._first
         ]
 
     @cached_property
@@ -179,7 +202,7 @@ class SpineBodies:
         body = _ring(s.segment_diameter / 2, s.bore / 2, z0, height)
         # the seats cut as translated copies (a located cutter changes the cut at rounding level)
         cutters = [p.translate(cq.Vector(0, 0, g * self.pitch)) for g in gaps for p in self.seats]
-        return body.cut(*cutters).clean()
+        return cut(body, *cutters).clean()
 
     @cached_property
     def proximal(self) -> cq.Shape:
@@ -487,7 +510,7 @@ def termination(design: LinkDesign, derived: Derived, end: str, body: cq.Shape |
     body = (termination_body(design, derived) if body is None else body).copy()
     if end == t.vacuum_end:
         for cutter in port_cutters(design, derived):
-            body = body.cut(cutter)
+            body = cut(body, cutter)
     body = body.clean()
     port = "with the vacuum port" if end == t.vacuum_end else "without port"
     # its only face large enough to hold it is the mounting face; the pocket's 50 deg roof and the
@@ -519,28 +542,30 @@ def termination_body(design: LinkDesign, derived: Derived) -> cq.Shape:
         (lay.support_radius, lay.inner_seat_top, lay.support_top),
     ]
     for radius, z0, z1 in steps:
-        body = body.fuse(cq.Solid.makeCylinder(radius, z1 - z0, cq.Vector(0, 0, z0)))
-    body = body.cut(cq.Solid.makeCylinder(lay.bore / 2, lay.support_top))
-    body = body.cut(
+        body = fuse(body, cq.Solid.makeCylinder(radius, z1 - z0, cq.Vector(0, 0, z0)))
+    body = cut(body, cq.Solid.makeCylinder(lay.bore / 2, lay.support_top))
+    body = cut(
+        body,
         cq.Solid.makeCylinder(
             lay.support_socket_radius,
             lay.support_top - lay.inner_seat_top,
             cq.Vector(0, 0, lay.inner_seat_top),
-        )
+        ),
     )
     if lay.pocket_radius > lay.bore / 2:  # hollow the body inside the seats
         # a conical roof 50 deg from the horizontal, so that the part prints on its mounting face
         # without supports (steeper than the 45 deg rule, with a margin for facetting)
         roof = (lay.pocket_radius - lay.bore / 2) * math.tan(math.radians(50.0))
         wall_top = max(lay.pocket_top - roof, 0.0)
-        body = body.cut(cq.Solid.makeCylinder(lay.pocket_radius, wall_top))
-        body = body.cut(
+        body = cut(body, cq.Solid.makeCylinder(lay.pocket_radius, wall_top))
+        body = cut(
+            body,
             cq.Solid.makeCone(
                 lay.pocket_radius, lay.bore / 2, lay.pocket_top - wall_top, cq.Vector(0, 0, wall_top)
-            )
+            ),
         )
     for cutter in mounting_cutters(design, derived):
-        body = body.cut(cutter)
+        body = cut(body, cutter)
     return body
 
 
