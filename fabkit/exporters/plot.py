@@ -220,8 +220,11 @@ def scene_png(scene: Scene, size_px: int = 700, supersample: int = 2) -> bytes:
         xy[..., 0] += size / 2
         xy[..., 1] = (size + title_h) / 2 - xy[..., 1]
         rgb = np.clip(colour, 0, 255).astype(np.uint8)
-        # far to near; plain Python lists once (a numpy scalar a time costs more than the drawing)
-        for corners, c in zip(xy[order].reshape(-1, 6).tolist(), rgb[order].tolist(), strict=True):
+        # far to near; plain Python lists once (a numpy scalar a time costs more than the drawing),
+        # in whole pixels: Pillow truncates a coordinate to its pixel as it draws, and draws
+        # integers faster (the same picture, byte for byte)
+        corners_px = xy[order].reshape(-1, 6).astype(np.int32).tolist()
+        for corners, c in zip(corners_px, rgb[order].tolist(), strict=True):
             fill = tuple(c)
             draw.polygon(corners, fill=fill, outline=fill)
         font = ImageFont.load_default(size=11 * supersample)
