@@ -61,6 +61,8 @@ def main() -> None:
     )
     print(f"  import floor     {t_floor:7.2f} s  (python -c 'import cadquery, reportlab.pdfgen.canvas')")
     print(f"  ratio            {t_build / t_floor:7.2f}  (target <= 2)")
+    # the fastest runs: what the build takes when the shared machine leaves it alone
+    print(f"  fastest runs     {min(builds) / min(floors):7.2f}  ({min(builds):.2f} s / {min(floors):.2f} s)")
     print(f"  peak memory      {max(memory) / 1024:7.0f} MiB  (largest single process of the build)")
 
 
