@@ -31,7 +31,19 @@ def timed(cmd: list[str]) -> tuple[float, int]:
     return elapsed, usage.ru_maxrss
 
 
+def compiled() -> None:
+    """fabkit's bytecode written, as an installed package has it (pip compiles on install, and
+    cadquery's, the floor's, is): a checkout run with PYTHONDONTWRITEBYTECODE=1 would otherwise
+    compile every module of the build at every run."""
+    import compileall
+
+    import fabkit
+
+    compileall.compile_dir(Path(fabkit.__file__).parent, quiet=1)
+
+
 def main() -> None:
+    compiled()
     preset = sys.argv[1] if len(sys.argv) > 1 else "tutorial"
     repeats = int(sys.argv[2]) if len(sys.argv) > 2 else 3
     builds, floors, memory = [], [], []
