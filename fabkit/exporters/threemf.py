@@ -27,7 +27,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from fabkit.generators.mesh import Mesh, MeshError
+from fabkit.generators.mesh import Mesh, MeshError, joined
 from fabkit.generators.style import MATERIAL_RGBA
 
 SLIC3R_NAMESPACE = "http://schemas.slic3r.org/3mf/2017/06"
@@ -75,15 +75,10 @@ class PrintObject:
 
 def _concatenate(parts: tuple[Part, ...]) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:
     """Vertices (n, 3), triangles (m, 3) and each part's inclusive triangle range."""
-    vertices, faces, ranges = [], [], []
-    nv = nf = 0
-    for p in parts:
-        vertices.append(np.asarray(p.mesh.vertices, float))
-        faces.append(np.asarray(p.mesh.faces, np.int64) + nv)
-        ranges.append((nf, nf + len(p.mesh.faces) - 1))
-        nv += len(p.mesh.vertices)
-        nf += len(p.mesh.faces)
-    return np.vstack(vertices), np.vstack(faces), ranges
+    mesh = joined([p.mesh for p in parts])
+    ends = np.cumsum([len(p.mesh.faces) for p in parts])
+    ranges = [(int(end) - len(p.mesh.faces), int(end) - 1) for p, end in zip(parts, ends, strict=True)]
+    return mesh.vertices, mesh.faces, ranges
 
 
 @functools.cache

@@ -128,7 +128,7 @@ def link_assembly(
     bodies = (spine_print or spine_assembly(design, s.neutral_gap)).bodies
     spine = at["spine"].shape(cq.Compound.makeCompound([b.solid for b in bodies]))
     spine_mesh = None
-    if spine_meshes is not None and all(b.name in spine_meshes for b in bodies):
+    if spine_meshes is not None:
         spine_mesh = at["spine"].mesh(joined([spine_meshes[b.name] for b in bodies]))
     collar_top = lay.collar_top
     tm = design.membranes.thickness
