@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import io
 from typing import Any
 
@@ -51,10 +52,18 @@ def workspace_png(
     return _png(fig)
 
 
+@functools.cache
+def _font(size: int) -> Any:
+    """Pillow's default font at ``size`` px, loaded once (a picture's labels share a few sizes)."""
+    from PIL import ImageFont
+
+    return ImageFont.load_default(size=size)
+
+
 def drawing_png(drawing: Drawing2D, dpi: int = 60) -> bytes:
     """A Drawing2D (a laser sheet, a guide) as a PNG preview at its true proportions, drawn with
     Pillow (no plotting library needed for a 2D picture)."""
-    from PIL import Image, ImageDraw, ImageFont
+    from PIL import Image, ImageDraw
 
     from fabkit.generators.drawing import Circle, Line, Polyline, Text, entity_points
 
@@ -67,8 +76,6 @@ def drawing_png(drawing: Drawing2D, dpi: int = 60) -> bytes:
         """Points (k, 2) mm -> x0, y0, x1, y1, ... px (Pillow takes a flat sequence)."""
         return (np.asarray(pts, float)[:, :2] * (px, -px) + (0.0, height)).ravel().tolist()
 
-    fonts: dict[int, Any] = {}
-
     draw.rectangle((0, 0, width - 1, height - 1), outline="#999999")
     for e in drawing.entities:
         if isinstance(e, Polyline | Circle):
@@ -79,8 +86,7 @@ def drawing_png(drawing: Drawing2D, dpi: int = 60) -> bytes:
         elif isinstance(e, Line):
             draw.line(to_px(np.array([e.start, e.end])), fill=e.layer.rgb, width=1)
         elif isinstance(e, Text):
-            size = max(6, round(e.height * px * 1.4))
-            font = fonts.get(size) or fonts.setdefault(size, ImageFont.load_default(size=size))
+            font = _font(max(6, round(e.height * px * 1.4)))
             box = draw.textbbox((0, 0), e.text, font=font)
             label = Image.new("RGBA", (int(box[2]) + 2, int(box[3]) + 2), (255, 255, 255, 0))
             ImageDraw.Draw(label).text((1, 1), e.text, font=font, fill=e.layer.rgb)
@@ -187,7 +193,7 @@ def scene_png(scene: Scene, size_px: int = 700, supersample: int = 2) -> bytes:
     """A :class:`Scene` as a shaded orthographic picture, drawn with numpy and Pillow (painter's
     algorithm: faces facing the viewer, far to near). The view is matplotlib's: ``elevation`` and
     ``azimuth`` (degrees) of the eye, z up."""
-    from PIL import Image, ImageDraw, ImageFont
+    from PIL import Image, ImageDraw
 
     el, az = np.radians(scene.elevation), np.radians(scene.azimuth)
     eye = np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
@@ -227,14 +233,14 @@ def scene_png(scene: Scene, size_px: int = 700, supersample: int = 2) -> bytes:
         for corners, c in zip(corners_px, rgb[order].tolist(), strict=True):
             fill = tuple(c)
             draw.polygon(corners, fill=fill, outline=fill)
-        font = ImageFont.load_default(size=11 * supersample)
+        font = _font(11 * supersample)
         for xyz, text in scene.labels:
             q = (np.array([np.dot(xyz, right), np.dot(xyz, up)]) - centre) * scale
             draw.text((q[0] + size / 2, (size + title_h) / 2 - q[1]), text, font=font, fill="black")
     draw.text(
         (size / 2, 12 * supersample),
         scene.title,
-        font=ImageFont.load_default(size=14 * supersample),
+        font=_font(14 * supersample),
         fill="black",
         anchor="mt",
     )

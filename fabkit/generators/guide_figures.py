@@ -47,8 +47,9 @@ def _flat(pattern, angle: float, dy: float = 0.0):
     return outline, holes, slots, place
 
 
-def _draw_flat(panel: Panel, pattern, angle: float, dy: float, colour: str = INK) -> None:
-    outline, holes, slots, _ = _flat(pattern, angle, dy)
+def _draw_flat(panel: Panel, flat, colour: str = INK) -> None:
+    """A piece laid out by :func:`_flat`: its outline, its holes and its slots."""
+    outline, holes, slots, _ = flat
     panel.add(Poly(_points(outline), Style(colour, PAPER, 0.8)))
     for centre, r in holes:
         panel.add(Disc((float(centre[0]), float(centre[1])), r, HOLE))
@@ -63,11 +64,12 @@ def wrap_piece(design: LinkDesign, derived: Derived) -> Schematic:
     f = design.flaps
     pattern = FlapPattern(design, derived, turns=1)
     angle = math.pi / 2 - pattern.span / 2
-    outline = _flat(pattern, angle, -derived.development_radius_mm)[0]
+    piece = _flat(pattern, angle, -derived.development_radius_mm)
+    outline = piece[0]
     x0, x1 = outline[:, 0].min(), outline[:, 0].max()
     y0, y1 = outline[:, 1].min(), outline[:, 1].max()
     flat = Panel((x0 - 2, x1 + 2), (y0 - 0.32 * (y1 - y0), y1 + 0.12 * (y1 - y0)), share=2.4)
-    _draw_flat(flat, pattern, angle, -derived.development_radius_mm)
+    _draw_flat(flat, piece)
     flat.add(
         Label(
             (0.5, 0.02),
@@ -170,14 +172,15 @@ def trim_line(design: LinkDesign, derived: Derived) -> Schematic:
     pattern = pieces[0]
     angle = math.pi / 2 - pattern.span / 2
     dy = -derived.development_radius_mm
-    outline, _, _, place = _flat(pattern, angle, dy)
+    piece = _flat(pattern, angle, dy)
+    outline, place = piece[0], piece[3]
     y0, y1 = outline[:, 1].min(), outline[:, 1].max()
     flat = Panel(
         (outline[:, 0].min() - 2, outline[:, 0].max() + 2),
         (y0 - 0.6 * (y1 - y0), y1 + 0.05 * (y1 - y0)),
         share=2.2,
     )
-    _draw_flat(flat, pattern, angle, dy, colour=GREY)
+    _draw_flat(flat, piece, colour=GREY)
     for line in trim_lines(pattern, 0):
         flat.add(Poly(_points(place(line)), TRIM, closed=False))
     flat.add(
