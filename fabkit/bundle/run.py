@@ -142,6 +142,12 @@ def _failure(s: Step, exc: BaseException, report: Any) -> BuildError:
     return BuildError(f"{s.name} ({s.group}): {type(exc).__name__}: {exc}{_fails(report)}; nothing written")
 
 
+def _lacking(s: Step, unmade: Iterable[str]) -> list[str]:
+    """What ``s`` needs, and cannot go without, among the artefacts ``unmade`` (by steps that
+    failed): an optional one is passed as None instead."""
+    return [n for n in s.needs if n in unmade and n not in STEPS[s.name].optional]
+
+
 _POLL_S = 0.005
 """How often the build looks for a light step's outcome while it waits on its workers (s)."""
 _STARTED = object()
@@ -182,7 +188,7 @@ class _LightSteps:
         for s in self._steps:
             if self._stopped.is_set():
                 return
-            if any(n in missing and n not in STEPS[s.name].optional for n in s.needs):
+            if _lacking(s, missing):
                 missing.update(s.makes)
                 self._post(s, None, _SKIPPED)
                 continue
@@ -248,7 +254,7 @@ def run_steps(
     def skipped(s: Step) -> bool:
         # an optional artefact a failed step did not make is passed as None, as one the build
         # cannot make at all; a needed one skips the step
-        missing = [n for n in s.needs if n in lost and n not in STEPS[s.name].optional]
+        missing = _lacking(s, lost)
         if missing:
             lost.update(dict.fromkeys(s.makes, lost[missing[0]]))
             if failed is not None:
