@@ -4,6 +4,7 @@ compares when bytes cannot be equal (another writer-library version), and always
 
 from __future__ import annotations
 
+import hashlib
 import io
 from pathlib import Path
 from typing import Any
@@ -64,6 +65,14 @@ def pdf_summary(data: bytes) -> dict[str, Any]:
         "pages": len(reader.pages),
         "sizes_pt": [[_r(p.mediabox.width, 2), _r(p.mediabox.height, 2)] for p in reader.pages],
         "text": [" ".join(p.extract_text().split()) for p in reader.pages],
+        # every picture as pypdf decodes it: its size and a digest of its RGB pixels
+        "images": [
+            [
+                [*image.image.size, hashlib.sha256(image.image.convert("RGB").tobytes()).hexdigest()[:16]]
+                for image in page.images
+            ]
+            for page in reader.pages
+        ],
     }
 
 

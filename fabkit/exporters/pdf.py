@@ -4,8 +4,10 @@ the same bytes."""
 
 from __future__ import annotations
 
+import functools
 import io
 import math
+from dataclasses import dataclass
 
 from fabkit.generators.document import Document, Figure, Heading, PageBreak, Paragraph, Space, Table
 from fabkit.generators.drawing import Circle, Drawing2D, Line, Polyline, Text, entity_points
@@ -220,8 +222,9 @@ def page_count_for(drawing: Drawing2D, paper: str) -> int:
 
 def _figure(picture: bytes | Schematic, width_mm: float, max_height_mm: float):
     """A picture as large as ``width_mm`` allows (at most ``max_height_mm`` tall): PNG as an
-    image, a :class:`~fabkit.generators.schematic.Schematic` (the step figures) as vector
-    graphics whose text stays text."""
+    image (an 8-bit RGB one, as fabkit draws them, with its pixels as the PNG compresses them:
+    :func:`png_stream`), a :class:`~fabkit.generators.schematic.Schematic` (the step figures) as
+    vector graphics whose text stays text."""
     from PIL import Image as PILImage
     from reportlab.lib.units import mm
     from reportlab.platypus import Image
@@ -232,9 +235,125 @@ def _figure(picture: bytes | Schematic, width_mm: float, max_height_mm: float):
         drawing = schematic_drawing(picture, scale)
         drawing.hAlign = "CENTER"
         return drawing
-    w, h = PILImage.open(io.BytesIO(picture)).size
+    png = png_stream(picture)
+    w, h = (png.width, png.height) if png is not None else PILImage.open(io.BytesIO(picture)).size
     scale = min(width_mm / w, max_height_mm / h)
+    if png is not None:
+        return _png_classes()[1](png, w * scale * mm, h * scale * mm)
     return Image(io.BytesIO(picture), width=w * scale * mm, height=h * scale * mm)
+
+
+# --- PNG pictures embedded as they are ----------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class PNGStream:
+    """An 8-bit RGB, non-interlaced PNG's pixels as the file compresses them: its IDAT data, a
+    zlib stream of scanlines each led by its PNG filter byte. A PDF reads that stream as it is
+    (FlateDecode with the PNG predictors, PDF 1.2, 7.4.4.4)."""
+
+    width: int
+    height: int
+    data: bytes
+    digest: str
+
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def png_stream(data: bytes) -> PNGStream | None:
+    """The compressed pixels of ``data`` when it is an 8-bit RGB, non-interlaced PNG (the
+    pictures fabkit draws), else None: reportlab then decodes the picture and compresses its
+    pixels again."""
+    import hashlib
+    import struct
+
+    if not data.startswith(PNG_SIGNATURE):
+        return None
+    pos, idat, header = len(PNG_SIGNATURE), [], None
+    while pos + 8 <= len(data):
+        length, kind = struct.unpack(">I4s", data[pos : pos + 8])
+        body = data[pos + 8 : pos + 8 + length]
+        if kind == b"IHDR":
+            header = struct.unpack(">IIBBBBB", body)
+        elif kind == b"IDAT":
+            idat.append(body)
+        elif kind == b"IEND":
+            break
+        pos += 12 + length
+    if header is None or not idat or header[2:] != (8, 2, 0, 0, 0):  # depth 8, RGB, no interlace
+        return None
+    return PNGStream(header[0], header[1], b"".join(idat), hashlib.md5(data).hexdigest())
+
+
+@functools.cache
+def _png_classes():
+    """The reportlab classes of a PNG picture (made once, on first use: reportlab is imported
+    only by what draws a PDF): the PDF image of its compressed pixels, with the decode
+    parameters of the PNG predictors (reportlab's own image objects hold pixels that it
+    compressed itself), and the document flowable that draws it."""
+    from reportlab.pdfbase.pdfdoc import PDFArray, PDFDictionary, PDFImageXObject, PDFName, PDFStream
+    from reportlab.platypus import Flowable
+
+    class PNGImageXObject(PDFImageXObject):
+        def __init__(self, png: PNGStream) -> None:
+            super().__init__(png.digest)
+            self.png = png
+            self.width, self.height = png.width, png.height
+
+        def format(self, document):
+            png = self.png
+            stream = PDFStream(content=png.data)
+            d = stream.dictionary
+            d["Type"] = PDFName("XObject")
+            d["Subtype"] = PDFName("Image")
+            d["Width"] = png.width
+            d["Height"] = png.height
+            d["BitsPerComponent"] = 8
+            d["ColorSpace"] = PDFName("DeviceRGB")
+            d["Filter"] = PDFArray([PDFName("FlateDecode")])
+            # one decode-parameter dictionary a filter (with the filters an array, a reader
+            # takes a lone dictionary for none: poppler draws the PNG's raw scanlines)
+            d["DecodeParms"] = PDFArray(
+                [PDFDictionary({"Predictor": 15, "Colors": 3, "BitsPerComponent": 8, "Columns": png.width})]
+            )
+            d["Length"] = len(png.data)
+            return stream.format(document)
+
+    class PNGFigure(Flowable):
+        """A PNG picture in a document, centred."""
+
+        def __init__(self, png: PNGStream, width: float, height: float) -> None:
+            super().__init__()
+            self.png, self.drawWidth, self.drawHeight = png, width, height
+            self.hAlign = "CENTER"
+
+        def wrap(self, available_width: float, available_height: float) -> tuple[float, float]:
+            return self.drawWidth, self.drawHeight
+
+        def draw(self) -> None:
+            draw_png(self.canv, self.png, 0, 0, self.drawWidth, self.drawHeight)
+
+    return PNGImageXObject, PNGFigure
+
+
+def draw_png(c, png: PNGStream, x: float, y: float, width: float, height: float) -> None:
+    """``png`` drawn on canvas ``c`` in the box (x, y, width, height) (pt), its pixels embedded
+    as the PNG compresses them, and once per document however often it is drawn (as
+    ``canvas.drawImage`` stores a picture, through the same document calls)."""
+    doc = c._doc
+    name = doc.getXObjectName(png.digest)
+    if name not in doc.idToObject:
+        image = _png_classes()[0](png)
+        c._setXObjects(image)
+        doc.Reference(image, name)
+        doc.addForm(png.digest, image)
+    c._currentPageHasImages = 1
+    c.saveState()
+    c.translate(x, y)
+    c.scale(width, height)
+    c.doForm(png.digest)
+    c.restoreState()
 
 
 SCHEMATIC_PAD_PT = 4.0
