@@ -31,6 +31,24 @@ def timed(cmd: list[str]) -> tuple[float, int]:
     return elapsed, usage.ru_maxrss
 
 
+def host_busy(seconds: float = 1.0) -> float | None:
+    """The fraction of the machine's CPU time that was not idle over ``seconds`` (Linux's
+    /proc/stat; None elsewhere)."""
+
+    def sample() -> tuple[int, int]:
+        with open("/proc/stat") as f:
+            ticks = [int(v) for v in f.readline().split()[1:]]
+        return sum(ticks), ticks[3] + ticks[4]  # idle, iowait
+
+    try:
+        total0, idle0 = sample()
+        time.sleep(seconds)
+        total1, idle1 = sample()
+    except OSError:
+        return None
+    return 1.0 - (idle1 - idle0) / max(total1 - total0, 1)
+
+
 def compiled() -> None:
     """fabkit's bytecode written, as an installed package has it (pip compiles on install, and
     cadquery's, the floor's, is): a checkout run with PYTHONDONTWRITEBYTECODE=1 would otherwise
@@ -47,6 +65,7 @@ def main() -> None:
     preset = sys.argv[1] if len(sys.argv) > 1 else "tutorial"
     repeats = int(sys.argv[2]) if len(sys.argv) > 2 else 3
     builds, floors, memory = [], [], []
+    busy_before = host_busy()
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(repeats):
             floors.append(timed(FLOOR)[0])
@@ -76,6 +95,12 @@ def main() -> None:
     # the fastest runs: what the build takes when the shared machine leaves it alone
     print(f"  fastest runs     {min(builds) / min(floors):7.2f}  ({min(builds):.2f} s / {min(floors):.2f} s)")
     print(f"  peak memory      {max(memory) / 1024:7.0f} MiB  (largest single process of the build)")
+    # other work on a shared host slows the build (on every core) more than the floor (on one)
+    if busy_before is not None:
+        print(
+            f"  host busy        {100 * busy_before:6.0f} %  (of its {os.cpu_count()} cores, in the second "
+            "before the run: other work that shares the build's cores)"
+        )
 
 
 if __name__ == "__main__":
