@@ -631,7 +631,7 @@ def _plate_rows(design: LinkDesign, plates: list, print_report: dict) -> list[li
     ),
     optional=("link_png", "guide_figures", "print_report", "plates", "plate_figures"),
     heavy=True,
-    cost=0.34,
+    cost=0.12,
 )
 def assembly_guide(
     design: LinkDesign,
