@@ -36,7 +36,7 @@ def test_the_first_steps_are_light_and_need_only_the_inputs_and_each_other():
 def test_workers_take_the_costliest_chain_first():
     """The chain of a step is its cost plus the costliest chain of the steps that need what it
     makes: worked by hand on a small graph, and on the tutorial's plan the print model outranks
-    the plates and the assembly guide outranks the other files."""
+    the plates and the assembly guide outranks the files that only write bytes made before."""
     from fabkit.bundle.graph import Step
     from fabkit.bundle.run import _chains
 
@@ -56,4 +56,4 @@ def test_workers_take_the_costliest_chain_first():
 
     real = _chains(plan(GROUPS, "link", ()))
     assert real["termination-estimates"] > real["plates"] and real["spine-estimates"] > real["plate-3mfs"]
-    assert real["assembly-guide"] > max(real[n] for n in ("part-files", "plate-files", "bom-file"))
+    assert real["assembly-guide"] > max(real[n] for n in ("plate-files", "bom-file", "print-report-file"))
