@@ -27,7 +27,7 @@ import numpy as np
 
 from fabkit.derived import Derived
 from fabkit.generators.mesh import Mesh, joined
-from fabkit.generators.parts import Assembly, Part, cut, spine_assembly, termination
+from fabkit.generators.parts import Assembly, Part, ring, spine_assembly, termination
 from fabkit.params.model import LinkDesign
 
 ASSEMBLY_NAMES = (
@@ -41,8 +41,8 @@ ASSEMBLY_NAMES = (
 
 
 def _ring(outer: float, inner: float, z0: float, z1: float) -> cq.Shape:
-    solid = cq.Solid.makeCylinder(outer, z1 - z0, cq.Vector(0, 0, z0))
-    return cut(solid, cq.Solid.makeCylinder(inner, z1 - z0, cq.Vector(0, 0, z0))).clean()
+    """A tube from ``z0`` to ``z1`` (mm): :func:`~fabkit.generators.parts.ring`, cleaned."""
+    return ring(outer, inner, z0, z1 - z0).clean()
 
 
 @dataclass(frozen=True)

@@ -141,7 +141,8 @@ def common(shape: cq.Shape, other: cq.Shape) -> cq.Shape:
     return shape._bool_op((shape,), (other,), BRepAlgoAPI_Common(), parallel=False)
 
 
-def _ring(outer: float, inner: float, z0: float, height: float) -> cq.Shape:
+def ring(outer: float, inner: float, z0: float, height: float) -> cq.Shape:
+    """A tube of radii ``outer`` and ``inner`` (mm) from ``z0`` up ``height`` (mm), about z."""
     solid = cq.Solid.makeCylinder(outer, height, cq.Vector(0, 0, z0))
     return cut(solid, cq.Solid.makeCylinder(inner, height, cq.Vector(0, 0, z0)))
 
@@ -199,7 +200,7 @@ class SpineBodies:
 
     def _seated(self, z0: float, height: float, gaps: list[int]) -> cq.Shape:
         s = self.design.spine
-        body = _ring(s.segment_diameter / 2, s.bore / 2, z0, height)
+        body = ring(s.segment_diameter / 2, s.bore / 2, z0, height)
         # the seats cut as translated copies (a located cutter changes the cut at rounding level)
         cutters = [p.translate(cq.Vector(0, 0, g * self.pitch)) for g in gaps for p in self.seats]
         return cut(body, *cutters).clean()
