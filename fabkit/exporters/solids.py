@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from fabkit.exporters.threemf import lib3mf_wrapper, set_mesh, stable_uuid
-from fabkit.generators.mesh import Mesh, MeshError
+from fabkit.generators.mesh import Mesh
 from fabkit.generators.style import MATERIAL_RGBA
 
 
@@ -246,8 +246,6 @@ def plate_threemf_bytes(
         obj.SetUUID(stable_uuid(metadata, "object", name))
         set_mesh(obj, mesh.vertices, mesh.faces)
         obj.SetObjectLevelProperty(group.GetUniqueResourceID(), index[kind])
-        if not obj.IsManifoldAndOriented():
-            raise MeshError(f"{name}: lib3mf finds the mesh not manifold and oriented")
         objects[name] = obj
     for k, (name, x, y) in enumerate(items):
         transform = (

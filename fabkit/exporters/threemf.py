@@ -93,7 +93,9 @@ def set_mesh(
     mesh_object, vertices: np.ndarray, faces: np.ndarray, properties: np.ndarray | None = None
 ) -> None:
     """Give a lib3mf mesh object its vertices (n, 3), triangles (m, 3) and, when given, the
-    per-triangle property records (m, 4: resource id and the three corners' property ids).
+    per-triangle property records (m, 4: resource id and the three corners' property ids); a
+    mesh that lib3mf finds not manifold and oriented raises :class:`MeshError` (named by the
+    object's name).
 
     The arrays go to lib3mf's C functions as ctypes buffers filled from numpy in one copy. The
     Python binding's ``SetGeometry`` and ``SetAllTriangleProperties`` rebuild each buffer element
@@ -122,6 +124,8 @@ def set_mesh(
             mesh_object,
             lib.lib3mf_meshobject_setalltriangleproperties(mesh_object._handle, count(len(props)), props),
         )
+    if not mesh_object.IsManifoldAndOriented():
+        raise MeshError(f"{mesh_object.GetName()}: lib3mf finds the mesh not manifold and oriented")
 
 
 def model_config(
@@ -201,8 +205,6 @@ def project_bytes(
                 props[first : last + 1, 1:] = index[part.kind]
             set_mesh(mesh, vertices, faces, props)
         mesh.SetObjectLevelProperty(resource, index[obj.parts[0].kind])
-        if not mesh.IsManifoldAndOriented():
-            raise MeshError(f"{obj.name}: lib3mf finds the mesh not manifold and oriented")
         for k, placement in enumerate(obj.placements):
             transform = lib3mf.Transform()
             for i, row in enumerate(placement.matrix()):
