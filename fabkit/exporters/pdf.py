@@ -390,7 +390,6 @@ def schematic_drawing(schematic: Schematic, scale: float = 1.0):
 def _panel_group(panel: Panel, box: tuple[float, float, float, float]):
     from reportlab.graphics.shapes import Circle as RLCircle
     from reportlab.graphics.shapes import Group, Polygon, PolyLine
-    from reportlab.lib.colors import HexColor
 
     bx, by, bw, bh = box
     (x0, x1), (y0, y1) = panel.xlim, panel.ylim
@@ -404,11 +403,11 @@ def _panel_group(panel: Panel, box: tuple[float, float, float, float]):
         return ox + sx * p[0], oy + sy * p[1]
 
     def styled(shape, style: Style):
-        shape.strokeColor = HexColor(style.stroke) if style.stroke else None
+        shape.strokeColor = _hex(style.stroke) if style.stroke else None
         shape.strokeWidth = style.width
         shape.strokeDashArray = list(style.dash) or None
         if not isinstance(shape, PolyLine):  # an open line has no inside
-            shape.fillColor = HexColor(style.fill) if style.fill else None
+            shape.fillColor = _hex(style.fill) if style.fill else None
             shape.fillOpacity = style.opacity
         return shape
 
@@ -436,9 +435,8 @@ def _panel_group(panel: Panel, box: tuple[float, float, float, float]):
 
 def _arrow(group, start, end, bend: float, both: bool, colour: str, width: float) -> None:
     from reportlab.graphics.shapes import Path
-    from reportlab.lib.colors import HexColor
 
-    ink = HexColor(colour)
+    ink = _hex(colour)
     path = Path(strokeColor=ink, strokeWidth=width, fillColor=None)
     path.moveTo(*start)
     # matplotlib's arc3: a quadratic curve through the control point, written as a cubic
@@ -512,7 +510,6 @@ def _baselines(label: Label) -> tuple[float, float, float, float]:
 def _text_block(label: Label, at: tuple[float, float]):
     """The label's lines, each a String, the block anchored at ``at`` (pt) as the label says."""
     from reportlab.graphics.shapes import Group, String
-    from reportlab.lib.colors import HexColor
 
     lines = label.text.split("\n")
     first, step, _, _ = _baselines(label)
@@ -528,7 +525,7 @@ def _text_block(label: Label, at: tuple[float, float]):
                 line,
                 fontName="Helvetica",
                 fontSize=label.size,
-                fillColor=HexColor(label.colour),
+                fillColor=_hex(label.colour),
                 textAnchor=anchor,
             )
         )
