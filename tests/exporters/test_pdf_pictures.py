@@ -14,6 +14,7 @@ from PIL import Image
 
 from fabkit.exporters.pdf import document_pdf, png_stream
 from fabkit.generators.document import Document, Figure
+from tests.pdf_pages import first_page
 
 needs_poppler = pytest.mark.skipif(
     shutil.which("pdftoppm") is None or shutil.which("pdfimages") is None, reason="needs poppler"
@@ -120,11 +121,7 @@ def test_the_page_shows_the_picture_as_reportlab_would_draw_it(tmp_path):
         SimpleDocTemplate(f, pagesize=(210 * mm, 297 * mm), **margins).build(
             [RLImage(io.BytesIO(picture), width=ours.drawWidth, height=ours.drawHeight)]
         )
-    pages = []
-    for name in ("ours", "theirs"):
-        pdf, png = tmp_path / f"{name}.pdf", tmp_path / name
-        subprocess.run(["pdftoppm", "-r", "100", "-png", "-singlefile", str(pdf), str(png)], check=True)
-        pages.append(np.asarray(Image.open(png.with_suffix(".png")).convert("RGB")))
+    pages = [first_page(tmp_path / f"{name}.pdf", 100) for name in ("ours", "theirs")]
     assert pages[0].shape == pages[1].shape
     assert np.array_equal(pages[0], pages[1])
     assert (pages[0] < 250).any()  # the picture is on the page

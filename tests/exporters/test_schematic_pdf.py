@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from fabkit.generators.schematic import Label, Panel, Schematic, Style
+from tests.pdf_pages import first_page
 
 pytestmark = pytest.mark.skipif(
     shutil.which("pdftoppm") is None or shutil.which("pdftotext") is None, reason="needs poppler"
@@ -29,12 +30,7 @@ def _pdf(schematic: Schematic, tmp_path):
 
 
 def _raster(pdf) -> np.ndarray:
-    from PIL import Image
-
-    subprocess.run(
-        ["pdftoppm", "-r", str(DPI), "-png", "-singlefile", str(pdf), str(pdf.with_suffix(""))], check=True
-    )
-    return np.asarray(Image.open(pdf.with_suffix(".png")).convert("L"))
+    return first_page(pdf, DPI, "L")
 
 
 def test_an_equal_panel_draws_a_square_as_a_square_centred_in_its_box(tmp_path):
