@@ -113,6 +113,10 @@ def pytest_configure(config):
     config.addinivalue_line(
         "markers", "cad: needs the CAD stack (cadquery, lib3mf, trimesh); skipped without it"
     )
+    config.addinivalue_line(
+        "markers",
+        "slicer: drives PrusaSlicer (slow); -m 'not slicer' leaves these out of a quick loop",
+    )
 
 
 def pytest_collection_modifyitems(config, items):

@@ -11,10 +11,7 @@ import subprocess
 import pytest
 
 from fabkit.slicing import executable
-
-needs_slicer = pytest.mark.skipif(
-    executable() is None, reason="prusa-slicer is not on the PATH (CI installs Debian's prusa-slicer package)"
-)
+from tests.slicer import needs_slicer
 
 
 def test_slice_without_prusaslicer_is_refused_and_writes_nothing(run_cli, tmp_path, monkeypatch):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -30,6 +31,24 @@ def _start(cwd: Path, group: bool = False) -> subprocess.Popen:
     )
 
 
+def _entry_point_ready(proc: subprocess.Popen) -> None:
+    """Wait until the entry point has taken SIGTERM (the kernel's ``SigCgt`` mask in
+    ``/proc/PID/status``: Python itself catches SIGINT but never SIGTERM, and
+    :func:`fabkit.__main__.run` takes both as its first act). Before that moment an interrupt is
+    the interpreter's own (while ``site`` loads: its traceback, exit 1), after it fabkit's."""
+    bit = 1 << (signal.SIGTERM - 1)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        assert proc.poll() is None, "the command ended before taking SIGTERM"
+        with contextlib.suppress(FileNotFoundError, ProcessLookupError):
+            status = Path(f"/proc/{proc.pid}/status").read_text()
+            caught = next(line.split()[1] for line in status.splitlines() if line.startswith("SigCgt:"))
+            if int(caught, 16) & bit:
+                return
+        time.sleep(0.001)
+    raise AssertionError("the entry point never took SIGTERM")
+
+
 def _read_until(proc: subprocess.Popen, marker: str) -> str:
     seen = ""
     deadline = time.monotonic() + 120
@@ -46,14 +65,14 @@ def _read_until(proc: subprocess.Popen, marker: str) -> str:
 # step (workers fork from it, or from a server that imports it), 1 to 3.5 s: "building" + 0 s to
 # + 1.2 s land in that import and in the starting of the workers, where an interrupt used to leave
 # a half-started worker that printed a traceback after the build had exited (and, once on CI, a
-# SIGSEGV); "parts" + 0.3 s while the CAD workers run; "masses" + 0.1 s in the documents.
+# SIGSEGV); "parts" + 0.3 s while the CAD workers run; "masses" in the documents.
 MOMENTS = [
     ("building", 0.0),
     ("building", 0.4),
     ("building", 0.8),
     ("building", 1.2),
     ("parts", 0.3),
-    ("masses", 0.1),
+    ("masses", 0.0),
 ]
 IDS = [f"{marker}+{delay}s" for marker, delay in MOMENTS]
 
@@ -73,10 +92,11 @@ def test_sigint_exits_130_and_leaves_nothing(tmp_path, marker, delay):
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("delay", [0.05, 0.1, 0.2])
+@pytest.mark.parametrize("delay", [0.0, 0.05, 0.1, 0.2])
 def test_sigint_while_the_command_line_itself_loads(tmp_path, delay):
-    """Before the first progress line: while Python starts fabkit and imports the command line."""
+    """Before the first progress line: while fabkit imports its command line and starts."""
     proc = _start(tmp_path)
+    _entry_point_ready(proc)
     time.sleep(delay)
     proc.send_signal(signal.SIGINT)
     _, stderr = proc.communicate(timeout=60)
@@ -86,11 +106,16 @@ def test_sigint_while_the_command_line_itself_loads(tmp_path, delay):
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("delay", [0.3, 1.5])
-def test_ctrl_c_in_a_terminal_reaches_every_process_of_the_build(tmp_path, delay):
+# a moment while the workers run, named by a step's progress line (a fixed delay after one can
+# outlast a fast build: the tutorial's whole build takes 2.5 s on a quiet machine)
+WORKER_MOMENTS = [("parts", 0.0), ("parts", 0.3), ("plates", 0.0)]
+
+
+@pytest.mark.parametrize(("marker", "delay"), WORKER_MOMENTS, ids=[f"{m}+{d}s" for m, d in WORKER_MOMENTS])
+def test_ctrl_c_in_a_terminal_reaches_every_process_of_the_build(tmp_path, marker, delay):
     """A terminal sends SIGINT to the whole process group: the build's worker processes too."""
     proc = _start(tmp_path, group=True)
-    seen = _read_until(proc, "parts")
+    seen = _read_until(proc, marker)
     time.sleep(delay)
     os.killpg(proc.pid, signal.SIGINT)
     rest = proc.stderr.read()
@@ -100,11 +125,12 @@ def test_ctrl_c_in_a_terminal_reaches_every_process_of_the_build(tmp_path, delay
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("delay", [0.3, 1.0])
+@pytest.mark.parametrize("delay", [0.0, 0.02, 0.1, 0.3, 1.0])
 def test_ctrl_c_in_a_terminal_while_the_worker_server_imports_cadquery(tmp_path, delay):
     """``fabkit build`` starts the workers' server first thing; a terminal's Ctrl-C reaches it
     too, in the middle of its imports: the build handles it, the server prints nothing."""
     proc = _start(tmp_path, group=True)
+    _entry_point_ready(proc)
     time.sleep(delay)
     os.killpg(proc.pid, signal.SIGINT)
     rest = proc.stderr.read()

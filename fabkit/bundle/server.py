@@ -7,5 +7,7 @@ import signal
 
 from fabkit.bundle.lifetime import die_with_parent
 
+# the build starts the server with SIGINT blocked (workers._blocked_for_the_new_process)
 signal.signal(signal.SIGINT, signal.SIG_IGN)
+signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
 die_with_parent()

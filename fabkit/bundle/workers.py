@@ -54,7 +54,7 @@ def start_server(
     modules (:mod:`fabkit.bundle.ready`): a worker asked for before then would keep the build
     waiting. ``cad``: preload cadquery and the parts; ``continuum``: the continuum robot's parts
     too."""
-    from multiprocessing import forkserver, util
+    from multiprocessing import forkserver, resource_tracker, util
 
     preload = BASE_PRELOAD + (CAD_PRELOAD if cad else [])
     if cad and continuum:
@@ -67,13 +67,35 @@ def start_server(
     os.environ["FABKIT_SERVER_READY"] = marker
     try:
         with uninterrupted():
-            forkserver.ensure_running()
+            # the server starts multiprocessing's resource tracker first, whose start unblocks
+            # SIGINT when it is done: start it before blocking it for the server
+            resource_tracker.ensure_running()
+            with _blocked_for_the_new_process(signal.SIGINT):
+                forkserver.ensure_running()
     finally:
         if previous is None:
             del os.environ["FABKIT_SERVER_READY"]
         else:
             os.environ["FABKIT_SERVER_READY"] = previous
     return context, lambda: os.path.exists(marker)
+
+
+@contextlib.contextmanager
+def _blocked_for_the_new_process(sig: signal.Signals) -> Iterator[None]:
+    """Start a process with ``sig`` blocked from its first instruction (a blocked signal stays
+    blocked across fork and exec): a terminal's Ctrl-C that reaches the new interpreter while it
+    starts, before it has imported :mod:`fabkit.bundle.server` (which ignores SIGINT, dropping what
+    is pending, then unblocks it), raises no KeyboardInterrupt there and prints nothing. Only this
+    thread blocks it meanwhile: the process still receives it, or keeps it pending until the end
+    of the block."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    signal.pthread_sigmask(signal.SIG_BLOCK, {sig})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {sig})
 
 
 @contextlib.contextmanager

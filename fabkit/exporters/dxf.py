@@ -6,7 +6,11 @@ so that the same parameters give the same bytes.
 As laser software reads it: no TEXT entities (labels are single-stroke vector lines on their
 layer, :mod:`fabkit.geometry.strokefont`); entities in cut order (marks, then every hole and slot,
 then the outer contours: :data:`fabkit.generators.drawing.CUT_ORDER`); header extents and limits
-set to the sheet, so that viewers frame it."""
+set to the sheet, so that viewers frame it.
+
+Coordinates are written rounded to :data:`DIGITS` decimals of a millimetre (bulges to as many
+decimals): a nanometre is far below any laser's resolution, and the last bits of a float, which
+differ between builds of numpy and GEOS, no longer reach the file."""
 
 from __future__ import annotations
 
@@ -27,6 +31,15 @@ from fabkit.generators.drawing import (
 from fabkit.geometry.strokefont import text_strokes
 
 APPID = "FABKIT"
+DIGITS = 6
+
+
+def _r(value: float) -> float:
+    return round(float(value), DIGITS) + 0.0  # + 0.0: no "-0.0" in the file
+
+
+def _point(point) -> tuple[float, float]:
+    return _r(point[0]), _r(point[1])
 
 
 def dxf_bytes(drawing: Drawing2D) -> bytes:
@@ -64,17 +77,18 @@ def _dxf_bytes(drawing: Drawing2D) -> bytes:
     for e in in_cut_order(drawing.entities):
         attribs = {"layer": e.layer.name}
         if isinstance(e, Polyline):
-            msp.add_lwpolyline(list(e.vertices), format="xyb", close=e.closed, dxfattribs=attribs)
+            vertices = [(_r(x), _r(y), _r(bulge)) for x, y, bulge in e.vertices]
+            msp.add_lwpolyline(vertices, format="xyb", close=e.closed, dxfattribs=attribs)
         elif isinstance(e, Circle):
-            msp.add_circle(e.centre, e.radius, dxfattribs=attribs)
+            msp.add_circle(_point(e.centre), _r(e.radius), dxfattribs=attribs)
         elif isinstance(e, Line):
-            line = msp.add_line(e.start, e.end, dxfattribs=attribs)
+            line = msp.add_line(_point(e.start), _point(e.end), dxfattribs=attribs)
             if e.layer == REFERENCE and provenance:
                 line.set_xdata(APPID, provenance)
         elif isinstance(e, Text):
             for stroke in text_strokes(e.text, e.height, e.position, e.rotation, e.centred):
                 msp.add_lwpolyline(
-                    [(float(x), float(y)) for x, y in stroke], format="xy", close=False, dxfattribs=attribs
+                    [_point(p) for p in stroke], format="xy", close=False, dxfattribs=attribs
                 )
     stream = io.StringIO()
     doc.write(stream)

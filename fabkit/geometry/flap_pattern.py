@@ -186,11 +186,9 @@ class FlapPattern:
         half = slot.width / 2 - shrink
         a, b = c - u * slot.length / 2, c + u * slot.length / 2
         # counter-clockwise: along +u on the -v side, half circle around b, back on +v side
+        corners = (a - v * half, b - v * half, b + v * half, a + v * half)
         return [
-            (*(a - v * half), 0.0),
-            (*(b - v * half), 1.0),
-            (*(b + v * half), 0.0),
-            (*(a + v * half), 1.0),
+            (float(x), float(y), bulge) for (x, y), bulge in zip(corners, (0.0, 1.0, 0.0, 1.0), strict=True)
         ]
 
     # the wrap onto the tube ------------------------------------------------------------------

@@ -214,6 +214,7 @@ def test_pack_plates_uses_as_many_beds_as_needed():
         pack_plates([PlatePart("disc", "rigid", mesh, 1)], 45.0)
 
 
+@pytest.mark.slicer
 def test_prusaslicer_reads_every_plate(bundle):
     exe = shutil.which("prusa-slicer")
     if exe is None:

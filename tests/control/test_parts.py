@@ -71,6 +71,7 @@ def test_3mf_reads_back_with_lib3mf(parts, tmp_path):
         assert mesh.volume == pytest.approx(parts[name].solid.Volume(), rel=0.01)
 
 
+@pytest.mark.slicer
 def test_prusaslicer_slices_the_disc(parts, tmp_path):
     import shutil
     import subprocess

@@ -25,11 +25,9 @@ from fabkit.generators.plates import (
     plate_rows,
 )
 from fabkit.params.load import load_preset
-from fabkit.slicing import executable, printer_settings, slice_3mf, slice_plates
+from fabkit.slicing import printer_settings, slice_3mf, slice_plates
+from tests.slicer import needs_slicer
 
-needs_slicer = pytest.mark.skipif(
-    executable() is None, reason="prusa-slicer is not on the PATH (CI installs Debian's prusa-slicer package)"
-)
 MATERIALS = {"rigid": "PETG", "flexible": "TPU 95A"}
 
 

@@ -14,11 +14,8 @@ from lxml import etree
 from fabkit.derived import derive
 from fabkit.exporters.threemf import PRUSA_MODEL_CONFIG, spine_assembly_3mf
 from fabkit.params.load import load_preset
-from fabkit.slicing import executable, info, slice_3mf
-
-needs_slicer = pytest.mark.skipif(
-    executable() is None, reason="prusa-slicer is not on the PATH (CI installs Debian's prusa-slicer package)"
-)
+from fabkit.slicing import info, slice_3mf
+from tests.slicer import needs_slicer
 
 
 @pytest.fixture(scope="module")

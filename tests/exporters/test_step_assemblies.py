@@ -14,12 +14,12 @@ from __future__ import annotations
 
 import math
 import re
-import shutil
 import subprocess
 
 import pytest
 
 from fabkit.params import load_preset
+from tests.slicer import needs_slicer
 from tests.step_files import step_tree
 
 pytestmark = pytest.mark.cad
@@ -144,7 +144,7 @@ def test_the_repeated_bodies_are_written_once(print_bundles):
     assert len(re.findall(r"=\s*NEXT_ASSEMBLY_USAGE_OCCURRENCE\(", data)) == bodies
 
 
-@pytest.mark.skipif(shutil.which("prusa-slicer") is None, reason="prusa-slicer is not on the PATH")
+@needs_slicer
 def test_prusaslicer_imports_the_spine_assembly_step(print_bundles, spine_volumes):
     """PrusaSlicer reads the instanced STEP as one object with every body a part, standing on the
     proximal end support, as tall as the spine and with its volume (a mesh: within 0.1 %)."""

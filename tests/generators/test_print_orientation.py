@@ -17,6 +17,7 @@ import pytest
 import trimesh
 
 from fabkit.params import load_preset
+from tests.slicer import needs_slicer
 
 pytestmark = pytest.mark.cad
 
@@ -176,13 +177,7 @@ def test_bom_filament_includes_the_support():
     assert row.quantity == pytest.approx(12.5) and "2.5 g of it support" in row.notes
 
 
-def _slicer():
-    from fabkit.slicing import executable
-
-    return executable()
-
-
-@pytest.mark.skipif(_slicer() is None, reason="prusa-slicer is not on the PATH")
+@needs_slicer
 def test_prusaslicer_generates_support_exactly_where_the_print_list_says(print_bundles):
     """Each part's written 3MF sliced with support off, then on (auto, 45 deg): the same filament
     for a part said to need none, more for a part said to need some."""

@@ -8,12 +8,8 @@ import trimesh
 
 from fabkit.geometry.printmodel import PrintSettings, estimate
 from fabkit.params.load import load_preset
-from fabkit.slicing import executable, printer_settings, slice_3mf
-
-needs_slicer = pytest.mark.skipif(
-    executable() is None,
-    reason="prusa-slicer is not on the PATH (CI installs Debian's prusa-slicer package)",
-)
+from fabkit.slicing import printer_settings, slice_3mf
+from tests.slicer import needs_slicer
 
 
 def test_a_box_by_hand():
