@@ -273,3 +273,23 @@ def test_forced_build_writes_every_output_that_can_be_made(run_cli, tmp_path):
     for step_name in missing:
         assert f"fabkit: not built: {step_name} " in err
     assert "not-built.json" in out  # the closing table lists what was written
+
+
+def test_output_to_a_pipe_is_written_into_not_replaced(run_cli, tmp_path):
+    """``-o /dev/null`` or a FIFO: the text goes into it and it stays what it was (a rename onto
+    /dev/null, as root, replaces the machine's /dev/null with a file)."""
+    import os
+    import stat
+    import threading
+
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    received: list[bytes] = []
+    reader = threading.Thread(target=lambda: received.append(fifo.read_bytes()))
+    reader.start()
+    code, _, err = run_cli("check", "--preset", "tutorial", "--format", "json", "-o", str(fifo))
+    reader.join(timeout=30)
+    assert code == 0, err
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+    assert json.loads(received[0])["ok"] is True
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe"]

@@ -61,6 +61,15 @@ def write_text(text: str, dest: str | None) -> None:
         sys.stdout.write(text)
         return
     path = Path(dest)
+    if path.exists() and not path.is_file() and not path.is_dir():
+        # a device or a pipe (-o /dev/null, -o /dev/stdout, a FIFO): written into, never replaced
+        # by a file (as root, a rename onto /dev/null replaces the machine's /dev/null)
+        try:
+            with path.open("w", encoding="utf-8") as stream:
+                stream.write(text)
+        except OSError as exc:
+            raise OSError(f"{dest}: cannot write ({exc.strerror})") from None
+        return
     tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
     try:
         tmp.write_text(text, "utf-8")
