@@ -12,6 +12,7 @@ from pathlib import Path
 import ezdxf
 import numpy as np
 import pytest
+from ezdxf import bbox
 from ezdxf.path import make_path
 from lxml import etree
 from shapely.geometry import LineString, Polygon
@@ -86,7 +87,7 @@ def test_header_extents_and_limits_are_the_sheet(bundle_name, request):
         assert tuple(doc.header["$LIMMIN"])[:2] == (0, 0)
         assert tuple(doc.header["$LIMMAX"])[:2] == (w, h)
         # and everything drawn lies on the sheet
-        box = ezdxf.bbox.extents(doc.modelspace())
+        box = bbox.extents(doc.modelspace())
         assert box.extmin.x >= 0 and box.extmin.y >= 0
         assert box.extmax.x <= w and box.extmax.y <= h
 
