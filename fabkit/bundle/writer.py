@@ -34,6 +34,11 @@ class Product:
     """The step group (core, laser, print, docs) that made it; recorded in the manifest so that a
     partial rebuild (``--only``) knows which files to keep."""
 
+    def __repr__(self) -> str:  # not the bytes: a bundle's files run to megabytes
+        return (
+            f"Product(role={self.role!r}, path={self.path!r}, {len(self.data)} bytes, group={self.group!r})"
+        )
+
 
 @dataclass(frozen=True)
 class Provenance:
