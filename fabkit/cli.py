@@ -56,11 +56,13 @@ def _write_text(text: str, dest: str | None) -> None:
 
 
 def cmd_presets(args: argparse.Namespace) -> int:
-    from fabkit.params import DEFAULT_PRESET, load_preset, preset_names
+    from fabkit.params import DEFAULT_PRESET, MODELS, load_preset, preset_kind, preset_names
 
     for name in preset_names():
+        kind = preset_kind(name)
         mark = " (default)" if name == DEFAULT_PRESET else ""
-        print(f"{name:<10} {load_preset(name).meta.description}{mark}")
+        mark += "" if kind == "link" else f" ({kind} robot: fabkit control build {name})"
+        print(f"{name:<10} {load_preset(name, MODELS[kind]).meta.description}{mark}")
     return EXIT_OK
 
 

@@ -3,7 +3,8 @@ robot on a design file (TOML) or a preset name (default: chapter-continuum).
 
 JSON on stdout; lengths mm, forces N. Exit codes as `fabkit`: 0 success, 1 design-rule errors (check)
 or a solve that did not converge, 2 invalid input (nothing written), 3 an output that cannot be
-written, 130 interrupted.
+written, 4 an output that could not be made (`build --force`: the rest is written and
+not-built.json lists what is missing), 130 interrupted.
 """
 
 from __future__ import annotations
@@ -16,18 +17,24 @@ import sys
 from pathlib import Path
 from typing import Any
 
-EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_OUTPUT = 0, 1, 2, 3
+EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_OUTPUT, EXIT_BUILD = 0, 1, 2, 3, 4
 
 
 class ControlInputError(ValueError):
     """Bad input to a control command (exit 2)."""
 
 
+def _design(spec: str | None):
+    """(design, source) from a file or a continuum preset's name (default: chapter-continuum)."""
+    from fabkit.params import DEFAULT_PRESETS, ContinuumDesign, load_spec
+
+    return load_spec(spec or DEFAULT_PRESETS["continuum"], ContinuumDesign)
+
+
 def _robot(spec: str | None):
-    from fabkit.control.params import DEFAULT_PRESET, load_robot_spec
     from fabkit.control.robot import TendonRobot
 
-    design, source = load_robot_spec(spec or DEFAULT_PRESET)
+    design, source = _design(spec)
     return TendonRobot(design, source=source)
 
 
@@ -299,29 +306,30 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
 
 
 def cmd_check(args: argparse.Namespace) -> int:
-    from fabkit.control.rules import check_continuum, report_dict
+    from fabkit.checks import check_design
+    from fabkit.checks.formats import report_dict
 
-    robot = _robot(args.robot)
-    report = check_continuum(robot.design)
-    _emit(report_dict(report, robot.source))
+    design, source = _design(args.robot)
+    report = check_design(design)
+    _emit(report_dict(report, source))
     return EXIT_OK if report.ok else EXIT_FAILED
 
 
 def cmd_build(args: argparse.Namespace) -> int:
-    """The continuum robot's fabrication bundle, through the same bundle as the link's (exit codes
-    and atomic writing as `fabkit build`)."""
+    """The continuum robot's fabrication bundle, through the same bundle as the link's: exit codes,
+    atomic writing and ``--force`` as `fabkit build` (every output that can be made is written,
+    the others named and listed in not-built.json, exit 4)."""
     import time
 
     from fabkit.bundle import build
-    from fabkit.control.params import DEFAULT_PRESET, load_robot_spec
-    from fabkit.control.rules import check_continuum
+    from fabkit.checks import check_design
+    from fabkit.checks.formats import report_text
+    from fabkit.errors import PartialBuildError
 
-    design, source = load_robot_spec(args.robot or DEFAULT_PRESET)
-    report = check_continuum(design)
+    design, source = _design(args.robot)
+    report = check_design(design)
     if not report.ok and not args.force:
-        for f in report.failed():
-            if f.severity == "error":
-                print(f"{f.code} {f.severity}: {f.message} ({f.hint})", file=sys.stderr)
+        sys.stderr.write(report_text(report, source))
         print("fabkit: design-rule errors; nothing written (use --force to build anyway)", file=sys.stderr)
         return EXIT_FAILED
     target = Path(args.output) if args.output else Path("output") / design.meta.name
@@ -334,20 +342,28 @@ def cmd_build(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(f"fabkit: building {design.meta.name} into {target}", file=sys.stderr)
     groups = args.only or ("core", "print", "docs")
-    written = build(
-        design,
-        source,
-        target,
-        groups=groups,
-        progress=progress,
-        report=report,
-        notice=lambda message: print(message, file=sys.stderr),
-    )
+    partial: PartialBuildError | None = None
+    try:
+        written = build(
+            design,
+            source,
+            target,
+            groups=groups,
+            progress=progress,
+            report=report,
+            notice=lambda message: print(message, file=sys.stderr),
+            keep_going=args.force,
+        )
+    except PartialBuildError as exc:  # --force: the bundle holds everything that could be made
+        partial, written = exc, exc.written
     width = max(len(p.path) for p in written)
     print(f"{'file':<{width}}  {'role':<16} {'bytes':>10}")
     for p in sorted(written, key=lambda p: p.path):
         print(f"{p.path:<{width}}  {p.role:<16} {len(p.data):>10}")
     print(f"{len(written)} files in {target} ({time.perf_counter() - started:.1f} s)")
+    if partial is not None:
+        print(f"fabkit: {partial}", file=sys.stderr)
+        return EXIT_BUILD
     return EXIT_OK
 
 
@@ -444,7 +460,12 @@ def add_control_commands(sub) -> None:
         csub.add_parser("build", help="the printed parts, plates, BOM and guide (default: output/<design>/)")
     )
     p.add_argument("-o", "--output", help="bundle folder (default: output/<design name>)")
-    p.add_argument("--force", action="store_true", help="build despite design-rule errors")
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="build despite design-rule errors: write every output that can be made and name "
+        "the others (stderr, not-built.json; exit 4 when an output is missing)",
+    )
     p.add_argument(
         "--only",
         action="append",

@@ -23,6 +23,7 @@ _AREAS = {
     "PR": "Printing",
     "LC": "Laser cutting",
     "TM": "Terminations",
+    "CR": "Continuum robot (tendon-driven; `fabkit control check`)",
 }
 
 
@@ -48,7 +49,7 @@ def rules_markdown() -> str:
         "",
     ]
     area = None
-    for code in sorted(RULES):
+    for code in sorted(RULES, key=lambda c: (RULES[c].kind != "link", c)):  # the link's first
         r = RULES[code]
         if code[:2] != area:
             area = code[:2]

@@ -2,27 +2,27 @@
 the CR rules' report (core), the printed parts and the print plates (print), the bill of
 materials, the previews and the assembly guide (docs).
 
-The design is a :class:`fabkit.control.params.ContinuumDesign`; ``derived`` its
-:class:`fabkit.control.params.Derived`; ``report`` its :class:`fabkit.control.rules.Report`. Heavy
+The design is a :class:`fabkit.params.continuum.ContinuumDesign`; ``derived`` its
+:class:`fabkit.derived.continuum.ContinuumDerived`; ``report`` its
+:class:`fabkit.checks.Report` (the CR rules). The plates come from the link's packer
+(:func:`fabkit.generators.plates.plan_plates`) and carry its names (``plate-rigid-1``). Heavy
 libraries are imported inside the steps.
 """
 
 from __future__ import annotations
 
-import json
-import re
 from typing import Any
 
 from fabkit.bundle.graph import step
 from fabkit.bundle.writer import Product, Provenance
-from fabkit.control.params import ContinuumDesign, Derived
+from fabkit.derived.continuum import ContinuumDerived as Derived
+from fabkit.params.continuum import ContinuumDesign
 
 KIND = "continuum"
 
-
-def plate_stem(material: str, number: int) -> str:
-    """``plate-petg-1``: the file stem of a print plate by material name and number."""
-    return f"plate-{re.sub(r'[^a-z0-9]+', '-', material.lower()).strip('-')}-{number}"
+PLATE_SPACING_MM = 5.0
+"""Gap between neighbouring parts on the continuum robot's plates (its discs, base and connectors
+are round or boxy and small, closer than the link's :data:`~fabkit.generators.plates.PLATE_SPACING_MM`)."""
 
 
 # --- core ---------------------------------------------------------------------------------------
@@ -30,14 +30,14 @@ def plate_stem(material: str, number: int) -> str:
 
 @step("continuum-drc", "core", needs=("report", "source"), kind=KIND)
 def drc(report: Any, source: str) -> list[Product]:
-    from fabkit.control.rules import report_dict
+    from fabkit.checks.formats import report_json
 
-    return [Product("drc", "drc.json", (json.dumps(report_dict(report, source), indent=2) + "\n").encode())]
+    return [Product("drc", "drc.json", report_json(report, source).encode())]
 
 
 @step("continuum-parameters", "core", needs=("design",), kind=KIND)
 def parameters(design: ContinuumDesign) -> list[Product]:
-    from fabkit.control.params import parameter_file
+    from fabkit.params.document import parameter_file
 
     return [Product("parameters", "parameters.toml", parameter_file(design).encode())]
 
@@ -47,7 +47,7 @@ def parameters(design: ContinuumDesign) -> list[Product]:
 
 @step("continuum-parts", "print", needs=("design",), makes=("parts",), heavy=True, kind=KIND)
 def parts(design: ContinuumDesign) -> tuple[Any]:
-    from fabkit.control.parts import printed_parts
+    from fabkit.generators.continuum_parts import printed_parts
 
     return (printed_parts(design),)
 
@@ -61,18 +61,20 @@ def part_meshes(parts: list) -> tuple[Any]:
 
 @step("continuum-part-files", "print", needs=("provenance", "parts", "part_meshes"), heavy=True, kind=KIND)
 def part_files(provenance: Provenance, parts: list, part_meshes: dict) -> list[Product]:
-    from fabkit.control.fabrication import MATERIALS
     from fabkit.exporters.solids import step_bytes, stl_bytes, threemf_bytes
+    from fabkit.generators.continuum import MATERIALS
 
     products = []
     for part in parts:
         mesh = part_meshes[part.name]
-        meta = provenance.fields(title=part.name, material=MATERIALS[part.kind], copies=str(part.count))
+        meta = provenance.fields(title=part.name, material=MATERIALS[part.material], copies=str(part.count))
         stem = f"print/{part.name}"
         products += [
             Product("print-part", f"{stem}.step", step_bytes([part.solid], [part.name])),
             Product(
-                "print-part", f"{stem}.3mf", threemf_bytes([(part.name, part.kind, mesh)], MATERIALS, meta)
+                "print-part",
+                f"{stem}.3mf",
+                threemf_bytes([(part.name, part.material, mesh)], MATERIALS, meta),
             ),
             Product("print-part", f"{stem}.stl", stl_bytes(mesh)),
         ]
@@ -87,37 +89,34 @@ def part_files(provenance: Provenance, parts: list, part_meshes: dict) -> list[P
     kind=KIND,
 )
 def plates(design: ContinuumDesign, parts: list, part_meshes: dict) -> tuple[Any, Any]:
-    from fabkit.generators.shelf_plates import PlatePart, laid_flat, pack_plates
+    from fabkit.generators.plates import laid_flat, mesh_footprints, plan_plates
 
-    flat = {p.name: laid_flat(part_meshes[p.name], lay_down=p.kind == "flexible") for p in parts}
-    packed = pack_plates(
-        [PlatePart(p.name, p.kind, flat[p.name], p.count) for p in parts], design.printing.bed_size
-    )
-    return packed, flat
+    flat = {p.name: laid_flat(part_meshes[p.name], lay_down=p.material == "flexible") for p in parts}
+    bed = design.printing.bed_size
+    return plan_plates(mesh_footprints(parts, flat), (bed, bed), spacing=PLATE_SPACING_MM), flat
 
 
 @step("continuum-plate-files", "print", needs=("provenance", "parts", "plates", "print_meshes"), kind=KIND)
 def plate_files(provenance: Provenance, parts: list, plates: list, print_meshes: dict) -> list[Product]:
-    from fabkit.control.fabrication import MATERIALS
     from fabkit.exporters.solids import plate_threemf_bytes
+    from fabkit.generators.continuum import MATERIALS
 
-    kinds = {p.name: p.kind for p in parts}
+    kinds = {p.name: p.material for p in parts}
     products = []
     for plate in plates:
-        names = sorted({pl.part for pl in plate.placements})
-        stem = plate_stem(MATERIALS[plate.kind], plate.number)
+        names = sorted({item.part for item in plate.items})
         meta = provenance.fields(
-            title=f"{stem} ({MATERIALS[plate.kind]})",
-            material=MATERIALS[plate.kind],
-            bed_mm=f"{plate.bed_mm:g}",
+            title=f"{plate.name} ({MATERIALS[plate.material]})",
+            material=MATERIALS[plate.material],
+            bed_mm=f"{plate.bed[0]:g}",
         )
         products.append(
             Product(
                 "print-plate",
-                f"print/{stem}.3mf",
+                f"print/{plate.name}.3mf",
                 plate_threemf_bytes(
                     [(n, kinds[n], print_meshes[n]) for n in names],
-                    [(pl.part, pl.x_mm, pl.y_mm) for pl in plate.placements],
+                    [(item.part, item.dx, item.dy) for item in plate.items],
                     MATERIALS,
                     meta,
                 ),
@@ -147,15 +146,17 @@ def rest_lengths(design: ContinuumDesign) -> tuple[Any]:
 )
 def bom(design: ContinuumDesign, rest_lengths: Any, parts: list | None) -> tuple[Any]:
     """The parts list; the filament is measured on the CAD solids, so only with the CAD stack."""
-    from fabkit.control.fabrication import bill_of_materials, densities
-    from fabkit.control.params import printed_counts
+    from fabkit.derived.continuum import printed_counts
+    from fabkit.generators.continuum import bill_of_materials, densities
 
     filament: dict[str, float] | None = None
     if parts is not None:
         rho = densities(design)
         filament = {}
         for p in parts:  # g = mm3 x g/cm3 / 1000
-            filament[p.kind] = filament.get(p.kind, 0.0) + p.solid.Volume() * p.count * rho[p.kind] / 1e3
+            filament[p.material] = (
+                filament.get(p.material, 0.0) + p.solid.Volume() * p.count * rho[p.material] / 1e3
+            )
     return (
         bill_of_materials(
             design,
@@ -189,8 +190,8 @@ def figures(
     plates: list,
     print_meshes: dict,
 ) -> tuple[Any]:
-    from fabkit.control import fabrication as fab
     from fabkit.exporters.plot import scene_png
+    from fabkit.generators import continuum as fab
 
     pictures = {
         "robot": scene_png(
@@ -206,20 +207,19 @@ def figures(
         ),
     }
     for p in parts:
-        pictures[p.name] = scene_png(fab.part_scene(p.name, p.kind, part_meshes[p.name], p.count))
+        pictures[p.name] = scene_png(fab.part_scene(p.name, p.material, part_meshes[p.name], p.count))
     pictures["connector-step"] = pictures["connector"]
     for plate in plates:
-        stem = plate_stem(fab.MATERIALS[plate.kind], plate.number)
-        pictures[stem] = scene_png(
+        pictures[plate.name] = scene_png(
             fab.plate_scene(
-                f"{stem}: {len(plate.placements)} parts on {plate.bed_mm:g} mm",
-                plate.kind,
-                plate.bed_mm,
+                f"{plate.name}: {len(plate.items)} parts on {plate.bed[0]:g} mm",
+                plate.material,
+                plate.bed[0],
                 print_meshes,
-                [(pl.part, pl.x_mm, pl.y_mm) for pl in plate.placements],
+                [(item.part, item.dx, item.dy) for item in plate.items],
             )
         )
-    pictures["plates"] = pictures[plate_stem(fab.MATERIALS[plates[0].kind], plates[0].number)]
+    pictures["plates"] = pictures[plates[0].name]
     return (pictures,)
 
 
@@ -252,22 +252,19 @@ def guide(
 ) -> list[Product]:
     """The assembly guide; without the CAD stack it has no print list, plates or pictures of the
     parts, and says what to install for them."""
-    from fabkit.control import fabrication as fab
     from fabkit.exporters import export
+    from fabkit.generators import continuum as fab
 
-    prints = [[f"print/{p.name}.3mf", fab.MATERIALS[p.kind], str(p.count), p.role] for p in parts or []]
+    prints = [[f"print/{p.name}.3mf", fab.MATERIALS[p.material], str(p.count), p.role] for p in parts or []]
     per_kind: dict[str, int] = {}
     for plate in plates or []:
-        per_kind[plate.kind] = per_kind.get(plate.kind, 0) + 1
-        counts: dict[str, int] = {}
-        for pl in plate.placements:
-            counts[pl.part] = counts.get(pl.part, 0) + 1
+        per_kind[plate.material] = per_kind.get(plate.material, 0) + 1
         prints.append(
             [
-                f"print/{plate_stem(fab.MATERIALS[plate.kind], plate.number)}.3mf",
-                fab.MATERIALS[plate.kind],
-                str(len(plate.placements)),
-                "plate: " + ", ".join(f"{n} x {c}" for c, n in sorted(counts.items())),
+                f"print/{plate.name}.3mf",
+                fab.MATERIALS[plate.material],
+                str(len(plate.items)),
+                "plate: " + ", ".join(f"{n} x {c}" for c, n in sorted(plate.counts().items())),
             ]
         )
     wire = float(fab.wire_lengths_mm(design, rest_lengths).mean())

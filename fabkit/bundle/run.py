@@ -25,13 +25,16 @@ from fabkit.bundle.rebuild import plan_rebuild
 from fabkit.bundle.workers import CAD_MODULES, cad_available, default_workers, start_server, uninterrupted
 from fabkit.bundle.writer import Product, Provenance, check_target, write_bundle
 from fabkit.checks import Report, check_design
-from fabkit.control.params import ContinuumDesign
 from fabkit.errors import BuildError, PartialBuildError
 from fabkit.generators.bom import CAD_INSTALL
+from fabkit.params.continuum import ContinuumDesign
 from fabkit.params.hashing import params_sha256
 from fabkit.params.model import LinkDesign
 
 Design = LinkDesign | ContinuumDesign
+"""A design of any kind; ``design.KIND`` ("link", "continuum") picks its build from the tables
+kept per kind: its steps (:attr:`Step.kind <fabkit.bundle.graph.Step.kind>`), its rules
+(:func:`fabkit.checks.registry.rules_of`) and its derivation (:data:`fabkit.derived.DERIVATIONS`)."""
 
 Progress = Callable[[str], None]
 
@@ -370,34 +373,17 @@ def without_cad(groups: Iterable[str], cad: bool | None = None, kind: str = "lin
 
 
 def design_kind(design: Design) -> str:
-    """The kind of build a design takes: ``"continuum"`` for a :class:`ContinuumDesign`,
-    ``"link"`` otherwise."""
-    return "continuum" if isinstance(design, ContinuumDesign) else "link"
-
-
-def _check(design: Design) -> Any:
-    if isinstance(design, ContinuumDesign):
-        from fabkit.control.rules import check_continuum
-
-        return check_continuum(design)
-    return check_design(design)
+    """The kind of build a design takes: its model's ``KIND`` ("link", "continuum")."""
+    return design.KIND
 
 
 def _inputs(
-    design: Design, source: str, report: Any, options: dict[str, Any] | None = None
+    design: Design, source: str, report: Report, options: dict[str, Any] | None = None
 ) -> dict[str, Any]:
-    if isinstance(design, ContinuumDesign):
-        from fabkit.control.params import derive
-        from fabkit.control.params import params_sha256 as continuum_sha256
-
-        provenance = Provenance(design.meta.name, source, continuum_sha256(design), report.ok)
-        derived: Any = derive(design)
-    else:
-        provenance = Provenance(design.meta.name, source, params_sha256(design), report.ok)
-        derived = report.derived
+    provenance = Provenance(design.meta.name, source, params_sha256(design), report.ok)
     return {
         "design": design,
-        "derived": derived,
+        "derived": report.derived,  # the derivation of the design's kind, made by its check
         "report": report,
         "source": source,
         "provenance": provenance,
@@ -408,7 +394,7 @@ def _inputs(
 def make_products(
     design: Design,
     source: str,
-    report: Report | Any | None = None,
+    report: Report | None = None,
     *,
     groups: Iterable[str] = GROUPS,
     progress: Progress = lambda message: None,
@@ -419,8 +405,8 @@ def make_products(
     keep_going: bool = False,
 ) -> list[Product]:
     """Every file of the bundle of ``design`` for ``groups``, in memory (nothing is written). The
-    design's type decides the steps: a :class:`LinkDesign` builds the link, a
-    :class:`ContinuumDesign` the continuum robot (:mod:`fabkit.bundle.continuum_steps`).
+    design's kind decides the steps, the rules and the derivation: a :class:`LinkDesign` builds
+    the link, a :class:`ContinuumDesign` the continuum robot (:mod:`fabkit.bundle.continuum_steps`).
     ``options`` are the build's options, handed to the steps (``{"slice": True}``).
 
     Without the CAD stack (``cad`` False, or None and cadquery/lib3mf do not import) the steps
@@ -428,7 +414,7 @@ def make_products(
     install. With ``keep_going`` (``--force``) a step that fails does not stop the build: the
     outputs that cannot be made are named to ``notice``, one line each, and listed in
     ``not-built.json`` (:data:`NOT_BUILT`), a file of the bundle."""
-    report = report if report is not None else _check(design)
+    report = report if report is not None else check_design(design)
     inputs = _inputs(design, source, report, options)
     groups = tuple(groups)
     kind = design_kind(design)
@@ -507,7 +493,7 @@ def build(
     *,
     groups: Iterable[str] = GROUPS,
     progress: Progress = lambda message: None,
-    report: Report | Any | None = None,
+    report: Report | None = None,
     workers: int | None = None,
     clean: bool = False,
     replace: bool = False,
@@ -521,7 +507,7 @@ def build(
     With ``keep_going`` (``--force``) every output that can be made is written and the others
     are listed in ``not-built.json``; then :class:`~fabkit.errors.PartialBuildError` (a
     :class:`BuildError`, exit 4) says so, with the files written."""
-    report = report if report is not None else _check(design)
+    report = report if report is not None else check_design(design)
     groups = tuple(groups)
     provenance = _inputs(design, source, report)["provenance"]
     absolute = Path(os.path.abspath(target))

@@ -23,7 +23,7 @@ BASE_PRELOAD = ["fabkit.bundle.server", "fabkit.bundle.steps", "fabkit.bundle.co
 life to the build's, :mod:`fabkit.bundle.lifetime`)."""
 CAD_PRELOAD = ["cadquery", "fabkit.generators.parts"]
 """And for a build that makes CAD parts. Nothing in a build imports trimesh (0.5 s)."""
-CONTINUUM_PRELOAD = ["fabkit.control.parts"]
+CONTINUUM_PRELOAD = ["fabkit.generators.continuum_parts"]
 
 
 def cad_available() -> bool:

@@ -13,8 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from fabkit.checks.registry import Check, Rule, Severity
-from fabkit.checks.rules import RULES
+from fabkit.checks.registry import Check, Rule, Severity, rules_of
+from fabkit.checks.rules import RULES  # noqa: F401  (registers every rule)
 from fabkit.derived import Derived
 from fabkit.derived.arrays import DesignArrays
 from fabkit.derived.quantities import derive_arrays
@@ -56,18 +56,20 @@ class Evaluation:
 
     def passed(self) -> dict[str, np.ndarray]:
         """Every rule's verdict per design, by code."""
-        return {code: self.rule_passed(code) for code in sorted(RULES)}
+        return {code: self.rule_passed(code) for code in sorted(rules_of("link"))}
 
     def failed(self, severity: Severity = Severity.ERROR) -> dict[str, np.ndarray]:
         """Where each rule of ``severity`` fails, by code."""
-        return {code: ~ok for code, ok in self.passed().items() if RULES[code].severity is severity}
+        return {
+            code: ~ok for code, ok in self.passed().items() if rules_of("link")[code].severity is severity
+        }
 
     @property
     def ok(self) -> np.ndarray:
         """No rule error, per design (what `fabkit check` exits 0 on)."""
         out = np.ones(self.shape, dtype=bool)
         for c in self.checks:
-            if RULES[c.code].severity is Severity.ERROR:
+            if rules_of("link")[c.code].severity is Severity.ERROR:
                 out &= c.passed
         return out
 
@@ -76,7 +78,7 @@ class Evaluation:
         parts = [
             (code, ~ok)
             for code, ok in self.passed().items()
-            if severity is None or RULES[code].severity is severity
+            if severity is None or rules_of("link")[code].severity is severity
         ]
         out = np.full(self.shape, "", dtype=object)
         for code, bad in parts:
@@ -113,8 +115,8 @@ def evaluate(designs: DesignArrays | LinkDesign | Sequence[LinkDesign]) -> Evalu
     derived = derive_arrays(batch)
     out = Evaluation(batch, derived)
     with np.errstate(invalid="ignore", divide="ignore"):
-        for code in sorted(RULES):
-            r = RULES[code]
+        for code in sorted(rules_of("link")):
+            r = rules_of("link")[code]
             for c in _checks(r, batch, derived):
                 value = np.broadcast_to(np.asarray(c.value, dtype=float), batch.shape)
                 limit = np.broadcast_to(np.asarray(c.limit, dtype=float), batch.shape)

@@ -10,14 +10,18 @@ from fabkit.checks.report import Report
 from fabkit.params.hashing import params_sha256
 from fabkit.version import __version__
 
-JSON_SCHEMA_VERSION = 1
+JSON_SCHEMA_VERSION = 2
+"""2 (issue 22): ``kind`` names the kind of design; the derived keys are those of that kind."""
 
 
 def report_dict(report: Report, source: str) -> dict:
+    """The report as plain JSON data (docs/check-json.md): `fabkit check --format json`,
+    `fabkit control check` and every bundle's drc.json, for a design of any kind."""
     return {
         "schema": "fabkit.drc",
         "schema_version": JSON_SCHEMA_VERSION,
         "fabkit_version": __version__,
+        "kind": report.design.KIND,
         "design": report.design.meta.name,
         "source": source,
         "params_sha256": params_sha256(report.design),
@@ -39,21 +43,31 @@ def plural(count: int, noun: str) -> str:
 
 _MARK = {Severity.ERROR: "FAIL", Severity.WARNING: "WARN", Severity.INFO: "note"}
 
-_HEADLINE = [
-    ("bend_angle_max_deg", "maximum bending angle", "deg"),
-    ("length_min_mm", "shortest length", "mm"),
-    ("length_max_mm", "longest length", "mm"),
-    ("overlap_layers", "overlapping layers", ""),
-    ("friction_force_n", "holding force", "N"),
-    ("spine_central_gap_mm", "spine central gap", "mm"),
-    ("pieces", "cut pieces", ""),
-]
+_HEADLINES = {
+    "link": [
+        ("bend_angle_max_deg", "maximum bending angle", "deg"),
+        ("length_min_mm", "shortest length", "mm"),
+        ("length_max_mm", "longest length", "mm"),
+        ("overlap_layers", "overlapping layers", ""),
+        ("friction_force_n", "holding force", "N"),
+        ("spine_central_gap_mm", "spine central gap", "mm"),
+        ("pieces", "cut pieces", ""),
+    ],
+    "continuum": [
+        ("length_mm", "rod length", "mm"),
+        ("pitch_mm", "section pitch", "mm"),
+        ("sections", "compressible sections", ""),
+        ("max_section_compression_mm", "largest section shortening", "mm"),
+        ("narrowest_hole_web_mm", "narrowest web between holes", "mm"),
+    ],
+}
+"""The derived quantities the text report opens with, by kind of design."""
 
 
 def report_text(report: Report, source: str) -> str:
     derived = report.derived.as_dict()
     lines = [f"fabkit {__version__} design-rule check: {report.design.meta.name} ({source})", ""]
-    for key, label, unit in _HEADLINE:
+    for key, label, unit in _HEADLINES[report.design.KIND]:
         value = derived[key]
         shown = "undefined" if value is None else (f"{value:.1f}" if isinstance(value, float) else str(value))
         lines.append(f"  {label:<24} {shown} {unit}".rstrip())

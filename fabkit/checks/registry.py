@@ -1,4 +1,7 @@
-"""The rule registry: a rule is a function of (design, derived) returning the comparisons it makes."""
+"""The rule registry: a rule is a function of (design, derived) returning the comparisons it makes.
+
+One registry for every kind of design: a rule says which kind it checks (``kind``: "link" or
+"continuum"), and :func:`fabkit.checks.check_design` runs the rules of the design's kind."""
 
 from __future__ import annotations
 
@@ -9,9 +12,6 @@ from enum import StrEnum
 from typing import Any
 
 import numpy as np
-
-from fabkit.derived import Derived
-from fabkit.params.model import LinkDesign
 
 
 class Severity(StrEnum):
@@ -76,19 +76,30 @@ class Rule:
     where: str
     hint: str
     doc: str
-    func: Callable[[LinkDesign, Derived], Check | Iterable[Check]]
+    func: Callable[[Any, Any], Check | Iterable[Check]]
+    """(design, derived) -> the comparisons: a :class:`~fabkit.params.model.LinkDesign` and its
+    :class:`~fabkit.derived.Derived`, or a continuum design and its
+    :class:`~fabkit.derived.continuum.ContinuumDerived` (``kind``)."""
+    kind: str = "link"
+    """The kind of design the rule checks: "link" or "continuum" (``design.KIND``)."""
 
 
 RULES: dict[str, Rule] = {}
 
 
-def rule(code: str, name: str, severity: Severity, where: str, hint: str):
-    """Register a design rule under a stable code; its docstring is its documentation."""
+def rule(code: str, name: str, severity: Severity, where: str, hint: str, *, kind: str = "link"):
+    """Register a design rule under a stable code for designs of ``kind``; its docstring is its
+    documentation."""
 
     def register(func):
         if code in RULES or any(r.name == name for r in RULES.values()):
             raise ValueError(f"design rule {code} ({name}) is registered twice")
-        RULES[code] = Rule(code, name, severity, where, hint, (func.__doc__ or "").strip(), func)
+        RULES[code] = Rule(code, name, severity, where, hint, (func.__doc__ or "").strip(), func, kind)
         return func
 
     return register
+
+
+def rules_of(kind: str) -> dict[str, Rule]:
+    """The registered rules that check designs of ``kind``, by code."""
+    return {code: r for code, r in RULES.items() if r.kind == kind}

@@ -1,14 +1,14 @@
-"""Findings and the design-rule report: every registered rule run on a design."""
+"""Findings and the design-rule report: every registered rule of a design's kind run on it."""
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
-from fabkit.checks.registry import Check, Rule, Severity
+from fabkit.checks.registry import Check, Rule, Severity, rules_of
 from fabkit.checks.rules import RULES
-from fabkit.derived import Derived, derive
-from fabkit.params.model import LinkDesign
+from fabkit.derived import DERIVATIONS
 
 
 @dataclass(frozen=True)
@@ -47,7 +47,7 @@ def _clean(x: float) -> float | None:
     return float(x) if isinstance(x, int | float) and math.isfinite(x) else None
 
 
-def run_rule(r: Rule, design: LinkDesign, derived: Derived) -> list[Finding]:
+def run_rule(r: Rule, design: Any, derived: Any) -> list[Finding]:
     result = r.func(design, derived)
     checks = [result] if isinstance(result, Check) else list(result)
     return [
@@ -71,8 +71,10 @@ def run_rule(r: Rule, design: LinkDesign, derived: Derived) -> list[Finding]:
 
 @dataclass
 class Report:
-    design: LinkDesign
-    derived: Derived
+    design: Any
+    """A :class:`~fabkit.params.model.LinkDesign` or a continuum design (``design.KIND``)."""
+    derived: Any
+    """Its derived quantities (:data:`fabkit.derived.DERIVATIONS` of its kind)."""
     findings: list[Finding] = field(default_factory=list)
 
     def failed(self, severity: Severity) -> list[Finding]:
@@ -95,10 +97,15 @@ class Report:
         }
 
 
-def check_design(design: LinkDesign) -> Report:
-    """Run every registered design rule on ``design``."""
-    derived = derive(design)
+def check_design(design: Any) -> Report:
+    """Run every registered design rule of the kind of ``design`` (a link or a continuum robot:
+    ``design.KIND``) on it, with its derived quantities."""
+    derived = DERIVATIONS[design.KIND](design)
     report = Report(design, derived)
-    for code in sorted(RULES):
-        report.findings.extend(run_rule(RULES[code], design, derived))
+    mine = rules_of(design.KIND)
+    for code in sorted(mine):
+        report.findings.extend(run_rule(mine[code], design, derived))
     return report
+
+
+__all__ = ["RULES", "Finding", "Report", "check_design", "run_rule"]

@@ -322,7 +322,8 @@ class ControlModel:
     def load(cls, folder: str | Path) -> ControlModel:
         import joblib
 
-        from fabkit.control.params import design_from_dict
+        from fabkit.params.continuum import ContinuumDesign
+        from fabkit.params.load import design_from_dict
 
         folder = Path(folder)
         try:
@@ -332,7 +333,7 @@ class ControlModel:
             raise DataError(f"{folder}: not a fabkit control model ({exc})") from None
         if meta.get("format") != "fabkit-control-model/1":
             raise DataError(f"{folder}/model.json: unknown format {meta.get('format')!r}")
-        design = design_from_dict(meta.pop("design"), str(folder / "model.json"))
+        design = design_from_dict(meta.pop("design"), str(folder / "model.json"), ContinuumDesign)
         factor = float(meta.pop("modulus_factor"))
         sim = with_modulus_factor(TendonRobot(design, source=str(meta.pop("source", ""))), factor)
         meta.pop("format")

@@ -17,8 +17,9 @@ from typing import Any
 
 import numpy as np
 
-from fabkit.control.params import ContinuumDesign, load_design, load_preset
 from fabkit.control.rod import Mode, RodModel, Solution, shoot
+from fabkit.params.continuum import ContinuumDesign
+from fabkit.params.load import load_design, load_preset
 
 
 @dataclass(frozen=True)
@@ -104,11 +105,11 @@ class TendonRobot:
 
     @classmethod
     def from_preset(cls, name: str = "chapter-continuum") -> TendonRobot:
-        return cls(load_preset(name), source=f"preset:{name}")
+        return cls(load_preset(name, ContinuumDesign), source=f"preset:{name}")
 
     @classmethod
     def from_file(cls, path: str | Path) -> TendonRobot:
-        return cls(load_design(path), source=str(path))
+        return cls(load_design(path, ContinuumDesign), source=str(path))
 
     def with_model(self, **changes: Any) -> TendonRobot:
         """A copy whose model has ``changes`` (fields of :class:`RodModel`)."""

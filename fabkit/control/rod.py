@@ -106,10 +106,10 @@ class RodModel:
 
     @classmethod
     def from_design(cls, design: Any, **overrides: Any) -> RodModel:
-        """The model of a :class:`~fabkit.control.params.ContinuumDesign`."""
-        from fabkit.control.params import derive
+        """The model of a :class:`~fabkit.params.continuum.ContinuumDesign`."""
+        from fabkit.derived.continuum import derive_continuum
 
-        d = derive(design)
+        d = derive_continuum(design)
         s, t = design.spines, design.tendons
         angles = 2 * np.pi * np.arange(t.count) / t.count
         offsets = t.radius * np.stack([np.cos(angles), np.sin(angles), np.zeros_like(angles)], axis=1)

@@ -1,15 +1,26 @@
-"""Derived quantities of a link design, computed once, here: the rules, the generators and the
-guides read them and never compute them again."""
+"""Derived quantities of a design, computed once, here: the rules, the generators and the guides
+read them and never compute them again. A link's in :mod:`fabkit.derived.quantities`, a continuum
+robot's in :mod:`fabkit.derived.continuum`; :data:`DERIVATIONS` gives each kind's."""
 
+from collections.abc import Callable
+from typing import Any
+
+from fabkit.derived.continuum import ContinuumDerived, derive_continuum
 from fabkit.derived.quantities import VACUUM_LIMIT_KPA, Derived, beam_tip_radius, derive, sector_bbox
 from fabkit.derived.termination import TerminationLayout, termination_layout
 
+DERIVATIONS: dict[str, Callable[[Any], Any]] = {"link": derive, "continuum": derive_continuum}
+"""The derivation of each kind of design (``design.KIND``): design -> its derived quantities."""
+
 __all__ = [
+    "DERIVATIONS",
     "VACUUM_LIMIT_KPA",
+    "ContinuumDerived",
     "Derived",
     "TerminationLayout",
     "beam_tip_radius",
     "derive",
+    "derive_continuum",
     "sector_bbox",
     "termination_layout",
 ]

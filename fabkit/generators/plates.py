@@ -1,7 +1,9 @@
-"""Print plates: every copy of every printed part the link needs, arranged on the printer's bed
-without overlap, one material per plate and as many plates as the bed needs (role
-``print-plate``). A plate is a neutral artefact, a list of placements; the 3MF exporter
-(:func:`fabkit.exporters.threemf.plate_3mf`) turns it into a file PrusaSlicer opens as it is.
+"""Print plates: every copy of every printed part a design needs (a link's, a continuum robot's),
+arranged on the printer's bed without overlap, one material per plate and as many plates as the
+bed needs (role ``print-plate``), each named ``plate-<material kind>-<n>`` (:attr:`Plate.name`).
+A plate is a neutral artefact, a list of placements; the 3MF exporters
+(:func:`fabkit.exporters.threemf.plate_3mf`, :func:`fabkit.exporters.solids.plate_threemf_bytes`)
+turn it into a file PrusaSlicer opens as it is.
 
 Arrangement: the parts' footprints (their tight bounding rectangles in print orientation, turned
 a quarter when that makes them lie flatter) are laid in rows, tallest first, ``spacing`` apart and
@@ -14,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from fabkit.generators.mesh import Mesh
 from fabkit.params.model import LinkDesign
 
 PLATE_MARGIN_MM = 5.0
@@ -87,8 +90,32 @@ def footprints(design: LinkDesign, parts) -> list[Footprint]:
     return out
 
 
+def mesh_footprints(parts, meshes: dict[str, Mesh]) -> list[Footprint]:
+    """Footprints of parts (``name``, ``material``, ``count``) from their meshes in print
+    orientation (:func:`laid_flat`: the bounding box from the origin)."""
+    out = []
+    for p in parts:
+        hi = meshes[p.name].vertices.max(axis=0)
+        out.append(Footprint(p.name, p.material, p.count, 0.0, 0.0, float(hi[0]), float(hi[1]), float(hi[2])))
+    return out
+
+
+def laid_flat(mesh: Mesh, lay_down: bool = False) -> Mesh:
+    """``mesh`` in print orientation, moved so that its bounding box starts at the origin;
+    ``lay_down``: a part modelled standing along z (a continuum robot's spine) is turned to lie
+    along the bed's x."""
+    import numpy as np
+
+    v = mesh.vertices
+    if lay_down:  # rotate about y: z -> x (a proper rotation keeps the faces outward)
+        v = np.column_stack([v[:, 2], v[:, 1], -v[:, 0]])
+    return Mesh(v - v.min(axis=0), mesh.faces)
+
+
 def _turned(fp: Footprint, bed: tuple[float, float]) -> bool:
-    """Lay the part's longer side along the bed's longer side."""
+    """Lay the part's longer side along the bed's longer side (on a square bed, as it is)."""
+    if abs(bed[0] - bed[1]) <= 1e-9:
+        return False
     w, h = fp.size
     return (w > h) != (bed[0] > bed[1]) and max(w, h) > min(w, h) + 1e-9
 

@@ -1,4 +1,5 @@
-"""What a user may ask for: the parameter model (:class:`LinkDesign`), units, presets, loading, and
+"""What a user may ask for: the parameter models (:class:`LinkDesign`, the continuum robot's
+:class:`ContinuumDesign`), units, presets, loading, and
 the model as documents (a commented parameter file, the JSON schema). Every problem with a file is a
 :class:`ParameterError` naming the field, the value, the limit and the unit."""
 
@@ -7,12 +8,17 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
+from fabkit.params.continuum import ContinuumDesign
 from fabkit.params.load import (
     DEFAULT_PRESET,
+    DEFAULT_PRESETS,
+    MODELS,
     ParameterError,
     design_from_dict,
     load_design,
     load_preset,
+    load_spec,
+    preset_kind,
     preset_names,
     read_toml,
 )
@@ -28,6 +34,9 @@ _LAZY = {
 
 __all__ = [
     "DEFAULT_PRESET",
+    "DEFAULT_PRESETS",
+    "MODELS",
+    "ContinuumDesign",
     "LinkDesign",
     "ParameterError",
     "RobotFile",
@@ -37,8 +46,10 @@ __all__ = [
     "json_schema",
     "load_design",
     "load_preset",
+    "load_spec",
     "parameter_file",
     "parse_quantity",
+    "preset_kind",
     "preset_names",
     "read_toml",
 ]

@@ -113,28 +113,42 @@ def design_name(stem: str, fallback: str = "custom") -> str:
     return name or fallback
 
 
-def parameter_file(design: LinkDesign) -> str:
-    """A complete, commented parameter file for ``design``."""
+_HEADERS = {
+    "link": (
+        "fabkit link design '{name}'. Lengths in mm, angles in degrees, pressure in kPa, force in N, "
+        "density in g/cm3;",
+        'a value may also be written with its unit, e.g. "4.5 cm" or "0.8 bar". Check with: fabkit '
+        "check FILE",
+        ("name", "description"),
+    ),
+    "continuum": (
+        "fabkit continuum design '{name}'. Lengths in mm, angles in degrees, forces in N, moduli in "
+        "MPa, densities in g/cm3;",
+        'a value may also be written with its unit, e.g. "4.5 cm" or "26 MPa". Check with: fabkit '
+        "control check FILE",
+        ("name", "description", "kind"),
+    ),
+}
+"""By kind of design: the file's two header lines and the keys of its [meta] section (a link file
+leaves out ``kind``, "link" by default)."""
+
+
+def parameter_file(design: BaseModel) -> str:
+    """A complete, commented parameter file for ``design`` (a link or a continuum robot) that
+    :func:`fabkit.params.load.load_design` reads back to the same parameters; each value is
+    preceded by its description, unit and bounds, and its source from ``[meta.provenance]``."""
+    meta_of: Meta = getattr(design, "meta")  # noqa: B009  (every design model has [meta])
+    first, second, meta_keys = _HEADERS[meta_of.kind]
     doc = tomlkit.document()
-    doc.add(
-        tomlkit.comment(
-            f"fabkit link design '{design.meta.name}'. Lengths in mm, angles in "
-            "degrees, pressure in kPa, force in N, density in g/cm3;"
-        )
-    )
-    doc.add(
-        tomlkit.comment(
-            'a value may also be written with its unit, e.g. "4.5 cm" or '
-            '"0.8 bar". Check with: fabkit check FILE'
-        )
-    )
+    doc.add(tomlkit.comment(first.format(name=meta_of.name)))
+    doc.add(tomlkit.comment(second))
     meta = tomlkit.table()
-    for key in ("name", "description"):
+    for key in meta_keys:
         meta.add(tomlkit.comment(field_help(Meta.model_fields[key])))
-        meta.add(key, getattr(design.meta, key))
+        meta.add(key, getattr(meta_of, key))
     doc.add("meta", meta)
-    provenance = design.meta.provenance
-    for name in LinkDesign.model_fields:
+    provenance = meta_of.provenance
+    for name in type(design).model_fields:
         if name == "meta":
             continue
         section = tomlkit.table()

@@ -1,4 +1,6 @@
-"""Read a parameter file or a preset into a validated :class:`LinkDesign`.
+"""Read a parameter file or a preset into a validated design: a :class:`LinkDesign` or, for the
+continuum robot, a :class:`~fabkit.params.continuum.ContinuumDesign` (``model``). The presets of
+both kinds live in ``fabkit/params/presets/``; a preset's ``[meta] kind`` says which it is.
 
 Every problem becomes a :class:`ParameterError` whose messages name the field, the value, the limit
 and the unit; nothing is silently fixed.
@@ -11,11 +13,12 @@ import re
 import tomllib
 from importlib import resources
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any, TypeVar, overload
 
 from pydantic import BaseModel, ValidationError
 
 from fabkit.errors import ParameterError
+from fabkit.params.continuum import ContinuumDesign
 from fabkit.params.model import LinkDesign, field_unit
 from fabkit.params.units import parse_quantity
 
@@ -103,10 +106,15 @@ def validate(model: type[M], data: Any, source: str = "") -> M:
         raise ParameterError([_describe(e, model) for e in exc.errors()], source) from None
 
 
-def design_from_dict(data: dict, source: str = "") -> LinkDesign:
-    """A validated design from the parsed contents of a parameter file (``source`` names it in
-    the messages of the :class:`ParameterError` raised for any problem)."""
-    return validate(LinkDesign, data, source)
+@overload
+def design_from_dict(data: dict, source: str = "") -> LinkDesign: ...
+@overload
+def design_from_dict(data: dict, source: str, model: type[M]) -> M: ...
+def design_from_dict(data: dict, source: str = "", model: type[BaseModel] = LinkDesign) -> Any:
+    """A validated design (``model``: :class:`LinkDesign` unless told) from the parsed contents
+    of a parameter file (``source`` names it in the messages of the :class:`ParameterError` raised
+    for any problem)."""
+    return validate(model, data, source)
 
 
 def read_toml(path: str | Path) -> dict:
@@ -134,30 +142,78 @@ def read_toml(path: str | Path) -> dict:
     return data
 
 
-def load_design(path: str | Path) -> LinkDesign:
-    """Read and validate a TOML parameter file."""
-    return design_from_dict(read_toml(path), str(path))
+@overload
+def load_design(path: str | Path) -> LinkDesign: ...
+@overload
+def load_design(path: str | Path, model: type[M]) -> M: ...
+def load_design(path: str | Path, model: type[BaseModel] = LinkDesign) -> Any:
+    """Read and validate a TOML parameter file (``model``: :class:`LinkDesign` unless told)."""
+    return design_from_dict(read_toml(path), str(path), model)
 
 
-def preset_names() -> list[str]:
-    """The names of the built-in presets, sorted."""
+def _preset_kinds() -> dict[str, str]:
+    """Every built-in preset's name -> its kind (``[meta] kind``, "link" when not given)."""
     folder = resources.files("fabkit.params") / "presets"
-    return sorted(p.name.removesuffix(".toml") for p in folder.iterdir() if p.name.endswith(".toml"))
+    kinds = {}
+    for p in folder.iterdir():
+        if p.name.endswith(".toml"):
+            meta = tomllib.loads(p.read_text("utf-8")).get("meta", {})
+            kinds[p.name.removesuffix(".toml")] = str(meta.get("kind", "link"))
+    return kinds
 
 
-def preset_text(name: str) -> str:
-    if name not in preset_names():
-        close = difflib.get_close_matches(name, preset_names(), n=1)
+def preset_names(kind: str | None = None) -> list[str]:
+    """The names of the built-in presets, sorted; ``kind``: only those of that kind of design
+    ("link", "continuum")."""
+    return sorted(name for name, k in _preset_kinds().items() if kind is None or k == kind)
+
+
+def preset_text(name: str, kind: str | None = None) -> str:
+    known = preset_names(kind)
+    if name not in known:
+        close = difflib.get_close_matches(name, known, n=1)
         hint = f"; did you mean '{close[0]}'?" if close else ""
+        other = _preset_kinds().get(name)
+        what = f"{kind} preset" if kind else "preset"
+        why = f" ({name!r} is a {other} design)" if other else ""
         raise ParameterError(
-            [f"preset: unknown preset {name!r}{hint} (known: {', '.join(preset_names())})"], name
+            [f"preset: unknown {what} {name!r}{why}{hint} (known: {', '.join(known)})"], name
         )
     return (resources.files("fabkit.params") / "presets" / f"{name}.toml").read_text("utf-8")
 
 
-def load_preset(name: str) -> LinkDesign:
-    """A built-in preset (:func:`preset_names`) as a validated design."""
-    return design_from_dict(tomllib.loads(preset_text(name)), f"preset:{name}")
+@overload
+def load_preset(name: str) -> LinkDesign: ...
+@overload
+def load_preset(name: str, model: type[M]) -> M: ...
+def load_preset(name: str, model: type[BaseModel] = LinkDesign) -> Any:
+    """A built-in preset (:func:`preset_names`) of the kind of ``model`` as a validated design."""
+    kind = getattr(model, "KIND", None)
+    return design_from_dict(tomllib.loads(preset_text(name, kind)), f"preset:{name}", model)
 
 
-DEFAULT_PRESET = "tutorial"
+def load_spec(spec: str | Path, model: type[M]) -> tuple[M, str]:
+    """A design and its source from ``spec``: ``"preset:NAME"``, the name of a preset of the kind
+    of ``model`` (when no such file exists), or the path of a parameter file."""
+    text = str(spec)
+    if text.startswith("preset:"):
+        text = text.removeprefix("preset:")
+        return load_preset(text, model), f"preset:{text}"
+    kind = getattr(model, "KIND", None)
+    if not text.endswith(".toml") and not Path(text).exists() and text in preset_names(kind):
+        return load_preset(text, model), f"preset:{text}"
+    return load_design(text, model), text
+
+
+def preset_kind(name: str) -> str:
+    """The kind of design ("link", "continuum") of the built-in preset ``name``."""
+    preset_text(name)  # unknown names: the ParameterError with its hint
+    return _preset_kinds()[name]
+
+
+MODELS: dict[str, type[LinkDesign | ContinuumDesign]] = {"link": LinkDesign, "continuum": ContinuumDesign}
+"""The design model of each kind of design (``[meta] kind`` of a parameter file)."""
+
+DEFAULT_PRESETS = {"link": "tutorial", "continuum": "chapter-continuum"}
+"""The preset a command of each kind of design starts from when given none."""
+DEFAULT_PRESET = DEFAULT_PRESETS["link"]

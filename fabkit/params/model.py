@@ -13,7 +13,7 @@ import math
 import typing
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import (
     BaseModel,
@@ -391,10 +391,15 @@ class Meta(Model):
     """One-line description."""
     provenance: dict[str, str] = Field(default_factory=dict, max_length=500)
     """Where each value comes from, by dotted parameter name."""
+    kind: Literal["link", "continuum"] = "link"
+    """The kind of design the file describes: "link" (a malleable link) or "continuum" (the
+    tendon-driven continuum robot of `fabkit control`)."""
 
 
 class LinkDesign(Model):
     """A whole malleable link: every section of a parameter file."""
+
+    KIND: ClassVar[str] = "link"
 
     meta: Meta = Meta()
     flaps: Flaps = Flaps()
@@ -407,6 +412,18 @@ class LinkDesign(Model):
     printer: Printer = Printer()
     documents: Documents = Documents()
     requirements: Requirements = Requirements()
+
+    @model_validator(mode="before")
+    @classmethod
+    def _kind(cls, data: Any) -> Any:
+        meta = data.get("meta") if isinstance(data, dict) else None
+        kind = meta.get("kind", cls.KIND) if isinstance(meta, dict) else cls.KIND
+        if kind != cls.KIND:
+            raise ValueError(
+                f"meta.kind: {kind!r} is not a link design; check and build a continuum robot with "
+                "`fabkit control check` and `fabkit control build`"
+            )
+        return data
 
     @model_validator(mode="after")
     def _bed_margins(self) -> LinkDesign:

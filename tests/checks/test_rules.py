@@ -1,4 +1,5 @@
-"""Each design rule is triggered by its fixture and silent on the presets."""
+"""Each design rule, the link's and the continuum robot's on the one registry, is triggered by its
+fixture (tests/fixtures/rules/CODE.toml, a design of the rule's kind) and silent on the presets."""
 
 from __future__ import annotations
 
@@ -7,9 +8,9 @@ import tomllib
 
 import pytest
 
-from fabkit.checks.registry import Severity
+from fabkit.checks.registry import Severity, rules_of
 from fabkit.checks.report import RULES, check_design
-from fabkit.params import design_from_dict, load_preset, preset_names
+from fabkit.params import MODELS, design_from_dict, load_preset, preset_kind, preset_names
 from tests.conftest import FIXTURES
 
 check_design(load_preset("tutorial"))  # registers the rules
@@ -17,7 +18,10 @@ RULE_FIXTURES = FIXTURES / "rules"
 
 
 def fixture_design(code: str):
-    return design_from_dict(tomllib.loads((RULE_FIXTURES / f"{code}.toml").read_text()))
+    data = tomllib.loads((RULE_FIXTURES / f"{code}.toml").read_text())
+    kind = data.get("meta", {}).get("kind", "link")
+    assert kind == RULES[code].kind, f"{code}.toml is a {kind} design; {code} checks {RULES[code].kind}"
+    return design_from_dict(data, f"{code}.toml", MODELS[kind])
 
 
 def test_every_rule_has_a_fixture_and_every_fixture_a_rule():
@@ -36,10 +40,17 @@ def test_fixture_triggers_its_rule(code):
 
 @pytest.mark.parametrize("preset", preset_names())
 def test_presets_trigger_no_error_and_no_warning(preset):
-    report = check_design(load_preset(preset))
+    kind = preset_kind(preset)
+    report = check_design(load_preset(preset, MODELS[kind]))
     assert report.errors == []
     assert report.failed(Severity.WARNING) == []
-    assert {f.code for f in report.findings} == set(RULES)  # passed rules are listed too
+    # passed rules are listed too, and only the rules of the design's kind
+    assert {f.code for f in report.findings} == set(rules_of(kind))
+
+
+def test_every_rule_belongs_to_a_kind_of_design():
+    assert {r.kind for r in RULES.values()} == set(MODELS)
+    assert set(rules_of("continuum")) == {f"CR5{n:02d}" for n in range(1, 11)}
 
 
 @pytest.mark.parametrize("code", ["LJ102", "SP210"])
@@ -104,4 +115,14 @@ def test_codes_are_stable():
         "TM513": "mounting-fits-flange",
         "TM514": "port-walls",
         "TM515": "support-socket",
+        "CR501": "tendon-hole-web",
+        "CR502": "spine-socket-web",
+        "CR503": "hole-spacing",
+        "CR504": "socket-holds-spine",
+        "CR505": "printable-walls",
+        "CR506": "compression-within-gap",
+        "CR507": "tension-within-compression-limit",
+        "CR508": "tendon-holes-clear-wire",
+        "CR509": "tubes-fit-base",
+        "CR510": "connector-holds-tensioner",
     }

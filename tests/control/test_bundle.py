@@ -22,10 +22,11 @@ import pytest
 
 pytest.importorskip("cadquery")
 
-from fabkit.control.params import derive, load_design, load_preset  # noqa: E402
+from fabkit.derived.continuum import derive_continuum as derive  # noqa: E402
+from fabkit.params import ContinuumDesign, load_design, load_preset  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
-DESIGN = load_preset("chapter-continuum")
+DESIGN = load_preset("chapter-continuum", ContinuumDesign)
 D = derive(DESIGN)
 BED = DESIGN.printing.bed_size
 # By hand from the preset: 12 discs of which the first is the base plate, one spine per socket
@@ -104,11 +105,11 @@ def test_the_bundle_holds_every_file(bundle):
         expected |= {f"print/{part}.{ext}" for ext in ("step", "3mf", "stl")}
         expected.add(f"previews/{part}.png")
     expected |= {
-        "print/plate-petg-1.3mf",
-        "print/plate-tpu-95a-1.3mf",
+        "print/plate-rigid-1.3mf",
+        "print/plate-flexible-1.3mf",
         "previews/robot.png",
-        "previews/plate-petg-1.png",
-        "previews/plate-tpu-95a-1.png",
+        "previews/plate-rigid-1.png",
+        "previews/plate-flexible-1.png",
     }
     assert files == expected
 
@@ -127,10 +128,18 @@ def test_manifest_sha256_matches_every_file(bundle):
 
 
 def test_parameters_and_drc(bundle):
-    assert load_design(bundle / "parameters.toml") == DESIGN
+    from fabkit.params.hashing import params_sha256
+
+    back = load_design(bundle / "parameters.toml", ContinuumDesign)
+    assert params_sha256(back) == params_sha256(DESIGN)
+    assert back.model_dump(exclude={"meta"}) == DESIGN.model_dump(exclude={"meta"})
     assert tomllib.loads((bundle / "parameters.toml").read_text())["discs"]["count"] == 12
     drc = json.loads((bundle / "drc.json").read_text())
-    assert drc["ok"] is True
+    # the one drc.json schema (docs/check-json.md), with the design's kind
+    assert (drc["schema"], drc["schema_version"], drc["kind"]) == ("fabkit.drc", 2, "continuum")
+    assert drc["ok"] is True and drc["design"] == "chapter-continuum"
+    assert drc["params_sha256"] == params_sha256(DESIGN)
+    assert drc["derived"]["length_mm"] == pytest.approx(11 * 20.0)
     assert {f["code"] for f in drc["findings"]} == {f"CR5{n:02d}" for n in range(1, 11)}
 
 
@@ -171,7 +180,7 @@ def test_plates_copy_counts_materials_footprints_and_bed(bundle):
     copies: dict[str, int] = {}
     bed = box(0, 0, BED, BED)
     plates = _plates(bundle)
-    assert [p.name for p in plates] == ["plate-petg-1.3mf", "plate-tpu-95a-1.3mf"]
+    assert [p.name for p in plates] == ["plate-flexible-1.3mf", "plate-rigid-1.3mf"]
     for plate in plates:
         _, items = _read_3mf(plate)
         assert len({material for _, material, *_ in items}) == 1, "one material per plate"
@@ -190,28 +199,34 @@ def test_plates_copy_counts_materials_footprints_and_bed(bundle):
 
 
 def test_spines_lie_along_the_bed(bundle):
-    _, items = _read_3mf(bundle / "print/plate-tpu-95a-1.3mf")
+    _, items = _read_3mf(bundle / "print/plate-flexible-1.3mf")
     for _, _, _, verts, _ in items:
         size = verts.max(axis=0) - verts.min(axis=0)
         assert size[0] == pytest.approx(230.0) and size[2] == pytest.approx(3.0, abs=1e-3)
 
 
-def test_pack_plates_uses_as_many_beds_as_needed():
-    """11 discs of 40 mm on a 100 mm bed (90 mm usable, 5 mm gaps): 2 x 2 a plate, so 3 plates."""
+def test_the_link_packer_uses_as_many_beds_as_needed():
+    """11 discs of 40 mm on a 100 mm bed (90 mm usable, 5 mm gaps): 2 x 2 a plate, so 3 plates,
+    named as the link's (``plate-rigid-1`` ...)."""
+    from shapely.geometry import box
+
     from fabkit.generators.mesh import Mesh
-    from fabkit.generators.shelf_plates import PlatePart, footprint, pack_plates
+    from fabkit.generators.parts import Part
+    from fabkit.generators.plates import mesh_footprints, plan_plates
 
     square = np.array([[0, 0, 0], [40, 0, 0], [40, 40, 0], [0, 40, 0], [20, 20, 5]], float)
     mesh = Mesh(square, np.array([[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]]))
-    plates = pack_plates([PlatePart("disc", "rigid", mesh, 11)], 100.0)
-    assert [len(p.placements) for p in plates] == [4, 4, 3]
-    assert sorted(pl.copy for p in plates for pl in p.placements) == list(range(1, 12))
+    disc = Part("disc", "disc", "rigid", None, 11)
+    plates = plan_plates(mesh_footprints([disc], {"disc": mesh}), (100.0, 100.0), spacing=5.0)
+    assert [len(p.items) for p in plates] == [4, 4, 3]
+    assert [p.name for p in plates] == ["plate-rigid-1", "plate-rigid-2", "plate-rigid-3"]
     for p in plates:
-        feet = [footprint(mesh, pl.x_mm, pl.y_mm) for pl in p.placements]
-        assert all(f.bounds[0] >= 0 and f.bounds[2] <= 100 for f in feet)
+        feet = [box(i.dx, i.dy, i.dx + 40, i.dy + 40) for i in p.items]
+        assert all(f.bounds[0] >= 5 and f.bounds[2] <= 95 for f in feet)
+        assert all(i.angle == 0 for i in p.items), "a square bed turns nothing"
         assert all(a.intersection(b).area == 0 for a, b in itertools.combinations(feet, 2))
-    with pytest.raises(ValueError, match="disc: 40.0 x 40.0 mm does not fit"):
-        pack_plates([PlatePart("disc", "rigid", mesh, 1)], 45.0)
+    with pytest.raises(ValueError, match=r"disc \(40.0 x 40.0 mm\) does not fit"):
+        plan_plates(mesh_footprints([disc], {"disc": mesh}), (45.0, 45.0))
 
 
 def test_prusaslicer_reads_every_plate(bundle):
@@ -278,7 +293,7 @@ def test_assembly_guide_pdf(bundle):
     pages = [p.extract_text() for p in reader.pages]
     assert len(pages) >= 6
     assert "Parts list" in pages[1] and "Print list" in pages[1]
-    assert "print/plate-petg-1.3mf" in pages[1] and "print/plate-tpu-95a-1.3mf" in pages[1]
+    assert "print/plate-rigid-1.3mf" in pages[1] and "print/plate-flexible-1.3mf" in pages[1]
     headings = [
         "Step 1: Print the parts",
         "Step 2: Assemble the discs on the spines",

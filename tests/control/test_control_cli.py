@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from fabkit.control import TendonRobot
 
@@ -59,3 +60,48 @@ def test_babble_train_evaluate(run_cli, tmp_path):
     assert set(json.loads(out)["policies"]) == {"inverse", "A_open", "B"}
     code, _, err = run_cli("control", "evaluate", tmp_path, "--targets", targets)
     assert code == 2
+
+
+def test_check_writes_the_one_drc_schema(run_cli):
+    from fabkit.params import ContinuumDesign, load_preset
+    from fabkit.params.hashing import params_sha256
+
+    code, out, _ = run_cli("control", "check", "chapter-continuum")
+    data = json.loads(out)
+    assert code == 0 and (data["schema"], data["schema_version"], data["kind"]) == (
+        "fabkit.drc",
+        2,
+        "continuum",
+    )
+    assert data["params_sha256"] == params_sha256(load_preset("chapter-continuum", ContinuumDesign))
+    assert data["counts"]["errors"] == 0 and data["counts"]["passed"] == len(data["findings"])
+
+
+def test_build_refuses_on_rule_error_unless_forced(run_cli, tmp_path):
+    from tests.conftest import FIXTURES
+
+    fixture, target = FIXTURES / "rules" / "CR509.toml", tmp_path / "robot"
+    code, _, err = run_cli("control", "build", fixture, "-o", target, "-q", "--only", "core")
+    assert code == 1 and not target.exists() and "nothing written" in err and "CR509" in err
+    code, _, _ = run_cli("control", "build", fixture, "-o", target, "-q", "--only", "core", "--force")
+    assert code == 0 and json.loads((target / "manifest.json").read_text())["drc_ok"] is False
+    assert json.loads((target / "drc.json").read_text())["ok"] is False
+
+
+@pytest.mark.cad
+def test_forced_build_writes_what_can_be_made_and_exits_4(run_cli, tmp_path, monkeypatch):
+    """As `fabkit build --force`: a 50 mm bed takes no 60 mm base plate, so the plates cannot be
+    made; the parts are written, not-built.json names the plate files, exit 4."""
+    monkeypatch.setenv("FABKIT_WORKERS", "1")
+    design = tmp_path / "small-bed.toml"
+    design.write_text('[meta]\nkind = "continuum"\nname = "small-bed"\n\n[printing]\nbed_size = 50\n')
+    target = tmp_path / "robot"
+    code, _, err = run_cli("control", "build", design, "-o", target, "-q", "--only", "print")
+    assert code == 4 and not target.exists()  # without --force: nothing written
+    code, _, err = run_cli("control", "build", design, "-o", target, "-q", "--only", "print", "--force")
+    assert code == 4 and "Traceback" not in err
+    missing = json.loads((target / "not-built.json").read_text())
+    assert {m["step"] for m in missing["outputs"]} == {"continuum-plate-files"}
+    assert "base" in missing["failed_steps"][0]["reason"]
+    assert (target / "print" / "disc.3mf").exists() and not list((target / "print").glob("plate-*"))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["robot", "small-bed.toml"]

@@ -1,12 +1,25 @@
-"""The continuum design file: presets, units, errors that name field, value and limit; the CR rules."""
+"""The continuum design file on the link's parameter machinery: presets, units, errors that name
+field, value and limit. Its rules' fixtures are tests/fixtures/rules/CR5xx.toml
+(tests/checks/test_rules.py)."""
 
 from __future__ import annotations
 
 import pytest
 
-from fabkit.control.params import ContinuumDesign, design_from_dict, load_preset, preset_names
-from fabkit.control.rules import RULES, check_continuum
+from fabkit.checks import check_design
+from fabkit.params import ContinuumDesign, LinkDesign, load_design, preset_names
+from fabkit.params import design_from_dict as _design_from_dict
+from fabkit.params import load_preset as _load_preset
+from fabkit.params.document import parameter_file
 from fabkit.params.load import ParameterError
+
+
+def design_from_dict(data: dict) -> ContinuumDesign:
+    return _design_from_dict(data, "test", ContinuumDesign)
+
+
+def load_preset(name: str) -> ContinuumDesign:
+    return _load_preset(name, ContinuumDesign)
 
 
 def test_preset_carries_the_chapters_numbers_and_provenance():
@@ -15,13 +28,53 @@ def test_preset_carries_the_chapters_numbers_and_provenance():
     assert (d.discs.count, d.discs.spacing, d.spines.count, d.tendons.count) == (12, 10.0, 4, 4)
     assert (d.spines.compressibility, d.spines.compression_limit) == (0.2, 20.0)
     assert "chapter" in d.meta.provenance["spines.compressibility"]
-    assert check_continuum(d).ok
+    assert d.meta.kind == "continuum"
+    assert check_design(d).ok
+
+
+def test_the_continuum_preset_lives_with_the_link_presets():
+    assert preset_names("continuum") == ["chapter-continuum"]
+    assert "chapter-continuum" not in preset_names("link")
+    with pytest.raises(ParameterError, match="'chapter-continuum' is a continuum design"):
+        _load_preset("chapter-continuum")  # a link preset is asked for
+
+
+def test_a_continuum_file_is_not_a_link_and_a_link_file_not_a_continuum_robot():
+    with pytest.raises(ParameterError, match="meta.kind: 'continuum' is not a link design"):
+        _design_from_dict({"meta": {"kind": "continuum"}}, "test", LinkDesign)
+    with pytest.raises(ParameterError, match="meta.kind: 'link' is not a continuum-robot design"):
+        design_from_dict({"meta": {"kind": "link"}})
+
+
+def test_the_parameter_file_reads_back_to_the_same_design(tmp_path):
+    d = load_preset("chapter-continuum")
+    text = parameter_file(d)
+    assert text.startswith("# fabkit continuum design 'chapter-continuum'")
+    assert "# source: chapter: c_spine = 0.2 mm/N" in text  # provenance as comments, as the link's
+    path = tmp_path / "robot.toml"
+    path.write_text(text)
+    back = load_design(path, ContinuumDesign)
+    assert back.model_dump(exclude={"meta"}) == d.model_dump(exclude={"meta"})
+    assert (back.meta.name, back.meta.description, back.meta.kind) == (
+        d.meta.name,
+        d.meta.description,
+        "continuum",
+    )
 
 
 def test_quantities_accept_units():
-    d = design_from_dict({"discs": {"diameter": "4.2 cm"}, "spines": {"modulus": "30000 kPa"}})
+    d = design_from_dict(
+        {
+            "discs": {"diameter": "4.2 cm"},
+            "spines": {"modulus": "30000 kPa"},
+            "tendons": {"modulus": "200 GPa"},
+            "base": {"tip_mass": "0.05 kg"},
+        }
+    )
     assert d.discs.diameter == pytest.approx(42.0)
     assert d.spines.modulus == pytest.approx(30.0)
+    assert d.tendons.modulus == pytest.approx(200_000.0)
+    assert d.base.tip_mass == pytest.approx(50.0)
 
 
 @pytest.mark.parametrize(
@@ -45,25 +98,3 @@ def test_bad_values_name_field_value_and_limit(data, words):
 def test_unknown_preset_suggests_a_name():
     with pytest.raises(ParameterError, match="did you mean 'chapter-continuum'"):
         load_preset("chapter-continum")
-
-
-FAILING = {
-    "CR501": {"tendons": {"radius": 19.0}},
-    "CR502": {"spines": {"radius": 7.0}},
-    "CR503": {"spines": {"angle_offset": 0.0, "radius": 14.0}},
-    "CR504": {"discs": {"socket_diameter": 2.9}},
-    "CR505": {"discs": {"thickness": 1.0, "spacing": 19.0}},
-    "CR506": {"spines": {"compressibility": 0.6}},
-    "CR507": {"tendons": {"max_tension": 60.0}},
-    "CR508": {"discs": {"tendon_hole_diameter": 0.6}},
-    "CR509": {"base": {"diameter": 33.0}},
-    "CR510": {"connector": {"width": 23.0}},
-}
-
-
-@pytest.mark.parametrize("code", sorted(RULES))
-def test_every_rule_has_a_fixture_that_triggers_it(code):
-    design = design_from_dict(FAILING[code])
-    failed = {f.code for f in check_continuum(design).failed()}
-    assert code in failed
-    assert check_continuum(ContinuumDesign()).ok

@@ -9,12 +9,13 @@ import pytest
 
 pytest.importorskip("cadquery")
 
-from fabkit.control.params import derive, load_preset  # noqa: E402
-from fabkit.control.parts import printed_parts  # noqa: E402
+from fabkit.derived.continuum import derive_continuum as derive  # noqa: E402
 from fabkit.exporters.solids import step_bytes, threemf_bytes  # noqa: E402
+from fabkit.generators.continuum_parts import printed_parts  # noqa: E402
 from fabkit.generators.mesh import mesh_of  # noqa: E402
+from fabkit.params import ContinuumDesign, load_preset  # noqa: E402
 
-DESIGN = load_preset("chapter-continuum")
+DESIGN = load_preset("chapter-continuum", ContinuumDesign)
 
 
 @pytest.fixture(scope="module")
@@ -53,7 +54,7 @@ def test_step_passes_occt_checks(parts, tmp_path):
 def test_3mf_reads_back_with_lib3mf(parts, tmp_path):
     import lib3mf
 
-    bodies = [(p.name, p.kind, mesh_of(p.solid)) for p in parts.values()]
+    bodies = [(p.name, p.material, mesh_of(p.solid)) for p in parts.values()]
     data = threemf_bytes(bodies, {"rigid": "PETG", "flexible": "TPU 95A"}, {"title": "continuum"})
     path = tmp_path / "parts.3mf"
     path.write_bytes(data)

@@ -8,10 +8,11 @@ import pytest
 from scipy.integrate import solve_bvp
 
 from fabkit.control import TendonRobot
-from fabkit.control.params import derive, load_preset
 from fabkit.control.rod import RodModel, initial_state, kernel_params, rhs, shoot
+from fabkit.derived.continuum import derive_continuum as derive
+from fabkit.params import ContinuumDesign, load_preset
 
-DESIGN = load_preset("chapter-continuum")
+DESIGN = load_preset("chapter-continuum", ContinuumDesign)
 D = derive(DESIGN)
 E = DESIGN.spines.modulus
 EI = E * D.second_moment_mm4

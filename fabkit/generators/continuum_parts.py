@@ -1,28 +1,19 @@
 """The printed parts of the continuum robot as cadquery solids (mm): discs, spines, base, connector.
 
-Pure geometry, nothing written: :func:`printed_parts` returns every part with its material kind and
-the number to print, for the bundle to export with :mod:`fabkit.exporters.solids` (STEP, 3MF, STL).
+Pure geometry, nothing written: :func:`printed_parts` returns every part as the link's
+:class:`~fabkit.generators.parts.Part` (its material kind, "rigid" PETG or "flexible" TPU, and the
+number to print), for the bundle to export with :mod:`fabkit.exporters.solids` (STEP, 3MF, STL).
 Frame as the model's: z along the spine, tendon 1 at +x.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Any
 
-from fabkit.control.params import ContinuumDesign, derive, printed_counts
-
-
-@dataclass(frozen=True)
-class Part:
-    """One printed part: a solid, its material kind ("rigid" PETG or "flexible" TPU) and how many."""
-
-    name: str
-    solid: Any
-    kind: str
-    count: int
-    role: str
+from fabkit.derived.continuum import derive_continuum, printed_counts
+from fabkit.generators.parts import Part
+from fabkit.params.continuum import ContinuumDesign
 
 
 def _circle_points(radius: float, count: int, offset_deg: float = 0.0) -> list[tuple[float, float]]:
@@ -62,7 +53,7 @@ def spine(design: ContinuumDesign) -> Any:
     """One TPU spine: a round rod through every disc (the rod length plus a disc thickness)."""
     import cadquery as cq
 
-    length = derive(design).length_mm + design.discs.thickness
+    length = derive_continuum(design).length_mm + design.discs.thickness
     return cq.Workplane("XY").circle(design.spines.section_diameter / 2).extrude(length).val()
 
 
@@ -134,14 +125,14 @@ def printed_parts(design: ContinuumDesign) -> list[Part]:
     """Every printed part of the robot with the number to print."""
     n = printed_counts(design)
     return [
-        Part("disc", disc(design), "rigid", n["disc"], "spine disc (PETG)"),
-        Part("base", base(design), "rigid", n["base"], "base plate with Teflon-tube sockets (PETG)"),
-        Part("spine", spine(design), "flexible", n["spine"], "compressible spine (TPU)"),
+        Part("disc", "spine disc (PETG)", "rigid", disc(design), n["disc"]),
+        Part("base", "base plate with Teflon-tube sockets (PETG)", "rigid", base(design), n["base"]),
+        Part("spine", "compressible spine (TPU)", "flexible", spine(design), n["spine"]),
         Part(
             "connector",
-            connector(design),
-            "rigid",
-            n["connector"],
             "tendon-lead-screw connector with cable tensioner (PETG)",
+            "rigid",
+            connector(design),
+            n["connector"],
         ),
     ]

@@ -2,8 +2,8 @@
 figures' scenes and the assembly guide as a neutral :class:`~fabkit.generators.document.Document`.
 
 Every number comes from the design, its derived quantities, the solids (filament), the plates and
-the model (tendon rest lengths); the bundle's steps (:mod:`fabkit.bundle.continuum_steps`) pass
-them in.
+the model (tendon rest lengths, :mod:`fabkit.control.robot`); the bundle's steps
+(:mod:`fabkit.bundle.continuum_steps`) pass them in.
 """
 
 from __future__ import annotations
@@ -12,11 +12,12 @@ from typing import Any
 
 import numpy as np
 
-from fabkit.control.params import ContinuumDesign, Derived
+from fabkit.derived.continuum import ContinuumDerived as Derived
 from fabkit.generators.bom import CAD_INSTALL, BomRow
 from fabkit.generators.document import Document, Figure, Heading, PageBreak, Paragraph, Space, Table
 from fabkit.generators.mesh import Mesh, Scene
 from fabkit.generators.style import MATERIAL_HEX
+from fabkit.params.continuum import ContinuumDesign
 
 MATERIALS = {"rigid": "PETG", "flexible": "TPU 95A"}
 """Material names of the printed parts by kind (discs, base and connectors rigid; spines flexible)."""

@@ -1,0 +1,207 @@
+"""Design rules of the tendon-driven continuum robot (:class:`~fabkit.params.continuum.ContinuumDesign`).
+
+Codes CR5xx, stable once released, on the one registry (:mod:`fabkit.checks.registry`) with
+``kind="continuum"``; a rule's docstring is its documentation. A rule never raises: it returns
+checks, and the report lists what passed too. The numbers come from
+:mod:`fabkit.derived.continuum`.
+"""
+
+from __future__ import annotations
+
+from fabkit.checks.registry import Check, Severity, rule
+from fabkit.derived.continuum import ContinuumDerived as Derived
+from fabkit.params.continuum import ContinuumDesign
+
+KIND = "continuum"
+
+
+def _web(design: ContinuumDesign) -> float:
+    return design.printing.min_web
+
+
+@rule(
+    "CR501",
+    "tendon-hole-web",
+    Severity.ERROR,
+    "tendons.radius",
+    "move the tendon holes inwards or use a larger disc",
+    kind=KIND,
+)
+def tendon_hole_web(p: ContinuumDesign, d: Derived) -> list[Check]:
+    """Each tendon hole lies inside the disc with a web to the rim and to the central bore:
+    D/2 - (r_t + h/2) >= web and r_t - h/2 - bore/2 >= web."""
+    h = p.discs.tendon_hole_diameter / 2
+    return [
+        Check("web outside a tendon hole", p.discs.diameter / 2 - p.tendons.radius - h, ">=", _web(p), "mm"),
+        Check(
+            "web between a tendon hole and the bore",
+            p.tendons.radius - h - p.discs.bore / 2,
+            ">=",
+            _web(p),
+            "mm",
+        ),
+    ]
+
+
+@rule(
+    "CR502",
+    "spine-socket-web",
+    Severity.ERROR,
+    "spines.radius",
+    "move the spine sockets or shrink the bore",
+    kind=KIND,
+)
+def spine_socket_web(p: ContinuumDesign, d: Derived) -> list[Check]:
+    """Each spine socket lies inside the disc with a web to the rim and to the bore."""
+    h = p.discs.socket_diameter / 2
+    return [
+        Check("web outside a spine socket", p.discs.diameter / 2 - p.spines.radius - h, ">=", _web(p), "mm"),
+        Check(
+            "web between a spine socket and the bore",
+            p.spines.radius - h - p.discs.bore / 2,
+            ">=",
+            _web(p),
+            "mm",
+        ),
+    ]
+
+
+@rule(
+    "CR503",
+    "hole-spacing",
+    Severity.ERROR,
+    "spines.angle_offset",
+    "turn the spines away from the tendons or change the radii",
+    kind=KIND,
+)
+def hole_spacing(p: ContinuumDesign, d: Derived) -> Check:
+    """Tendon holes and spine sockets keep a printable web between each other."""
+    return Check("narrowest web between two holes", d.narrowest_hole_web_mm, ">=", _web(p), "mm")
+
+
+@rule(
+    "CR504",
+    "socket-holds-spine",
+    Severity.ERROR,
+    "discs.socket_diameter",
+    "make the socket a push fit: 0.1-0.6 mm larger than the spine",
+    kind=KIND,
+)
+def socket_holds_spine(p: ContinuumDesign, d: Derived) -> list[Check]:
+    """A spine socket is a push fit: larger than the spine, by at most 0.6 mm."""
+    gap = p.discs.socket_diameter - p.spines.section_diameter
+    return [Check("socket clearance", gap, ">", 0.0, "mm"), Check("socket clearance", gap, "<=", 0.6, "mm")]
+
+
+@rule(
+    "CR505",
+    "printable-walls",
+    Severity.ERROR,
+    "discs.thickness",
+    "thicken the discs or the spines, or use a finer nozzle",
+    kind=KIND,
+)
+def printable_walls(p: ContinuumDesign, d: Derived) -> list[Check]:
+    """Discs, base and spines are at least the thinnest printable wall; a spine is at least three
+    nozzle widths across."""
+    w = p.printing.min_wall
+    return [
+        Check("disc thickness", p.discs.thickness, ">=", w, "mm"),
+        Check("base thickness", p.base.thickness, ">=", w, "mm"),
+        Check("spine diameter", p.spines.section_diameter, ">=", 3 * p.printing.nozzle_diameter, "mm"),
+    ]
+
+
+@rule(
+    "CR506",
+    "compression-within-gap",
+    Severity.ERROR,
+    "spines.compressibility",
+    "the discs would touch before the compression limit: lower c_spine's limit or widen the gap",
+    kind=KIND,
+)
+def compression_within_gap(p: ContinuumDesign, d: Derived) -> Check:
+    """A section shortens by c_spine min(F, F_max) (chapter, Eq. X6); at the limit the gap between
+    two discs must still be open: c_spine F_max < spacing."""
+    return Check("largest section shortening", d.max_section_compression_mm, "<", p.discs.spacing, "mm")
+
+
+@rule(
+    "CR507",
+    "tension-within-compression-limit",
+    Severity.WARNING,
+    "tendons.max_tension",
+    "beyond the compression limit the linear spine law is extrapolated",
+    kind=KIND,
+)
+def tension_within_limit(p: ContinuumDesign, d: Derived) -> Check:
+    """One tendon at its largest tension stays within the compression limit the spine law was
+    measured to (chapter: 20 N). Several taut tendons add up; the model caps the shortening there."""
+    return Check(
+        "largest tendon tension",
+        p.tendons.max_tension,
+        "<=",
+        p.spines.compression_limit * p.tendons.count / 2,
+        "N",
+    )
+
+
+@rule(
+    "CR508",
+    "tendon-holes-clear-wire",
+    Severity.ERROR,
+    "discs.tendon_hole_diameter",
+    "the tendon hole must be larger than the wire",
+    kind=KIND,
+)
+def tendon_hole_clears_wire(p: ContinuumDesign, d: Derived) -> Check:
+    """The wire runs freely in its hole (the model has no friction)."""
+    return Check("tendon hole clearance", p.discs.tendon_hole_diameter - p.tendons.diameter, ">=", 0.2, "mm")
+
+
+@rule(
+    "CR509",
+    "tubes-fit-base",
+    Severity.ERROR,
+    "tendons.tube_outer_diameter",
+    "the Teflon tube sockets of the base must fit between the tendon circle and the rim",
+    kind=KIND,
+)
+def tubes_fit_base(p: ContinuumDesign, d: Derived) -> Check:
+    """The base plate holds each Teflon tube in a socket at the tendon radius, with a web outside."""
+    return Check(
+        "web outside a tube socket",
+        p.base.diameter / 2 - p.tendons.radius - p.tendons.tube_outer_diameter / 2,
+        ">=",
+        p.printing.min_wall,
+        "mm",
+    )
+
+
+@rule(
+    "CR510",
+    "connector-holds-tensioner",
+    Severity.ERROR,
+    "connector.width",
+    "the connector must be wider than the lead-screw nut flange with a wall on each side",
+    kind=KIND,
+)
+def connector_fits(p: ContinuumDesign, d: Derived) -> list[Check]:
+    """The connector block takes the lead-screw nut flange and the tensioner's travel."""
+    c = p.connector
+    return [
+        Check(
+            "connector wall beside the nut flange",
+            (c.width - c.nut_flange_diameter) / 2,
+            ">=",
+            p.printing.min_wall,
+            "mm",
+        ),
+        Check(
+            "connector length left beside the tensioner travel",
+            c.length - c.tensioner_travel - c.nut_flange_diameter / 2,
+            ">=",
+            2 * p.printing.min_wall,
+            "mm",
+        ),
+    ]

@@ -1,0 +1,211 @@
+"""The parameter model of the tendon-driven continuum robot (chapter, "Autonomous Reconfiguration").
+
+One TOML file describes the printable robot (discs, compressible spines, tendons, base, motor
+connector) and the numbers its Cosserat model needs, on the same machinery as the link's
+(:mod:`fabkit.params.model`): the same :class:`Model`, :class:`Unit` reader, :class:`Meta`, loader,
+hash and commented parameter file. Lengths are in mm, forces in N, moduli in MPa (N/mm2),
+densities in g/cm3, angles in degrees. The bounds here refuse absurd values; whether a design works
+is for the rules in :mod:`fabkit.checks.rules.continuum`.
+
+Reading of the chapter's geometry (ERRATA 4): "12 discs with 0.01 m space between them" and "0.22 m
+overall" agree as 11 pitches of 20 mm, a 10 mm disc plus a 10 mm gap. The rod of the model runs from
+the centre of the base disc (s = 0) to the centre of the tip disc (s = 220 mm); each of the 11 pitches
+is one compressible section.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, ClassVar, Literal
+
+from pydantic import Field, model_validator
+
+from fabkit.params.model import Meta, Model, Unit
+
+
+class Discs(Model):
+    """The rigid PETG discs that carry the spines and guide the tendons."""
+
+    count: Annotated[int, Unit("discs"), Field(strict=True, ge=2, le=200)] = 12
+    """Number of discs, base disc and tip disc included (chapter: 12)."""
+    thickness: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 10.0
+    """Axial thickness of one disc."""
+    spacing: Annotated[float, Unit("mm"), Field(gt=0, le=200)] = 10.0
+    """Free gap between neighbouring discs in the relaxed state (chapter: 0.01 m)."""
+    diameter: Annotated[float, Unit("mm"), Field(gt=5, le=500)] = 40.0
+    """Outer diameter of a disc."""
+    bore: Annotated[float, Unit("mm"), Field(ge=0, le=400)] = 12.0
+    """Diameter of the central bore that lets cables pass through the robot (0: none)."""
+    tendon_hole_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 1.5
+    """Diameter of the holes the tendons run through (at tendons.radius)."""
+    socket_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 3.3
+    """Diameter of the sockets the spines are pushed through (at spines.radius)."""
+    density: Annotated[float, Unit("g/cm3"), Field(gt=0, le=25)] = 1.27
+    """Density of the printed discs (PETG, solid)."""
+
+
+class Spines(Model):
+    """The four compressible TPU spines and their measured compressibility."""
+
+    count: Annotated[int, Unit("spines"), Field(strict=True, ge=3, le=12)] = 4
+    """Number of spines, spaced equally around the disc (chapter: 4)."""
+    radius: Annotated[float, Unit("mm"), Field(gt=0, le=250)] = 10.0
+    """Radius of the circle the spine centres lie on."""
+    angle_offset: Annotated[float, Unit("deg"), Field(ge=-180, le=180)] = 45.0
+    """Angle of the first spine from +x (the first tendon's direction), counter-clockwise seen from
+    the tip."""
+    section_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 3.0
+    """Diameter of the round cross-section of one spine."""
+    modulus: Annotated[float, Unit("MPa"), Field(gt=0, le=1e6)] = 26.0
+    """Young's modulus E of the spine material (TPU 95A)."""
+    modulus_source: str = Field(
+        default="Ultimaker TPU 95A technical data sheet: tensile modulus 26 MPa (ISO 527)", max_length=300
+    )
+    """Where the modulus comes from (a data sheet, a test, a calibration)."""
+    poisson_ratio: Annotated[float, Unit("1"), Field(ge=0, lt=0.5)] = 0.45
+    """Poisson's ratio nu of the spine material; G = E / (2 (1 + nu))."""
+    density: Annotated[float, Unit("g/cm3"), Field(gt=0, le=25)] = 1.21
+    """Density of the spine material."""
+    compressibility: Annotated[float, Unit("mm/N"), Field(ge=0, le=100)] = 0.2
+    """c_spine: shortening of one compressible section per newton of axial compression (chapter:
+    0.2 mm/N, measured)."""
+    compression_limit: Annotated[float, Unit("N"), Field(gt=0, le=10000)] = 20.0
+    """Largest compression force the linear law holds to (chapter: 20 N); beyond it a section
+    shortens no further (c_spine times the limit) except by the spines' own EA."""
+
+
+class Tendons(Model):
+    """The steel tendons, their routing and the Teflon conduits to the motors."""
+
+    count: Annotated[int, Unit("tendons"), Field(strict=True, ge=1, le=12)] = 4
+    """Number of tendons, spaced equally; tendon 1 at +x, numbered counter-clockwise seen from the
+    tip (chapter: 4)."""
+    radius: Annotated[float, Unit("mm"), Field(gt=0, le=250)] = 15.0
+    """Radius of the circle the tendon holes lie on (r_i of the tendon model)."""
+    routing: Literal["straight"] = "straight"
+    """Tendon path through the discs: "straight" (parallel to the spine, r_i constant)."""
+    diameter: Annotated[float, Unit("mm"), Field(gt=0, le=10)] = 0.5
+    """Diameter of the steel wire."""
+    modulus: Annotated[float, Unit("MPa"), Field(gt=0, le=1e6)] = 200000.0
+    """Young's modulus of the wire (steel: 200 GPa); the tendons' stretch keeps four taut tendons
+    statically determinate (ERRATA 4)."""
+    conduit_length: Annotated[float, Unit("mm"), Field(ge=0, le=10000)] = 250.0
+    """l^q: fixed length of tendon in the incompressible Teflon tube from the base plate to the motor;
+    a tendon's length l_i is l^q plus its path through the spine, l^B."""
+    max_tension: Annotated[float, Unit("N"), Field(gt=0, le=10000)] = 40.0
+    """Largest tension a motor may apply; a solve that needs more is reported as not converged."""
+    tube_outer_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 2.0
+    """Outer diameter of the Teflon (PTFE) tube that guides a tendon to its motor."""
+
+
+class Base(Model):
+    """The base plate the spine stands on and that holds the Teflon tubes, and its mounting."""
+
+    diameter: Annotated[float, Unit("mm"), Field(gt=5, le=1000)] = 60.0
+    """Outer diameter of the base plate."""
+    thickness: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 8.0
+    """Thickness of the base plate."""
+    bolt_circle_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=1000)] = 50.0
+    """Bolt circle of the mounting holes."""
+    bolt_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=30)] = 3.4
+    """Clearance hole of the mounting bolts (M3: 3.4 mm)."""
+    bolt_count: Annotated[int, Unit("bolts"), Field(strict=True, ge=2, le=24)] = 4
+    """Mounting bolts on the bolt circle."""
+    orientation: Literal["upright", "hanging", "horizontal"] = "upright"
+    """How the robot is mounted: "upright" (gravity along -z), "hanging" (gravity along +z) or
+    "horizontal" (gravity along -x)."""
+    tip_mass: Annotated[float, Unit("g"), Field(ge=0, le=100000)] = 0.0
+    """Mass carried at the tip (an end effector or a marker), in grams."""
+
+
+class Connector(Model):
+    """The printed connector that joins a tendon to its motor's lead screw, with its cable
+    tensioner (an M4 bolt pushing a cable seat)."""
+
+    lead_screw_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 8.0
+    """Diameter of the lead screw nut's bore (T8: 8 mm)."""
+    nut_flange_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 22.0
+    """Flange diameter of the lead-screw nut."""
+    nut_bolt_circle: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 16.0
+    """Bolt circle of the nut flange's M3 screws."""
+    tensioner_bolt: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 4.0
+    """Nominal diameter of the tensioner bolt (chapter: M4)."""
+    tensioner_travel: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 12.0
+    """Travel of the cable seat, the most the tensioner can shorten a tendon by."""
+    width: Annotated[float, Unit("mm"), Field(gt=0, le=200)] = 30.0
+    """Outer width of the connector block."""
+    length: Annotated[float, Unit("mm"), Field(gt=0, le=300)] = 40.0
+    """Outer length of the connector block, along the tendon."""
+    height: Annotated[float, Unit("mm"), Field(gt=0, le=200)] = 14.0
+    """Outer height of the connector block."""
+
+
+class Printing(Model):
+    """What the printer can make."""
+
+    min_wall: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 1.2
+    """Thinnest wall that prints reliably (three 0.4 mm perimeters)."""
+    min_web: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 0.8
+    """Thinnest web left between a hole and an edge or another hole (two perimeters)."""
+    nozzle_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=5)] = 0.4
+    """Nozzle diameter."""
+    bed_size: Annotated[float, Unit("mm"), Field(gt=10, le=2000)] = 250.0
+    """Side of the (square) print bed, for the plates."""
+
+
+class Solver(Model):
+    """Numerical settings of the Cosserat model."""
+
+    steps_per_section: Annotated[int, Unit("steps"), Field(strict=True, ge=1, le=200)] = 2
+    """Fixed RK4 steps per compressible section (tests/control/test_rod.py measures convergence)."""
+    tolerance: Annotated[float, Unit("1"), Field(gt=0, le=1)] = 1e-9
+    """Shooting tolerance on the scaled residual (force / (EI/L), moment / (EI/L) * L, mm / L)."""
+    max_iterations: Annotated[int, Unit("iterations"), Field(strict=True, ge=1, le=500)] = 40
+    """Newton iterations before a solve is reported as not converged."""
+    gravity: Annotated[float, Unit("m/s2"), Field(ge=0, le=100)] = 9.81
+    """Gravitational acceleration (0: no gravity)."""
+    smoothing: Annotated[float, Unit("N"), Field(ge=0, le=100)] = 0.02
+    """Width over which the corners of the compression law (at 0 N and at the limit) are rounded, so
+    that the shooting stays smooth."""
+
+
+class ContinuumDesign(Model):
+    """A tendon-driven continuum robot with a compressible flexible spine: every section of its
+    parameter file (``[meta] kind = "continuum"``)."""
+
+    KIND: ClassVar[str] = "continuum"
+
+    meta: Meta = Meta(name="continuum", kind="continuum")
+    discs: Discs = Discs()
+    spines: Spines = Spines()
+    tendons: Tendons = Tendons()
+    base: Base = Base()
+    connector: Connector = Connector()
+    printing: Printing = Printing()
+    solver: Solver = Solver()
+
+    @model_validator(mode="before")
+    @classmethod
+    def _kind(cls, data: Any) -> Any:
+        """A continuum file may leave out ``[meta] kind``; its model says what it is."""
+        if isinstance(data, dict) and isinstance(data.get("meta"), dict) and "kind" not in data["meta"]:
+            data = {**data, "meta": {**data["meta"], "kind": cls.KIND}}
+        return data
+
+    @model_validator(mode="after")
+    def _fits(self) -> ContinuumDesign:
+        if self.meta.kind != self.KIND:
+            raise ValueError(
+                f'meta.kind: {self.meta.kind!r} is not a continuum-robot design (kind = "continuum")'
+            )
+        d = self.discs
+        if d.bore >= d.diameter:
+            raise ValueError(
+                f"discs.bore: {d.bore:g} mm must be smaller than discs.diameter ({d.diameter:g} mm)"
+            )
+        for name, r in (("tendons.radius", self.tendons.radius), ("spines.radius", self.spines.radius)):
+            if r >= d.diameter / 2:
+                raise ValueError(
+                    f"{name}: {r:g} mm must be smaller than the disc radius "
+                    f"(discs.diameter / 2 = {d.diameter / 2:g} mm)"
+                )
+        return self
