@@ -207,15 +207,18 @@ def _standard_keywords(node: Any) -> None:
         _standard_keywords(value)
 
 
-def json_schema() -> dict:
-    """JSON schema (draft 2020-12) of a parameter file, in standard keywords only (``minimum``,
-    ``exclusiveMinimum``, ``maximum``, ``exclusiveMaximum``, ``enum``); a quantity accepts a number
-    or a string with one of its units. Rules between fields (one of two cone angles, ordered
-    lengths) are the validator's and the design rules' business, not the schema's."""
-    schema = LinkDesign.model_json_schema()
+def json_schema(kind: str = "link") -> dict:
+    """JSON schema (draft 2020-12) of a parameter file of ``kind`` ("link", "continuum"), in
+    standard keywords only (``minimum``, ``exclusiveMinimum``, ``maximum``, ``exclusiveMaximum``,
+    ``enum``); a quantity accepts a number or a string with one of its units. Rules between fields
+    (one of two cone angles, ordered lengths) are the validator's and the design rules' business,
+    not the schema's."""
+    from fabkit.params.load import MODELS
+
+    schema = MODELS[kind].model_json_schema()
     _standard_keywords(schema)
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
-    schema["title"] = "fabkit link design"
+    schema["title"] = f"fabkit {kind} design"
     return schema
 
 

@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from fabkit.checks.batch import evaluate
-from fabkit.checks.report import RULES, check_design
+from fabkit.checks.registry import rules_of
+from fabkit.checks.report import check_design
 from fabkit.derived import derive
 from fabkit.derived.arrays import DesignArrays
 from fabkit.params import design_from_dict, load_preset
@@ -44,7 +45,7 @@ def test_random_designs_exercise_the_rules(batch):
     # the sample is useful only if most rules both pass and fail somewhere in it
     passed = batch.passed()
     mixed = [c for c, ok in passed.items() if 0 < ok.sum() < N]
-    assert len(mixed) >= 0.8 * len(RULES)
+    assert len(mixed) >= 0.8 * len(rules_of("link"))
     assert 0 < batch.ok.sum() < N
 
 
@@ -55,7 +56,7 @@ def test_vectorised_equals_scalar_finding_for_finding(designs, batch):
     mismatches = []
     for i, design in enumerate(designs):
         report = check_design(design)
-        flat = [(c.code, c) for code in sorted(RULES) for c in by_design[code]]
+        flat = [(c.code, c) for code in sorted(rules_of("link")) for c in by_design[code]]
         assert len(flat) == len(report.findings)
         for (code, c), f in zip(flat, report.findings, strict=True):
             if not (

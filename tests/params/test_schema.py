@@ -61,9 +61,22 @@ def test_only_standard_bound_keywords(validator):
     assert {"minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum", "enum"} <= keywords
 
 
-@pytest.mark.parametrize("preset", preset_names())
+@pytest.mark.parametrize("preset", preset_names("link"))
 def test_presets_validate(validator, preset):
     assert list(validator.iter_errors(tomllib.loads(preset_text(preset)))) == []
+
+
+@pytest.mark.parametrize("preset", preset_names("continuum"))
+def test_continuum_presets_validate_against_their_own_schema(preset):
+    from fabkit.params.document import json_schema
+
+    schema = json_schema("continuum")
+    cls = jsonschema.validators.validator_for(schema)
+    cls.check_schema(schema)
+    validator = cls(schema)
+    assert list(validator.iter_errors(tomllib.loads(preset_text(preset)))) == []
+    assert not validator.is_valid({"spines": {"modulus": "26 parsec"}})
+    assert validator.is_valid({"spines": {"modulus": "0.026 GPa"}, "discs": {"count": 12}})
 
 
 def test_unit_strings_and_counts_with_units_validate(validator):

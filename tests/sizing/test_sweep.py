@@ -11,7 +11,8 @@ import pyarrow.parquet as pq
 import pytest
 from PIL import Image
 
-from fabkit.checks.report import RULES, check_design
+from fabkit.checks.registry import rules_of
+from fabkit.checks.report import check_design
 from fabkit.params import load_preset
 
 GRID = """
@@ -54,7 +55,7 @@ def test_grid_table_columns_and_numbers(run_cli, tmp_path):
         "friction_force_n",
         "ok",
         "failing",
-        *RULES,
+        *rules_of("link"),
     ):
         assert col in table
     # every combination once
