@@ -50,7 +50,7 @@ def _context(steps: list[Step]) -> tuple[multiprocessing.context.BaseContext, Ca
 
     Returns the context and a test that is true once the server has imported its modules."""
     cad = any(set(s.makes) & set(CAD_ARTEFACTS) for s in steps)
-    return start_server(cad, continuum=any(s.kind == "continuum" for s in steps))
+    return start_server(cad, tuple(sorted({s.kind for s in steps})))
 
 
 def _first_steps(steps: list[Step]) -> list[Step]:

@@ -23,7 +23,8 @@ BASE_PRELOAD = ["fabkit.bundle.server", "fabkit.bundle.steps", "fabkit.bundle.co
 life to the build's, :mod:`fabkit.bundle.lifetime`)."""
 CAD_PRELOAD = ["cadquery", "fabkit.generators.parts"]
 """And for a build that makes CAD parts. Nothing in a build imports trimesh (0.5 s)."""
-CONTINUUM_PRELOAD = ["fabkit.generators.continuum_parts"]
+KIND_CAD_PRELOAD = {"link": [], "continuum": ["fabkit.generators.continuum_parts"]}
+"""And, by kind of design, the parts of that kind (the link's are in ``CAD_PRELOAD``)."""
 
 
 def cad_available() -> bool:
@@ -47,18 +48,18 @@ def default_workers() -> int:
 
 
 def start_server(
-    cad: bool, continuum: bool = False
+    cad: bool, kinds: tuple[str, ...] = ("link",)
 ) -> tuple[multiprocessing.context.BaseContext, Callable[[], bool]]:
     """Start the workers' server (once per process: a later call finds it running and changes
     nothing) and return its context and a test that is true once the server has imported its
     modules (:mod:`fabkit.bundle.ready`): a worker asked for before then would keep the build
-    waiting. ``cad``: preload cadquery and the parts; ``continuum``: the continuum robot's parts
-    too."""
+    waiting. ``cad``: preload cadquery and the parts of the ``kinds`` of design the builds make
+    (:data:`KIND_CAD_PRELOAD`)."""
     from multiprocessing import forkserver, util
 
     preload = BASE_PRELOAD + (CAD_PRELOAD if cad else [])
-    if cad and continuum:
-        preload += CONTINUUM_PRELOAD
+    if cad:
+        preload += [m for kind in kinds for m in KIND_CAD_PRELOAD[kind]]
     # in multiprocessing's own temporary folder, removed with this process
     marker = os.path.join(util.get_temp_dir(), "fabkit-server-ready")
     context = multiprocessing.get_context("forkserver")
