@@ -57,8 +57,8 @@ _HEADLINES = {
         ("length_mm", "rod length", "mm"),
         ("pitch_mm", "section pitch", "mm"),
         ("sections", "compressible sections", ""),
-        ("max_section_compression_mm", "largest section shortening", "mm"),
-        ("narrowest_hole_web_mm", "narrowest web between holes", "mm"),
+        ("max_section_compression_mm", "shortening at the limit", "mm"),
+        ("narrowest_hole_web_mm", "narrowest hole web", "mm"),
     ],
 }
 """The derived quantities the text report opens with, by kind of design."""

@@ -186,9 +186,10 @@ class ContinuumDesign(Model):
     @model_validator(mode="before")
     @classmethod
     def _kind(cls, data: Any) -> Any:
-        """A continuum file may leave out ``[meta] kind``; its model says what it is."""
-        if isinstance(data, dict) and isinstance(data.get("meta"), dict) and "kind" not in data["meta"]:
-            data = {**data, "meta": {**data["meta"], "kind": cls.KIND}}
+        """A continuum file may leave out ``[meta] kind`` (its model says what it is) and
+        ``[meta] name`` (then "continuum")."""
+        if isinstance(data, dict) and isinstance(data.get("meta"), dict):
+            data = {**data, "meta": {"kind": cls.KIND, "name": "continuum", **data["meta"]}}
         return data
 
     @model_validator(mode="after")
