@@ -49,9 +49,32 @@ def resolve_link_geometry(spec: str, base: Path | None) -> LinkGeometry:
         raise ParameterError([f"link.geometry: {path}: {exc}"]) from None
 
 
+def link_design_instead_of_robot(data: dict, path: str) -> str | None:
+    """The message for a link design given where a robot file belongs (``None`` if ``data`` does
+    not look like one): what the file is, and what a robot file needs."""
+    design_only = set(LinkDesign.model_fields) - set(RobotFile.model_fields) - {"meta"}
+    if not design_only & set(data):
+        return None
+    sections = "; ".join(
+        f"[{name}] ({', '.join(info.annotation.model_fields)})"  # type: ignore[union-attr]
+        for name, info in RobotFile.model_fields.items()
+    )
+    return (
+        f"{path} is a link design (a parameter file for `fabkit check` and `fabkit build`), "
+        f"not a robot file. A robot file has the sections {sections}, all optional; to put "
+        f"this link in a robot, build it (`fabkit build {path}`) and write a robot file with "
+        f'[link] geometry = "output/NAME/link-geometry.json" (or "preset:NAME" for a preset)'
+    )
+
+
 def load_robot(path: str | Path | None = None) -> tuple[MalleableRobot, RobotFile, LinkGeometry]:
-    """(robot, robot file, link geometry) from a robot file, or the chapter's robot (``None``)."""
+    """(robot, robot file, link geometry) from a robot file, or the chapter's robot (``None``); a
+    link design given instead of a robot file is named as such."""
     data = read_toml(path) if path is not None else {}
+    if path is not None:
+        message = link_design_instead_of_robot(data, str(path))
+        if message:
+            raise ParameterError([message], str(path))
     spec = validate(RobotFile, data, str(path or "builtin"))
     geometry = resolve_link_geometry(spec.link.geometry, Path(path).parent if path is not None else None)
     try:

@@ -1,7 +1,11 @@
 """fabkit's own errors, under one base class.
 
-Only these map to the command line's exit codes (2 invalid input, 3 output not writable, 4 an output
-could not be generated); anything else that escapes is a bug and shows as one.
+Every exception class fabkit defines derives from :class:`FabkitError` (tests/test_errors.py finds
+them all); where callers expect a builtin, it derives from that too (``class UnitError(InputError,
+ValueError)``, as ezdxf's errors do). Only these map to the command line's exit codes, each class
+carrying its own (``exit_code``: 1 a requirement or rule not met, 2 invalid input, 3 output not
+writable, 4 an output could not be generated); anything else that escapes, a bare ``ValueError`` or
+``OSError`` included, is a bug and shows as one.
 """
 
 from __future__ import annotations
@@ -10,9 +14,14 @@ from __future__ import annotations
 class FabkitError(Exception):
     """Base of every error fabkit raises on purpose."""
 
+    exit_code = 1
+    """The command line's exit code for this error."""
+
 
 class InputError(FabkitError):
     """Input that cannot be used: a parameter file, a robot file, a command-line value (exit 2)."""
+
+    exit_code = 2
 
     def __init__(self, messages: list[str] | str, source: str = "") -> None:
         self.messages = [messages] if isinstance(messages, str) else list(messages)
@@ -29,11 +38,15 @@ class ParameterError(InputError):
 
 
 class BundleError(FabkitError):
-    """The bundle cannot be written where it was asked to go (exit 3)."""
+    """An output cannot be written where it was asked to go (exit 3)."""
+
+    exit_code = 3
 
 
 class BuildError(FabkitError):
     """An output could not be generated for this design (exit 4)."""
+
+    exit_code = 4
 
 
 class PartialBuildError(BuildError):

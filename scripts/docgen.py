@@ -1,4 +1,5 @@
-"""Regenerate the generated parts of the docs: `python -m fabkit.docgen`.
+"""Regenerate the generated parts of the docs: `python scripts/docgen.py` (a development script: it
+writes README.md and docs/design-rules.md in the source tree, so it is not part of the package).
 
 docs/design-rules.md comes from the rule registry (code, severity, parameter, docstring, hint);
 the README's parameter reference comes from the parameter model. tests/test_docs.py fails when
@@ -31,7 +32,7 @@ def rules_markdown() -> str:
     lines = [
         "# Design rules",
         "",
-        "Generated from the rule registry by `python -m fabkit.docgen`; do not edit by hand.",
+        "Generated from the rule registry by `python scripts/docgen.py`; do not edit by hand.",
         "",
         "Each rule has a stable code (it never changes meaning once released), a severity, the",
         "parameter it concerns and a hint. `fabkit check` lists every rule, passed or not; exit code",

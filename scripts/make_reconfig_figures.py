@@ -17,7 +17,7 @@ import numpy as np  # noqa: E402
 from fabkit.api import load_robot as robot_from_file  # noqa: E402
 from fabkit.reconfig import ReconfigurableWorkspace, synthesize_topologies  # noqa: E402
 from fabkit.reconfig.curves import chapter_cycloid, chapter_involute, cycloid, involute  # noqa: E402
-from fabkit.reconfig_plot import synthesis_png, workspace_png  # noqa: E402
+from fabkit.reconfig.plots import synthesis_png, workspace_png  # noqa: E402
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "images"
 R, LMIN, LMAX, A = 110.0, 550.0, 700.0, 5.0

@@ -102,7 +102,7 @@ def test_check_never_imports_cadquery_or_reportlab():
         "import sys; from fabkit.cli import main; rc = main(['check', '--preset', 'tutorial',"
         " '--format', 'json', '-o', '/dev/null']);"
         "heavy = [m for m in ('cadquery', 'OCP', 'reportlab', 'trimesh', 'ezdxf', 'matplotlib',"
-        " 'fabkit.robot_cli', 'fabkit.sizing_cli', 'fabkit.reconfig_cli', 'fabkit.control_cli',"
+        " 'fabkit.cli.robot', 'fabkit.cli.size', 'fabkit.cli.reconfig', 'fabkit.cli.control',"
         " 'fabkit.kinematics', 'fabkit.reconfig', 'fabkit.control') if m in sys.modules];"
         " print(heavy); sys.exit(rc)"
     )

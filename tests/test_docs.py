@@ -2,19 +2,25 @@
 
 from __future__ import annotations
 
+import importlib.util
 import re
 from pathlib import Path
 
-from fabkit.docgen import ROOT, readme_with_reference, rules_markdown
+ROOT = Path(__file__).resolve().parents[1]
+_spec = importlib.util.spec_from_file_location("docgen", ROOT / "scripts" / "docgen.py")
+assert _spec is not None and _spec.loader is not None
+docgen = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(docgen)
+readme_with_reference, rules_markdown = docgen.readme_with_reference, docgen.rules_markdown
 
 
 def test_design_rules_doc_is_generated_from_the_registry():
-    assert (ROOT / "docs" / "design-rules.md").read_text() == rules_markdown(), "run python -m fabkit.docgen"
+    assert (ROOT / "docs" / "design-rules.md").read_text() == rules_markdown(), "run python scripts/docgen.py"
 
 
 def test_readme_parameter_reference_is_current():
     readme = (ROOT / "README.md").read_text()
-    assert readme == readme_with_reference(readme), "run python -m fabkit.docgen"
+    assert readme == readme_with_reference(readme), "run python scripts/docgen.py"
     assert "`spine.compressed_gap`" in readme
 
 

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
-from fabkit.docgen import ROOT
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_minimal_link_template_passes_its_rules(run_cli):

@@ -362,7 +362,7 @@ def plate_figures(design: LinkDesign, plates: list, print_estimates: list, slice
 @step("slicer-profiles", "print", needs=("design",))
 def slicer_profiles(design: LinkDesign) -> list[Product]:
     """The PrusaSlicer profiles the plates and the assembly are meant for."""
-    from fabkit.data import PROFILES, profile_text
+    from fabkit.slicing import PROFILES, profile_text
 
     return [
         Product("slicer-profile", f"print/prusaslicer/{name}.ini", profile_text(name).encode())

@@ -1,12 +1,18 @@
-"""The one code that writes files: a bundle's products and its manifest, atomically.
+"""The one code that writes files: a bundle's products and its manifest, atomically, and every
+other file a command writes.
 
 :func:`write_bundle` writes into a hidden temporary folder beside the target and renames it into
 place when everything succeeded, so a failed or killed build leaves no partial bundle behind; it
-never replaces a folder that is not a fabkit bundle.
+never replaces a folder that is not a fabkit bundle. :func:`write_file` (and :func:`write_text`)
+write one file the same way, through a hidden temporary file beside it; :func:`write_folder`
+a folder of files (a trained model). Every failure to write is a :class:`BundleError` naming the
+path (exit 3); the hidden names (``.NAME.partial-PID...``, ``.NAME.old-PID-...``) are this
+module's, and :func:`remove_partials` removes those of an interrupted process.
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -53,21 +59,99 @@ class Provenance:
         }
 
 
-def write_text(text: str, dest: str | None) -> None:
-    """``text`` to standard output (``dest`` None or "-") or, atomically, to the file ``dest``."""
+def _cannot(path: Path | str, exc: OSError, what: str = "cannot write") -> BundleError:
+    return BundleError(f"{path}: {what} ({exc.strerror or exc})")
+
+
+def write_file(path: str | Path, data: bytes, *, parents: bool = False) -> None:
+    """``data`` into the file ``path``, atomically: written beside it under a hidden name and renamed
+    into place, so the file is either what it was or all of ``data``. ``parents``: create the
+    missing folders first. Raises :class:`BundleError` when it cannot be written."""
+    path = Path(path)
+    if parents:
+        make_folder(path.parent)
+    tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
+    try:
+        tmp.write_bytes(data)
+        os.replace(tmp, path)
+    except BaseException as exc:
+        with contextlib.suppress(OSError):  # a folder that is a file, say: no partial file either
+            tmp.unlink(missing_ok=True)
+        if isinstance(exc, OSError):
+            raise _cannot(path, exc) from None
+        raise
+
+
+def write_text(text: str, dest: str | Path | None) -> None:
+    """``text`` to standard output (``dest`` None or "-") or, atomically, to the file ``dest``
+    (UTF-8)."""
     import sys
 
     if not dest or dest == "-":
         sys.stdout.write(text)
         return
-    path = Path(dest)
-    tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
+    write_file(dest, text.encode("utf-8"))
+
+
+def make_folder(folder: str | Path) -> None:
+    """``folder`` and its missing parents; a :class:`BundleError` when that cannot be done."""
     try:
-        tmp.write_text(text, "utf-8")
-        os.replace(tmp, path)
+        Path(folder).mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise OSError(f"{dest}: cannot write ({exc.strerror})") from None
+        raise _cannot(folder, exc, "cannot create the folder") from None
+
+
+def check_writable(path: str | Path) -> None:
+    """Refuse, before any work is done, a file whose folder does not exist (:class:`BundleError`)."""
+    path = Path(path)
+    parent = path.parent if path.parent != Path("") else Path(".")
+    if not parent.is_dir():
+        raise BundleError(f"{path}: the folder {parent} does not exist")
+
+
+def write_folder(folder: str | Path, files: dict[str, bytes]) -> list[str]:
+    """``files`` (name -> bytes) as the folder ``folder``, atomically: written into a hidden folder
+    beside it and renamed into place, replacing the folder that was there. Returns the names."""
+    folder = Path(os.path.abspath(folder))
+    if folder.exists() and not folder.is_dir():
+        raise BundleError(f"{folder}: exists and is not a folder")
+    tmp: Path | None = None
+    try:
+        tmp = new_folder(folder.parent, f".{folder.name}.partial-{os.getpid()}-")
+        for name, data in files.items():
+            (tmp / _safe_relative(name)).write_bytes(data)
+        if folder.exists():
+            old = new_folder(folder.parent, f".{folder.name}.old-{os.getpid()}-")
+            os.rename(folder, old / "bundle")
+            os.rename(tmp, folder)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.rename(tmp, folder)
+    except OSError as exc:
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
+        raise _cannot(folder, exc) from None
+    except BaseException:
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return list(files)
+
+
+def remove_partials(target: str | Path) -> None:
+    """Remove the hidden files and folders this process made beside ``target`` and put back a
+    folder that an interrupted swap had moved aside (after Ctrl-C)."""
+    target = Path(os.path.abspath(target))
+    parent, name, pid = target.parent, target.name, os.getpid()
+    for old in parent.glob(f".{name}.old-{pid}-*"):
+        if (old / "bundle").is_dir() and not target.exists():
+            os.rename(old / "bundle", target)
+        shutil.rmtree(old, ignore_errors=True)
+    for partial in parent.glob(f".{name}.partial-{pid}*"):
+        if partial.is_dir():
+            shutil.rmtree(partial, ignore_errors=True)
+        else:
+            partial.unlink(missing_ok=True)
 
 
 def _safe_relative(path: str) -> PurePosixPath:
@@ -151,7 +235,7 @@ def write_bundle(
     target = Path(os.path.abspath(target))
     check_target(target)
     parent = target.parent
-    parent.mkdir(parents=True, exist_ok=True)
+    make_folder(parent)
     _remove_stale_partials(parent, target.name)
     seen: set[PurePosixPath] = set()
     for p in products:
@@ -172,7 +256,10 @@ def write_bundle(
     products = [*products, *(Product(k.role, k.path, k.data, k.group) for k in plan.keep)]
     manifest = Product("manifest", "manifest.json", manifest_bytes(provenance, products))
     written = [*products, manifest]
-    tmp = new_folder(parent, f".{target.name}.partial-{os.getpid()}-")
+    try:
+        tmp = new_folder(parent, f".{target.name}.partial-{os.getpid()}-")
+    except OSError as exc:
+        raise _cannot(target, exc) from None
     try:
         for p in written:
             dest = tmp / _safe_relative(p.path)
@@ -186,6 +273,9 @@ def write_bundle(
             shutil.rmtree(old, ignore_errors=True)
         else:
             os.rename(tmp, target)
+    except OSError as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise _cannot(target, exc) from None
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

@@ -1,26 +1,21 @@
 """`fabkit control solve | babble | train | evaluate | benchmark | check`: the tendon-driven continuum
 robot on a design file (TOML) or a preset name (default: chapter-continuum).
 
-JSON on stdout; lengths mm, forces N. Exit codes as `fabkit`: 0 success, 1 design-rule errors (check)
-or a solve that did not converge, 2 invalid input (nothing written), 3 an output that cannot be
-written, 130 interrupted.
+JSON on stdout; lengths mm, forces N. Exit codes as `fabkit` (:mod:`fabkit.cli.common`): 0 success,
+1 design-rule errors (check) or a solve that did not converge, 2 invalid input (nothing written), 3
+an output that cannot be written, 130 interrupted.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import math
-import os
 import sys
 from pathlib import Path
-from typing import Any
 
-EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_OUTPUT = 0, 1, 2, 3
-
-
-class ControlInputError(ValueError):
-    """Bad input to a control command (exit 2)."""
+from fabkit.bundle.writer import check_writable, make_folder, write_file, write_folder
+from fabkit.cli.common import EXIT_FAILED, EXIT_OK, emit, numbers, rounded, whole
+from fabkit.errors import BundleError, UsageError
 
 
 def _robot(spec: str | None):
@@ -31,108 +26,47 @@ def _robot(spec: str | None):
     return TendonRobot(design, source=source)
 
 
-def _emit(data: dict) -> None:
-    sys.stdout.write(json.dumps(data, indent=2) + "\n")
-
-
-def _round(values: Any, digits: int = 6) -> Any:
-    import numpy as np
-
-    return np.round(np.asarray(values, float), digits).tolist()
-
-
-def _atomic_bytes(path: Path, data: bytes) -> None:
-    tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
-    try:
-        tmp.write_bytes(data)
-        os.replace(tmp, path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise OSError(f"{path}: cannot write ({exc.strerror})") from None
-
-
-def _check_output_dir(path: Path) -> None:
-    parent = path.parent if path.parent != Path("") else Path(".")
-    if not parent.is_dir():
-        raise OSError(f"{path}: the folder {parent} does not exist")
-
-
-def _values(text: str, name: str, count: int) -> list[float]:
-    try:
-        values = [float(v) for v in text.replace(",", " ").split()]
-    except ValueError:
-        raise ControlInputError(f"{name}: {text!r} is not a list of numbers") from None
-    if len(values) != count:
-        raise ControlInputError(f"{name}: {len(values)} values given; the robot has {count} tendons")
-    for v in values:
-        if not math.isfinite(v) or abs(v) > 1e6:
-            raise ControlInputError(f"{name}: {v} is not a finite value within +-1e6")
-    return values
-
-
 def cmd_solve(args: argparse.Namespace) -> int:
     robot = _robot(args.robot)
-    limit = robot.model.max_tension
     out = Path(args.output) if args.output else None
     if out is not None:
         if out.suffix.lower() != ".png":
-            raise ControlInputError(f"-o: {out.name}: the picture must be a .png")
-        _check_output_dir(out)
+            raise UsageError(f"-o: {out.name}: the picture must be a .png")
+        check_writable(out)
     if args.tensions is not None:
-        tau = _values(args.tensions, "--tensions", robot.tendons)
-        for v in tau:
-            if v < 0 or v > limit:
-                raise ControlInputError(
-                    f"--tensions: {v:g} N must be within 0 and tendons.max_tension ({limit:g} N)"
-                )
-        res = robot.solve_tensions(tau)
+        res = robot.solve_tensions(robot.checked_tensions(args.tensions, "--tensions"))
         mode = "tension"
     else:
-        if args.pull:
-            pull = _values(args.lengths, "--lengths", robot.tendons)
-            lengths = robot.rest_lengths_mm - pull
-        else:
-            lengths = _values(args.lengths, "--lengths", robot.tendons)
-        import numpy as np
-
-        rest = robot.rest_lengths_mm
-        low = rest - robot.model.length_mm * 0.5
-        if np.any(np.asarray(lengths) < low) or np.any(np.asarray(lengths) > rest + robot.model.length_mm):
-            raise ControlInputError(
-                f"--lengths: {np.round(lengths, 3).tolist()} mm outside "
-                f"{low[0]:g}..{rest[0] + robot.model.length_mm:g} mm (rest lengths "
-                f"{rest[0]:.3f} mm)"
-            )
-        res = robot.solve_lengths(lengths)
+        res = robot.solve_lengths(robot.checked_lengths(args.lengths, "--lengths", pull=args.pull))
         mode = "length"
     data = {
         "robot": robot.source,
         "mode": mode,
         "converged": res.converged,
-        "tip_mm": _round(res.tip_mm),
-        "tensions_n": _round(res.tensions_n),
-        "lengths_mm": _round(res.lengths_mm),
-        "slack_mm": _round(res.slack_mm),
-        "rest_lengths_mm": _round(robot.rest_lengths_mm),
+        "tip_mm": rounded(res.tip_mm),
+        "tensions_n": rounded(res.tensions_n),
+        "lengths_mm": rounded(res.lengths_mm),
+        "slack_mm": rounded(res.slack_mm),
+        "rest_lengths_mm": rounded(robot.rest_lengths_mm),
         "iterations": res.iterations,
         "residual": res.residual,
         "reason": res.reason,
-        "shape_mm": _round(res.shape_mm, 4),
+        "shape_mm": rounded(res.shape_mm, 4),
     }
     if out is not None:
         from fabkit.control.plots import shape_png
 
-        _atomic_bytes(
+        write_file(
             out,
             shape_png(
                 [res.shape_mm],
-                [f"tip {_round(res.tip_mm, 1)} mm"],
+                [f"tip {rounded(res.tip_mm, 1)} mm"],
                 robot.design.tendons.radius,
                 title=robot.design.meta.name,
             ),
         )
         data["picture"] = str(out)
-    _emit(data)
+    emit(data)
     if not res.converged:
         print(f"fabkit: the solve did not converge: {res.reason}", file=sys.stderr)
         return EXIT_FAILED
@@ -148,13 +82,13 @@ def _client(args: argparse.Namespace):
 
 
 def cmd_babble(args: argparse.Namespace) -> int:
-    from fabkit.control.babble import babble, write_table
+    from fabkit.control.babble import babble, table_bytes
 
     robot = _robot(args.robot)
     out = Path(args.output)
     if out.suffix.lower() not in (".parquet", ".csv"):
-        raise ControlInputError(f"-o: {out.name}: the table must be .parquet or .csv")
-    _check_output_dir(out)
+        raise UsageError(f"-o: {out.name}: the table must be .parquet or .csv")
+    check_writable(out)
     cl = _client(args)
     try:
         frame = babble(robot, args.n, seed=args.seed, dask_client=cl, progress=not args.quiet)
@@ -163,8 +97,8 @@ def cmd_babble(args: argparse.Namespace) -> int:
             cl.close()
             if not args.scheduler:
                 cl.cluster.close()
-    write_table(frame, out)
-    _emit(
+    write_file(out, table_bytes(frame, out.suffix))
+    emit(
         {
             "output": str(out),
             "samples": int(len(frame)),
@@ -177,13 +111,10 @@ def cmd_babble(args: argparse.Namespace) -> int:
 
 def cmd_train(args: argparse.Namespace) -> int:
     from fabkit.control.babble import read_table
-    from fabkit.control.learn import DataError, calibrate_modulus, read_real_csv, train, with_modulus_factor
+    from fabkit.control.learn import calibrate_modulus, read_real_csv, train, with_modulus_factor
 
     robot = _robot(args.robot)
-    try:
-        table = read_table(args.data)
-    except (OSError, ValueError) as exc:
-        raise DataError(f"{args.data}: cannot read the table ({exc})") from None
+    table = read_table(args.data)
     lengths, tips, _ = read_real_csv(args.real, robot.tendons)
     factor = 1.0
     if args.calibrate > 0:
@@ -196,63 +127,21 @@ def cmd_train(args: argparse.Namespace) -> int:
     sim = with_modulus_factor(robot, factor)
     model = train(sim, table, lengths, tips, modulus_factor=factor, seed=args.seed, max_iter=args.max_iter)
     out = Path(args.output)
-    _check_output_dir(out)
-    files = model.save(out)
-    _emit({"output": str(out), "files": files, "modulus_factor": factor, **model.info})
+    check_writable(out)
+    files = write_folder(out, model.files())
+    emit({"output": str(out), "files": files, "modulus_factor": factor, **model.info})
     return EXIT_OK
 
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
-    import numpy as np
-    import pandas as pd
-
-    from fabkit.control.learn import ControlModel, DataError
+    from fabkit.control.benchmark import evaluate_policies
+    from fabkit.control.learn import ControlModel, read_targets
 
     model = ControlModel.load(args.model)
-    try:
-        targets_frame = pd.read_csv(args.targets)
-    except (OSError, ValueError) as exc:
-        raise DataError(f"{args.targets}: cannot read the CSV ({exc})") from None
-    missing = [c for c in ("x_mm", "y_mm", "z_mm") if c not in targets_frame.columns]
-    if missing:
-        raise DataError(f"{args.targets}: missing column(s) {', '.join(missing)}")
-    targets = targets_frame[["x_mm", "y_mm", "z_mm"]].to_numpy(float)
-    if not np.all(np.isfinite(targets)):
-        raise DataError(f"{args.targets}: the targets must be finite numbers")
-    sim = model.sim
-    home = sim.solve_batch(sim.rest_lengths_mm[None], mode="length").tip_mm
-    current = np.repeat(home, len(targets), 0)
-    out: dict[str, Any] = {"model": str(args.model), "targets": len(targets), "policies": {}}
-    plant = None
-    if args.stand_in:
-        from fabkit.control.benchmark import STAND_IN, TrackedRobot, stand_in_robot
-
-        plant = TrackedRobot(
-            stand_in_robot(_robot(args.robot), STAND_IN), STAND_IN.noise_mm, np.random.default_rng(args.seed)
-        )
-        current = np.repeat(plant(plant.robot.rest_lengths_mm[None]), len(targets), 0)
-    commands = {
-        "inverse": model.policy_inverse(targets, current),
-        "A_open": model.policy_a(targets, current)[0],
-        "B": model.policy_b(targets, current),
-    }
-    if plant is not None:
-        commands["A"] = model.policy_a(targets, current, plant)[0]
-        commands["C"] = model.policy_c(targets, current, plant)[0]
-    for name, cmd in commands.items():
-        sol = sim.solve_batch(cmd, mode="length")
-        predicted = sol.tip_mm - model.gp_error(cmd, sol.tip_mm)  # the model's idea of the real tip
-        entry: dict[str, Any] = {
-            "lengths_mm": _round(cmd, 4),
-            "predicted_error_mm": _round(np.linalg.norm(predicted - targets, axis=1), 4),
-        }
-        if plant is not None:
-            err = np.linalg.norm(plant.true_tips(cmd) - targets, axis=1)
-            entry.update(
-                error_mm=_round(err, 4), mean_mm=float(err.mean()), p90_mm=float(np.percentile(err, 90))
-            )
-        out["policies"][name] = entry
-    _emit(out)
+    targets = read_targets(args.targets)
+    plant = _robot(args.robot) if args.stand_in else None
+    policies = evaluate_policies(model, targets, plant, seed=args.seed)
+    emit({"model": str(args.model), "targets": len(targets), "policies": policies})
     return EXIT_OK
 
 
@@ -262,8 +151,8 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
     robot = _robot(args.robot)
     folder = Path(args.output)
     if folder.exists() and not folder.is_dir():
-        raise OSError(f"{folder}: exists and is not a folder")
-    _check_output_dir(folder)
+        raise BundleError(f"{folder}: exists and is not a folder")
+    check_writable(folder)
     cl = _client(args)
     try:
         report = run_benchmark(
@@ -282,14 +171,14 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
             cl.close()
             if not args.scheduler:
                 cl.cluster.close()
-    folder.mkdir(exist_ok=True)
+    make_folder(folder)
     data = public(report)
-    _atomic_bytes(folder / "benchmark.json", (json.dumps(data, indent=2) + "\n").encode())
+    write_file(folder / "benchmark.json", (json.dumps(data, indent=2) + "\n").encode())
     if args.plots:
         from fabkit.control.plots import errors_png
 
-        _atomic_bytes(folder / "errors.png", errors_png(report["_objects"]["errors"]))
-    _emit(
+        write_file(folder / "errors.png", errors_png(report["_objects"]["errors"]))
+    emit(
         {
             "output": str(folder / "benchmark.json"),
             **{k: data[k] for k in ("inverse", "A_open", "A", "B", "C")},
@@ -303,7 +192,7 @@ def cmd_check(args: argparse.Namespace) -> int:
 
     robot = _robot(args.robot)
     report = check_continuum(robot.design)
-    _emit(report_dict(report, robot.source))
+    emit(report_dict(report, robot.source))
     return EXIT_OK if report.ok else EXIT_FAILED
 
 
@@ -351,14 +240,7 @@ def cmd_build(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if not 1 <= value <= 10_000_000:
-        raise argparse.ArgumentTypeError(f"{value} must be within 1 and 10000000")
-    return value
+_positive = whole(1, 10_000_000)
 
 
 def add_control_commands(sub) -> None:
@@ -387,8 +269,10 @@ def add_control_commands(sub) -> None:
 
     p = with_robot(csub.add_parser("solve", help="shape and tip for tendon tensions or lengths"))
     group = p.add_mutually_exclusive_group(required=True)
-    group.add_argument("--tensions", help="tendon tensions, N (e.g. '2,0,0,0')")
-    group.add_argument("--lengths", help="tendon lengths l_i, mm (with --pull: pulls from the rest lengths)")
+    group.add_argument("--tensions", type=numbers(), help="tendon tensions, N (e.g. '2,0,0,0')")
+    group.add_argument(
+        "--lengths", type=numbers(), help="tendon lengths l_i, mm (with --pull: pulls from the rest lengths)"
+    )
     p.add_argument("--pull", action="store_true", help="--lengths are pulls (mm) from the rest lengths")
     p.add_argument("-o", "--output", help="a picture of the shape (.png)")
     p.set_defaults(func=cmd_solve)

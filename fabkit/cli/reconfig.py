@@ -1,8 +1,8 @@
 """`fabkit reconfig workspace | synth`: the reconfigurable workspace and topology synthesis on a
 robot file (docs/reconfiguration.md). Lengths mm, angles on the command line degrees.
 
-Exit codes as `fabkit`: 0 success, 1 no candidate for the target, 2 invalid input (nothing
-written), 3 an output cannot be written.
+Exit codes as `fabkit` (:mod:`fabkit.cli.common`): 0 success, 1 no candidate for the target, 2
+invalid input (nothing written), 3 an output cannot be written.
 """
 
 from __future__ import annotations
@@ -11,49 +11,22 @@ import argparse
 import functools
 import json
 import math
-import os
-import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-EXIT_OK, EXIT_NO_CANDIDATE, EXIT_INPUT, EXIT_OUTPUT = 0, 1, 2, 3
+from fabkit.bundle.writer import make_folder, write_file
+from fabkit.cli.common import EXIT_FAILED, EXIT_OK, emit, fail, finite, point
+from fabkit.errors import BundleError, UsageError
+
 WORKSPACE_FORMATS = ("stl", "ply", "glb", "png")
 CHAPTER_LIMITS = {"r_min": 110.0, "length_min": 550.0, "length_max": 700.0, "bend_max_deg": math.degrees(5.0)}
 
 
-class _Finite(argparse.Action):
-    def __call__(self, parser: Any, namespace: Any, values: Any, option_string: str | None = None) -> None:
-        items = values if isinstance(values, list) else [values]
-        for v in items:
-            if not math.isfinite(v) or abs(v) > 1e7:
-                parser.error(f"{option_string}: {v} is not a finite value within +-1e7")
-        setattr(namespace, self.dest, values)
-
-
-def _emit(data: dict[str, Any]) -> None:
-    sys.stdout.write(json.dumps(data, indent=2) + "\n")
-
-
-def _fail(message: str, code: int) -> int:
-    print(f"fabkit: error: {message}", file=sys.stderr)
-    return code
-
-
-def _write_atomic(path: Path, data: bytes) -> None:
-    tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
-    try:
-        tmp.write_bytes(data)
-        os.replace(tmp, path)
-    except OSError:
-        tmp.unlink(missing_ok=True)
-        raise
-
-
 def _workspace(args: argparse.Namespace) -> tuple[Any, Any]:
-    """(robot, workspace) from the robot file and the limit options; raises ValueError naming
-    the option."""
+    """(robot, workspace) from the robot file and the limit options; a UsageError names the
+    option."""
     from fabkit.api import load_robot as robot_from_file
 
     robot, spec, geometry = robot_from_file(args.robot)
@@ -75,15 +48,15 @@ def _workspace(args: argparse.Namespace) -> tuple[Any, Any]:
         if value is not None:
             if not value > 0:
                 unit = "deg" if key == "bend_max_deg" else "mm"
-                raise ValueError(f"{option}: {value:g} {unit} must be positive")
+                raise UsageError(f"{option}: {value:g} {unit} must be positive")
             limits[key] = value
     if limits["length_max"] < limits["length_min"]:
-        raise ValueError(
+        raise UsageError(
             f"--length-max: {limits['length_max']:g} mm must be at least the minimum length "
             f"({limits['length_min']:g} mm)"
         )
     if limits["bend_max_deg"] > 360.0:
-        raise ValueError(f"--bend-max: {limits['bend_max_deg']:g} deg must be at most 360 deg")
+        raise UsageError(f"--bend-max: {limits['bend_max_deg']:g} deg must be at most 360 deg")
     ws = _cached_workspace(
         limits["r_min"],
         limits["length_min"],
@@ -137,21 +110,18 @@ def cmd_workspace(args: argparse.Namespace) -> int:
     out = Path(args.output)
     fmt = out.suffix.lower().lstrip(".")
     if fmt not in WORKSPACE_FORMATS:
-        raise ValueError(f"-o: {out.name}: the suffix must be one of .stl .ply .glb .png")
+        raise UsageError(f"-o: {out.name}: the suffix must be one of .stl .ply .glb .png")
     _, ws = _workspace(args)
     if fmt == "png":
-        from fabkit.reconfig_plot import workspace_png
+        from fabkit.reconfig.plots import workspace_png
 
         data = workspace_png(ws, args.which)
     else:
         from fabkit.reconfig.scene import region_bytes
 
         data = region_bytes(ws, args.which, fmt, segments=args.segments)
-    try:
-        _write_atomic(out, data)
-    except OSError as exc:
-        return _fail(f"{out}: cannot write ({exc.strerror})", EXIT_OUTPUT)
-    _emit(
+    write_file(out, data)
+    emit(
         {
             "output": str(out),
             "bytes": len(data),
@@ -164,42 +134,25 @@ def cmd_workspace(args: argparse.Namespace) -> int:
 
 
 def cmd_synth(args: argparse.Namespace) -> int:
+    from fabkit.reconfig.plots import synthesis_png, workspace_png
     from fabkit.reconfig.scene import scene_glb, scene_index, synthesis_scene
-    from fabkit.reconfig.synthesis import synthesize_topologies
-    from fabkit.reconfig_plot import synthesis_png
+    from fabkit.reconfig.synthesis import synthesize_topologies, why_no_candidate
 
     p5, p6 = np.array(args.p5, dtype=float), np.array(args.p6, dtype=float)
     if np.linalg.norm(p6 - p5) < 1.0:
-        raise ValueError(
+        raise UsageError(
             f"--p6: must be at least 1 mm from --p5 (it is {np.linalg.norm(p6 - p5):.3g} mm): "
             "P6 gives the distal link's direction"
         )
     out = Path(args.output)
     if out.exists() and not out.is_dir():
-        return _fail(f"-o: {out} exists and is not a folder", EXIT_OUTPUT)
+        raise BundleError(f"-o: {out} exists and is not a folder")
     robot, ws = _workspace(args)
     candidates = synthesize_topologies(
         robot, p5, p6, workspace=ws, n_dihedral=args.n_dihedral, keep_invalid=args.all, grid=args.grid
     )
     if not any(c.valid for c in candidates):
-        joint = p5 + ws.reach * (p6 - p5) / np.linalg.norm(p6 - p5)
-        if not ws.contains(p5, "p5_free"):
-            reason = (
-                f"P5 {np.round(p5, 3).tolist()} mm is beyond reach: outside the reconfigurable workspace "
-                f"of the end effector ({ws.volume_m3('p5_free'):.3f} m^3, any link shape and joint angle)"
-            )
-        elif not ws.contains(joint, "joint"):
-            reason = (
-                f"P5 is within reach, but the distal joint would be at {np.round(joint, 3).tolist()} mm "
-                "(reach along P6 -> P5), beyond the link's reach: choose another P6"
-            )
-        else:
-            reason = (
-                f"P5 is within reach and the distal joint at {np.round(joint, 3).tolist()} mm too, but no "
-                f"sampled turn of the distal axis ({args.n_dihedral} samples) has a link shape with its "
-                "end tangent perpendicular to that axis: sample more (--n-dihedral) or choose another P6"
-            )
-        return _fail(f"no candidate: {reason}", EXIT_NO_CANDIDATE)
+        return fail(f"no candidate: {why_no_candidate(ws, p5, p6, args.n_dihedral)}", EXIT_FAILED)
     scene = synthesis_scene(ws, robot, candidates, p5, p6, segments=args.segments)
     files = {
         "scene": "scene.glb",
@@ -207,8 +160,6 @@ def cmd_synth(args: argparse.Namespace) -> int:
         "overview": "overview.png",
         "workspace": "reachable.png",
     }
-    from fabkit.reconfig_plot import workspace_png
-
     blobs = {
         "scene.glb": scene_glb(scene),
         "overview.png": synthesis_png(ws, candidates, p5, p6),
@@ -216,14 +167,11 @@ def cmd_synth(args: argparse.Namespace) -> int:
     }
     index = scene_index(ws, candidates, p5, p6, files=files, extra={"limits": _limits_json(ws)})
     blobs["candidates.json"] = (json.dumps(index, indent=2) + "\n").encode()
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        for name, data in blobs.items():
-            _write_atomic(out / name, data)
-    except OSError as exc:
-        return _fail(f"{out}: cannot write ({exc.strerror})", EXIT_OUTPUT)
+    make_folder(out)
+    for name, data in blobs.items():
+        write_file(out / name, data)
     best = candidates[0]
-    _emit(
+    emit(
         {
             "output": str(out),
             "files": sorted(blobs),
@@ -258,12 +206,10 @@ def add_reconfig_commands(sub: Any) -> None:
             help="the chapter's link limits (r_min 110 mm, 550-700 mm, a = 5 rad) instead of the "
             "robot's link geometry",
         )
-        p.add_argument("--r-min", type=float, action=_Finite, help="minimum bend radius, mm")
-        p.add_argument("--length-min", type=float, action=_Finite, help="shortest link, mm")
-        p.add_argument("--length-max", type=float, action=_Finite, help="longest link, mm")
-        p.add_argument(
-            "--bend-max", dest="bend_max_deg", type=float, action=_Finite, help="maximum total bend, deg"
-        )
+        p.add_argument("--r-min", type=finite, help="minimum bend radius, mm")
+        p.add_argument("--length-min", type=finite, help="shortest link, mm")
+        p.add_argument("--length-max", type=finite, help="longest link, mm")
+        p.add_argument("--bend-max", dest="bend_max_deg", type=finite, help="maximum total bend, deg")
         p.add_argument(
             "--segments",
             type=int,
@@ -286,23 +232,9 @@ def add_reconfig_commands(sub: Any) -> None:
     p.set_defaults(func=cmd_workspace)
 
     p = common(rsub.add_parser("synth", help="link topologies that put the end effector at a pose"))
+    p.add_argument("--p5", **point(), required=True, help="end-effector target, mm")
     p.add_argument(
-        "--p5",
-        type=float,
-        nargs=3,
-        required=True,
-        metavar=("X", "Y", "Z"),
-        action=_Finite,
-        help="end-effector target, mm",
-    )
-    p.add_argument(
-        "--p6",
-        type=float,
-        nargs=3,
-        required=True,
-        metavar=("X", "Y", "Z"),
-        action=_Finite,
-        help="a point on the distal link (its direction from P5), mm",
+        "--p6", **point(), required=True, help="a point on the distal link (its direction from P5), mm"
     )
     p.add_argument("-o", "--output", required=True, help="folder for scene.glb, candidates.json and pictures")
     p.add_argument(

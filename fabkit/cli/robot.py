@@ -1,65 +1,23 @@
 """`fabkit robot fk | ik | classify | workspace`: the kinematics on a robot file, JSON out.
 
 Angles on the command line and in the JSON are degrees (radians too, in the JSON); lengths mm.
-Exit codes as `fabkit`: 0 success, 1 an unreachable target, 2 invalid input, 3 output not written.
+Exit codes as `fabkit` (:mod:`fabkit.cli.common`): 0 success, 1 an unreachable target, 2 invalid
+input, 3 output not written.
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
-import os
 import sys
 from pathlib import Path
 
-EXIT_OK, EXIT_UNREACHABLE, EXIT_INPUT = 0, 1, 2
-
-
-class _Finite(argparse.Action):
-    def __call__(self, parser, namespace, values, option_string=None):
-        items = values if isinstance(values, list) else [values]
-        for v in items:
-            if not math.isfinite(v) or abs(v) > 1e7:
-                parser.error(f"{option_string}: {v} is not a finite value within +-1e7")
-        setattr(namespace, self.dest, values)
-
-
-def link_design_instead_of_robot(data: dict, path: str) -> str | None:
-    """The message for a link design given where a robot file belongs (``None`` if ``data`` does
-    not look like one): what the file is, and what a robot file needs."""
-    from fabkit.params.model import LinkDesign
-    from fabkit.params.robot import RobotFile
-
-    design_only = set(LinkDesign.model_fields) - set(RobotFile.model_fields) - {"meta"}
-    if not design_only & set(data):
-        return None
-    sections = "; ".join(
-        f"[{name}] ({', '.join(info.annotation.model_fields)})"  # type: ignore[union-attr]
-        for name, info in RobotFile.model_fields.items()
-    )
-    return (
-        f"{path} is a link design (a parameter file for `fabkit check` and `fabkit build`), "
-        f"not a robot file. A robot file has the sections {sections}, all optional; to put "
-        f"this link in a robot, build it (`fabkit build {path}`) and write a robot file with "
-        f'[link] geometry = "output/NAME/link-geometry.json" (or "preset:NAME" for a preset)'
-    )
+from fabkit.cli.common import EXIT_FAILED, EXIT_OK, emit, finite, point
 
 
 def _robot(args):
     from fabkit.api import load_robot
-    from fabkit.errors import ParameterError
-    from fabkit.params.load import read_toml
 
-    if args.robot is not None:
-        message = link_design_instead_of_robot(read_toml(args.robot), args.robot)
-        if message:
-            raise ParameterError([message], args.robot)
     return load_robot(args.robot)
-
-
-def _emit(data: dict) -> None:
-    sys.stdout.write(json.dumps(data, indent=2) + "\n")
 
 
 def _vec(v) -> list[float]:
@@ -70,7 +28,7 @@ def cmd_fk(args) -> int:
     robot, _, _ = _robot(args)
     phi1, phi2 = math.radians(args.phi1), math.radians(args.phi2)
     points = robot.fk_points(phi1, phi2)
-    _emit(
+    emit(
         {
             "phi1_deg": args.phi1,
             "phi2_deg": args.phi2,
@@ -104,7 +62,7 @@ def cmd_ik(args) -> int:
                 "error_mm": error,
             }
         )
-    _emit(
+    emit(
         {
             "target_mm": _vec(target),
             "topology_class": robot.topology_class(),
@@ -119,7 +77,7 @@ def cmd_ik(args) -> int:
             f"(residual {residual:.3g} mm; tolerance {args.tolerance:g} mm)",
             file=sys.stderr,
         )
-        return EXIT_UNREACHABLE
+        return EXIT_FAILED
     return EXIT_OK
 
 
@@ -130,7 +88,7 @@ def cmd_classify(args) -> int:
 
     robot, spec, geometry = _robot(args)
     g = robot.axes_geometry()
-    _emit(
+    emit(
         {
             "topology_class": robot.topology_class(),
             "axes_angle_deg": math.degrees(g.angle),
@@ -152,27 +110,23 @@ def cmd_classify(args) -> int:
 
 
 def cmd_workspace(args) -> int:
+    from fabkit.bundle.writer import write_file
+    from fabkit.errors import UsageError
     from fabkit.exporters.mesh import FORMATS, mesh_bytes
     from fabkit.exporters.plot import workspace_png
 
     out = Path(args.output)
     fmt = out.suffix.lower().lstrip(".")
     if fmt not in (*FORMATS, "png"):
-        raise ValueError(f"-o: {out.name}: the suffix must be one of .stl .ply .glb .png")
+        raise UsageError(f"-o: {out.name}: the suffix must be one of .stl .ply .glb .png")
     robot, _, _ = _robot(args)
     vertices, faces = robot.workspace_grid(args.resolution, args.resolution)
     if fmt == "png":
         data = workspace_png(vertices, faces, robot.points, f"workspace ({robot.topology_class()})")
     else:
         data = mesh_bytes(vertices, faces, fmt)
-    tmp = out.with_name(f".{out.name}.partial-{os.getpid()}")
-    try:
-        tmp.write_bytes(data)
-        os.replace(tmp, out)
-    except OSError:
-        tmp.unlink(missing_ok=True)
-        raise
-    _emit(
+    write_file(out, data)
+    emit(
         {
             "output": str(out),
             "bytes": len(data),
@@ -193,25 +147,16 @@ def add_robot_commands(sub) -> None:
         return p
 
     p = with_file(rsub.add_parser("fk", help="end effector for joint angles"))
-    p.add_argument("--phi1", type=float, required=True, action=_Finite, help="joint 1, deg")
-    p.add_argument("--phi2", type=float, required=True, action=_Finite, help="joint 2, deg")
+    p.add_argument("--phi1", type=finite, required=True, help="joint 1, deg")
+    p.add_argument("--phi2", type=finite, required=True, help="joint 2, deg")
     p.set_defaults(func=cmd_fk)
 
     p = with_file(rsub.add_parser("ik", help="every joint solution for a target"))
-    p.add_argument(
-        "--target",
-        type=float,
-        nargs=3,
-        required=True,
-        metavar=("X", "Y", "Z"),
-        action=_Finite,
-        help="end-effector target, mm",
-    )
+    p.add_argument("--target", **point(), required=True, help="end-effector target, mm")
     p.add_argument(
         "--tolerance",
-        type=float,
+        type=finite,
         default=1e-6,
-        action=_Finite,
         help="accept a branch whose FK lands within this distance (mm)",
     )
     p.set_defaults(func=cmd_ik)

@@ -1,112 +1,52 @@
 """`fabkit size`, `fabkit sweep` and `fabkit build-many`: from requirements to a design, a design
 space to a table and plots, many designs to many bundles.
 
-Exit codes as `fabkit`: 0 success; 1 the requirements cannot be met (size) or a design failed
-(build-many); 2 invalid input (nothing written); 3 an output cannot be written.
+Exit codes as `fabkit` (:mod:`fabkit.cli.common`): 0 success; 1 the requirements cannot be met
+(size) or a design failed (build-many); 2 invalid input, an out-of-bounds requirement included
+(nothing written); 3 an output cannot be written. Requirements are quantities read as a parameter
+file's (``--length-min "15 cm"``) and checked against the bounds of ``requirements.*``.
 """
 
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from pathlib import Path
 from typing import Any
 
-EXIT_OK, EXIT_RULES, EXIT_INPUT = 0, 1, 2
-_SIZING_KEYS = ("diameter",)
-
-
-def _number(text: str, what: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise _usage(f"{what}: {text!r} is not a number") from None
-    if not math.isfinite(value):
-        raise _usage(f"{what}: {text} is not a finite number")
-    return value
-
-
-def _usage(message: str) -> Exception:
-    from fabkit.errors import UsageError
-
-    return UsageError(message)
-
-
-def _diameters(value: Any, what: str) -> tuple[float, ...]:
-    """One diameter or a range "40-50" / [40, 50] (every 1 mm in it)."""
-    import numpy as np
-
-    if isinstance(value, list):
-        lo, hi = (float(v) for v in value)
-    elif isinstance(value, int | float):
-        lo = hi = float(value)
-    else:
-        text = str(value).replace(":", "-")
-        parts = text.split("-") if "-" in text.lstrip("-") else [text]
-        lo, hi = (_number(parts[0], what), _number(parts[-1], what))
-    if not (5 < lo <= hi <= 1000):
-        raise _usage(f"{what}: {lo:g} to {hi:g} mm is not a diameter range within (5, 1000] mm")
-    return tuple(float(x) for x in np.unique(np.round(np.append(np.arange(lo, hi, 1.0), hi), 3)))
-
-
-def _base_and_requirements(args: argparse.Namespace):
-    from fabkit.params import DEFAULT_PRESET, design_from_dict, load_preset
-    from fabkit.params.load import preset_text, read_toml
-
-    if args.file and args.preset:
-        raise _usage("give a parameter file or --preset, not both")
-    if args.file:
-        data, source = read_toml(args.file), args.file
-    else:
-        import tomllib
-
-        name = args.preset or DEFAULT_PRESET
-        data, source = tomllib.loads(preset_text(name)), f"preset:{name}"
-        load_preset(name)
-    extra = {
-        k: data.get("requirements", {}).pop(k) for k in _SIZING_KEYS if k in data.get("requirements", {})
-    }
-    return design_from_dict(data, source), extra, source
+from fabkit.cli.common import EXIT_FAILED, EXIT_OK, quantity
 
 
 def cmd_size(args: argparse.Namespace) -> int:
     import time
 
-    from fabkit.bundle.writer import write_text as _write_text
+    from fabkit.bundle.writer import write_text
+    from fabkit.errors import UsageError
     from fabkit.sizing.report import sized_file
-    from fabkit.sizing.solve import Infeasible, Request, size
+    from fabkit.sizing.request import named_after, request, starting_design
+    from fabkit.sizing.solve import Infeasible, size
 
     started = time.perf_counter()
-    base, extra, source = _base_and_requirements(args)
-    r = base.requirements
-    if args.diameter is not None:
-        diameters = _diameters(args.diameter, "--diameter")
-    elif "diameter" in extra:
-        diameters = _diameters(extra["diameter"], "requirements.diameter")
-    else:
-        diameters = (base.flaps.diameter,)
-    pins: dict[str, float] = {}
+    base, extra, source = starting_design(args.file, args.preset)
+    pins: dict[str, str] = {}
     for item in args.pin or []:
         key, sep, value = item.partition("=")
         if not sep:
-            raise _usage(f"--pin {item!r}: expected KEY=VALUE (e.g. spine.segment_count=12)")
-        pins[key.strip()] = _number(value.strip(), f"--pin {key.strip()}")
-    lmin = r.length_min if args.length_min is None else args.length_min
-    lmax = r.length_max if args.length_max is None else args.length_max
-    if lmin > lmax:
-        raise _usage(f"--length-min ({lmin:g} mm) must not exceed --length-max ({lmax:g} mm)")
-    request = Request(
-        diameters=diameters,
-        bend_angle=r.bend_angle if args.bend_angle is None else args.bend_angle,
-        length_min=lmin,
-        length_max=lmax,
+            raise UsageError(f"--pin {item!r}: expected KEY=VALUE (e.g. spine.segment_count=12)")
+        pins[key.strip()] = value.strip()
+    asked = request(
+        base,
+        extra,
+        diameter=args.diameter,
+        pins=pins,
+        bend_angle=args.bend_angle,
+        length_min=args.length_min,
+        length_max=args.length_max,
         holding_force=args.holding_force,
         clear_bore=args.clear_bore,
-        pins=pins,
     )
     try:
-        solution = size(request, base)
+        solution = size(asked, base)
     except Infeasible as exc:
         print("fabkit size: these requirements cannot all be met:", file=sys.stderr)
         for line in exc.conflicts:
@@ -115,14 +55,9 @@ def cmd_size(args: argparse.Namespace) -> int:
             near = ", ".join(f"{k} = {v:g}" for k, v in exc.nearest.items())
             print(f"  nearest feasible request: {near}", file=sys.stderr)
         print("  nothing written", file=sys.stderr)
-        return EXIT_RULES
-    import re
-
-    stem = Path(args.output).stem
-    if re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,79}", stem):
-        d = solution.design
-        solution.design = d.model_copy(update={"meta": d.meta.model_copy(update={"name": stem})})
-    _write_text(sized_file(solution, source), args.output)
+        return EXIT_FAILED
+    solution = named_after(solution, Path(args.output).stem)
+    write_text(sized_file(solution, source), args.output)
     d = solution.design
     print(
         f"wrote {args.output}: diameter {d.flaps.diameter:g} mm, {d.flaps.turns} loops, "
@@ -132,13 +67,6 @@ def cmd_size(args: argparse.Namespace) -> int:
         file=sys.stderr,
     )
     return EXIT_OK
-
-
-def _finite(text: str) -> float:
-    value = float(text)
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"{text} is not a finite number")
-    return value
 
 
 def add_sizing_commands(sub: Any) -> None:
@@ -152,11 +80,11 @@ def add_sizing_commands(sub: Any) -> None:
     )
     p.add_argument("--preset", help="start from a built-in preset")
     p.add_argument("--diameter", help="tube diameter, mm, or a range MIN-MAX")
-    p.add_argument("--bend-angle", type=_finite, help="bending angle to reach, deg")
-    p.add_argument("--length-min", type=_finite, help="shortest length to reach, mm")
-    p.add_argument("--length-max", type=_finite, help="longest length to reach, mm")
-    p.add_argument("--holding-force", type=_finite, help="holding force, N")
-    p.add_argument("--clear-bore", type=_finite, help="clear bore through the spine, mm")
+    p.add_argument("--bend-angle", type=quantity("deg"), help="bending angle to reach, deg")
+    p.add_argument("--length-min", type=quantity("mm"), help="shortest length to reach, mm")
+    p.add_argument("--length-max", type=quantity("mm"), help="longest length to reach, mm")
+    p.add_argument("--holding-force", type=quantity("N"), help="holding force, N")
+    p.add_argument("--clear-bore", type=quantity("mm"), help="clear bore through the spine, mm")
     p.add_argument(
         "--pin",
         action="append",
@@ -167,18 +95,6 @@ def add_sizing_commands(sub: Any) -> None:
     p.set_defaults(func=cmd_size)
     add_sweep_command(sub)
     add_build_many_command(sub)
-
-
-def _atomic_write(path: Path, data: bytes) -> None:
-    import os
-
-    tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
-    try:
-        tmp.write_bytes(data)
-        os.replace(tmp, path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise OSError(f"{path}: cannot write ({exc.strerror})") from None
 
 
 def _progress_bar(label: str, quiet: bool):
@@ -199,26 +115,16 @@ def _progress_bar(label: str, quiet: bool):
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    import io
     import time
 
-    import numpy as np
-    import pyarrow as pa
-    import pyarrow.csv as pacsv
-    import pyarrow.parquet as pq
-
-    from fabkit.params.document import parameter_file
+    from fabkit.bundle.writer import make_folder, write_file
     from fabkit.params.load import read_toml
-    from fabkit.sizing import plots
-    from fabkit.sizing.sweep import pareto, read_space, run
+    from fabkit.sizing.sweep import read_space, run, sweep_files
 
     started = time.perf_counter()
     space = read_space(read_toml(args.space), args.space)
     out = Path(args.output)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise OSError(f"{out}: cannot create the folder ({exc.strerror})") from None
+    make_folder(out)
     client = None
     submit = None
     if args.scheduler:
@@ -231,45 +137,16 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     finally:
         if client is not None:
             client.close()
-    arrow = pa.table({k: pa.array(v) for k, v in table.items()})
-    buf = io.BytesIO()
-    pq.write_table(arrow, buf)
-    _atomic_write(out / "sweep.parquet", buf.getvalue())
-    buf = io.BytesIO()
-    pacsv.write_csv(arrow, buf)
-    _atomic_write(out / "sweep.csv", buf.getvalue())
-    _atomic_write(out / "base.toml", parameter_file(space.base).encode())
-    swept = [a.name for a in space.axes]
-    plot_table = dict(table)
-    plot_table["length_range_mm"] = table["length_max_mm"] - table["length_min_mm"]
-    written = ["sweep.csv", "sweep.parquet", "base.toml"]
-    if len(swept) >= 2:
-        _atomic_write(out / "feasible.png", plots.feasible_region(plot_table, swept[0], swept[1]))
-        written.append("feasible.png")
-    for x, y, xl, yl, name in plots.TRADEOFFS:
-        if x in plot_table and y in plot_table:
-            _atomic_write(out / name, plots.tradeoff(plot_table, x, y, xl, yl))
-            written.append(name)
+    files, front = sweep_files(space, table, args.space, args.max_front)
+    for name, data in files.items():
+        write_file(out / name, data, parents=True)
+    written = [n for n in files if "/" not in n]
+    if front:
+        written.append(f"pareto/ ({min(front, args.max_front)} files)")
     ok = table["ok"].astype(bool)
-    # the holding-force / bend-angle Pareto front as parameter files, ready for build-many
-    from fabkit.derived.arrays import DesignArrays
-
-    rows = np.flatnonzero(ok)
-    front = rows[pareto(table["friction_force_n"][ok], table["bend_angle_max_deg"][ok])]
-    batch = DesignArrays({k: table[k] for k in swept}, base=space.base)
-    if len(front):
-        (out / "pareto").mkdir(exist_ok=True)
-        for k, i in enumerate(front[: args.max_front]):
-            name = f"pareto-{k + 1:02d}"
-            one = batch.design(
-                int(i),
-                {"meta.name": name, "meta.description": f"Pareto point {k + 1} of {args.space} (row {i})"},
-            )
-            _atomic_write(out / "pareto" / f"{name}.toml", parameter_file(one).encode())
-        written.append(f"pareto/ ({min(len(front), args.max_front)} files)")
     n = len(table["ok"])
     print(
-        f"{n} designs, {int(ok.sum())} feasible, {len(front)} on the holding-force/bend Pareto "
+        f"{n} designs, {int(ok.sum())} feasible, {front} on the holding-force/bend Pareto "
         f"front ({time.perf_counter() - started:.2f} s); wrote {', '.join(written)} in {out}"
     )
     return EXIT_OK
@@ -308,7 +185,7 @@ def cmd_build_many(args: argparse.Namespace) -> int:
     )
     sys.stdout.write(summary_table(results))
     print(f"({time.perf_counter() - started:.1f} s, bundles in {args.output})")
-    return EXIT_OK if all(r.ok for r in results) else EXIT_RULES
+    return EXIT_OK if all(r.ok for r in results) else EXIT_FAILED
 
 
 def add_build_many_command(sub: Any) -> None:

@@ -25,7 +25,6 @@ The engine is Dask (:func:`client`): a local cluster by default, or a scheduler'
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -171,25 +170,29 @@ def babble(
     return frame
 
 
-def write_table(frame: Any, path: str | Path) -> None:
-    """Write a DataFrame as Parquet (or CSV for a .csv name), atomically."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
-    try:
-        if path.suffix.lower() == ".csv":
-            frame.to_csv(tmp, index=False)
-        else:
-            frame.to_parquet(tmp, index=False)
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+def table_bytes(frame: Any, suffix: str) -> bytes:
+    """A DataFrame as the bytes of a Parquet file (or CSV for ``suffix`` ".csv"); the command line
+    writes them (:func:`fabkit.bundle.writer.write_file`)."""
+    import io
+
+    buf = io.BytesIO()
+    if suffix.lower() == ".csv":
+        buf.write(frame.to_csv(index=False).encode("utf-8"))
+    else:
+        frame.to_parquet(buf, index=False)
+    return buf.getvalue()
 
 
 def read_table(path: str | Path) -> Any:
+    """A babbling table (.parquet, or .csv) as a DataFrame; a DataError when it cannot be read."""
     import pandas as pd
 
+    from fabkit.control.learn import DataError
+
     path = Path(path)
-    if path.suffix.lower() == ".csv":
-        return pd.read_csv(path)
-    return pd.read_parquet(path)
+    try:
+        if path.suffix.lower() == ".csv":
+            return pd.read_csv(path)
+        return pd.read_parquet(path)
+    except (OSError, ValueError) as exc:
+        raise DataError(f"{path}: cannot read the table ({exc})") from None

@@ -200,3 +200,46 @@ def public(report: dict[str, Any]) -> dict[str, Any]:
 
 
 __all__ = ["STAND_IN", "ControlModel", "StandIn", "TrackedRobot", "public", "run_benchmark", "stand_in_robot"]
+
+
+def evaluate_policies(
+    model: ControlModel, targets: np.ndarray, plant_robot: TendonRobot | None = None, seed: int = 0
+) -> dict[str, dict[str, Any]]:
+    """Run every policy on ``targets`` (N, 3) mm from the robot's home pose: name -> the commanded
+    lengths (mm) and the model's predicted tip error (mm); with ``plant_robot``, on its stand-in
+    (:func:`stand_in_robot`, tracked with noise) closed loop too (policies A and C) and the true
+    errors (mm, their mean and 90th percentile)."""
+    sim = model.sim
+    home = sim.solve_batch(sim.rest_lengths_mm[None], mode="length").tip_mm
+    current = np.repeat(home, len(targets), 0)
+    plant = None
+    if plant_robot is not None:
+        plant = TrackedRobot(
+            stand_in_robot(plant_robot, STAND_IN), STAND_IN.noise_mm, np.random.default_rng(seed)
+        )
+        current = np.repeat(plant(plant.robot.rest_lengths_mm[None]), len(targets), 0)
+    commands = {
+        "inverse": model.policy_inverse(targets, current),
+        "A_open": model.policy_a(targets, current)[0],
+        "B": model.policy_b(targets, current),
+    }
+    if plant is not None:
+        commands["A"] = model.policy_a(targets, current, plant)[0]
+        commands["C"] = model.policy_c(targets, current, plant)[0]
+    out: dict[str, dict[str, Any]] = {}
+    for name, cmd in commands.items():
+        sol = sim.solve_batch(cmd, mode="length")
+        predicted = sol.tip_mm - model.gp_error(cmd, sol.tip_mm)  # the model's idea of the real tip
+        entry: dict[str, Any] = {
+            "lengths_mm": np.round(cmd, 4).tolist(),
+            "predicted_error_mm": np.round(np.linalg.norm(predicted - targets, axis=1), 4).tolist(),
+        }
+        if plant is not None:
+            err = np.linalg.norm(plant.true_tips(cmd) - targets, axis=1)
+            entry.update(
+                error_mm=np.round(err, 4).tolist(),
+                mean_mm=float(err.mean()),
+                p90_mm=float(np.percentile(err, 90)),
+            )
+        out[name] = entry
+    return out

@@ -24,8 +24,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import shutil
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -34,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from fabkit.control.robot import TendonRobot
+from fabkit.errors import InputError
 
 Plant = Callable[[np.ndarray], np.ndarray]
 """A robot to control: tendon lengths (B, T) mm -> tracked tips (B, 3) mm."""
@@ -43,7 +42,7 @@ A_TOLERANCE_MM = 1.0
 """Algorithm 2 stops when the simulated target moves by less than this (chapter: 0.001 m)."""
 
 
-class DataError(ValueError):
+class DataError(InputError, ValueError):
     """A real-data or training table that cannot be used (names the column and the problem)."""
 
 
@@ -80,10 +79,8 @@ def read_real_csv(path: str | Path, tendons: int) -> tuple[np.ndarray, np.ndarra
     return lengths, tips, before
 
 
-def write_real_csv(
-    path: str | Path, lengths: np.ndarray, tips: np.ndarray, before: np.ndarray | None = None
-) -> None:
-    """Write real (or stand-in) samples in the documented CSV layout, atomically."""
+def real_csv_bytes(lengths: np.ndarray, tips: np.ndarray, before: np.ndarray | None = None) -> bytes:
+    """Real (or stand-in) samples in the documented CSV layout (:func:`read_real_csv`), as bytes."""
     import pandas as pd
 
     data: dict[str, Any] = {"sample": np.arange(len(lengths))}
@@ -94,14 +91,28 @@ def write_real_csv(
     if before is not None:
         for j, a in enumerate("xyz"):
             data[f"{a}0_mm"] = before[:, j]
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
+    return pd.DataFrame(data).to_csv(index=False, float_format="%.6f").encode("utf-8")
+
+
+def read_targets(path: str | Path) -> np.ndarray:
+    """(N, 3) targets, mm, from a CSV with the columns x_mm, y_mm, z_mm; a DataError naming the
+    file and the problem."""
+    import pandas as pd
+
     try:
-        pd.DataFrame(data).to_csv(tmp, index=False, float_format="%.6f")
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+        frame = pd.read_csv(path)
+    except (OSError, ValueError) as exc:
+        raise DataError(f"{path}: cannot read the CSV ({exc})") from None
+    missing = [c for c in ("x_mm", "y_mm", "z_mm") if c not in frame.columns]
+    if missing:
+        raise DataError(f"{path}: missing column(s) {', '.join(missing)}")
+    try:
+        targets = frame[["x_mm", "y_mm", "z_mm"]].to_numpy(float)
+    except (TypeError, ValueError):
+        raise DataError(f"{path}: the targets must be numbers") from None
+    if not np.all(np.isfinite(targets)):
+        raise DataError(f"{path}: the targets must be finite numbers")
+    return targets
 
 
 # ---------------------------------------------------------------------------------------------
@@ -277,46 +288,33 @@ class ControlModel:
         return out, switch
 
     # files ------------------------------------------------------------------------------------
-    def save(self, folder: str | Path) -> list[str]:
-        """Write the model into ``folder`` (created, or replaced atomically): model.joblib and
-        model.json (what it was trained on). Returns the file names."""
+    def files(self) -> dict[str, bytes]:
+        """The model as files: model.joblib and model.json (what it was trained on); the command
+        line writes them as one folder (:func:`fabkit.bundle.writer.write_folder`), which
+        :meth:`load` reads."""
+        import io
+
         import joblib
 
-        folder = Path(folder)
-        tmp = folder.with_name(f".{folder.name}.partial-{os.getpid()}")
-        if tmp.exists():
-            shutil.rmtree(tmp)
-        tmp.mkdir(parents=True)
-        try:
-            joblib.dump(
-                {
-                    "forward": self.forward,
-                    "inverse": self.inverse,
-                    "inverse_b": self.inverse_b,
-                    "error_models": self.error_models,
-                },
-                tmp / "model.joblib",
-                compress=3,
-            )
-            meta = {
-                "format": "fabkit-control-model/1",
-                "modulus_factor": self.modulus_factor,
-                "design": self.sim.design.model_dump(mode="json"),
-                "source": self.sim.source,
-                **self.info,
-            }
-            (tmp / "model.json").write_text(json.dumps(meta, indent=2) + "\n", "utf-8")
-            if folder.exists():
-                old = folder.with_name(f".{folder.name}.old-{os.getpid()}")
-                folder.rename(old)
-                tmp.rename(folder)
-                shutil.rmtree(old)
-            else:
-                tmp.rename(folder)
-        except BaseException:
-            shutil.rmtree(tmp, ignore_errors=True)
-            raise
-        return ["model.joblib", "model.json"]
+        buf = io.BytesIO()
+        joblib.dump(
+            {
+                "forward": self.forward,
+                "inverse": self.inverse,
+                "inverse_b": self.inverse_b,
+                "error_models": self.error_models,
+            },
+            buf,
+            compress=3,
+        )
+        meta = {
+            "format": "fabkit-control-model/1",
+            "modulus_factor": self.modulus_factor,
+            "design": self.sim.design.model_dump(mode="json"),
+            "source": self.sim.source,
+            **self.info,
+        }
+        return {"model.joblib": buf.getvalue(), "model.json": (json.dumps(meta, indent=2) + "\n").encode()}
 
     @classmethod
     def load(cls, folder: str | Path) -> ControlModel:

@@ -19,6 +19,7 @@ import numpy as np
 
 from fabkit.control.params import ContinuumDesign, load_design, load_preset
 from fabkit.control.rod import Mode, RodModel, Solution, shoot
+from fabkit.errors import InputError
 
 
 @dataclass(frozen=True)
@@ -83,6 +84,11 @@ def _row(sol: Solution, i: int, model: RodModel) -> SolveResult:
     )
 
 
+class ControlInputError(InputError, ValueError):
+    """A command the robot cannot take: the wrong number of values, values that are not finite or
+    outside the range the robot can be driven in (names the input and the limit; exit 2)."""
+
+
 class TendonRobot:
     """A tendon-driven continuum robot: a design and its Cosserat model.
 
@@ -130,13 +136,40 @@ class TendonRobot:
     def _inputs(self, values: Any, name: str) -> np.ndarray:
         arr = np.asarray(values, float)
         if arr.shape[-1:] != (self.tendons,):
-            raise ValueError(
+            raise ControlInputError(
                 f"{name}: {arr.shape[-1] if arr.ndim else 1} values given; this robot has "
                 f"{self.tendons} tendons"
             )
         if not np.all(np.isfinite(arr)):
-            raise ValueError(f"{name}: every value must be a finite number")
+            raise ControlInputError(f"{name}: every value must be a finite number")
         return arr
+
+    def checked_tensions(self, tensions_n: Any, name: str = "tensions_n") -> np.ndarray:
+        """(T,) tensions, N, refused (:class:`ControlInputError` naming ``name``) unless one per
+        tendon, each within 0 and the tendons' largest tension ``tendons.max_tension``."""
+        tau = self._inputs(tensions_n, name)
+        limit = self.model.max_tension
+        for v in tau.ravel():
+            if v < 0 or v > limit:
+                raise ControlInputError(
+                    f"{name}: {v:g} N must be within 0 and tendons.max_tension ({limit:g} N)"
+                )
+        return tau
+
+    def checked_lengths(self, lengths_mm: Any, name: str = "lengths_mm", *, pull: bool = False) -> np.ndarray:
+        """(T,) tendon lengths, mm (with ``pull``: pulls from :attr:`rest_lengths_mm`), refused
+        (:class:`ControlInputError` naming ``name``) unless one per tendon, each within half the
+        robot's length shorter and its length longer than the rest lengths."""
+        values = self._inputs(lengths_mm, name)
+        rest = self.rest_lengths_mm
+        lengths = rest - values if pull else values
+        low, high = rest - self.model.length_mm * 0.5, rest + self.model.length_mm
+        if np.any(lengths < low) or np.any(lengths > high):
+            raise ControlInputError(
+                f"{name}: {np.round(lengths, 3).tolist()} mm outside {low[0]:g}..{high[0]:g} mm "
+                f"(rest lengths {rest[0]:.3f} mm)"
+            )
+        return lengths
 
     def _solve(
         self, mode: Mode, values: np.ndarray, warm: Any, tip_force_n: Any, shape: bool = True
@@ -182,7 +215,7 @@ class TendonRobot:
         """
         tau = self._inputs(tensions_n, "tensions_n")
         if np.any(tau < 0):
-            raise ValueError(
+            raise ControlInputError(
                 f"tensions_n: {tau.min():g} N is negative; a tendon can only pull "
                 "(use solve_lengths for slack)"
             )
@@ -193,7 +226,7 @@ class TendonRobot:
         :attr:`rest_lengths_mm`) -> tensions, slack, shape and tip."""
         lengths = self._inputs(lengths_mm, "lengths_mm")
         if np.any(lengths <= 0):
-            raise ValueError(f"lengths_mm: {lengths.min():g} mm must be positive")
+            raise ControlInputError(f"lengths_mm: {lengths.min():g} mm must be positive")
         return _row(self._solve("length", lengths, warm, tip_force_n), 0, self.model)
 
     def solve_batch(

@@ -7,11 +7,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from fabkit.errors import BuildError
+
 LINEAR_TOLERANCE_MM = 0.01
 ANGULAR_TOLERANCE_RAD = 0.1
 
 
-class MeshError(RuntimeError):
+class MeshError(BuildError, RuntimeError):
     """A tessellation that is not a closed, outward-oriented surface."""
 
 

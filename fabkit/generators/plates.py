@@ -166,9 +166,9 @@ def plate_rows(
 
 def print_settings(design: LinkDesign, kind: str):
     """The print model's settings for a material kind: the design's [printer] parameters and the
-    speeds of the shipped PrusaSlicer profile of that kind (``fabkit/data/prusaslicer``)."""
-    from fabkit.data import profile_settings
+    speeds of the shipped PrusaSlicer profile of that kind (``fabkit/slicing/profiles``)."""
     from fabkit.geometry.printmodel import PrintSettings
+    from fabkit.slicing import profile_settings
 
     pr = design.printer
     ini = profile_settings("flexible" if kind == "flexible" else "rigid")

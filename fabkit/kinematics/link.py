@@ -19,8 +19,10 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from fabkit.errors import InputError
 
-class LinkShapeError(ValueError):
+
+class LinkShapeError(InputError, ValueError):
     """A link shape the link cannot take (outside its length range or bending limit)."""
 
 

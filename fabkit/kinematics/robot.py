@@ -15,6 +15,7 @@ from functools import cached_property
 
 import numpy as np
 
+from fabkit.errors import InputError
 from fabkit.kinematics import tolerances as tol
 from fabkit.kinematics._quartic import quartic_coefficients
 from fabkit.kinematics.distance import (
@@ -31,7 +32,7 @@ from fabkit.kinematics.distance import (
 CLASSES = ("spherical", "puma", "scara", "general")
 
 
-class RobotGeometryError(ValueError):
+class RobotGeometryError(InputError, ValueError):
     """Points that do not form a 2-DOF robot (coincident points or axes, degenerate triangles)."""
 
 

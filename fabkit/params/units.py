@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 import re
 
+from fabkit.errors import InputError
+
 # factor to the canonical unit of each dimension
 _UNITS: dict[str, dict[str, float]] = {
     "mm": {"mm": 1.0, "cm": 10.0, "m": 1000.0, "um": 1e-3, "in": 25.4},
@@ -35,7 +37,7 @@ def unit_names(unit: str) -> list[str]:
     return list(_UNITS.get(unit, {unit: 1.0}))
 
 
-class UnitError(ValueError):
+class UnitError(InputError, ValueError):
     """A quantity string that cannot be read in the unit its field expects."""
 
 

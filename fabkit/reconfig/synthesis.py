@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fabkit.errors import InputError
 from fabkit.kinematics.distance import oriented_volume, place_by_dihedral
 from fabkit.kinematics.robot import MalleableRobot, RobotGeometryError
 from fabkit.reconfig.workspace import LinkShape, ReconfigurableWorkspace
@@ -34,7 +35,7 @@ JACOBIAN_STEP_RAD = 1e-5
 """Central-difference step for the joint Jacobian of the score (truncation error ~1e-10 relative)."""
 
 
-class SynthesisError(ValueError):
+class SynthesisError(InputError, ValueError):
     """A target or robot the synthesis cannot work with (names the field and the limit)."""
 
 
@@ -310,4 +311,31 @@ def rebuild(candidate: Candidate, robot: MalleableRobot) -> MalleableRobot:
         phi1=candidate.phi1,
         phi2=candidate.phi2,
         mirror=candidate.mirror,
+    )
+
+
+def why_no_candidate(
+    workspace: ReconfigurableWorkspace, p5: ArrayLike, p6: ArrayLike, n_dihedral: int = 72
+) -> str:
+    """Why :func:`synthesize_topologies` found no valid candidate for ``p5`` and ``p6`` (mm): the
+    end effector beyond the reconfigurable workspace, the distal joint (``reach`` along P6 -> P5)
+    beyond the link's reach, or no sampled turn of the distal axis (``n_dihedral`` samples) with a
+    link shape whose end tangent is perpendicular to it."""
+    p5, p6 = np.asarray(p5, dtype=float), np.asarray(p6, dtype=float)
+    ws = workspace
+    joint = p5 + ws.reach * (p6 - p5) / np.linalg.norm(p6 - p5)
+    if not ws.contains(p5, "p5_free"):
+        return (
+            f"P5 {np.round(p5, 3).tolist()} mm is beyond reach: outside the reconfigurable workspace "
+            f"of the end effector ({ws.volume_m3('p5_free'):.3f} m^3, any link shape and joint angle)"
+        )
+    if not ws.contains(joint, "joint"):
+        return (
+            f"P5 is within reach, but the distal joint would be at {np.round(joint, 3).tolist()} mm "
+            "(reach along P6 -> P5), beyond the link's reach: choose another P6"
+        )
+    return (
+        f"P5 is within reach and the distal joint at {np.round(joint, 3).tolist()} mm too, but no "
+        f"sampled turn of the distal axis ({n_dihedral} samples) has a link shape with its "
+        "end tangent perpendicular to that axis: sample more (--n-dihedral) or choose another P6"
     )

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fabkit.errors import InputError
 from fabkit.reconfig._contour import contour_loops, loops_area_moment, revolve
 from fabkit.reconfig.curves import lipschitz_in_theta, margin
 
@@ -59,7 +60,7 @@ CELL_MM = 8.0
 decided when its centre's margin exceeds the Lipschitz bound times the half diagonal)."""
 
 
-class WorkspaceError(ValueError):
+class WorkspaceError(InputError, ValueError):
     """Link limits or robot dimensions that define no workspace (names the field and the limit)."""
 
 

@@ -28,7 +28,7 @@ from fabkit.checks.registry import Severity
 from fabkit.checks.rules import RULES
 from fabkit.derived.arrays import DesignArrays, numeric_fields
 from fabkit.derived.quantities import derive_arrays
-from fabkit.errors import ParameterError
+from fabkit.errors import FabkitError, ParameterError
 from fabkit.params.model import LinkDesign
 
 #: what `fabkit size` may be asked: requirement -> (derived quantity, relation, unit, label)
@@ -110,7 +110,7 @@ class Solution:
     free: list[str]
 
 
-class Infeasible(Exception):
+class Infeasible(FabkitError):
     """No candidate meets every requirement; ``conflicts`` say which and by how much, ``nearest``
     is the closest request that can be met."""
 

@@ -1,6 +1,6 @@
 """Slice 3MF files with PrusaSlicer's command line when it is installed, and read its figures.
 
-fabkit ships one PrusaSlicer profile per kind of print (``fabkit/data/prusaslicer``): ``rigid.ini``
+fabkit ships one PrusaSlicer profile per kind of print (``fabkit/slicing/profiles``): ``rigid.ini``
 (discs, terminations), ``flexible.ini`` (ligaments, TPU speeds) and ``assembly.ini`` (the
 pre-assembled spine on two extruders). :func:`slice_3mf` runs ``prusa-slicer --export-gcode
 --dont-arrange`` (the parts stay where fabkit placed them) with
@@ -15,12 +15,30 @@ import shutil
 import subprocess
 import tempfile
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 
-from fabkit.data import PROFILES, profile_settings, profile_text  # noqa: F401 (re-exported)
 from fabkit.errors import BuildError
 
 EXECUTABLE = "prusa-slicer"
+PROFILES = ("rigid", "flexible", "assembly")
+
+
+def profile_text(name: str) -> str:
+    """The text of a shipped PrusaSlicer profile (rigid, flexible or assembly: ``profiles/*.ini``)."""
+    if name not in PROFILES:
+        raise ValueError(f"unknown PrusaSlicer profile {name!r}; use one of {', '.join(PROFILES)}")
+    return (resources.files("fabkit.slicing") / "profiles" / f"{name}.ini").read_text()
+
+
+def profile_settings(name: str) -> dict[str, str]:
+    """A shipped profile as key -> value (text, as PrusaSlicer reads it)."""
+    out = {}
+    for line in profile_text(name).splitlines():
+        if line.strip() and not line.startswith("#") and " = " in line:
+            key, value = line.split(" = ", 1)
+            out[key.strip()] = value.strip()
+    return out
 
 
 def printer_settings(printer, profile: str) -> dict[str, str]:

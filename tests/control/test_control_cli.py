@@ -46,9 +46,9 @@ def test_babble_train_evaluate(run_cli, tmp_path):
     lengths = robot.rest_lengths_mm - rng.uniform(0, 10, (30, 4))
     tips = robot.solve_batch(lengths).tip_mm + [1.0, 0.0, -2.0]
     real = tmp_path / "real.csv"
-    from fabkit.control.learn import write_real_csv
+    from fabkit.control.learn import real_csv_bytes
 
-    write_real_csv(real, lengths, tips)
+    real.write_bytes(real_csv_bytes(lengths, tips))
     model = tmp_path / "model"
     code, out, err = run_cli("control", "train", data, "--real", real, "-o", model, "--max-iter", "40")
     assert code == 0, err

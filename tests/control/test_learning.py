@@ -5,16 +5,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from fabkit.bundle.writer import write_folder
 from fabkit.control import TendonRobot
-from fabkit.control.babble import BabbleSpec, babble, client, columns, read_table, write_table
+from fabkit.control.babble import BabbleSpec, babble, client, columns, read_table, table_bytes
 from fabkit.control.benchmark import STAND_IN, run_benchmark, stand_in_robot
 from fabkit.control.learn import (
     ControlModel,
     DataError,
     calibrate_modulus,
     read_real_csv,
+    real_csv_bytes,
     with_modulus_factor,
-    write_real_csv,
 )
 
 ROBOT = TendonRobot.from_preset("chapter-continuum")
@@ -39,7 +40,7 @@ def test_babbling_on_a_local_cluster_matches_one_process(tmp_path):
     slack = local["tau1_n"] == 0
     assert (local.loc[slack, "C1_mm"] <= local.loc[slack, "L1_mm"] + 1e-9).all()
     path = tmp_path / "data.parquet"
-    write_table(local, path)
+    path.write_bytes(table_bytes(local, path.suffix))
     np.testing.assert_allclose(read_table(path)["z_mm"], local["z_mm"])
 
 
@@ -55,7 +56,7 @@ def test_calibration_finds_the_modulus_of_a_stiffer_robot():
 def test_real_csv_round_trip_and_errors(tmp_path):
     lengths = ROBOT.rest_lengths_mm - np.arange(20).reshape(5, 4)
     tips = np.arange(15.0).reshape(5, 3)
-    write_real_csv(tmp_path / "real.csv", lengths, tips)
+    (tmp_path / "real.csv").write_bytes(real_csv_bytes(lengths, tips))
     got_l, got_t, before = read_real_csv(tmp_path / "real.csv", 4)
     np.testing.assert_allclose(got_l, lengths)
     np.testing.assert_allclose(before[1:], tips[:-1])
@@ -70,7 +71,7 @@ def test_benchmark_pipeline_small_and_policy_a_beats_the_inverse_alone(tmp_path)
         assert report[name]["mean_mm"] > 0 and report[name]["p90_mm"] >= report[name]["mean_mm"] * 0.5
     assert report["A"]["mean_mm"] < report["inverse"]["mean_mm"]
     model: ControlModel = report["_objects"]["model"]
-    model.save(tmp_path / "model")
+    write_folder(tmp_path / "model", model.files())
     again = ControlModel.load(tmp_path / "model")
     t = report["_objects"]["targets"][:3]
     np.testing.assert_allclose(again.policy_inverse(t, t), model.policy_inverse(t, t))
