@@ -38,3 +38,13 @@ def test_a_back_edge_breaks_the_build(tmp_path):
     result = lint_imports(tmp_path)
     assert result.returncode != 0
     assert "fabkit.params.units -> fabkit.bundle" in result.stdout
+
+
+def test_a_module_outside_the_layers_breaks_the_build(tmp_path):
+    """The layers contract is exhaustive: a new module of fabkit must be given its layer."""
+    shutil.copytree(ROOT / "fabkit", tmp_path / "fabkit", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copy(ROOT / "pyproject.toml", tmp_path)
+    (tmp_path / "fabkit" / "stray.py").write_text('"""A loose module at the top of the package."""\n')
+    result = lint_imports(tmp_path)
+    assert result.returncode != 0
+    assert "fabkit.stray" in result.stdout and "not listed as layers" in result.stdout

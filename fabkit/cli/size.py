@@ -119,7 +119,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
     from fabkit.bundle.writer import make_folder, write_file
     from fabkit.params.load import read_toml
-    from fabkit.sizing.sweep import read_space, run, sweep_files
+    from fabkit.sizing.report import sweep_files
+    from fabkit.sizing.sweep import read_space, run
 
     started = time.perf_counter()
     space = read_space(read_toml(args.space), args.space)

@@ -1,7 +1,10 @@
-"""The commented parameter file `fabkit size` writes: a header that says what was asked, what was
-chosen and why, and the margin on each requirement, above the complete parameter file."""
+"""The files of sizing: the commented parameter file `fabkit size` writes (a header that says what
+was asked, what was chosen and why, and the margin on each requirement, above the complete
+parameter file), and the files of a `fabkit sweep` (:func:`sweep_files`)."""
 
 from __future__ import annotations
+
+from typing import Any
 
 from fabkit.params.document import parameter_file
 from fabkit.sizing.solve import REQUIREMENTS, Solution
@@ -62,3 +65,50 @@ def sized_file(solution: Solution, source: str) -> str:
         )
     lines += ["#", "# Check it with: fabkit check FILE", ""]
     return "\n".join(lines) + parameter_file(d)
+
+
+def sweep_files(space: Any, table: dict[str, Any], name: str, max_front: int) -> tuple[dict[str, bytes], int]:
+    """The files of a sweep of ``space`` (a :class:`fabkit.sizing.sweep.Space`; ``name``: the space
+    file, for the descriptions) and the size of its Pareto front: sweep.csv and sweep.parquet
+    (``table``), base.toml, the feasible region of the first two axes and the trade-off plots
+    (PNG), and the holding-force / bend-angle Pareto front as parameter files
+    ``pareto/pareto-NN.toml`` (at most ``max_front``), ready for `fabkit build-many`."""
+    import io
+
+    import numpy as np
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+    import pyarrow.parquet as pq
+
+    from fabkit.derived.arrays import DesignArrays
+    from fabkit.sizing import plots
+    from fabkit.sizing.sweep import pareto
+
+    files: dict[str, bytes] = {}
+    arrow = pa.table({k: pa.array(v) for k, v in table.items()})
+    buf = io.BytesIO()
+    pacsv.write_csv(arrow, buf)
+    files["sweep.csv"] = buf.getvalue()
+    buf = io.BytesIO()
+    pq.write_table(arrow, buf)
+    files["sweep.parquet"] = buf.getvalue()
+    files["base.toml"] = parameter_file(space.base).encode()
+    swept = [a.name for a in space.axes]
+    plot_table = dict(table)
+    plot_table["length_range_mm"] = table["length_max_mm"] - table["length_min_mm"]
+    if len(swept) >= 2:
+        files["feasible.png"] = plots.feasible_region(plot_table, swept[0], swept[1])
+    for x, y, xl, yl, png in plots.TRADEOFFS:
+        if x in plot_table and y in plot_table:
+            files[png] = plots.tradeoff(plot_table, x, y, xl, yl)
+    ok = table["ok"].astype(bool)
+    rows = np.flatnonzero(ok)
+    front = rows[pareto(table["friction_force_n"][ok], table["bend_angle_max_deg"][ok])]
+    batch = DesignArrays({k: table[k] for k in swept}, base=space.base)
+    for k, i in enumerate(front[:max_front]):
+        design = f"pareto-{k + 1:02d}"
+        one = batch.design(
+            int(i), {"meta.name": design, "meta.description": f"Pareto point {k + 1} of {name} (row {i})"}
+        )
+        files[f"pareto/{design}.toml"] = parameter_file(one).encode()
+    return files, len(front)
