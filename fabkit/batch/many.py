@@ -143,8 +143,11 @@ def build_many(
     """
     from distributed import Client, LocalCluster, as_completed
 
+    from fabkit.bundle.writer import make_folder
+    from fabkit.errors import UsageError
+
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    make_folder(out)
     where, failed = targets(paths, out)
     results: dict[str, BuildResult] = {r.file: r for r in failed}
     total = len(paths)
@@ -156,7 +159,10 @@ def build_many(
     if where:
         cluster = None
         if scheduler:
-            client = Client(scheduler)
+            try:
+                client = Client(scheduler)
+            except OSError as exc:  # no scheduler there, or it does not answer
+                raise UsageError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
         else:
             n = workers or os.cpu_count() or 1
             cluster = LocalCluster(

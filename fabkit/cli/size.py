@@ -118,6 +118,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     import time
 
     from fabkit.bundle.writer import make_folder, write_file
+    from fabkit.errors import UsageError
     from fabkit.params.load import read_toml
     from fabkit.sizing.report import sweep_files
     from fabkit.sizing.sweep import read_space, run
@@ -131,7 +132,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     if args.scheduler:
         from distributed import Client
 
-        client = Client(args.scheduler)
+        try:
+            client = Client(args.scheduler)
+        except OSError as exc:  # no scheduler there, or it does not answer
+            raise UsageError(f"--scheduler {args.scheduler}: cannot connect ({exc})") from None
         submit = client.submit
     try:
         table = run(space, submit, _progress_bar("fabkit sweep", args.quiet))

@@ -102,7 +102,12 @@ def client(scheduler: str | None = None, workers: int = 2, processes: bool = Tru
     from dask.distributed import Client, LocalCluster
 
     if scheduler:
-        return Client(scheduler)
+        from fabkit.errors import UsageError
+
+        try:
+            return Client(scheduler)
+        except OSError as exc:  # no scheduler there, or it does not answer
+            raise UsageError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
     cluster = LocalCluster(
         n_workers=workers, threads_per_worker=1, processes=processes, dashboard_address=None, silence_logs=40
     )
