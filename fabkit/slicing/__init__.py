@@ -23,6 +23,21 @@ from fabkit.errors import BuildError
 EXECUTABLE = "prusa-slicer"
 PROFILES = ("rigid", "flexible", "assembly")
 
+__all__ = [
+    "EXECUTABLE",
+    "PROFILES",
+    "SliceResult",
+    "executable",
+    "info",
+    "parse_gcode",
+    "printer_settings",
+    "profile_settings",
+    "profile_text",
+    "profile_with",
+    "slice_3mf",
+    "slice_plates",
+]
+
 
 def profile_text(name: str) -> str:
     """The text of a shipped PrusaSlicer profile (rigid, flexible or assembly: ``profiles/*.ini``)."""

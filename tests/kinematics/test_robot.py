@@ -224,7 +224,7 @@ def test_link_shape_limits():
         )
 
 
-def test_kinematics_imports_only_numpy_and_stdlib():
+def test_kinematics_imports_only_numpy_stdlib_and_fabkit_errors():
     folder = Path(__file__).resolve().parents[2] / "fabkit" / "kinematics"
     for path in folder.glob("*.py"):
         for node in ast.walk(ast.parse(path.read_text())):
@@ -238,5 +238,8 @@ def test_kinematics_imports_only_numpy_and_stdlib():
             for name in names:
                 top = name.split(".")[0]
                 assert (
-                    top == "numpy" or top in sys.stdlib_module_names or name.startswith("fabkit.kinematics")
+                    top == "numpy"
+                    or top in sys.stdlib_module_names
+                    or name.startswith("fabkit.kinematics")
+                    or name == "fabkit.errors"  # the one error root
                 ), f"{path.name} imports {name}"
