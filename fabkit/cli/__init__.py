@@ -96,7 +96,3 @@ def main(argv: list[str] | None = None) -> int:
 
 
 __all__ = ["INTERRUPTS", "main", "make_parser"]
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -136,7 +136,8 @@ def cmd_build(args: argparse.Namespace) -> int:
 
     from fabkit.bundle.writer import remove_partials
 
-    INTERRUPTS.cleanups.append(lambda: remove_partials(target))
+    own = target.absolute()
+    INTERRUPTS.cleanups.append(lambda: remove_partials(own))
     if not quiet:
         print(f"fabkit: building {design.meta.name} into {target}", file=sys.stderr)
     partial: PartialBuildError | None = None
