@@ -226,6 +226,15 @@ def test_rules_stop_a_preset_and_are_named(run_cli, tmp_path):
         ["--pin", "flaps.nonsense=3"],
         ["--pin", "flaps.turns"],
         ["--length-min", "300", "--length-max", "200"],
+        # out of the bounds of requirements.*: bad input, not requirements that "cannot be met"
+        ["--length-min", "-5"],
+        ["--length-max", "0 cm"],
+        ["--bend-angle", "-10"],
+        ["--holding-force", "-1 N"],
+        ["--clear-bore", "2 m"],
+        ["--length-min", "nan"],
+        ["--length-min", "40,5 mm"],
+        ["--bend-angle", "90 mm"],
     ],
 )
 def test_bad_input_exits_2_and_writes_nothing(run_cli, tmp_path, args):
@@ -249,3 +258,15 @@ def test_requirements_table_in_the_starting_file(run_cli, tmp_path):
     data = tomllib.loads(out.read_text())
     assert data["flaps"]["diameter"] == 45.0 and data["requirements"]["bend_angle"] == 100.0
     assert run_cli("check", out)[0] == 0
+
+
+def test_requirements_read_units_as_parameter_files_do(run_cli, tmp_path):
+    """`--length-min "15 cm"` is 150 mm, as `length_min = "15 cm"` in a parameter file is."""
+    out = tmp_path / "cm.toml"
+    rc, _, err = run_cli(
+        "size", "--diameter", "4.5 cm", "--length-min", "15 cm", "--length-max", "0.22 m", "-o", out
+    )
+    assert rc == 0, err
+    data = tomllib.loads(out.read_text())
+    assert data["requirements"]["length_min"] == 150.0 and data["requirements"]["length_max"] == 220.0
+    assert data["flaps"]["diameter"] == 45.0
