@@ -1,36 +1,16 @@
-"""The `fabkit` command: parse arguments, call the API, print, and exit with a documented code.
-
-Exit codes: 0 success; 1 design-rule errors; 2 invalid input or usage; 3 the output cannot be
-written where asked (not a fabkit bundle, not writable); 4 an output could not be generated (a
-design forced past its rule errors: `build --force` then writes every output that can be made,
-names the others and lists them in not-built.json); 130 interrupted.
-"""
+"""`fabkit presets | new | check | schema | build`: the link's design, its rules and its bundle."""
 
 from __future__ import annotations
 
 import argparse
-import importlib
 import json
-import os
-import shutil
-import signal
 import sys
 import time
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-EXIT_OK, EXIT_RULES, EXIT_INPUT, EXIT_OUTPUT, EXIT_BUILD, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
-
-
-from fabkit.errors import UsageError  # noqa: E402
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # argparse's own exit code is 2 as well
-        self.print_usage(sys.stderr)
-        print(f"fabkit: error: {message}", file=sys.stderr)
-        raise SystemExit(EXIT_INPUT)
+from fabkit.cli.common import EXIT_BUILD, EXIT_FAILED, EXIT_OK, INTERRUPTS, fail
+from fabkit.errors import UsageError
 
 
 def _design_arg(p: argparse.ArgumentParser) -> None:
@@ -49,12 +29,6 @@ def _load(args: argparse.Namespace):
     return load_preset(name), f"preset:{name}"
 
 
-def _write_text(text: str, dest: str | None) -> None:
-    from fabkit.bundle.writer import write_text
-
-    write_text(text, dest)
-
-
 def cmd_presets(args: argparse.Namespace) -> int:
     from fabkit.params import DEFAULT_PRESET, MODELS, load_preset, preset_kind, preset_names
 
@@ -67,6 +41,7 @@ def cmd_presets(args: argparse.Namespace) -> int:
 
 
 def cmd_new(args: argparse.Namespace) -> int:
+    from fabkit.bundle.writer import write_text
     from fabkit.params import DEFAULT_PRESET, load_preset
     from fabkit.params.document import design_name, parameter_file
 
@@ -78,7 +53,7 @@ def cmd_new(args: argparse.Namespace) -> int:
     design = preset.model_copy(update={"meta": meta})
     if path.exists() and not args.force:
         raise UsageError(f"{path} exists; use --force to overwrite it")
-    _write_text(parameter_file(design), str(path))
+    write_text(parameter_file(design), str(path))
     print(
         f"wrote {path} (design {design.meta.name}, from preset {preset.meta.name}); "
         f"check it with: fabkit check {path}",
@@ -88,20 +63,22 @@ def cmd_new(args: argparse.Namespace) -> int:
 
 
 def cmd_check(args: argparse.Namespace) -> int:
+    from fabkit.bundle.writer import write_text
     from fabkit.checks.formats import FORMATS
     from fabkit.checks.report import check_design
     from fabkit.sizing.hints import with_numbers
 
     design, source = _load(args)
     report = with_numbers(check_design(design))
-    _write_text(FORMATS[args.format](report, source), args.output)
-    return EXIT_OK if report.ok else EXIT_RULES
+    write_text(FORMATS[args.format](report, source), args.output)
+    return EXIT_OK if report.ok else EXIT_FAILED
 
 
 def cmd_schema(args: argparse.Namespace) -> int:
+    from fabkit.bundle.writer import write_text
     from fabkit.params.document import json_schema
 
-    _write_text(json.dumps(json_schema(), indent=2) + "\n", args.output)
+    write_text(json.dumps(json_schema(), indent=2) + "\n", args.output)
     return EXIT_OK
 
 
@@ -144,7 +121,7 @@ def cmd_build(args: argparse.Namespace) -> int:
     if not report.ok and not args.force:
         sys.stderr.write(report_text(report, source))
         print("fabkit: design-rule errors; nothing written (use --force to build anyway)", file=sys.stderr)
-        return EXIT_RULES
+        return EXIT_FAILED
     target = Path(args.output) if args.output else Path("output") / design.meta.name
     groups = args.only or GROUPS
     if args.only and "print" in args.only and not cad_available():
@@ -159,7 +136,10 @@ def cmd_build(args: argparse.Namespace) -> int:
         if not quiet:
             print(f"  [{time.perf_counter() - started:6.1f} s] {step}", file=sys.stderr)
 
-    INTERRUPTS.cleanups.append(lambda: _remove_own_partials(Path(os.path.abspath(target))))
+    from fabkit.bundle.writer import remove_partials
+
+    own = target.absolute()
+    INTERRUPTS.cleanups.append(lambda: remove_partials(own))
     if not quiet:
         print(f"fabkit: building {design.meta.name} into {target}", file=sys.stderr)
     partial: PartialBuildError | None = None
@@ -185,51 +165,12 @@ def cmd_build(args: argparse.Namespace) -> int:
         print(f"{p.path:<{width}}  {p.role:<22} {len(p.data):>10}")
     print(f"{len(written)} files in {target} ({time.perf_counter() - started:.1f} s)")
     if partial is not None:
-        return _fail(str(partial), EXIT_BUILD)
+        return fail(str(partial), EXIT_BUILD)
     return EXIT_OK
 
 
-# command groups whose modules import numpy and more: registered only when the command line names
-# them, so `fabkit check` costs little more than `import fabkit` (benchmarks/bench_check.py)
-LAZY_COMMANDS = {
-    "size": (
-        "fabkit.sizing_cli",
-        "add_sizing_commands",
-        "choose a design's free parameters from requirements",
-    ),
-    "sweep": ("fabkit.sizing_cli", "add_sizing_commands", "evaluate a design space: a table and plots"),
-    "build-many": (
-        "fabkit.sizing_cli",
-        "add_sizing_commands",
-        "build many bundles at once on Dask (DIR/<name>/ each)",
-    ),
-    "robot": ("fabkit.robot_cli", "add_robot_commands", "kinematics of the 2-DOF malleable robot"),
-    "reconfig": (
-        "fabkit.reconfig_cli",
-        "add_reconfig_commands",
-        "reconfigurable workspace and topology synthesis",
-    ),
-    "control": (
-        "fabkit.control_cli",
-        "add_control_commands",
-        "the tendon-driven continuum robot: model, learning, control",
-    ),
-}
-
-
-def _command_in(argv: list[str]) -> str | None:
-    """The subcommand an argument list names (its first word that is not an option)."""
-    return next((a for a in argv if not a.startswith("-")), None)
-
-
-def make_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
-    """The argument parser; ``argv`` decides which lazily registered command group is built."""
-    from fabkit import __version__
-
-    parser = _Parser(prog="fabkit", description=__doc__.split("\n")[0])
-    parser.add_argument("--version", action="version", version=f"fabkit {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-
+def add_link_commands(sub: Any) -> None:
+    """Register `fabkit presets`, `new`, `check`, `schema` and `build`."""
     p = sub.add_parser("presets", help="list the built-in presets")
     p.set_defaults(func=cmd_presets)
 
@@ -285,109 +226,3 @@ def make_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     )
     p.add_argument("-q", "--quiet", action="store_true", help="no progress messages")
     p.set_defaults(func=cmd_build)
-
-    command = _command_in(sys.argv[1:] if argv is None else argv)
-    asked = LAZY_COMMANDS.get(command or "", ("", "", ""))[:2]
-    if asked[0]:  # one module may register several commands (sizing: size, sweep, build-many)
-        getattr(importlib.import_module(asked[0]), asked[1])(sub)
-    for name, (module, register, help_text) in LAZY_COMMANDS.items():
-        if (module, register) != asked:
-            # a placeholder for the help listing; the real parser is built when asked for
-            sub.add_parser(name, help=help_text, add_help=False)
-    return parser
-
-
-class _Interrupts:
-    """SIGINT and SIGTERM at any moment: remembered, raised as KeyboardInterrupt, and reported as
-    an interrupt whatever the code that was running turned them into (an extension module's
-    import, for one, reports a KeyboardInterrupt in its initialisation as an ImportError)."""
-
-    def __init__(self) -> None:
-        self.seen = False
-        self.cleanups: list[Callable[[], None]] = []
-        self._previous: dict[int, Any] = {}
-
-    def _raise(self, signum: int, frame: object) -> None:
-        self.seen = True
-        raise KeyboardInterrupt
-
-    def __enter__(self) -> _Interrupts:
-        self.seen = False
-        self.cleanups.clear()
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            if signal.getsignal(sig) is signal.SIG_IGN:  # ignored by whoever started us
-                continue
-            try:
-                self._previous[sig] = signal.signal(sig, self._raise)
-            except ValueError:  # not the main thread: leave the signals to the caller
-                pass
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        for sig, handler in self._previous.items():
-            signal.signal(sig, handler)
-        self._previous.clear()
-
-    def report(self) -> int:
-        """Undo what the interrupted command had started, then say so; 130."""
-        for sig in self._previous:
-            signal.signal(sig, signal.SIG_IGN)  # a second Ctrl-C must not stop the cleanup
-        for cleanup in reversed(self.cleanups):
-            cleanup()
-        print("fabkit: interrupted; nothing left behind", file=sys.stderr)
-        return EXIT_INTERRUPTED
-
-
-INTERRUPTS = _Interrupts()
-
-
-def _remove_own_partials(target: Path) -> None:
-    """Remove the temporary folders this process made beside ``target`` and put back a bundle
-    that an interrupted swap had moved aside."""
-    parent, name, pid = target.parent, target.name, os.getpid()
-    for old in parent.glob(f".{name}.old-{pid}-*"):
-        if (old / "bundle").is_dir() and not target.exists():
-            os.rename(old / "bundle", target)
-        shutil.rmtree(old, ignore_errors=True)
-    for partial in parent.glob(f".{name}.partial-{pid}*"):
-        if partial.is_dir():
-            shutil.rmtree(partial, ignore_errors=True)
-        else:
-            partial.unlink(missing_ok=True)
-
-
-def _fail(message: str, code: int) -> int:
-    print(f"fabkit: error: {message}", file=sys.stderr)
-    return code
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Run one `fabkit` command; return its exit code (module docstring)."""
-    from fabkit.errors import BuildError, BundleError, InputError
-
-    with INTERRUPTS:
-        try:
-            args = make_parser(argv).parse_args(argv)
-            return args.func(args)
-        except SystemExit:
-            if INTERRUPTS.seen:
-                return INTERRUPTS.report()
-            raise
-        except BaseException as exc:
-            if INTERRUPTS.seen or isinstance(exc, KeyboardInterrupt):
-                return INTERRUPTS.report()
-            if isinstance(exc, InputError):
-                for message in exc.messages:
-                    print(f"fabkit: error: {message}", file=sys.stderr)
-                return EXIT_INPUT
-            if isinstance(exc, BuildError):
-                return _fail(str(exc), EXIT_BUILD)
-            if isinstance(exc, UsageError | ValueError):
-                return _fail(str(exc), EXIT_INPUT)
-            if isinstance(exc, BundleError | OSError):
-                return _fail(str(exc), EXIT_OUTPUT)
-            raise
-
-
-if __name__ == "__main__":
-    sys.exit(main())
