@@ -62,19 +62,20 @@ def part_meshes(parts: list) -> tuple[Any]:
 @step("continuum-part-files", "print", needs=("provenance", "parts", "part_meshes"), heavy=True, kind=KIND)
 def part_files(provenance: Provenance, parts: list, part_meshes: dict) -> list[Product]:
     from fabkit.control.fabrication import MATERIALS
-    from fabkit.exporters.solids import step_bytes, stl_bytes, threemf_bytes
+    from fabkit.exporters import export
+    from fabkit.generators.prints import part_project
+    from fabkit.generators.solids import SolidModel
 
     products = []
     for part in parts:
         mesh = part_meshes[part.name]
         meta = provenance.fields(title=part.name, material=MATERIALS[part.kind], copies=str(part.count))
         stem = f"print/{part.name}"
+        project = part_project(part.name, part.kind, mesh, MATERIALS, meta)
         products += [
-            Product("print-part", f"{stem}.step", step_bytes([part.solid], [part.name])),
-            Product(
-                "print-part", f"{stem}.3mf", threemf_bytes([(part.name, part.kind, mesh)], MATERIALS, meta)
-            ),
-            Product("print-part", f"{stem}.stl", stl_bytes(mesh)),
+            Product("print-part", f"{stem}.step", export(SolidModel.solid(part.name, part.solid), "step")),
+            Product("print-part", f"{stem}.3mf", export(project, "3mf")),
+            Product("print-part", f"{stem}.stl", export(mesh, "stl")),
         ]
     return products
 
@@ -99,7 +100,8 @@ def plates(design: ContinuumDesign, parts: list, part_meshes: dict) -> tuple[Any
 @step("continuum-plate-files", "print", needs=("provenance", "parts", "plates", "print_meshes"), kind=KIND)
 def plate_files(provenance: Provenance, parts: list, plates: list, print_meshes: dict) -> list[Product]:
     from fabkit.control.fabrication import MATERIALS
-    from fabkit.exporters.solids import plate_threemf_bytes
+    from fabkit.exporters import export
+    from fabkit.generators.prints import bodies_project
 
     kinds = {p.name: p.kind for p in parts}
     products = []
@@ -115,11 +117,14 @@ def plate_files(provenance: Provenance, parts: list, plates: list, print_meshes:
             Product(
                 "print-plate",
                 f"print/{stem}.3mf",
-                plate_threemf_bytes(
-                    [(n, kinds[n], print_meshes[n]) for n in names],
-                    [(pl.part, pl.x_mm, pl.y_mm) for pl in plate.placements],
-                    MATERIALS,
-                    meta,
+                export(
+                    bodies_project(
+                        [(n, kinds[n], print_meshes[n]) for n in names],
+                        [(pl.part, pl.x_mm, pl.y_mm) for pl in plate.placements],
+                        MATERIALS,
+                        meta,
+                    ),
+                    "3mf",
                 ),
             )
         )
@@ -190,7 +195,10 @@ def figures(
     print_meshes: dict,
 ) -> tuple[Any]:
     from fabkit.control import fabrication as fab
-    from fabkit.exporters.plot import scene_png
+    from fabkit.exporters import export
+
+    def scene_png(scene: Any) -> bytes:
+        return export(scene, "png")
 
     pictures = {
         "robot": scene_png(

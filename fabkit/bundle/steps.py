@@ -114,7 +114,6 @@ def membrane_files(membrane_sheets: list) -> list[Product]:
 @step("sewing-route-files", "laser", needs=("design", "provenance", "sewing"), cost=0.25)
 def sewing_route_files(design: LinkDesign, provenance: Provenance, sewing: Any) -> list[Product]:
     from fabkit.exporters import export
-    from fabkit.exporters.pdf import sewing_guide_pdf
 
     title = f"fabkit sewing route: {design.meta.name}"
     return [
@@ -122,7 +121,7 @@ def sewing_route_files(design: LinkDesign, provenance: Provenance, sewing: Any) 
         Product(
             "sewing-route",
             "guides/sewing-route.pdf",
-            sewing_guide_pdf(sewing, design.documents.paper, provenance.fields(), title),
+            export(sewing, "pdf", paper=design.documents.paper, metadata=provenance.fields(), title=title),
         ),
     ]
 
@@ -250,8 +249,10 @@ def print_report(
 
 @step("part-files", "print", needs=("design", "provenance", "parts", "part_meshes"), heavy=True, cost=0.16)
 def part_files(design: LinkDesign, provenance: Provenance, parts: list, part_meshes: dict) -> list[Product]:
-    from fabkit.exporters.solids import step_bytes, stl_bytes, threemf_bytes
+    from fabkit.exporters import export
     from fabkit.generators.print_report import material_names
+    from fabkit.generators.prints import part_project
+    from fabkit.generators.solids import SolidModel
 
     materials = material_names(design)
     products = []
@@ -259,12 +260,11 @@ def part_files(design: LinkDesign, provenance: Provenance, parts: list, part_mes
         mesh = part_meshes[part.name]
         meta = provenance.fields(title=part.name, material=materials[part.material])
         stem = f"print/{part.name}"
+        project = part_project(part.name, part.material, mesh, materials, meta)
         products += [
-            Product(part.role, f"{stem}.step", step_bytes([part.solid], [part.name])),
-            Product(
-                part.role, f"{stem}.3mf", threemf_bytes([(part.name, part.material, mesh)], materials, meta)
-            ),
-            Product(part.role, f"{stem}.stl", stl_bytes(mesh)),
+            Product(part.role, f"{stem}.step", export(SolidModel.solid(part.name, part.solid), "step")),
+            Product(part.role, f"{stem}.3mf", export(project, "3mf")),
+            Product(part.role, f"{stem}.stl", export(mesh, "stl")),
         ]
     return products
 
@@ -275,17 +275,13 @@ def assembly_3mf(
 ) -> list[Product]:
     """One object made of parts, rigid on extruder 1 and flexible on extruder 2 (PrusaSlicer's
     project metadata), so that it loads as one object and slices at full height."""
-    from fabkit.exporters.threemf import spine_assembly_3mf
+    from fabkit.exporters import export
     from fabkit.generators.print_report import material_names
+    from fabkit.generators.prints import spine_assembly_project
 
     meta = provenance.fields(title="spine assembly (neutral length, pre-assembled)")
-    return [
-        Product(
-            "spine-assembly",
-            "print/spine-assembly.3mf",
-            spine_assembly_3mf(assembly, material_names(design), meta, assembly_meshes),
-        )
-    ]
+    project = spine_assembly_project(assembly, material_names(design), meta, assembly_meshes)
+    return [Product("spine-assembly", "print/spine-assembly.3mf", export(project, "3mf"))]
 
 
 @step("plates", "print", needs=("design", "parts"), makes=("plates",), heavy=True)
@@ -308,22 +304,26 @@ def plate_3mfs(
     """Print-ready plates as 3MF bytes by plate name: every copy of every part on the bed, one
     material per plate, the slicer's support on for the parts that need it (the files, and what
     ``--slice`` hands to PrusaSlicer)."""
-    from fabkit.exporters.threemf import PART_SUPPORT, plate_3mf
+    from fabkit.exporters import export
     from fabkit.generators.print_report import material_names
+    from fabkit.generators.prints import PART_SUPPORT, plate_project
 
     materials = material_names(design)
     meshes = {p.name: (p.material, part_meshes[p.name]) for p in parts}
     supported = {p.name: PART_SUPPORT for p in parts if p.support.needed}
     return (
         {
-            plate.name: plate_3mf(
-                plate,
-                meshes,
-                materials,
-                provenance.fields(
-                    title=f"{plate.name} ({plate.number} of {plate.of}, {materials[plate.material]})"
+            plate.name: export(
+                plate_project(
+                    plate,
+                    meshes,
+                    materials,
+                    provenance.fields(
+                        title=f"{plate.name} ({plate.number} of {plate.of}, {materials[plate.material]})"
+                    ),
+                    supported,
                 ),
-                supported,
+                "3mf",
             )
             for plate in plates
         },
@@ -374,15 +374,11 @@ def slicer_profiles(design: LinkDesign) -> list[Product]:
 def assembly_step(assembly: Any) -> list[Product]:
     """The pre-assembled spine as a STEP assembly: each disc and beam pair written once, every
     body an instance of it under its own name."""
-    from fabkit.exporters.assembly import assembly_step_bytes
+    from fabkit.exporters import export
+    from fabkit.generators.solids import SolidModel
 
-    return [
-        Product(
-            "spine-assembly",
-            "print/spine-assembly.step",
-            assembly_step_bytes(assembly.bodies, assembly.name),
-        )
-    ]
+    model = SolidModel.of_parts(assembly.name, assembly.bodies)
+    return [Product("spine-assembly", "print/spine-assembly.step", export(model, "step"))]
 
 
 @step(
@@ -404,11 +400,15 @@ def link_assembly(
 
 @step("link-assembly-files", "print", needs=("link_assembly",), heavy=True, cost=0.15)
 def link_assembly_files(link_assembly: list) -> list[Product]:
-    from fabkit.exporters.assembly import assembly_glb_bytes, assembly_step_bytes
+    """The assembled link as a STEP assembly and a GLB (glTF's +Y up: docs/conventions.md)."""
+    from fabkit.exporters import export
+    from fabkit.generators.assembly import link_mesh_scene
+    from fabkit.generators.solids import SolidModel
 
+    model = SolidModel.of_parts("link-assembly", link_assembly)
     return [
-        Product("link-assembly", "print/link-assembly.step", assembly_step_bytes(link_assembly)),
-        Product("link-assembly", "print/link-assembly.glb", assembly_glb_bytes(link_assembly)),
+        Product("link-assembly", "print/link-assembly.step", export(model, "step")),
+        Product("link-assembly", "print/link-assembly.glb", export(link_mesh_scene(link_assembly), "glb")),
     ]
 
 
@@ -434,13 +434,13 @@ def print_report_file(print_report: dict, plate_figures: list) -> list[Product]:
     cost=0.37,
 )
 def sheet_previews(flap_sheets: list, membrane_sheets: list, sewing: Any) -> tuple[Any]:
-    from fabkit.exporters.plot import drawing_png
+    from fabkit.exporters import export
 
     pictures: dict[str, bytes] = {}
     for kind, sheets in (("flap-sheet", flap_sheets), ("membranes", membrane_sheets)):
         for stem, sheet in zip(sheet_stems(kind, len(sheets)), sheets, strict=True):
-            pictures[stem] = drawing_png(sheet)
-    pictures["sewing-route"] = drawing_png(sewing.drawing, dpi=60)  # every piece: 0.7 m square
+            pictures[stem] = export(sheet, "png")
+    pictures["sewing-route"] = export(sewing.drawing, "png", dpi=60)  # every piece: 0.7 m square
     return (pictures,)
 
 
@@ -457,16 +457,16 @@ def sheet_preview_files(sheet_previews: dict) -> list[Product]:
     cost=0.32,
 )
 def part_previews(parts: list, part_meshes: dict, assembly: Any, assembly_meshes: dict) -> list[Product]:
-    from fabkit.exporters.plot import scene_png
+    from fabkit.exporters import export
     from fabkit.generators.figures import assembly_scene, part_scene
 
     out = [
-        Product("preview", f"previews/{p.name}.png", scene_png(part_scene(p, part_meshes[p.name])))
+        Product("preview", f"previews/{p.name}.png", export(part_scene(p, part_meshes[p.name]), "png"))
         for p in parts
     ]
     out.append(
         Product(
-            "preview", "previews/spine-assembly.png", scene_png(assembly_scene(assembly, assembly_meshes))
+            "preview", "previews/spine-assembly.png", export(assembly_scene(assembly, assembly_meshes), "png")
         )
     )
     return out
@@ -483,10 +483,10 @@ def part_previews(parts: list, part_meshes: dict, assembly: Any, assembly_meshes
 def link_picture(
     design: LinkDesign, derived: Derived, part_meshes: dict, assembly: Any, assembly_meshes: dict
 ) -> tuple[Any]:
-    from fabkit.exporters.plot import scene_png
+    from fabkit.exporters import export
     from fabkit.generators.figures import link_scene
 
-    return (scene_png(link_scene(design, derived, part_meshes, assembly, assembly_meshes)),)
+    return (export(link_scene(design, derived, part_meshes, assembly, assembly_meshes), "png"),)
 
 
 @step("link-preview-file", "docs", needs=("link_png",))
@@ -514,13 +514,13 @@ def guide_figures(
     design: LinkDesign, derived: Derived, part_meshes: dict, assembly: Any, assembly_meshes: dict
 ) -> tuple[Any]:
     """The guide's pictures of the printed parts: the spine in detail, the termination exploded."""
-    from fabkit.exporters.plot import scene_png
+    from fabkit.exporters import export
     from fabkit.generators import figures
 
     return (
         {
-            "spine": scene_png(figures.spine_detail_scene(design, assembly, assembly_meshes)),
-            "exploded": scene_png(figures.exploded_termination_scene(design, derived, part_meshes)),
+            "spine": export(figures.spine_detail_scene(design, assembly, assembly_meshes), "png"),
+            "exploded": export(figures.exploded_termination_scene(design, derived, part_meshes), "png"),
         },
     )
 

@@ -28,6 +28,7 @@ import numpy as np
 from fabkit.derived import Derived
 from fabkit.generators.mesh import Mesh, joined
 from fabkit.generators.parts import Assembly, Part, ring, spine_assembly, termination
+from fabkit.meshes import Material, MeshScene
 from fabkit.params.model import LinkDesign
 
 ASSEMBLY_NAMES = (
@@ -143,3 +144,35 @@ def link_assembly(
         Part("membrane-inner", "link-assembly", "membrane", inner),
         Part("membrane-outer", "link-assembly", "membrane", outer),
     ]
+
+
+LINK_COLOURS = {
+    "rigid": (30, 110, 200, 255),
+    "mixed": (240, 140, 20, 255),
+    "sheet": (190, 190, 190, 160),
+    "membrane": (220, 190, 120, 110),
+}
+"""The assembled link's colour of each material (RGBA, 0-255; translucent layers and membranes)."""
+
+
+def link_mesh_scene(parts: list[Part]) -> MeshScene:
+    """The assembled link (:func:`link_assembly`'s named solids) as a scene for its GLB: one node
+    and one mesh per solid under its name, in the assembly frame (the link's axis +Z; the GLB
+    shows it +Y up, docs/conventions.md), under the root ``link-assembly``. Each solid's mesh is
+    the print's, when the part carries it (``Part.mesh``), else the solid tessellated on its own
+    (touching bodies do not weld), coloured by its material (:data:`LINK_COLOURS`; others grey)."""
+    from fabkit.generators.mesh import LINEAR_TOLERANCE_MM, triangles_of, unique_rows
+
+    scene = MeshScene("link-assembly", extras={"link_axis": "+Z in fabkit's frame: +Y in glTF's"})
+    for p in parts:
+        if p.mesh is not None:  # the print's mesh, placed
+            mesh = p.mesh
+        else:
+            corners, _ = triangles_of(p.solid, LINEAR_TOLERANCE_MM * 5)
+            # corners that OCCT made from one node are equal to the last bit: one vertex each
+            first, index = unique_rows(corners)
+            mesh = Mesh(corners[first], index.reshape(-1, 3))
+        kind = p.material if p.material in LINK_COLOURS else "other"
+        rgba = tuple(c / 255 for c in LINK_COLOURS.get(kind, (128,) * 4))
+        scene.add(p.name, mesh, Material(kind, (rgba[0], rgba[1], rgba[2], rgba[3])))
+    return scene

@@ -1,5 +1,5 @@
-"""Mesh and Scene: the neutral triangle-mesh artefacts (mm) that the CAD parts are tessellated into
-and that the 3D pictures are drawn from."""
+"""Tessellation of the CAD parts into :class:`~fabkit.meshes.Mesh` (the neutral triangle mesh, mm,
+shared with the reconfiguration: :mod:`fabkit.meshes`), and Scene: the 3D pictures drawn from them."""
 
 from __future__ import annotations
 
@@ -7,26 +7,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from fabkit.meshes import Mesh
+
 LINEAR_TOLERANCE_MM = 0.01
 ANGULAR_TOLERANCE_RAD = 0.1
 
 
 class MeshError(RuntimeError):
     """A tessellation that is not a closed, outward-oriented surface."""
-
-
-@dataclass(frozen=True)
-class Mesh:
-    vertices: np.ndarray  # (n, 3) mm
-    faces: np.ndarray  # (m, 3) int
-
-    @property
-    def volume(self) -> float:
-        v = self.vertices[self.faces]
-        return float(np.einsum("ij,ij->i", v[:, 0], np.cross(v[:, 1], v[:, 2])).sum() / 6.0)
-
-    def moved(self, offset: tuple[float, float, float] | np.ndarray) -> Mesh:
-        return Mesh(self.vertices + np.asarray(offset, float), self.faces)
 
 
 def joined(meshes: list[Mesh]) -> Mesh:

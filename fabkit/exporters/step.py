@@ -1,42 +1,37 @@
-"""Solids to STEP, 3MF and STL bytes.
-
-3MF is written with lib3mf (the 3MF Consortium's library), not cadquery's exporter, whose files the
-reference reader rejects (a missing content type, object id 0, vertices not shared between faces).
-Meshes come from OCCT's tessellation, welded with trimesh so that neighbouring faces share their
-vertices, and checked watertight and outward-oriented before they are written.
-"""
+"""Solids to STEP bytes (AP214, OCCT's XCAF writer, as cadquery's exporters): one named solid, or
+an assembly whose components carry the solids' names, repeated bodies written once and placed as
+instances (:class:`~fabkit.generators.solids.SolidModel`). The header is reproducible
+(:func:`step_timestamp`)."""
 
 from __future__ import annotations
 
 import os
 import tempfile
-from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
-from fabkit.exporters.threemf import lib3mf_wrapper, set_mesh, stable_uuid
-from fabkit.generators.mesh import Mesh
-from fabkit.generators.style import MATERIAL_RGBA
+from fabkit.generators.solids import Component, SolidModel
 
 
-def step_bytes(shapes: list, names: list[str]) -> bytes:
-    """One STEP file (AP214) holding the given solids (an assembly when there are several)."""
+def step_bytes(model: SolidModel) -> bytes:
+    """A :class:`~fabkit.generators.solids.SolidModel` as one AP214 STEP file: its one solid as a
+    product named after it, or the assembly of its components (:func:`step_assembly_bytes`)."""
+    if model.assembly:
+        return step_assembly_bytes(model.name, list(model.components))
+    return solid_step_bytes(model.name, model.components[0].shape)
+
+
+def solid_step_bytes(name: str, shape: Any) -> bytes:
+    """One solid as a STEP file (AP214) whose one product is named ``name``."""
     import cadquery as cq
-
-    if len(shapes) > 1:
-        return step_assembly_bytes(
-            "assembly", [StepComponent(name, shape) for shape, name in zip(shapes, names, strict=True)]
-        )
     from OCP.TCollection import TCollection_ExtendedString
     from OCP.TDataStd import TDataStd_Name
 
     # one product named after the part, through the XCAF writer (OCCT's plain writer names it
     # after its translator and a count of the shapes this process wrote before)
     doc, tool = _xcaf_document()
-    label = tool.AddShape(cq.Shape.cast(shapes[0].wrapped).wrapped, False)
-    TDataStd_Name.Set_s(label, TCollection_ExtendedString(names[0]))
-    return _step_of(doc, names[0], colours=False)
+    label = tool.AddShape(cq.Shape.cast(shape.wrapped).wrapped, False)
+    TDataStd_Name.Set_s(label, TCollection_ExtendedString(name))
+    return _step_of(doc, name, colours=False)
 
 
 def _xcaf_document() -> tuple[Any, Any]:
@@ -109,24 +104,7 @@ def _written(writer: Any, model: Any, name: str) -> bytes:
             return fh.read()
 
 
-@dataclass(frozen=True)
-class StepComponent:
-    """One named component of a STEP assembly.
-
-    ``shape`` is a cadquery shape in the assembly's frame. Components with the same ``product``
-    are one solid translated: each is ``offset`` (mm) from the product's frame, so that the file
-    holds the solid once and places it again. Without ``product`` the component is a product of its
-    own. With ``bodies`` it is a sub-assembly of them: ``shape`` is the compound of the bodies'
-    shapes, located (``Shape.moved``) where the sub-assembly goes."""
-
-    name: str
-    shape: Any
-    product: str = ""
-    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    bodies: tuple[StepComponent, ...] = ()
-
-
-def step_assembly_bytes(name: str, components: list[StepComponent]) -> bytes:
+def step_assembly_bytes(name: str, components: list[Component]) -> bytes:
     """An AP214 STEP assembly (OCCT's XCAF writer, as cadquery's ``Assembly.export``) named
     ``name``, one named component (a NEXT_ASSEMBLY_USAGE_OCCURRENCE) each.
 
@@ -154,7 +132,7 @@ def step_assembly_bytes(name: str, components: list[StepComponent]) -> bytes:
     def first_point(shape: Any) -> Any:
         return BRep_Tool.Pnt_s(TopoDS.Vertex_s(TopExp_Explorer(shape, TopAbs_VERTEX).Current()))
 
-    def placed(component: StepComponent) -> tuple[TDF_Label, Any]:
+    def placed(component: Component) -> tuple[TDF_Label, Any]:
         """The product of a solid and where this component puts it."""
         wrapped = component.shape.wrapped
         key = component.product or component.name
@@ -167,7 +145,7 @@ def step_assembly_bytes(name: str, components: list[StepComponent]) -> bytes:
         shift.SetTranslation(gp_Vec(*(a - b for a, b in zip(component.offset, offset, strict=True))))
         return label, TopLoc_Location(shift).Multiplied(first)
 
-    def add(parent: TDF_Label, component: StepComponent) -> None:
+    def add(parent: TDF_Label, component: Component) -> None:
         if component.bodies:
             target = named(tool.NewShape(), component.product or component.name)
             for body in component.bodies:
@@ -189,69 +167,3 @@ def step_assembly_bytes(name: str, components: list[StepComponent]) -> bytes:
         add(root, component)
     tool.UpdateAssemblies()
     return _step_of(doc, name, colours=True)
-
-
-def stl_bytes(mesh: Mesh) -> bytes:
-    """Binary STL (mm) of a mesh: an 80-byte header, the triangle count, and per triangle its unit
-    normal, three vertices (float32) and a zero attribute."""
-    tris = mesh.vertices[mesh.faces]
-    normals = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
-    normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-300)
-    record = np.zeros(len(tris), dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")])
-    record["n"], record["v"] = normals, tris
-    header = b"fabkit binary STL, millimetres".ljust(80, b" ")
-    return header + np.uint32(len(tris)).tobytes() + record.tobytes()
-
-
-def threemf_bytes(
-    bodies: list[tuple[str, str, Mesh]], materials: dict[str, str], metadata: dict[str, str]
-) -> bytes:
-    """A 3MF (millimetres) of named bodies, each assigned a base material by kind, each once in
-    place. bodies: (name, material kind, mesh); materials: kind -> material name."""
-    return plate_threemf_bytes(bodies, [(name, 0.0, 0.0) for name, _, _ in bodies], materials, metadata)
-
-
-def plate_threemf_bytes(
-    bodies: list[tuple[str, str, Mesh]],
-    items: list[tuple[str, float, float]],
-    materials: dict[str, str],
-    metadata: dict[str, str],
-) -> bytes:
-    """A 3MF print plate (millimetres): each body once as a mesh object, and one build item per
-    copy, translated to its place on the bed.
-
-    bodies: (name, material kind, mesh in print orientation); items: (body name, x mm, y mm)."""
-    import lib3mf
-
-    wrapper = lib3mf_wrapper()
-    model = wrapper.CreateModel()
-    model.SetUnit(lib3mf.ModelUnit.MilliMeter)
-    group = model.AddBaseMaterialGroup()
-    index = {}
-    for kind in sorted({b[1] for b in bodies}):
-        r, g, b_, a = MATERIAL_RGBA.get(kind, (128, 128, 128, 255))
-        index[kind] = group.AddMaterial(materials[kind], wrapper.RGBAToColor(r, g, b_, a))
-    meta = model.GetMetaDataGroup()  # the core 3MF names first, then fabkit's provenance
-    meta.AddMetaData("", "Title", metadata.get("title", ""), "string", False)
-    meta.AddMetaData("", "Designer", "fabkit", "string", False)
-    application = f"fabkit {metadata.get('fabkit_version', '')}"
-    meta.AddMetaData("", "Application", application, "string", False)
-    for key, value in sorted(metadata.items()):
-        meta.AddMetaData("http://fabkit.invalid/3mf", key, str(value), "string", False)
-    model.SetBuildUUID(stable_uuid(metadata, "build"))
-    objects = {}
-    for name, kind, mesh in bodies:
-        obj = model.AddMeshObject()
-        obj.SetName(name)
-        obj.SetUUID(stable_uuid(metadata, "object", name))
-        set_mesh(obj, mesh.vertices, mesh.faces)
-        obj.SetObjectLevelProperty(group.GetUniqueResourceID(), index[kind])
-        objects[name] = obj
-    for k, (name, x, y) in enumerate(items):
-        transform = (
-            wrapper.GetIdentityTransform()
-            if x == 0 and y == 0
-            else wrapper.GetTranslationTransform(float(x), float(y), 0.0)
-        )
-        model.AddBuildItem(objects[name], transform).SetUUID(stable_uuid(metadata, "item", str(k)))
-    return bytes(model.QueryWriter("3mf").WriteToBuffer())
