@@ -144,9 +144,11 @@ def cmd_workspace(args: argparse.Namespace) -> int:
 
         data = workspace_png(ws, args.which)
     else:
-        from fabkit.reconfig.scene import region_bytes
+        from fabkit.exporters import export
+        from fabkit.reconfig.scene import region_mesh, region_scene
 
-        data = region_bytes(ws, args.which, fmt, segments=args.segments)
+        region = region_scene if fmt == "glb" else region_mesh
+        data = export(region(ws, args.which, segments=args.segments), fmt)
     try:
         _write_atomic(out, data)
     except OSError as exc:
@@ -164,7 +166,8 @@ def cmd_workspace(args: argparse.Namespace) -> int:
 
 
 def cmd_synth(args: argparse.Namespace) -> int:
-    from fabkit.reconfig.scene import scene_glb, scene_index, synthesis_scene
+    from fabkit.exporters import export
+    from fabkit.reconfig.scene import scene_index, synthesis_scene
     from fabkit.reconfig.synthesis import synthesize_topologies
     from fabkit.reconfig_plot import synthesis_png
 
@@ -210,7 +213,7 @@ def cmd_synth(args: argparse.Namespace) -> int:
     from fabkit.reconfig_plot import workspace_png
 
     blobs = {
-        "scene.glb": scene_glb(scene),
+        "scene.glb": export(scene, "glb"),
         "overview.png": synthesis_png(ws, candidates, p5, p6),
         "reachable.png": workspace_png(ws, "p5"),
     }

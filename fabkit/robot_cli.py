@@ -152,19 +152,20 @@ def cmd_classify(args) -> int:
 
 
 def cmd_workspace(args) -> int:
-    from fabkit.exporters.mesh import FORMATS, mesh_bytes
+    from fabkit.exporters import export, formats
     from fabkit.exporters.plot import workspace_png
+    from fabkit.meshes import Mesh
 
     out = Path(args.output)
     fmt = out.suffix.lower().lstrip(".")
-    if fmt not in (*FORMATS, "png"):
+    if fmt not in (*formats(Mesh), "png"):
         raise ValueError(f"-o: {out.name}: the suffix must be one of .stl .ply .glb .png")
     robot, _, _ = _robot(args)
     vertices, faces = robot.workspace_grid(args.resolution, args.resolution)
     if fmt == "png":
         data = workspace_png(vertices, faces, robot.points, f"workspace ({robot.topology_class()})")
     else:
-        data = mesh_bytes(vertices, faces, fmt)
+        data = export(Mesh(vertices, faces), fmt)
     tmp = out.with_name(f".{out.name}.partial-{os.getpid()}")
     try:
         tmp.write_bytes(data)

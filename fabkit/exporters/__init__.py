@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+from fabkit.errors import BuildError
 from fabkit.exporters import dxf, glb, pdf, ply, plot, step, stl, svg, table, threemf
 from fabkit.generators.bom import BomRow
 from fabkit.generators.document import Document
@@ -44,14 +45,36 @@ def formats(kind: type) -> list[str]:
     return sorted({f for k, f in EXPORTERS if issubclass(kind, k)})
 
 
+LIBRARY_EXTRAS = {"cadquery": "print", "OCP": "print", "lib3mf": "print", "trimesh": "print", "pygltflib": "print"}
+"""The optional libraries an exporter may need, and the extra that installs each."""
+
+
 def export(artefact: Any, fmt: str, **options: Any) -> bytes:
     """``artefact`` as the bytes of a ``fmt`` file (a list of rows is exported by its row type);
-    ``options``: plain metadata the format's exporter takes (e.g. a PNG's ``dpi``)."""
+    ``options``: plain metadata the format's exporter takes (e.g. a PNG's ``dpi``).
+
+    Raises
+    ------
+    BuildError
+        The format's writer needs an optional library that is not installed (the message names
+        it and the extra to install).
+    KeyError
+        No exporter writes this artefact in this format.
+    """
     kind = type(artefact[0]) if isinstance(artefact, list) and artefact else type(artefact)
     for cls in kind.__mro__:
         if (cls, fmt) in EXPORTERS:
-            return EXPORTERS[(cls, fmt)](artefact, **options)
+            try:
+                return EXPORTERS[(cls, fmt)](artefact, **options)
+            except ModuleNotFoundError as exc:
+                library = (exc.name or "").partition(".")[0]
+                if library not in LIBRARY_EXTRAS:
+                    raise
+                raise BuildError(
+                    f"{fmt.upper()} files need {library}, which is not installed: "
+                    f"pip install 'fabkit[{LIBRARY_EXTRAS[library]}]'; nothing written"
+                ) from exc
     raise KeyError(f"no {fmt} exporter for {kind.__name__} (it exports to {', '.join(formats(kind))})")
 
 
-__all__ = ["EXPORTERS", "export", "formats"]
+__all__ = ["EXPORTERS", "LIBRARY_EXTRAS", "export", "formats"]

@@ -4,8 +4,8 @@ of revolution they bound (a watertight triangle mesh).
 Coordinates are (rho, z), rho >= 0 the distance from the base axis. A margin is a function of
 (rho, z) arrays that is >= 0 inside, continuous and Lipschitz. :func:`contour_loops` samples it on a
 grid whose column rho = 0 lies on the axis (with a ghost column outside at rho = -h, so that loops
-close along the axis), joins the crossings by marching squares, moves every crossing onto the zero
-set by root finding along its grid edge, and then splits chords until each chord's midpoint is
+close along the axis), traces the crossings with contourpy (marching squares), moves every crossing
+onto the zero set by root finding along its grid edge, and then splits chords until each chord's midpoint is
 within ``tol`` of the zero set. Loops run with the region on their left.
 """
 
@@ -60,11 +60,6 @@ def _root_on_segments(
     return a + best_t[:, None] * d
 
 
-# marching squares: corners 0 (i, j), 1 (i, j+1), 2 (i+1, j+1), 3 (i+1, j); edges 0 bottom (0-1),
-# 1 right (1-2), 2 top (3-2), 3 left (0-3)
-_EDGE_CORNERS = ((0, 1), (1, 2), (3, 2), (0, 3))
-
-
 def contour_loops(
     margin: Margin,
     rho_max: float,
@@ -75,7 +70,14 @@ def contour_loops(
     node_margin: Margin | None = None,
 ) -> list[FloatArray]:
     """Closed loops (n, 2) (rho, z) mm of {margin >= 0} in the half-plane rho >= 0; the first point
-    is not repeated; region on the left; vertices on the axis have rho exactly 0."""
+    is not repeated; region on the left; vertices on the axis have rho exactly 0.
+
+    contourpy traces the grid's zero level (its serial algorithm: marching squares, a saddle
+    decided by the mean of its corners, closed lines with the higher values on their left); each
+    of its points lies on a grid edge, found again here, and is moved onto the zero set by root
+    finding along that edge before the chords are refined."""
+    import contourpy
+
     node_margin = margin if node_margin is None else node_margin
     nr = int(np.ceil(rho_max / h)) + 2
     nz = int(np.ceil((z_max - z_min) / h)) + 3
@@ -85,90 +87,35 @@ def contour_loops(
     values = np.full(rr.shape, -1.0)
     values[:, 1:] = node_margin(rr[:, 1:].ravel(), zz[:, 1:].ravel()).reshape(nz, nr)
     values[0, :] = values[-1, :] = values[:, -1] = -1.0
-    inside = values >= 0
-    c0, c1 = inside[:-1, :-1], inside[:-1, 1:]
-    c2, c3 = inside[1:, 1:], inside[1:, :-1]
-    code = c0 * 1 + c1 * 2 + c2 * 4 + c3 * 8
-    cells = np.nonzero((code != 0) & (code != 15))
-    # crossing points: one per grid edge with a sign change; key = (kind, i, j)
-    points: dict[tuple[int, int, int], int] = {}
-    ends_a: list[tuple[float, float]] = []
-    ends_b: list[tuple[float, float]] = []
-    f_a: list[float] = []
-    f_b: list[float] = []
-    on_axis: list[bool] = []
-
-    def corner(i: int, j: int, k: int) -> tuple[int, int]:
-        return ((i, j), (i, j + 1), (i + 1, j + 1), (i + 1, j))[k]
-
-    def edge_key(i: int, j: int, e: int) -> tuple[int, int, int]:
-        return ((0, i, j), (1, i, j + 1), (0, i + 1, j), (1, i, j))[e]
-
-    def point_id(i: int, j: int, e: int) -> int:
-        key = edge_key(i, j, e)
-        if key not in points:
-            (ai, aj), (bi, bj) = (corner(i, j, k) for k in _EDGE_CORNERS[e])
-            points[key] = len(ends_a)
-            ends_a.append((rho[aj], z[ai]))
-            ends_b.append((rho[bj], z[bi]))
-            f_a.append(values[ai, aj])
-            f_b.append(values[bi, bj])
-            on_axis.append(aj == 0 or bj == 0)
-        return points[key]
-
-    succ: dict[int, int] = {}
-    for i, j in zip(*cells, strict=True):
-        i, j = int(i), int(j)
-        ins = (bool(c0[i, j]), bool(c1[i, j]), bool(c2[i, j]), bool(c3[i, j]))
-        crossing = [e for e in range(4) if ins[_EDGE_CORNERS[e][0]] != ins[_EDGE_CORNERS[e][1]]]
-        if len(crossing) == 4:  # saddle: the centre decides which corners connect
-            centre = 0.25 * (values[i, j] + values[i, j + 1] + values[i + 1, j + 1] + values[i + 1, j])
-            joined_inside = centre >= 0
-            pairs = ((0, 1), (2, 3)) if (ins[1] == joined_inside) else ((0, 3), (1, 2))
-            pairs_list = list(pairs)
-        else:
-            pairs_list = [(crossing[0], crossing[1])]
-        for e1, e2 in pairs_list:
-            p1, p2 = point_id(i, j, e1), point_id(i, j, e2)
-            # orient: the inside corner of edge e1 must be on the left of p1 -> p2
-            a1, b1 = _EDGE_CORNERS[e1]
-            cin = a1 if ins[a1] else b1
-            ci, cj = corner(i, j, cin)
-            m1 = 0.5 * (np.array(ends_a[p1]) + np.array(ends_b[p1]))
-            m2 = 0.5 * (np.array(ends_a[p2]) + np.array(ends_b[p2]))
-            d = m2 - m1
-            w = np.array([rho[cj], z[ci]]) - m1
-            if d[0] * w[1] - d[1] * w[0] < 0:
-                p1, p2 = p2, p1
-            succ[p1] = p2
-    if not ends_a:
+    # a node exactly on the zero set is inside (margin >= 0), where contourpy's level test puts
+    # it outside: traced as the least positive number, its crossings sit on the node itself
+    traced = np.where(values == 0.0, np.finfo(float).tiny, values)
+    lines = contourpy.contour_generator(rho, z, traced, name="serial", line_type="Separate").lines(0.0)
+    loops = [line[:-1] if len(line) > 1 and np.array_equal(line[0], line[-1]) else line for line in lines]
+    loops = [loop for loop in loops if len(loop) >= 3]
+    if not loops:
         return []
-    a = np.array(ends_a)
-    b = np.array(ends_b)
-    fa, fb = np.array(f_a), np.array(f_b)
-    axis = np.array(on_axis)
-    xy = np.empty_like(a)
+    pts = np.concatenate(loops)
+    # the grid edge of every point: on a column (rho a grid value) or on a row (z a grid value)
+    col = np.rint(pts[:, 0] / h).astype(int) + 1  # index into rho
+    row = np.rint((pts[:, 1] - z[0]) / h).astype(int)  # index into z
+    on_col = np.abs(pts[:, 0] - rho[np.clip(col, 0, len(rho) - 1)]) <= 1e-9 * h
+    i = np.where(on_col, np.floor((pts[:, 1] - z[0]) / h).astype(int), row).clip(0, nz - 2 + (~on_col))
+    j = np.where(on_col, col, np.floor(pts[:, 0] / h).astype(int) + 1).clip(0, nr - 1 + on_col)
+    i1, j1 = i + on_col, j + (~on_col)
+    a = np.stack([rho[j], z[i]], 1)
+    b = np.stack([rho[j1], z[i1]], 1)
+    fa, fb = values[i, j], values[i1, j1]
+    xy = np.empty_like(pts)
     # crossings between the ghost column and the axis sit on the axis node itself
-    ghost = axis & ((a[:, 0] < 0) | (b[:, 0] < 0))
-    xy[ghost] = np.where((a[ghost, 0] >= 0)[:, None], a[ghost], b[ghost])
+    ghost = (~on_col) & (j == 0)
+    xy[ghost] = b[ghost]
     rest = ~ghost
     if rest.any():
         xy[rest] = _root_on_segments(margin, a[rest], b[rest], fa[rest], fb[rest])
     xy[np.abs(xy[:, 0]) < 1e-12, 0] = 0.0
-    loops = []
-    seen: set[int] = set()
-    for start in succ:
-        if start in seen:
-            continue
-        loop = [start]
-        seen.add(start)
-        nxt = succ[start]
-        while nxt != start:
-            loop.append(nxt)
-            seen.add(nxt)
-            nxt = succ[nxt]
-        loops.append(xy[loop])
-    return [_refine(margin, loop, h, tol) for loop in loops]
+    ends = np.cumsum([len(loop) for loop in loops])[:-1]
+    return [_refine(margin, loop, h, tol) for loop in np.split(xy, ends)]
 
 
 def _refine(margin: Margin, loop: FloatArray, h: float, tol: float, rounds: int = 30) -> FloatArray:

@@ -1,4 +1,4 @@
-"""Scenes for AR viewers: one GLB per synthesis, and its JSON index.
+"""Scenes for AR viewers: one scene (a GLB) per synthesis, and its JSON index.
 
 glTF's conventions hold: metres, +Y up. A root node ``fabkit_reconfig`` turns fabkit's base frame
 (mm, +Z up, P1 the origin on the table top) into glTF's; everything else is a child of it, named:
@@ -13,6 +13,9 @@ glTF's conventions hold: metres, +Y up. A root node ``fabkit_reconfig`` turns fa
   frame and placed by the node's matrix: the chapter's transform, P3 the origin, z towards P4, the
   roll fixed by P5) and ``candidate_NN_workspace`` (the robot's workspace surface, translucent).
 
+The scene is a :class:`fabkit.meshes.MeshScene` (neutral: the exporters write its GLB, from the
+command line); fabkit.reconfig imports no exporter.
+
 The index (:func:`scene_index`) lists, per candidate, the node names, distances, chirality, joint
 angles, score and the distal pose.
 """
@@ -26,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fabkit.meshes import Z_UP_TO_Y_UP, Material, Mesh, MeshScene
 from fabkit.reconfig.synthesis import Candidate, DistalGeometry, distal_link_pose
 from fabkit.reconfig.workspace import ReconfigurableWorkspace
 
@@ -36,8 +40,6 @@ if TYPE_CHECKING:
 
 FloatArray = NDArray[np.float64]
 MM = 1e-3
-Z_UP_TO_Y_UP = np.array([[1.0, 0, 0, 0], [0, 0, 1.0, 0], [0, -1.0, 0, 0], [0, 0, 0, 1.0]])
-"""(x, y, z) -> (x, z, -y): fabkit's +Z up to glTF's +Y up (a rotation, right-handed)."""
 
 COLOURS = {
     "table": (0.55, 0.42, 0.30, 1.0),
@@ -56,52 +58,18 @@ COLOURS = {
 """Base colour and alpha (linear RGBA in [0, 1]) of each kind of node."""
 
 
-def _material(name: str, rgba: Sequence[float]) -> Any:
-    from trimesh.visual.material import PBRMaterial
-
-    blend = rgba[3] < 1.0
-    return PBRMaterial(
-        name=name,
-        baseColorFactor=[float(c) for c in rgba],
-        metallicFactor=0.0,
-        roughnessFactor=0.8,
-        alphaMode="BLEND" if blend else "OPAQUE",
-        doubleSided=blend,
-    )
+def _material(kind: str) -> Material:
+    r, g, b, a = COLOURS[kind]
+    return Material(kind, (r, g, b, a))
 
 
-def _painted(mesh: trimesh.Trimesh, kind: str) -> trimesh.Trimesh:
-    """A copy in metres with the kind's material."""
-    import trimesh
-
-    out = trimesh.Trimesh(np.asarray(mesh.vertices) * MM, np.asarray(mesh.faces), process=False)
-    out.visual = trimesh.visual.TextureVisuals(material=_material(kind, COLOURS[kind]))
-    return out
+def _neutral(mesh: trimesh.Trimesh) -> Mesh:
+    """A trimesh primitive as the neutral mesh (mm) the exporters take."""
+    return Mesh(np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int64))
 
 
-def _node(scene: trimesh.Scene, name: str, parent: Any, matrix: FloatArray | None = None) -> None:
-    scene.graph.update(frame_from=parent, frame_to=name, matrix=np.eye(4) if matrix is None else matrix)
-
-
-def _add(
-    scene: trimesh.Scene,
-    name: str,
-    parent: str,
-    mesh: trimesh.Trimesh,
-    kind: str,
-    matrix_mm: FloatArray | None = None,
-) -> None:
-    m = np.eye(4) if matrix_mm is None else matrix_mm.copy()
-    m[:3, 3] *= MM
-    scene.add_geometry(
-        _painted(mesh, kind), node_name=name, geom_name=name, parent_node_name=parent, transform=m
-    )
-
-
-def _tube(points: FloatArray, radius: float, sections: int = 12) -> trimesh.Trimesh:
+def _tube(points: FloatArray, radius: float, sections: int = 12) -> Mesh:
     """A closed tube (mm) along a polyline (n, 3) mm."""
-    import trimesh
-
     p = np.asarray(points, dtype=float)
     t = np.gradient(p, axis=0)
     t /= np.linalg.norm(t, axis=1)[:, None]
@@ -130,20 +98,19 @@ def _tube(points: FloatArray, radius: float, sections: int = 12) -> trimesh.Trim
         np.stack([np.full(sections, cap0), k1, k], 1),
         np.stack([np.full(sections, cap1), last + k, last + k1], 1),
     ]
-    return trimesh.Trimesh(verts, np.concatenate(faces), process=False)
+    return Mesh(verts, np.concatenate(faces))
 
 
-def _merged(parts: Sequence[trimesh.Trimesh]) -> tuple[FloatArray, NDArray[np.int64]]:
-    """Vertices and faces of several meshes as one."""
-    verts, faces, count = [], [], 0
-    for part in parts:
-        verts.append(np.asarray(part.vertices, dtype=float))
-        faces.append(np.asarray(part.faces, dtype=np.int64) + count)
-        count += len(part.vertices)
-    return np.concatenate(verts), np.concatenate(faces)
+def _merged(parts: Sequence[Mesh]) -> Mesh:
+    """Several meshes as one (vertices not merged)."""
+    starts = np.cumsum([0] + [len(m.vertices) for m in parts[:-1]])
+    return Mesh(
+        np.concatenate([m.vertices for m in parts]),
+        np.concatenate([np.asarray(m.faces, dtype=np.int64) + k for m, k in zip(parts, starts, strict=True)]),
+    )
 
 
-def distal_link_mesh(robot: MalleableRobot, tube_diameter: float = 42.0) -> trimesh.Trimesh:
+def distal_link_mesh(robot: MalleableRobot, tube_diameter: float = 42.0) -> Mesh:
     """The distal link in its own frame (:func:`distal_link_pose`, mm): a short cylinder on the
     joint axis P3 P4 and a tube (the chapter's 42 mm) from the axis to the end effector, capped by
     a ball at P5."""
@@ -162,8 +129,12 @@ def distal_link_mesh(robot: MalleableRobot, tube_diameter: float = 42.0) -> trim
         trimesh.creation.cylinder(radius=r, segment=np.array([foot, p5]), sections=24),
         trimesh.creation.icosphere(subdivisions=2, radius=r * 1.1).apply_translation(p5),
     ]
-    mesh = trimesh.Trimesh(*_merged(parts), process=False)
-    return mesh
+    return _merged([_neutral(m) for m in parts])
+
+
+def region_mesh(workspace: ReconfigurableWorkspace, which: str, segments: int = 128) -> Mesh:
+    """One region's solid as a watertight mesh (mm): for its STL or PLY."""
+    return Mesh(*workspace.mesh_arrays(which, segments))
 
 
 def synthesis_scene(
@@ -174,59 +145,47 @@ def synthesis_scene(
     p6: ArrayLike,
     *,
     segments: int = 64,
-) -> trimesh.Scene:
-    """The scene of one synthesis (module docstring for its nodes)."""
+) -> MeshScene:
+    """The scene of one synthesis (module docstring for its nodes), in fabkit's frame (mm, +Z
+    up) under the root ``fabkit_reconfig``; its GLB is glTF's (metres, +Y up)."""
     import trimesh
 
-    scene = trimesh.Scene()
-    root = "fabkit_reconfig"
-    _node(scene, root, scene.graph.base_frame, Z_UP_TO_Y_UP)
-    _node(scene, "table_frame", root)
+    scene = MeshScene("fabkit_reconfig")
+    scene.add("table_frame")
     for k, axis in enumerate("xyz"):
         d = np.zeros(3)
         d[k] = 100.0
-        _add(
-            scene,
-            f"table_frame_{axis}",
-            "table_frame",
-            trimesh.creation.cylinder(radius=3.0, segment=np.array([np.zeros(3), d]), sections=12),
-            axis,
-        )
+        axis_mesh = trimesh.creation.cylinder(radius=3.0, segment=np.array([np.zeros(3), d]), sections=12)
+        scene.add(f"table_frame_{axis}", _neutral(axis_mesh), _material(axis), parent="table_frame")
     reach = workspace.extent("p5")
     table = trimesh.creation.box(extents=[2 * reach, 2 * reach, 20.0])
     table.apply_translation([0.0, 0.0, -10.0])
-    _add(scene, "table", root, table, "table")
+    scene.add("table", _neutral(table), _material("table"))
     height = max(workspace.base_height, 20.0)
-    _add(
-        scene,
-        "robot_base",
-        root,
-        trimesh.creation.cylinder(radius=60.0, segment=np.array([[0, 0, 0], [0, 0, height]]), sections=32),
-        "robot_base",
-    )
+    base = trimesh.creation.cylinder(radius=60.0, segment=np.array([[0, 0, 0], [0, 0, height]]), sections=32)
+    scene.add("robot_base", _neutral(base), _material("robot_base"))
     for which in ("joint", "p5"):
-        _add(scene, f"reachable_{which}", root, workspace.mesh(which, segments), f"reachable_{which}")
+        scene.add(f"reachable_{which}", region_mesh(workspace, which, segments), _material(f"reachable_{which}"))
     for name, point, size in (("target_p5", p5, 15.0), ("target_p6", p6, 10.0)):
         ball = trimesh.creation.icosphere(subdivisions=2, radius=size)
         ball.apply_translation(np.asarray(point, dtype=float))
-        _add(scene, name, root, ball, name)
+        scene.add(name, _neutral(ball), _material(name))
     for cand in candidates:
         group = candidate_node(cand)
-        _node(scene, group, root)
+        scene.add(group)
         if cand.link_shape is not None:
             line = cand.link_shape.centre_line(120)
             line = np.vstack([line, cand.link_shape.joint_point])
-            _add(scene, f"{group}_link", group, _tube(line, 8.0), "link")
-        cand_robot = cand.robot()
-        _add(
-            scene,
+            scene.add(f"{group}_link", _tube(line, 8.0), _material("link"), parent=group)
+        scene.add(
             f"{group}_distal_link",
-            group,
-            distal_link_mesh(cand_robot),
-            "distal_link",
-            cand.distal_pose(),
+            distal_link_mesh(cand.robot()),
+            _material("distal_link"),
+            parent=group,
+            matrix=cand.distal_pose(),
         )
-        _add(scene, f"{group}_workspace", group, cand.workspace, "workspace")
+        surface = Mesh(cand.workspace_vertices, cand.workspace_faces)
+        scene.add(f"{group}_workspace", surface, _material("workspace"), parent=group)
     return scene
 
 
@@ -235,40 +194,13 @@ def candidate_node(candidate: Candidate) -> str:
     return f"candidate_{candidate.index:02d}"
 
 
-def scene_glb(scene: trimesh.Scene) -> bytes:
-    """The scene as GLB bytes."""
-    data = scene.export(file_type="glb")
-    return bytes(data)
-
-
-def region_bytes(
-    workspace: ReconfigurableWorkspace, which: str, file_type: str, segments: int = 128
-) -> bytes:
-    """One region's mesh as bytes: ``file_type`` "stl", "ply" (mm) or "glb" (metres, +Y up as
-    glTF requires)."""
-    if file_type == "glb":
-        return region_scene_glb(workspace, which, segments)
-    if file_type not in ("stl", "ply"):
-        raise ValueError(f"file_type: {file_type!r} must be stl, ply or glb")
-    data = workspace.mesh(which, segments).export(file_type=file_type)
-    return data if isinstance(data, bytes) else str(data).encode()
-
-
-def region_scene_glb(workspace: ReconfigurableWorkspace, which: str, segments: int = 128) -> bytes:
-    """One region as a GLB (metres, +Y up), node ``reachable_<which>``."""
-    import trimesh
-
-    scene = trimesh.Scene()
-    _node(scene, "fabkit_reconfig", scene.graph.base_frame, Z_UP_TO_Y_UP)
+def region_scene(workspace: ReconfigurableWorkspace, which: str, segments: int = 128) -> MeshScene:
+    """One region as a scene (its GLB: metres, +Y up), node ``reachable_<which>`` under the root
+    ``fabkit_reconfig``."""
+    scene = MeshScene("fabkit_reconfig")
     kind = f"reachable_{which}" if which != "p5_free" else "reachable_p5"
-    mesh = _painted(workspace.mesh(which, segments), kind)
-    scene.add_geometry(
-        mesh,
-        node_name=f"reachable_{which}",
-        geom_name=f"reachable_{which}",
-        parent_node_name="fabkit_reconfig",
-    )
-    return scene_glb(scene)
+    scene.add(f"reachable_{which}", region_mesh(workspace, which, segments), _material(kind))
+    return scene
 
 
 def scene_index(

@@ -16,7 +16,8 @@ import pytest
 import trimesh
 
 from fabkit.api import load_robot as robot_from_file
-from fabkit.reconfig.scene import COLOURS, Z_UP_TO_Y_UP, scene_glb, scene_index, synthesis_scene
+from fabkit.exporters import export
+from fabkit.reconfig.scene import COLOURS, Z_UP_TO_Y_UP, scene_index, synthesis_scene
 from fabkit.reconfig.synthesis import synthesize_topologies
 
 VALIDATOR_DIRS = [os.environ.get("FABKIT_GLTF_VALIDATOR_DIR", ""), "/opt/gltf-validator/node_modules"]
@@ -36,7 +37,7 @@ def synthesis(robot_ws):
     p5, p6 = pts[5], 0.5 * (pts[3] + pts[4])
     cands = synthesize_topologies(robot, p5, p6, workspace=robot_ws, n_dihedral=8, grid=16)
     scene = synthesis_scene(robot_ws, robot, cands, p5, p6, segments=24)
-    return robot, cands, p5, p6, scene_glb(scene)
+    return robot, cands, p5, p6, export(scene, "glb")
 
 
 def _validator() -> str | None:

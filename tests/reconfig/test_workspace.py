@@ -13,7 +13,8 @@ import trimesh
 from fabkit.kinematics.link import CHAPTER_ROBOT_LINK
 from fabkit.reconfig import ReconfigurableWorkspace, WorkspaceError
 from fabkit.reconfig.curves import chapter_cycloid, chapter_involute, cycloid, involute
-from fabkit.reconfig.scene import region_bytes
+from fabkit.exporters import export
+from fabkit.reconfig.scene import region_mesh, region_scene
 from tests.reconfig.shapes import integrate, random_shapes, to_3d
 
 R, LMIN, LMAX, A = 110.0, 550.0, 700.0, 5.0
@@ -217,7 +218,8 @@ def test_mesh_is_watertight_and_its_volume_matches(robot_ws, which):
 
 @pytest.mark.parametrize("file_type", ["stl", "ply", "glb"])
 def test_exports_read_back_watertight(robot_ws, file_type):
-    data = region_bytes(robot_ws, "p5", file_type, segments=48)
+    region = region_scene if file_type == "glb" else region_mesh
+    data = export(region(robot_ws, "p5", segments=48), file_type)
     loaded = trimesh.load(io.BytesIO(data), file_type=file_type, force="mesh")
     loaded.merge_vertices()
     assert loaded.is_watertight
