@@ -20,10 +20,11 @@ def main() -> None:
 
     t1 = time.perf_counter()
     from fabkit.derived import derive
-    from fabkit.exporters.assembly import assembly_step_bytes
-    from fabkit.exporters.solids import step_bytes, stl_bytes, threemf_bytes
+    from fabkit.exporters import export
     from fabkit.generators.mesh import mesh_of
     from fabkit.generators.parts import printable_parts, spine_assembly
+    from fabkit.generators.prints import bodies_project, part_project
+    from fabkit.generators.solids import SolidModel
     from fabkit.params import load_preset
 
     design = load_preset("tutorial")
@@ -35,11 +36,12 @@ def main() -> None:
     materials = {"rigid": "PETG", "flexible": "TPU"}
     for p in parts:
         m = mesh_of(p.solid)
-        step_bytes([p.solid], [p.name])
-        stl_bytes(m)
-        threemf_bytes([(p.name, p.material, m)], materials, {})
-    threemf_bytes([(b.name, b.material, mesh_of(b.solid)) for b in assembly.bodies], materials, {})
-    assembly_step_bytes(assembly.bodies, assembly.name)
+        export(SolidModel.solid(p.name, p.solid), "step")
+        export(m, "stl")
+        export(part_project(p.name, p.material, m, materials, {}), "3mf")
+    bodies = [(b.name, b.material, mesh_of(b.solid)) for b in assembly.bodies]
+    export(bodies_project(bodies, [(b[0], 0.0, 0.0) for b in bodies], materials, {}), "3mf")
+    export(SolidModel.of_parts(assembly.name, assembly.bodies), "step")
     t4 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()

@@ -12,7 +12,7 @@ from collections.abc import Callable
 from typing import Any
 
 from fabkit.errors import BuildError
-from fabkit.exporters import dxf, glb, pdf, ply, plot, step, stl, svg, table, threemf
+from fabkit.exporters import dxf, glb, pdf, plot, ply, step, stl, svg, table, threemf
 from fabkit.generators.bom import BomRow
 from fabkit.generators.document import Document
 from fabkit.generators.drawing import Drawing2D
@@ -45,7 +45,13 @@ def formats(kind: type) -> list[str]:
     return sorted({f for k, f in EXPORTERS if issubclass(kind, k)})
 
 
-LIBRARY_EXTRAS = {"cadquery": "print", "OCP": "print", "lib3mf": "print", "trimesh": "print", "pygltflib": "print"}
+LIBRARY_EXTRAS = {
+    "cadquery": "print",
+    "OCP": "print",
+    "lib3mf": "print",
+    "trimesh": "print",
+    "pygltflib": "print",
+}
 """The optional libraries an exporter may need, and the extra that installs each."""
 
 

@@ -88,7 +88,12 @@ def glb_bytes(scene: MeshScene) -> bytes:
             vertices = (np.asarray(node.mesh.vertices, float) * MM).astype(np.float32)
             faces = np.asarray(node.mesh.faces).astype(np.uint32).reshape(-1)
             indices = accessor(
-                faces, gl.ELEMENT_ARRAY_BUFFER, gl.UNSIGNED_INT, gl.SCALAR, [int(faces.min())], [int(faces.max())]
+                faces,
+                gl.ELEMENT_ARRAY_BUFFER,
+                gl.UNSIGNED_INT,
+                gl.SCALAR,
+                [int(faces.min())],
+                [int(faces.max())],
             )
             lo, hi = vertices.min(axis=0).tolist(), vertices.max(axis=0).tolist()
             positions = accessor(vertices, gl.ARRAY_BUFFER, gl.FLOAT, gl.VEC3, lo, hi)

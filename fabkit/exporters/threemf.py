@@ -33,6 +33,8 @@ SLIC3R_NAMESPACE = "http://schemas.slic3r.org/3mf/2017/06"
 PRUSA_MODEL_CONFIG = "Metadata/Slic3r_PE_model.config"
 PRUSA_PRINT_CONFIG = "Metadata/Slic3r_PE.config"
 FABKIT_NAMESPACE = "http://fabkit.invalid/3mf"
+
+
 def _concatenate(parts: tuple[Volume, ...]) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:
     """Vertices (n, 3), triangles (m, 3) and each volume's inclusive triangle range."""
     mesh = joined([p.mesh for p in parts])
@@ -165,16 +167,16 @@ def project_3mf(project: PrintProject) -> bytes:
             for i, row in enumerate(placement.matrix()):
                 for j, v in enumerate(row):
                     transform.Fields[i][j] = float(v)
-            key: tuple[str, ...] = ("item", name, str(copies.get(name, 0)))
+            uuid_path: tuple[str, ...] = ("item", name, str(copies.get(name, 0)))
         else:
             transform = (
                 wrapper.GetIdentityTransform()
                 if placement == Placement()
                 else wrapper.GetTranslationTransform(float(placement.x), float(placement.y), 0.0)
             )
-            key = ("item", str(k))
+            uuid_path = ("item", str(k))
         copies[name] = copies.get(name, 0) + 1
-        model.AddBuildItem(meshes[name], transform).SetUUID(stable_uuid(metadata, *key))
+        model.AddBuildItem(meshes[name], transform).SetUUID(stable_uuid(metadata, *uuid_path))
     if not project.slicer:
         return bytes(model.QueryWriter("3mf").WriteToBuffer())
     written = [

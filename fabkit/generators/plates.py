@@ -1,7 +1,8 @@
 """Print plates: every copy of every printed part the link needs, arranged on the printer's bed
 without overlap, one material per plate and as many plates as the bed needs (role
-``print-plate``). A plate is a neutral artefact, a list of placements; the 3MF exporter
-(:func:`fabkit.exporters.threemf.plate_3mf`) turns it into a file PrusaSlicer opens as it is.
+``print-plate``). A plate is a neutral artefact, a list of placements; as a print project
+(:func:`fabkit.generators.prints.plate_project`) the 3MF exporter turns it into a file
+PrusaSlicer opens as it is.
 
 Arrangement: the parts' footprints (their tight bounding rectangles in print orientation, turned
 a quarter when that makes them lie flatter) are laid in rows, tallest first, ``spacing`` apart and

@@ -50,4 +50,6 @@ class SolidModel:
 
 
 def _component(part: Any) -> Component:
-    return Component(part.name, part.solid, part.template, part.offset, tuple(_component(b) for b in part.bodies))
+    return Component(
+        part.name, part.solid, part.template, part.offset, tuple(_component(b) for b in part.bodies)
+    )

@@ -90,12 +90,13 @@ def contour_loops(
     # a node exactly on the zero set is inside (margin >= 0), where contourpy's level test puts
     # it outside: traced as the least positive number, its crossings sit on the node itself
     traced = np.where(values == 0.0, np.finfo(float).tiny, values)
-    lines = contourpy.contour_generator(rho, z, traced, name="serial", line_type="Separate").lines(0.0)
+    generator = contourpy.contour_generator(rho, z, traced, name="serial", line_type="Separate")
+    lines: list[FloatArray] = [np.asarray(line, dtype=float) for line in generator.lines(0.0)]
     loops = [line[:-1] if len(line) > 1 and np.array_equal(line[0], line[-1]) else line for line in lines]
     loops = [loop for loop in loops if len(loop) >= 3]
     if not loops:
         return []
-    pts = np.concatenate(loops)
+    pts: FloatArray = np.concatenate(loops)
     # the grid edge of every point: on a column (rho a grid value) or on a row (z a grid value)
     col = np.rint(pts[:, 0] / h).astype(int) + 1  # index into rho
     row = np.rint((pts[:, 1] - z[0]) / h).astype(int)  # index into z

@@ -165,7 +165,9 @@ def synthesis_scene(
     base = trimesh.creation.cylinder(radius=60.0, segment=np.array([[0, 0, 0], [0, 0, height]]), sections=32)
     scene.add("robot_base", _neutral(base), _material("robot_base"))
     for which in ("joint", "p5"):
-        scene.add(f"reachable_{which}", region_mesh(workspace, which, segments), _material(f"reachable_{which}"))
+        scene.add(
+            f"reachable_{which}", region_mesh(workspace, which, segments), _material(f"reachable_{which}")
+        )
     for name, point, size in (("target_p5", p5, 15.0), ("target_p6", p6, 10.0)):
         ball = trimesh.creation.icosphere(subdivisions=2, radius=size)
         ball.apply_translation(np.asarray(point, dtype=float))

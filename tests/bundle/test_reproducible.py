@@ -30,10 +30,11 @@ def test_the_tutorial_built_again_inline_is_the_same_bundle(full_bundles, tmp_pa
 def test_step_files_carry_source_date_epoch_or_the_epoch(monkeypatch):
     import cadquery as cq
 
-    from fabkit.exporters.solids import step_bytes
+    from fabkit.exporters import export
+    from fabkit.generators.solids import SolidModel
 
-    box = cq.Solid.makeBox(10, 10, 10)
-    assert b"'1970-01-01T00:00:00'" in step_bytes([box], ["box"])
+    box = SolidModel.solid("box", cq.Solid.makeBox(10, 10, 10))
+    assert b"'1970-01-01T00:00:00'" in export(box, "step")
     monkeypatch.setenv("SOURCE_DATE_EPOCH", "1700000000")
-    data = step_bytes([box], ["box"])
+    data = export(box, "step")
     assert b"'2023-11-14T22:13:20'" in data and b"PRODUCT('box'" in data

@@ -11,8 +11,10 @@ pytest.importorskip("cadquery")
 
 from fabkit.control.params import derive, load_preset  # noqa: E402
 from fabkit.control.parts import printed_parts  # noqa: E402
-from fabkit.exporters.solids import step_bytes, threemf_bytes  # noqa: E402
+from fabkit.exporters import export  # noqa: E402
 from fabkit.generators.mesh import mesh_of  # noqa: E402
+from fabkit.generators.prints import bodies_project  # noqa: E402
+from fabkit.generators.solids import SolidModel  # noqa: E402
 
 DESIGN = load_preset("chapter-continuum")
 
@@ -43,7 +45,7 @@ def test_step_passes_occt_checks(parts, tmp_path):
 
     for part in parts.values():
         path = tmp_path / f"{part.name}.step"
-        path.write_bytes(step_bytes([part.solid], [part.name]))
+        path.write_bytes(export(SolidModel.solid(part.name, part.solid), "step"))
         reader = STEPControl_Reader()
         assert reader.ReadFile(str(path)) == IFSelect_RetDone
         reader.TransferRoots()
@@ -54,7 +56,9 @@ def test_3mf_reads_back_with_lib3mf(parts, tmp_path):
     import lib3mf
 
     bodies = [(p.name, p.kind, mesh_of(p.solid)) for p in parts.values()]
-    data = threemf_bytes(bodies, {"rigid": "PETG", "flexible": "TPU 95A"}, {"title": "continuum"})
+    items = [(name, 0.0, 0.0) for name, _, _ in bodies]
+    plain = bodies_project(bodies, items, {"rigid": "PETG", "flexible": "TPU 95A"}, {"title": "continuum"})
+    data = export(plain, "3mf")
     path = tmp_path / "parts.3mf"
     path.write_bytes(data)
     wrapper = lib3mf.get_wrapper()
@@ -78,10 +82,8 @@ def test_prusaslicer_slices_the_disc(parts, tmp_path):
     slicer = shutil.which("prusa-slicer")
     if slicer is None:
         pytest.skip("PrusaSlicer is not installed")
-    from fabkit.exporters.solids import stl_bytes
-
     stl = tmp_path / "disc.stl"
-    stl.write_bytes(stl_bytes(mesh_of(parts["disc"].solid)))
+    stl.write_bytes(export(mesh_of(parts["disc"].solid), "stl"))
     gcode = tmp_path / "disc.gcode"
     run = subprocess.run(
         [slicer, "--export-gcode", str(stl), "-o", str(gcode)], capture_output=True, timeout=300

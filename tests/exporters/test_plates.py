@@ -14,7 +14,8 @@ from lxml import etree
 from shapely.geometry import MultiPoint, box
 
 from fabkit.derived import derive
-from fabkit.exporters.threemf import PRUSA_MODEL_CONFIG, plate_3mf
+from fabkit.exporters import export
+from fabkit.exporters.threemf import PRUSA_MODEL_CONFIG
 from fabkit.generators.mesh import mesh_of
 from fabkit.generators.plates import (
     PLATE_MARGIN_MM,
@@ -24,6 +25,7 @@ from fabkit.generators.plates import (
     plan_plates,
     plate_rows,
 )
+from fabkit.generators.prints import plate_project
 from fabkit.params.load import load_preset
 from fabkit.slicing import executable, printer_settings, slice_3mf, slice_plates
 
@@ -41,7 +43,7 @@ def tutorial_plates():
     parts = printable_parts(design, derive(design))
     plates = link_plates(design, parts)
     meshes = {p.name: (p.material, mesh_of(p.solid)) for p in parts}
-    files = [(pl, plate_3mf(pl, meshes, MATERIALS, {"title": pl.name})) for pl in plates]
+    files = [(pl, export(plate_project(pl, meshes, MATERIALS, {"title": pl.name}), "3mf")) for pl in plates]
     return design, parts, meshes, files
 
 

@@ -176,17 +176,18 @@ def test_parts_in_print_orientation_and_the_vacuum_port():
 def test_a_3mf_writer_refuses_an_open_mesh_by_its_name(writer):
     """A mesh with a hole (a tetrahedron less one face) is not written: both 3MF writers stop
     on lib3mf's own manifold test and name the object."""
-    from fabkit.exporters.solids import plate_threemf_bytes
-    from fabkit.exporters.threemf import Part, PrintObject, project_bytes
+    from fabkit.exporters import export
     from fabkit.generators.mesh import Mesh, MeshError
+    from fabkit.generators.prints import PrintObject, PrintProject, Volume, bodies_project
 
     vertices = np.array([[0, 0, 0], [10, 0, 0], [0, 10, 0], [0, 0, 10]], float)
     open_box = Mesh(vertices, np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2]]))
     with pytest.raises(MeshError, match="^lid-less: lib3mf finds the mesh not manifold"):
         if writer == "project":
-            obj = PrintObject("lid-less", (Part("lid-less", "rigid", open_box),))
-            project_bytes([obj], {"rigid": "PETG"}, {"title": "t"})
+            obj = PrintObject("lid-less", (Volume("lid-less", "rigid", open_box),))
+            export(PrintProject.of([obj], {"rigid": "PETG"}, {"title": "t"}), "3mf")
         else:
-            plate_threemf_bytes(
+            plain = bodies_project(
                 [("lid-less", "rigid", open_box)], [("lid-less", 0.0, 0.0)], {"rigid": "PETG"}, {}
             )
+            export(plain, "3mf")

@@ -12,7 +12,9 @@ import pytest
 from lxml import etree
 
 from fabkit.derived import derive
-from fabkit.exporters.threemf import PRUSA_MODEL_CONFIG, spine_assembly_3mf
+from fabkit.exporters import export
+from fabkit.exporters.threemf import PRUSA_MODEL_CONFIG
+from fabkit.generators.prints import spine_assembly_project
 from fabkit.params.load import load_preset
 from fabkit.slicing import executable, info, slice_3mf
 
@@ -27,7 +29,8 @@ def assembly_file():
 
     design = load_preset("tutorial")
     assembly = spine_assembly(design)
-    data = spine_assembly_3mf(assembly, {"rigid": "PETG", "flexible": "TPU 95A"}, {"title": "spine assembly"})
+    materials = {"rigid": "PETG", "flexible": "TPU 95A"}
+    data = export(spine_assembly_project(assembly, materials, {"title": "spine assembly"}), "3mf")
     return design, assembly, data
 
 
@@ -114,13 +117,15 @@ def test_the_standing_spine_support_agrees_with_prusaslicer(assembly_file, slice
     interface layers and a margin, and fills the rest sparsely)."""
     import dataclasses
 
-    from fabkit.exporters.threemf import assembly_object, project_bytes
     from fabkit.generators.parts import assembly_meshes
     from fabkit.generators.print_report import assembly_support
+    from fabkit.generators.prints import PrintProject, assembly_object
 
     _, assembly, _ = assembly_file
     off = dataclasses.replace(assembly_object(assembly), settings=(("support_material", "0"),))
-    data = project_bytes([off], {"rigid": "PETG", "flexible": "TPU 95A"}, {"title": "no support"})
+    data = export(
+        PrintProject.of([off], {"rigid": "PETG", "flexible": "TPU 95A"}, {"title": "no support"}), "3mf"
+    )
     without = slice_3mf(data, "assembly")
     extra = sum(sliced_assembly.filament_mm3) - sum(without.filament_mm3)
     estimate = assembly_support(assembly, assembly_meshes(assembly)).volume_mm3

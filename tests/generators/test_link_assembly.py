@@ -84,14 +84,15 @@ def cylinder_faces(shape, radius: float, tol: float = 1e-3):
 @pytest.fixture(scope="module", params=["tutorial", "chapter"])
 def written(request, tmp_path_factory):
     from fabkit.derived import derive
-    from fabkit.exporters.assembly import assembly_glb_bytes, assembly_step_bytes
-    from fabkit.generators.assembly import link_assembly
+    from fabkit.exporters import export
+    from fabkit.generators.assembly import link_assembly, link_mesh_scene
+    from fabkit.generators.solids import SolidModel
 
     design = load_preset(request.param)
     parts = link_assembly(design, derive(design))
     folder = tmp_path_factory.mktemp(request.param)
-    (folder / "link-assembly.step").write_bytes(assembly_step_bytes(parts))
-    (folder / "link-assembly.glb").write_bytes(assembly_glb_bytes(parts))
+    (folder / "link-assembly.step").write_bytes(export(SolidModel.of_parts("link-assembly", parts), "step"))
+    (folder / "link-assembly.glb").write_bytes(export(link_mesh_scene(parts), "glb"))
     return design, folder, named_solids(folder / "link-assembly.step")
 
 

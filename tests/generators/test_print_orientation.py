@@ -219,11 +219,12 @@ def test_the_link_picture_puts_the_parts_where_the_step_does(preset, tmp_path):
     from OCP.BRepBndLib import BRepBndLib
 
     from fabkit.derived import derive
-    from fabkit.exporters.assembly import assembly_step_bytes
+    from fabkit.exporters import export
     from fabkit.generators.assembly import link_assembly
     from fabkit.generators.figures import link_scene
     from fabkit.generators.mesh import mesh_of
     from fabkit.generators.parts import assembly_meshes, printable_parts, spine_assembly
+    from fabkit.generators.solids import SolidModel
     from tests.step_files import named_solids
 
     design = load_preset(preset)
@@ -232,7 +233,9 @@ def test_the_link_picture_puts_the_parts_where_the_step_does(preset, tmp_path):
     meshes = {n: mesh_of(parts[n].solid) for n in ("termination-proximal", "termination-distal")}
     assembly = spine_assembly(design)
     scene = link_scene(design, derived, meshes, assembly, assembly_meshes(assembly))
-    (tmp_path / "link.step").write_bytes(assembly_step_bytes(link_assembly(design, derived)))
+    (tmp_path / "link.step").write_bytes(
+        export(SolidModel.of_parts("link-assembly", link_assembly(design, derived)), "step")
+    )
     solids = named_solids(tmp_path / "link.step")
 
     def box(shape):

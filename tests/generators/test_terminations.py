@@ -65,11 +65,12 @@ def design_with(preset: str, **terminations):
 
 
 def written(design, end, tmp_path):
-    from fabkit.exporters.solids import step_bytes
+    from fabkit.exporters import export
     from fabkit.generators.parts import termination
+    from fabkit.generators.solids import SolidModel
 
     part = termination(design, derive(design), end)
-    return read_step(step_bytes([part.solid], [part.name]), tmp_path)
+    return read_step(export(SolidModel.solid(part.name, part.solid), "step"), tmp_path)
 
 
 @pytest.mark.parametrize("preset", ["tutorial", "chapter"])

@@ -63,8 +63,9 @@ def test_the_model_lays_less_than_the_solid_volume(part_meshes):
 def test_filament_within_10_percent_of_prusaslicer_for_every_part(preset, part_meshes):
     """One copy of each part, alone on the bed, the skirt off (it belongs to a plate, not to
     a part): the model's filament against PrusaSlicer's at the same settings."""
-    from fabkit.exporters.threemf import plate_3mf
+    from fabkit.exporters import export
     from fabkit.generators.plates import footprints, plan_plates, print_estimates
+    from fabkit.generators.prints import plate_project
 
     design, parts = part_meshes[preset]
     estimates = print_estimates(design, {p.name: (p.material, p.count, m) for p, m in parts})
@@ -72,7 +73,10 @@ def test_filament_within_10_percent_of_prusaslicer_for_every_part(preset, part_m
         fp = footprints(design, [part])[0]
         one = type(fp)(**{**fp.__dict__, "count": 1})
         plate = plan_plates([one], (design.printer.build_x, design.printer.build_y))[0]
-        data = plate_3mf(plate, {part.name: (part.material, mesh)}, {"rigid": "r", "flexible": "f"}, {})
+        project = plate_project(
+            plate, {part.name: (part.material, mesh)}, {"rigid": "r", "flexible": "f"}, {}
+        )
+        data = export(project, "3mf")
         profile = "flexible" if part.material == "flexible" else "rigid"
         result = slice_3mf(data, profile, {**printer_settings(design.printer, profile), "skirts": "0"})
         assert e.volume_mm3 == pytest.approx(result.filament_mm3[0], rel=0.10), part.name

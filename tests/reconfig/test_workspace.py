@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 import trimesh
 
+from fabkit.exporters import export
 from fabkit.kinematics.link import CHAPTER_ROBOT_LINK
 from fabkit.reconfig import ReconfigurableWorkspace, WorkspaceError
 from fabkit.reconfig.curves import chapter_cycloid, chapter_involute, cycloid, involute
-from fabkit.exporters import export
 from fabkit.reconfig.scene import region_mesh, region_scene
 from tests.reconfig.shapes import integrate, random_shapes, to_3d
 
