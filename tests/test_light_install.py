@@ -223,3 +223,26 @@ def test_slice_without_the_cad_stack_is_refused_and_writes_nothing(tmp_path):
     assert result.returncode == 2, result.stderr
     assert "need the CAD stack" in result.stderr and "pip install 'fabkit[print]'" in result.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_robot_workspace_as_stl_without_the_cad_stack(tmp_path):
+    """`fabkit robot workspace -o w.stl` on the light install: the numpy STL writer, read back
+    watertight by trimesh where the test process has it; a format whose writer needs the CAD
+    stack (PLY: trimesh) says what to install, exit 4, nothing written, no traceback."""
+    import io
+
+    result = light("robot", "workspace", "-o", "w.stl", "--resolution", "24", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    data = (tmp_path / "w.stl").read_bytes()
+    count = int.from_bytes(data[80:84], "little")
+    assert count == json.loads(result.stdout)["triangles"] == 2 * 24 * 24 and len(data) == 84 + 50 * count
+    try:
+        import trimesh
+    except ModuleNotFoundError:
+        pass  # FABKIT_LIGHT=1: the reader is hidden in this process too
+    else:
+        assert trimesh.load(io.BytesIO(data), file_type="stl").is_watertight
+    result = light("robot", "workspace", "-o", "w.ply", cwd=tmp_path)
+    assert result.returncode == 4 and "Traceback" not in result.stderr, result.stderr
+    assert "PLY files need trimesh" in result.stderr and "pip install 'fabkit[print]'" in result.stderr
+    assert not list(tmp_path.glob("w.ply*"))

@@ -1,9 +1,11 @@
-"""Print objects to 3MF bytes that PrusaSlicer loads as they are.
+"""Print projects (:class:`fabkit.generators.prints.PrintProject`) to 3MF bytes: the one 3MF
+writer, for a plain 3MF core file (a part alone, the continuum robot's plates) and for a project
+that PrusaSlicer loads as it is (the link's plates, the pre-assembled spine).
 
 The 3MF core is written with lib3mf (the 3MF Consortium's library) and stays valid for its strict
 reader: millimetres, one base-material group, a manifold, oriented mesh per object, one build item
 per copy. PrusaSlicer ignores 3MF base materials and treats every build item of a foreign file as
-a separate body, so the package also carries the project metadata PrusaSlicer reads:
+a separate body, so a project (``slicer``) also carries the metadata PrusaSlicer reads:
 
 - ``slic3rpe:Version3mf`` in the model's metadata, which makes PrusaSlicer keep several build
   items of one object as instances of that object (without it, it splits them into objects);

@@ -2,8 +2,10 @@
 reconfiguration"): the reconfigurable workspace, topology synthesis for a target pose, and scenes
 for AR viewers. Lengths mm, angles rad (docs/reconfiguration.md).
 
-Imports numpy, scipy and fabkit.kinematics; trimesh where a mesh is made. Never the bundle, the
-CLI, the generators or exporters, cadquery or reportlab.
+Imports numpy, scipy, fabkit.kinematics and the neutral fabkit.meshes (its scenes are
+:class:`fabkit.meshes.MeshScene` s, which the command line hands to the exporters); trimesh for
+the scenes' primitives (box, cylinders, spheres). Never the bundle, the CLI, the generators or
+exporters, cadquery or reportlab.
 """
 
 from fabkit.reconfig.synthesis import (

@@ -161,7 +161,8 @@ def test_the_bundle_writes_the_link_assembly(preset, print_bundles):
 
 def test_glb_meshes_stand_where_the_step_solids_stand(written):
     """The GLB read by trimesh (an independent reader): every mesh in metres within a
-    tessellation's tolerance of its solid's box in the STEP, coloured by its material, the
+    tessellation's tolerance of its solid's box in the STEP, placed +Y up (glTF's world (x, y, z)
+    is the assembly's (x, z, -y): docs/conventions.md), coloured by its material, the
     translucent sheets and membranes blended."""
     import trimesh
     from OCP.Bnd import Bnd_Box
@@ -176,6 +177,11 @@ def test_glb_meshes_stand_where_the_step_solids_stand(written):
         mesh = scene.geometry[name]
         assert mesh.bounds[0] * 1e3 == pytest.approx(lo, abs=0.1), name
         assert mesh.bounds[1] * 1e3 == pytest.approx(hi, abs=0.1), name
+        matrix, _ = scene.graph.get(name)
+        world = trimesh.transform_points(mesh.vertices, matrix) * 1e3
+        up = np.array([lo[0], lo[2], -hi[1]]), np.array([hi[0], hi[2], -lo[1]])
+        assert world.min(axis=0) == pytest.approx(up[0], abs=0.1), name
+        assert world.max(axis=0) == pytest.approx(up[1], abs=0.1), name
     import pygltflib
 
     gltf = pygltflib.GLTF2.load_from_bytes((folder / "link-assembly.glb").read_bytes())
