@@ -34,8 +34,10 @@ _WHERE = {
     "Part": "parts",
     "printable_parts": "parts",
     "spine_assembly": "parts",
+    "PrintProject": "prints",
     "SewingGuide": "sewing",
     "sewing_guide": "sewing",
+    "SolidModel": "solids",
 }
 
 __all__ = sorted(_WHERE)
