@@ -141,3 +141,16 @@ def test_the_link_glb_stands_along_gltf_plus_y(full_bundles, preset):
     prox, dist = world["termination-proximal"], world["termination-distal"]
     assert prox[:, 1].min() == pytest.approx(0.0, abs=1e-6)
     assert dist[:, 1].max() == pytest.approx(length_m, abs=1e-6)
+
+
+@pytest.mark.cad
+def test_the_khronos_validator_finds_nothing_in_the_link_and_mesh_glbs(full_bundles, tmp_path):
+    from tests.gltf_validator import assert_valid, validator_dir
+
+    where = validator_dir()
+    if where is None:
+        pytest.skip("the Khronos glTF validator (npm gltf-validator) is not installed")
+    for preset in ("tutorial", "chapter"):
+        assert_valid((full_bundles[preset] / "print" / "link-assembly.glb").read_bytes(), tmp_path, where)
+    tet = Mesh(np.eye(4, 3) * 10, np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]]))
+    assert_valid(export(tet, "glb"), tmp_path, where)

@@ -5,11 +5,7 @@ from __future__ import annotations
 
 import io
 import json
-import os
-import shutil
 import struct
-import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,15 +15,7 @@ from fabkit.api import load_robot as robot_from_file
 from fabkit.exporters import export
 from fabkit.reconfig.scene import COLOURS, Z_UP_TO_Y_UP, scene_index, synthesis_scene
 from fabkit.reconfig.synthesis import synthesize_topologies
-
-VALIDATOR_DIRS = [os.environ.get("FABKIT_GLTF_VALIDATOR_DIR", ""), "/opt/gltf-validator/node_modules"]
-VALIDATE_JS = """
-const fs = require('fs');
-const validator = require('gltf-validator');
-validator.validateBytes(new Uint8Array(fs.readFileSync(process.argv[1])))
-  .then((r) => console.log(JSON.stringify(r)))
-  .catch((e) => { console.error(String(e)); process.exit(2); });
-"""
+from tests.gltf_validator import assert_valid, validator_dir
 
 
 @pytest.fixture(scope="module")
@@ -40,42 +28,14 @@ def synthesis(robot_ws):
     return robot, cands, p5, p6, export(scene, "glb")
 
 
-def _validator() -> str | None:
-    if shutil.which("node") is None:
-        return None
-    for d in VALIDATOR_DIRS:
-        if d and (Path(d) / "gltf-validator").is_dir():
-            return d
-    return None
-
-
 def test_khronos_validator_reports_no_error(synthesis, tmp_path):
-    where = _validator()
+    where = validator_dir()
     if where is None:
         pytest.skip(
             "the Khronos glTF validator (npm gltf-validator) is not installed; "
             "test_strict_read_back checks the file instead"
         )
-    path = tmp_path / "scene.glb"
-    path.write_bytes(synthesis[4])
-    run = subprocess.run(
-        ["node", "-e", VALIDATE_JS, str(path)],
-        capture_output=True,
-        text=True,
-        env={**os.environ, "NODE_PATH": where},
-        timeout=120,
-        check=False,
-    )
-    assert run.returncode == 0, run.stderr
-    report = json.loads(run.stdout)
-    issues = report["issues"]
-    print(
-        "gltf-validator",
-        report["validatorVersion"],
-        {k: issues[k] for k in ("numErrors", "numWarnings", "numInfos", "numHints")},
-    )
-    assert issues["numErrors"] == 0, [m for m in issues["messages"] if m["severity"] == 0][:5]
-    assert issues["numWarnings"] == 0, [m for m in issues["messages"] if m["severity"] == 1][:5]
+    assert_valid(synthesis[4], tmp_path, where)
 
 
 def read_glb(data: bytes) -> dict:
