@@ -117,9 +117,11 @@ def cmd_workspace(args: argparse.Namespace) -> int:
 
         data = workspace_png(ws, args.which)
     else:
-        from fabkit.reconfig.scene import region_bytes
+        from fabkit.exporters import export
+        from fabkit.reconfig.scene import region_mesh, region_scene
 
-        data = region_bytes(ws, args.which, fmt, segments=args.segments)
+        region = region_scene if fmt == "glb" else region_mesh
+        data = export(region(ws, args.which, segments=args.segments), fmt)
     write_file(out, data)
     emit(
         {
@@ -134,8 +136,9 @@ def cmd_workspace(args: argparse.Namespace) -> int:
 
 
 def cmd_synth(args: argparse.Namespace) -> int:
+    from fabkit.exporters import export
     from fabkit.reconfig.plots import synthesis_png, workspace_png
-    from fabkit.reconfig.scene import scene_glb, scene_index, synthesis_scene
+    from fabkit.reconfig.scene import scene_index, synthesis_scene
     from fabkit.reconfig.synthesis import synthesize_topologies, why_no_candidate
 
     p5, p6 = np.array(args.p5, dtype=float), np.array(args.p6, dtype=float)
@@ -161,7 +164,7 @@ def cmd_synth(args: argparse.Namespace) -> int:
         "workspace": "reachable.png",
     }
     blobs = {
-        "scene.glb": scene_glb(scene),
+        "scene.glb": export(scene, "glb"),
         "overview.png": synthesis_png(ws, candidates, p5, p6),
         "reachable.png": workspace_png(ws, "p5"),
     }

@@ -2,7 +2,7 @@
 
 Pure geometry, nothing written: :func:`printed_parts` returns every part as the link's
 :class:`~fabkit.generators.parts.Part` (its material kind, "rigid" PETG or "flexible" TPU, and the
-number to print), for the bundle to export with :mod:`fabkit.exporters.solids` (STEP, 3MF, STL).
+number to print), for the bundle to export with :func:`fabkit.exporters.export` (STEP, 3MF, STL).
 Frame as the model's: z along the spine, tendon 1 at +x.
 """
 

@@ -1,9 +1,9 @@
 """Print plates: every copy of every printed part a design needs (a link's, a continuum robot's),
 arranged on the printer's bed without overlap, one material per plate and as many plates as the
 bed needs (role ``print-plate``), each named ``plate-<material kind>-<n>`` (:attr:`Plate.name`).
-A plate is a neutral artefact, a list of placements; the 3MF exporters
-(:func:`fabkit.exporters.threemf.plate_3mf`, :func:`fabkit.exporters.solids.plate_threemf_bytes`)
-turn it into a file PrusaSlicer opens as it is.
+A plate is a neutral artefact, a list of placements; as a print project
+(:func:`fabkit.generators.prints.plate_project`) the 3MF exporter turns it into a file
+PrusaSlicer opens as it is.
 
 Arrangement: the parts' footprints (their tight bounding rectangles in print orientation, turned
 a quarter when that makes them lie flatter) are laid in rows, tallest first, ``spacing`` apart and
