@@ -15,7 +15,8 @@ import sys
 from pathlib import Path
 
 from fabkit.bundle.writer import check_writable, make_folder, write_file, write_folder
-from fabkit.cli.common import EXIT_BUILD, EXIT_FAILED, EXIT_OK, emit, numbers, rounded, whole
+from fabkit.cli.common import EXIT_FAILED, EXIT_OK, emit, numbers, rounded, whole
+from fabkit.cli.link import add_build_options, add_check_options
 from fabkit.errors import BundleError, UsageError
 
 
@@ -194,68 +195,6 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def cmd_check(args: argparse.Namespace) -> int:
-    from fabkit.checks import check_design
-    from fabkit.checks.formats import report_dict
-
-    design, source = _design(args.robot)
-    report = check_design(design)
-    emit(report_dict(report, source))
-    return EXIT_OK if report.ok else EXIT_FAILED
-
-
-def cmd_build(args: argparse.Namespace) -> int:
-    """The continuum robot's fabrication bundle, through the same bundle as the link's: exit codes,
-    atomic writing and ``--force`` as `fabkit build` (every output that can be made is written,
-    the others named and listed in not-built.json, exit 4)."""
-    import time
-
-    from fabkit.bundle import build
-    from fabkit.checks import check_design
-    from fabkit.checks.formats import report_text
-    from fabkit.errors import PartialBuildError
-
-    design, source = _design(args.robot)
-    report = check_design(design)
-    if not report.ok and not args.force:
-        sys.stderr.write(report_text(report, source))
-        print("fabkit: design-rule errors; nothing written (use --force to build anyway)", file=sys.stderr)
-        return EXIT_FAILED
-    target = Path(args.output) if args.output else Path("output") / design.meta.name
-    started = time.perf_counter()
-
-    def progress(step: str) -> None:
-        if not args.quiet:
-            print(f"  [{time.perf_counter() - started:6.1f} s] {step}", file=sys.stderr)
-
-    if not args.quiet:
-        print(f"fabkit: building {design.meta.name} into {target}", file=sys.stderr)
-    groups = args.only or ("core", "print", "docs")
-    partial: PartialBuildError | None = None
-    try:
-        written = build(
-            design,
-            source,
-            target,
-            groups=groups,
-            progress=progress,
-            report=report,
-            notice=lambda message: print(message, file=sys.stderr),
-            keep_going=args.force,
-        )
-    except PartialBuildError as exc:  # --force: the bundle holds everything that could be made
-        partial, written = exc, exc.written
-    width = max(len(p.path) for p in written)
-    print(f"{'file':<{width}}  {'role':<16} {'bytes':>10}")
-    for p in sorted(written, key=lambda p: p.path):
-        print(f"{p.path:<{width}}  {p.role:<16} {len(p.data):>10}")
-    print(f"{len(written)} files in {target} ({time.perf_counter() - started:.1f} s)")
-    if partial is not None:
-        print(f"fabkit: {partial}", file=sys.stderr)
-        return EXIT_BUILD
-    return EXIT_OK
-
-
 _positive = whole(1, 10_000_000)
 
 
@@ -337,24 +276,22 @@ def add_control_commands(sub) -> None:
     p.add_argument("--plots", action="store_true", help="also write errors.png")
     p.set_defaults(func=cmd_benchmark)
 
-    p = with_robot(csub.add_parser("check", help="the CR design rules"))
-    p.set_defaults(func=cmd_check)
+    # check and build are `fabkit check` and `fabkit build`, on a continuum robot's design
+    def continuum_design(p):
+        p.add_argument(
+            "file",
+            nargs="?",
+            metavar="robot",
+            help="design file (TOML) or preset name (default: chapter-continuum)",
+        )
+        p.set_defaults(preset=None, kind="continuum")
+        return p
 
-    p = with_robot(
-        csub.add_parser("build", help="the printed parts, plates, BOM and guide (default: output/<design>/)")
+    add_check_options(continuum_design(csub.add_parser("check", help="the CR design rules")))
+    add_build_options(
+        continuum_design(
+            csub.add_parser(
+                "build", help="the printed parts, plates, BOM and guide (default: output/<design>/)"
+            )
+        )
     )
-    p.add_argument("-o", "--output", help="bundle folder (default: output/<design name>)")
-    p.add_argument(
-        "--force",
-        action="store_true",
-        help="build despite design-rule errors: write every output that can be made and name "
-        "the others (stderr, not-built.json; exit 4 when an output is missing)",
-    )
-    p.add_argument(
-        "--only",
-        action="append",
-        choices=["core", "print", "docs"],
-        help="build only these groups (repeatable); drc.json, parameters.toml and manifest.json always",
-    )
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress messages")
-    p.set_defaults(func=cmd_build)

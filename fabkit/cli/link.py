@@ -19,14 +19,20 @@ def _design_arg(p: argparse.ArgumentParser) -> None:
 
 
 def _load(args: argparse.Namespace):
-    from fabkit.params import DEFAULT_PRESET, load_design, load_preset
+    """(design, source) from the command's file or preset. ``args.kind``: the kind of design the
+    command takes (`fabkit control ...`: "continuum"; there the file may also name a preset), or
+    None for either, told by the file's ``[meta] kind`` or the preset's."""
+    from fabkit.params import DEFAULT_PRESETS, MODELS, load_any_design, load_preset, load_spec, preset_kind
 
+    kind = getattr(args, "kind", None)
     if args.file and args.preset:
         raise UsageError("give a parameter file or --preset, not both")
     if args.file:
-        return load_design(args.file), args.file
-    name = args.preset or DEFAULT_PRESET
-    return load_preset(name), f"preset:{name}"
+        if kind:
+            return load_spec(args.file, MODELS[kind])
+        return load_any_design(args.file), args.file
+    name = args.preset or DEFAULT_PRESETS[kind or "link"]
+    return load_preset(name, MODELS[kind or preset_kind(name)]), f"preset:{name}"
 
 
 def cmd_presets(args: argparse.Namespace) -> int:
@@ -69,7 +75,9 @@ def cmd_check(args: argparse.Namespace) -> int:
     from fabkit.sizing.hints import with_numbers
 
     design, source = _load(args)
-    report = with_numbers(check_design(design))
+    report = check_design(design)
+    if design.KIND == "link":  # the array evaluation behind the numbers is the link's
+        report = with_numbers(report)
     write_text(FORMATS[args.format](report, source), args.output)
     return EXIT_OK if report.ok else EXIT_FAILED
 
@@ -93,7 +101,7 @@ def cmd_build(args: argparse.Namespace) -> int:
 
     if _builds_cad(args) and cad_available() and default_workers() > 1:
         # cadquery's import in the workers' server runs while this process loads and checks
-        start_server(cad=True)
+        start_server(cad=True, kinds=("link", "continuum"))
     from fabkit.bundle import GROUPS, build
     from fabkit.checks.formats import report_text
     from fabkit.checks.report import check_design
@@ -101,6 +109,8 @@ def cmd_build(args: argparse.Namespace) -> int:
     from fabkit.generators.bom import CAD_INSTALL
 
     design, source = _load(args)
+    if args.slice and design.KIND != "link":
+        raise UsageError(f"--slice slices a link's print plates, not a {design.KIND} robot's")
     if args.slice:
         from fabkit.slicing import EXECUTABLE, executable
 
@@ -182,9 +192,7 @@ def add_link_commands(sub: Any) -> None:
 
     p = sub.add_parser("check", help="run the design rules")
     _design_arg(p)
-    p.add_argument("--format", choices=["text", "json", "junit"], default="text")
-    p.add_argument("-o", "--output", help="write the report to this file instead of stdout")
-    p.set_defaults(func=cmd_check)
+    add_check_options(p)
 
     p = sub.add_parser("schema", help="print the JSON schema of the parameter file")
     p.add_argument("-o", "--output")
@@ -192,6 +200,12 @@ def add_link_commands(sub: Any) -> None:
 
     p = sub.add_parser("build", help="build the fabrication bundle (default: output/<design>/)")
     _design_arg(p)
+    add_build_options(p)
+
+
+def add_build_options(p: argparse.ArgumentParser) -> None:
+    """The options of a build, the same for every kind of design (`fabkit build`, `fabkit control
+    build`), and the command that runs it."""
     p.add_argument("-o", "--output", help="bundle folder (default: output/<design name>)")
     p.add_argument(
         "--force",
@@ -226,3 +240,10 @@ def add_link_commands(sub: Any) -> None:
     )
     p.add_argument("-q", "--quiet", action="store_true", help="no progress messages")
     p.set_defaults(func=cmd_build)
+
+
+def add_check_options(p: argparse.ArgumentParser) -> None:
+    """The options of a design-rule check, the same for every kind of design."""
+    p.add_argument("--format", choices=["text", "json", "junit"], default="text")
+    p.add_argument("-o", "--output", help="write the report to this file instead of stdout")
+    p.set_defaults(func=cmd_check)

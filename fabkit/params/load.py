@@ -151,6 +151,16 @@ def load_design(path: str | Path, model: type[BaseModel] = LinkDesign) -> Any:
     return design_from_dict(read_toml(path), str(path), model)
 
 
+def load_any_design(path: str | Path) -> LinkDesign | ContinuumDesign:
+    """Read and validate a parameter file of either kind of design, by its ``[meta] kind`` (a link
+    when it says none; a kind that does not exist is the link model's error on ``meta.kind``)."""
+    data = read_toml(path)
+    meta = data.get("meta")
+    kind = meta.get("kind", "link") if isinstance(meta, dict) else "link"
+    model = MODELS.get(kind, LinkDesign) if isinstance(kind, str) else LinkDesign
+    return design_from_dict(data, str(path), model)
+
+
 def _preset_kinds() -> dict[str, str]:
     """Every built-in preset's name -> its kind (``[meta] kind``, "link" when not given)."""
     folder = resources.files("fabkit.params") / "presets"

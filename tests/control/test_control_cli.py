@@ -66,7 +66,7 @@ def test_check_writes_the_one_drc_schema(run_cli):
     from fabkit.params import ContinuumDesign, load_preset
     from fabkit.params.hashing import params_sha256
 
-    code, out, _ = run_cli("control", "check", "chapter-continuum")
+    code, out, _ = run_cli("control", "check", "chapter-continuum", "--format", "json")
     data = json.loads(out)
     assert code == 0 and (data["schema"], data["schema_version"], data["kind"]) == (
         "fabkit.drc",
@@ -105,3 +105,30 @@ def test_forced_build_writes_what_can_be_made_and_exits_4(run_cli, tmp_path, mon
     assert "base" in missing["failed_steps"][0]["reason"]
     assert (target / "print" / "disc.3mf").exists() and not list((target / "print").glob("plate-*"))
     assert sorted(p.name for p in tmp_path.iterdir()) == ["robot", "small-bed.toml"]
+
+
+def test_control_check_and_build_are_fabkits_own(run_cli, tmp_path):
+    """`fabkit control check | build` are `fabkit check | build` on a continuum robot: the same
+    table, formats and options; `fabkit build FILE` builds a continuum file by its [meta] kind."""
+    from fabkit.params import ContinuumDesign, load_preset
+    from fabkit.params.document import parameter_file
+
+    code, control_text, _ = run_cli("control", "check")
+    assert code == 0 and "design-rule check: chapter-continuum" in control_text and "CR501" in control_text
+    code, text, _ = run_cli("check", "--preset", "chapter-continuum")
+    assert code == 0 and text == control_text
+    code, junit, _ = run_cli("control", "check", "--format", "junit")
+    assert code == 0 and junit.startswith("<?xml")
+    design = tmp_path / "robot.toml"
+    design.write_text(parameter_file(load_preset("chapter-continuum", ContinuumDesign)))
+    a, b = tmp_path / "a", tmp_path / "b"
+    assert run_cli("control", "build", design, "-o", a, "-q", "--only", "core")[0] == 0
+    assert run_cli("build", design, "-o", b, "-q", "--only", "core")[0] == 0
+    files = sorted(p.name for p in a.iterdir())
+    assert files == sorted(p.name for p in b.iterdir()) and "drc.json" in files
+    for name in files:
+        assert (a / name).read_bytes() == (b / name).read_bytes(), name
+    code, _, err = run_cli("control", "build", "tutorial", "-o", tmp_path / "c", "-q")
+    assert code == 2 and not (tmp_path / "c").exists()
+    code, _, err = run_cli("build", design, "--slice", "-o", tmp_path / "d", "-q")
+    assert code == 2 and "continuum" in err and not (tmp_path / "d").exists()
