@@ -63,7 +63,7 @@ def chapter_laser_bundle(tmp_path_factory):
 def print_bundles(tmp_path_factory):
     """The printable parts of both presets, built once by the real command."""
     if not has_cad_stack():
-        pytest.skip("the printed parts need the CAD stack: pip install 'fabkit[print]'")
+        pytest.skip("the printed parts need the CAD stack: pip install 'fabkit-malleable[print]'")
     return {preset: _build_once(tmp_path_factory, preset, "print") for preset in ("tutorial", "chapter")}
 
 
@@ -71,11 +71,11 @@ def print_bundles(tmp_path_factory):
 def full_bundles(tmp_path_factory):
     """The complete bundle of both presets, built once by the real command."""
     if not has_cad_stack():
-        pytest.skip("the complete bundle needs the CAD stack: pip install 'fabkit[print]'")
+        pytest.skip("the complete bundle needs the CAD stack: pip install 'fabkit-malleable[print]'")
     return {preset: _build_once(tmp_path_factory, preset) for preset in ("tutorial", "chapter")}
 
 
-# --- the light install (issue 12): FABKIT_LIGHT=1 runs the suite as on `pip install fabkit` ------
+# --- the light install (issue 12): FABKIT_LIGHT=1 runs the suite as on `pip install fabkit-malleable` ------
 LIGHT_INSTALL_DIR = Path(__file__).parent / "light_install"
 LIGHT = os.environ.get("FABKIT_LIGHT") == "1"
 if LIGHT:
@@ -95,12 +95,12 @@ def missing_extra(exc: BaseException | str) -> str | None:
     text = str(exc)
     for top, extra in EXTRA_OF.items():
         if f"No module named '{top}" in text:
-            return f"needs {top}: pip install 'fabkit[{extra}]'"
+            return f"needs {top}: pip install 'fabkit-malleable[{extra}]'"
     return None
 
 
 def has_cad_stack() -> bool:
-    """True when cadquery, lib3mf and trimesh import (fabkit[print])."""
+    """True when cadquery, lib3mf and trimesh import (fabkit-malleable[print])."""
     import importlib.util
 
     try:
@@ -118,7 +118,7 @@ def pytest_configure(config):
 def pytest_collection_modifyitems(config, items):
     if has_cad_stack():
         return
-    skip = pytest.mark.skip(reason="needs the CAD stack: pip install 'fabkit[print]'")
+    skip = pytest.mark.skip(reason="needs the CAD stack: pip install 'fabkit-malleable[print]'")
     for item in items:
         if "cad" in item.keywords:
             item.add_marker(skip)

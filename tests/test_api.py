@@ -33,7 +33,7 @@ def test_every_subpackage_has_a_public_surface(name):
         try:
             getattr(module, public)
         except ImportError as exc:  # a CAD exporter on the light install
-            pytest.skip(f"{name}.{public} needs {exc.name} (fabkit[print])")
+            pytest.skip(f"{name}.{public} needs {exc.name} (fabkit-malleable[print])")
 
 
 def test_malleable_robot_is_public_in_kinematics():
@@ -63,7 +63,7 @@ def test_the_imports_the_docs_show_work(doc):
             exec(line, {})
         except ImportError as exc:
             if exc.name and exc.name.split(".")[0] in ("cadquery", "OCP", "lib3mf", "trimesh"):
-                pytest.skip(f"{line!r} needs {exc.name} (fabkit[print])")
+                pytest.skip(f"{line!r} needs {exc.name} (fabkit-malleable[print])")
             raise AssertionError(f"{doc}: {line!r} fails: {exc}") from None
 
 
@@ -91,7 +91,7 @@ def _api_docs_script():
 
 
 def test_api_page_is_generated_from_the_docstrings():
-    pytest.importorskip("cadquery", reason="the page documents the CAD exporters (fabkit[print])")
+    pytest.importorskip("cadquery", reason="the page documents the CAD exporters (fabkit-malleable[print])")
     script = _api_docs_script()
     assert (ROOT / "docs" / "api.md").read_text("utf-8") == script.api_markdown(), (
         "run python scripts/make_api_docs.py"

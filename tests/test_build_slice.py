@@ -30,7 +30,7 @@ def test_slice_without_prusaslicer_is_refused_and_writes_nothing(run_cli, tmp_pa
 
 @pytest.fixture(scope="module")
 def sliced_bundle(tmp_path_factory):
-    pytest.importorskip("cadquery", reason="the plates are CAD parts (fabkit[print])")
+    pytest.importorskip("cadquery", reason="the plates are CAD parts (fabkit-malleable[print])")
     if executable() is None:
         pytest.skip("prusa-slicer is not on the PATH (CI installs Debian's prusa-slicer package)")
     from fabkit.cli import main

@@ -1,4 +1,4 @@
-"""`pip install fabkit` without the CAD stack: the commands a CI job and a maker without CAD use
+"""`pip install fabkit-malleable` without the CAD stack: the commands a CI job and a maker without CAD use
 work, each in a fresh interpreter where cadquery, lib3mf and trimesh cannot be imported."""
 
 from __future__ import annotations
@@ -95,7 +95,7 @@ def test_print_tests_skip_saying_why(tmp_path):
     )
     assert result.returncode == 0, result.stdout + result.stderr
     assert "1 passed, 1 skipped" in result.stdout
-    assert "needs cadquery: pip install 'fabkit[print]'" in result.stdout
+    assert "needs cadquery: pip install 'fabkit-malleable[print]'" in result.stdout
 
 
 @pytest.mark.cad
@@ -108,8 +108,8 @@ def test_the_cad_marker_runs_with_the_cad_stack():
 def test_build_without_the_cad_stack_builds_the_rest_and_says_what_to_install(tmp_path):
     result = light("build", "--preset", "tutorial", "-o", "bundle", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
-    said = [line for line in result.stderr.splitlines() if "fabkit[print]" in line]
-    assert len(said) == 1 and "pip install 'fabkit[print]'" in said[0] and "part-files" in said[0]
+    said = [line for line in result.stderr.splitlines() if "fabkit-malleable[print]" in line]
+    assert len(said) == 1 and "pip install 'fabkit-malleable[print]'" in said[0] and "part-files" in said[0]
     manifest = json.loads((tmp_path / "bundle" / "manifest.json").read_text())
     paths = {f["path"] for f in manifest["files"]}
     assert {"drc.json", "parameters.toml", "link-geometry.json"} <= paths
@@ -143,7 +143,7 @@ def test_the_light_bill_of_materials_and_guide_say_what_is_missing(tmp_path):
     assert by_item["Spine ligament (beam pair)"]["quantity"] == str((spine["segment_count"] + 1) * per_gap)
     filament = [r for r in rows if r["item"].endswith("filament")]
     assert len(filament) == 2
-    assert all(r["quantity"] == "" and "pip install 'fabkit[print]'" in r["notes"] for r in filament)
+    assert all(r["quantity"] == "" and "pip install 'fabkit-malleable[print]'" in r["notes"] for r in filament)
     text = (
         subprocess.run(
             ["pdftotext", "-layout", str(bundle / "assembly-guide.pdf"), "-"], capture_output=True, text=True
@@ -152,7 +152,7 @@ def test_the_light_bill_of_materials_and_guide_say_what_is_missing(tmp_path):
         else _pdf_text(bundle / "assembly-guide.pdf")
     )
     flat = " ".join(text.split())
-    assert "built without the CAD stack" in flat and "pip install 'fabkit[print]'" in flat
+    assert "built without the CAD stack" in flat and "pip install 'fabkit-malleable[print]'" in flat
     assert "Step 1" in flat and "Bill of materials" in flat
 
 
@@ -165,7 +165,7 @@ def _pdf_text(path: Path) -> str:
 def test_only_print_without_the_cad_stack_exits_4_and_writes_nothing(tmp_path):
     result = light("build", "--preset", "tutorial", "-o", "bundle", "--only", "print", "-q", cwd=tmp_path)
     assert result.returncode == 4
-    assert result.stderr.strip().splitlines()[-1].endswith("pip install 'fabkit[print]'; nothing written")
+    assert result.stderr.strip().splitlines()[-1].endswith("pip install 'fabkit-malleable[print]'; nothing written")
     assert list(tmp_path.iterdir()) == []
 
 
@@ -198,7 +198,7 @@ def test_the_continuum_robot_builds_its_documents_without_the_cad_stack(tmp_path
 
     result = light("control", "build", "-o", "bundle", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
-    said = [line for line in result.stderr.splitlines() if "fabkit[print]" in line]
+    said = [line for line in result.stderr.splitlines() if "fabkit-malleable[print]" in line]
     assert len(said) == 1, result.stderr
     bundle = tmp_path / "bundle"
     paths = {f["path"] for f in json.loads((bundle / "manifest.json").read_text())["files"]}
@@ -211,7 +211,7 @@ def test_the_continuum_robot_builds_its_documents_without_the_cad_stack(tmp_path
     assert rows["Tendon connector with cable tensioner"]["quantity"] == str(design["tendons"]["count"])
     assert rows["Compressible spine"]["quantity"] == str(design["spines"]["count"])
     filament = [r for r in rows.values() if r["item"].endswith("filament")]
-    assert filament and all(r["quantity"] == "" and "fabkit[print]" in r["notes"] for r in filament)
+    assert filament and all(r["quantity"] == "" and "fabkit-malleable[print]" in r["notes"] for r in filament)
     text = " ".join(_pdf_text(bundle / "assembly-guide.pdf").split())
     assert "built without the CAD stack" in text and "Parts list" in text
 
@@ -221,5 +221,5 @@ def test_slice_without_the_cad_stack_is_refused_and_writes_nothing(tmp_path):
     if "not on the PATH" in result.stderr:
         pytest.skip("prusa-slicer is not on the PATH: refused for that first")
     assert result.returncode == 2, result.stderr
-    assert "need the CAD stack" in result.stderr and "pip install 'fabkit[print]'" in result.stderr
+    assert "need the CAD stack" in result.stderr and "pip install 'fabkit-malleable[print]'" in result.stderr
     assert list(tmp_path.iterdir()) == []

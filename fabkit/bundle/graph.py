@@ -87,7 +87,7 @@ def producers(kind: str = "link") -> dict[str, Step]:
 
 
 CAD_ARTEFACTS = ("spine_parts", "terminations", "parts", "assembly", "link_assembly")
-"""Artefacts only the CAD stack (``fabkit[print]``: cadquery, lib3mf, trimesh) makes; every step
+"""Artefacts only the CAD stack (``fabkit-malleable[print]``: cadquery, lib3mf, trimesh) makes; every step
 that needs one of them, directly or through another step, needs the CAD stack."""
 
 

@@ -27,7 +27,7 @@ CONTINUUM_PRELOAD = ["fabkit.control.parts"]
 
 
 def cad_available() -> bool:
-    """True when the CAD stack the printed parts need (``fabkit[print]``) can be imported."""
+    """True when the CAD stack the printed parts need (``fabkit-malleable[print]``) can be imported."""
     try:
         return all(importlib.util.find_spec(m) is not None for m in CAD_MODULES)
     except ImportError:

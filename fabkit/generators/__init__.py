@@ -2,7 +2,7 @@
 meshes, scenes, documents, tables); nothing here writes a file or produces bytes.
 
 Names are imported on first use: the printed parts (:func:`printable_parts`, :func:`spine_assembly`)
-need the CAD stack (``fabkit[print]``), the others do not. The print report is
+need the CAD stack (``fabkit-malleable[print]``), the others do not. The print report is
 :func:`fabkit.generators.print_report.print_report` (the function shares its module's name).
 """
 

@@ -209,7 +209,7 @@ def adhesives(design: LinkDesign, derived: Derived) -> list[Adhesive]:
     ]
 
 
-CAD_INSTALL = "pip install 'fabkit[print]'"
+CAD_INSTALL = "pip install 'fabkit-malleable[print]'"
 
 
 @dataclass(frozen=True)
@@ -245,7 +245,7 @@ def bill_of_materials(
     ``sheet_layouts`` / ``latex_layouts``: the size (w, h mm) each flap-sheet / membrane laser
     file needs on its stock (its pieces and marks plus the bed margin); ``latex_area_mm2``: the
     membrane blanks' area; ``filament_g``: per material name; ``line_mm``: the sewing line;
-    ``part_counts``: copies per printed part. Without the CAD stack (``fabkit[print]``) there is
+    ``part_counts``: copies per printed part. Without the CAD stack (``fabkit-malleable[print]``) there is
     no print model and no print report: ``filament_g`` and ``part_counts`` are None, the filament
     rows say what to install and the counts are the design's (discs, ligaments by
     :attr:`Derived.ligament_count`, two end supports). ``sliced_g``: PrusaSlicer's filament per

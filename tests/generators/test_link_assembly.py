@@ -16,7 +16,7 @@ import pytest
 from fabkit.params import load_preset
 from tests.step_files import named_solids
 
-pytestmark = pytest.mark.cad  # the CAD models and their STEP files need fabkit[print]
+pytestmark = pytest.mark.cad  # the CAD models and their STEP files need fabkit-malleable[print]
 
 NAMES = {"termination-proximal", "termination-distal", "spine", "layers", "membrane-inner", "membrane-outer"}
 

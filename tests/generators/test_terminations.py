@@ -15,7 +15,7 @@ import pytest
 from fabkit.derived import derive
 from fabkit.params import design_from_dict, load_preset
 
-pytestmark = pytest.mark.cad  # the CAD models and their STEP files need fabkit[print]
+pytestmark = pytest.mark.cad  # the CAD models and their STEP files need fabkit-malleable[print]
 
 
 def read_step(data: bytes, tmp_path):

@@ -1,4 +1,4 @@
-"""An install without the CAD stack (`pip install fabkit`, no [print]), simulated on a full one.
+"""An install without the CAD stack (`pip install fabkit-malleable`, no [print]), simulated on a full one.
 
 On ``PYTHONPATH``, Python imports this file at start-up; it puts a finder first on
 ``sys.meta_path`` that refuses the CAD stack's packages, exactly as a missing package
@@ -12,7 +12,7 @@ from __future__ import annotations
 import sys
 from importlib.abc import MetaPathFinder
 
-# the CAD stack (fabkit[print]): cadquery, lib3mf, trimesh and what they pull in. The other
+# the CAD stack (fabkit-malleable[print]): cadquery, lib3mf, trimesh and what they pull in. The other
 # extras (reconfig, control) stay: the light run is the install without the CAD stack.
 EXTRA_OF = {
     "cadquery": "print",
@@ -31,7 +31,7 @@ class LightInstall(MetaPathFinder):
         top = fullname.partition(".")[0]
         if top in EXTRA_OF:
             raise ModuleNotFoundError(
-                f"No module named {fullname!r} (light install: pip install 'fabkit[{EXTRA_OF[top]}]')",
+                f"No module named {fullname!r} (light install: pip install 'fabkit-malleable[{EXTRA_OF[top]}]')",
                 name=fullname,
             )
         return None
