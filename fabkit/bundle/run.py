@@ -14,6 +14,7 @@ import threading
 import time
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +23,14 @@ from fabkit.bundle import steps as _steps  # noqa: F401  (declares the steps)
 from fabkit.bundle.graph import CAD_ARTEFACTS, GROUPS, INPUTS, STEPS, Step, left_out, plan
 from fabkit.bundle.lifetime import die_with_parent
 from fabkit.bundle.rebuild import plan_rebuild
-from fabkit.bundle.workers import CAD_MODULES, cad_available, default_workers, start_server, uninterrupted
+from fabkit.bundle.workers import (
+    CAD_MODULES,
+    cad_available,
+    default_workers,
+    main_reimported,
+    start_server,
+    uninterrupted,
+)
 from fabkit.bundle.writer import Product, Provenance, check_target, write_bundle
 from fabkit.checks import Report, check_design
 from fabkit.control.params import ContinuumDesign
@@ -245,6 +253,9 @@ def run_steps(
     lost: dict[str, str] = {}  # artefact a failed step did not make -> why
 
     def fail(s: Step, exc: Exception) -> None:
+        why_broken = main_reimported() if isinstance(exc, BrokenProcessPool) else None
+        if why_broken:  # no step can run: a forced build stops too
+            raise BuildError(f"{why_broken}; nothing written") from None
         if failed is None:
             raise _failure(s, exc, report) from exc
         why = f"{s.name} failed: {type(exc).__name__}: {exc}{_fails(report)}"

@@ -12,6 +12,7 @@ import importlib.util
 import multiprocessing
 import os
 import signal
+import sys
 import threading
 from collections.abc import Callable, Iterator
 from typing import Any
@@ -24,6 +25,10 @@ life to the build's, :mod:`fabkit.bundle.lifetime`)."""
 CAD_PRELOAD = ["cadquery", "fabkit.generators.parts"]
 """And for a build that makes CAD parts. Nothing in a build imports trimesh (0.5 s)."""
 CONTINUUM_PRELOAD = ["fabkit.control.parts"]
+
+_REIMPORTED = "fabkit-main-reimported"
+"""The note a worker leaves beside the server's ready file when it finds the main module building
+at import (:func:`refuse_build_in_worker`)."""
 
 
 def cad_available() -> bool:
@@ -56,6 +61,7 @@ def start_server(
     too."""
     from multiprocessing import forkserver, util
 
+    refuse_build_in_worker()
     preload = BASE_PRELOAD + (CAD_PRELOAD if cad else [])
     if cad and continuum:
         preload += CONTINUUM_PRELOAD
@@ -74,6 +80,44 @@ def start_server(
         else:
             os.environ["FABKIT_SERVER_READY"] = previous
     return context, lambda: os.path.exists(marker)
+
+
+def refuse_build_in_worker() -> None:
+    """End this process, quietly, when it is one of a build's workers (its server imported
+    :mod:`fabkit.bundle.server`, which a build never imports) and a build asks it for workers.
+
+    A worker imports the main module of the process that started the build again before it
+    runs a step (multiprocessing's forkserver and spawn do so, so that a function defined there
+    can be sent): a script that builds at import, outside ``if __name__ == "__main__":``, would
+    build again in every worker, and start workers of its own there. The worker leaves a note
+    for the build (:func:`main_reimported`), which finds its workers gone and says why."""
+    if BASE_PRELOAD[0] not in sys.modules:
+        return
+    ready = os.environ.get("FABKIT_SERVER_READY")  # the build's own temporary folder
+    if ready:
+        with contextlib.suppress(OSError), open(os.path.join(os.path.dirname(ready), _REIMPORTED), "w"):
+            pass
+    raise SystemExit(1)  # the worker ends without a traceback; the build reports it once
+
+
+def main_reimported() -> str | None:
+    """What to tell the user when this process's build workers ended because its main module
+    builds at import (:func:`refuse_build_in_worker`), else ``None``."""
+    from multiprocessing import util
+
+    note = os.path.join(util.get_temp_dir(), _REIMPORTED)
+    if not os.path.exists(note):
+        return None
+    with contextlib.suppress(OSError):
+        os.remove(note)
+    main = sys.modules.get("__main__")
+    spec = getattr(main, "__spec__", None)
+    name = getattr(spec, "name", None) or getattr(main, "__file__", None) or "__main__"
+    return (
+        f"the build's worker processes import the main module ({name}) again, as "
+        "multiprocessing does, and it builds when imported: put the script's build under "
+        '`if __name__ == "__main__":` (or run the steps in this process: FABKIT_WORKERS=1)'
+    )
 
 
 @contextlib.contextmanager

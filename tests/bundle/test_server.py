@@ -57,3 +57,25 @@ def test_workers_take_the_costliest_chain_first():
     real = _chains(plan(GROUPS, "link", ()))
     assert real["termination-estimates"] > real["plates"] and real["spine-estimates"] > real["plate-3mfs"]
     assert real["assembly-guide"] > max(real[n] for n in ("plate-files", "bom-file", "print-report-file"))
+
+
+def test_a_script_that_builds_when_imported_is_told_to_guard_its_build(tmp_path):
+    """The build's workers import the main module again (multiprocessing's forkserver): a script
+    that builds outside ``if __name__ == "__main__":`` would build again in each of them. Each
+    worker ends quietly, and the build says once what to do, instead of a BrokenProcessPool."""
+    import subprocess
+    import sys
+
+    script = tmp_path / "unguarded.py"
+    script.write_text('import fabkit\nfabkit.build_bundle(fabkit.load_preset("tutorial"), "bundle")\n')
+    env = dict(os.environ, FABKIT_WORKERS="2")
+    result = subprocess.run(
+        [sys.executable, script.name], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300
+    )
+    assert result.returncode == 1, result.stderr
+    last = result.stderr.strip().splitlines()[-1]
+    assert last.startswith("fabkit.errors.BuildError: the build's worker processes import the main module")
+    assert str(script) in last and 'if __name__ == "__main__":' in last and last.endswith("nothing written")
+    assert "BrokenProcessPool" not in result.stderr
+    assert result.stderr.count("Traceback") == 1  # the script's own; none from the workers
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["unguarded.py"]
