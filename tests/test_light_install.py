@@ -143,7 +143,8 @@ def test_the_light_bill_of_materials_and_guide_say_what_is_missing(tmp_path):
     assert by_item["Spine ligament (beam pair)"]["quantity"] == str((spine["segment_count"] + 1) * per_gap)
     filament = [r for r in rows if r["item"].endswith("filament")]
     assert len(filament) == 2
-    assert all(r["quantity"] == "" and "pip install 'fabkit-malleable[print]'" in r["notes"] for r in filament)
+    hint = "pip install 'fabkit-malleable[print]'"
+    assert all(r["quantity"] == "" and hint in r["notes"] for r in filament)
     text = (
         subprocess.run(
             ["pdftotext", "-layout", str(bundle / "assembly-guide.pdf"), "-"], capture_output=True, text=True
@@ -165,7 +166,8 @@ def _pdf_text(path: Path) -> str:
 def test_only_print_without_the_cad_stack_exits_4_and_writes_nothing(tmp_path):
     result = light("build", "--preset", "tutorial", "-o", "bundle", "--only", "print", "-q", cwd=tmp_path)
     assert result.returncode == 4
-    assert result.stderr.strip().splitlines()[-1].endswith("pip install 'fabkit-malleable[print]'; nothing written")
+    last = result.stderr.strip().splitlines()[-1]
+    assert last.endswith("pip install 'fabkit-malleable[print]'; nothing written")
     assert list(tmp_path.iterdir()) == []
 
 

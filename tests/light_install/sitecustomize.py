@@ -31,7 +31,8 @@ class LightInstall(MetaPathFinder):
         top = fullname.partition(".")[0]
         if top in EXTRA_OF:
             raise ModuleNotFoundError(
-                f"No module named {fullname!r} (light install: pip install 'fabkit-malleable[{EXTRA_OF[top]}]')",
+                f"No module named {fullname!r} "
+                f"(light install: pip install 'fabkit-malleable[{EXTRA_OF[top]}]')",
                 name=fullname,
             )
         return None
