@@ -1,11 +1,22 @@
 """The small public surface a script uses: load a design, check it, build its bundle, load a robot.
 
-Every failure is a :class:`fabkit.errors.FabkitError`, the same errors the command line reports::
+Every failure is a :class:`fabkit.errors.FabkitError`, the same errors the command line reports.
+A script that builds keeps its build under ``if __name__ == "__main__":``: the build's worker
+processes import the script again, as multiprocessing does (without the guard the build stops with
+a :class:`fabkit.errors.BuildError` that says so).
+
+.. doctest: slow
+
+Saved as a script and run::
 
     import fabkit
-    design = fabkit.load_design("link.toml")
-    report = fabkit.check_design(design)
-    files = fabkit.build_bundle(design, "output/link")
+
+    if __name__ == "__main__":
+        design = fabkit.load_preset("tutorial")  # or a parameter file: fabkit.load_design("link.toml")
+        report = fabkit.check_design(design)
+        print(report.ok, report.counts())
+        files = fabkit.build_bundle(design, "output/tutorial")
+        print(len(files), "files in output/tutorial")
 """
 
 from __future__ import annotations

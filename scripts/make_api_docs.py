@@ -12,6 +12,7 @@ import importlib
 import inspect
 import re
 import sys
+import textwrap
 from pathlib import Path
 from types import ModuleType
 from typing import Any
@@ -39,8 +40,71 @@ MODULES = [
 _ADDRESS = re.compile(r" at 0x[0-9a-fA-F]+")
 
 
+_LITERAL = re.compile(r"^(?P<text>.*?)(?P<colons>::)\s*$")
+_CODE_BLOCK = re.compile(r"^\.\. code-block::\s*(?P<lang>\w+)\s*$")
+_MARKER = re.compile(r"^\.\. doctest:\s*(?P<tokens>.+?)\s*$")
+
+
+def _fenced(text: str) -> str:
+    """A docstring's examples as the fenced blocks tests/test_docs.py runs: a reST literal block
+    (a paragraph ending in ``::``) becomes a ``python`` block, ``.. code-block:: LANG`` a block of
+    that language, a paragraph of ``>>>`` lines a ``python`` block without the prompts, and a
+    ``.. doctest: TOKENS`` comment the HTML comment that marks the next block (docs/README: see
+    tests/doc_blocks.py)."""
+    lines = text.split("\n")
+    out: list[str] = []
+    marker: str | None = None
+    i = 0
+
+    def block(lang: str, body: list[str]) -> None:
+        nonlocal marker
+        while body and not body[-1].strip():
+            body.pop()
+        if marker is not None:
+            out.append(f"<!-- doctest: {marker} -->")
+            marker = None
+        out.extend([f"```{lang}", *textwrap.dedent("\n".join(body)).split("\n"), "```"])
+
+    while i < len(lines):
+        line = lines[i]
+        found = _MARKER.match(line)
+        if found:
+            marker = found["tokens"]
+            i += 1
+            if i < len(lines) and not lines[i].strip():
+                i += 1  # the comment's paragraph break
+            continue
+        code = _CODE_BLOCK.match(line)
+        literal = None if code else _LITERAL.match(line)
+        if (code or literal) and i + 2 < len(lines) and not lines[i + 1].strip() and lines[i + 2][:1] == " ":
+            if literal and literal["text"].strip():
+                out += [literal["text"].rstrip() + ":", ""]
+            j = i + 2
+            while j < len(lines) and (not lines[j].strip() or lines[j][:1] == " "):
+                j += 1
+            block(code["lang"] if code else "python", lines[i + 2 : j])
+            if j < len(lines):
+                out.append("")
+            i = j
+            continue
+        if line.startswith(">>> "):
+            j = i
+            while j < len(lines) and lines[j].strip():
+                if not lines[j].startswith((">>> ", "... ")):
+                    raise ValueError(f"a doctest with output (write it as a literal block ::): {lines[j]!r}")
+                j += 1
+            block("python", [s[4:] for s in lines[i:j]])
+            i = j
+            continue
+        out.append(line)
+        i += 1
+    if marker is not None:
+        raise ValueError(f".. doctest: {marker} marks no block")
+    return "\n".join(out)
+
+
 def _doc(obj: Any) -> str:
-    return inspect.cleandoc(inspect.getdoc(obj) or "")
+    return _fenced(inspect.cleandoc(inspect.getdoc(obj) or ""))
 
 
 def _annotation(ann: Any) -> str:
