@@ -1,12 +1,12 @@
-"""The public API: every subpackage's `__all__`, the names the README imports, the script surface
-(load, check, build, errors under one base), and docs/api.md generated from the docstrings."""
+"""The public API: every subpackage's `__all__`, the script surface (load, check, build, errors under
+one base), and docs/api.md generated from the docstrings (tests/test_docs.py runs the examples of
+README and docs/, the imports among them)."""
 
 from __future__ import annotations
 
 import importlib
 import importlib.util
 import pkgutil
-import re
 from pathlib import Path
 
 import pytest
@@ -43,28 +43,6 @@ def test_malleable_robot_is_public_in_kinematics():
     assert MalleableRobot is Defined
     robot, _, _ = fabkit.load_robot(None)
     assert isinstance(robot, MalleableRobot)
-
-
-def _python_blocks(path: Path) -> list[str]:
-    return re.findall(r"```python\n(.*?)\n```", path.read_text("utf-8"), re.S)
-
-
-@pytest.mark.parametrize("doc", ["README.md", *sorted(p.name for p in (ROOT / "docs").glob("*.md"))])
-def test_the_imports_the_docs_show_work(doc):
-    path = ROOT / doc if doc == "README.md" else ROOT / "docs" / doc
-    imports = [
-        line.strip()
-        for block in _python_blocks(path)
-        for line in block.splitlines()
-        if re.match(r"\s*(from fabkit\S* import |import fabkit)", line)
-    ]
-    for line in imports:
-        try:
-            exec(line, {})
-        except ImportError as exc:
-            if exc.name and exc.name.split(".")[0] in ("cadquery", "OCP", "lib3mf", "trimesh"):
-                pytest.skip(f"{line!r} needs {exc.name} (fabkit-malleable[print])")
-            raise AssertionError(f"{doc}: {line!r} fails: {exc}") from None
 
 
 def test_errors_have_one_root():
