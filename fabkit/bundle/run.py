@@ -28,6 +28,7 @@ from fabkit.bundle.workers import (
     cad_available,
     default_workers,
     main_reimported,
+    refuse_build_in_worker,
     start_server,
     uninterrupted,
 )
@@ -439,6 +440,7 @@ def make_products(
     install. With ``keep_going`` (``--force``) a step that fails does not stop the build: the
     outputs that cannot be made are named to ``notice``, one line each, and listed in
     ``not-built.json`` (:data:`NOT_BUILT`), a file of the bundle."""
+    refuse_build_in_worker()  # a script that builds when imported, imported again by a worker
     report = report if report is not None else _check(design)
     inputs = _inputs(design, source, report, options)
     groups = tuple(groups)

@@ -61,7 +61,6 @@ def start_server(
     too."""
     from multiprocessing import forkserver, util
 
-    refuse_build_in_worker()
     preload = BASE_PRELOAD + (CAD_PRELOAD if cad else [])
     if cad and continuum:
         preload += CONTINUUM_PRELOAD
@@ -84,7 +83,7 @@ def start_server(
 
 def refuse_build_in_worker() -> None:
     """End this process, quietly, when it is one of a build's workers (its server imported
-    :mod:`fabkit.bundle.server`, which a build never imports) and a build asks it for workers.
+    :mod:`fabkit.bundle.server`, which a build never imports) and a build starts in it.
 
     A worker imports the main module of the process that started the build again before it
     runs a step (multiprocessing's forkserver and spawn do so, so that a function defined there
