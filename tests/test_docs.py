@@ -66,13 +66,14 @@ def _run_doc(path: Path, tmp: Path) -> tuple[int, list[Block]]:
     light_skipped: list[Block] = []
     ran = 0
     printed: tuple[str, str] | None = None  # (the command, what it printed) for an output block
+    left_out = False  # the block before an output block was left out (light install)
     for b in blocks:
         where = f"{name}:{b.line}"
         if b.skip:
             continue
         if b.cad and LIGHT:
             light_skipped.append(b)
-            printed = None
+            printed, left_out = None, True
             continue
         if b.file:
             (tmp / b.file).write_text(b.text + "\n", "utf-8")
@@ -81,14 +82,15 @@ def _run_doc(path: Path, tmp: Path) -> tuple[int, list[Block]]:
             if b.output_file:
                 shown, text = b.output_file, (tmp / b.output_file).read_text("utf-8")
             elif printed is None:
-                assert light_skipped, f"{where}: an output block follows no shell command"
-                continue  # the output of a block the light install skipped
+                assert left_out, f"{where}: an output block must come right after a shell block"
+                continue  # the output of a block the light install left out
             else:
                 shown, text = printed
             assert matches(b.text, text), (
                 f"{where}: the excerpt is not what `{shown}` gives:\n{_tail(text, 80)}\n"
             )
             continue
+        printed, left_out = None, False  # an output block may follow this block only if it is sh
         if b.lang != "sh":
             continue
         ran += 1
