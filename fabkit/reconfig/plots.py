@@ -19,6 +19,17 @@ REGION_STYLE = {
 }
 
 
+def _frame_3d(ax3: Any, ws: ReconfigurableWorkspace, ext: float) -> None:
+    """Equal axes, ``ext`` mm either side of the base axis (x, y) and of the base height (z)."""
+    ax3.set_box_aspect((1, 1, 1))
+    for setter in (ax3.set_xlim, ax3.set_ylim):
+        setter(-ext, ext)
+    ax3.set_zlim(ws.base_height - ext, ws.base_height + ext)
+    ax3.set_xlabel("x (mm)")
+    ax3.set_ylabel("y (mm)")
+    ax3.set_zlabel("z (mm)")
+
+
 def _figure(size: tuple[float, float]) -> Any:
     import matplotlib
 
@@ -81,13 +92,7 @@ def workspace_png(ws: ReconfigurableWorkspace, which: str = "p5", title: str | N
     keep = v[f][:, :, 1].min(axis=1) <= 0  # cut away the half y > 0 to show the inside
     colour = REGION_STYLE[which][0]
     ax3.plot_trisurf(v[:, 0], v[:, 1], v[:, 2], triangles=f[keep], color=colour, alpha=0.5, linewidth=0)
-    ax3.set_box_aspect((1, 1, 1))
-    for setter in (ax3.set_xlim, ax3.set_ylim):
-        setter(-ext, ext)
-    ax3.set_zlim(ws.base_height - ext, ws.base_height + ext)
-    ax3.set_xlabel("x (mm)")
-    ax3.set_ylabel("y (mm)")
-    ax3.set_zlabel("z (mm)")
+    _frame_3d(ax3, ws, ext)
     ax3.view_init(elev=18, azim=-60)
     ax3.set_title(f"{REGION_STYLE[which][1]}: {ws.volume_m3(which):.3f} m$^3$ (half cut away)", fontsize=10)
     fig.suptitle(
@@ -155,13 +160,7 @@ def synthesis_png(
             fontsize=10,
         )
     ax3.scatter(*p5, color="red", s=60, marker="*")
-    ax3.set_box_aspect((1, 1, 1))
-    for setter in (ax3.set_xlim, ax3.set_ylim):
-        setter(-ext, ext)
-    ax3.set_zlim(ws.base_height - ext, ws.base_height + ext)
-    ax3.set_xlabel("x (mm)")
-    ax3.set_ylabel("y (mm)")
-    ax3.set_zlabel("z (mm)")
+    _frame_3d(ax3, ws, ext)
     ax3.legend(loc="upper left", fontsize=8)
     fig.suptitle(title or f"synthesis for P5 = {np.round(p5, 1).tolist()} mm", fontsize=11)
     return _png(fig)
