@@ -26,6 +26,14 @@ from fabkit.params.model import LinkDesign, Spine
 PAIR_FUSION_MM = 0.4
 """Tangential overlap of the two beams of a ligament pair, so that they fuse where they cross."""
 
+SHEATH_SUPPORT_CLEARANCE_MM = 0.5
+"""Radial clearance of a disc's rim inside the inner membrane when ``spine.rim_diameter`` is not
+given: the discs carry the sheath (chapter: the spine "maintained the diameter along the link")."""
+
+SHEATH_SUPPORT_CLEARANCE_MAX_MM = 1.0
+"""The largest radial gap between a disc's rim and the inner membrane that still supports it (rule
+SP215): a layer stack that bulges inwards by more than this buckles (2 mm of Mylar at 0.2 mm)."""
+
 VACUUM_LIMIT_KPA = 101.325
 """A vacuum cannot press harder than one standard atmosphere."""
 
@@ -148,8 +156,22 @@ class Derived:
     friction_force_extended_n: float
     hole_slot_offset_mm: float
     slot_shift_deg: float
+    # the printed ligament at neutral gap, along a beam's centre line (stiffness.ligament_geometry)
+    ligament_angle_deg: float
+    ligament_seat_depth_mm: float
+    ligament_free_length_mm: float
+    ligament_crossing_mm: float
+    ligament_leg_mm: float
+    ligament_exit_radius_mm: float
+    ligament_tip_radius_mm: float  # outermost point of a tip on the opposite face, at neutral
+    ligament_tip_reach_mm: float  # ... and the outermost radius it sweeps down to full compression
+    ligament_tips_free: int  # 1 where the tips land in the bore (free), 0 where bonded to a body
+    # the discs' rim, which carries the inner membrane
+    disc_rim_diameter_mm: float
+    sheath_support_clearance_mm: float
     # the spine as a spring, the layers' holding moment (stiffness.py)
-    beam_axial_stiffness_n_per_mm: float
+    ligament_axial_stiffness_n_per_mm: float
+    ligament_turn_stiffness_nmm_per_rad: float  # bodies turned about the ligament's tangent
     spine_axial_stiffness_n_per_mm: float
     spine_bend_stiffness_nmm_per_rad: float
     spine_force_to_min_n: float
@@ -157,6 +179,13 @@ class Derived:
     reshape_force_n: float
     spine_bend_moment_nm: float
     holding_moment_nm: float
+    # the membranes' stretch and every load the jammed layers hold at once (rule SP222)
+    membrane_force_max_n: float
+    membrane_force_min_n: float
+    membrane_bend_moment_nm: float
+    load_at_max_n: float  # |spine + membranes| + required load, at full extension
+    load_at_min_n: float  # ... at full compression
+    load_bend_nm: float  # spine + membranes + required load as a moment, at the maximum bend
     # the axial stack-up of the assembled link (stackup.py), z from the proximal mounting face
     spine_span_mm: float
     link_length_mm: float
@@ -288,23 +317,68 @@ def derive_arrays(design: DesignArrays) -> Derived:
     lig_radial = reach + sp.beam_thickness * np.sin(phi)
 
     modulus = design.base.materials.flexible.modulus  # materials are the base design's
-    beam_angle = _asin((sp.neutral_gap + half_w) / sp.beam_length)
-    k_beam = stiffness.beam_axial_stiffness(
-        np.nan if modulus is None else modulus, sp.beam_length, sp.beam_width, sp.beam_thickness, beam_angle
-    )
-    k_spine = stiffness.spine_axial_stiffness(k_beam, sp.ligaments_per_gap, gaps)
+    lig = stiffness.ligament_geometry(sp.beam_length, sp.segment_height, sp.beam_thickness, sp.neutral_gap)
+    theta = lig["theta"]
     tip_neutral = beam_tip_radius(sp, sp.neutral_gap)
-    bend_k = stiffness.spine_bend_stiffness(
-        k_beam, sp.ligaments_per_gap, (sp.segment_diameter / 2.0 + tip_neutral) / 2.0, gaps
+    tip_outer = tip_neutral + sp.beam_thickness / 2.0 * np.sin(theta)
+    # down to full compression the opposite face comes (G_n - G_c) / 2 nearer the crossing: the tip
+    # sweeps the beam that far below the face, outwards along it
+    tip_reach = tip_outer + (sp.neutral_gap - sp.compressed_gap) / 2.0 / np.tan(theta)
+    tips_free = tip_outer < sp.bore / 2.0
+    e_tpu = np.nan if modulus is None else modulus
+    exit_radius = sp.segment_diameter / 2.0 - lig["exit_inset"]
+    k_free, turn_t, turn_r = stiffness.ligament_frame(
+        e_tpu,
+        lig["leg"],
+        sp.beam_width,
+        sp.beam_thickness,
+        theta,
+        (sp.beam_width - PAIR_FUSION_MM) / 2.0,
+        exit_radius - sp.neutral_gap / 2.0 / np.tan(theta),
+    )
+    k_bonded = stiffness.bonded_ligament_stiffness(e_tpu, lig["leg"], sp.beam_width, sp.beam_thickness, theta)
+    k_lig = np.where(tips_free, k_free, k_bonded)
+    k_spine = stiffness.spine_stiffness(k_lig, sp.ligaments_per_gap, gaps)
+    bend_k = stiffness.spine_bending(
+        np.where(tips_free, turn_t, k_bonded * exit_radius**2),
+        np.where(tips_free, turn_r, 0.0),
+        sp.ligaments_per_gap,
+        gaps,
     )
     spine_neutral = rigid + gaps * sp.neutral_gap
     to_min = k_spine * np.abs(spine_neutral - l_min)
     to_max = k_spine * np.abs(l_max - spine_neutral)
+    sheath_inner = f.diameter - stack - 2.0 * design.membranes.thickness
+    rim = np.where(
+        np.isnan(sp.rim_diameter),
+        np.maximum(sp.segment_diameter, sheath_inner - 2.0 * SHEATH_SUPPORT_CLEARANCE_MM),
+        sp.rim_diameter,
+    )
 
     layout = termination_layout(design, radius, stack, min_wall)
     span = stackup.spine_span(sp.segment_count, sp.segment_height, sp.neutral_gap)
     tube_length = stackup.layer_tube_length(span, design.terminations.length, layout.outer_seat_top)
     trim = stackup.trim_planes(f.turns, f.slot_hole_distance, tube_length)
+
+    # membranes, glued at neutral length on their seats (docs/assembly.md): the inner one between
+    # the layer seats, the outer one between the collars, each less a glued seat length per end
+    m = design.membranes
+    e_m = design.base.materials.membrane.modulus
+    e_m = np.nan if e_m is None else e_m
+    outer_height = stackup.layer_tube_length(span, design.terminations.length, layout.collar_top)
+    glued = 2.0 * design.terminations.seat_length
+    tubes = (  # (mean diameter, free length)
+        (f.diameter - stack - m.thickness, tube_length - glued),
+        (f.diameter + stack + m.thickness, outer_height - glued),
+    )
+    mem_max = sum(stiffness.membrane_force(e_m, dm, m.thickness, l_max - l_neutral, lf) for dm, lf in tubes)
+    mem_min = sum(stiffness.membrane_force(e_m, dm, m.thickness, l_min - l_neutral, lf) for dm, lf in tubes)
+    mem_bend = sum(stiffness.membrane_bend_moment(e_m, dm / 2.0, m.thickness, bend, lf) for dm, lf in tubes)
+    # signed: positive pushes the link longer; the required load adds to whichever way they act
+    internal_max = k_spine * (spine_neutral - l_max) - mem_max
+    internal_min = k_spine * (spine_neutral - l_min) - mem_min
+    required = design.requirements.holding_force
+    spine_moment = bend_k * bend * 1e-3
 
     return Derived(
         inclination_deg=np.degrees(alpha),
@@ -337,7 +411,7 @@ def derive_arrays(design: DesignArrays) -> Derived:
         spine_central_gap_mm=central_gap,
         beam_neutral_gap_mm=sp.beam_length * np.sin(np.radians(sp.neutral_angle)) - half_w,
         beam_max_gap_mm=sp.beam_length - half_w,
-        sheath_inner_diameter_mm=f.diameter - stack - 2.0 * design.membranes.thickness,
+        sheath_inner_diameter_mm=sheath_inner,
         ligament_print_length_mm=np.fmax(lig_axial, lig_radial),
         ligament_print_width_mm=np.fmin(lig_axial, lig_radial),
         ligament_print_height_mm=2.0 * sp.beam_width - PAIR_FUSION_MM,
@@ -355,9 +429,7 @@ def derive_arrays(design: DesignArrays) -> Derived:
         inner_membrane_height_mm=tube_length,
         outer_membrane_width_mm=math.pi * (f.diameter + stack + design.membranes.thickness)
         + design.membranes.glue_overlap,
-        outer_membrane_height_mm=(
-            stackup.layer_tube_length(span, design.terminations.length, layout.collar_top)
-        ),
+        outer_membrane_height_mm=outer_height,
         termination=layout,
         spine_span_mm=span,
         link_length_mm=span + 2.0 * design.terminations.length,
@@ -376,14 +448,32 @@ def derive_arrays(design: DesignArrays) -> Derived:
         friction_force_extended_n=force_ext,
         hole_slot_offset_mm=wrap.hole_slot_offset(radius, f.slot_hole_distance, alpha),
         slot_shift_deg=np.degrees(wrap.slot_shift(radius, f.slot_hole_distance, s)),
-        beam_axial_stiffness_n_per_mm=k_beam,
+        ligament_angle_deg=np.degrees(theta),
+        ligament_seat_depth_mm=lig["seat"],
+        ligament_free_length_mm=lig["free"],
+        ligament_crossing_mm=lig["crossing"],
+        ligament_leg_mm=lig["leg"],
+        ligament_exit_radius_mm=exit_radius,
+        ligament_tip_radius_mm=tip_outer,
+        ligament_tip_reach_mm=tip_reach,
+        ligament_tips_free=tips_free.astype(float),
+        disc_rim_diameter_mm=rim,
+        sheath_support_clearance_mm=(sheath_inner - rim) / 2.0,
+        ligament_axial_stiffness_n_per_mm=k_lig,
+        ligament_turn_stiffness_nmm_per_rad=np.where(tips_free, turn_t, k_bonded * exit_radius**2),
         spine_axial_stiffness_n_per_mm=k_spine,
         spine_bend_stiffness_nmm_per_rad=bend_k,
         spine_force_to_min_n=to_min,
         spine_force_to_max_n=to_max,
         reshape_force_n=np.maximum(to_min, to_max),
-        spine_bend_moment_nm=bend_k * bend * 1e-3,
+        spine_bend_moment_nm=spine_moment,
         holding_moment_nm=stiffness.holding_moment(np.minimum(force, force_ext), radius),
+        membrane_force_max_n=mem_max,
+        membrane_force_min_n=mem_min,
+        membrane_bend_moment_nm=mem_bend,
+        load_at_max_n=np.abs(internal_max) + required,
+        load_at_min_n=np.abs(internal_min) + required,
+        load_bend_nm=spine_moment + mem_bend + stiffness.holding_moment(required, radius),
         # the envelope is a table per design: a batch leaves it empty (envelope.max_bend_rad
         # evaluates it on arrays where a batch needs it)
         envelope=envelope.envelope_pairs(

@@ -87,9 +87,7 @@ def _dxf_bytes(drawing: Drawing2D) -> bytes:
                 line.set_xdata(APPID, provenance)
         elif isinstance(e, Text):
             for stroke in text_strokes(e.text, e.height, e.position, e.rotation, e.centred):
-                msp.add_lwpolyline(
-                    [_point(p) for p in stroke], format="xy", close=False, dxfattribs=attribs
-                )
+                msp.add_lwpolyline([_point(p) for p in stroke], format="xy", close=False, dxfattribs=attribs)
     stream = io.StringIO()
     doc.write(stream)
     return stream.getvalue().encode("utf-8")

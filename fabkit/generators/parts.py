@@ -198,11 +198,38 @@ class SpineBodies:
             return self.pairs
         return [_fuse([beam_solid(self.design, b, self.clearance) for b in pair]) for pair in self._first]
 
-    def _seated(self, z0: float, height: float, gaps: list[int]) -> cq.Shape:
+    @cached_property
+    def rim_radius(self) -> float:
+        """Radius of a disc's rim, which carries the inner membrane (derived: disc_rim_diameter_mm)."""
+        return float(derive(self.design).disc_rim_diameter_mm) / 2
+
+    @cached_property
+    def channels(self) -> list[cq.Shape]:
+        """Where the rim stands outside the seats (rim wider than D_s): each beam's seat carried on
+        outwards through it, so that a seat stays open at the rim as on a disc without one."""
         s = self.design.spine
-        body = ring(s.segment_diameter / 2, s.bore / 2, z0, height)
+        extra = self.rim_radius - s.segment_diameter / 2
+        if extra <= 0:
+            return []
+        out = []
+        for pair in self._first:
+            boxes = []
+            for b in pair:
+                dr, dz = b.end_r - b.start_r, b.end_z - b.start_z
+                back = (extra + s.beam_thickness + 1.0) / (-dr / b.length)
+                start_r, start_z = b.start_r - dr / b.length * back, b.start_z - dz / b.length * back
+                outward = Beam(start_r, start_z, b.start_r, b.start_z, b.angle, b.offset)
+                boxes.append(beam_solid(self.design, outward, self.clearance))
+            out.append(_fuse(boxes))
+        return out
+
+    def _seated(self, z0: float, height: float, gaps: list[int], radius: float | None = None) -> cq.Shape:
+        s = self.design.spine
+        rim = radius is not None and radius > s.segment_diameter / 2
+        body = ring(radius if rim and radius else s.segment_diameter / 2, s.bore / 2, z0, height)
         # the seats cut as translated copies (a located cutter changes the cut at rounding level)
-        cutters = [p.translate(cq.Vector(0, 0, g * self.pitch)) for g in gaps for p in self.seats]
+        tools = self.seats + (self.channels if rim else [])
+        cutters = [p.translate(cq.Vector(0, 0, g * self.pitch)) for g in gaps for p in tools]
         return cut(body, *cutters).clean()
 
     @cached_property
@@ -211,8 +238,9 @@ class SpineBodies:
 
     @cached_property
     def disc(self) -> cq.Shape:
-        """The first disc, seated for the gaps below and above it."""
-        return self._seated(self.layout.segment_bottoms[0], self.design.spine.segment_height, [0, 1])
+        """The first disc, seated for the gaps below and above it, its rim out to the inner membrane."""
+        s = self.design.spine
+        return self._seated(self.layout.segment_bottoms[0], s.segment_height, [0, 1], self.rim_radius)
 
     @cached_property
     def distal(self) -> cq.Shape:

@@ -151,7 +151,7 @@ class Jamming(Model):
 
     friction_coefficient: Annotated[float, Unit("1"), Field(gt=0, le=2)] = 0.4
     """Coefficient of friction mu between two sheets (matte Mylar: 0.4)."""
-    pressure: Annotated[float, Unit("kPa"), Field(gt=0, le=1000)] = 90.0
+    pressure: Annotated[float, Unit("kPa"), Field(gt=0, le=1000)] = 100.0
     """Pressure difference P across the membranes when jammed (vacuum: at most 101.325 kPa)."""
 
 
@@ -162,19 +162,19 @@ class Spine(Model):
     """Number of rigid segments (discs)."""
     segment_height: Annotated[float, Unit("mm"), Field(gt=0, le=200)] = 8.0
     """Height w of one rigid segment."""
-    segment_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=1000)] = 32.5
+    segment_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=1000)] = 42.0
     """Outer diameter D_s of a rigid segment."""
-    bore: Annotated[float, Unit("mm"), Field(gt=0, le=1000)] = 12.0
+    bore: Annotated[float, Unit("mm"), Field(gt=0, le=1000)] = 22.0
     """Diameter of the clear central bore of a disc, for cables and tubes."""
     ligaments_per_gap: Annotated[int, Unit("ligaments"), Field(strict=True, ge=2, le=12)] = 3
     """Ligaments joining two neighbouring segments, evenly spaced (3: every 120 deg)."""
-    beam_length: Annotated[float, Unit("mm"), Field(gt=0, le=200)] = 11.5
+    beam_length: Annotated[float, Unit("mm"), Field(gt=0, le=200)] = 16.0
     """Length B of one ligament beam."""
     beam_width: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 4.0
     """Width of a ligament beam (tangential), printed flat on its side."""
-    beam_thickness: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 1.2
+    beam_thickness: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 0.8
     """Thickness of a ligament beam."""
-    neutral_angle: Annotated[float, Unit("deg"), Field(gt=0, lt=90)] = 45.0
+    neutral_angle: Annotated[float, Unit("deg"), Field(gt=0, lt=90)] = 30.4
     """Angle of a beam to the disc plane at neutral length (chapter: 45 deg)."""
     neutral_gap: Annotated[float, Unit("mm"), Field(ge=0, le=200)] = 4.1
     """Gap G_n between two segments at neutral length."""
@@ -184,6 +184,9 @@ class Spine(Model):
     """Gap G_e between two segments at full extension."""
     end_support: Annotated[float, Unit("mm"), Field(ge=0, le=200)] = 10.0
     """Length of spine support inside each termination (chapter: 10 mm)."""
+    rim_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=1000)] | None = None
+    """Outer diameter of a disc's rim, which carries the inner membrane so that the layers cannot
+    buckle inwards; not given: the sheath's inner diameter less 2 x 0.5 mm (rule SP215)."""
 
 
 class Terminations(Model):
@@ -243,7 +246,7 @@ class Terminations(Model):
 class Membranes(Model):
     """Inner and outer latex membranes that seal the layers (chapter, "Membranes")."""
 
-    thickness: Annotated[float, Unit("mm"), Field(gt=0, le=5)] = 0.25
+    thickness: Annotated[float, Unit("mm"), Field(gt=0, le=5)] = 0.2
     """Latex sheet thickness."""
     glue_overlap: Annotated[float, Unit("mm"), Field(ge=0, le=100)] = 10.0
     """Width of the glued overlap of the seam that closes a membrane into a tube."""
@@ -255,8 +258,8 @@ class Material(Model):
     density: Annotated[float, Unit("g/cm3"), Field(gt=0, le=25)]
     """Density, for mass estimates."""
     modulus: Annotated[float, Unit("MPa"), Field(gt=0, le=1e6)] | None = None
-    """Young's (tensile) modulus, for the spine's elastic model; give its source in
-    meta.provenance (needed for the flexible material)."""
+    """Young's (tensile) modulus, for the spine's and the membranes' elastic models; give its
+    source in meta.provenance (needed for the flexible and the membrane material)."""
 
 
 class Materials(Model):
@@ -268,7 +271,7 @@ class Materials(Model):
     """Flexible printed parts: spine ligaments."""
     sheet: Material = Material(name="Mylar (PET film) 0.2 mm", density=1.39)
     """Layer-jamming sheet."""
-    membrane: Material = Material(name="Latex sheet 0.25 mm", density=0.96)
+    membrane: Material = Material(name="Latex sheet 0.2 mm", density=0.96, modulus=1.2)
     """Membrane sheet."""
 
 

@@ -231,8 +231,11 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
         if "spine.segment_diameter" in pins
         else _floor(np.minimum(d.sheath_inner_diameter_mm - 1.0, ring), 0.5)
     )
-    bore = max(asked["clear_bore"], float(pins.get("spine.bore", sp.bore)))
-    cols["spine.bore"] = np.full(n, bore)
+    bore = (
+        max(asked["clear_bore"], float(pins["spine.bore"])) if "spine.bore" in pins else asked["clear_bore"]
+    )
+    thick = float(pins.get("spine.beam_thickness", sp.beam_thickness))
+    fit = float(pins.get("printer.fit_clearance", base.printer.fit_clearance))
     end = float(pins.get("spine.end_support", sp.end_support))
     heights = (
         np.array([pins["spine.segment_height"]]) if "spine.segment_height" in pins else (SEGMENT_HEIGHTS)
@@ -257,9 +260,21 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
         g_c = _floor(np.minimum((lmin - rigid) / (s + 1), 1.0))
         g_e = _ceil((lmax - rigid) / (s + 1))
         g_n = (lneu - rigid) / (s + 1)
-        beam = _ceil(g_e + w / 2 + 0.2)
+        # beams that reach the extended gap by bending: free length G_n B / (G_n + w/2) >= G_e
+        # (rule SP207), and at least G_e + w/2 (SP203)
+        free_beam = g_e * (g_n + w / 2) / np.where(g_n > 0, g_n, np.nan) + 0.1
+        beam = _ceil(np.maximum(g_e + w / 2 + 0.2, free_beam))
         reach = beam**2 - (g_c + w / 2) ** 2
         gap = seg_u[:, None, None] / 2 - np.sqrt(np.where(reach > 0, reach, np.nan))
+        # the beam tips free in the neighbouring disc's bore down to full compression (SP208),
+        # and the beams leaving their disc's face outside that bore, a wall from it
+        theta = np.arcsin(np.clip((g_n + w / 2) / beam, 0.0, 0.99))
+        tip = seg_u[:, None, None] / 2 - beam * np.cos(theta)
+        sweep = tip + thick / 2 * np.sin(theta) + (g_n - g_c) / 2 / np.tan(theta)
+        bores = np.maximum(bore, _ceil(2 * (sweep + fit) + 0.1, 0.5))
+        if "spine.bore" in pins:
+            bores = np.full_like(sweep, bore)
+        exit_edge = seg_u[:, None, None] / 2 - w / 2 / np.tan(theta) - thick / 2 / np.sin(theta)
         usable = (
             (g_c >= 0)
             & (g_n > g_c)
@@ -268,6 +283,7 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
             & ((g_n + w / 2) / beam < 0.99)
             & (g_e <= 200)
             & (beam <= 200)
+            & (exit_edge >= bores / 2 + 2 * base.printer.nozzle * base.printer.min_wall_lines)
         )
     # fewest segments (then the tallest segments) that work; flat index = height * counts + count
     flat = usable.reshape(m, -1)
@@ -277,7 +293,12 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
     rows = np.arange(m)
     cols["spine.segment_height"] = heights[hi].astype(float)[inverse]
     cols["spine.segment_count"] = counts[ci][inverse]
-    for key, arr in (("spine.compressed_gap", g_c), ("spine.extended_gap", g_e), ("spine.beam_length", beam)):
+    for key, arr in (
+        ("spine.compressed_gap", g_c),
+        ("spine.extended_gap", g_e),
+        ("spine.beam_length", beam),
+        ("spine.bore", bores),
+    ):
         full = np.broadcast_to(arr, (m, len(heights), len(counts)))
         if key not in pins:
             cols[key] = np.round(full[rows, hi, ci], 6)[inverse]

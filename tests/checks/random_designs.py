@@ -51,7 +51,7 @@ def random_designs(n: int, seed: int = 13, mild: float = 0.0) -> list[LinkDesign
             value = base
             for part in dotted.split("."):
                 value = getattr(value, part)
-            if isinstance(value, bool) or isinstance(value, str):
+            if value is None or isinstance(value, bool) or isinstance(value, str):
                 continue
             if isinstance(value, int):
                 new = int(rng.integers(max(1, value // 2), 2 * value + 2))

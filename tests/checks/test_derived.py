@@ -19,9 +19,23 @@ def test_tutorial_by_hand():
     assert d.length_min_mm == pytest.approx(19 * 7.0 + 16)
     assert d.length_max_mm == pytest.approx(19 * 12.0 + 16)
     assert d.length_neutral_mm == pytest.approx(19 * 9.5 + 16)
-    # g = D_s/2 - sqrt(B^2 - (G_c + w/2)^2) = 16.25 - sqrt(11.5^2 - 5^2)
-    assert d.spine_central_gap_mm == pytest.approx(16.25 - math.sqrt(132.25 - 25.0))
-    assert d.spine_central_gap_mm == pytest.approx(5.8938, abs=1e-4)
+    # g = D_s/2 - sqrt(B^2 - (G_c + w/2)^2) = 21 - sqrt(16^2 - 5^2)
+    assert d.spine_central_gap_mm == pytest.approx(21 - math.sqrt(256.0 - 25.0))
+    assert d.spine_central_gap_mm == pytest.approx(5.8013, abs=1e-4)
+    # the printed ligament: sin(Theta) = (4.1 + 4) / 16; seat (w/2) / sin, free G_n / sin
+    sin = 8.1 / 16
+    assert d.ligament_angle_deg == pytest.approx(math.degrees(math.asin(sin)))
+    assert d.ligament_seat_depth_mm == pytest.approx(4 / sin)
+    assert d.ligament_free_length_mm == pytest.approx(4.1 / sin)
+    assert d.ligament_seat_depth_mm + d.ligament_free_length_mm == pytest.approx(16)
+    # membranes: 1.2 MPa x pi d t x (244 - 196.5) / free length (blank less two 8 mm glued
+    # seats), inner and outer; slack when shortened
+    stack = 11 * 0.2
+    inner = 1.2 * math.pi * (50 - stack - 0.2) * 0.2 * 47.5 / (d.inner_membrane_height_mm - 16)
+    outer = 1.2 * math.pi * (50 + stack + 0.2) * 0.2 * 47.5 / (d.outer_membrane_height_mm - 16)
+    assert d.inner_membrane_height_mm - 16 == pytest.approx(d.free_sheath_length_mm)
+    assert d.membrane_force_min_n == 0.0
+    assert d.membrane_force_max_n == pytest.approx(inner + outer)
     # alpha = asin(11/360); n = floor((16 + 90) cos(alpha) / 9.5) = floor(11.15)
     assert d.inclination_deg == pytest.approx(1.75098, abs=1e-5)
     assert d.overlap_layers == 11
@@ -30,8 +44,8 @@ def test_tutorial_by_hand():
     # A = 45 * (12 + 5.7066) / 2 = 398.40 mm2 (the chapter's W L = 540 mm2 is 36 % more)
     tip = 12 - 90 * math.tan(math.radians(4))
     assert d.flap_area_mm2 == pytest.approx(45 * (12 + tip) / 2) == pytest.approx(398.398, abs=1e-3)
-    assert d.friction_force_n == pytest.approx(0.4 * 11 * 90e3 * 398.398e-6, rel=1e-5)
-    assert d.friction_force_extended_n == pytest.approx(0.4 * 8 * 90e3 * 398.398e-6, rel=1e-5)
+    assert d.friction_force_n == pytest.approx(0.4 * 11 * 100e3 * 398.398e-6, rel=1e-5)
+    assert d.friction_force_extended_n == pytest.approx(0.4 * 8 * 100e3 * 398.398e-6, rel=1e-5)
     # layers in contact: radial step d sin(alpha) = 9.5 * 11/360, spread (h + 2L) sin(alpha)
     assert d.radial_step_mm == pytest.approx(9.5 * 11 / 360)
     assert d.loop_spread_mm == pytest.approx(106 * 11 / 360)
@@ -53,7 +67,7 @@ def test_chapter_by_hand():
     assert d.inclination_deg == pytest.approx(math.degrees(math.asin(12.75 / 360)))
     assert d.overlap_layers == 11  # floor(106 cos(2.03 deg) / 9.5)
     tip = 13 - 90 * math.tan(math.radians(4))
-    assert d.friction_force_n == pytest.approx(0.4 * 11 * 80e3 * 45 * (13 + tip) / 2 * 1e-6)
+    assert d.friction_force_n == pytest.approx(0.4 * 11 * 100e3 * 45 * (13 + tip) / 2 * 1e-6)
     assert d.layer_stack_mm == pytest.approx(11 * 0.18)
     # loops 9.5 sin(2.03 deg) = 0.34 mm apart against 0.18 mm sheets (2.1 mm at 12.75 deg)
     assert d.radial_step_mm == pytest.approx(9.5 * 12.75 / 360)

@@ -1,6 +1,8 @@
 """The spine's elastic model and the holding capacity against calculations written here
-(issue 10, items 6 and 7): a small direct-stiffness frame model of one beam, a rigid-disc rotation
-summed ligament by ligament, and the flap area measured on the written DXF."""
+(issue 10, items 6 and 7; issue 23): the printed ligament's seat depth, free length and crossing
+measured on the layout, the spine's bending summed ligament by ligament, and the flap area
+measured on the written DXF. The finite-element check of the printed ligament is
+tests/exporters/test_ligament_fe.py."""
 
 from __future__ import annotations
 
@@ -14,93 +16,87 @@ from fabkit.derived import derive
 from fabkit.params import load_preset
 
 
-def frame_element(e: float, area: float, inertia: float, x0, x1) -> tuple[np.ndarray, np.ndarray]:
-    """Global stiffness (6 x 6) of a 2D Euler-Bernoulli frame element and its dof order."""
-    dx, dz = x1[0] - x0[0], x1[1] - x0[1]
-    length = math.hypot(dx, dz)
-    c, s = dx / length, dz / length
-    a, b = e * area / length, e * inertia / length**3
-    k = np.array(
-        [
-            [a, 0, 0, -a, 0, 0],
-            [0, 12 * b, 6 * b * length, 0, -12 * b, 6 * b * length],
-            [0, 6 * b * length, 4 * b * length**2, 0, -6 * b * length, 2 * b * length**2],
-            [-a, 0, 0, a, 0, 0],
-            [0, -12 * b, -6 * b * length, 0, 12 * b, -6 * b * length],
-            [0, 6 * b * length, 2 * b * length**2, 0, -6 * b * length, 4 * b * length**2],
-        ]
-    )
-    t = np.zeros((6, 6))
-    rot = np.array([[c, s, 0], [-s, c, 0], [0, 0, 1]])
-    t[:3, :3] = t[3:, 3:] = rot
-    return t.T @ k @ t
-
-
-def fe_beam_axial_stiffness(e, width, thickness, length, angle, elements=8) -> float:
-    """Clamp one end of the inclined beam, move the other along z by 1 mm without rotating it,
-    and return the z reaction (N/mm)."""
-    nodes = [
-        (length * math.cos(angle) * i / elements, length * math.sin(angle) * i / elements)
-        for i in range(elements + 1)
-    ]
-    n = 3 * len(nodes)
-    k = np.zeros((n, n))
-    for i in range(elements):
-        dofs = list(range(3 * i, 3 * i + 6))
-        k[np.ix_(dofs, dofs)] += frame_element(
-            e, width * thickness, width * thickness**3 / 12, nodes[i], nodes[i + 1]
-        )
-    u = np.zeros(n)
-    fixed = [0, 1, 2, n - 3, n - 2, n - 1]
-    u[n - 2] = 1.0  # end z, unit displacement
-    free = [i for i in range(n) if i not in fixed]
-    u[free] = np.linalg.solve(k[np.ix_(free, free)], -k[np.ix_(free, fixed)] @ u[fixed])
-    return float((k @ u)[n - 2])
-
-
 @pytest.mark.parametrize("preset", ["tutorial", "chapter"])
-def test_beam_stiffness_against_a_frame_model(preset):
+def test_ligament_geometry_measured_on_the_layout(preset):
+    """Seat depth and free length where the layout's rising beam crosses its body's face, and
+    the crossing where the two beams' centre lines meet."""
+    from fabkit.geometry.spine import spine_layout
+
     design = load_preset(preset)
     s = design.spine
     d = derive(design)
-    angle = math.asin((s.neutral_gap + s.segment_height / 2) / s.beam_length)
-    fe = fe_beam_axial_stiffness(
-        design.materials.flexible.modulus, s.beam_width, s.beam_thickness, s.beam_length, angle
-    )
-    assert d.beam_axial_stiffness_n_per_mm == pytest.approx(fe, rel=1e-9)
-    # the spine: 2 beams x 3 ligaments per gap, 15 gaps in series
+    layout = spine_layout(design, s.neutral_gap)
+    rising, falling = layout.beams[0], layout.beams[1]
+    face = 0.0  # the proximal end support's face; the first gap above it
+    frac = (face - rising.start_z) / (rising.end_z - rising.start_z)
+    assert frac * rising.length == pytest.approx(d.ligament_seat_depth_mm)
+    assert (1 - frac) * rising.length == pytest.approx(d.ligament_free_length_mm)
+    exit_r = rising.start_r + frac * (rising.end_r - rising.start_r)
+    assert exit_r == pytest.approx(d.ligament_exit_radius_mm)
+    # the centre lines cross at the gap's mid-plane, half the free length from each face
+    t = np.linalg.solve(
+        [[rising.end_r - rising.start_r, -(falling.end_r - falling.start_r)],
+         [rising.end_z - rising.start_z, -(falling.end_z - falling.start_z)]],
+        [falling.start_r - rising.start_r, falling.start_z - rising.start_z],
+    )  # fmt: skip
+    assert rising.start_z + t[0] * (rising.end_z - rising.start_z) == pytest.approx(s.neutral_gap / 2)
+    assert (t[0] - frac) * rising.length == pytest.approx(d.ligament_free_length_mm / 2)
+    # the tips land in the neighbouring body's bore, clear of it down to full compression
+    assert d.ligament_tips_free == 1
+    assert rising.end_r + s.beam_thickness / 2 < s.bore / 2
+
+
+@pytest.mark.parametrize("preset", ["tutorial", "chapter"])
+def test_spine_from_the_ligament(preset):
+    from fabkit.derived.stiffness import ligament_frame
+
+    design = load_preset(preset)
+    s = design.spine
+    d = derive(design)
     gaps = s.segment_count + 1
-    k_gap = 2 * s.ligaments_per_gap * fe
-    assert d.spine_axial_stiffness_n_per_mm == pytest.approx(1 / (gaps / k_gap), rel=1e-9)
-    # forces to the sheath's ends: the spine at neutral is rigid + 15 G_n long
+    assert d.spine_axial_stiffness_n_per_mm == pytest.approx(
+        s.ligaments_per_gap * d.ligament_axial_stiffness_n_per_mm / gaps
+    )
     neutral = 14 * 8 + 2 * 10 + gaps * s.neutral_gap
     assert d.spine_force_to_min_n == pytest.approx(
         d.spine_axial_stiffness_n_per_mm * (neutral - d.length_min_mm)
     )
-    assert d.reshape_force_n == pytest.approx(d.spine_axial_stiffness_n_per_mm * (d.length_max_mm - neutral))
-
-
-def test_bend_stiffness_by_rotating_a_disc():
-    design = load_preset("tutorial")
-    s = design.spine
-    d = derive(design)
-    k_lig = 2 * d.beam_axial_stiffness_n_per_mm
-    tip = s.segment_diameter / 2 - math.sqrt(s.beam_length**2 - (s.neutral_gap + s.segment_height / 2) ** 2)
-    r_l = (s.segment_diameter / 2 + tip) / 2
-    phi = 1e-4
-    # rotate the upper disc by phi about the x axis (rotation matrix), ligaments at 120 deg
-    rot = np.array([[1, 0, 0], [0, math.cos(phi), -math.sin(phi)], [0, math.sin(phi), math.cos(phi)]])
-    moment = 0.0
+    assert d.spine_force_to_max_n == pytest.approx(
+        d.spine_axial_stiffness_n_per_mm * (d.length_max_mm - neutral)
+    )
+    # bending: turn the upper disc by phi about a diameter at an arbitrary azimuth; a ligament at
+    # beta to it sees the turn phi cos(beta) about its tangent and phi sin(beta) about its radius
+    theta = math.radians(d.ligament_angle_deg)
+    _, k_t, k_r = ligament_frame(
+        design.materials.flexible.modulus,
+        d.ligament_leg_mm,
+        s.beam_width,
+        s.beam_thickness,
+        theta,
+        (s.beam_width - 0.4) / 2,
+        d.ligament_exit_radius_mm - s.neutral_gap / 2 / math.tan(theta),
+    )
+    assert k_t == pytest.approx(d.ligament_turn_stiffness_nmm_per_rad)
+    k_gap = 0.0
     for k in range(s.ligaments_per_gap):
-        beta = 2 * math.pi * k / s.ligaments_per_gap + 0.3  # any phase
-        p = np.array([r_l * math.cos(beta), r_l * math.sin(beta), 0.0])
-        dz = (rot @ p - p)[2]
-        force = np.array([0.0, 0.0, -k_lig * dz])
-        moment += np.cross(p, force)[0]
-    k_gap = -moment / phi
-    assert d.spine_bend_stiffness_nmm_per_rad == pytest.approx(k_gap / (s.segment_count + 1), rel=1e-6)
+        beta = 2 * math.pi * k / s.ligaments_per_gap + 0.3
+        k_gap += k_t * math.cos(beta) ** 2 + k_r * math.sin(beta) ** 2
+    assert d.spine_bend_stiffness_nmm_per_rad == pytest.approx(k_gap / gaps, rel=1e-9)
     assert d.spine_bend_moment_nm == pytest.approx(
         d.spine_bend_stiffness_nmm_per_rad * math.radians(d.bend_angle_max_deg) * 1e-3
+    )
+
+
+def test_a_ligament_in_a_rigid_plastic_trips_the_hand_force():
+    """The chevron's stiffness scales with the modulus."""
+    base = load_preset("tutorial")
+    data = base.model_dump(exclude_none=True)
+    data["materials"]["flexible"]["modulus"] = 260.0
+    from fabkit.params import design_from_dict
+
+    stiff = derive(design_from_dict(data))
+    assert stiff.ligament_axial_stiffness_n_per_mm == pytest.approx(
+        10 * derive(base).ligament_axial_stiffness_n_per_mm
     )
 
 

@@ -190,3 +190,31 @@ def test_the_spine_pickles_its_repeated_bodies_once():
     assert [b.name for b in again.bodies] == [b.name for b in back.bodies]
     for old, new in zip(back.bodies, again.bodies, strict=True):
         assert box(new.solid.wrapped) == pytest.approx(box(old.solid.wrapped), abs=1e-9), old.name
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_discs_carry_the_inner_membrane(print_bundles, preset):
+    """Issue 23, item 4: in the written link assembly every disc's rim comes within 1 mm of the
+    inner membrane and does not touch it; the clearance is the one the design rule reports
+    (SP215), and the inner membrane's radius the one the layer stack gives, phi/2 - n t/2 - t_m."""
+    from OCP.BRepExtrema import BRepExtrema_DistShapeShape
+
+    from fabkit.derived import derive
+
+    design = load_preset(preset)
+    d = derive(design)
+    f = design.flaps
+    alpha = math.asin(f.strip_curvature / 360)
+    n = math.floor((f.central_strip_height + 2 * f.flap_length) * math.cos(alpha) / f.slot_hole_distance)
+    membrane_r = f.diameter / 2 - n * f.sheet_thickness / 2 - design.membranes.thickness
+    tree = step_tree(print_bundles[preset] / "print" / "link-assembly.step")
+    membrane = tree["membrane-inner"][0]
+    discs = [shape for name, (shape, _) in tree.items() if re.fullmatch(r"spine/disc-\d\d", name)]
+    assert len(discs) == design.spine.segment_count
+    for disc in discs:
+        x0, y0, _, x1, y1, _ = box(disc)
+        rim = max(x1 - x0, y1 - y0) / 2
+        gap = BRepExtrema_DistShapeShape(disc, membrane).Value()
+        assert 0.0 < gap <= 1.0
+        assert gap == pytest.approx(membrane_r - rim, abs=0.02)
+        assert gap == pytest.approx(d.sheath_support_clearance_mm, abs=0.02)

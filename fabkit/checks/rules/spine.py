@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from fabkit.checks.registry import Check, Severity, rule
 from fabkit.derived import Derived
+from fabkit.derived.quantities import SHEATH_SUPPORT_CLEARANCE_MAX_MM
 from fabkit.params.model import LinkDesign
 
 E, W = Severity.ERROR, Severity.WARNING
@@ -73,6 +74,41 @@ def neutral_length(p: LinkDesign, d: Derived) -> Check:
 
 
 @rule(
+    "SP207",
+    "ligament-free-reach",
+    E,
+    "spine.beam_length",
+    "lengthen the beams or lower their neutral angle, so that more of each beam lies free in the gap",
+)
+def ligament_free_reach(p: LinkDesign, d: Derived) -> Check:
+    """The printed ligament reaches the extended gap by bending, not by stretching: the free part
+    of a beam, L_f = G_n / sin(Theta) from its body's face to the opposite face (the rest, (w/2) /
+    sin(Theta), is buried in its seat), is at least the extended gap G_e (fabkit.derived.stiffness)."""
+    return Check("free beam length", d.ligament_free_length_mm, ">=", p.spine.extended_gap, "mm")
+
+
+@rule(
+    "SP208",
+    "ligament-tips-free",
+    E,
+    "spine.bore",
+    "widen the disc bore (or shorten the beams) so that the beam tips land in it",
+)
+def ligament_tips_free(p: LinkDesign, d: Derived) -> Check:
+    """A ligament is a soft chevron only while its beam tips stay free: each tip lands in the
+    neighbouring body's bore and stays clear of it down to full compression, where the face comes
+    (G_n - G_c)/2 nearer: tip radius + t/2 sin(Theta) + ((G_n - G_c)/2) / tan(Theta), plus the fit
+    clearance, <= bore / 2. A tip seated in the body turns the ligament into a stiff truss."""
+    return Check(
+        "outermost radius a beam tip sweeps",
+        d.ligament_tip_reach_mm + p.printer.fit_clearance,
+        "<=",
+        p.spine.bore / 2,
+        "mm",
+    )
+
+
+@rule(
     "SP210",
     "central-gap-real",
     E,
@@ -139,17 +175,38 @@ def spine_fits_sheath(p: LinkDesign, d: Derived) -> Check:
 
 
 @rule(
+    "SP215",
+    "spine-supports-sheath",
+    E,
+    "spine.rim_diameter",
+    "widen the discs' rim to the inner membrane less the clearance (or leave spine.rim_diameter unset)",
+)
+def spine_supports_sheath(p: LinkDesign, d: Derived) -> list[Check]:
+    """The discs carry the sheath, so that the layers cannot buckle inwards at extreme bends
+    (chapter: the spine "maintained the diameter along the link"): the radial gap between a disc's
+    rim and the inner membrane, (D_sheath - D_rim) / 2 with D_sheath = phi - n t - 2 t_m, lies
+    between 0 (the rim fits) and 1 mm. Under vacuum the inner membrane lies on the layers at every
+    length; a soft, stretched membrane contracts onto the rims."""
+    gap = d.sheath_support_clearance_mm
+    return [
+        Check("rim to inner membrane", gap, ">=", 0.0, "mm"),
+        Check("rim to inner membrane", gap, "<=", SHEATH_SUPPORT_CLEARANCE_MAX_MM, "mm"),
+    ]
+
+
+@rule(
     "SP220",
     "reshape-by-hand",
     E,
     "materials.flexible.modulus",
-    "thin or narrow the ligament beams, lengthen them, or use a softer flexible material",
+    "thin or narrow the ligament beams, free their tips, lengthen them, or use a softer flexible material",
 )
 def reshape_by_hand(p: LinkDesign, d: Derived) -> list[Check]:
     """A person reshapes the soft link by hand: the spine's spring force to reach the shortest and
     the longest length, k_spine |l - l_spine,n|, stays below requirements.hand_force, and the
     moment to reach the maximum bend, K_bend theta_max, below that force on a lever of half the
-    neutral length (the elastic model in fabkit.derived.stiffness, docs/assembly.md)."""
+    neutral length (the elastic model of the printed ligament in fabkit.derived.stiffness: free
+    length, seat depth and fused crossing from the printed geometry, docs/spine.md)."""
     hand = p.requirements.hand_force
     return [
         Check("spine force to reach the length range", d.reshape_force_n, "<=", hand, "N"),
@@ -194,6 +251,46 @@ def locked_holds_spring_back(p: LinkDesign, d: Derived) -> list[Check]:
         Check(
             "holding moment - spine moment at the maximum bend",
             d.holding_moment_nm - d.spine_bend_moment_nm,
+            ">=",
+            0.0,
+            "N m",
+        ),
+    ]
+
+
+@rule(
+    "SP222",
+    "locked-holds-loads-together",
+    E,
+    "requirements.holding_force",
+    "raise the vacuum, enlarge the flaps, soften the spine or thin the membranes",
+)
+def locked_holds_loads_together(p: LinkDesign, d: Derived) -> list[Check]:
+    """The same friction holds everything at once: at full extension F = mu n P A (n at full
+    extension) holds |k_spine (l_spine,n - l_max) - F_m(l_max)| + requirements.holding_force, and
+    at full compression F (n at neutral, a lower bound) holds |k_spine (l_spine,n - l_min) -
+    F_m(l_min)| + the required load, where F_m = E_m pi d_m t_m (l - l_n) / L_0 is the pull of the
+    two latex membranes stretched beyond the neutral length (none when shortened); at the maximum
+    bend 2 F R / pi (the smaller F) holds the spine's moment, the membranes' (E_m t_m r_m^3 kappa
+    pi / 2 each) and the required load's, 2 F_req R / pi (fabkit.derived.stiffness)."""
+    return [
+        Check(
+            "holding force at full extension - spine, membranes and load",
+            d.friction_force_extended_n - d.load_at_max_n,
+            ">=",
+            0.0,
+            "N",
+        ),
+        Check(
+            "holding force at full compression - spine, membranes and load",
+            d.friction_force_n - d.load_at_min_n,
+            ">=",
+            0.0,
+            "N",
+        ),
+        Check(
+            "holding moment - spine, membranes and load at the maximum bend",
+            d.holding_moment_nm - d.load_bend_nm,
             ">=",
             0.0,
             "N m",
