@@ -17,13 +17,14 @@ Its tip reaches the opposite body's face at radius r_tip. Where the tip lands on
 disc's bore smaller than the tip), it is seated and bonded there too; where it lands in the bore it
 is free. Between the face and the crossing each beam is a leg of length a = L_f / 2 - l_c / 4:
 the beams overlap by 0.4 mm of their 4 mm width only, so the fused patch is neither a rigid
-block (legs to its edge, (L_f - l_c) / 2: 58 % too stiff as slender beams) nor a point (legs to C, L_f / 2: 13 %
-too soft with shear); half of it stiffens the legs. That quarter is the one number fitted, on the
-tutorial's ligament, to a finite-element model of the printed solid (tests/ligament_fe.py),
-which then agrees within 10 % axially and in turning for both presets.
+block (legs to its edge, (L_f - l_c) / 2: 58 % too stiff as slender beams) nor a point (legs
+to C, L_f / 2: 13 % too soft with shear); half of it stiffens the legs. That quarter is the one
+number fitted, on the tutorial's ligament, to a finite-element model of the printed solid
+(tests/ligament_fe.py), which then agrees within 10 % axially and in turning for both presets.
 
 Axial displacement delta of the two bodies (the lower one -delta/2, the upper +delta/2): the
-ligament is symmetric about the gap's mid-plane, so the crossing neither moves axially nor turns.
+ligament is symmetric under a half turn about its radial line through the crossing, so the
+crossing neither moves axially nor turns in its plane.
 Each leg is clamped in its body and joined to the crossing; a Timoshenko beam (the legs are only
 five times as long as they are thick, so shear softens them by about 12 %).
 
