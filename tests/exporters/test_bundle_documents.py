@@ -78,8 +78,18 @@ def test_bom_quantities_by_hand(preset, full_bundles):
         support = report["support_mass_g"][material]
         quantity = float(rows[f"{material} filament"]["quantity"])
         assert 0.3 * grams + support < quantity <= 1.02 * grams + support + 0.05
-    # the rigid filament by hand: discs are rings minus their seats, so at most the full rings
-    ring = math.pi * ((32.5 / 2) ** 2 - (12 / 2) ** 2) * 8 * 14 * 1e-3 * design.materials.rigid.density
+    # the rigid filament by hand: discs are rings out to their rim minus their seats, so at most
+    # the full rings
+    s = design.spine
+    rim = d.disc_rim_diameter_mm
+    ring = (
+        math.pi
+        * ((rim / 2) ** 2 - (s.bore / 2) ** 2)
+        * s.segment_height
+        * 14
+        * 1e-3
+        * design.materials.rigid.density
+    )
     disc_mass = next(p for p in report["parts"] if p["name"] == "spine-disc")["mass_g"] * 14
     assert 0.95 * ring < disc_mass < ring
 
