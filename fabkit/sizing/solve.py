@@ -57,7 +57,7 @@ MAX_TURNS = 120
 #: loops beyond the fewest that reach the bend and lengths, kept as candidates (for the other rules)
 TURNS_SLACK = 12
 MAX_SEGMENTS = 40
-SEGMENT_HEIGHTS = np.array([6.0, 8.0, 10.0])
+SEGMENT_HEIGHTS = np.array([3.0, 4.0, 5.0, 6.0, 8.0, 10.0])
 #: rounding of the chosen numbers (mm, deg): a file a person can read
 STEP = 0.1
 
@@ -283,7 +283,7 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
             & ((g_n + w / 2) / beam < 0.99)
             & (g_e <= 200)
             & (beam <= 200)
-            & (exit_edge >= bores / 2 + 2 * base.printer.nozzle * base.printer.min_wall_lines)
+            & (exit_edge >= bores / 2 + base.printer.nozzle * base.printer.min_wall_lines)
         )
     # fewest segments (then the tallest segments) that work; flat index = height * counts + count
     flat = usable.reshape(m, -1)
@@ -314,6 +314,18 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
     return cols
 
 
+def _holding(ev: Evaluation) -> Any:
+    """The external load (N) the jammed link holds besides its spine and membranes (rule SP222,
+    evaluated with the requirement relaxed to 0): the least of what the friction leaves at both
+    ends of the length range and, as a force 2 F R / pi, at the full bend."""
+    d: Any = ev.derived
+    radius = ev.designs.column("flaps.diameter") / 2.0
+    bend = (d.holding_moment_nm - d.load_bend_nm) * 1e3 * np.pi / (2.0 * radius)
+    return np.minimum.reduce(
+        [d.friction_force_n - d.load_at_min_n, d.friction_force_extended_n - d.load_at_max_n, bend]
+    )
+
+
 def _margins(ev: Evaluation, asked: dict[str, float]) -> dict[str, np.ndarray]:
     d: Any = ev.derived
     clear = 2 * np.minimum(d.spine_central_gap_mm, 1e9)
@@ -322,7 +334,7 @@ def _margins(ev: Evaluation, asked: dict[str, float]) -> dict[str, np.ndarray]:
         "bend_angle": d.bend_angle_max_deg,
         "length_min": d.length_min_mm,
         "length_max": d.length_max_mm,
-        "holding_force": np.minimum(d.friction_force_n, d.friction_force_extended_n),
+        "holding_force": _holding(ev),
         "clear_bore": clear,
     }
     out = {}
@@ -339,7 +351,7 @@ def _achieved(ev: Evaluation, i: int) -> dict[str, float]:
         "bend_angle": float(d.bend_angle_max_deg[i]),
         "length_min": float(d.length_min_mm[i]),
         "length_max": float(d.length_max_mm[i]),
-        "holding_force": float(min(d.friction_force_n[i], d.friction_force_extended_n[i])),
+        "holding_force": float(_holding(ev)[i]),
         "clear_bore": float(min(2 * d.spine_central_gap_mm[i], ev.designs.column("spine.bore")[i])),
     }
 
@@ -558,6 +570,6 @@ def _achieved_arrays(ev: Evaluation) -> dict[str, np.ndarray]:
         "bend_angle": d.bend_angle_max_deg,
         "length_min": d.length_min_mm,
         "length_max": d.length_max_mm,
-        "holding_force": np.minimum(d.friction_force_n, d.friction_force_extended_n),
+        "holding_force": _holding(ev),
         "clear_bore": np.minimum(2 * d.spine_central_gap_mm, ev.designs.column("spine.bore")),
     }

@@ -169,8 +169,8 @@ def test_membrane_blanks_by_hand(tutorial_laser_bundle):
     design = load_preset("tutorial")
     inner, outer = membrane_blanks(design, derive(design))
     stack = 11 * 0.2
-    assert inner.width == pytest.approx(math.pi * (50 - stack - 0.25) + 10)
-    assert outer.width == pytest.approx(math.pi * (50 + stack + 0.25) + 10)
+    assert inner.width == pytest.approx(math.pi * (50 - stack - 0.2) + 10)
+    assert outer.width == pytest.approx(math.pi * (50 + stack + 0.2) + 10)
     # the stack-up: spine span 14 x 8 + 15 x 4.1 = 173.5 mm between the end-support faces; the
     # inner membrane covers both layer seats (8 mm) and the end-support rings (10 mm) beyond them,
     # the outer one also the outer-membrane seats (8 mm more at each end)

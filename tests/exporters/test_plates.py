@@ -5,6 +5,7 @@ copies, extruders, height, and the parts where fabkit put them)."""
 from __future__ import annotations
 
 import io
+import re
 import zipfile
 
 import lib3mf
@@ -134,21 +135,22 @@ def test_plate_list_for_the_guide(tutorial_plates):
     _, _, _, files = tutorial_plates
     rows = plate_rows([pl for pl, _ in files], MATERIALS)
     assert rows[0] == ["file", "material", "parts"]
-    assert any("14 x spine-disc" in r[2] for r in rows[1:])
+    # the discs, on as many plates as they take, 14 in all
+    discs = [re.search(r"(\d+) x spine-disc", r[2]) for r in rows[1:]]
+    assert sum(int(m.group(1)) for m in discs if m) == 14
 
 
 @needs_slicer
 def test_prusaslicer_prints_every_copy_where_fabkit_put_it(tutorial_plates):
     design, parts, _, files = tutorial_plates
-    tallest = {
-        m: max(p.solid.BoundingBox().zlen for p in parts if p.material == m) for m in ("rigid", "flexible")
-    }
+    height = {p.name: p.solid.BoundingBox().zlen for p in parts}
     results = slice_plates(design.printer, [(pl.name, pl.material, data) for pl, data in files])
     for plate, _ in files:
         r = results[plate.name]
         assert r.extruders_used == (1,)
         assert r.copies == plate.counts()
-        assert r.top_z_mm == pytest.approx(tallest[plate.material], abs=design.printer.layer_height)
+        tallest = max(height[name] for name in plate.counts())
+        assert r.top_z_mm == pytest.approx(tallest, abs=design.printer.layer_height)
         xmin, ymin, xmax, ymax = r.xy_extent  # kept in place (skirt 2 mm out, plus a line)
         assert xmin >= min(i.x0 for i in plate.items) - 4 and ymin >= min(i.y0 for i in plate.items) - 4
         assert xmax <= max(i.x1 for i in plate.items) + 4 and ymax <= max(i.y1 for i in plate.items) + 4

@@ -46,6 +46,14 @@ def box(shape):
     return b.Get()
 
 
+def sheath_inner(design) -> float:
+    """The inner membrane's diameter by hand: phi - n t - 2 t_m, n = floor((h + 2L) cos(alpha) / d)."""
+    f = design.flaps
+    alpha = math.asin(f.strip_curvature / 360)
+    n = math.floor((f.central_strip_height + 2 * f.flap_length) * math.cos(alpha) / f.slot_hole_distance)
+    return f.diameter - n * f.sheet_thickness - 2 * design.membranes.thickness
+
+
 def expected_spine(design, dz: float = 0.0) -> dict[str, dict]:
     """Name -> the z range (rigid bodies) or the gap's mid-plane and azimuth (beam pairs) and the
     product it repeats, the spine standing at ``dz``."""
@@ -82,7 +90,8 @@ def check_spine(found: dict, design, dz: float, model_volumes: dict[str, float])
         if "z" in w:
             xmin, ymin, zmin, xmax, ymax, zmax = box(shape)
             assert (zmin, zmax) == pytest.approx(w["z"], abs=1e-6), name
-            r = s.segment_diameter / 2
+            # the discs' rim reaches the inner membrane less 0.5 mm; the end supports keep D_s
+            r = (sheath_inner(design) - 1.0) / 2 if product == "disc" else s.segment_diameter / 2
             assert (xmin, ymin, xmax, ymax) == pytest.approx((-r, -r, r, r), abs=1e-6), name
             assert (cx, cy) == pytest.approx((0.0, 0.0), abs=1e-6), name  # 120 deg symmetric seats
             if product == "disc":  # seats in both faces, alike turned over
@@ -203,10 +212,7 @@ def test_discs_carry_the_inner_membrane(print_bundles, preset):
 
     design = load_preset(preset)
     d = derive(design)
-    f = design.flaps
-    alpha = math.asin(f.strip_curvature / 360)
-    n = math.floor((f.central_strip_height + 2 * f.flap_length) * math.cos(alpha) / f.slot_hole_distance)
-    membrane_r = f.diameter / 2 - n * f.sheet_thickness / 2 - design.membranes.thickness
+    membrane_r = sheath_inner(design) / 2
     tree = step_tree(print_bundles[preset] / "print" / "link-assembly.step")
     membrane = tree["membrane-inner"][0]
     discs = [shape for name, (shape, _) in tree.items() if re.fullmatch(r"spine/disc-\d\d", name)]

@@ -147,12 +147,26 @@ def test_plates_turn_support_on_for_the_parts_that_need_it(preset, print_bundles
 
 def test_the_standing_spine_assembly_support_by_hand(print_bundles):
     """Standing, every gap under a disc or the distal end support is filled: the annulus
-    pi (D^2 - d^2) / 4 x G_n per gap, less the ligaments in it (never more than the annulus)."""
+    pi (D^2 - d^2) / 4 x G_n per gap, less the ligaments in it (never more than the annulus); the
+    discs' rim (out to the inner membrane less 0.5 mm) over the D_s end support below the first
+    disc is carried from the bed."""
+    from fabkit.derived import derive
+
     design = load_preset("tutorial")
     s = design.spine
+    rim = derive(design).sheath_inner_diameter_mm - 1.0
     rep = report(print_bundles["tutorial"])
     support = rep["spine_assembly"]["support"]
-    annulus = math.pi * (s.segment_diameter**2 - s.bore**2) / 4 * s.neutral_gap * (s.segment_count + 1)
+    g, n = s.neutral_gap, s.segment_count
+
+    def ring(outer, inner):
+        return math.pi * (outer**2 - inner**2) / 4
+
+    annulus = (
+        ring(rim, s.bore) * g * (n - 1)  # between discs
+        + ring(s.segment_diameter, s.bore) * g * 2  # under the first disc and the distal support
+        + ring(rim, s.segment_diameter) * (g + s.end_support)  # the first rim, from the bed
+    )
     assert 0.85 * annulus < support["volume_mm3"] < annulus * 1.02
     with zipfile.ZipFile(print_bundles["tutorial"] / "print" / "spine-assembly.3mf") as z:
         config = z.read("Metadata/Slic3r_PE_model.config").decode()

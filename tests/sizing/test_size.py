@@ -36,7 +36,9 @@ SMALL = [
 
 # (preset, diameter, bend deg, length min mm, length max mm, extra arguments)
 SETS = [
-    ("tutorial", "30", 30, 75, 88, SMALL),  # short, small bend, small machines
+    # short, small bend, small machines; the same friction holds the membranes' pull and the spine's
+    # (SP222), which leaves a 30 mm link 97 N for the load
+    ("tutorial", "30", 30, 75, 88, [*SMALL, "--holding-force", "95"]),
     ("tutorial", "35", 90, 120, 170, []),
     ("chapter", "35", 60, 120, 170, []),
     ("tutorial", "40", 120, 200, 300, []),  # the README's example, on the standard machines
