@@ -149,7 +149,7 @@ def test_the_standing_spine_assembly_support_by_hand(print_bundles):
     """Standing, every gap under a disc or the distal end support is filled: the annulus
     pi (D^2 - d^2) / 4 x G_n per gap, less the ligaments in it (never more than the annulus); the
     discs' rim (out to the inner membrane less 0.5 mm) over the D_s end support below the first
-    disc is carried from the bed."""
+    disc is carried from the bed, and the beam tips in the bore from the ligament below."""
     from fabkit.derived import derive
 
     design = load_preset("tutorial")
@@ -167,7 +167,11 @@ def test_the_standing_spine_assembly_support_by_hand(print_bundles):
         + ring(s.segment_diameter, s.bore) * g * 2  # under the first disc and the distal support
         + ring(rim, s.segment_diameter) * (g + s.end_support)  # the first rim, from the bed
     )
-    assert 0.85 * annulus < support["volume_mm3"] < annulus * 1.02
+    # the beam tips reach into the bore (free of the next disc): under each of the two tips of a
+    # ligament a column at most one pitch high, b wide, from the tip out to the bore's edge
+    tip = s.segment_diameter / 2 - math.sqrt(s.beam_length**2 - (g + s.segment_height / 2) ** 2)
+    tips = 2 * s.beam_width * (s.bore / 2 - tip) * (g + s.segment_height) * 3 * (n + 1)
+    assert 0.85 * annulus < support["volume_mm3"] < (annulus + tips) * 1.02
     with zipfile.ZipFile(print_bundles["tutorial"] / "print" / "spine-assembly.3mf") as z:
         config = z.read("Metadata/Slic3r_PE_model.config").decode()
     assert 'key="support_material" value="1"' in config
