@@ -40,8 +40,10 @@ def _rhs_row(y, tau, prm, r, ll, out, mat, vec):
     ds = dlo - dhi
     strain = -(f / ea + (kc - 1.0 / ea) * s)
     slope = 1.0 / ea + (kc - 1.0 / ea) * ds
-    v0, v1, v2 = nb0 / ga, nb1 / ga, 1.0 + strain
-    u0, u1, u2 = mb0 / ei, mb1 / ei, mb2 / gj
+    # strains per unloaded length: the compressed length lam bends, shears and stretches
+    lam = 1.0 + strain
+    v0, v1, v2 = lam * nb0 / ga, lam * nb1 / ga, lam
+    u0, u1, u2 = lam * mb0 / ei, lam * mb1 / ei, lam * mb2 / gj
     a = np.zeros((3, 3))
     g = np.zeros((3, 3))
     b = np.zeros((3, 3))
@@ -100,18 +102,25 @@ def _rhs_row(y, tau, prm, r, ll, out, mat, vec):
     fb0 = y[3] * ll[0] + y[6] * ll[1] + y[9] * ll[2]
     fb1 = y[4] * ll[0] + y[7] * ll[1] + y[10] * ll[2]
     fb2 = y[5] * ll[0] + y[8] * ll[1] + y[11] * ll[2]
-    jd0, jd1, jd2 = 1.0 / ga, 1.0 / ga, slope
-    c0, c1, c2 = 1.0 / ei, 1.0 / ei, 1.0 / gj
+    # v' = Jv n', u' = Jun n' + diag(lam / K) m' (lam depends on n_z: the third columns)
+    jd = lam / ga
+    jv0, jv1, jv2 = slope * nb0 / ga, slope * nb1 / ga, slope
+    ju0, ju1, ju2 = slope * mb0 / ei, slope * mb1 / ei, slope * mb2 / gj
+    c0, c1, c2 = lam / ei, lam / ei, lam / gj
     for k in range(3):
-        mat[k, 0] = a[k, 0] * jd0
-        mat[k, 1] = a[k, 1] * jd1
-        mat[k, 2] = a[k, 2] * jd2
+        mat[k, 0] = a[k, 0] * jd
+        mat[k, 1] = a[k, 1] * jd
+        mat[k, 2] = (
+            a[k, 0] * jv0 + a[k, 1] * jv1 + a[k, 2] * jv2 + g[k, 0] * ju0 + g[k, 1] * ju1 + g[k, 2] * ju2
+        )
         mat[k, 3] = g[k, 0] * c0
         mat[k, 4] = g[k, 1] * c1
         mat[k, 5] = g[k, 2] * c2
-        mat[3 + k, 0] = b[k, 0] * jd0
-        mat[3 + k, 1] = b[k, 1] * jd1
-        mat[3 + k, 2] = b[k, 2] * jd2
+        mat[3 + k, 0] = b[k, 0] * jd
+        mat[3 + k, 1] = b[k, 1] * jd
+        mat[3 + k, 2] = (
+            b[k, 0] * jv0 + b[k, 1] * jv1 + b[k, 2] * jv2 + h[k, 0] * ju0 + h[k, 1] * ju1 + h[k, 2] * ju2
+        )
         mat[3 + k, 3] = h[k, 0] * c0
         mat[3 + k, 4] = h[k, 1] * c1
         mat[3 + k, 5] = h[k, 2] * c2

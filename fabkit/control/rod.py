@@ -8,12 +8,16 @@ no friction) and the corrections of ERRATA 2.6 and 4:
 - the tendon-length residual is ``l^q + l^B_i + beta_i - L_i (1 + tau_i / (E A)_t)``: path plus slack
   equals the (stretched) tendon, so a tendon can go slack instead of pushing; the slack mapping is
   piecewise linear, ``tau = max(g, 0)``, ``beta = s max(-g, 0)``;
-- the compressible spine (Algorithm 1) enters as an axial strain: a section of length l_sec under an
-  axial compression F shortens by ``c_spine min(F, F_max)``, the strain ``(c_spine / l_sec) min(F,
-  F_max)``; this is Algorithm 1's law for a force constant over a section, updated from the unloaded
-  length at every evaluation (never shortened twice), and it keeps the shooting smooth. The force is
-  the rod's compressive axial force ``-e3 . R^T n``; under tension (a hanging robot) the spine
-  stretches only by its own E A;
+- the compressible spine (Algorithm 1): a section of unloaded length l_sec under an axial compression
+  F shortens by ``c_spine min(F, F_max)``, the ratio of compressed to unloaded length ``lam = 1 -
+  (c_spine / l_sec) min(F, F_max)``; this is Algorithm 1's law for a force constant over a section,
+  updated from the unloaded length at every evaluation (never shortened twice), and it keeps the
+  shooting smooth. The force is the rod's compressive axial force ``-e3 . R^T n``; under tension (a
+  hanging robot) the spine stretches only by its own E A. Algorithm 1 integrates p, R, n and m over
+  the reduced step, so the *compressed* length bends: s is the unloaded arc length and the strains
+  of the constitutive law (per compressed length) are multiplied by lam, ``v = lam (n_x / GA, n_y /
+  GA, 1)``, ``u = lam K_bt^-1 m`` (:func:`strains`); the weight stays per unloaded length (a
+  compressed section keeps its mass);
 - four taut tendons are made determinate by the tendons' own stretch, and a solve that needs more
   than the motors' largest tension is reported as not converged.
 
@@ -209,15 +213,28 @@ def axial_strain(n_z: np.ndarray, m: RodModel) -> tuple[np.ndarray, np.ndarray]:
 # the ODE
 
 
+def strains(
+    n_b: np.ndarray, m_b: np.ndarray, m: RodModel
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Strains per unloaded length for body force and moment (B, 3): ``v = lam (n_x / GA, n_y / GA,
+    1)``, ``u = lam K_bt^-1 m_b``, with ``lam = 1 + eps`` the section's compressed length over its
+    unloaded one (Algorithm 1: the compressed length bends, shears and stretches; the moment gives a
+    curvature per compressed length, m / EI, so per unloaded length lam m / EI). Also lam and its
+    slope d lam / d n_z."""
+    strain, slope = axial_strain(n_b[:, 2], m)
+    lam = 1.0 + strain
+    v = lam[:, None] * np.stack([n_b[:, 0] / m.ga, n_b[:, 1] / m.ga, np.ones_like(lam)], axis=-1)
+    u = lam[:, None] * m_b / np.array([m.ei, m.ei, m.gj])
+    return v, u, lam, slope
+
+
 def rhs(y: np.ndarray, tau: np.ndarray, m: RodModel) -> np.ndarray:
-    """d y / d s for states ``y (B, 18 + T)`` and tensions ``tau (B, T)`` N."""
+    """d y / d s for states ``y (B, 18 + T)`` and tensions ``tau (B, T)`` N; s is the unloaded arc
+    length, so every derivative carries the factor lam of the compressed length (ERRATA 4)."""
     b = y.shape[0]
     rot = y[:, 3:12].reshape(b, 3, 3)
     n_b, m_b = y[:, 12:15], y[:, 15:18]
-    strain, slope = axial_strain(n_b[:, 2], m)
-    v = np.empty((b, 3))
-    v[:, 0], v[:, 1], v[:, 2] = n_b[:, 0] / m.ga, n_b[:, 1] / m.ga, 1.0 + strain
-    u = m_b / np.array([m.ei, m.ei, m.gj])
+    v, u, lam, slope = strains(n_b, m_b, m)
     r = m.tendon_offsets  # (T, 3)
     q = v[:, None, :] + _cross(u[:, None, :], r[None, :, :])  # (B, T, 3) tendon tangents, body
     qn = np.sqrt(np.einsum("bti,bti->bt", q, q))
@@ -235,22 +252,22 @@ def rhs(y: np.ndarray, tau: np.ndarray, m: RodModel) -> np.ndarray:
     a_u = a_uq.sum(1)
     b_u = _cross(r[None, :, :], a_uq).sum(1)
     f_b = np.einsum("bji,j->bi", rot, m.line_load)
-    jz = np.array([1.0 / m.ga, 1.0 / m.ga, 0.0])
-    cvec = 1.0 / np.array([m.ei, m.ei, m.gj])
+    # v' = Jv n', u' = Jun n' + diag(jum) m': lam depends on n_z
+    kvec = np.array([m.ei, m.ei, m.gj])
+    jv = np.zeros((b, 3, 3))
+    jv[:, 0, 0] = jv[:, 1, 1] = lam / m.ga
+    jv[:, 0, 2] = slope * n_b[:, 0] / m.ga
+    jv[:, 1, 2] = slope * n_b[:, 1] / m.ga
+    jv[:, 2, 2] = slope
+    jun = np.zeros((b, 3, 3))
+    jun[:, :, 2] = slope[:, None] * m_b / kvec
+    jum = lam[:, None] / kvec  # (B, 3)
     lhs = np.empty((b, 6, 6))
-    jdiag = np.empty((b, 3))
-    jdiag[:, :2] = jz[:2]
-    jdiag[:, 2] = slope
-    lhs[:, :3, :3] = mat_a * jdiag[:, None, :]
-    lhs[:, 0, 0] += 1.0
-    lhs[:, 1, 1] += 1.0
-    lhs[:, 2, 2] += 1.0
-    lhs[:, :3, 3:] = mat_g * cvec
-    lhs[:, 3:, :3] = mat_b * jdiag[:, None, :]
-    lhs[:, 3:, 3:] = mat_h * cvec
-    lhs[:, 3, 3] += 1.0
-    lhs[:, 4, 4] += 1.0
-    lhs[:, 5, 5] += 1.0
+    lhs[:, :3, :3] = mat_a @ jv + mat_g @ jun
+    lhs[:, :3, 3:] = mat_g * jum[:, None, :]
+    lhs[:, 3:, :3] = mat_b @ jv + mat_h @ jun
+    lhs[:, 3:, 3:] = mat_h * jum[:, None, :]
+    lhs += np.eye(6)
     rvec = np.empty((b, 6))
     rvec[:, :3] = -_cross(u, n_b) - f_b - a_u
     rvec[:, 3:] = -_cross(u, m_b) - _cross(v, n_b) - b_u
@@ -361,9 +378,7 @@ def tip_residual(
     b = y.shape[0]
     rot = y[:, 3:12].reshape(b, 3, 3)
     n_b, m_b = y[:, 12:15], y[:, 15:18]
-    strain, _ = axial_strain(n_b[:, 2], m)
-    v = np.stack([n_b[:, 0] / m.ga, n_b[:, 1] / m.ga, 1.0 + strain], axis=-1)
-    u = m_b / np.array([m.ei, m.ei, m.gj])
+    v, u, _, _ = strains(n_b, m_b, m)
     q = v[:, None, :] + _cross(u[:, None, :], m.tendon_offsets[None])
     t = q / np.linalg.norm(q, axis=-1, keepdims=True)
     pull = tau[..., None] * t  # (B, T, 3) body-frame tension vectors along the tendons

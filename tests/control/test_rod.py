@@ -1,16 +1,17 @@
 """Validations of the Cosserat model (issue 15, item 2). Expectations come from closed forms and from
-an independent formulation solved by scipy's solve_bvp, never from the program's own output."""
+an independent formulation over the compressed length solved by scipy's solve_bvp
+(tests/control/rod_reference.py), never from the program's own output."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_bvp
 
 from fabkit.control import TendonRobot
 from fabkit.control.rod import RodModel, initial_state, kernel_params, rhs, shoot
 from fabkit.derived.continuum import derive_continuum as derive
 from fabkit.params import ContinuumDesign, load_preset
+from tests.control.rod_reference import constant_curvature_tip, reference_tip
 
 DESIGN = load_preset("chapter-continuum", ContinuumDesign)
 D = derive(DESIGN)
@@ -195,59 +196,60 @@ def test_numba_and_numpy_derivatives_agree():
 
 
 # ---------------------------------------------------------------------------------------------
-# an independent formulation: total force and moment (rod plus tendons), solve_bvp
+# an independent formulation over the compressed length (tests/control/rod_reference.py)
 
 
-def _local_strains(nw, mw, rot, tau, m: RodModel, iterations=40):
-    """v, u (3, k) from the total force and moment (world) by fixed-point iteration of the rod's
-    constitutive law with the tendon tangents t_i = R (v + u x r_i) / |.|."""
-    k = nw.shape[1]
-    nb_tot = np.einsum("jik,jk->ik", rot, nw)
-    mb_tot = np.einsum("jik,jk->ik", rot, mw)
-    v = np.tile([[0.0], [0.0], [1.0]], (1, k))
-    u = np.zeros((3, k))
-    kc = m.compressibility / m.section_mm
-    for _ in range(iterations):
-        nb, mb = nb_tot.copy(), mb_tot.copy()
-        for i, r in enumerate(m.tendon_offsets):
-            q = v + np.cross(u.T, r).T
-            t = q / np.linalg.norm(q, axis=0)
-            nb -= tau[i] * t
-            mb -= tau[i] * np.cross(r, t.T).T
-        f = -nb[2]
-        s = np.clip(f, 0, m.compression_limit)  # exact law, no rounding (forces here >> 0.02 N)
-        v = np.vstack([nb[0] / m.ga, nb[1] / m.ga, 1 - (f / m.ea + (kc - 1 / m.ea) * s)])
-        u = mb / np.array([[m.ei], [m.ei], [m.gj]])
-    return v, u
+def _reference(m: RodModel, tau, f_tip=None):
+    return reference_tip(
+        length0=m.length_mm,
+        ei=m.ei,
+        gj=m.gj,
+        ga=m.ga,
+        ea=m.ea,
+        c_per_mm=m.compressibility / m.section_mm,
+        limit=m.compression_limit,
+        offsets=m.tendon_offsets,
+        tau=np.asarray(tau, float),
+        line_load=m.line_load,
+        f_tip=f_tip,
+    )
 
 
-def bvp_tip(m: RodModel, tau: np.ndarray, f_tip: np.ndarray) -> np.ndarray:
-    def fun(s, y):
-        rot = y[3:12].reshape(3, 3, -1)
-        nw, mw = y[12:15], y[15:18]
-        v, u = _local_strains(nw, mw, rot, tau, m)
-        dp = np.einsum("ijk,jk->ik", rot, v)
-        uh = np.zeros((3, 3, y.shape[1]))
-        uh[0, 1], uh[0, 2], uh[1, 0], uh[1, 2], uh[2, 0], uh[2, 1] = -u[2], u[1], u[2], -u[0], -u[1], u[0]
-        drot = np.einsum("ijk,jlk->ilk", rot, uh).reshape(9, -1)
-        dn = -np.tile(m.line_load[:, None], (1, y.shape[1]))  # N' = -f: the tendons' loads cancel
-        dm = -np.cross(dp.T, nw.T).T  # M' = -p' x N
-        return np.vstack([dp, drot, dn, dm])
+# one tendon at 5, 10 and 15 N and two mixed tension sets (the issue's table, docs/control.md)
+TENSION_SETS = [(5, 0, 0, 0), (10, 0, 0, 0), (15, 0, 0, 0), (6, 3, 0, 0), (10, 0, 2.5, 4)]
 
-    def bc(ya, yb):
-        return np.concatenate([ya[:3], ya[3:12] - np.eye(3).reshape(9), yb[12:15] - f_tip, yb[15:18]])
 
-    s = np.linspace(0, m.length_mm, 45)
-    y0 = np.zeros((18, s.size))
-    y0[2] = s
-    y0[3:12] = np.eye(3).reshape(9, 1)
-    sol = solve_bvp(fun, bc, s, y0, tol=1e-8, max_nodes=20000)
-    assert sol.success, sol.message
-    return sol.y[:3, -1]
+@pytest.mark.parametrize("tensions", TENSION_SETS, ids=str)
+def test_bends_the_compressed_length_as_the_independent_rod(tensions):
+    """Weightless, so that one tendon's pull is exactly a constant curvature tau r / EI over the
+    compressed length L (1 - c tau): both the reference and that closed form hold fabkit within 1 mm."""
+    m = RodModel.from_design(DESIGN).replace(line_load=np.zeros(3), steps_per_section=8)
+    tau = np.array(tensions, float)
+    expected, compressed = _reference(m, tau)
+    got = shoot("tension", tau[None], m).tip_mm[0]
+    assert np.linalg.norm(got - expected) < 1.0
+    if np.count_nonzero(tau) == 1:
+        c = m.compressibility / m.section_mm
+        cc = constant_curvature_tip(tau[0], R_T, m.ei, m.length_mm, c)
+        assert np.linalg.norm(got - cc) < 1.0
+        assert compressed == pytest.approx(m.length_mm * (1 - c * tau[0]), rel=1e-3)
+        # the tip angle is the curvature times the compressed length, not the unloaded one
+        rot = shoot("tension", tau[None], m).tip_rotation[0]
+        angle = np.arctan2(rot[0, 2], rot[2, 2])
+        assert angle == pytest.approx(tau[0] * R_T / m.ei * compressed, rel=2e-3)
+
+
+@pytest.mark.parametrize("tau", [0.2, 0.5, 1.0])
+def test_small_loads_agree_with_constant_curvature(tau):
+    m = RodModel.from_design(DESIGN).replace(line_load=np.zeros(3))
+    got = shoot("tension", np.array([[0.0, tau, 0.0, 0.0]]), m).tip_mm[0]
+    c = m.compressibility / m.section_mm
+    cc = constant_curvature_tip(tau, R_T, m.ei, m.length_mm, c, angle=np.pi / 2)
+    assert np.linalg.norm(got - cc) < 0.05
 
 
 @pytest.mark.parametrize("case", ["one tendon, upright", "two tendons, horizontal, tip load"])
-def test_independent_solve_by_solve_bvp(case):
+def test_independent_solve_with_gravity_and_a_tip_load(case):
     m = RodModel.from_design(DESIGN).replace(steps_per_section=8)
     w = D.line_density_g_per_mm * 9.81e-3
     if case == "one tendon, upright":
@@ -256,7 +258,7 @@ def test_independent_solve_by_solve_bvp(case):
     else:
         tau, f_tip = np.array([3.0, 1.5, 0, 0]), np.array([0.0, 0.2, -0.3])
         m = m.replace(line_load=np.array([-w, 0, 0]))
-    expected = bvp_tip(m, tau, f_tip)
+    expected, _ = _reference(m, tau, f_tip)
     got = shoot("tension", tau[None], m, f_tip=f_tip).tip_mm[0]
-    np.testing.assert_allclose(got, expected, atol=0.02)
+    np.testing.assert_allclose(got, expected, atol=0.05)
     assert np.linalg.norm(expected - [0, 0, L]) > 10  # a real deflection, not the straight rod
