@@ -34,10 +34,9 @@ def _rhs_row(y, tau, prm, r, ll, out, mat, vec):
     nb0, nb1, nb2 = y[12], y[13], y[14]
     mb0, mb1, mb2 = y[15], y[16], y[17]
     f = -nb2
-    lo, dlo = _ramp(f, w)
     hi, dhi = _ramp(f - fmax, w)
-    s = lo - hi
-    ds = dlo - dhi
+    s = f - hi
+    ds = 1.0 - dhi
     strain = -(f / ea + (kc - 1.0 / ea) * s)
     slope = 1.0 / ea + (kc - 1.0 / ea) * ds
     # strains per unloaded length: the compressed length lam bends, shears and stretches

@@ -22,6 +22,7 @@ import numpy as np
 from fabkit.control.babble import BabbleSpec, babble, walk_pulls
 from fabkit.control.learn import E_C_MM, ControlModel, calibrate_modulus, train, with_modulus_factor
 from fabkit.control.robot import TendonRobot
+from fabkit.derived.continuum import derive_continuum
 
 
 @dataclass(frozen=True)
@@ -30,8 +31,13 @@ class StandIn:
 
     modulus_factor: float = 1.3
     """Stiffer TPU: E x 1.3."""
-    compressibility_mm_per_n: float = 0.26
-    """c_spine 0.26 mm/N instead of 0.2."""
+    compressibility_factor: float = 1.3
+    """The printed section's compressibility x 1.3 (on top of the stiffer TPU's: a print that is
+    softer than its CAD)."""
+    tendon_radius_play: tuple[float, ...] = (1.0, -0.6, 0.3, -1.0)
+    """Where each tendon runs in its hole, in units of the hole play (``tendon_radius_play_mm`` of
+    the derived figures, hole less wire, halved): +1 at the hole's outer edge, -1 at its inner; the
+    moment arms of the stand-in differ from the model's by that much (issue 24, item 5)."""
     mount_tilt_deg: float = 4.0
     """The base is mounted tilted by this much about the axis (1, 1, 0)/sqrt(2)."""
     mount_offset_mm: tuple[float, float, float] = (2.0, -1.5, 1.0)
@@ -59,10 +65,16 @@ def stand_in_robot(robot: TendonRobot, spec: StandIn = STAND_IN) -> TendonRobot:
     g = robot.design.solver.gravity
     line = rot.T @ m.line_load  # gravity in the tilted base frame
     tip = rot.T @ (g_world * spec.tip_mass_g * 1e-3 * g) + m.tip_force
+    play = derive_continuum(robot.design).tendon_radius_play_mm
+    offsets = m.tendon_offsets.copy()
+    for i, f in enumerate(spec.tendon_radius_play[: len(offsets)]):
+        r = float(np.linalg.norm(offsets[i, :2]))
+        offsets[i, :2] *= (r + f * play) / r
     return TendonRobot(
         robot.design,
         m.replace(
-            compressibility=spec.compressibility_mm_per_n,
+            compressibility=robot.model.compressibility * spec.compressibility_factor,
+            tendon_offsets=offsets,
             line_load=line,
             tip_force=tip,
             base_rotation=rot,

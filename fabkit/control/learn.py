@@ -109,9 +109,16 @@ def write_real_csv(
 
 
 def with_modulus_factor(robot: TendonRobot, factor: float) -> TendonRobot:
-    """The robot with its spine modulus E scaled by ``factor`` (EI, GJ, GA and EA with it)."""
+    """The robot with its spine modulus E scaled by ``factor`` (EI, GJ, GA and EA with it, and the
+    printed section's compressibility by its inverse)."""
     m = robot.model
-    return robot.with_model(ei=m.ei * factor, gj=m.gj * factor, ga=m.ga * factor, ea=m.ea * factor)
+    return robot.with_model(
+        ei=m.ei * factor,
+        gj=m.gj * factor,
+        ga=m.ga * factor,
+        ea=m.ea * factor,
+        compressibility=m.compressibility / factor,
+    )
 
 
 def calibrate_modulus(robot: TendonRobot, lengths: np.ndarray, tips: np.ndarray) -> tuple[float, float]:

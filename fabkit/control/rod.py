@@ -12,8 +12,9 @@ no friction) and the corrections of ERRATA 2.6 and 4:
   F shortens by ``c_spine min(F, F_max)``, the ratio of compressed to unloaded length ``lam = 1 -
   (c_spine / l_sec) min(F, F_max)``; this is Algorithm 1's law for a force constant over a section,
   updated from the unloaded length at every evaluation (never shortened twice), and it keeps the
-  shooting smooth. The force is the rod's compressive axial force ``-e3 . R^T n``; under tension (a
-  hanging robot) the spine stretches only by its own E A. Algorithm 1 integrates p, R, n and m over
+  shooting smooth. The force is the rod's compressive axial force ``-e3 . R^T n``; c is the printed
+  section's (:mod:`fabkit.derived.continuum`, a frame analysis of its rings), which open under
+  tension (a hanging robot) by the same law. Algorithm 1 integrates p, R, n and m over
   the reduced step, so the *compressed* length bends: s is the unloaded arc length and the strains
   of the constitutive law (per compressed length) are multiplied by lam, ``v = lam (n_x / GA, n_y /
   GA, 1)``, ``u = lam K_bt^-1 m`` (:func:`strains`); the weight stays per unloaded length (a
@@ -82,9 +83,9 @@ class RodModel:
     ga: float
     """Shear stiffness G A, N."""
     ea: float
-    """Axial stiffness E A of the spines, N (in tension and beyond the compression limit)."""
+    """Axial stiffness E A of the spines beyond the compression limit (the rings closed), N."""
     compressibility: float
-    """c_spine, mm/N per section."""
+    """c_spine, mm/N per section, in compression and in tension (the printed section's)."""
     compression_limit: float
     """F_max, N."""
     tendon_offsets: np.ndarray
@@ -126,11 +127,11 @@ class RodModel:
         kwargs: dict[str, Any] = dict(
             length_mm=d.length_mm,
             sections=d.sections,
-            ei=s.modulus * d.second_moment_mm4,
-            gj=d.shear_modulus_mpa * d.polar_moment_mm4,
-            ga=d.shear_modulus_mpa * d.spine_area_mm2,
-            ea=s.modulus * d.spine_area_mm2,
-            compressibility=s.compressibility,
+            ei=d.section_bending_stiffness_nmm2,
+            gj=d.section_torsion_stiffness_nmm2,
+            ga=d.section_shear_stiffness_n,
+            ea=d.section_solid_ea_n,
+            compressibility=d.section_compressibility_mm_per_n,
             compression_limit=s.compression_limit,
             tendon_offsets=offsets,
             conduit_mm=t.conduit_length,
@@ -189,17 +190,17 @@ def _ramp(f: np.ndarray, w: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def clip_smooth(f: np.ndarray, limit: float, w: float) -> tuple[np.ndarray, np.ndarray]:
-    """``min(max(f, 0), limit)`` with its corners rounded over ``w`` (C1), and its slope."""
-    lo, dlo = _ramp(f, w)
+    """``min(f, limit)`` with its corner rounded over ``w`` (C1), and its slope."""
     hi, dhi = _ramp(f - limit, w)
-    return lo - hi, dlo - dhi
+    return f - hi, 1.0 - dhi
 
 
 def axial_strain(n_z: np.ndarray, m: RodModel) -> tuple[np.ndarray, np.ndarray]:
-    """Axial strain ``v_z - 1`` and its slope ``d v_z / d n_z`` for a body axial force n_z (N).
+    """Axial strain ``lam - 1`` and its slope ``d lam / d n_z`` for a body axial force n_z (N).
 
-    Compression F = -n_z: within the limit the section shortens by c_spine F (the measured law,
-    which already includes the spines' own compliance); beyond it, and in tension, by F / EA.
+    Compression F = -n_z: up to the limit a section shortens by c F, c the compressibility of the
+    printed section (its rings bend; in tension they open by the same law, the ring being
+    symmetric); beyond the limit the ring has closed and only the walls' E A acts.
     """
     k = m.compressibility / m.section_mm
     f = -n_z

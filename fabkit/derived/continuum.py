@@ -1,13 +1,30 @@
 """Derived quantities of a continuum-robot design, computed once, here: its rules (CR5xx), its
 Cosserat model (:mod:`fabkit.control.rod`), its parts and its guide read them and never compute them
-again. The link's are in :mod:`fabkit.derived.quantities`."""
+again. The link's are in :mod:`fabkit.derived.quantities`.
+
+The section's stiffness comes from the printed spine pieces (issue 24, item 1), by a frame analysis
+of their centre line (:func:`section_compliance`): in every gap each spine is a piece of TPU with a
+round pin glued into each disc, a collar on each disc face and a ring between the collars. The
+flexibility method integrates each beam's compliance along its centre line (``C = int J^T K^-1 J
+ds``, axial, shear, bending and torsion of its cross-section), puts the ring's two half-rings in
+parallel and the collars in series, and the spines in parallel between two rigid discs. The section's
+compressibility (mm/N), E I and G J of the rod model are read off the 6 x 6 compliance of one pitch;
+the chapter's measured 0.2 mm/N is the design target rule CR511 checks, not an input.
+"""
 
 from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
 
+import numpy as np
+
 from fabkit.params.continuum import ContinuumDesign
+
+SHEAR_FACTOR = 5.0 / 6.0
+"""Timoshenko shear coefficient of a rectangular (and, near enough, a round) section."""
+GAUSS_POINTS = 48
+"""Gauss-Legendre points per beam of the flexibility integrals (the ring converges to 1e-12 at 24)."""
 
 
 @dataclass(frozen=True)
@@ -20,24 +37,46 @@ class ContinuumDerived:
     """Compressible sections (discs - 1)."""
     length_mm: float
     """Rod length from the base disc's centre to the tip disc's centre."""
-    spine_area_mm2: float
-    """Cross-section area of all spines together."""
-    second_moment_mm4: float
-    """Second moment of area I_xx = I_yy of the spine group about the robot axis."""
-    polar_moment_mm4: float
-    """J = I_xx + I_yy (ERRATA 2.6)."""
+    socket_diameter_mm: float
+    """Disc and base sockets for the spine pins: the pin plus the fit clearance on each side."""
+    tube_socket_diameter_mm: float
+    """Base sockets for the Teflon tubes: the tube plus the fit clearance on each side."""
+    collar_length_mm: float
+    """Axial length of a spine piece's collar (gap less the ring's outer height, halved)."""
+    pin_length_mm: float
+    """Length of a spine piece's pin into a disc socket (half a disc less 0.5 mm)."""
+    ring_opening_mm: float
+    """Inner height of the ring: how far it can close before its walls touch."""
+    section_compressibility_mm_per_n: float
+    """Shortening of one section per newton of axial compression, from the frame analysis of the
+    printed pieces (the model's c_spine)."""
+    section_bending_stiffness_nmm2: float
+    """E I of the section: pitch / (rotation per N mm of pure bending moment)."""
+    section_torsion_stiffness_nmm2: float
+    """G J of the section: pitch / (twist per N mm of torque)."""
+    section_shear_stiffness_n: float
+    """G A of the section: pitch times the lateral stiffness with both discs kept parallel."""
+    section_solid_ea_n: float
+    """E A of the rings' walls, which carry the load once a ring has closed (beyond the limit)."""
+    spine_piece_volume_mm3: float
+    """Volume of one printed spine piece (pins, collars, ring)."""
     shear_modulus_mpa: float
     """G = E / (2 (1 + nu))."""
     disc_mass_g: float
     """Mass of one disc."""
     spine_mass_g: float
-    """Mass of one spine over the rod length."""
+    """Mass of one spine over the rod length (its pieces)."""
     line_density_g_per_mm: float
     """Mass per mm of rod: discs and spines smeared along the length."""
     max_section_compression_mm: float
-    """c_spine times the compression limit."""
+    """Section compressibility times the compression limit."""
     narrowest_hole_web_mm: float
     """Smallest wall between any two holes of a disc (tendon holes and spine sockets)."""
+    ring_tendon_clearance_mm: float
+    """Smallest distance from a ring's footprint to the edge of a tendon hole."""
+    tendon_radius_play_mm: float
+    """How far a tendon may run off its nominal radius in its hole: (hole - wire) / 2, the
+    build's uncertainty on the moment arm r_i (the benchmark's stand-in perturbs r_i by it)."""
 
     def as_dict(self) -> dict[str, object]:
         """Every quantity by name, as the JSON report lists them."""
@@ -45,27 +84,33 @@ class ContinuumDerived:
 
 
 def printed_counts(design: ContinuumDesign) -> dict[str, int]:
-    """Copies of each printed part the robot needs: the discs above the base, one base plate, the
-    spines, a connector per tendon."""
+    """Copies of each printed part the robot needs: the discs above the base, one base plate, a
+    spine piece per spine and gap, a connector per tendon."""
     return {
         "disc": design.discs.count - 1,
         "base": 1,
-        "spine": design.spines.count,
+        "spine": design.spines.count * (design.discs.count - 1),
         "connector": design.tendons.count,
     }
+
+
+def spine_angles(design: ContinuumDesign) -> list[float]:
+    """Angles (rad) of the spines from +x, counter-clockwise seen from the tip."""
+    s = design.spines
+    return [math.radians(s.angle_offset) + 2 * math.pi * k / s.count for k in range(s.count)]
 
 
 def hole_centres(design: ContinuumDesign) -> list[tuple[float, float, float]]:
     """(x, y, radius) of every tendon hole and spine socket of a disc, mm: tendon 1 at +x, the
     spines from ``spines.angle_offset``, both counter-clockwise seen from the tip."""
     t, s, d = design.tendons, design.spines, design.discs
+    socket = s.section_diameter + 2 * design.printing.fit_clearance
     out = []
     for k in range(t.count):
         a = 2 * math.pi * k / t.count
         out.append((t.radius * math.cos(a), t.radius * math.sin(a), d.tendon_hole_diameter / 2))
-    for k in range(s.count):
-        a = math.radians(s.angle_offset) + 2 * math.pi * k / s.count
-        out.append((s.radius * math.cos(a), s.radius * math.sin(a), d.socket_diameter / 2))
+    for a in spine_angles(design):
+        out.append((s.radius * math.cos(a), s.radius * math.sin(a), socket / 2))
     return out
 
 
@@ -79,37 +124,197 @@ def narrowest_web_between_holes(design: ContinuumDesign) -> float:
     return best
 
 
-def derive_continuum(design: ContinuumDesign) -> ContinuumDerived:
-    """The derived quantities of a continuum design.
+def ring_tendon_clearance(design: ContinuumDesign) -> float:
+    """Smallest distance (mm) from a ring's footprint seen along the axis (a rectangle: the ring's
+    outer width along the spine's tangent, its ligament width radially) to a tendon hole's edge."""
+    s, t = design.spines, design.tendons
+    half_t = (s.ring_diameter + s.ligament_thickness) / 2
+    half_r = s.ligament_width / 2
+    u = np.linspace(-1.0, 1.0, 81)
+    edge = np.concatenate(
+        [
+            np.column_stack([np.full_like(u, -half_r), u * half_t]),
+            np.column_stack([np.full_like(u, half_r), u * half_t]),
+            np.column_stack([u * half_r, np.full_like(u, -half_t)]),
+            np.column_stack([u * half_r, np.full_like(u, half_t)]),
+        ]
+    )
+    best = math.inf
+    for a in spine_angles(design):
+        radial = np.array([math.cos(a), math.sin(a)])
+        tangent = np.array([-math.sin(a), math.cos(a)])
+        pts = s.radius * radial + edge[:, :1] * radial + edge[:, 1:] * tangent
+        for k in range(t.count):
+            b = 2 * math.pi * k / t.count
+            centre = t.radius * np.array([math.cos(b), math.sin(b)])
+            best = min(best, float(np.min(np.linalg.norm(pts - centre, axis=1))))
+    return best - design.discs.tendon_hole_diameter / 2
 
-    The spine group's second moment is the parallel-axis sum over the spines at ``spines.radius``
-    (each a round section of ``spines.section_diameter``); the masses are solid PETG discs less
-    their holes and solid TPU rods."""
-    d, s = design.discs, design.spines
+
+# --- the frame analysis of one section ----------------------------------------------------------
+
+
+def _hat(v: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def _transfer(arm: np.ndarray) -> np.ndarray:
+    """6 x 6 map of a wrench (F, M) at a point to the same wrench about a point ``arm`` behind it:
+    (F, M + arm x F)."""
+    x = np.eye(6)
+    x[3:, :3] = _hat(arm)
+    return x
+
+
+def _beam_compliance(points, tangents, normals, weights, end, stiff) -> np.ndarray:
+    """Compliance (6 x 6) at ``end`` of a beam clamped at its start: the flexibility integral over
+    quadrature points (k, 3) with unit tangents and in-plane normals, section stiffnesses ``stiff``
+    = (EA, GA_n, GA_b, GJ, EI_n, EI_b) about (tangent, normal, binormal)."""
+    c = np.zeros((6, 6))
+    kinv = np.diag(1.0 / np.asarray(stiff, float))
+    for p, t, n, w in zip(points, tangents, normals, weights, strict=True):
+        b = np.cross(t, n)
+        axes = np.array([t, n, b])
+        j = np.zeros((6, 6))
+        j[:3, :3] = axes
+        j[3:, 3:] = axes
+        j = j @ _transfer(end - p)
+        c += w * j.T @ kinv @ j
+    return c
+
+
+def _rect_torsion(width: float, thick: float) -> float:
+    """Torsion constant of a rectangle (Roark, Table 10.7, case 4): a b^3 (1/3 - 0.21 b/a (1 - b^4 /
+    12 a^4)), a >= b."""
+    a, b = max(width, thick), min(width, thick)
+    return a * b**3 * (1.0 / 3.0 - 0.21 * b / a * (1.0 - b**4 / (12.0 * a**4)))
+
+
+def piece_compliance(design: ContinuumDesign) -> np.ndarray:
+    """Compliance (6 x 6, mm/N, rad/(N mm)) of one spine piece at its top collar's end, clamped at
+    its bottom collar's end, in the piece's frame: x radial (across the ring), y along the spine's
+    tangent (the ring's plane is y-z), z along the robot. Wrench order (F, M), twist (d, theta)."""
+    s = design.spines
+    e, g = s.modulus, s.modulus / (2 * (1 + s.poisson_ratio))
+    gap = design.discs.spacing
+    radius = s.ring_diameter / 2
+    b, t = s.ligament_width, s.ligament_thickness
+    xg, wg = np.polynomial.legendre.leggauss(GAUSS_POINTS)
+    top = np.array([0.0, 0.0, gap])
+    # collars: blocks of the ring's width (x) by the collar's width (y); section axes (z, x, y)
+    cw = s.collar_width
+    area = b * cw
+    rod = (
+        e * area,
+        SHEAR_FACTOR * g * area,
+        SHEAR_FACTOR * g * area,
+        g * _rect_torsion(b, cw),
+        e * b * cw**3 / 12,  # about x: bending in the ring's plane
+        e * cw * b**3 / 12,  # about y: bending across it
+    )
+    ez, ex = np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0])
+
+    def straight(z0: float, z1: float) -> np.ndarray:
+        zs = z0 + (xg + 1) / 2 * (z1 - z0)
+        pts = np.column_stack([np.zeros_like(zs), np.zeros_like(zs), zs])
+        k = len(zs)
+        return _beam_compliance(pts, [ez] * k, [ex] * k, wg * (z1 - z0) / 2, top, rod)
+
+    # the ring: two half-rings from its bottom (z = collar) to its top (z = gap - collar), in
+    # parallel; section b (across the plane) x t (in the plane): in-plane bending about x
+    ring_sec = (
+        e * b * t,
+        SHEAR_FACTOR * g * b * t,
+        SHEAR_FACTOR * g * b * t,
+        g * _rect_torsion(b, t),
+        e * b**3 * t / 12,  # about the in-plane normal: out-of-plane bending
+        e * b * t**3 / 12,  # about x (the binormal): in-plane bending
+    )
+    centre = np.array([0.0, 0.0, gap / 2])
+    ring_top = np.array([0.0, 0.0, gap / 2 + radius])
+    phi = -math.pi / 2 + (xg + 1) / 2 * math.pi  # from the bottom to the top of a half-ring
+    stiffness = np.zeros((6, 6))
+    for side in (1.0, -1.0):
+        pts = centre + radius * np.column_stack([np.zeros_like(phi), side * np.cos(phi), np.sin(phi)])
+        tan = np.column_stack([np.zeros_like(phi), -side * np.sin(phi), np.cos(phi)])
+        nor = np.column_stack([np.zeros_like(phi), -side * np.cos(phi), -np.sin(phi)])  # towards the centre
+        c_half = _beam_compliance(pts, tan, nor, wg * radius * math.pi / 2, ring_top, ring_sec)
+        stiffness += np.linalg.inv(c_half)
+    c_ring = np.linalg.inv(stiffness)
+    # in series: bottom collar, ring, top collar, each carried to the top by its wrench transfer
+    # the collars reach through half the ring's wall to its centre line
+    out = straight(0.0, gap / 2 - radius)
+    x = _transfer(top - ring_top)
+    out += x.T @ c_ring @ x
+    out += straight(gap / 2 + radius, gap)
+    return out
+
+
+def section_compliance(design: ContinuumDesign) -> np.ndarray:
+    """Compliance (6 x 6) of one section, the upper disc against the lower, at the centre of the
+    upper disc's lower face in the robot frame: every spine piece in parallel between rigid discs."""
+    c_piece = piece_compliance(design)
+    k_piece = np.linalg.inv(c_piece)
+    k = np.zeros((6, 6))
+    for a in spine_angles(design):
+        radial = np.array([math.cos(a), math.sin(a), 0.0])
+        tangent = np.array([-math.sin(a), math.cos(a), 0.0])
+        q = np.column_stack([radial, tangent, [0.0, 0.0, 1.0]])
+        rot = np.zeros((6, 6))
+        rot[:3, :3] = rot[3:, 3:] = q
+        pos = design.spines.radius * radial
+        tw = np.eye(6)  # disc twist at the axis -> twist at the spine: d + theta x p
+        tw[:3, 3:] = -_hat(pos)
+        k += tw.T @ rot @ k_piece @ rot.T @ tw
+    return np.linalg.inv(k)
+
+
+def derive_continuum(design: ContinuumDesign) -> ContinuumDerived:
+    """The derived quantities of a continuum design (the section's stiffness by the frame analysis
+    above; masses from the solid PETG discs less their holes and the TPU pieces' volume)."""
+    d, s, t = design.discs, design.spines, design.tendons
     pitch = d.thickness + d.spacing
     sections = d.count - 1
-    a_one = math.pi * s.section_diameter**2 / 4
-    i_own = math.pi * s.section_diameter**4 / 64
-    angles = [math.radians(s.angle_offset) + 2 * math.pi * k / s.count for k in range(s.count)]
-    i_xx = sum(i_own + a_one * (s.radius * math.sin(a)) ** 2 for a in angles)
-    i_yy = sum(i_own + a_one * (s.radius * math.cos(a)) ** 2 for a in angles)
-    holes = design.tendons.count * d.tendon_hole_diameter**2 + s.count * d.socket_diameter**2 + d.bore**2
+    fit = design.printing.fit_clearance
+    socket = s.section_diameter + 2 * fit
+    collar = (d.spacing - s.ring_diameter - s.ligament_thickness) / 2
+    pin = d.thickness / 2 - 0.5
+    comp = section_compliance(design)
+    ei = pitch / (0.5 * (comp[3, 3] + comp[4, 4]))
+    gj = pitch / comp[5, 5]
+    ga = pitch * np.linalg.inv(comp)[0, 0]
+    piece_volume = (
+        2 * math.pi / 4 * s.section_diameter**2 * pin
+        + 2 * s.ligament_width * s.collar_width * collar
+        + math.pi * s.ring_diameter * s.ligament_width * s.ligament_thickness
+    )
+    holes = t.count * d.tendon_hole_diameter**2 + s.count * socket**2 + d.bore**2
     disc_volume = math.pi / 4 * (d.diameter**2 - holes) * d.thickness
     disc_mass = disc_volume * d.density / 1000.0
     length = sections * pitch
-    spine_mass = a_one * length * s.density / 1000.0
+    spine_mass = sections * piece_volume * s.density / 1000.0
     line = (d.count * disc_mass + s.count * spine_mass) / length
     return ContinuumDerived(
         pitch_mm=pitch,
         sections=sections,
         length_mm=length,
-        spine_area_mm2=s.count * a_one,
-        second_moment_mm4=0.5 * (i_xx + i_yy),
-        polar_moment_mm4=i_xx + i_yy,
+        socket_diameter_mm=socket,
+        tube_socket_diameter_mm=t.tube_outer_diameter + 2 * fit,
+        collar_length_mm=collar,
+        pin_length_mm=pin,
+        ring_opening_mm=s.ring_diameter - s.ligament_thickness,
+        section_compressibility_mm_per_n=float(comp[2, 2]),
+        section_bending_stiffness_nmm2=float(ei),
+        section_torsion_stiffness_nmm2=float(gj),
+        section_shear_stiffness_n=float(ga),
+        section_solid_ea_n=s.modulus * s.count * 2 * s.ligament_width * s.ligament_thickness,
+        spine_piece_volume_mm3=piece_volume,
         shear_modulus_mpa=s.modulus / (2 * (1 + s.poisson_ratio)),
         disc_mass_g=disc_mass,
         spine_mass_g=spine_mass,
         line_density_g_per_mm=line,
-        max_section_compression_mm=s.compressibility * s.compression_limit,
+        max_section_compression_mm=float(comp[2, 2]) * s.compression_limit,
         narrowest_hole_web_mm=narrowest_web_between_holes(design),
+        ring_tendon_clearance_mm=ring_tendon_clearance(design),
+        tendon_radius_play_mm=(d.tendon_hole_diameter - t.diameter) / 2,
     )

@@ -75,10 +75,12 @@ def bill_of_materials(
         ),
         BomRow(
             "printed",
-            "Compressible spine",
+            "Compressible spine piece",
             part_counts["spine"],
             "pcs",
-            f"{MATERIALS['flexible']}; {design.spines.section_diameter:g} mm rod, print/spine.3mf",
+            f"{MATERIALS['flexible']}; one per spine and gap: a {design.spines.ring_diameter:g} mm ring "
+            f"({design.spines.ligament_thickness:g} mm wall) between two {design.spines.section_diameter:g} mm "
+            "pins, print/spine.3mf",
         ),
         BomRow(
             "printed",
@@ -172,9 +174,10 @@ def bill_of_materials(
         BomRow(
             "adhesive",
             "Cyanoacrylate (superglue gel)",
-            2 * design.spines.count,
+            2 * part_counts["spine"],
             "joints",
-            "each spine in the base plate's socket and in the tip disc",
+            "every spine pin in its socket (two per piece): with the collars on the disc faces the glue "
+            "holds each disc at its pitch",
         ),
     ]
     return rows
@@ -213,17 +216,22 @@ def stack_scene(
     (``tendons``) the wires from the base to the tip disc. ``meshes`` in model coordinates."""
     scene = Scene(title, elevation=18, azimuth=-60)
     rigid, flexible = MATERIAL_HEX["rigid"], MATERIAL_HEX["flexible"]
+    half = design.discs.thickness / 2
     base = meshes["base"]
-    scene.add(base.vertices - [0, 0, design.base.thickness], base.faces, rigid)
+    # the base plate is the base disc: its upper face half a disc above s = 0, as every disc's is
+    scene.add(base.vertices + [0, 0, half - design.base.thickness], base.faces, rigid)
     disc = meshes["disc"]
     for k in range(1, design.discs.count):
-        scene.add(disc.vertices + [0, 0, k * d.pitch_mm - design.discs.thickness / 2], disc.faces, rigid)
+        scene.add(disc.vertices + [0, 0, k * d.pitch_mm - half], disc.faces, rigid)
     spine = meshes["spine"]
-    depth = design.base.thickness * 0.6
     for k in range(design.spines.count):
         a = np.radians(design.spines.angle_offset) + 2 * np.pi * k / design.spines.count
+        rot = np.array([[np.cos(a), -np.sin(a), 0.0], [np.sin(a), np.cos(a), 0.0], [0.0, 0.0, 1.0]])
         r = design.spines.radius
-        scene.add(spine.vertices + [r * np.cos(a), r * np.sin(a), -depth], spine.faces, flexible)
+        turned = spine.vertices @ rot.T
+        for j in range(d.sections):
+            at = [r * np.cos(a), r * np.sin(a), j * d.pitch_mm + half]
+            scene.add(turned + at, spine.faces, flexible)
     if tendons:
         top = d.length_mm + design.discs.thickness / 2
         for k in range(design.tendons.count):
@@ -296,19 +304,23 @@ STEPS = [
         "Print the parts",
         "plates",
         "Print every plate of the print list: {rigid_plates} in {rigid} and {flexible_plates} in "
-        "{flexible} ({discs} discs, 1 base plate, {connectors} connectors, {spines} spines). The "
-        "discs, base and connectors print flat as modelled; the spines lie along the bed. Print the "
-        "TPU slowly (about 20 mm/s) with retraction reduced. Clear the tendon holes "
-        "({hole:g} mm) and spine sockets ({socket:g} mm) with a drill of the same size.",
+        "{flexible} ({discs} discs, 1 base plate, {connectors} connectors, {pieces} spine pieces). "
+        "The discs, base and connectors print flat as modelled; the spine pieces lie on the side of "
+        "their rings. Print the TPU slowly (about 20 mm/s) with retraction reduced. Clear the "
+        "tendon holes ({hole:g} mm), the spine sockets ({socket:g} mm) and, from below, the base "
+        "plate's tube sockets ({tube_socket:g} mm) with a drill of the same size.",
     ),
     (
         "Assemble the discs on the spines",
         "stack",
-        "Glue the {spines} spines into the base plate's blind sockets (superglue gel), standing "
-        "straight. Push the {discs} discs over the spines one by one, tendon holes aligned (the "
-        "holes at {tendon_r:g} mm, the sockets at {spine_r:g} mm), with a {gap:g} mm spacer between "
-        "neighbours so that the pitch is {pitch:g} mm; the last disc is the tip disc, glued to the "
-        "spines' ends. The robot is {length:.0f} mm from the base disc's centre to the tip disc's.",
+        "Put a drop of superglue gel on a spine piece's lower pin and push it into one of the base "
+        "plate's {spines} blind sockets, its ring's plane along the spine circle, until its collar "
+        "sits on the face; do the same with the other {spines_less} sockets. Glue the next disc onto "
+        "the {spines} upper pins the same way, tendon holes aligned (the holes at {tendon_r:g} mm, "
+        "the sockets at {spine_r:g} mm), collars on its face: the pieces fill the {gap:g} mm gap "
+        "exactly and the glue holds every disc at its {pitch:g} mm pitch, no spacer needed. Repeat "
+        "for the {discs} discs; the last is the tip disc. The robot is {length:.0f} mm from the base "
+        "disc's centre to the tip disc's.",
     ),
     (
         "Thread the tendons",
@@ -390,8 +402,11 @@ def assembly_guide(
         "discs": design.discs.count - 1,
         "connectors": design.tendons.count,
         "spines": design.spines.count,
+        "spines_less": design.spines.count - 1,
+        "pieces": design.spines.count * d.sections,
+        "tube_socket": d.tube_socket_diameter_mm,
         "hole": design.discs.tendon_hole_diameter,
-        "socket": design.discs.socket_diameter,
+        "socket": d.socket_diameter_mm,
         "tendon_r": design.tendons.radius,
         "spine_r": design.spines.radius,
         "gap": design.discs.spacing,

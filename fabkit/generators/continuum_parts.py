@@ -27,10 +27,12 @@ def _circle_points(radius: float, count: int, offset_deg: float = 0.0) -> list[t
 
 
 def disc(design: ContinuumDesign) -> Any:
-    """One disc: bore, tendon holes at tendons.radius, spine sockets at spines.radius."""
+    """One disc: bore, tendon holes at tendons.radius, spine sockets (through, the pin plus the fit
+    clearance) at spines.radius."""
     import cadquery as cq
 
     d = design.discs
+    derived = derive_continuum(design)
     body = cq.Workplane("XY").circle(d.diameter / 2).extrude(d.thickness)
     if d.bore > 0:
         body = body.faces(">Z").workplane().hole(d.bore)
@@ -44,25 +46,56 @@ def disc(design: ContinuumDesign) -> Any:
         body.faces(">Z")
         .workplane()
         .pushPoints(_circle_points(design.spines.radius, design.spines.count, design.spines.angle_offset))
-        .hole(d.socket_diameter)
+        .hole(derived.socket_diameter_mm)
     )
     return body.val()
 
 
+COLLAR_OVERLAP_MM = 0.15
+"""How far a collar reaches into the ring's wall, so that the two fuse into one solid (the ring
+touches the collar's face on a line otherwise)."""
+
+
 def spine(design: ContinuumDesign) -> Any:
-    """One TPU spine: a round rod through every disc (the rod length plus a disc thickness)."""
+    """One spine piece, the compliant part of a section: a pin into the lower disc's socket, a
+    collar on its face, the ring, a collar on the upper disc's face and a pin into its socket.
+
+    Frame: origin on the piece's axis at the lower disc's upper face, z along the robot, the ring in
+    the y-z plane (y along the spine circle's tangent), x radial; the ring's width (x) is the height
+    the piece prints at, lying on the ring's side."""
     import cadquery as cq
 
-    length = derive_continuum(design).length_mm + design.discs.thickness
-    return cq.Workplane("XY").circle(design.spines.section_diameter / 2).extrude(length).val()
+    s, gap = design.spines, design.discs.spacing
+    d = derive_continuum(design)
+    pin, collar = d.pin_length_mm, d.collar_length_mm
+    reach = collar + COLLAR_OVERLAP_MM
+    radius = s.ring_diameter / 2
+    half_wall = s.ligament_thickness / 2
+    ring = (
+        cq.Workplane("YZ")
+        .center(0, gap / 2)
+        .circle(radius + half_wall)
+        .circle(radius - half_wall)
+        .extrude(s.ligament_width / 2, both=True)
+    )
+    body = cq.Workplane("XY").workplane(offset=-pin).circle(s.section_diameter / 2).extrude(pin)
+    tab = (s.ligament_width, s.collar_width, reach)
+    body = body.union(cq.Workplane("XY").box(*tab, centered=(True, True, False)))
+    body = body.union(ring)
+    top = cq.Workplane("XY").box(*tab, centered=(True, True, False)).translate((0, 0, gap - reach))
+    body = body.union(top)
+    body = body.union(cq.Workplane("XY").workplane(offset=gap).circle(s.section_diameter / 2).extrude(pin))
+    return body.val()
 
 
 def base(design: ContinuumDesign) -> Any:
-    """The base plate: Teflon-tube sockets at the tendon radius (through holes the wire's size below
-    them), blind spine sockets, the bore and the mounting bolt holes."""
+    """The base plate: Teflon-tube sockets at the tendon radius from below (the tube plus the fit
+    clearance; the conduit's compression seats the tube on the step to the wire's hole above it),
+    blind spine sockets from above (deeper than a pin), the bore and the mounting bolt holes."""
     import cadquery as cq
 
     b, t = design.base, design.tendons
+    d = derive_continuum(design)
     plate = cq.Workplane("XY").circle(b.diameter / 2).extrude(b.thickness)
     if design.discs.bore > 0:
         plate = plate.faces(">Z").workplane().hole(design.discs.bore)
@@ -72,13 +105,13 @@ def base(design: ContinuumDesign) -> Any:
         plate.faces("<Z")
         .workplane()
         .pushPoints([(x, -y) for x, y in tubes])
-        .hole(t.tube_outer_diameter + 0.1, b.thickness * 0.6)
+        .hole(d.tube_socket_diameter_mm, base_tube_socket_depth(design))
     )
     plate = (
         plate.faces(">Z")
         .workplane()
         .pushPoints(_circle_points(design.spines.radius, design.spines.count, design.spines.angle_offset))
-        .hole(design.discs.socket_diameter, b.thickness * 0.6)
+        .hole(d.socket_diameter_mm, base_spine_socket_depth(design))
     )
     plate = (
         plate.faces(">Z")
@@ -87,6 +120,16 @@ def base(design: ContinuumDesign) -> Any:
         .hole(b.bolt_diameter)
     )
     return plate.val()
+
+
+def base_spine_socket_depth(design: ContinuumDesign) -> float:
+    """Depth of the base plate's blind spine sockets: a pin and 0.5 mm for the glue."""
+    return derive_continuum(design).pin_length_mm + 0.5
+
+
+def base_tube_socket_depth(design: ContinuumDesign) -> float:
+    """Depth of the base plate's Teflon-tube sockets from below: 60 % of the plate."""
+    return design.base.thickness * 0.6
 
 
 def connector(design: ContinuumDesign) -> Any:
@@ -127,7 +170,7 @@ def printed_parts(design: ContinuumDesign) -> list[Part]:
     return [
         Part("disc", "spine disc (PETG)", "rigid", disc(design), n["disc"]),
         Part("base", "base plate with Teflon-tube sockets (PETG)", "rigid", base(design), n["base"]),
-        Part("spine", "compressible spine (TPU)", "flexible", spine(design), n["spine"]),
+        Part("spine", "compressible spine piece with its ring (TPU)", "flexible", spine(design), n["spine"]),
         Part(
             "connector",
             "tendon-lead-screw connector with cable tensioner (PETG)",

@@ -37,24 +37,35 @@ class Discs(Model):
     """Diameter of the central bore that lets cables pass through the robot (0: none)."""
     tendon_hole_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 1.5
     """Diameter of the holes the tendons run through (at tendons.radius)."""
-    socket_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 3.3
-    """Diameter of the sockets the spines are pushed through (at spines.radius)."""
     density: Annotated[float, Unit("g/cm3"), Field(gt=0, le=25)] = 1.27
     """Density of the printed discs (PETG, solid)."""
 
 
 class Spines(Model):
-    """The four compressible TPU spines and their measured compressibility."""
+    """The compressible TPU spines: in every gap between two discs a printed piece whose ring gives
+    the section its compressibility, bending and torsion (the derived figures compute them from
+    this geometry, :mod:`fabkit.derived.continuum`)."""
 
     count: Annotated[int, Unit("spines"), Field(strict=True, ge=3, le=12)] = 4
     """Number of spines, spaced equally around the disc (chapter: 4)."""
-    radius: Annotated[float, Unit("mm"), Field(gt=0, le=250)] = 10.0
+    radius: Annotated[float, Unit("mm"), Field(gt=0, le=250)] = 16.0
     """Radius of the circle the spine centres lie on."""
     angle_offset: Annotated[float, Unit("deg"), Field(ge=-180, le=180)] = 45.0
     """Angle of the first spine from +x (the first tendon's direction), counter-clockwise seen from
     the tip."""
     section_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 3.0
-    """Diameter of the round cross-section of one spine."""
+    """Diameter of a spine piece's round pins, which go into the disc sockets."""
+    ring_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 7.6
+    """Mean diameter of the compliant ring of a spine piece (in the plane of the spine's tangent and
+    the robot's axis), between its two collars."""
+    ligament_thickness: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 1.2
+    """Wall of the ring in its plane (its bending thickness)."""
+    ligament_width: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 3.2
+    """Width of the ring across its plane (radial), the piece's height on the print bed."""
+    collar_width: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 5.4
+    """Length along the spine's tangent of the collar between a pin and the ring: a tab as wide as
+    the ring (``ligament_width``) that bridges the socket, sits on the disc face and so holds the
+    disc at its pitch."""
     modulus: Annotated[float, Unit("MPa"), Field(gt=0, le=1e6)] = 26.0
     """Young's modulus E of the spine material (TPU 95A)."""
     modulus_source: str = Field(
@@ -65,12 +76,16 @@ class Spines(Model):
     """Poisson's ratio nu of the spine material; G = E / (2 (1 + nu))."""
     density: Annotated[float, Unit("g/cm3"), Field(gt=0, le=25)] = 1.21
     """Density of the spine material."""
-    compressibility: Annotated[float, Unit("mm/N"), Field(ge=0, le=100)] = 0.2
-    """c_spine: shortening of one compressible section per newton of axial compression (chapter:
-    0.2 mm/N, measured)."""
+    target_compressibility: Annotated[float, Unit("mm/N"), Field(gt=0, le=100)] = 0.2
+    """Design target for the shortening of one section per newton (chapter: 0.2 mm/N, measured).
+    The model uses the compressibility the printed pieces have (derived); rule CR511 checks it
+    against this target."""
+    compressibility_tolerance: Annotated[float, Unit("%"), Field(gt=0, le=100)] = 15.0
+    """How far the printed section's compressibility may lie from the target (CR511)."""
     compression_limit: Annotated[float, Unit("N"), Field(gt=0, le=10000)] = 20.0
     """Largest compression force the linear law holds to (chapter: 20 N); beyond it a section
-    shortens no further (c_spine times the limit) except by the spines' own EA."""
+    shortens no further (the ring closes) except by the pins' own EA. Rule CR506 checks that the
+    ring is still open there."""
 
 
 class Tendons(Model):
@@ -150,6 +165,9 @@ class Printing(Model):
     """Nozzle diameter."""
     bed_size: Annotated[float, Unit("mm"), Field(gt=10, le=2000)] = 250.0
     """Side of the (square) print bed, for the plates."""
+    fit_clearance: Annotated[float, Unit("mm"), Field(ge=0, le=2)] = 0.2
+    """Radial clearance added to a hole where a separately made part goes in (a spine pin, a
+    Teflon tube, a nut, a bolt): 0.2 mm suits a 0.4 mm nozzle on a tuned FDM printer."""
 
 
 class Solver(Model):
@@ -202,6 +220,18 @@ class ContinuumDesign(Model):
         if d.bore >= d.diameter:
             raise ValueError(
                 f"discs.bore: {d.bore:g} mm must be smaller than discs.diameter ({d.diameter:g} mm)"
+            )
+        s = self.spines
+        if s.ring_diameter + s.ligament_thickness >= d.spacing:
+            raise ValueError(
+                f"spines.ring_diameter: {s.ring_diameter:g} mm plus the ring's wall "
+                f"({s.ligament_thickness:g} mm) must be smaller than discs.spacing ({d.spacing:g} mm), "
+                "the gap the ring sits in"
+            )
+        if s.ligament_thickness >= s.ring_diameter:
+            raise ValueError(
+                f"spines.ligament_thickness: {s.ligament_thickness:g} mm must be smaller than "
+                f"spines.ring_diameter ({s.ring_diameter:g} mm)"
             )
         for name, r in (("tendons.radius", self.tendons.radius), ("spines.radius", self.spines.radius)):
             if r >= d.diameter / 2:

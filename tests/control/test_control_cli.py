@@ -29,9 +29,9 @@ def test_bad_input_exits_2_and_writes_nothing(run_cli, tmp_path):
     code, _, err = run_cli("control", "solve", "--lengths", "1,2,3")
     assert code == 2 and "3 values" in err
     bad = tmp_path / "bad.toml"
-    bad.write_text("[spines]\ncompressibility = -1\n")
+    bad.write_text("[spines]\ncompression_limit = -1\n")
     code, _, err = run_cli("control", "solve", bad, "--tensions", "0,0,0,0")
-    assert code == 2 and "spines.compressibility: -1 mm/N must be at least 0 mm/N" in err
+    assert code == 2 and "spines.compression_limit: -1 N must be greater than 0 N" in err
     code, _, err = run_cli(
         "control", "babble", "-n", "10", "-o", tmp_path / "nofolder" / "x.parquet", "--workers", "0", "-q"
     )

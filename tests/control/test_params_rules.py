@@ -26,8 +26,8 @@ def test_preset_carries_the_chapters_numbers_and_provenance():
     assert "chapter-continuum" in preset_names()
     d = load_preset("chapter-continuum")
     assert (d.discs.count, d.discs.spacing, d.spines.count, d.tendons.count) == (12, 10.0, 4, 4)
-    assert (d.spines.compressibility, d.spines.compression_limit) == (0.2, 20.0)
-    assert "chapter" in d.meta.provenance["spines.compressibility"]
+    assert (d.spines.target_compressibility, d.spines.compression_limit) == (0.2, 20.0)
+    assert "chapter" in d.meta.provenance["spines.target_compressibility"]
     assert d.meta.kind == "continuum"
     assert check_design(d).ok
 
@@ -81,7 +81,11 @@ def test_quantities_accept_units():
     "data, words",
     [
         ({"discs": {"count": 1}}, ["discs.count", "1", "at least 2"]),
-        ({"spines": {"compressibility": -0.1}}, ["spines.compressibility", "-0.1 mm/N", "at least 0 mm/N"]),
+        (
+            {"spines": {"target_compressibility": -0.1}},
+            ["spines.target_compressibility", "-0.1 mm/N", "greater than 0 mm/N"],
+        ),
+        ({"spines": {"ring_diameter": 9.0}}, ["spines.ring_diameter", "9 mm", "discs.spacing"]),
         ({"tendons": {"radius": 25.0}}, ["tendons.radius", "25 mm", "disc radius"]),
         ({"discs": {"diametr": 40}}, ["discs.diametr", "did you mean 'discs.diameter'"]),
         ({"discs": {"diameter": "4 parsec"}}, ["discs.diameter", "parsec"]),

@@ -27,7 +27,7 @@ def test_disc_volume_matches_the_closed_form(parts):
     d = DESIGN.discs
     holes = (
         DESIGN.tendons.count * d.tendon_hole_diameter**2
-        + DESIGN.spines.count * d.socket_diameter**2
+        + DESIGN.spines.count * derive(DESIGN).socket_diameter_mm ** 2
         + d.bore**2
     )
     expected = math.pi / 4 * (d.diameter**2 - holes) * d.thickness

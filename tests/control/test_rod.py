@@ -15,8 +15,9 @@ from tests.control.rod_reference import constant_curvature_tip, reference_tip
 
 DESIGN = load_preset("chapter-continuum", ContinuumDesign)
 D = derive(DESIGN)
-E = DESIGN.spines.modulus
-EI = E * D.second_moment_mm4
+EI = D.section_bending_stiffness_nmm2  # the printed section's, by its frame analysis
+C_SPINE = D.section_compressibility_mm_per_n
+EA = D.section_solid_ea_n
 L = 220.0
 R_T = DESIGN.tendons.radius
 
@@ -74,7 +75,7 @@ def test_small_tension_on_one_tendon_gives_constant_curvature(tendon):
 
 
 def test_axial_compression_under_equal_tensions_is_c_spine_times_the_force():
-    c = DESIGN.spines.compressibility
+    c = C_SPINE
     for tau in (0.5, 2.0, 4.0):
         res = weightless().solve_tensions([tau] * 4)
         assert res.converged
@@ -85,27 +86,25 @@ def test_axial_compression_under_equal_tensions_is_c_spine_times_the_force():
 
 
 def test_compression_is_capped_at_the_limit():
-    c, limit = DESIGN.spines.compressibility, DESIGN.spines.compression_limit
-    ea = E * D.spine_area_mm2
+    c, limit, ea = C_SPINE, DESIGN.spines.compression_limit, EA
     force = 30.0
     res = weightless().solve_tensions([force / 4] * 4)
     expected = D.sections * c * limit + L * (force - limit) / ea  # beyond the cap only E A
     assert L - res.tip_mm[2] == pytest.approx(expected, rel=0.01)
 
 
-def test_hanging_robot_is_not_shortened_by_its_weight():
-    # under tension (ERRATA 4, compression force sign) the spine stretches by its E A only
+def test_hanging_robot_is_stretched_by_its_weight():
+    # under tension (ERRATA 4, compression force sign) the printed rings open by the same law
     w = D.line_density_g_per_mm * 9.81e-3  # N/mm
     res = robot(line_load=np.array([0, 0, w])).solve_tensions([0, 0, 0, 0])
-    ea = E * D.spine_area_mm2
-    expected = w * L**2 / 2 / ea  # integral of the tension w (L - s) / EA
+    expected = C_SPINE / D.pitch_mm * w * L**2 / 2  # integral of the strain k w (L - s)
     assert res.tip_mm[2] - L == pytest.approx(expected, rel=1e-3)
 
 
 def test_upright_robot_shortens_under_its_weight():
     w = D.line_density_g_per_mm * 9.81e-3
     res = robot().solve_tensions([0, 0, 0, 0])
-    k = DESIGN.spines.compressibility / D.pitch_mm
+    k = C_SPINE / D.pitch_mm
     expected = k * w * L**2 / 2  # strain k F(s), F = w (L - s)
     assert L - res.tip_mm[2] == pytest.approx(expected, rel=0.02)
 
@@ -159,7 +158,7 @@ def test_length_control_inverts_tension_control():
 def test_a_let_out_tendon_goes_slack_instead_of_pushing():
     r = robot()
     lengths = r.rest_lengths_mm - [10, 0, 0, 0]
-    lengths[2] += 5.0
+    lengths[2] += 15.0  # more than the opposite path's 10 mm of lengthening
     res = r.solve_lengths(lengths)
     assert res.converged
     assert res.tensions_n[2] == 0 and res.slack_mm[2] > 5.0
@@ -175,7 +174,7 @@ def test_a_let_out_tendon_goes_slack_instead_of_pushing():
 def test_four_taut_tendons_have_no_fake_pretension():
     r = weightless()
     res = r.solve_lengths(r.rest_lengths_mm - 4.0)
-    c = DESIGN.spines.compressibility
+    c = C_SPINE
     # the spine shortens by 4 mm: 11 sections of c_spine under the sum of the four tensions
     np.testing.assert_allclose(res.tensions_n, 4.0 / (D.sections * c) / 4, rtol=0.02)
 
@@ -235,7 +234,7 @@ def test_bends_the_compressed_length_as_the_independent_rod(tensions):
         assert compressed == pytest.approx(m.length_mm * (1 - c * tau[0]), rel=1e-3)
         # the tip angle is the curvature times the compressed length, not the unloaded one
         rot = shoot("tension", tau[None], m).tip_rotation[0]
-        angle = np.arctan2(rot[0, 2], rot[2, 2])
+        angle = np.arctan2(rot[0, 2], rot[2, 2]) % (2 * np.pi)  # it may bend beyond 180 deg
         assert angle == pytest.approx(tau[0] * R_T / m.ei * compressed, rel=2e-3)
 
 

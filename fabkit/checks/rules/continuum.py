@@ -53,7 +53,7 @@ def tendon_hole_web(p: ContinuumDesign, d: Derived) -> list[Check]:
 )
 def spine_socket_web(p: ContinuumDesign, d: Derived) -> list[Check]:
     """Each spine socket lies inside the disc with a web to the rim and to the bore."""
-    h = p.discs.socket_diameter / 2
+    h = d.socket_diameter_mm / 2
     return [
         Check("web outside a spine socket", p.discs.diameter / 2 - p.spines.radius - h, ">=", _web(p), "mm"),
         Check(
@@ -83,14 +83,27 @@ def hole_spacing(p: ContinuumDesign, d: Derived) -> Check:
     "CR504",
     "socket-holds-spine",
     Severity.ERROR,
-    "discs.socket_diameter",
-    "make the socket a push fit: 0.1-0.6 mm larger than the spine",
+    "printing.fit_clearance",
+    "the glued pin needs a gap of 0.1-0.6 mm in its socket (twice the fit clearance)",
     kind=KIND,
 )
 def socket_holds_spine(p: ContinuumDesign, d: Derived) -> list[Check]:
-    """A spine socket is a push fit: larger than the spine, by at most 0.6 mm."""
-    gap = p.discs.socket_diameter - p.spines.section_diameter
-    return [Check("socket clearance", gap, ">", 0.0, "mm"), Check("socket clearance", gap, "<=", 0.6, "mm")]
+    """A spine pin goes into its socket with a glue gap: the socket (pin plus the fit clearance on
+    each side) is larger than the pin by more than 0.1 mm and at most 0.6 mm, and the collar is longer
+    than the socket by a printable web on each side, so it sits on the disc face and holds the disc
+    at its pitch."""
+    gap = d.socket_diameter_mm - p.spines.section_diameter
+    return [
+        Check("socket clearance", gap, ">=", 0.1, "mm"),
+        Check("socket clearance", gap, "<=", 0.6, "mm"),
+        Check(
+            "collar overlap on the disc face",
+            (p.spines.collar_width - d.socket_diameter_mm) / 2,
+            ">=",
+            _web(p),
+            "mm",
+        ),
+    ]
 
 
 @rule(
@@ -98,17 +111,19 @@ def socket_holds_spine(p: ContinuumDesign, d: Derived) -> list[Check]:
     "printable-walls",
     Severity.ERROR,
     "discs.thickness",
-    "thicken the discs or the spines, or use a finer nozzle",
+    "thicken the discs or the ring's wall, or use a finer nozzle",
     kind=KIND,
 )
 def printable_walls(p: ContinuumDesign, d: Derived) -> list[Check]:
-    """Discs, base and spines are at least the thinnest printable wall; a spine is at least three
-    nozzle widths across."""
+    """Discs, base and the spine pieces' rings are at least the thinnest printable wall; a pin is at
+    least three nozzle widths across and a collar at least one nozzle width long."""
     w = p.printing.min_wall
     return [
         Check("disc thickness", p.discs.thickness, ">=", w, "mm"),
         Check("base thickness", p.base.thickness, ">=", w, "mm"),
-        Check("spine diameter", p.spines.section_diameter, ">=", 3 * p.printing.nozzle_diameter, "mm"),
+        Check("ring wall", p.spines.ligament_thickness, ">=", w, "mm"),
+        Check("spine pin diameter", p.spines.section_diameter, ">=", 3 * p.printing.nozzle_diameter, "mm"),
+        Check("collar length", d.collar_length_mm, ">=", p.printing.nozzle_diameter, "mm"),
     ]
 
 
@@ -116,14 +131,15 @@ def printable_walls(p: ContinuumDesign, d: Derived) -> list[Check]:
     "CR506",
     "compression-within-gap",
     Severity.ERROR,
-    "spines.compressibility",
-    "the discs would touch before the compression limit: lower c_spine's limit or widen the gap",
+    "spines.ring_diameter",
+    "the ring would close before the compression limit: a larger ring, or a lower limit",
     kind=KIND,
 )
 def compression_within_gap(p: ContinuumDesign, d: Derived) -> Check:
-    """A section shortens by c_spine min(F, F_max) (chapter, Eq. X6); at the limit the gap between
-    two discs must still be open: c_spine F_max < spacing."""
-    return Check("largest section shortening", d.max_section_compression_mm, "<", p.discs.spacing, "mm")
+    """A section shortens by c min(F, F_max), c the printed section's compressibility; at the limit
+    the ring (and so the gap between the discs, which is wider) must still be open: c F_max < ring
+    opening (ring diameter less its wall)."""
+    return Check("largest section shortening", d.max_section_compression_mm, "<", d.ring_opening_mm, "mm")
 
 
 @rule(
@@ -171,7 +187,7 @@ def tubes_fit_base(p: ContinuumDesign, d: Derived) -> Check:
     """The base plate holds each Teflon tube in a socket at the tendon radius, with a web outside."""
     return Check(
         "web outside a tube socket",
-        p.base.diameter / 2 - p.tendons.radius - p.tendons.tube_outer_diameter / 2,
+        p.base.diameter / 2 - p.tendons.radius - d.tube_socket_diameter_mm / 2,
         ">=",
         p.printing.min_wall,
         "mm",
@@ -204,4 +220,48 @@ def connector_fits(p: ContinuumDesign, d: Derived) -> list[Check]:
             2 * p.printing.min_wall,
             "mm",
         ),
+    ]
+
+
+@rule(
+    "CR511",
+    "spine-compressibility-target",
+    Severity.ERROR,
+    "spines.ligament_thickness",
+    "the ring's compliance goes with its diameter cubed and over its wall cubed and its width: "
+    "change spines.ring_diameter, spines.ligament_thickness or spines.ligament_width",
+    kind=KIND,
+)
+def compressibility_target(p: ContinuumDesign, d: Derived) -> list[Check]:
+    """The printed section's compressibility (the frame analysis of its spine pieces, which the model
+    uses) lies within ``spines.compressibility_tolerance`` of the design target (chapter: 0.2 mm/N
+    per section)."""
+    s = p.spines
+    lo = s.target_compressibility * (1 - s.compressibility_tolerance / 100)
+    hi = s.target_compressibility * (1 + s.compressibility_tolerance / 100)
+    c = d.section_compressibility_mm_per_n
+    return [
+        Check("section compressibility", c, ">=", lo, "mm/N"),
+        Check("section compressibility", c, "<=", hi, "mm/N"),
+    ]
+
+
+@rule(
+    "CR512",
+    "spine-piece-fits",
+    Severity.ERROR,
+    "spines.ring_diameter",
+    "the ring must fit the gap between two discs and stay clear of the tendon holes and the rim",
+    kind=KIND,
+)
+def spine_piece_fits(p: ContinuumDesign, d: Derived) -> list[Check]:
+    """A spine piece's ring, collars included, fills the gap between two discs exactly (the collars
+    are what is left of it), stays clear of the tendons (a web from its footprint to every tendon
+    hole) and inside the disc's rim."""
+    s = p.spines
+    outer = s.radius + s.ligament_width / 2
+    half = (s.ring_diameter + s.ligament_thickness) / 2
+    return [
+        Check("ring's clearance to a tendon hole", d.ring_tendon_clearance_mm, ">=", _web(p), "mm"),
+        Check("ring inside the disc", (outer**2 + half**2) ** 0.5, "<=", p.discs.diameter / 2, "mm"),
     ]
