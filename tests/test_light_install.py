@@ -209,7 +209,8 @@ def test_the_continuum_robot_builds_its_documents_without_the_cad_stack(tmp_path
     # one disc fewer than the design's discs prints (the base plate is the first), a connector per tendon
     assert rows["Spine disc"]["quantity"] == str(design["discs"]["count"] - 1)
     assert rows["Tendon connector with cable tensioner"]["quantity"] == str(design["tendons"]["count"])
-    assert rows["Compressible spine"]["quantity"] == str(design["spines"]["count"])
+    pieces = design["spines"]["count"] * (design["discs"]["count"] - 1)  # a piece per spine and gap
+    assert rows["Compressible spine piece"]["quantity"] == str(pieces)
     filament = [r for r in rows.values() if r["item"].endswith("filament")]
     assert filament and all(r["quantity"] == "" and "fabkit[print]" in r["notes"] for r in filament)
     text = " ".join(_pdf_text(bundle / "assembly-guide.pdf").split())

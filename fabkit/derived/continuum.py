@@ -269,6 +269,111 @@ def section_compliance(design: ContinuumDesign) -> np.ndarray:
     return np.linalg.inv(k)
 
 
+# --- the connector's fasteners -----------------------------------------------------------------
+
+ISO_NUT_4032 = {3.0: (5.5, 2.4), 4.0: (7.0, 3.2), 5.0: (8.0, 4.7)}
+"""ISO 4032 hexagon nuts: nominal size -> (width across flats s, height m), mm."""
+ISO_CLEARANCE_273 = {3.0: 3.4, 4.0: 4.5, 5.0: 5.5}
+"""ISO 273 clearance holes, medium series, mm."""
+ISO_4762_LENGTHS = (6, 8, 10, 12, 16, 20, 25, 30, 35, 40, 45, 50)
+"""Preferred lengths of ISO 4762 socket head cap screws M3-M5, mm."""
+M3_INSERT = (4.0, 5.7)
+"""Heat-set insert M3 x 5.7 (CNC Kitchen / Ruthex M3 standard): hole diameter, length, mm."""
+FLANGE_SCREW_MM = 10
+"""Length of the nut flange's M3 screws (ISO 4762 M3 x 10)."""
+
+
+@dataclass(frozen=True)
+class ConnectorLayout:
+    """Where the connector's fasteners go, along its length x (0 at its centre), mm."""
+
+    bore_x: float
+    """Centre of the lead-screw bore (and of the nut flange)."""
+    bore_diameter: float
+    """The lead screw plus the fit clearance on each side."""
+    insert_hole: float
+    """Diameter of the four M3 heat-set insert holes (the insert's own size: it is melted in)."""
+    insert_depth: float
+    """Depth of the insert holes: the screw's reach below the flange plus 1 mm."""
+    screw_reach: float
+    """How far an M3 x 10 reaches below the flange into its insert."""
+    channel_x: tuple[float, float]
+    """The cable seat's channel, open at the top: from its -x end to its +x end."""
+    channel_width: float
+    """Across the channel: the M4 nut's width across flats plus the fit clearance each side."""
+    channel_floor: float
+    """Height of the channel's floor: below the nut's lower corner by the fit clearance."""
+    bolt_hole: float
+    """Clearance hole of the tensioner bolt through the end wall (ISO 273 medium)."""
+    bolt_length: float
+    """The tensioner bolt: the shortest ISO 4762 length that passes through the cable seat at its
+    slack end, so that its tip stays in the channel, clear of the lead-screw bore."""
+    bolt_tip_x: float
+    """The bolt's tip with its head on the end face."""
+    wire_hole_x: float
+    """The wire's hole down through the channel floor, at the channel's -x end."""
+    nut_size: tuple[float, float]
+    """ISO 4032 s and m of the tensioner nut."""
+
+
+def connector_layout(design: ContinuumDesign) -> ConnectorLayout:
+    """The connector's layout from its parameters and the ISO sizes above."""
+    c, pr = design.connector, design.printing
+    fit = pr.fit_clearance
+    size = c.tensioner_bolt
+    s_af, m_nut = ISO_NUT_4032.get(size, (1.75 * size, 0.8 * size))
+    bore_x = -c.length / 2 + c.nut_flange_diameter / 2 + pr.min_wall
+    end_wall = 3 * pr.min_wall
+    x1 = c.length / 2 - end_wall
+    need = end_wall + c.tensioner_travel + m_nut  # through the nut at its slack end
+    bolt = next((float(n) for n in ISO_4762_LENGTHS if n >= need), float(math.ceil(need)))
+    tip = c.length / 2 - bolt
+    x0 = min(tip, x1 - c.tensioner_travel - m_nut) - fit
+    corner = s_af / math.cos(math.pi / 6)
+    reach = FLANGE_SCREW_MM - c.nut_flange_thickness
+    return ConnectorLayout(
+        bore_x=bore_x,
+        bore_diameter=c.lead_screw_diameter + 2 * fit,
+        insert_hole=M3_INSERT[0],
+        insert_depth=reach + 1.0,
+        screw_reach=reach,
+        channel_x=(x0, x1),
+        channel_width=s_af + 2 * fit,
+        channel_floor=c.height / 2 - corner / 2 - fit,
+        bolt_hole=ISO_CLEARANCE_273.get(size, size * 1.12),
+        bolt_length=bolt,
+        bolt_tip_x=tip,
+        wire_hole_x=x0 + 1.0,
+        nut_size=(s_af, m_nut),
+    )
+
+
+def connector_webs(design: ContinuumDesign) -> dict[str, float]:
+    """The thinnest walls of the connector, mm: between the channel and the lead-screw bore, the
+    channel and an insert hole, an insert hole and the bore, and under the channel."""
+    lay = connector_layout(design)
+    c = design.connector
+    x0 = lay.channel_x[0]
+    half = lay.channel_width / 2
+    bore_edge = lay.bore_x + lay.bore_diameter / 2
+    inserts = [
+        (lay.bore_x + c.nut_bolt_circle / 2 * math.cos(a), c.nut_bolt_circle / 2 * math.sin(a))
+        for a in (math.pi / 4, 3 * math.pi / 4, 5 * math.pi / 4, 7 * math.pi / 4)
+    ]
+    channel = math.inf
+    for x, y in inserts:  # distance from an insert's centre to the channel's rectangle
+        dx = max(x0 - x, 0.0, x - lay.channel_x[1])
+        dy = max(abs(y) - half, 0.0)
+        channel = min(channel, math.hypot(dx, dy) - lay.insert_hole / 2)
+    return {
+        "channel_to_bore": x0 - bore_edge,
+        "channel_to_insert": channel,
+        "insert_to_bore": c.nut_bolt_circle / 2 - lay.insert_hole / 2 - lay.bore_diameter / 2,
+        "bolt_tip_to_bore": lay.bolt_tip_x - bore_edge,
+        "channel_floor": lay.channel_floor,
+    }
+
+
 def derive_continuum(design: ContinuumDesign) -> ContinuumDerived:
     """The derived quantities of a continuum design (the section's stiffness by the frame analysis
     above; masses from the solid PETG discs less their holes and the TPU pieces' volume)."""

@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from fabkit.derived.continuum import FLANGE_SCREW_MM, M3_INSERT, connector_layout, connector_webs
 from fabkit.derived.continuum import ContinuumDerived as Derived
 from fabkit.generators.bom import CAD_INSTALL, BomRow
 from fabkit.generators.document import Document, Figure, Heading, PageBreak, Paragraph, Space, Table
@@ -56,6 +57,7 @@ def bill_of_materials(
         Copies to print by part name.
     """
     t, c, b = design.tendons, design.connector, design.base
+    lay, webs = connector_layout(design), connector_webs(design)
     wires = wire_lengths_mm(design, rest_lengths_mm)
     n = t.count
     rows = [
@@ -78,9 +80,9 @@ def bill_of_materials(
             "Compressible spine piece",
             part_counts["spine"],
             "pcs",
-            f"{MATERIALS['flexible']}; one per spine and gap: a {design.spines.ring_diameter:g} mm ring "
-            f"({design.spines.ligament_thickness:g} mm wall) between two {design.spines.section_diameter:g} mm "
-            "pins, print/spine.3mf",
+            f"{MATERIALS['flexible']}; one per spine and gap: a {design.spines.ring_diameter:g} mm "
+            f"ring ({design.spines.ligament_thickness:g} mm wall) between two "
+            f"{design.spines.section_diameter:g} mm pins, print/spine.3mf",
         ),
         BomRow(
             "printed",
@@ -145,24 +147,40 @@ def bill_of_materials(
         ),
         BomRow(
             "hardware",
-            "M3 x 10 screw",
+            f"M3 x {FLANGE_SCREW_MM} socket head cap screw (ISO 4762)",
             4 * n,
             "pcs",
-            f"4 per connector: the nut flange (bolt circle {c.nut_bolt_circle:g} mm)",
+            f"4 per connector: the nut flange (bolt circle {c.nut_bolt_circle:g} mm) into the inserts",
         ),
         BomRow(
             "hardware",
-            f"M{c.tensioner_bolt:g} x {c.length:g} bolt",
-            n,
+            f"M3 x {M3_INSERT[1]:g} heat-set insert",
+            4 * n,
             "pcs",
-            "1 per connector: the cable tensioner",
+            f"4 per connector, pressed into the {M3_INSERT[0]:g} mm holes with a soldering iron "
+            "(CNC Kitchen or Ruthex M3 standard)",
         ),
         BomRow(
             "hardware",
-            f"M{c.tensioner_bolt:g} nut",
+            f"M{c.tensioner_bolt:g} x {lay.bolt_length:g} socket head cap screw (ISO 4762)",
             n,
             "pcs",
-            "1 per connector: the cable seat the tensioner pushes",
+            "1 per connector: the cable tensioner; its length keeps its tip in the seat channel, "
+            f"{webs['bolt_tip_to_bore']:.1f} mm clear of the lead screw",
+        ),
+        BomRow(
+            "hardware",
+            f"M{c.tensioner_bolt:g} hex nut (ISO 4032)",
+            n,
+            "pcs",
+            "1 per connector: the cable seat the tensioner draws along its channel",
+        ),
+        BomRow(
+            "hardware",
+            f"Wire rope stop (crimp ferrule) for {t.diameter:g} mm wire",
+            n,
+            "pcs",
+            "1 per tendon: crimped on the wire's end in front of the cable seat",
         ),
         BomRow(
             "hardware",
@@ -328,17 +346,24 @@ STEPS = [
         "Cut {n} steel wires of {wire:.0f} mm ({wire_d:g} mm). Tie or crimp each wire's end above "
         "the tip disc and thread it down through the same hole of every disc, T1 at +x and the "
         "others counter-clockwise seen from the tip, through the base plate, into its PTFE tube "
-        "({tube_l:g} mm, pushed into the base plate's socket) and on to its motor.",
+        "({tube_l:g} mm, pushed from below into the base plate's {tube_socket:g} mm socket up to "
+        "its step: the tube's compression under the tendon's pull keeps it seated) and on to its "
+        "motor.",
     ),
     (
         "Mount the connectors and tension the tendons",
         "connector",
-        "Fix each T8 nut in a connector with four M3 screws and drive the connector onto its "
-        "motor's lead screw. Pass the wire into the connector's cable seat and clamp it; turn the "
-        "M{bolt:g} tensioner bolt against the seat until the wire is just taut with the robot "
-        "straight (up to {travel:g} mm of travel). Tension all {n} tendons equally: the robot must "
-        "stay straight and keep its {length:.0f} mm; `fabkit control solve` then maps motor "
-        "displacements to shapes.",
+        "Press an M3 heat-set insert into each of a connector's four {insert:g} mm holes with a "
+        "soldering iron (about 220 C for PETG), flush with the top face. Drop an M{bolt:g} nut, the "
+        "cable seat, into the open channel, its flats against the channel's walls, and screw the "
+        "M{bolt:g} x {bolt_l:g} bolt in through the end wall and the nut until the nut sits at the "
+        "channel's far end. Fix the T8 nut on the top face with four M3 x {m3:g} screws into the "
+        "inserts and drive the connector onto its motor's lead screw. Pass the wire up through the "
+        "hole in the channel's floor, along the channel under the nut and out past its bolt-side "
+        "face; crimp a stop on the wire there. Turn the bolt to draw the nut and the stop towards "
+        "the bolt's head until the wire is just taut with the robot straight (up to {travel:g} mm "
+        "of travel). Tension all {n} tendons equally: the robot must stay straight and keep its "
+        "{length:.0f} mm; `fabkit control solve` then maps motor displacements to shapes.",
     ),
 ]
 
@@ -417,6 +442,9 @@ def assembly_guide(
         "wire_d": design.tendons.diameter,
         "tube_l": design.tendons.conduit_length,
         "bolt": design.connector.tensioner_bolt,
+        "bolt_l": connector_layout(design).bolt_length,
+        "insert": M3_INSERT[0],
+        "m3": FLANGE_SCREW_MM,
         "travel": design.connector.tensioner_travel,
     }
     for n, (name, figure, text) in enumerate(STEPS, start=1):

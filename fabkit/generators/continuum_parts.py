@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from fabkit.derived.continuum import derive_continuum, printed_counts
+from fabkit.derived.continuum import connector_layout, derive_continuum, printed_counts
 from fabkit.generators.parts import Part
 from fabkit.params.continuum import ContinuumDesign
 
@@ -133,35 +133,51 @@ def base_tube_socket_depth(design: ContinuumDesign) -> float:
 
 
 def connector(design: ContinuumDesign) -> Any:
-    """The tendon-to-lead-screw connector: a block with the lead-screw bore and the nut flange's
-    screw holes, a slot for the cable seat and the M4 tensioner bolt along the tendon."""
+    """The tendon-to-lead-screw connector (:func:`~fabkit.derived.continuum.connector_layout`):
+    a block with the lead-screw bore, four blind holes for the M3 heat-set inserts that the nut
+    flange's screws go into, the cable seat's channel (open at the top, as wide as the M4 nut across
+    its flats plus the fit clearance, so the nut slides but cannot turn), the tensioner bolt's
+    clearance hole through the end wall only, and the wire's hole down through the channel's floor.
+    Frame: x along the block (the bolt's head at +x), z up (the flange on the top face)."""
     import cadquery as cq
 
     c = design.connector
+    lay = connector_layout(design)
     block = cq.Workplane("XY").box(c.length, c.width, c.height, centered=(True, True, False))
-    nut_x = -c.length / 2 + c.nut_flange_diameter / 2 + design.printing.min_wall
-    block = block.faces(">Z").workplane().center(nut_x, 0).hole(c.lead_screw_diameter + 0.3)
-    screws = [(nut_x + x, y) for x, y in _circle_points(c.nut_bolt_circle / 2, 4, 45.0)]
-    block = block.faces(">Z").workplane(centerOption="CenterOfBoundBox").pushPoints(screws).hole(3.2)
-    seat_x = c.length / 2 - c.tensioner_travel / 2 - design.printing.min_wall
-    slot = (
-        cq.Workplane("XY")
-        .box(
-            c.tensioner_travel,
-            c.tensioner_bolt + 2.0,
-            c.height - 2 * design.printing.min_wall,
-            centered=(True, True, False),
-        )
-        .translate((seat_x, 0, design.printing.min_wall))
+    block = (
+        block.faces(">Z")
+        .workplane(centerOption="CenterOfBoundBox")
+        .center(lay.bore_x, 0)
+        .hole(lay.bore_diameter)
     )
-    block = block.cut(slot)
+    inserts = [(lay.bore_x + x, y) for x, y in _circle_points(c.nut_bolt_circle / 2, 4, 45.0)]
+    block = (
+        block.faces(">Z")
+        .workplane(centerOption="CenterOfBoundBox")
+        .pushPoints(inserts)
+        .hole(lay.insert_hole, lay.insert_depth)
+    )
+    x0, x1 = lay.channel_x
+    channel = (
+        cq.Workplane("XY")
+        .box(x1 - x0, lay.channel_width, c.height, centered=(False, True, False))
+        .translate((x0, 0, lay.channel_floor))
+    )
+    block = block.cut(channel)
     bolt = (
         cq.Workplane("YZ")
-        .circle((c.tensioner_bolt + 0.4) / 2)
-        .extrude(c.length)
-        .translate((-c.length / 2, 0, c.height / 2))
+        .circle(lay.bolt_hole / 2)
+        .extrude(c.length / 2 - x1 + 1.0)
+        .translate((x1 - 1.0, 0, c.height / 2))
     )
-    return block.cut(bolt).val()
+    block = block.cut(bolt)
+    wire = (
+        cq.Workplane("XY")
+        .circle(design.discs.tendon_hole_diameter / 2)
+        .extrude(lay.channel_floor + 1.0)
+        .translate((lay.wire_hole_x, 0, -0.5))
+    )
+    return block.cut(wire).val()
 
 
 def printed_parts(design: ContinuumDesign) -> list[Part]:

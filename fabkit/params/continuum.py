@@ -134,7 +134,8 @@ class Base(Model):
 
 class Connector(Model):
     """The printed connector that joins a tendon to its motor's lead screw, with its cable
-    tensioner (an M4 bolt pushing a cable seat)."""
+    tensioner: an M4 bolt, its head on the connector's end, draws an M4 nut (the cable seat) along a
+    channel whose walls stop it turning; the nut pushes the crimp stop on the wire's end."""
 
     lead_screw_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 8.0
     """Diameter of the lead screw nut's bore (T8: 8 mm)."""
@@ -142,14 +143,16 @@ class Connector(Model):
     """Flange diameter of the lead-screw nut."""
     nut_bolt_circle: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 16.0
     """Bolt circle of the nut flange's M3 screws."""
+    nut_flange_thickness: Annotated[float, Unit("mm"), Field(gt=0, le=30)] = 3.5
+    """Thickness of the lead-screw nut's flange, which the M3 screws pass through."""
     tensioner_bolt: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 4.0
     """Nominal diameter of the tensioner bolt (chapter: M4)."""
     tensioner_travel: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 12.0
     """Travel of the cable seat, the most the tensioner can shorten a tendon by."""
     width: Annotated[float, Unit("mm"), Field(gt=0, le=200)] = 30.0
     """Outer width of the connector block."""
-    length: Annotated[float, Unit("mm"), Field(gt=0, le=300)] = 40.0
-    """Outer length of the connector block, along the tendon."""
+    length: Annotated[float, Unit("mm"), Field(gt=0, le=300)] = 44.0
+    """Outer length of the connector block, along the tensioner bolt."""
     height: Annotated[float, Unit("mm"), Field(gt=0, le=200)] = 14.0
     """Outer height of the connector block."""
 

@@ -29,12 +29,12 @@ ROOT = Path(__file__).resolve().parents[2]
 DESIGN = load_preset("chapter-continuum", ContinuumDesign)
 D = derive(DESIGN)
 BED = DESIGN.printing.bed_size
-# By hand from the preset: 12 discs of which the first is the base plate, one spine per socket
-# circle position, one connector per tendon.
+# By hand from the preset: 12 discs of which the first is the base plate, a spine piece per spine
+# and gap (4 x 11), one connector per tendon.
 COUNTS = {
     "disc": DESIGN.discs.count - 1,
     "base": 1,
-    "spine": DESIGN.spines.count,
+    "spine": DESIGN.spines.count * (DESIGN.discs.count - 1),
     "connector": DESIGN.tendons.count,
 }
 MATERIAL = {"disc": "PETG", "base": "PETG", "connector": "PETG", "spine": "TPU 95A"}
@@ -140,7 +140,7 @@ def test_parameters_and_drc(bundle):
     assert drc["ok"] is True and drc["design"] == "chapter-continuum"
     assert drc["params_sha256"] == params_sha256(DESIGN)
     assert drc["derived"]["length_mm"] == pytest.approx(11 * 20.0)
-    assert {f["code"] for f in drc["findings"]} == {f"CR5{n:02d}" for n in range(1, 11)}
+    assert {f["code"] for f in drc["findings"]} == {f"CR5{n:02d}" for n in range(1, 13)}
 
 
 def test_every_step_reads_back_in_occt_with_positive_volume(bundle):
@@ -158,12 +158,13 @@ def test_every_step_reads_back_in_occt_with_positive_volume(bundle):
         assert _mesh_volume(obj, verts) == pytest.approx(shape.Volume(), rel=0.01), part
 
 
-def test_spine_step_has_the_rod_length(bundle):
+def test_spine_piece_step_spans_a_gap_and_two_half_discs(bundle):
     import cadquery as cq
 
     box = cq.importers.importStep(str(bundle / "print/spine.step")).val().BoundingBox()
-    assert box.zlen == pytest.approx(11 * 20.0 + 10.0)  # 11 pitches of 20 mm + a disc thickness
-    assert box.xlen == pytest.approx(DESIGN.spines.section_diameter, abs=1e-3)
+    assert box.zlen == pytest.approx(10.0 + 2 * 4.5)  # the 10 mm gap and a 4.5 mm pin each side
+    assert box.xlen == pytest.approx(DESIGN.spines.ligament_width, abs=1e-3)
+    assert box.ylen == pytest.approx(7.6 + 1.2, abs=1e-3)  # the ring across, its wall included
 
 
 def test_plates_copy_counts_materials_footprints_and_bed(bundle):
@@ -173,7 +174,7 @@ def test_plates_copy_counts_materials_footprints_and_bed(bundle):
     bom_counts = {
         "disc": bom["Spine disc"],
         "base": bom["Base plate"],
-        "spine": bom["Compressible spine"],
+        "spine": bom["Compressible spine piece"],
         "connector": bom["Tendon connector with cable tensioner"],
     }
     assert {k: int(v["quantity"]) for k, v in bom_counts.items()} == COUNTS
@@ -202,7 +203,7 @@ def test_spines_lie_along_the_bed(bundle):
     _, items = _read_3mf(bundle / "print/plate-flexible-1.3mf")
     for _, _, _, verts, _ in items:
         size = verts.max(axis=0) - verts.min(axis=0)
-        assert size[0] == pytest.approx(230.0) and size[2] == pytest.approx(3.0, abs=1e-3)
+        assert size[0] == pytest.approx(19.0) and size[2] == pytest.approx(3.2, abs=1e-3)
 
 
 def test_the_link_packer_uses_as_many_beds_as_needed():
@@ -256,7 +257,7 @@ def test_bom_against_the_design_by_hand(bundle):
     # force at s is w g (L - s), each section shortens by c_spine x force, c_spine per pitch:
     # (c / pitch) w g L^2 / 2 (below the 20 N limit, where the linear law alone acts).
     w_n_per_mm = D.line_density_g_per_mm * 1e-3 * DESIGN.solver.gravity
-    sag = DESIGN.spines.compressibility / D.pitch_mm * w_n_per_mm * D.length_mm**2 / 2
+    sag = D.section_compressibility_mm_per_n / D.pitch_mm * w_n_per_mm * D.length_mm**2 / 2
     rest = DESIGN.tendons.conduit_length + D.length_mm - sag
     wire_m = n * (rest + DESIGN.connector.tensioner_travel) / 1000
     assert float(bom["Steel wire 0.5 mm"]["quantity"]) == pytest.approx(wire_m, abs=2e-3)
@@ -264,9 +265,11 @@ def test_bom_against_the_design_by_hand(bundle):
     hardware = {
         "NEMA 17 stepper motor with T8 lead screw": n,
         "T8 lead-screw nut (flanged)": n,
-        "M3 x 10 screw": 4 * n,
-        "M4 x 40 bolt": n,
-        "M4 nut": n,
+        "M3 x 10 socket head cap screw (ISO 4762)": 4 * n,
+        "M3 x 5.7 heat-set insert": 4 * n,
+        "M4 x 20 socket head cap screw (ISO 4762)": n,
+        "M4 hex nut (ISO 4032)": n,
+        "Wire rope stop (crimp ferrule) for 0.5 mm wire": n,
         "M3 mounting bolt and nut": DESIGN.base.bolt_count,
     }
     for item, count in hardware.items():
@@ -275,7 +278,7 @@ def test_bom_against_the_design_by_hand(bundle):
 
 def test_filament_is_measured_on_the_solids(bundle):
     """Filament per material: the written 3MF meshes' volumes x the copies x the density, and for
-    the spines the closed form of a round rod."""
+    the spine pieces a closed form: the ring, two pins, two collar tabs."""
     grams: dict[str, float] = {}
     for part, count in COUNTS.items():
         _, ((_, material, _, verts, obj),) = _read_3mf(bundle / f"print/{part}.3mf")
@@ -283,8 +286,11 @@ def test_filament_is_measured_on_the_solids(bundle):
     bom = _bom(bundle)
     for material, g in grams.items():
         assert float(bom[f"{material} filament"]["quantity"]) == pytest.approx(g, rel=0.01)
-    rod = math.pi / 4 * DESIGN.spines.section_diameter**2 * (D.length_mm + DESIGN.discs.thickness)
-    assert grams["TPU 95A"] == pytest.approx(4 * rod * 1.21 / 1000, rel=0.01)
+    s = DESIGN.spines
+    ring = math.pi * s.ring_diameter * s.ligament_thickness * s.ligament_width
+    pins = 2 * math.pi / 4 * s.section_diameter**2 * 4.5
+    tabs = 2 * s.ligament_width * s.collar_width * (10.0 - s.ring_diameter - s.ligament_thickness) / 2
+    assert grams["TPU 95A"] == pytest.approx(44 * (ring + pins + tabs) * 1.21 / 1000, rel=0.03)
 
 
 def test_assembly_guide_pdf(bundle):

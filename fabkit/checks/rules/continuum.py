@@ -9,6 +9,7 @@ checks, and the report lists what passed too. The numbers come from
 from __future__ import annotations
 
 from fabkit.checks.registry import Check, Severity, rule
+from fabkit.derived.continuum import M3_INSERT, connector_layout, connector_webs
 from fabkit.derived.continuum import ContinuumDerived as Derived
 from fabkit.params.continuum import ContinuumDesign
 
@@ -199,12 +200,19 @@ def tubes_fit_base(p: ContinuumDesign, d: Derived) -> Check:
     "connector-holds-tensioner",
     Severity.ERROR,
     "connector.width",
-    "the connector must be wider than the lead-screw nut flange with a wall on each side",
+    "the connector must take the nut flange, its inserts and the tensioner with walls between them: "
+    "lengthen or widen it, or shorten the tensioner's travel",
     kind=KIND,
 )
 def connector_fits(p: ContinuumDesign, d: Derived) -> list[Check]:
-    """The connector block takes the lead-screw nut flange and the tensioner's travel."""
+    """The connector block takes the lead-screw nut flange with a wall beside it, the M3 flange
+    screws reach through their heat-set inserts without bottoming, and the tensioner's channel, its
+    bolt and the insert holes keep printable walls to each other and to the lead-screw bore: the
+    bolt (the shortest ISO 4762 length through the cable seat at its slack end) cannot reach the
+    lead screw."""
     c = p.connector
+    lay = connector_layout(p)
+    webs = connector_webs(p)
     return [
         Check(
             "connector wall beside the nut flange",
@@ -213,12 +221,38 @@ def connector_fits(p: ContinuumDesign, d: Derived) -> list[Check]:
             p.printing.min_wall,
             "mm",
         ),
+        Check("M3 screw reach into its insert", lay.screw_reach, ">=", M3_INSERT[1], "mm"),
         Check(
-            "connector length left beside the tensioner travel",
-            c.length - c.tensioner_travel - c.nut_flange_diameter / 2,
+            "wall between the seat channel and the lead-screw bore",
+            webs["channel_to_bore"],
             ">=",
-            2 * p.printing.min_wall,
+            p.printing.min_wall,
             "mm",
+        ),
+        Check(
+            "tensioner bolt tip clear of the lead-screw bore",
+            webs["bolt_tip_to_bore"],
+            ">=",
+            p.printing.min_wall,
+            "mm",
+        ),
+        Check(
+            "web between the seat channel and an insert hole",
+            webs["channel_to_insert"],
+            ">=",
+            p.printing.min_web,
+            "mm",
+        ),
+        Check(
+            "web between an insert hole and the lead-screw bore",
+            webs["insert_to_bore"],
+            ">=",
+            p.printing.min_web,
+            "mm",
+        ),
+        Check("floor under the seat channel", webs["channel_floor"], ">=", p.printing.min_wall, "mm"),
+        Check(
+            "wall beside the seat channel", (c.width - lay.channel_width) / 2, ">=", p.printing.min_wall, "mm"
         ),
     ]
 
