@@ -264,8 +264,9 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 
 
 def cmd_benchmark(args: argparse.Namespace) -> int:
-    from fabkit.control.benchmark import public, run_benchmark
+    from fabkit.control.benchmark import FULL, QUICK, public, run_benchmark
 
+    size = FULL if args.full else QUICK
     robot = _robot(args.robot)
     folder = Path(args.output)
     if folder.exists() and not folder.is_dir():
@@ -275,13 +276,13 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
     try:
         report = run_benchmark(
             robot,
-            n_sim=args.n,
+            n_sim=args.n or size["n_sim"],
             n_real=args.real,
             n_targets=args.targets,
             seed=args.seed,
             dask_client=cl,
             progress=not args.quiet,
-            max_iter=args.max_iter,
+            max_iter=args.max_iter or size["max_iter"],
             log=None if args.quiet else (lambda m: print(f"fabkit: {m}", file=sys.stderr)),
         )
     finally:
@@ -445,11 +446,14 @@ def add_control_commands(sub) -> None:
 
     p = with_engine(with_robot(csub.add_parser("benchmark", help="the sim-to-real benchmark")))
     p.add_argument("-o", "--output", required=True, help="folder for benchmark.json")
-    p.add_argument("-n", type=_positive, default=10_000, help="simulated samples (default 10000)")
+    p.add_argument("--full", action="store_true", help="the full benchmark: 10000 samples, 400 epochs")
+    p.add_argument("-n", type=_positive, default=None, help="simulated samples (default 3000; --full 10000)")
     p.add_argument("--real", type=_positive, default=100, help="real (stand-in) samples (default 100)")
     p.add_argument("--targets", type=_positive, default=50, help="held-out targets (default 50)")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--max-iter", type=_positive, default=400, help="training epochs at most")
+    p.add_argument(
+        "--max-iter", type=_positive, default=None, help="training epochs at most (default 200; --full 400)"
+    )
     p.add_argument("--plots", action="store_true", help="also write errors.png")
     p.set_defaults(func=cmd_benchmark)
 

@@ -49,6 +49,10 @@ class StandIn:
 
 
 STAND_IN = StandIn()
+FULL = {"n_sim": 10_000, "max_iter": 400}
+"""The full benchmark's sizes (``fabkit control benchmark --full``)."""
+QUICK = {"n_sim": 3_000, "max_iter": 200}
+"""The default benchmark's sizes."""
 
 
 def _rotation(axis: np.ndarray, angle: float) -> np.ndarray:
@@ -125,7 +129,7 @@ def _stats(err: np.ndarray) -> dict[str, float]:
 def run_benchmark(
     robot: TendonRobot,
     *,
-    n_sim: int = 10_000,
+    n_sim: int = 3_000,
     n_real: int = 100,
     n_calibration: int = 20,
     n_targets: int = 50,
@@ -133,26 +137,33 @@ def run_benchmark(
     stand_in: StandIn = STAND_IN,
     dask_client: Any = None,
     progress: bool | Callable[[int, int], None] = False,
-    max_iter: int = 400,
+    max_iter: int = 200,
     log: Callable[[str], None] | None = None,
 ) -> dict[str, Any]:
-    """Run item 4; returns the report (JSON-ready) plus, under ``"_objects"``, what the plots need."""
+    """Run item 4; returns the report (JSON-ready) plus, under ``"_objects"``, what the plots need.
+
+    The defaults are the quick benchmark (3000 simulated samples, 200 epochs: a few minutes on
+    two cores); :data:`FULL` is the full one (10 000 samples, 400 epochs). ``log`` is told the
+    progress of every phase (calibration, babbling, training, evaluation)."""
     say = log or (lambda _msg: None)
     rng = np.random.default_rng(seed)
     spec = BabbleSpec()
     real = stand_in_robot(robot, stand_in)
     t0 = time.perf_counter()
+    say(f"phase 1/4, calibration: {n_real} tracked samples of the stand-in, E fitted on {n_calibration}...")
     lengths, tracked, _true = real_samples(real, n_real, spec, rng, stand_in.noise_mm)
     factor, rms = calibrate_modulus(robot, lengths[:n_calibration], tracked[:n_calibration])
-    say(f"calibrated E x {factor:.3f} on {n_calibration} real samples (rms {rms:.2f} mm)")
+    say(f"phase 1/4, calibration: E x {factor:.3f} (rms {rms:.2f} mm) in {time.perf_counter() - t0:.1f} s")
     sim = with_modulus_factor(robot, factor)
     t1 = time.perf_counter()
+    say(f"phase 2/4, babbling: {n_sim} simulated samples...")
     table = babble(sim, n_sim, seed=seed + 1, spec=spec, dask_client=dask_client, progress=progress)
     t2 = time.perf_counter()
-    say(f"babbled {len(table)} samples in {t2 - t1:.1f} s")
-    model = train(sim, table, lengths, tracked, modulus_factor=factor, seed=seed, max_iter=max_iter)
+    say(f"phase 2/4, babbling: {len(table)} samples in {t2 - t1:.1f} s")
+    say("phase 3/4, training: four models")
+    model = train(sim, table, lengths, tracked, modulus_factor=factor, seed=seed, max_iter=max_iter, log=say)
     t3 = time.perf_counter()
-    say(f"trained in {t3 - t2:.1f} s")
+    say(f"phase 3/4, training: {t3 - t2:.1f} s")
     # held-out targets: where the stand-in goes under other random inputs
     pulls = rng.uniform(spec.pull_min, spec.pull_max, (n_targets * 2, robot.tendons))
     tsol = real.solve_batch(real.rest_lengths_mm - pulls, mode="length")
@@ -162,13 +173,28 @@ def run_benchmark(
     current = np.repeat(plant(real.rest_lengths_mm[None]), len(targets), 0)  # tracked home position
     results: dict[str, np.ndarray] = {}
     commands: dict[str, np.ndarray] = {}
-    commands["inverse"] = model.policy_inverse(targets, current)
-    commands["A_open"], _ = model.policy_a(targets, current)
-    commands["A"], iters = model.policy_a(targets, current, plant)
-    commands["B"] = model.policy_b(targets, current)
-    commands["C"], switched = model.policy_c(targets, current, plant, E_C_MM)
-    for name, cmd in commands.items():
-        results[name] = np.linalg.norm(plant.true_tips(cmd) - targets, axis=1)
+    say(f"phase 4/4, evaluation: {len(targets)} held-out targets, 5 policies")
+    runs: list[tuple[str, Callable[[], Any]]] = [
+        ("inverse", lambda: model.policy_inverse(targets, current)),
+        ("A_open", lambda: model.policy_a(targets, current)[0]),
+        ("A", lambda: model.policy_a(targets, current, plant)),
+        ("B", lambda: model.policy_b(targets, current)),
+        ("C", lambda: model.policy_c(targets, current, plant, E_C_MM)),
+    ]
+    iters, switched = 0, np.zeros(0, bool)
+    for k, (name, run) in enumerate(runs, start=1):
+        t = time.perf_counter()
+        out = run()
+        if name == "A":
+            out, iters = out
+        elif name == "C":
+            out, switched = out
+        commands[name] = out
+        results[name] = np.linalg.norm(plant.true_tips(out) - targets, axis=1)
+        say(
+            f"phase 4/4, evaluation {k}/5: policy {name}, mean {results[name].mean():.2f} mm, "
+            f"in {time.perf_counter() - t:.1f} s"
+        )
     forward_err = np.linalg.norm(
         model.predict_tip(
             table[[f"L{i}_mm" for i in range(1, robot.tendons + 1)]].to_numpy(float)[:500],
@@ -211,4 +237,14 @@ def public(report: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in report.items() if not k.startswith("_")}
 
 
-__all__ = ["STAND_IN", "ControlModel", "StandIn", "TrackedRobot", "public", "run_benchmark", "stand_in_robot"]
+__all__ = [
+    "FULL",
+    "QUICK",
+    "STAND_IN",
+    "ControlModel",
+    "StandIn",
+    "TrackedRobot",
+    "public",
+    "run_benchmark",
+    "stand_in_robot",
+]

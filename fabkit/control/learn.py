@@ -26,6 +26,7 @@ import json
 import math
 import os
 import shutil
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -364,18 +365,32 @@ def train(
     modulus_factor: float = 1.0,
     seed: int = 0,
     max_iter: int = 400,
+    log: Callable[[str], None] | None = None,
 ) -> ControlModel:
     """See :func:`_train`. scikit-learn's ConvergenceWarnings are silenced: a GP length scale at its
     upper bound means that input does not matter (the fitted kernels are kept in ``info``), and an
-    MLP stopped at ``max_iter`` is reported there by its epoch count."""
+    MLP stopped at ``max_iter`` is reported there by its epoch count. ``log``: told as each network
+    starts and ends.
+
+    The BLAS runs single-threaded here: the networks' matrices are 128 x 64, far too small to share
+    between threads, and a threaded BLAS spends its time synchronising (measured on the 2-core
+    machine: 233 s against 11 s for one 200-epoch network on 4000 samples, issue 24, item 6)."""
     import warnings
 
     from sklearn.exceptions import ConvergenceWarning
+    from threadpoolctl import threadpool_limits
 
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), threadpool_limits(1):
         warnings.simplefilter("ignore", ConvergenceWarning)
         return _train(
-            sim, table, real_lengths, real_tips, modulus_factor=modulus_factor, seed=seed, max_iter=max_iter
+            sim,
+            table,
+            real_lengths,
+            real_tips,
+            modulus_factor=modulus_factor,
+            seed=seed,
+            max_iter=max_iter,
+            log=log or (lambda _m: None),
         )
 
 
@@ -388,6 +403,7 @@ def _train(
     modulus_factor: float = 1.0,
     seed: int = 0,
     max_iter: int = 400,
+    log: Callable[[str], None] = lambda _m: None,
 ) -> ControlModel:
     """Train the forward and inverse networks on the babbling ``table`` (a DataFrame of
     :mod:`fabkit.control.babble`), the GP error model on the real samples, and policy B's network.
@@ -402,21 +418,41 @@ def _train(
     canon = _cols(table, [f"C{i}_mm" for i in range(1, nt + 1)])
     before = _cols(table, ["x0_mm", "y0_mm", "z0_mm"])
     after = _cols(table, ["x_mm", "y_mm", "z_mm"])
-    forward = mlp(seed, max_iter=max_iter).fit(np.hstack([lengths, before]), after)
-    inverse = mlp(seed + 1, max_iter=max_iter).fit(np.hstack([before, after]), canon)
+
+    def fit(step: str, net: Any, x: np.ndarray, y: np.ndarray) -> Any:
+        log(f"training {step} on {len(x)} samples (at most {max_iter} epochs)...")
+        t = time.perf_counter()
+        net.fit(x, y)
+        log(f"training {step}: {_net(net).n_iter_} epochs in {time.perf_counter() - t:.1f} s")
+        return net
+
+    forward = fit(
+        "1/4, the forward network", mlp(seed, max_iter=max_iter), np.hstack([lengths, before]), after
+    )
+    inverse = fit(
+        "2/4, the inverse network", mlp(seed + 1, max_iter=max_iter), np.hstack([before, after]), canon
+    )
     # the error model, on the real samples: e = p_sim - p_exp as a function of (L, p_sim)
+    log(f"training 3/4, the error model (3 Gaussian processes on {len(real_lengths)} real samples)...")
+    t_gp = time.perf_counter()
     sol = sim.solve_batch(real_lengths, mode="length")
     ok = sol.converged
     x = np.hstack([real_lengths[ok], sol.tip_mm[ok]])
     e = sol.tip_mm[ok] - real_tips[ok]
     gps = [gaussian_process(x.shape[1], seed).fit(x, e[:, j]) for j in range(3)]
+    log(f"training 3/4, the error model: {time.perf_counter() - t_gp:.1f} s")
     model = ControlModel(
         sim=sim, forward=forward, inverse=inverse, error_models=gps, modulus_factor=modulus_factor
     )
     # policy B: the simulated data moved into the real workspace by the GP, then the inverse again
     corr_after = after - model.gp_error(lengths, after)
     corr_before = before - model.gp_error(lengths, before)
-    model.inverse_b = mlp(seed + 2, max_iter=max_iter).fit(np.hstack([corr_before, corr_after]), canon)
+    model.inverse_b = fit(
+        "4/4, policy B's inverse network",
+        mlp(seed + 2, max_iter=max_iter),
+        np.hstack([corr_before, corr_after]),
+        canon,
+    )
     model.info = {
         "samples": int(len(table)),
         "real_samples": int(ok.sum()),

@@ -65,7 +65,13 @@ def test_real_csv_round_trip_and_errors(tmp_path):
 
 
 def test_benchmark_pipeline_small_and_policy_a_beats_the_inverse_alone(tmp_path):
-    report = run_benchmark(ROBOT, n_sim=600, n_real=60, n_targets=12, seed=3, max_iter=60)
+    said: list[str] = []
+    report = run_benchmark(ROBOT, n_sim=600, n_real=60, n_targets=12, seed=3, max_iter=60, log=said.append)
+    # progress on every phase, and on each network and policy within training and evaluation
+    for phase in ("1/4, calibration", "2/4, babbling", "3/4, training", "4/4, evaluation"):
+        assert sum(phase in m for m in said) >= 2, phase
+    assert sum("training " in m and "epochs in" in m for m in said) == 3
+    assert sum("evaluation " in m and "policy" in m for m in said) == 5
     for name in ("inverse", "A", "A_open", "B", "C"):
         assert report[name]["mean_mm"] > 0 and report[name]["p90_mm"] >= report[name]["mean_mm"] * 0.5
     assert report["A"]["mean_mm"] < report["inverse"]["mean_mm"]
@@ -74,6 +80,18 @@ def test_benchmark_pipeline_small_and_policy_a_beats_the_inverse_alone(tmp_path)
     again = ControlModel.load(tmp_path / "model")
     t = report["_objects"]["targets"][:3]
     np.testing.assert_allclose(again.policy_inverse(t, t), model.policy_inverse(t, t))
+
+
+def test_stand_in_carries_the_builds_tendon_radius_play():
+    """Item 5: the stand-in's tendons run off their nominal radius by up to the hole play, (hole -
+    wire) / 2 = (1.5 - 0.5) / 2 mm, as STAND_IN places them."""
+    real = stand_in_robot(ROBOT, STAND_IN)
+    play = (ROBOT.design.discs.tendon_hole_diameter - ROBOT.design.tendons.diameter) / 2
+    radii = np.linalg.norm(real.model.tendon_offsets[:, :2], axis=1)
+    np.testing.assert_allclose(
+        radii - ROBOT.design.tendons.radius, np.array(STAND_IN.tendon_radius_play) * play
+    )
+    assert np.all(np.abs(radii - ROBOT.design.tendons.radius) <= play + 1e-12)
 
 
 def test_stand_in_differs_from_the_model():
