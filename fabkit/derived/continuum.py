@@ -21,6 +21,8 @@ import numpy as np
 
 from fabkit.params.continuum import ContinuumDesign
 
+GREENHILL = 7.837
+"""q_cr L^3 / EI of a column clamped at its foot and free at its top under its own weight."""
 SHEAR_FACTOR = 5.0 / 6.0
 """Timoshenko shear coefficient of a rectangular (and, near enough, a round) section."""
 GAUSS_POINTS = 48
@@ -74,6 +76,9 @@ class ContinuumDerived:
     """Smallest wall between any two holes of a disc (tendon holes and spine sockets)."""
     ring_tendon_clearance_mm: float
     """Smallest distance from a ring's footprint to the edge of a tendon hole."""
+    self_weight_buckling_ratio: float
+    """The robot's weight per length over the one it buckles under standing upright: q L^3 / (7.837
+    EI) (Greenhill's column under its own weight, clamped at the base, free at the tip)."""
     tendon_radius_play_mm: float
     """How far a tendon may run off its nominal radius in its hole: (hole - wire) / 2, the
     build's uncertainty on the moment arm r_i (the benchmark's stand-in perturbs r_i by it)."""
@@ -422,4 +427,5 @@ def derive_continuum(design: ContinuumDesign) -> ContinuumDerived:
         narrowest_hole_web_mm=narrowest_web_between_holes(design),
         ring_tendon_clearance_mm=ring_tendon_clearance(design),
         tendon_radius_play_mm=(d.tendon_hole_diameter - t.diameter) / 2,
+        self_weight_buckling_ratio=line * 1e-3 * 9.81 * length**3 / (GREENHILL * ei),
     )

@@ -50,7 +50,7 @@ def test_presets_trigger_no_error_and_no_warning(preset):
 
 def test_every_rule_belongs_to_a_kind_of_design():
     assert {r.kind for r in RULES.values()} == set(MODELS)
-    assert set(rules_of("continuum")) == {f"CR5{n:02d}" for n in range(1, 13)}
+    assert set(rules_of("continuum")) == {f"CR5{n:02d}" for n in range(1, 14)}
 
 
 @pytest.mark.parametrize("code", ["LJ102", "SP210"])
@@ -127,4 +127,5 @@ def test_codes_are_stable():
         "CR510": "connector-holds-tensioner",
         "CR511": "spine-compressibility-target",
         "CR512": "spine-piece-fits",
+        "CR513": "stands-under-its-weight",
     }

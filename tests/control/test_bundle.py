@@ -140,7 +140,7 @@ def test_parameters_and_drc(bundle):
     assert drc["ok"] is True and drc["design"] == "chapter-continuum"
     assert drc["params_sha256"] == params_sha256(DESIGN)
     assert drc["derived"]["length_mm"] == pytest.approx(11 * 20.0)
-    assert {f["code"] for f in drc["findings"]} == {f"CR5{n:02d}" for n in range(1, 13)}
+    assert {f["code"] for f in drc["findings"]} == {f"CR5{n:02d}" for n in range(1, 14)}
 
 
 def test_every_step_reads_back_in_occt_with_positive_volume(bundle):

@@ -299,3 +299,19 @@ def spine_piece_fits(p: ContinuumDesign, d: Derived) -> list[Check]:
         Check("ring's clearance to a tendon hole", d.ring_tendon_clearance_mm, ">=", _web(p), "mm"),
         Check("ring inside the disc", (outer**2 + half**2) ** 0.5, "<=", p.discs.diameter / 2, "mm"),
     ]
+
+
+@rule(
+    "CR513",
+    "stands-under-its-weight",
+    Severity.WARNING,
+    "discs.density",
+    "the robot is close to buckling under its own weight when it stands: lighter discs (infill), "
+    "stiffer rings or spines further out",
+    kind=KIND,
+)
+def stands_under_its_weight(p: ContinuumDesign, d: Derived) -> Check:
+    """Standing upright, the robot's weight stays below 90 % of the load it buckles under (Greenhill:
+    q L^3 = 7.837 EI); near it, a small tilt of the mount bends it far (the amplification goes with
+    1 / (1 - ratio))."""
+    return Check("weight over the self-weight buckling load", d.self_weight_buckling_ratio, "<=", 0.9, "")
