@@ -22,10 +22,10 @@ import pytest
 
 pytest.importorskip("cadquery")
 
-from fabkit.exporters.solids import step_bytes  # noqa: E402
-
+from fabkit.exporters import export  # noqa: E402
 from fabkit.generators.continuum import bill_of_materials  # noqa: E402
 from fabkit.generators.continuum_parts import printed_parts  # noqa: E402
+from fabkit.generators.solids import SolidModel  # noqa: E402
 from fabkit.params import ContinuumDesign, load_preset  # noqa: E402
 
 DESIGN = load_preset("chapter-continuum", ContinuumDesign)
@@ -59,7 +59,7 @@ def written(tmp_path_factory):
     out = {}
     for part in printed_parts(DESIGN):
         path = folder / f"{part.name}.step"
-        path.write_bytes(step_bytes([part.solid], [part.name]))
+        path.write_bytes(export(SolidModel.solid(part.name, part.solid), "step"))
         out[part.name] = cq.Shape.cast(read_step(path))
     return out
 

@@ -19,12 +19,13 @@ import pytest
 pytest.importorskip("cadquery")
 
 import scipy.sparse as sp  # noqa: E402
-from fabkit.exporters.solids import step_bytes  # noqa: E402
 from scipy.sparse.linalg import spsolve  # noqa: E402
 
 from fabkit.control import TendonRobot  # noqa: E402
 from fabkit.derived.continuum import derive_continuum  # noqa: E402
+from fabkit.exporters import export  # noqa: E402
 from fabkit.generators.continuum_parts import spine  # noqa: E402
+from fabkit.generators.solids import SolidModel  # noqa: E402
 from fabkit.params import ContinuumDesign, load_preset  # noqa: E402
 
 DESIGN = load_preset("chapter-continuum", ContinuumDesign)
@@ -50,7 +51,7 @@ def measured(tmp_path_factory):
     from OCP.gp import gp_Dir, gp_Pln, gp_Pnt
 
     path = tmp_path_factory.mktemp("spine") / "spine.step"
-    path.write_bytes(step_bytes([spine(DESIGN)], ["spine"]))
+    path.write_bytes(export(SolidModel.solid("spine", spine(DESIGN)), "step"))
     shape = read_step(path)
     solid = cq.Shape.cast(shape)
     box = solid.BoundingBox()
