@@ -133,7 +133,9 @@ def write_folder(folder: str | Path, files: dict[str, bytes]) -> list[str]:
     try:
         tmp = new_folder(folder.parent, f".{folder.name}.partial-{os.getpid()}-")
         for name, data in files.items():
-            (tmp / _safe_relative(name)).write_bytes(data)
+            dest = tmp / _safe_relative(name)
+            dest.parent.mkdir(parents=True, exist_ok=True)  # "meshes/NAME.stl"
+            dest.write_bytes(data)
         if folder.exists():
             old = new_folder(folder.parent, f".{folder.name}.old-{os.getpid()}-")
             os.rename(folder, old / "bundle")

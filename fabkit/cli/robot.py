@@ -1,4 +1,5 @@
-"""`fabkit robot fk | ik | classify | workspace`: the kinematics on a robot file, JSON out.
+"""`fabkit robot fk | ik | classify | workspace | urdf`: the kinematics on a robot file, JSON out;
+`urdf` writes the configured robot as URDF or MJCF with its meshes (docs/robot-description.md).
 
 Angles on the command line and in the JSON are degrees (radians too, in the JSON); lengths mm.
 Exit codes as `fabkit` (:mod:`fabkit.cli.common`): 0 success, 1 an unreachable target, 2 invalid
@@ -139,6 +140,117 @@ def cmd_workspace(args) -> int:
     return EXIT_OK
 
 
+DESCRIPTION_FORMATS = {"urdf": ".urdf", "mjcf": ".xml"}
+"""The robot-description formats and the suffix of each one's file."""
+
+
+def robot_name(path) -> str:
+    """A robot's name in its files: the robot file's stem (letters, digits, - and _), or
+    ``chapter_robot`` for the built-in robot."""
+    import re
+
+    if path is None:
+        return "chapter_robot"
+    return re.sub(r"[^A-Za-z0-9_-]+", "_", Path(path).stem) or "robot"
+
+
+def link_materials(spec):
+    """(design, derived) whose materials, membranes, layer stack and terminations a robot's
+    description takes: the link design of a ``preset:NAME`` link, fabkit's default design for
+    a built-in or ``link-geometry.json`` link (which carries no materials)."""
+    from fabkit.derived import derive
+    from fabkit.params.load import load_preset, validate
+    from fabkit.params.model import LinkDesign
+
+    geometry = spec.link.geometry
+    if geometry.startswith("preset:"):
+        design = load_preset(geometry.removeprefix("preset:"))
+    else:
+        design = validate(LinkDesign, {}, "default design")
+    return design, derive(design)
+
+
+def description_files(description, formats) -> dict[str, bytes]:
+    """The files of a robot description: ``<name>.urdf`` and/or ``<name>.xml`` (MJCF) and the
+    meshes they reference (``meshes/*.stl``), name -> bytes."""
+    from fabkit.exporters import export
+
+    files = {f"{description.name}{DESCRIPTION_FORMATS[f]}": export(description, f) for f in formats}
+    for name, mesh in description.mesh_files().items():
+        files[name] = export(mesh, "stl")
+    return files
+
+
+def description_summary(description) -> dict:
+    """Per body its mass (kg), centre of mass (m) and principal moments (kg m^2), for the JSON."""
+    import numpy as np
+
+    out = {}
+    for body in description.bodies:
+        if not body.solids:
+            continue
+        props = body.inertial
+        out[body.name] = {
+            "mass_kg": props.mass,
+            "centre_of_mass_m": _vec(props.centre * 1e-3),
+            "principal_moments_kg_m2": [float(x) for x in np.linalg.eigvalsh(props.inertia * 1e-6)],
+            "solids": [s.name for s in body.solids],
+        }
+    return out
+
+
+def cmd_urdf(args) -> int:
+    from fabkit.api import load_robot
+    from fabkit.bundle.writer import write_folder
+    from fabkit.errors import BundleError
+    from fabkit.generators.robot_description import robot_description
+    from fabkit.reconfig.workspace import LinkShape
+
+    out = Path(args.output)
+    formats = list(dict.fromkeys(args.formats or ["urdf"]))
+    robot, spec, geometry = load_robot(args.robot)
+    name = robot_name(args.robot)
+    if out.exists() and not out.is_dir():
+        raise BundleError(f"-o: {out} exists and is not a folder")
+    if out.is_dir() and any(
+        p.name != "meshes" and p.suffix not in DESCRIPTION_FORMATS.values() for p in out.iterdir()
+    ):
+        raise BundleError(
+            f"-o: {out} holds files other than a robot description's; give an empty or new folder"
+        )
+    bend = math.radians(spec.link.bend_angle)
+    shape = LinkShape(
+        segments=((spec.link.length, abs(bend) / spec.link.length),),
+        direction=(math.copysign(1.0, bend), 0.0, 0.0),
+        start=(0.0, 0.0, spec.base.height),
+        joint_offset=spec.distal.joint_offset,
+    )
+    design, derived = link_materials(spec)
+    description = robot_description(
+        name,
+        robot,
+        shape.centre_line(241),
+        link_diameter=geometry.diameter_mm,
+        design=design,
+        derived=derived,
+        base_height=spec.base.height,
+    )
+    files = description_files(description, formats)
+    write_folder(out, files)
+    emit(
+        {
+            "output": str(out),
+            "files": sorted(files),
+            "joints": {
+                j: {"configured_rad": v, "configured_deg": math.degrees(v)}
+                for j, v in description.configured.items()
+            },
+            "bodies": description_summary(description),
+        }
+    )
+    return EXIT_OK
+
+
 def add_robot_commands(sub) -> None:
     robot = sub.add_parser("robot", help="kinematics of the 2-DOF malleable robot")
     rsub = robot.add_subparsers(dest="robot_command", required=True, parser_class=type(robot))
@@ -176,3 +288,14 @@ def add_robot_commands(sub) -> None:
         help="samples per joint (8-512)",
     )
     p.set_defaults(func=cmd_workspace)
+
+    p = with_file(rsub.add_parser("urdf", help="the configured robot as URDF (or MJCF) with its meshes"))
+    p.add_argument("-o", "--output", required=True, help="folder for NAME.urdf (NAME.xml) and meshes/")
+    p.add_argument(
+        "--format",
+        dest="formats",
+        action="append",
+        choices=sorted(DESCRIPTION_FORMATS),
+        help="urdf (default) or mjcf; repeat for both",
+    )
+    p.set_defaults(func=cmd_urdf)

@@ -12,12 +12,13 @@ from collections.abc import Callable
 from typing import Any
 
 from fabkit.errors import BuildError
-from fabkit.exporters import dxf, glb, pdf, plot, ply, step, stl, svg, table, threemf
+from fabkit.exporters import dxf, glb, mjcf, pdf, plot, ply, step, stl, svg, table, threemf, urdf
 from fabkit.generators.bom import BomRow
 from fabkit.generators.document import Document
 from fabkit.generators.drawing import Drawing2D
 from fabkit.generators.mesh import Lines3D, Scene
 from fabkit.generators.prints import PrintProject
+from fabkit.generators.robot_description import RobotDescription
 from fabkit.generators.sewing import SewingGuide
 from fabkit.generators.solids import SolidModel
 from fabkit.meshes import Mesh, MeshScene
@@ -37,6 +38,8 @@ EXPORTERS: dict[tuple[type, str], Callable[..., bytes]] = {
     (Mesh, "ply"): ply.ply_bytes,
     (Mesh, "glb"): glb.mesh_glb,
     (MeshScene, "glb"): glb.glb_bytes,
+    (RobotDescription, "urdf"): urdf.urdf_bytes,
+    (RobotDescription, "mjcf"): mjcf.mjcf_bytes,
 }
 
 
