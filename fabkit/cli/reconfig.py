@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from fabkit.bundle.writer import make_folder, write_file
+from fabkit.bundle.writer import make_folder, write_file, write_folder
 from fabkit.cli.common import EXIT_FAILED, EXIT_OK, emit, fail, finite, point
 from fabkit.errors import BundleError, UsageError
 
@@ -170,14 +170,17 @@ def cmd_synth(args: argparse.Namespace) -> int:
     }
     index = scene_index(ws, candidates, p5, p6, files=files, extra={"limits": _limits_json(ws)})
     blobs["candidates.json"] = (json.dumps(index, indent=2) + "\n").encode()
+    descriptions = _candidate_descriptions(args, robot, candidates)
     make_folder(out)
     for name, data in blobs.items():
         write_file(out / name, data)
+    if descriptions:
+        write_folder(out / "urdf", descriptions)
     best = candidates[0]
     emit(
         {
             "output": str(out),
-            "files": sorted(blobs),
+            "files": sorted(blobs) + [f"urdf/{name}" for name in sorted(descriptions)],
             "candidates": len(candidates),
             "valid": sum(c.valid for c in candidates),
             "best": {
@@ -194,6 +197,36 @@ def cmd_synth(args: argparse.Namespace) -> int:
         }
     )
     return EXIT_OK
+
+
+def _candidate_descriptions(args: argparse.Namespace, robot: Any, candidates: Any) -> dict[str, bytes]:
+    """With --urdf or --mjcf: each valid candidate's robot description (``candidate_NN.urdf``,
+    ``candidate_NN.xml``, ``meshes/``), at its joint angles for the target; name -> bytes."""
+    formats = [f for f, wanted in (("urdf", args.urdf), ("mjcf", args.mjcf)) if wanted]
+    if not formats:
+        return {}
+    from fabkit.api import load_robot
+    from fabkit.cli.robot import description_files, link_materials
+    from fabkit.generators.robot_description import robot_description
+    from fabkit.reconfig.scene import candidate_node
+
+    _, spec, geometry = load_robot(args.robot)
+    design, derived = link_materials(spec)
+    files: dict[str, bytes] = {}
+    for cand in candidates:
+        if not cand.valid or cand.link_shape is None:
+            continue
+        description = robot_description(
+            candidate_node(cand),
+            cand.robot(),
+            cand.link_shape.centre_line(241),
+            link_diameter=geometry.diameter_mm,
+            design=design,
+            derived=derived,
+            base_height=spec.base.height,
+        )
+        files.update(description_files(description, formats))
+    return files
 
 
 def add_reconfig_commands(sub: Any) -> None:
@@ -257,4 +290,12 @@ def add_reconfig_commands(sub: Any) -> None:
         help="samples per joint of each candidate's workspace surface (8-256)",
     )
     p.add_argument("--all", action="store_true", help="also list the candidates the link cannot reach")
+    p.add_argument(
+        "--urdf",
+        action="store_true",
+        help="also write each valid candidate as a URDF with its meshes (urdf/candidate_NN.urdf)",
+    )
+    p.add_argument(
+        "--mjcf", action="store_true", help="also write each valid candidate as MJCF (urdf/candidate_NN.xml)"
+    )
     p.set_defaults(func=cmd_synth)
