@@ -21,26 +21,31 @@ FK_TOLERANCE_MM = 1e-6
 """The issue's bound; the files carry every digit of a double, so the readers' FK is ~1e-11 mm."""
 
 
-@pytest.fixture(scope="module")
-def robots(tmp_path_factory):
-    """(name, URDF path, MJCF path, fabkit's robot at the files' configuration) for the chapter's
-    robot and the first three valid candidates of a synthesis."""
+@pytest.fixture(scope="module", params=["chapter", "candidates"])
+def robots(request, tmp_path_factory):
+    """[(name, URDF path, MJCF path, fabkit's robot at the files' configuration)]: the chapter's
+    robot, or the first three valid candidates of a synthesis (its scene needs trimesh: the
+    light install writes the robot file's description only)."""
     from fabkit.cli import main
 
     out = tmp_path_factory.mktemp("urdf")
-    assert main(["robot", "urdf", "-o", str(out / "chapter"), "--format", "urdf", "--format", "mjcf"]) == 0
-    synth = out / "synth"
-    args = ["reconfig", "synth", "--chapter-limits", "--p5", "-736.9", "-73.7", "663.1"]
-    args += ["--p6", "-600", "-60", "640", "--n-dihedral", "12", "--grid", "8", "-o", str(synth)]
-    assert main([*args, "--urdf", "--mjcf"]) == 0
-    index = json.loads((synth / "candidates.json").read_text())
-    found = [("chapter_robot", out / "chapter", load_robot(None)[0])]
-    for cand in [c for c in index["candidates"] if c["valid"]][:3]:
-        points = np.array([cand["points_mm"][f"P{i}"] for i in range(6)])
-        found.append(
-            (f"candidate_{cand['candidate']:02d}", synth / "urdf", MalleableRobot.from_points(points))
-        )
-    assert len(found) == 4
+    if request.param == "chapter":
+        args = ["robot", "urdf", "-o", str(out), "--format", "urdf", "--format", "mjcf"]
+        assert main(args) == 0
+        found = [("chapter_robot", out, load_robot(None)[0])]
+    else:
+        pytest.importorskip("trimesh", reason="fabkit reconfig synth's scene needs trimesh")
+        args = ["reconfig", "synth", "--chapter-limits", "--p5", "-736.9", "-73.7", "663.1"]
+        args += ["--p6", "-600", "-60", "640", "--n-dihedral", "12", "--grid", "8", "-o", str(out)]
+        assert main([*args, "--urdf", "--mjcf"]) == 0
+        index = json.loads((out / "candidates.json").read_text())
+        found = []
+        for cand in [c for c in index["candidates"] if c["valid"]][:3]:
+            points = np.array([cand["points_mm"][f"P{i}"] for i in range(6)])
+            found.append(
+                (f"candidate_{cand['candidate']:02d}", out / "urdf", MalleableRobot.from_points(points))
+            )
+        assert len(found) == 3
     return [(name, folder / f"{name}.urdf", folder / f"{name}.xml", robot) for name, folder, robot in found]
 
 
@@ -91,6 +96,7 @@ def test_mujoco_forward_kinematics_is_fabkits(robots):
 
 
 def test_the_configured_keyframe_puts_tool0_at_the_robot_files_end_effector(robots):
+    """For a candidate: at its joint angles for the synthesis's target."""
     name, _, mjcf, robot = robots[0]
     model = mujoco.MjModel.from_xml_path(str(mjcf))
     data = mujoco.MjData(model)
