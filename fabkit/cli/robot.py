@@ -199,25 +199,15 @@ def description_summary(description) -> dict:
     return out
 
 
-def cmd_urdf(args) -> int:
+def robot_file_description(path):
+    """The robot description of a robot file (``None``: the chapter's robot), at its configured
+    joint angles: the link's centre line is the robot file's arc (one bend in the plane of the
+    base axis, as :func:`fabkit.kinematics.robot_points` sets it)."""
     from fabkit.api import load_robot
-    from fabkit.bundle.writer import write_folder
-    from fabkit.errors import BundleError
     from fabkit.generators.robot_description import robot_description
     from fabkit.reconfig.workspace import LinkShape
 
-    out = Path(args.output)
-    formats = list(dict.fromkeys(args.formats or ["urdf"]))
-    robot, spec, geometry = load_robot(args.robot)
-    name = robot_name(args.robot)
-    if out.exists() and not out.is_dir():
-        raise BundleError(f"-o: {out} exists and is not a folder")
-    if out.is_dir() and any(
-        p.name != "meshes" and p.suffix not in DESCRIPTION_FORMATS.values() for p in out.iterdir()
-    ):
-        raise BundleError(
-            f"-o: {out} holds files other than a robot description's; give an empty or new folder"
-        )
+    robot, spec, geometry = load_robot(path)
     bend = math.radians(spec.link.bend_angle)
     shape = LinkShape(
         segments=((spec.link.length, abs(bend) / spec.link.length),),
@@ -226,8 +216,8 @@ def cmd_urdf(args) -> int:
         joint_offset=spec.distal.joint_offset,
     )
     design, derived = link_materials(spec)
-    description = robot_description(
-        name,
+    return robot_description(
+        robot_name(path),
         robot,
         shape.centre_line(241),
         link_diameter=geometry.diameter_mm,
@@ -235,6 +225,23 @@ def cmd_urdf(args) -> int:
         derived=derived,
         base_height=spec.base.height,
     )
+
+
+def cmd_urdf(args) -> int:
+    from fabkit.bundle.writer import write_folder
+    from fabkit.errors import BundleError
+
+    out = Path(args.output)
+    formats = list(dict.fromkeys(args.formats or ["urdf"]))
+    if out.exists() and not out.is_dir():
+        raise BundleError(f"-o: {out} exists and is not a folder")
+    if out.is_dir() and any(
+        p.name != "meshes" and p.suffix not in DESCRIPTION_FORMATS.values() for p in out.iterdir()
+    ):
+        raise BundleError(
+            f"-o: {out} holds files other than a robot description's; give an empty or new folder"
+        )
+    description = robot_file_description(args.robot)
     files = description_files(description, formats)
     write_folder(out, files)
     emit(

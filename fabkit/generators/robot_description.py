@@ -234,7 +234,7 @@ class Body:
 @dataclass(frozen=True)
 class Joint:
     """A joint: ``origin`` (4, 4, mm) places the child's frame in the parent's at q = 0; a
-    ``continuous`` or ``revolute`` joint turns the child about ``axis`` (its frame's z)."""
+    ``continuous`` joint turns the child about ``axis`` (its frame's z), a ``fixed`` one not."""
 
     name: str
     kind: str  # "continuous" or "fixed"

@@ -142,3 +142,25 @@ def test_a_bad_robot_file_exits_2_and_writes_nothing(run_cli, tmp_path):
     code, _, err = run_cli("robot", "urdf", robot, "-o", tmp_path / "out")
     assert code == 2 and "link.length: 900 mm is outside the link's range 550-700 mm" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["robot.toml"]
+
+
+def test_pinocchio_reads_every_mesh_with_its_colour(robots):
+    from fabkit.generators.robot_description import COLOURS
+
+    for name, urdf, _, _ in robots:
+        model = pinocchio.buildModelFromUrdf(str(urdf))
+        visual = pinocchio.buildGeomFromUrdf(
+            model, str(urdf), pinocchio.GeometryType.VISUAL, package_dirs=[str(urdf.parent)]
+        )
+        assert [o.meshPath for o in visual.geometryObjects] == [
+            str(urdf.parent / "meshes" / f"{name}_{body}.stl")
+            for body in (
+                "base_link_base",
+                "malleable_link_sheath",
+                "malleable_link_terminations",
+                "distal_link_distal_tube",
+            )
+        ]
+        for o in visual.geometryObjects:
+            kind = next(k for k in COLOURS if o.meshPath.endswith(f"_{k}.stl"))
+            assert np.allclose(o.meshColor, COLOURS[kind], atol=1e-6), o.meshPath

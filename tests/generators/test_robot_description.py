@@ -166,3 +166,29 @@ def test_a_link_shorter_than_its_terminations_is_refused():
             derived=derived,
             base_height=60,
         )
+
+
+@pytest.mark.parametrize(("bend", "twist"), [(60.0, 30.0), (-45.0, 0.0), (0.0, -90.0), (120.0, 150.0)])
+def test_the_link_joins_the_base_to_the_distal_axis(tmp_path, bend, twist):
+    """The link's solids, placed at the robot file's joint angles, start where the link leaves the
+    base joint and their mount ends on the distal axis, at the foot of P5 (robot_points' J)."""
+    from fabkit.cli.robot import robot_file_description
+
+    path = tmp_path / "robot.toml"
+    path.write_text(f"[link]\nbend_angle = {bend}\ntwist = {twist}\n")
+    description = robot_file_description(path)
+    robot = load_robot(path)[0]
+    phi1, phi2 = robot.joint_angles()
+    pose = description.joints[0].origin @ _turn_z(phi1)
+    solids = {
+        s.name: s.mesh.vertices @ pose[:3, :3].T + pose[:3, 3]
+        for s in description.body("malleable_link").solids
+    }
+    p = robot.points
+    e = (p[4] - p[3]) / np.linalg.norm(p[4] - p[3])
+    foot = p[3] + ((p[5] - p[3]) @ e) * e
+    first_ring = solids["proximal_termination"][:SECTIONS].mean(axis=0)  # its outer ring at the start
+    assert np.linalg.norm(first_ring - [0.0, 0.0, 60.0]) < 1e-9  # where the link leaves the base joint
+    assert np.linalg.norm(solids["distal_joint_mount"][-1] - foot) < 1e-9  # the mount's far end disc centre
+    assert np.linalg.norm(solids["distal_joint_mount"][-2] - solids["distal_termination"].mean(axis=0)) < 40
+    assert np.linalg.norm(description.tool_pose((phi1, phi2))[:3, 3] - p[5]) < 1e-9
