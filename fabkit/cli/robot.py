@@ -181,8 +181,18 @@ def description_files(description, formats) -> dict[str, bytes]:
     return files
 
 
+def _solid_masses(body) -> dict[str, float]:
+    """A body's masses (kg) by solid, the spine's segments as one entry."""
+    out: dict[str, float] = {}
+    for solid in body.solids:
+        key = "spine_segments" if solid.name.startswith("spine_segment_") else solid.name
+        out[key] = out.get(key, 0.0) + solid.properties.mass
+    return out
+
+
 def description_summary(description) -> dict:
-    """Per body its mass (kg), centre of mass (m) and principal moments (kg m^2), for the JSON."""
+    """Per body its mass (kg), centre of mass (m), principal moments (kg m^2) and its solids'
+    masses (kg), for the JSON."""
     import numpy as np
 
     out = {}
@@ -194,7 +204,7 @@ def description_summary(description) -> dict:
             "mass_kg": props.mass,
             "centre_of_mass_m": _vec(props.centre * 1e-3),
             "principal_moments_kg_m2": [float(x) for x in np.linalg.eigvalsh(props.inertia * 1e-6)],
-            "solids": [s.name for s in body.solids],
+            "solids_kg": _solid_masses(body),
         }
     return out
 

@@ -27,8 +27,8 @@ Mass model (each solid a watertight mesh, its mass properties from the mesh and 
   three coaxial tubes swept along the centre line (the design's membrane thickness, derived layer
   stack, latex and Mylar densities); the two terminations as rigid rings of the design's length
   and wall around the sheath's ends; the distal joint's mount from the link's end to the distal
-  axis as a solid rigid cylinder of the link's diameter. The spine inside the sheath is left out
-  (its printed parts need the CAD stack; the description stays on the light install);
+  axis as a solid rigid cylinder of the link's diameter; the spine's segments as rigid rings at
+  its neutral pitch inside the sheath (:func:`spine_discs`; its ligaments left out);
 - the distal link: the chapter's 42 mm polypropylene tube from the distal axis to P5;
 - the base: a rigid cylinder about the base axis up to where the link leaves it.
 """
@@ -311,6 +311,38 @@ def _piece(line: FloatArray, s0: float, s1: float) -> FloatArray:
     return np.vstack([ends[0], line[inside], ends[1]])
 
 
+def spine_discs(design: LinkDesign, sheath_line: FloatArray, bore_radius: float) -> list[Solid]:
+    """The spine's segments as rigid rings (the design's segment diameter, bore and height) at its
+    neutral pitch (segment height + neutral gap) along the sheath's centre line, a neutral gap
+    from its start: as many as fit. The ligaments (flexible beams, a few per cent of the spine's
+    mass) are left out."""
+    sp = design.spine
+    if sp.segment_diameter / 2 > bore_radius:
+        raise RobotDescriptionError(
+            f"spine.segment_diameter: {sp.segment_diameter:g} mm does not fit inside the link's inner "
+            f"membrane ({2 * bore_radius:.3g} mm across)"
+        )
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(sheath_line, axis=0), axis=1))])
+    pitch = sp.segment_height + sp.neutral_gap
+    count = int((s[-1] - sp.neutral_gap) // pitch)
+    rigid = design.materials.rigid
+    return [
+        Solid(
+            f"spine_segment_{k + 1:03d}",
+            rigid.name,
+            rigid.density,
+            swept_tube(
+                _piece(
+                    sheath_line, sp.neutral_gap + k * pitch, sp.neutral_gap + k * pitch + sp.segment_height
+                ),
+                sp.segment_diameter / 2,
+                sp.bore / 2,
+            ),
+        )
+        for k in range(count)
+    ]
+
+
 def robot_description(
     name: str,
     robot: MalleableRobot,
@@ -378,7 +410,7 @@ def robot_description(
         rigid.append(
             Solid("distal_joint_mount", mat.rigid.name, mat.rigid.density, swept_tube(mount, radius))
         )
-    link_solids += rigid
+    link_solids += rigid + spine_discs(design, sheath_line, radii[3])
     sheath_visual = swept_tube(sheath_line, radii[0], radii[3])
 
     tube_r = DISTAL_TUBE_DIAMETER_MM / 2

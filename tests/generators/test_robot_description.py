@@ -102,7 +102,14 @@ def test_masses_are_the_bom_densities_times_the_solids_volumes(chapter):
         + 2 * annulus(r + term.wall, radii[3] - term.wall, term.length) * m.rigid.density
         + annulus(r, 0, spec.distal.joint_offset) * m.rigid.density
     ) * 1e-3  # kg
-    assert description.body("malleable_link").inertial.mass == pytest.approx(expected, rel=0.01)
+    sp = design.spine
+    segments = math.floor((sheath - sp.neutral_gap) / (sp.segment_height + sp.neutral_gap))
+    assert segments == 42  # (520 mm of sheath - a 4.1 mm gap) at a 12.1 mm pitch: 42.98
+    spine = segments * annulus(sp.segment_diameter / 2, sp.bore / 2, sp.segment_height) * m.rigid.density
+    expected += spine * 1e-3
+    link = description.body("malleable_link")
+    assert sum(s.name.startswith("spine_segment_") for s in link.solids) == segments
+    assert link.inertial.mass == pytest.approx(expected, rel=0.01)
     tube = DISTAL_TUBE_DIAMETER_MM / 2
     distal = annulus(tube, tube - DISTAL_TUBE_WALL_MM, spec.distal.reach) * POLYPROPYLENE_G_CM3 * 1e-3
     assert description.body("distal_link").inertial.mass == pytest.approx(distal, rel=0.01)
