@@ -33,13 +33,17 @@ def numbers(values) -> str:
 
 
 def rpy(rotation: np.ndarray) -> tuple[float, float, float]:
-    """URDF's roll, pitch, yaw (rad) of a rotation matrix R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    """URDF's roll, pitch, yaw (rad) of a rotation matrix R = Rz(yaw) Ry(pitch) Rx(roll).
+
+    Yaw first, from the first column; roll and pitch then from M = Rz(-yaw) R = Ry(pitch) Rx(roll),
+    whose entries they appear in with unit weight, so the angles give R back to a few 1e-16 even
+    near pitch = +-90 deg (where the textbook atan2(r21, r22) for roll divides by cos(pitch))."""
     r = np.asarray(rotation, dtype=float)
-    cos_pitch = math.hypot(r[0, 0], r[1, 0])
-    pitch = math.atan2(-r[2, 0], cos_pitch)
-    if cos_pitch > 1e-9:
-        return math.atan2(r[2, 1], r[2, 2]), pitch, math.atan2(r[1, 0], r[0, 0])
-    return math.atan2(-r[1, 2], r[1, 1]), pitch, 0.0
+    yaw = math.atan2(r[1, 0], r[0, 0])
+    c, s = math.cos(yaw), math.sin(yaw)
+    pitch = math.atan2(-r[2, 0], c * r[0, 0] + s * r[1, 0])
+    roll = math.atan2(-(c * r[1, 2] - s * r[0, 2]), c * r[1, 1] - s * r[0, 1])
+    return roll, pitch, yaw
 
 
 def _origin(matrix: np.ndarray, indent: str) -> str:

@@ -164,3 +164,49 @@ def test_pinocchio_reads_every_mesh_with_its_colour(robots):
         for o in visual.geometryObjects:
             kind = next(k for k in COLOURS if o.meshPath.endswith(f"_{k}.stl"))
             assert np.allclose(o.meshColor, COLOURS[kind], atol=1e-6), o.meshPath
+
+
+def _rpy_matrix(roll, pitch, yaw):
+    def turn(axis, angle):
+        c, s = np.cos(angle), np.sin(angle)
+        i, j = [k for k in range(3) if k != axis]
+        m = np.eye(3)
+        m[i, i], m[i, j], m[j, i], m[j, j] = c, -s, s, c
+        return m if axis != 1 else m.T  # about y the sine's sign turns
+
+    return turn(2, yaw) @ turn(1, pitch) @ turn(0, roll)
+
+
+def test_rpy_gives_the_rotation_back_even_at_the_gimbal_lock():
+    from fabkit.exporters.urdf import rpy
+
+    rng = np.random.default_rng(11)
+    rotations = [np.linalg.qr(rng.normal(size=(3, 3)))[0] for _ in range(200)]
+    rotations = [q * np.sign(np.linalg.det(q)) for q in rotations]
+    for pitch in (np.pi / 2, -np.pi / 2, np.pi / 2 - 1e-8, -np.pi / 2 + 3e-9):
+        rotations += [_rpy_matrix(a, pitch, b) for a, b in rng.uniform(-np.pi, np.pi, (20, 2))]
+    for r in rotations:
+        assert np.abs(_rpy_matrix(*rpy(r)) - r).max() < 1e-14
+
+
+def test_the_readers_tool0_frame_is_fabkits(run_cli, tmp_path):
+    """Orientation too: tool0's axes in Pinocchio and MuJoCo are the description's (z along the
+    distal link, x along the distal axis)."""
+    from fabkit.cli.robot import robot_file_description
+
+    code, _, err = run_cli("robot", "urdf", "-o", tmp_path, "--format", "urdf", "--format", "mjcf")
+    assert code == 0, err
+    urdf, mjcf = tmp_path / "chapter_robot.urdf", tmp_path / "chapter_robot.xml"
+    description = robot_file_description(None)
+    model = pinocchio.buildModelFromUrdf(str(urdf))
+    data = model.createData()
+    mj = mujoco.MjModel.from_xml_path(str(mjcf))
+    mj_data = mujoco.MjData(mj)
+    site = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_SITE, "tool0")
+    for a, b in _angles(5)[:100]:
+        pose = description.tool_pose((a, b))
+        pinocchio.framesForwardKinematics(model, data, np.array([np.cos(a), np.sin(a), np.cos(b), np.sin(b)]))
+        assert np.abs(data.oMf[model.getFrameId("tool0")].rotation - pose[:3, :3]).max() < 1e-12
+        mj_data.qpos[:] = (a, b)
+        mujoco.mj_kinematics(mj, mj_data)
+        assert np.abs(mj_data.site_xmat[site].reshape(3, 3) - pose[:3, :3]).max() < 1e-12
