@@ -32,8 +32,9 @@ def main() -> None:
 
     from scipy.integrate import solve_ivp
 
+    from fabkit.cluster import dask_client
     from fabkit.control import TendonRobot, rod
-    from fabkit.control.babble import BabbleSpec, babble, client
+    from fabkit.control.babble import BabbleSpec, babble
 
     robot = TendonRobot.from_preset("chapter-continuum")
     rest = robot.rest_lengths_mm
@@ -100,15 +101,11 @@ def main() -> None:
     t = time.perf_counter()
     babble(robot, args.babble, seed=1, spec=spec)
     single = time.perf_counter() - t
-    cl = client(workers=2, processes=True)
-    try:
+    with dask_client(workers=2, processes=True) as cl:
         babble(robot, 200, seed=2, spec=spec, dask_client=cl)  # warm the workers (numba cache, imports)
         t = time.perf_counter()
         babble(robot, args.babble, seed=1, spec=spec, dask_client=cl)
         multi = time.perf_counter() - t
-    finally:
-        cl.close()
-        cl.cluster.close()
     print(
         f"babbling {args.babble} samples: one process {args.babble / single:7.0f} samples/s, "
         f"local cluster (2 processes) {args.babble / multi:7.0f} samples/s: x {single / multi:.2f}"

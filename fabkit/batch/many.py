@@ -141,10 +141,10 @@ def build_many(
     list of BuildResult
         One per path, in the order given.
     """
-    from distributed import Client, LocalCluster, as_completed
+    from distributed import as_completed
 
     from fabkit.bundle.writer import make_folder
-    from fabkit.errors import UsageError
+    from fabkit.cluster import dask_client
 
     out = Path(out)
     make_folder(out)
@@ -157,19 +157,8 @@ def build_many(
         if progress:
             progress(done, total, r)
     if where:
-        cluster = None
-        if scheduler:
-            try:
-                client = Client(scheduler)
-            except OSError as exc:  # no scheduler there, or it does not answer
-                raise UsageError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
-        else:
-            n = workers or os.cpu_count() or 1
-            cluster = LocalCluster(
-                n_workers=min(n, len(where)), threads_per_worker=1, processes=True, dashboard_address=None
-            )
-            client = Client(cluster)
-        try:
+        n = workers or os.cpu_count() or 1
+        with dask_client(scheduler, min(n, len(where))) as client:
             futures = {
                 client.submit(build_one, path, str(target), groups, force, pure=False): path
                 for path, target in where.items()
@@ -190,10 +179,6 @@ def build_many(
                 done += 1
                 if progress:
                     progress(done, total, result)
-        finally:
-            client.close()
-            if cluster is not None:
-                cluster.close()
     return [results[p] for p in paths]
 
 

@@ -81,12 +81,16 @@ def cmd_solve(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _client(args: argparse.Namespace):
-    from fabkit.control.babble import client
+def _cluster(args: argparse.Namespace):
+    """The Dask client of the command's --scheduler or --workers, for a with block (None with
+    --workers 0: this process)."""
+    import contextlib
+
+    from fabkit.cluster import dask_client
 
     if args.workers == 0 and not args.scheduler:
-        return None
-    return client(args.scheduler, workers=args.workers or 2)
+        return contextlib.nullcontext(None)
+    return dask_client(args.scheduler, workers=args.workers or 2)
 
 
 def cmd_babble(args: argparse.Namespace) -> int:
@@ -97,14 +101,8 @@ def cmd_babble(args: argparse.Namespace) -> int:
     if out.suffix.lower() not in (".parquet", ".csv"):
         raise UsageError(f"-o: {out.name}: the table must be .parquet or .csv")
     check_writable(out)
-    cl = _client(args)
-    try:
+    with _cluster(args) as cl:
         frame = babble(robot, args.n, seed=args.seed, dask_client=cl, progress=not args.quiet)
-    finally:
-        if cl is not None:
-            cl.close()
-            if not args.scheduler:
-                cl.cluster.close()
     write_file(out, table_bytes(frame, out.suffix))
     emit(
         {
@@ -162,8 +160,7 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
     if folder.exists() and not folder.is_dir():
         raise BundleError(f"{folder}: exists and is not a folder")
     check_writable(folder)
-    cl = _client(args)
-    try:
+    with _cluster(args) as cl:
         report = run_benchmark(
             robot,
             n_sim=args.n or size["n_sim"],
@@ -175,11 +172,6 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
             max_iter=args.max_iter or size["max_iter"],
             log=None if args.quiet else (lambda m: print(f"fabkit: {m}", file=sys.stderr)),
         )
-    finally:
-        if cl is not None:
-            cl.close()
-            if not args.scheduler:
-                cl.cluster.close()
     make_folder(folder)
     data = public(report)
     write_file(folder / "benchmark.json", (json.dumps(data, indent=2) + "\n").encode())

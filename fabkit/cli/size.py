@@ -118,7 +118,6 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     import time
 
     from fabkit.bundle.writer import make_folder, write_file
-    from fabkit.errors import UsageError
     from fabkit.params.load import read_toml
     from fabkit.sizing.report import sweep_files
     from fabkit.sizing.sweep import read_space, run
@@ -127,21 +126,13 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     space = read_space(read_toml(args.space), args.space)
     out = Path(args.output)
     make_folder(out)
-    client = None
-    submit = None
     if args.scheduler:
-        from distributed import Client
+        from fabkit.cluster import dask_client
 
-        try:
-            client = Client(args.scheduler)
-        except OSError as exc:  # no scheduler there, or it does not answer
-            raise UsageError(f"--scheduler {args.scheduler}: cannot connect ({exc})") from None
-        submit = client.submit
-    try:
-        table = run(space, submit, _progress_bar("fabkit sweep", args.quiet))
-    finally:
-        if client is not None:
-            client.close()
+        with dask_client(args.scheduler) as client:
+            table = run(space, client.submit, _progress_bar("fabkit sweep", args.quiet))
+    else:
+        table = run(space, None, _progress_bar("fabkit sweep", args.quiet))
     files, front = sweep_files(space, table, args.space, args.max_front)
     for name, data in files.items():
         write_file(out / name, data, parents=True)

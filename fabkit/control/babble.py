@@ -96,24 +96,6 @@ def babble_walk(
     return out
 
 
-def client(scheduler: str | None = None, workers: int = 2, processes: bool = True) -> Any:
-    """A Dask client: connected to ``scheduler`` (an address such as ``tcp://host:8786``), or to a new
-    local cluster of ``workers`` single-threaded processes (the machine's cores)."""
-    from dask.distributed import Client, LocalCluster
-
-    if scheduler:
-        from fabkit.errors import UsageError
-
-        try:
-            return Client(scheduler)
-        except OSError as exc:  # no scheduler there, or it does not answer
-            raise UsageError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
-    cluster = LocalCluster(
-        n_workers=workers, threads_per_worker=1, processes=processes, dashboard_address=None, silence_logs=40
-    )
-    return Client(cluster)
-
-
 def babble(
     robot: TendonRobot,
     n: int,

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from fabkit.bundle.writer import write_folder
+from fabkit.cluster import dask_client
 from fabkit.control import TendonRobot
-from fabkit.control.babble import BabbleSpec, babble, client, columns, read_table, table_bytes
+from fabkit.control.babble import BabbleSpec, babble, columns, read_table, table_bytes
 from fabkit.control.benchmark import STAND_IN, run_benchmark, stand_in_robot
 from fabkit.control.learn import (
     ControlModel,
@@ -24,12 +25,8 @@ SPEC = BabbleSpec(walk_length=40)
 
 def test_babbling_on_a_local_cluster_matches_one_process(tmp_path):
     local = babble(ROBOT, 100, seed=7, spec=SPEC)
-    cl = client(workers=2, processes=False)
-    try:
+    with dask_client(workers=2, processes=False) as cl:
         remote = babble(ROBOT, 100, seed=7, spec=SPEC, dask_client=cl)
-    finally:
-        cl.close()
-        cl.cluster.close()
     assert list(local.columns) == columns(4) and len(local) == 100
     np.testing.assert_allclose(remote[["x_mm", "y_mm", "z_mm"]], local[["x_mm", "y_mm", "z_mm"]])
     assert local["converged"].all()
