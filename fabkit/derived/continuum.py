@@ -307,7 +307,12 @@ class ConnectorLayout:
     channel_width: float
     """Across the channel: the M4 nut's width across flats plus the fit clearance each side."""
     channel_floor: float
-    """Height of the channel's floor: below the nut's lower corner by the fit clearance."""
+    """Height of the channel's floor: below the nut's lower corner (the nut on the bolt, the bolt
+    sagging to the bottom of its clearance hole) by the wire and the fit clearance on each side of
+    it, so that the wire passes under the nut at any point of its travel."""
+    wire_gap: float
+    """Clearance between the wire on the channel's floor and the nut's lower corner, the bolt at
+    the bottom of its clearance hole."""
     bolt_hole: float
     """Clearance hole of the tensioner bolt through the end wall (ISO 273 medium)."""
     bolt_length: float
@@ -336,6 +341,10 @@ def connector_layout(design: ContinuumDesign) -> ConnectorLayout:
     x0 = min(tip, x1 - c.tensioner_travel - m_nut) - fit
     corner = s_af / math.cos(math.pi / 6)
     reach = FLANGE_SCREW_MM - c.nut_flange_thickness
+    bolt_hole = ISO_CLEARANCE_273.get(size, size * 1.12)
+    sag = (bolt_hole - size) / 2  # the bolt, and the nut on it, at the bottom of the clearance hole
+    wire = design.tendons.diameter
+    floor = c.height / 2 - corner / 2 - sag - fit - wire - fit
     return ConnectorLayout(
         bore_x=bore_x,
         bore_diameter=c.lead_screw_diameter + 2 * fit,
@@ -344,8 +353,9 @@ def connector_layout(design: ContinuumDesign) -> ConnectorLayout:
         screw_reach=reach,
         channel_x=(x0, x1),
         channel_width=s_af + 2 * fit,
-        channel_floor=c.height / 2 - corner / 2 - fit,
-        bolt_hole=ISO_CLEARANCE_273.get(size, size * 1.12),
+        channel_floor=floor,
+        wire_gap=c.height / 2 - corner / 2 - sag - floor - wire,
+        bolt_hole=bolt_hole,
         bolt_length=bolt,
         bolt_tip_x=tip,
         wire_hole_x=x0 + 1.0,

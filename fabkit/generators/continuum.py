@@ -354,16 +354,19 @@ STEPS = [
         "Mount the connectors and tension the tendons",
         "connector",
         "Press an M3 heat-set insert into each of a connector's four {insert:g} mm holes with a "
-        "soldering iron (about 220 C for PETG), flush with the top face. Drop an M{bolt:g} nut, the "
-        "cable seat, into the open channel, its flats against the channel's walls, and screw the "
-        "M{bolt:g} x {bolt_l:g} bolt in through the end wall and the nut until the nut sits at the "
-        "channel's far end. Fix the T8 nut on the top face with four M3 x {m3:g} screws into the "
-        "inserts and drive the connector onto its motor's lead screw. Pass the wire up through the "
-        "hole in the channel's floor, along the channel under the nut and out past its bolt-side "
-        "face; crimp a stop on the wire there. Turn the bolt to draw the nut and the stop towards "
-        "the bolt's head until the wire is just taut with the robot straight (up to {travel:g} mm "
-        "of travel). Tension all {n} tendons equally: the robot must stay straight and keep its "
-        "{length:.0f} mm; `fabkit control solve` then maps motor displacements to shapes.",
+        "soldering iron (about 220 C for PETG), flush with the top face. Fix the T8 nut on the top "
+        "face with four M3 x {m3:g} screws into the inserts and drive the connector onto its motor's "
+        "lead screw. Then, in this order: (1) pass the wire up through the hole in the channel's "
+        "floor, at the channel's far end, and lay it along the floor towards the end wall; (2) "
+        "drop an M{bolt:g} nut, the cable seat, into the open channel over the wire, its flats "
+        "against the channel's walls; (3) screw the M{bolt:g} x {bolt_l:g} bolt in through the end "
+        "wall and the nut until the nut sits at the channel's far end, over the wire's hole: the "
+        "wire runs under the nut, {wire_gap:.1f} mm clear of its lowest corner; (4) pull the wire "
+        "taut and crimp a stop on it against the nut's bolt-side face. Turn the bolt to draw the "
+        "nut and the stop towards the bolt's head until the wire is just taut with the robot "
+        "straight (up to {travel:g} mm of travel). Tension all {n} tendons equally: the robot must "
+        "stay straight and keep its {length:.0f} mm; `fabkit control solve` then maps motor "
+        "displacements to shapes.",
     ),
 ]
 
@@ -443,6 +446,7 @@ def assembly_guide(
         "tube_l": design.tendons.conduit_length,
         "bolt": design.connector.tensioner_bolt,
         "bolt_l": connector_layout(design).bolt_length,
+        "wire_gap": connector_layout(design).wire_gap,
         "insert": M3_INSERT[0],
         "m3": FLANGE_SCREW_MM,
         "travel": design.connector.tensioner_travel,

@@ -136,6 +136,31 @@ def test_the_seat_channel_fits_an_iso_4032_m4_nut_and_stops_it_turning(written):
     assert fb.xlen >= DESIGN.connector.tensioner_travel + m
 
 
+def test_the_wire_passes_under_the_nut_with_clearance(written):
+    """The wire runs from its hole in the channel's floor under the cable seat to the crimp stop
+    on the nut's bolt-side face (audit 24, finding 1: 0.20 mm under a full-size nut for a 0.5 mm
+    wire at main)."""
+    con = written["connector"]
+    s, _ = ISO_4032["M4"]
+    (bolt,) = holes(con, ISO_273_MEDIUM["M4"], X)
+    sag = (bolt[0] - 4.0) / 2  # an M4 bolt at the bottom of its clearance hole, the nut on it
+    lowest_corner = bolt[2][2] - sag - s / math.cos(math.pi / 6) / 2  # a full-size nut (e_max)
+    floor_z = max(
+        f.Center().z
+        for f in con.Faces()
+        if f.geomType() == "PLANE"
+        and f.normalAt().z > 1 - 1e-9
+        and abs(f.Center().y) < 1e-6
+        and f.Center().z < DESIGN.connector.height - 1e-6
+    )
+    wire = DESIGN.tendons.diameter
+    assert lowest_corner - floor_z >= wire + FIT - 1e-9  # the wire and a fit clearance above it
+    assert floor_z >= DESIGN.printing.min_wall  # a printable floor still under it
+    # the wire's hole goes through the floor inside the channel, under the nut's slack position
+    (hole,) = holes(con, DESIGN.discs.tendon_hole_diameter, Z)
+    assert hole[3].zmin == pytest.approx(0.0) and hole[3].zmax == pytest.approx(floor_z)
+
+
 def test_the_tensioner_bolt_cannot_reach_the_lead_screw(written):
     con = written["connector"]
     box = con.BoundingBox()
