@@ -131,23 +131,16 @@ def plate_files(provenance: Provenance, parts: list, plates: list, print_meshes:
 # --- docs ---------------------------------------------------------------------------------------
 
 
-@step("continuum-rest-lengths", "docs", needs=("design",), makes=("rest_lengths",), kind=KIND)
-def rest_lengths(design: ContinuumDesign) -> tuple[Any]:
-    from fabkit.control.robot import TendonRobot
-
-    return (TendonRobot(design).rest_lengths_mm,)
-
-
 @step(
     "continuum-bom",
     "docs",
-    needs=("design", "rest_lengths"),
+    needs=("design",),
     optional=("parts",),
     makes=("bom_rows",),
     heavy=True,
     kind=KIND,
 )
-def bom(design: ContinuumDesign, rest_lengths: Any, parts: list | None) -> tuple[Any]:
+def bom(design: ContinuumDesign, parts: list | None) -> tuple[Any]:
     """The parts list; the filament is measured on the CAD solids, so only with the CAD stack."""
     from fabkit.derived.continuum import printed_counts
     from fabkit.generators.continuum import bill_of_materials, densities
@@ -163,7 +156,6 @@ def bom(design: ContinuumDesign, rest_lengths: Any, parts: list | None) -> tuple
     return (
         bill_of_materials(
             design,
-            rest_lengths_mm=rest_lengths,
             filament_g=filament,
             part_counts=printed_counts(design),
         ),
@@ -240,7 +232,7 @@ def preview_files(figures: dict) -> list[Product]:
 @step(
     "continuum-guide",
     "docs",
-    needs=("design", "derived", "report", "provenance", "bom_rows", "rest_lengths"),
+    needs=("design", "derived", "report", "provenance", "bom_rows"),
     optional=("parts", "plates", "figures"),
     heavy=True,
     kind=KIND,
@@ -251,7 +243,6 @@ def guide(
     report: Any,
     provenance: Provenance,
     bom_rows: list,
-    rest_lengths: Any,
     parts: list | None,
     plates: list | None,
     figures: dict | None,
@@ -273,7 +264,6 @@ def guide(
                 "plate: " + ", ".join(f"{n} x {c}" for c, n in sorted(plate.counts().items())),
             ]
         )
-    wire = float(fab.wire_lengths_mm(design, rest_lengths).mean())
     figures = {**figures, "connector": figures["connector-step"]} if figures else {}
     doc = fab.assembly_guide(
         design,
@@ -283,7 +273,6 @@ def guide(
         prints,
         figures,
         plates=per_kind,
-        wire_mm=wire,
         metadata=provenance.fields(),
     )
     return [Product("assembly-guide", "assembly-guide.pdf", export(doc, "pdf"))]

@@ -79,6 +79,9 @@ class ContinuumDerived:
     self_weight_buckling_ratio: float
     """The robot's weight per length over the one it buckles under standing upright: q L^3 / (7.837
     EI) (Greenhill's column under its own weight, clamped at the base, free at the tip)."""
+    wire_cut_length_mm: float
+    """Steel wire to cut per tendon (:func:`wire_cut`): its path through the parts with both crimp
+    stops and a tail to hold while crimping each."""
     tendon_radius_play_mm: float
     """How far a tendon may run off its nominal radius in its hole: (hole - wire) / 2, the
     build's uncertainty on the moment arm r_i (the benchmark's stand-in perturbs r_i by it)."""
@@ -389,6 +392,51 @@ def connector_webs(design: ContinuumDesign) -> dict[str, float]:
     }
 
 
+def base_tube_socket_depth(design: ContinuumDesign) -> float:
+    """Depth of the base plate's Teflon-tube sockets from below: 60 % of the plate, mm."""
+    return design.base.thickness * 0.6
+
+
+CRIMP_TAIL_MM = 10.0
+"""Wire left past each crimp stop to hold the wire taut while crimping (cut off after), mm."""
+
+
+@dataclass(frozen=True)
+class WireCut:
+    """One tendon's wire, from the tip to the connector, as the parts route it (mm)."""
+
+    spine: float
+    """From the PTFE tube's end in the base plate's socket up to the tip disc's upper face, the
+    stack as printed (base plate, then the discs at their pitch)."""
+    conduit: float
+    """In the PTFE tube, base plate to the connector's lower face (``tendons.conduit_length``)."""
+    connector: float
+    """From the connector's lower face up through its floor and along the channel to the cable
+    seat's bolt-side face, the seat at the slack end of its travel."""
+    stops: float
+    """The two crimp stops (above the tip disc and in front of the seat), each with its tail."""
+
+    @property
+    def total(self) -> float:
+        """The length to cut."""
+        return self.spine + self.conduit + self.connector + self.stops
+
+
+def wire_cut(design: ContinuumDesign) -> WireCut:
+    """The wire to cut per tendon, from the parts: the straight robot as stacked, the conduit, the
+    connector's channel (:func:`connector_layout`) and two crimp stops with their tails."""
+    d, t = design.discs, design.tendons
+    lay = connector_layout(design)
+    return WireCut(
+        spine=design.base.thickness
+        - base_tube_socket_depth(design)
+        + (d.count - 1) * (d.thickness + d.spacing),
+        conduit=t.conduit_length,
+        connector=lay.channel_floor + lay.channel_x[0] + lay.nut_size[1] - lay.wire_hole_x,
+        stops=2 * (t.ferrule_length + CRIMP_TAIL_MM),
+    )
+
+
 def derive_continuum(design: ContinuumDesign) -> ContinuumDerived:
     """The derived quantities of a continuum design (the section's stiffness by the frame analysis
     above; masses from the solid PETG discs less their holes and the TPU pieces' volume)."""
@@ -436,6 +484,7 @@ def derive_continuum(design: ContinuumDesign) -> ContinuumDerived:
         max_section_compression_mm=float(comp[2, 2]) * s.compression_limit,
         narrowest_hole_web_mm=narrowest_web_between_holes(design),
         ring_tendon_clearance_mm=ring_tendon_clearance(design),
+        wire_cut_length_mm=wire_cut(design).total,
         tendon_radius_play_mm=(d.tendon_hole_diameter - t.diameter) / 2,
         self_weight_buckling_ratio=line * 1e-3 * 9.81 * length**3 / (GREENHILL * ei),
     )

@@ -12,7 +12,14 @@ from typing import Any
 
 import numpy as np
 
-from fabkit.derived.continuum import FLANGE_SCREW_MM, M3_INSERT, connector_layout, connector_webs
+from fabkit.derived.continuum import (
+    CRIMP_TAIL_MM,
+    FLANGE_SCREW_MM,
+    M3_INSERT,
+    connector_layout,
+    connector_webs,
+    wire_cut,
+)
 from fabkit.derived.continuum import ContinuumDerived as Derived
 from fabkit.generators.bom import CAD_INSTALL, BomRow
 from fabkit.generators.document import Document, Figure, Heading, PageBreak, Paragraph, Space, Table
@@ -31,16 +38,9 @@ def densities(design: ContinuumDesign) -> dict[str, float]:
     return {"rigid": design.discs.density, "flexible": design.spines.density}
 
 
-def wire_lengths_mm(design: ContinuumDesign, rest_lengths_mm: np.ndarray) -> np.ndarray:
-    """Wire to cut per tendon: its rest length (conduit plus path through the spine) plus the
-    tensioner's travel, which the cable seat takes up."""
-    return np.asarray(rest_lengths_mm, float) + design.connector.tensioner_travel
-
-
 def bill_of_materials(
     design: ContinuumDesign,
     *,
-    rest_lengths_mm: np.ndarray,
     filament_g: dict[str, float] | None,
     part_counts: dict[str, int],
 ) -> list[BomRow]:
@@ -48,8 +48,6 @@ def bill_of_materials(
 
     Parameters
     ----------
-    rest_lengths_mm : (tendons,) array
-        Tendon lengths of the unloaded robot, base plate to motor side (mm).
     filament_g : dict or None
         Filament mass (g) by material kind, measured on the solids times the counts; None without
         the CAD stack (the rows then say what to install).
@@ -58,7 +56,7 @@ def bill_of_materials(
     """
     t, c, b = design.tendons, design.connector, design.base
     lay, webs = connector_layout(design), connector_webs(design)
-    wires = wire_lengths_mm(design, rest_lengths_mm)
+    wire = wire_cut(design)
     n = t.count
     rows = [
         BomRow(
@@ -118,11 +116,11 @@ def bill_of_materials(
         BomRow(
             "material",
             f"Steel wire {t.diameter:g} mm",
-            round(float(wires.sum()) / 1000, 3),
+            round(n * wire.total / 1000, 3),
             "m",
-            f"{n} tendons x {float(wires.mean()):.1f} mm (rest length "
-            f"{float(np.mean(rest_lengths_mm)):.1f} mm + {c.tensioner_travel:g} mm "
-            "tensioner travel)",
+            f"{n} tendons x {wire.total:.1f} mm: {wire.spine:.1f} mm tube end in the base to the tip "
+            f"disc's top, {wire.conduit:g} mm in the tube, {wire.connector:.1f} mm in the connector, "
+            f"2 x ({t.ferrule_length:g} mm stop + {CRIMP_TAIL_MM:g} mm tail to hold while crimping)",
         ),
         BomRow(
             "material",
@@ -343,9 +341,13 @@ STEPS = [
     (
         "Thread the tendons",
         "tendons",
-        "Cut {n} steel wires of {wire:.0f} mm ({wire_d:g} mm). Tie or crimp each wire's end above "
-        "the tip disc and thread it down through the same hole of every disc, T1 at +x and the "
-        "others counter-clockwise seen from the tip, through the base plate, into its PTFE tube "
+        "Cut {n} steel wires of {wire:.0f} mm ({wire_d:g} mm: {wire_path:.1f} mm from the tube's "
+        "end in the base plate to the tip disc's top, in the tube and through the connector, and "
+        "two crimp stops of {ferrule:g} mm with a {tail:g} mm tail each to hold while crimping). "
+        "Crimp a stop on each wire {tail:g} mm from its end, to sit on the tip disc's top face (a "
+        "knot pulls through the {hole:g} mm hole), and thread the other end down through the same "
+        "hole of every disc, T1 at +x and the others counter-clockwise seen from the tip, through "
+        "the base plate, into its PTFE tube "
         "({tube_l:g} mm, pushed from below into the base plate's {tube_socket:g} mm socket up to "
         "its step: the tube's compression under the tendon's pull keeps it seated) and on to its "
         "motor.",
@@ -386,7 +388,6 @@ def assembly_guide(
     figures: dict[str, bytes],
     *,
     plates: dict[str, int],
-    wire_mm: float,
     metadata: dict[str, str],
 ) -> Document:
     """The continuum robot's assembly guide: parts list (the bill of materials), print list
@@ -441,7 +442,10 @@ def assembly_guide(
         "pitch": d.pitch_mm,
         "length": d.length_mm,
         "n": design.tendons.count,
-        "wire": wire_mm,
+        "wire": d.wire_cut_length_mm,
+        "wire_path": d.wire_cut_length_mm - 2 * (design.tendons.ferrule_length + CRIMP_TAIL_MM),
+        "ferrule": design.tendons.ferrule_length,
+        "tail": CRIMP_TAIL_MM,
         "wire_d": design.tendons.diameter,
         "tube_l": design.tendons.conduit_length,
         "bolt": design.connector.tensioner_bolt,

@@ -11,7 +11,12 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from fabkit.derived.continuum import connector_layout, derive_continuum, printed_counts
+from fabkit.derived.continuum import (
+    base_tube_socket_depth,
+    connector_layout,
+    derive_continuum,
+    printed_counts,
+)
 from fabkit.generators.parts import Part
 from fabkit.params.continuum import ContinuumDesign
 
@@ -125,11 +130,6 @@ def base(design: ContinuumDesign) -> Any:
 def base_spine_socket_depth(design: ContinuumDesign) -> float:
     """Depth of the base plate's blind spine sockets: a pin and 0.5 mm for the glue."""
     return derive_continuum(design).pin_length_mm + 0.5
-
-
-def base_tube_socket_depth(design: ContinuumDesign) -> float:
-    """Depth of the base plate's Teflon-tube sockets from below: 60 % of the plate."""
-    return design.base.thickness * 0.6
 
 
 def connector(design: ContinuumDesign) -> Any:

@@ -110,6 +110,9 @@ class Tendons(Model):
     """Largest tension a motor may apply; a solve that needs more is reported as not converged."""
     tube_outer_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 2.0
     """Outer diameter of the Teflon (PTFE) tube that guides a tendon to its motor."""
+    ferrule_length: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 4.0
+    """Length of a wire rope stop (crimp ferrule) on the wire: one above the tip disc, one in front
+    of the connector's cable seat."""
 
 
 class Base(Model):

@@ -253,14 +253,14 @@ def test_prusaslicer_reads_every_plate(bundle):
 def test_bom_against_the_design_by_hand(bundle):
     bom = _bom(bundle)
     n = DESIGN.tendons.count
-    # Rest length: conduit + rod length, less the spine's compression under its own weight: the
-    # force at s is w g (L - s), each section shortens by c_spine x force, c_spine per pitch:
-    # (c / pitch) w g L^2 / 2 (below the 20 N limit, where the linear law alone acts).
-    w_n_per_mm = D.line_density_g_per_mm * 1e-3 * DESIGN.solver.gravity
-    sag = D.section_compressibility_mm_per_n / D.pitch_mm * w_n_per_mm * D.length_mm**2 / 2
-    rest = DESIGN.tendons.conduit_length + D.length_mm - sag
-    wire_m = n * (rest + DESIGN.connector.tensioner_travel) / 1000
-    assert float(bom["Steel wire 0.5 mm"]["quantity"]) == pytest.approx(wire_m, abs=2e-3)
+    # The wire runs from the tip disc's top face down the stack (11 pitches of 20 mm above the
+    # base plate's top face) into the base plate to its tube's end (the socket is 60 % of the
+    # 8 mm plate from below), through the 250 mm tube and into the connector, with a crimp stop at
+    # each end (test_fasteners.py measures the path on the parts).
+    path = DESIGN.tendons.conduit_length + 11 * 20.0 + 0.4 * DESIGN.base.thickness
+    wire_m = float(bom["Steel wire 0.5 mm"]["quantity"])
+    assert wire_m >= n * (path + 2 * DESIGN.tendons.ferrule_length) / 1000
+    assert wire_m <= n * (path + 60.0) / 1000
     assert float(bom["PTFE (Teflon) tube 2 mm OD"]["quantity"]) == pytest.approx(n * 0.25)
     hardware = {
         "NEMA 17 stepper motor with T8 lead screw": n,

@@ -94,7 +94,6 @@ def holes(shape, diameter, axis, tol=1e-6):
 def bom_rows():
     rows = bill_of_materials(
         DESIGN,
-        rest_lengths_mm=np.full(4, 470.0),
         filament_g=None,
         part_counts={"disc": 11, "base": 1, "spine": 44, "connector": 4},
     )
@@ -207,6 +206,36 @@ def test_every_screw_has_a_thread_to_go_into(written):
     rows = bom_rows()
     assert rows["M3 x 5.7 heat-set insert"].quantity == 4 * DESIGN.tendons.count
     assert rows["M4 hex nut (ISO 4032)"].quantity == DESIGN.tendons.count
+
+
+def test_the_wire_cut_length_covers_its_path_through_the_written_parts(written):
+    """The BOM's wire reaches from the crimp stop on the tip disc to the stop in front of the
+    cable seat at its slack end, measured on the parts (audit 24, finding 4: 480 mm at main for a
+    473.2 mm path without the connector and the stops)."""
+    base, disc, con = written["base"], written["disc"], written["connector"]
+    (tube, *_) = holes(base, TUBE_OD + 2 * FIT, Z)
+    tube_end = tube[3].zmax  # the tube's end in its socket, from below
+    disc_t = disc.BoundingBox().zlen
+    spine = base.BoundingBox().zmax - tube_end + (DESIGN.discs.count - 1) * (disc_t + DESIGN.discs.spacing)
+    # in the connector: up through the floor at the wire's hole, along the floor to the nut's
+    # bolt-side face with the nut at the channel's far end
+    (hole,) = holes(con, DESIGN.discs.tendon_hole_diameter, Z)
+    box = con.BoundingBox()
+    far_end = min(
+        f.Center().x
+        for f in con.Faces()
+        if f.geomType() == "PLANE"
+        and f.normalAt().x > 1 - 1e-9
+        and hole[2][0] - 5 < f.Center().x < box.xmax - 1e-6
+    )
+    assert far_end < hole[2][0] - hole[0] / 2 + 1e-6  # the hole lies in the channel
+    run = hole[3].zmax - box.zmin + far_end + ISO_4032["M4"][1] - hole[2][0]
+    path = spine + DESIGN.tendons.conduit_length + run
+    (row,) = [r for k, r in bom_rows().items() if k.startswith("Steel wire")]
+    cut = float(re.search(r"x (\d+(\.\d+)?) mm", row.notes).group(1))
+    assert row.quantity == pytest.approx(DESIGN.tendons.count * cut / 1000, abs=1e-3)
+    per_end = (cut - path) / 2 - DESIGN.tendons.ferrule_length  # left past each stop
+    assert 5.0 <= per_end <= 20.0  # enough to hold with pliers while crimping, little waste
 
 
 # --- discs, spine pieces and base ---------------------------------------------------------------
