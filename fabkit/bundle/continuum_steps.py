@@ -131,6 +131,24 @@ def plate_files(provenance: Provenance, parts: list, plates: list, print_meshes:
 # --- docs ---------------------------------------------------------------------------------------
 
 
+@step("continuum-model-lengths", "docs", needs=("design",), makes=("model_lengths",), kind=KIND)
+def model_lengths(design: ContinuumDesign) -> tuple[Any]:
+    """The robot's length by its model (base disc's centre to tip disc's centre, which is the
+    printed stack's base plate top face to tip disc top face): standing under its own weight with
+    no tendon pulling, and with every tendon at ``tendons.pretension``. None where a solve does
+    not converge."""
+    import numpy as np
+
+    from fabkit.control.robot import TendonRobot
+
+    robot = TendonRobot(design)
+    out: dict[str, float | None] = {}
+    for name, tension in (("free", 0.0), ("pretensioned", design.tendons.pretension)):
+        sol = robot.solve_tensions(np.full(robot.tendons, tension))
+        out[name] = float(np.linalg.norm(sol.tip_mm)) if sol.converged else None
+    return (out,)
+
+
 @step(
     "continuum-bom",
     "docs",
@@ -232,7 +250,7 @@ def preview_files(figures: dict) -> list[Product]:
 @step(
     "continuum-guide",
     "docs",
-    needs=("design", "derived", "report", "provenance", "bom_rows"),
+    needs=("design", "derived", "report", "provenance", "bom_rows", "model_lengths"),
     optional=("parts", "plates", "figures"),
     heavy=True,
     kind=KIND,
@@ -243,6 +261,7 @@ def guide(
     report: Any,
     provenance: Provenance,
     bom_rows: list,
+    model_lengths: dict,
     parts: list | None,
     plates: list | None,
     figures: dict | None,
@@ -273,6 +292,7 @@ def guide(
         prints,
         figures,
         plates=per_kind,
+        model_lengths=model_lengths,
         metadata=provenance.fields(),
     )
     return [Product("assembly-guide", "assembly-guide.pdf", export(doc, "pdf"))]

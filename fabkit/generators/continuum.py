@@ -335,8 +335,9 @@ STEPS = [
         "the {spines} upper pins the same way, tendon holes aligned (the holes at {tendon_r:g} mm, "
         "the sockets at {spine_r:g} mm), collars on its face: the pieces fill the {gap:g} mm gap "
         "exactly and the glue holds every disc at its {pitch:g} mm pitch, no spacer needed. Repeat "
-        "for the {discs} discs; the last is the tip disc. The robot is {length:.0f} mm from the base "
-        "disc's centre to the tip disc's.",
+        "for the {discs} discs; the last is the tip disc. The stack as printed is {length:.0f} mm "
+        "from the base plate's top face to the tip disc's top face (the model's rod, base disc "
+        "centre to tip disc centre); standing under its own weight the model gives {free}.",
     ),
     (
         "Thread the tendons",
@@ -366,9 +367,10 @@ STEPS = [
         "wire runs under the nut, {wire_gap:.1f} mm clear of its lowest corner; (4) pull the wire "
         "taut and crimp a stop on it against the nut's bolt-side face. Turn the bolt to draw the "
         "nut and the stop towards the bolt's head until the wire is just taut with the robot "
-        "straight (up to {travel:g} mm of travel). Tension all {n} tendons equally: the robot must "
-        "stay straight and keep its {length:.0f} mm; `fabkit control solve` then maps motor "
-        "displacements to shapes.",
+        "straight (up to {travel:g} mm of travel). Tension all {n} tendons equally, to {pretension:g} N "
+        "each: the robot stays straight and, by the model, shortens to {pretensioned} from the "
+        "base plate's top face to the tip disc's top face (the rings compress under the tendons' "
+        "pull); `fabkit control solve` then maps motor displacements to shapes.",
     ),
 ]
 
@@ -377,6 +379,10 @@ NO_CAD = (
     "This bundle was built without the CAD stack: the printed parts, their pictures, the print "
     f"list and the plates are not in it. For them: <b>{CAD_INSTALL}</b>, then build again."
 )
+
+
+def _model_length(mm: float | None) -> str:
+    return "no converged solution" if mm is None else f"{mm:.1f} mm"
 
 
 def assembly_guide(
@@ -388,11 +394,13 @@ def assembly_guide(
     figures: dict[str, bytes],
     *,
     plates: dict[str, int],
+    model_lengths: dict[str, float | None],
     metadata: dict[str, str],
 ) -> Document:
     """The continuum robot's assembly guide: parts list (the bill of materials), print list
     (``prints``: file, material, copies, notes rows), the four assembly steps with ``figures``
-    (PNG by name: robot, plates, stack, tendons, connector) and the design-rule report."""
+    (PNG by name: robot, plates, stack, tendons, connector), the robot's length by its model
+    (``model_lengths``, mm: "free" under its own weight, "pretensioned") and the design-rule report."""
     doc = Document(f"fabkit assembly guide: {design.meta.name}", "A4", dict(metadata))
     failed = [f for f in report.findings if not f.passed]
     doc.add(
@@ -442,6 +450,9 @@ def assembly_guide(
         "pitch": d.pitch_mm,
         "length": d.length_mm,
         "n": design.tendons.count,
+        "free": _model_length(model_lengths.get("free")),
+        "pretensioned": _model_length(model_lengths.get("pretensioned")),
+        "pretension": design.tendons.pretension,
         "wire": d.wire_cut_length_mm,
         "wire_path": d.wire_cut_length_mm - 2 * (design.tendons.ferrule_length + CRIMP_TAIL_MM),
         "ferrule": design.tendons.ferrule_length,

@@ -106,6 +106,9 @@ class Tendons(Model):
     conduit_length: Annotated[float, Unit("mm"), Field(ge=0, le=10000)] = 250.0
     """l^q: fixed length of tendon in the incompressible Teflon tube from the base plate to the motor;
     a tendon's length l_i is l^q plus its path through the spine, l^B."""
+    pretension: Annotated[float, Unit("N"), Field(ge=0, le=10000)] = 1.0
+    """Tension each tendon is set to with its tensioner before use (the guide's last step gives the
+    model's length of the robot under it)."""
     max_tension: Annotated[float, Unit("N"), Field(gt=0, le=10000)] = 40.0
     """Largest tension a motor may apply; a solve that needs more is reported as not converged."""
     tube_outer_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 2.0

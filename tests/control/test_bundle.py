@@ -346,3 +346,27 @@ def test_rule_errors_exit_1_and_a_foreign_folder_exits_3(tmp_path, run_cli):
     code, _, err = run_cli("control", "build", "chapter-continuum", "-o", foreign, "-q", "--only", "core")
     assert code == 3 and "not a fabkit bundle" in err
     assert [p.name for p in foreign.iterdir()] == ["keep.txt"]
+
+
+def test_the_guide_gives_the_robots_length_by_its_model(bundle):
+    """The guide's lengths are the printed stack's and the model's (audit 24, finding 5: it said
+    the robot "keeps its 220 mm" under tension). By hand: each of the 11 sections shortens by
+    c_spine times the force through it, the weight above it (w g (L - s), summed: (c / pitch) w g
+    L^2 / 2) and, tensioned, the tendons' pull (4 x pretension through every section)."""
+    import cadquery as cq
+    from pypdf import PdfReader
+
+    text = " ".join(p.extract_text() for p in PdfReader(bundle / "assembly-guide.pdf").pages)
+    text = re.sub(r"\s+", " ", text)
+    disc = cq.importers.importStep(str(bundle / "print" / "disc.step")).val().BoundingBox().zlen
+    stack = (DESIGN.discs.count - 1) * (disc + DESIGN.discs.spacing)  # base top face to tip top face
+    assert re.search(rf"The stack as printed is {stack:.0f} mm from the base plate's top face", text)
+    c = D.section_compressibility_mm_per_n
+    w_n_per_mm = D.line_density_g_per_mm * 1e-3 * DESIGN.solver.gravity
+    sag = c / D.pitch_mm * w_n_per_mm * stack**2 / 2
+    free = float(re.search(r"under its own weight the model gives (\d+\.\d) mm", text).group(1))
+    assert free == pytest.approx(stack - sag, abs=0.1)
+    pull = DESIGN.tendons.count * DESIGN.tendons.pretension
+    taut = float(re.search(r"by the model, shortens to (\d+\.\d) mm", text).group(1))
+    assert taut == pytest.approx(stack - sag - D.sections * c * pull, abs=0.1)
+    assert "keep its" not in text
