@@ -327,6 +327,11 @@ class ConnectorLayout:
     """The wire's hole down through the channel floor, at the channel's -x end."""
     nut_size: tuple[float, float]
     """ISO 4032 s and m of the tensioner nut."""
+    rail_xy: tuple[float, float]
+    """Centre of the guide rod's hole through the block (parallel to the lead screw), beside the
+    channel half-way along it and half-way between its wall and the block's side."""
+    rail_hole: float
+    """The guide rod plus the fit clearance on each side."""
 
 
 def connector_layout(design: ContinuumDesign) -> ConnectorLayout:
@@ -339,7 +344,7 @@ def connector_layout(design: ContinuumDesign) -> ConnectorLayout:
     end_wall = 3 * pr.min_wall
     x1 = c.length / 2 - end_wall
     need = end_wall + c.tensioner_travel + m_nut  # through the nut at its slack end
-    bolt = next((float(n) for n in ISO_4762_LENGTHS if n >= need), float(math.ceil(need)))
+    bolt = iso_4762_length(need)
     tip = c.length / 2 - bolt
     x0 = min(tip, x1 - c.tensioner_travel - m_nut) - fit
     corner = s_af / math.cos(math.pi / 6)
@@ -363,7 +368,29 @@ def connector_layout(design: ContinuumDesign) -> ConnectorLayout:
         bolt_tip_x=tip,
         wire_hole_x=x0 + 1.0,
         nut_size=(s_af, m_nut),
+        rail_xy=((x0 + x1) / 2, (s_af / 2 + fit + c.width / 2) / 2),
+        rail_hole=c.guide_rod_diameter + 2 * fit,
     )
+
+
+NEMA17_THREAD_DEPTH_MM = 4.5
+"""Depth of a NEMA 17 motor's M3 mounting threads (its front face, 31 mm square pattern)."""
+
+
+def iso_4762_length(need: float) -> float:
+    """The shortest preferred ISO 4762 length that is at least ``need`` mm."""
+    return next((float(n) for n in ISO_4762_LENGTHS if n >= need), float(math.ceil(need)))
+
+
+def mounting_screws(design: ContinuumDesign) -> dict[str, float]:
+    """Lengths (mm) of the M3 screws that hold the robot: the base plate's bolts through the plate
+    and the frame into an ISO 4032 nut with a thread's pitch past it, and the motors' screws
+    through the frame into their threads without bottoming."""
+    b = design.base
+    m3_nut = ISO_NUT_4032[3.0][1]
+    base_need = b.thickness + b.frame_thickness + m3_nut + 0.5
+    motor = max(n for n in ISO_4762_LENGTHS if n <= b.frame_thickness + NEMA17_THREAD_DEPTH_MM)
+    return {"base_bolt": iso_4762_length(base_need), "motor_screw": float(motor)}
 
 
 def connector_webs(design: ContinuumDesign) -> dict[str, float]:
@@ -383,7 +410,10 @@ def connector_webs(design: ContinuumDesign) -> dict[str, float]:
         dx = max(x0 - x, 0.0, x - lay.channel_x[1])
         dy = max(abs(y) - half, 0.0)
         channel = min(channel, math.hypot(dx, dy) - lay.insert_hole / 2)
+    rx, ry = lay.rail_xy
     return {
+        "rail_to_channel": ry - lay.rail_hole / 2 - half,
+        "rail_to_side": c.width / 2 - ry - lay.rail_hole / 2,
         "channel_to_bore": x0 - bore_edge,
         "channel_to_insert": channel,
         "insert_to_bore": c.nut_bolt_circle / 2 - lay.insert_hole / 2 - lay.bore_diameter / 2,

@@ -16,8 +16,10 @@ from fabkit.derived.continuum import (
     CRIMP_TAIL_MM,
     FLANGE_SCREW_MM,
     M3_INSERT,
+    NEMA17_THREAD_DEPTH_MM,
     connector_layout,
     connector_webs,
+    mounting_screws,
     wire_cut,
 )
 from fabkit.derived.continuum import ContinuumDerived as Derived
@@ -56,6 +58,7 @@ def bill_of_materials(
     """
     t, c, b = design.tendons, design.connector, design.base
     lay, webs = connector_layout(design), connector_webs(design)
+    screws = mounting_screws(design)
     wire = wire_cut(design)
     n = t.count
     rows = [
@@ -124,10 +127,10 @@ def bill_of_materials(
         ),
         BomRow(
             "material",
-            f"PTFE (Teflon) tube {t.tube_outer_diameter:g} mm OD",
+            f"PTFE (Teflon) tube {t.tube_outer_diameter:g} mm OD x {t.tube_inner_diameter:g} mm ID",
             round(n * t.conduit_length / 1000, 3),
             "m",
-            f"{n} x {t.conduit_length:g} mm, base plate to motor",
+            f"{n} x {t.conduit_length:g} mm, base plate to the frame under each connector",
         ),
         BomRow(
             "hardware",
@@ -176,24 +179,52 @@ def bill_of_materials(
         BomRow(
             "hardware",
             f"Wire rope stop (crimp ferrule) for {t.diameter:g} mm wire",
-            n,
+            2 * n,
             "pcs",
-            "1 per tendon: crimped on the wire's end in front of the cable seat",
+            f"2 per tendon, {t.ferrule_length:g} mm long: one on the wire's end above the tip disc, "
+            "one in front of the cable seat",
         ),
         BomRow(
             "hardware",
-            "M3 mounting bolt and nut",
+            f"Steel guide rod {c.guide_rod_diameter:g} mm",
+            n,
+            "pcs",
+            "1 per connector, as long as the lead screw, fixed to the frame parallel to it: through "
+            f"the connector's {lay.rail_hole:g} mm hole, it stops the connector turning",
+        ),
+        BomRow(
+            "hardware",
+            f"M3 x {screws['base_bolt']:g} socket head cap screw (ISO 4762) and M3 nut (ISO 4032)",
             b.bolt_count,
             "pcs",
-            f"base plate to the frame (bolt circle {b.bolt_circle_diameter:g} mm)",
+            f"base plate to the frame (bolt circle {b.bolt_circle_diameter:g} mm, "
+            f"{b.thickness:g} mm plate on a {b.frame_thickness:g} mm frame)",
+        ),
+        BomRow(
+            "hardware",
+            f"M3 x {screws['motor_screw']:g} socket head cap screw (ISO 4762)",
+            4 * n,
+            "pcs",
+            f"4 per motor: its face to the {b.frame_thickness:g} mm frame, short of the bottom of "
+            f"its {NEMA17_THREAD_DEPTH_MM:g} mm threads",
+        ),
+        BomRow(
+            "hardware",
+            "Frame plate (not made by fabkit)",
+            1,
+            "pcs",
+            f"{b.frame_thickness:g} mm: the base plate's {b.bolt_count} holes, the motors (NEMA 17, "
+            f"31 mm square of M3), a guide rod per motor and, under each connector, a "
+            f"{t.tube_outer_diameter + 2 * design.printing.fit_clearance:g} mm hole on the wire's "
+            "line that anchors the PTFE tube's motor end (glued)",
         ),
         BomRow(
             "adhesive",
             "Cyanoacrylate (superglue gel)",
-            2 * part_counts["spine"],
+            2 * part_counts["spine"] + n,
             "joints",
             "every spine pin in its socket (two per piece): with the collars on the disc faces the glue "
-            "holds each disc at its pitch",
+            "holds each disc at its pitch; each PTFE tube's motor end in the frame",
         ),
     ]
     return rows
@@ -351,16 +382,18 @@ STEPS = [
         "the base plate, into its PTFE tube "
         "({tube_l:g} mm, pushed from below into the base plate's {tube_socket:g} mm socket up to "
         "its step: the tube's compression under the tendon's pull keeps it seated) and on to its "
-        "motor.",
+        "motor, where its end is glued into the frame's hole under the connector.",
     ),
     (
         "Mount the connectors and tension the tendons",
         "connector",
-        "Press an M3 heat-set insert into each of a connector's four {insert:g} mm holes with a "
-        "soldering iron (about 220 C for PETG), flush with the top face. Fix the T8 nut on the top "
-        "face with four M3 x {m3:g} screws into the inserts and drive the connector onto its motor's "
-        "lead screw. Then, in this order: (1) pass the wire up through the hole in the channel's "
-        "floor, at the channel's far end, and lay it along the floor towards the end wall; (2) "
+        "Bolt the base plate to the frame ({base_bolts} M3 x {base_bolt:g} screws with nuts) and "
+        "each motor to it (four M3 x {motor_screw:g}). Press an M3 heat-set insert into each of a "
+        "connector's four {insert:g} mm holes with a soldering iron (about 220 C for PETG), flush "
+        "with the top face. Fix the T8 nut on the top face with four M3 x {m3:g} screws into the "
+        "inserts and drive the connector onto its motor's lead screw, its guide rod through the "
+        "hole beside the channel. Then, in this order: (1) pass the wire up through the hole in "
+        "the channel's floor, at the channel's far end, and lay it along the floor towards the end wall; (2) "
         "drop an M{bolt:g} nut, the cable seat, into the open channel over the wire, its flats "
         "against the channel's walls; (3) screw the M{bolt:g} x {bolt_l:g} bolt in through the end "
         "wall and the nut until the nut sits at the channel's far end, over the wire's hole: the "
@@ -462,6 +495,9 @@ def assembly_guide(
         "bolt": design.connector.tensioner_bolt,
         "bolt_l": connector_layout(design).bolt_length,
         "wire_gap": connector_layout(design).wire_gap,
+        "base_bolts": design.base.bolt_count,
+        "base_bolt": mounting_screws(design)["base_bolt"],
+        "motor_screw": mounting_screws(design)["motor_screw"],
         "insert": M3_INSERT[0],
         "m3": FLANGE_SCREW_MM,
         "travel": design.connector.tensioner_travel,

@@ -137,7 +137,8 @@ def connector(design: ContinuumDesign) -> Any:
     a block with the lead-screw bore, four blind holes for the M3 heat-set inserts that the nut
     flange's screws go into, the cable seat's channel (open at the top, as wide as the M4 nut across
     its flats plus the fit clearance, so the nut slides but cannot turn), the tensioner bolt's
-    clearance hole through the end wall only, and the wire's hole down through the channel's floor.
+    clearance hole through the end wall only, the wire's hole down through the channel's floor and
+    the guide rod's hole through the block beside the channel, which stops it turning.
     Frame: x along the block (the bolt's head at +x), z up (the flange on the top face)."""
     import cadquery as cq
 
@@ -177,7 +178,14 @@ def connector(design: ContinuumDesign) -> Any:
         .extrude(lay.channel_floor + 1.0)
         .translate((lay.wire_hole_x, 0, -0.5))
     )
-    return block.cut(wire).val()
+    block = block.cut(wire)
+    rail = (
+        cq.Workplane("XY")
+        .circle(lay.rail_hole / 2)
+        .extrude(c.height + 2.0)
+        .translate((lay.rail_xy[0], lay.rail_xy[1], -1.0))
+    )
+    return block.cut(rail).val()
 
 
 def printed_parts(design: ContinuumDesign) -> list[Part]:

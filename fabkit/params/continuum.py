@@ -113,6 +113,8 @@ class Tendons(Model):
     """Largest tension a motor may apply; a solve that needs more is reported as not converged."""
     tube_outer_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 2.0
     """Outer diameter of the Teflon (PTFE) tube that guides a tendon to its motor."""
+    tube_inner_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 1.0
+    """Inner diameter of the PTFE tube, which the wire runs in."""
     ferrule_length: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 4.0
     """Length of a wire rope stop (crimp ferrule) on the wire: one above the tip disc, one in front
     of the connector's cable seat."""
@@ -131,6 +133,9 @@ class Base(Model):
     """Clearance hole of the mounting bolts (M3: 3.4 mm)."""
     bolt_count: Annotated[int, Unit("bolts"), Field(strict=True, ge=2, le=24)] = 4
     """Mounting bolts on the bolt circle."""
+    frame_thickness: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 3.0
+    """Thickness of the frame plate the base plate and the motors are bolted to (not made by
+    fabkit), for the bolts' lengths."""
     orientation: Literal["upright", "hanging", "horizontal"] = "upright"
     """How the robot is mounted: "upright" (gravity along -z), "hanging" (gravity along +z) or
     "horizontal" (gravity along -x)."""
@@ -155,6 +160,9 @@ class Connector(Model):
     """Nominal diameter of the tensioner bolt (chapter: M4)."""
     tensioner_travel: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 12.0
     """Travel of the cable seat, the most the tensioner can shorten a tendon by."""
+    guide_rod_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=30)] = 3.0
+    """Diameter of the guide rod, parallel to the lead screw and fixed to the frame, that runs
+    through the connector and stops it turning with the lead screw."""
     width: Annotated[float, Unit("mm"), Field(gt=0, le=200)] = 30.0
     """Outer width of the connector block."""
     length: Annotated[float, Unit("mm"), Field(gt=0, le=300)] = 44.0
@@ -241,6 +249,11 @@ class ContinuumDesign(Model):
             raise ValueError(
                 f"spines.ligament_thickness: {s.ligament_thickness:g} mm must be smaller than "
                 f"spines.ring_diameter ({s.ring_diameter:g} mm)"
+            )
+        if self.tendons.tube_inner_diameter >= self.tendons.tube_outer_diameter:
+            raise ValueError(
+                f"tendons.tube_inner_diameter: {self.tendons.tube_inner_diameter:g} mm must be smaller "
+                f"than tendons.tube_outer_diameter ({self.tendons.tube_outer_diameter:g} mm)"
             )
         for name, r in (("tendons.radius", self.tendons.radius), ("spines.radius", self.spines.radius)):
             if r >= d.diameter / 2:

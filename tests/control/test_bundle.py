@@ -261,7 +261,7 @@ def test_bom_against_the_design_by_hand(bundle):
     wire_m = float(bom["Steel wire 0.5 mm"]["quantity"])
     assert wire_m >= n * (path + 2 * DESIGN.tendons.ferrule_length) / 1000
     assert wire_m <= n * (path + 60.0) / 1000
-    assert float(bom["PTFE (Teflon) tube 2 mm OD"]["quantity"]) == pytest.approx(n * 0.25)
+    assert float(bom["PTFE (Teflon) tube 2 mm OD x 1 mm ID"]["quantity"]) == pytest.approx(n * 0.25)
     hardware = {
         "NEMA 17 stepper motor with T8 lead screw": n,
         "T8 lead-screw nut (flanged)": n,
@@ -269,8 +269,10 @@ def test_bom_against_the_design_by_hand(bundle):
         "M3 x 5.7 heat-set insert": 4 * n,
         "M4 x 20 socket head cap screw (ISO 4762)": n,
         "M4 hex nut (ISO 4032)": n,
-        "Wire rope stop (crimp ferrule) for 0.5 mm wire": n,
-        "M3 mounting bolt and nut": DESIGN.base.bolt_count,
+        "Wire rope stop (crimp ferrule) for 0.5 mm wire": 2 * n,  # at the tip and at the seat
+        "Steel guide rod 3 mm": n,
+        "M3 x 16 socket head cap screw (ISO 4762) and M3 nut (ISO 4032)": DESIGN.base.bolt_count,
+        "M3 x 6 socket head cap screw (ISO 4762)": 4 * n,  # 4 per NEMA 17
     }
     for item, count in hardware.items():
         assert int(bom[item]["quantity"]) == count, item

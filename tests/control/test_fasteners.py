@@ -194,7 +194,8 @@ def test_every_screw_has_a_thread_to_go_into(written):
     inserts = holes(con, INSERT_M3[0], Z)
     assert len(inserts) == 4
     (bore,) = holes(con, LEAD_SCREW + 2 * FIT, Z)
-    (item,) = [k for k in bom_rows() if k.startswith("M3 x") and "screw" in k]
+    rows = bom_rows()
+    (item,) = [k for k in rows if k.startswith("M3 x") and "nut flange" in rows[k].notes]
     screw = float(re.match(r"M3 x (\d+)", item).group(1))
     reach = screw - T8_FLANGE_THICKNESS
     top = con.BoundingBox().zmax
@@ -238,6 +239,48 @@ def test_the_wire_cut_length_covers_its_path_through_the_written_parts(written):
     assert 5.0 <= per_end <= 20.0  # enough to hold with pliers while crimping, little waste
 
 
+def test_the_bom_has_every_part_the_assembly_needs(written):
+    """Audit 24, finding 3: a crimp stop at each wire's two ends, a guide rod through each
+    connector, the base plate's bolts with their length, the motors' screws, the PTFE tube's bore
+    and the frame that anchors the tubes' motor ends."""
+    rows = bom_rows()
+    n = DESIGN.tendons.count
+    assert rows["Wire rope stop (crimp ferrule) for 0.5 mm wire"].quantity == 2 * n
+    # the guide rod: a hole through the connector, parallel to the lead screw, clear of the channel
+    con = written["connector"]
+    (rod_item,) = [k for k in rows if k.startswith("Steel guide rod")]
+    rod = float(re.search(r"(\d+(\.\d+)?) mm", rod_item).group(1))
+    (rail,) = holes(con, rod + 2 * FIT, Z)
+    box = con.BoundingBox()
+    assert rail[3].zlen == pytest.approx(box.zlen)  # through the block
+    s, _ = ISO_4032["M4"]
+    assert abs(rail[2][1]) - (rod / 2 + FIT) - (s / 2 + FIT) >= DESIGN.printing.min_wall
+    assert box.ymax - abs(rail[2][1]) - (rod / 2 + FIT) >= DESIGN.printing.min_wall
+    assert rows[rod_item].quantity == n
+    # the base plate's bolts: through the plate (as written) and the frame, and an M3 nut on them
+    (base_item,) = [k for k in rows if k.startswith("M3 x") and "nut" in k]
+    length = float(re.match(r"M3 x (\d+)", base_item).group(1))
+    plate = written["base"].BoundingBox().zlen
+    assert (
+        plate + DESIGN.base.frame_thickness + ISO_4032["M3"][1]
+        <= length
+        <= plate + DESIGN.base.frame_thickness + 10
+    )
+    assert rows[base_item].quantity == DESIGN.base.bolt_count
+    # the motors' screws: through the frame into a NEMA 17's 4.5 mm deep M3 threads, not bottoming
+    (motor_item,) = [k for k in rows if k.startswith("M3 x") and rows[k].notes.startswith("4 per motor")]
+    reach = float(re.match(r"M3 x (\d+)", motor_item).group(1)) - DESIGN.base.frame_thickness
+    assert 2.0 <= reach <= 4.5
+    assert rows[motor_item].quantity == 4 * n
+    # the PTFE tube: its bore takes the wire; its motor end is anchored in the frame, glued
+    (tube_item,) = [k for k in rows if k.startswith("PTFE")]
+    bore = float(re.search(r"x (\d+(\.\d+)?) mm ID", tube_item).group(1))
+    assert DESIGN.tendons.diameter < bore < TUBE_OD
+    assert "anchors the PTFE tube" in rows["Frame plate (not made by fabkit)"].notes
+    glue = [r for k, r in rows.items() if k.startswith("Cyanoacrylate")][0]
+    assert glue.quantity == 2 * 44 + n
+
+
 # --- discs, spine pieces and base ---------------------------------------------------------------
 
 
@@ -262,7 +305,7 @@ def test_discs_are_held_at_their_pitch_by_the_collars(written):
     assert disc.BoundingBox().zlen + DESIGN.discs.spacing == pytest.approx(20.0)  # the pitch
     rows = bom_rows()
     glue = [r for k, r in rows.items() if k.startswith("Cyanoacrylate")]
-    assert glue and glue[0].quantity == 2 * 44  # every pin, named in the BOM (and the guide)
+    assert glue and glue[0].quantity >= 2 * 44  # every pin, named in the BOM (and the guide)
 
 
 def test_base_sockets_fit_the_ptfe_tube_and_the_pins(written):

@@ -252,6 +252,14 @@ def connector_fits(p: ContinuumDesign, d: Derived) -> list[Check]:
         ),
         Check("floor under the seat channel", webs["channel_floor"], ">=", p.printing.min_wall, "mm"),
         Check(
+            "wall between the guide rod and the seat channel",
+            webs["rail_to_channel"],
+            ">=",
+            p.printing.min_wall,
+            "mm",
+        ),
+        Check("wall outside the guide rod", webs["rail_to_side"], ">=", p.printing.min_wall, "mm"),
+        Check(
             "wall beside the seat channel", (c.width - lay.channel_width) / 2, ">=", p.printing.min_wall, "mm"
         ),
     ]
