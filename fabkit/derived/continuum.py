@@ -325,6 +325,12 @@ class ConnectorLayout:
     """The bolt's tip with its head on the end face."""
     wire_hole_x: float
     """The wire's hole down through the channel floor, at the channel's -x end."""
+    seat_slack_x: float
+    """The cable seat's -x face at the slack end of its travel: the channel's end, or the bolt's
+    tip where that comes first (the nut cannot leave the bolt)."""
+    seat_travel: float
+    """How far the seat can draw the crimp stop: from the slack end until the stop, in front of
+    the nut, meets the end wall (at least ``connector.tensioner_travel``)."""
     nut_size: tuple[float, float]
     """ISO 4032 s and m of the tensioner nut."""
     rail_xy: tuple[float, float]
@@ -343,10 +349,14 @@ def connector_layout(design: ContinuumDesign) -> ConnectorLayout:
     bore_x = -c.length / 2 + c.nut_flange_diameter / 2 + pr.min_wall
     end_wall = 3 * pr.min_wall
     x1 = c.length / 2 - end_wall
-    need = end_wall + c.tensioner_travel + m_nut  # through the nut at its slack end
+    # at the slack end the crimp stop sits between the nut and the travel's end at the end wall:
+    # the bolt passes through the nut there
+    ferrule = design.tendons.ferrule_length
+    need = end_wall + c.tensioner_travel + ferrule + m_nut
     bolt = iso_4762_length(need)
     tip = c.length / 2 - bolt
-    x0 = min(tip, x1 - c.tensioner_travel - m_nut) - fit
+    x0 = min(tip, x1 - c.tensioner_travel - ferrule - m_nut) - fit
+    slack = max(x0, tip)  # the nut's -x face at the slack end: the channel's end or the bolt's tip
     corner = s_af / math.cos(math.pi / 6)
     reach = FLANGE_SCREW_MM - c.nut_flange_thickness
     bolt_hole = ISO_CLEARANCE_273.get(size, size * 1.12)
@@ -367,6 +377,8 @@ def connector_layout(design: ContinuumDesign) -> ConnectorLayout:
         bolt_length=bolt,
         bolt_tip_x=tip,
         wire_hole_x=x0 + 1.0,
+        seat_slack_x=slack,
+        seat_travel=x1 - slack - m_nut - ferrule,
         nut_size=(s_af, m_nut),
         rail_xy=((x0 + x1) / 2, (s_af / 2 + fit + c.width / 2) / 2),
         rail_hole=c.guide_rod_diameter + 2 * fit,
@@ -462,7 +474,7 @@ def wire_cut(design: ContinuumDesign) -> WireCut:
         - base_tube_socket_depth(design)
         + (d.count - 1) * (d.thickness + d.spacing),
         conduit=t.conduit_length,
-        connector=lay.channel_floor + lay.channel_x[0] + lay.nut_size[1] - lay.wire_hole_x,
+        connector=lay.channel_floor + lay.seat_slack_x + lay.nut_size[1] - lay.wire_hole_x,
         stops=2 * (t.ferrule_length + CRIMP_TAIL_MM),
     )
 

@@ -400,7 +400,8 @@ STEPS = [
         "wire runs under the nut, {wire_gap:.1f} mm clear of its lowest corner; (4) pull the wire "
         "taut and crimp a stop on it against the nut's bolt-side face. Turn the bolt to draw the "
         "nut and the stop towards the bolt's head until the wire is just taut with the robot "
-        "straight (up to {travel:g} mm of travel). Tension all {n} tendons equally, to {pretension:g} N "
+        "straight (up to {travel:.1f} mm of travel with the stop in front of the nut). Tension "
+        "all {n} tendons equally, to {pretension:g} N "
         "each: the robot stays straight and, by the model, shortens to {pretensioned} from the "
         "base plate's top face to the tip disc's top face (the rings compress under the tendons' "
         "pull); `fabkit control solve` then maps motor displacements to shapes.",
@@ -500,7 +501,7 @@ def assembly_guide(
         "motor_screw": mounting_screws(design)["motor_screw"],
         "insert": M3_INSERT[0],
         "m3": FLANGE_SCREW_MM,
-        "travel": design.connector.tensioner_travel,
+        "travel": connector_layout(design).seat_travel,
     }
     for n, (name, figure, text) in enumerate(STEPS, start=1):
         doc.add(

@@ -159,13 +159,14 @@ class Connector(Model):
     tensioner_bolt: Annotated[float, Unit("mm"), Field(gt=0, le=20)] = 4.0
     """Nominal diameter of the tensioner bolt (chapter: M4)."""
     tensioner_travel: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 12.0
-    """Travel of the cable seat, the most the tensioner can shorten a tendon by."""
+    """Travel the cable seat must have, with the crimp stop in front of it: the most the tensioner
+    can shorten a tendon by (the channel is made long enough for it)."""
     guide_rod_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=30)] = 3.0
     """Diameter of the guide rod, parallel to the lead screw and fixed to the frame, that runs
     through the connector and stops it turning with the lead screw."""
     width: Annotated[float, Unit("mm"), Field(gt=0, le=200)] = 30.0
     """Outer width of the connector block."""
-    length: Annotated[float, Unit("mm"), Field(gt=0, le=300)] = 44.0
+    length: Annotated[float, Unit("mm"), Field(gt=0, le=300)] = 47.0
     """Outer length of the connector block, along the tensioner bolt."""
     height: Annotated[float, Unit("mm"), Field(gt=0, le=200)] = 14.0
     """Outer height of the connector block."""

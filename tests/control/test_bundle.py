@@ -267,7 +267,7 @@ def test_bom_against_the_design_by_hand(bundle):
         "T8 lead-screw nut (flanged)": n,
         "M3 x 10 socket head cap screw (ISO 4762)": 4 * n,
         "M3 x 5.7 heat-set insert": 4 * n,
-        "M4 x 20 socket head cap screw (ISO 4762)": n,
+        "M4 x 25 socket head cap screw (ISO 4762)": n,
         "M4 hex nut (ISO 4032)": n,
         "Wire rope stop (crimp ferrule) for 0.5 mm wire": 2 * n,  # at the tip and at the seat
         "Steel guide rod 3 mm": n,

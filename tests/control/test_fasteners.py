@@ -22,6 +22,7 @@ import pytest
 
 pytest.importorskip("cadquery")
 
+from fabkit.derived.continuum import connector_layout  # noqa: E402
 from fabkit.exporters import export  # noqa: E402
 from fabkit.generators.continuum import bill_of_materials  # noqa: E402
 from fabkit.generators.continuum_parts import printed_parts  # noqa: E402
@@ -130,9 +131,9 @@ def test_the_seat_channel_fits_an_iso_4032_m4_nut_and_stops_it_turning(written):
     e_max = s / math.cos(math.pi / 6)
     assert axis_z - floor.Center().z >= e_max / 2
     assert DESIGN.connector.height - axis_z >= e_max / 2  # open at the top: the nut drops in
-    # long enough for the tensioner's travel and the nut
+    # long enough for the tensioner's travel, the nut and the crimp stop in front of it
     fb = floor.BoundingBox()
-    assert fb.xlen >= DESIGN.connector.tensioner_travel + m
+    assert fb.xlen >= DESIGN.connector.tensioner_travel + m + DESIGN.tendons.ferrule_length
 
 
 def test_the_wire_passes_under_the_nut_with_clearance(written):
@@ -181,12 +182,39 @@ def test_the_tensioner_bolt_cannot_reach_the_lead_screw(written):
         and bore_edge < f.Center().x < box.xmax - 1e-6
     ]
     assert min(ends) <= tip
-    # at the slack end of its travel the bolt still passes through the nut
+    # at the slack end of its travel (the crimp stop in front of the nut) the bolt still passes
+    # through the nut
     x1 = bolt[3].xmin
-    assert tip <= x1 - DESIGN.connector.tensioner_travel - ISO_4032["M4"][1]
+    ferrule = DESIGN.tendons.ferrule_length
+    assert tip <= x1 - DESIGN.connector.tensioner_travel - ferrule - ISO_4032["M4"][1]
     # the head (ISO 4762) bears on the end face
     dk, _ = ISO_4762_HEAD_M4
     assert bolt[2][2] - dk / 2 >= 0 and bolt[2][2] + dk / 2 <= box.zmax
+
+
+def test_the_tensioner_has_its_travel_with_the_crimp_stop(written):
+    """Audit 24, finding 2: the stop rides ahead of the nut, so at main the travel was 18.4 - 5.2
+    - L_ferrule = 9.2 mm for a 4 mm stop, not the 12 mm the guide said. Measured on the written
+    connector: the nut starts at the channel's end or the bolt's tip, whichever is nearer the
+    head, and the stop in front of it meets the end wall."""
+    con = written["connector"]
+    box = con.BoundingBox()
+    (bolt,) = holes(con, ISO_273_MEDIUM["M4"], X)
+    wall = bolt[3].xmin  # the end wall's inner face
+    (item,) = [k for k in bom_rows() if k.startswith("M4 x")]
+    tip = box.xmax - float(re.match(r"M4 x (\d+)", item).group(1))
+    (bore,) = holes(con, LEAD_SCREW + 2 * FIT, Z)
+    far_end = min(
+        f.Center().x
+        for f in con.Faces()
+        if f.geomType() == "PLANE"
+        and f.normalAt().x > 1 - 1e-9
+        and bore[2][0] + bore[0] / 2 < f.Center().x < box.xmax - 1e-6
+    )
+    slack = max(far_end, tip)
+    travel = wall - slack - ISO_4032["M4"][1] - DESIGN.tendons.ferrule_length
+    assert travel >= DESIGN.connector.tensioner_travel
+    assert travel == pytest.approx(connector_layout(DESIGN).seat_travel)  # what the guide states
 
 
 def test_every_screw_has_a_thread_to_go_into(written):
