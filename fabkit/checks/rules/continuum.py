@@ -209,7 +209,8 @@ def connector_fits(p: ContinuumDesign, d: Derived) -> list[Check]:
     screws reach through their heat-set inserts without bottoming, and the tensioner's channel, its
     bolt and the insert holes keep printable walls to each other and to the lead-screw bore: the
     bolt (the shortest ISO 4762 length through the cable seat at its slack end) cannot reach the
-    lead screw."""
+    lead screw; the guide rod's hole keeps a printable wall to the channel and to the block's
+    side."""
     c = p.connector
     lay = connector_layout(p)
     webs = connector_webs(p)
