@@ -16,6 +16,7 @@ design is checked again with the requirements as asked.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -369,7 +370,49 @@ def candidates(request: Request, base: LinkDesign, trim: bool = True) -> DesignA
 
 
 def size(request: Request, base: LinkDesign) -> Solution:
-    """Choose the free parameters of ``base`` for ``request``; raises :class:`Infeasible`."""
+    """Choose the free parameters of ``base`` for ``request``; raises :class:`Infeasible`, whose
+    ``nearest`` request has been sized and met (empty when none within a few steps is)."""
+    try:
+        return _size(request, base)
+    except Infeasible as exc:
+        exc.nearest = _met_nearest(exc.nearest, request, base)
+        raise
+
+
+NEAREST_RELAXED = (0.0, 0.02, 0.05, 0.1, 0.2)
+"""How far :func:`size` eases the requirements its first estimate of the nearest request changed
+(a fraction of each value, in the direction that is easier to meet) until that request is met: the
+estimate takes each requirement's best value with the others met, by whichever candidates, and one
+design need not reach all of them at once."""
+
+
+def _met_nearest(nearest: dict[str, float], request: Request, base: LinkDesign) -> dict[str, float]:
+    asked = request.requirement_values(base)
+    changed = [k for k in nearest if nearest[k] != asked[k]]
+    if not changed:
+        return {}
+    for relax in NEAREST_RELAXED:
+        trial = dict(nearest)
+        for k in changed:
+            rel = REQUIREMENTS[k][1]
+            trial[k] = _round_towards(nearest[k] * (1 - relax if rel == ">=" else 1 + relax), rel)
+        near = dataclasses.replace(
+            request,
+            bend_angle=trial["bend_angle"],
+            length_min=trial["length_min"],
+            length_max=trial["length_max"],
+            holding_force=trial["holding_force"],
+            clear_bore=trial["clear_bore"],
+        )
+        try:
+            _size(near, base)
+        except Infeasible:
+            continue
+        return trial
+    return {}
+
+
+def _size(request: Request, base: LinkDesign) -> Solution:
     asked = request.requirement_values(base)
     batch, ev, buildable, warned, met, margins = _screen(request, base, trim=True)
     feasible = buildable & np.logical_and.reduce(list(met.values()))
