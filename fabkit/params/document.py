@@ -15,6 +15,7 @@ from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 
 from fabkit.params.model import LinkDesign, Meta, field_metadata, field_unit
+from fabkit.params.model import design_name as design_name  # its old home (fabkit new)
 from fabkit.params.units import unit_names
 
 
@@ -104,13 +105,6 @@ def _add_section(table: Any, model: BaseModel, provenance: dict[str, str], prefi
                 table.add(tomlkit.comment(f"{name} = (derived; give a value to set it)"))
         else:
             table.add(name, value)
-
-
-def design_name(stem: str, fallback: str = "custom") -> str:
-    """A design name (``meta.name``'s pattern, at most 80 characters) made from a file's stem:
-    ``"my link (v2)"`` -> ``"my-link-v2"``; ``fallback`` when nothing usable is left."""
-    name = re.sub(r"[^A-Za-z0-9_.-]+", "-", stem).strip("-._")[:80].rstrip("-._")
-    return name or fallback
 
 
 _HEADERS = {

@@ -19,7 +19,7 @@ from pydantic import BaseModel, ValidationError
 
 from fabkit.errors import ParameterError
 from fabkit.params.continuum import ContinuumDesign
-from fabkit.params.model import LinkDesign, field_unit
+from fabkit.params.model import LinkDesign, design_name, field_unit
 from fabkit.params.units import parse_quantity
 
 MAX_FILE_BYTES = 1_000_000
@@ -148,7 +148,18 @@ def load_design(path: str | Path) -> LinkDesign: ...
 def load_design(path: str | Path, model: type[M]) -> M: ...
 def load_design(path: str | Path, model: type[BaseModel] = LinkDesign) -> Any:
     """Read and validate a TOML parameter file (``model``: :class:`LinkDesign` unless told)."""
-    return design_from_dict(read_toml(path), str(path), model)
+    return design_from_dict(_named(read_toml(path), path, model), str(path), model)
+
+
+def _named(data: dict, path: str | Path, model: type[BaseModel]) -> dict:
+    """``data`` with ``[meta] name`` from the file's stem when the file gives none, so that two
+    files without one (``a.toml``, ``b.toml``) build into ``output/a`` and ``output/b``, not both
+    into the model's default (issue 28). A ``[meta]`` that is not a table is left to the model."""
+    meta = data.get("meta", {})
+    if not isinstance(meta, dict) or "name" in meta:
+        return data
+    fallback = model.model_fields["meta"].default.name
+    return {**data, "meta": {**meta, "name": design_name(Path(path).stem, fallback)}}
 
 
 def load_any_design(path: str | Path) -> LinkDesign | ContinuumDesign:
@@ -158,7 +169,7 @@ def load_any_design(path: str | Path) -> LinkDesign | ContinuumDesign:
     meta = data.get("meta")
     kind = meta.get("kind", "link") if isinstance(meta, dict) else "link"
     model = MODELS.get(kind, LinkDesign) if isinstance(kind, str) else LinkDesign
-    return design_from_dict(data, str(path), model)
+    return design_from_dict(_named(data, path, model), str(path), model)
 
 
 def _preset_kinds() -> dict[str, str]:

@@ -10,6 +10,7 @@ is decided by the design rules in :mod:`fabkit.checks`, not here.
 from __future__ import annotations
 
 import math
+import re
 import typing
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -266,10 +267,10 @@ class Materials(Model):
     """Rigid printed parts: spine discs and terminations."""
     flexible: Material = Material(name="TPU 95A", density=1.21, modulus=26.0)
     """Flexible printed parts: spine ligaments."""
-    sheet: Material = Material(name="Mylar (PET film) 0.2 mm", density=1.39)
-    """Layer-jamming sheet."""
-    membrane: Material = Material(name="Latex sheet 0.25 mm", density=0.96)
-    """Membrane sheet."""
+    sheet: Material = Material(name="Mylar (PET film)", density=1.39)
+    """Layer-jamming sheet (its thickness is ``flaps.sheet_thickness``)."""
+    membrane: Material = Material(name="Latex sheet", density=0.96)
+    """Membrane sheet (its thickness is ``membranes.thickness``)."""
 
 
 class Laser(Model):
@@ -382,6 +383,13 @@ class Requirements(Model):
         return self
 
 
+def design_name(stem: str, fallback: str = "custom") -> str:
+    """A design name (``meta.name``'s pattern, at most 80 characters) made from a file's stem:
+    ``"my link (v2)"`` -> ``"my-link-v2"``; ``fallback`` when nothing usable is left."""
+    name = re.sub(r"[^A-Za-z0-9_.-]+", "-", stem).strip("-._")[:80].rstrip("-._")
+    return name or fallback
+
+
 class Meta(Model):
     """Name, description and provenance of a design (not used by any computation)."""
 
@@ -424,6 +432,17 @@ class LinkDesign(Model):
                 "`fabkit control check` and `fabkit control build`"
             )
         return data
+
+    @property
+    def sheet_stock(self) -> str:
+        """The flap sheet as it is bought and listed: its material and ``flaps.sheet_thickness``
+        ("Mylar (PET film) 0.2 mm"); the thickness is a parameter, never part of the name."""
+        return f"{self.materials.sheet.name} {self.flaps.sheet_thickness:g} mm"
+
+    @property
+    def membrane_stock(self) -> str:
+        """The membrane sheet as it is bought: its material and ``membranes.thickness``."""
+        return f"{self.materials.membrane.name} {self.membranes.thickness:g} mm"
 
     @model_validator(mode="after")
     def _bed_margins(self) -> LinkDesign:
