@@ -660,7 +660,7 @@ def assembly_guide(
     cut = [
         CutFile(
             f"laser/{stem}.dxf",
-            design.materials.sheet.name,
+            design.sheet_stock,
             "pieces " + ", ".join(f"P{p.number}" for p in pieces),
         )
         for stem, pieces in zip(sheet_stems("flap-sheet", len(placed_pieces)), placed_pieces, strict=True)
@@ -669,7 +669,7 @@ def assembly_guide(
     cut += [
         CutFile(
             f"laser/{stem}.dxf",
-            design.materials.membrane.name,
+            design.membrane_stock,
             "inner and outer membrane blanks" if len(stems) == 1 else "a membrane blank",
         )
         for stem in stems

@@ -257,7 +257,7 @@ def bill_of_materials(
     rows = [
         BomRow(
             "material",
-            m.sheet.name,
+            design.sheet_stock,
             mylar.count,
             "sheets",
             f"{mylar_note}; {len(sheet_layouts)} laser files of up to {biggest[0]:.0f} x "
@@ -265,7 +265,7 @@ def bill_of_materials(
         ),
         BomRow(
             "material",
-            m.membrane.name,
+            design.membrane_stock,
             latex.count,
             "sheets",
             f"{latex_note}; two blanks, {latex_area_mm2 / 100:.0f} cm2, laid out "

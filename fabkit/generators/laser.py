@@ -164,8 +164,7 @@ def flap_sheets(
             d,
             lz.margin,
             f"fabkit {design.meta.name}: sheet {number}/{len(sheets)} "
-            f"({names}); {design.flaps.sheet_thickness:g} mm "
-            f"{design.materials.sheet.name}; kerf {lz.kerf:g} mm",
+            f"({names}); {design.sheet_stock}; kerf {lz.kerf:g} mm",
         )
         drawings.append(d)
     return drawings

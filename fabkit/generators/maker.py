@@ -72,11 +72,11 @@ def laser_settings(design: LinkDesign) -> list[LaserLayer]:
     """What each layer of each laser file is for, with its power and speed ([laser] parameters;
     defaults for a 50 W CO2 laser such as the ULS VLS 3.50). REFERENCE is marked like ENGRAVE
     and never cut: measure it after cutting."""
-    lz, m = design.laser, design.materials
+    lz = design.laser
     ppi = lz.pulses_per_inch
     return [
         LaserLayer(
-            m.sheet.name,
+            design.sheet_stock,
             "ENGRAVE",
             "labels, arrows: mark, do not cut",
             lz.sheet_engrave_power,
@@ -84,7 +84,7 @@ def laser_settings(design: LinkDesign) -> list[LaserLayer]:
             ppi,
         ),
         LaserLayer(
-            m.sheet.name,
+            design.sheet_stock,
             "REFERENCE",
             "100 mm line: mark, then measure",
             lz.sheet_engrave_power,
@@ -92,7 +92,7 @@ def laser_settings(design: LinkDesign) -> list[LaserLayer]:
             ppi,
         ),
         LaserLayer(
-            m.sheet.name,
+            design.sheet_stock,
             "CUT_INNER",
             "holes and slots: cut first",
             lz.sheet_cut_power,
@@ -100,10 +100,15 @@ def laser_settings(design: LinkDesign) -> list[LaserLayer]:
             ppi,
         ),
         LaserLayer(
-            m.sheet.name, "CUT_OUTER", "outer contours: cut last", lz.sheet_cut_power, lz.sheet_cut_speed, ppi
+            design.sheet_stock,
+            "CUT_OUTER",
+            "outer contours: cut last",
+            lz.sheet_cut_power,
+            lz.sheet_cut_speed,
+            ppi,
         ),
         LaserLayer(
-            m.membrane.name,
+            design.membrane_stock,
             "SCORE",
             "glue line: faint mark or pen, never through",
             lz.membrane_score_power,
@@ -111,7 +116,7 @@ def laser_settings(design: LinkDesign) -> list[LaserLayer]:
             ppi,
         ),
         LaserLayer(
-            m.membrane.name,
+            design.membrane_stock,
             "ENGRAVE",
             "labels: faint mark",
             lz.membrane_score_power,
@@ -119,7 +124,7 @@ def laser_settings(design: LinkDesign) -> list[LaserLayer]:
             ppi,
         ),
         LaserLayer(
-            m.membrane.name,
+            design.membrane_stock,
             "REFERENCE",
             "100 mm line: faint mark",
             lz.membrane_score_power,
@@ -127,7 +132,7 @@ def laser_settings(design: LinkDesign) -> list[LaserLayer]:
             ppi,
         ),
         LaserLayer(
-            m.membrane.name,
+            design.membrane_stock,
             "CUT_OUTER",
             "blank outline: cut",
             lz.membrane_cut_power,
