@@ -7,6 +7,7 @@ import xml.etree.ElementTree as ET
 
 from fabkit.checks.registry import Severity
 from fabkit.checks.report import Report
+from fabkit.derived.quantities import HOLDING_FORCES
 from fabkit.params.hashing import params_sha256
 from fabkit.version import __version__
 
@@ -49,7 +50,7 @@ _HEADLINES = {
         ("length_min_mm", "shortest length", "mm"),
         ("length_max_mm", "longest length", "mm"),
         ("overlap_layers", "overlapping layers", ""),
-        ("friction_force_n", "holding force", "N"),
+        *((key, label, "N") for key, label in HOLDING_FORCES.items()),
         ("spine_central_gap_mm", "spine central gap", "mm"),
         ("pieces", "cut pieces", ""),
     ],
@@ -67,10 +68,12 @@ _HEADLINES = {
 def report_text(report: Report, source: str) -> str:
     derived = report.derived.as_dict()
     lines = [f"fabkit {__version__} design-rule check: {report.design.meta.name} ({source})", ""]
-    for key, label, unit in _HEADLINES[report.design.KIND]:
+    headlines = _HEADLINES[report.design.KIND]
+    width = max(len(label) for _, label, _ in headlines)
+    for key, label, unit in headlines:
         value = derived[key]
         shown = "undefined" if value is None else (f"{value:.1f}" if isinstance(value, float) else str(value))
-        lines.append(f"  {label:<24} {shown} {unit}".rstrip())
+        lines.append(f"  {label:<{width}} {shown} {unit}".rstrip())
     lines.append("")
     rows = [
         (("ok" if f.passed else _MARK[f.severity]), f.code, f.name, f.message, f.where)

@@ -6,7 +6,15 @@ from collections.abc import Callable
 from typing import Any
 
 from fabkit.derived.continuum import ContinuumDerived, derive_continuum
-from fabkit.derived.quantities import VACUUM_LIMIT_KPA, Derived, beam_tip_radius, derive, sector_bbox
+from fabkit.derived.quantities import (
+    HOLDING_FORCES,
+    VACUUM_LIMIT_KPA,
+    Derived,
+    beam_tip_radius,
+    derive,
+    holding_force_text,
+    sector_bbox,
+)
 from fabkit.derived.termination import TerminationLayout, termination_layout
 
 DERIVATIONS: dict[str, Callable[[Any], Any]] = {"link": derive, "continuum": derive_continuum}
@@ -14,6 +22,7 @@ DERIVATIONS: dict[str, Callable[[Any], Any]] = {"link": derive, "continuum": der
 
 __all__ = [
     "DERIVATIONS",
+    "HOLDING_FORCES",
     "VACUUM_LIMIT_KPA",
     "ContinuumDerived",
     "Derived",
@@ -21,6 +30,7 @@ __all__ = [
     "beam_tip_radius",
     "derive",
     "derive_continuum",
+    "holding_force_text",
     "sector_bbox",
     "termination_layout",
 ]

@@ -29,6 +29,20 @@ PAIR_FUSION_MM = 0.4
 VACUUM_LIMIT_KPA = 101.325
 """A vacuum cannot press harder than one standard atmosphere."""
 
+HOLDING_FORCES: dict[str, str] = {
+    "friction_force_n": "holding force at neutral length",
+    "friction_force_extended_n": "holding force at full extension",
+}
+"""The link's two holding forces (N) by their :class:`Derived` field, each named with the length
+it holds at: fewer layers overlap at full extension, so it holds least there. Every report,
+guide and sizing file prints them under these names (issue 28: one name for two figures)."""
+
+
+def holding_force_text(d: Derived, sep: str = ", ") -> str:
+    """Both holding forces, named: ``"holding force at neutral length 204 N, holding force at full
+    extension 148 N"``."""
+    return sep.join(f"{label} {getattr(d, key):.0f} N" for key, label in HOLDING_FORCES.items())
+
 
 def _asin(x: Any) -> Any:
     """asin, NaN outside [-1, 1] (no warning). See :func:`_libm`."""

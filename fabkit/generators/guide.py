@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from fabkit.checks import Report
-from fabkit.derived import Derived
+from fabkit.derived import HOLDING_FORCES, Derived, holding_force_text
 from fabkit.generators.bom import CAD_INSTALL, BomRow
 from fabkit.generators.document import Document, Figure, Heading, PageBreak, Paragraph, Space, Table
 from fabkit.generators.maker import adhesive_rows, laser_settings_rows, tool_list
@@ -92,7 +92,7 @@ STEPS = [
         ("link",),
         "Apply vacuum to the hose: the link must stiffen; vent it and it must go flexible again. Bend "
         "it in all four directions to check that nothing binds. A leak is almost always an incomplete "
-        "seal: add adhesive. Expected holding force at {pressure:g} kPa: {force:.0f} N.",
+        "seal: add adhesive. Expected at {pressure:g} kPa: {forces}.",
     ),
 ]
 
@@ -247,11 +247,15 @@ def key_figures(design: LinkDesign, d: Derived, masses: Masses) -> list[list[str
     return [
         ["length range", f"{d.length_min_mm:.0f} - {d.length_max_mm:.0f} mm"],
         ["maximum bending angle", f"{d.bend_angle_max_deg:.0f} deg"],
-        [
-            "holding force",
-            f"{d.friction_force_n:.0f} N at {design.jamming.pressure:g} kPa "
-            f"({d.overlap_layers} layers in contact)",
-        ],
+        *(
+            [
+                label,
+                f"{getattr(d, key):.0f} N at {design.jamming.pressure:g} kPa ({n} layers in contact)",
+            ]
+            for (key, label), n in zip(
+                HOLDING_FORCES.items(), (d.overlap_layers, d.overlap_layers_extended), strict=True
+            )
+        ),
         ["tube diameter", f"{design.flaps.diameter:g} mm, {design.flaps.turns} loops, {d.pieces} cut pieces"],
         ["mass", masses.text()],
     ]
@@ -375,13 +379,13 @@ def assembly_guide(
         PageBreak(),
     )
     values = {
-        "sheet_material": design.materials.sheet.name,
+        "sheet_material": design.sheet_stock,
         "sheets": sheets,
         "pieces": d.pieces,
         "kerf": design.laser.kerf,
         "diameter": design.flaps.diameter,
         "line_m": line_m,
-        "membrane_material": design.materials.membrane.name,
+        "membrane_material": design.membrane_stock,
         "overlap": design.membranes.glue_overlap,
         "discs": design.spine.segment_count,
         "ligaments": d.ligament_count,
@@ -389,7 +393,7 @@ def assembly_guide(
         "w": design.spine.segment_height,
         "e": design.spine.end_support,
         "pressure": design.jamming.pressure,
-        "force": d.friction_force_n,
+        "forces": holding_force_text(d, "; "),
         "bolts": 2 * design.terminations.bolt_count,
         "bolt_count": design.terminations.bolt_count,
         "bolt_length": design.terminations.bolt_length,

@@ -57,10 +57,11 @@ def sized_file(solution: Solution, source: str) -> str:
         "#",
         "# Margins (what the design reaches against what was asked):",
     ]
+    width = max(len(label) for _, _, _, label in REQUIREMENTS.values())
     for key, (_, rel, unit, label) in REQUIREMENTS.items():
         got = solution.achieved[key]
         lines.append(
-            f"#   {label:<15} {_g(got):>8} {unit:<3} {rel} {_g(asked[key]):>6} {unit:<3} "
+            f"#   {label:<{width}} {_g(got):>8} {unit:<3} {rel} {_g(asked[key]):>6} {unit:<3} "
             f"({solution.margins[key] * 100:+.1f} %)"
         )
     lines += ["#", "# Check it with: fabkit check FILE", ""]

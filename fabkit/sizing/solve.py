@@ -27,7 +27,7 @@ from fabkit.checks.batch import Evaluation, evaluate
 from fabkit.checks.registry import Severity
 from fabkit.checks.rules import RULES
 from fabkit.derived.arrays import DesignArrays, numeric_fields
-from fabkit.derived.quantities import derive_arrays
+from fabkit.derived.quantities import HOLDING_FORCES, derive_arrays
 from fabkit.errors import FabkitError, ParameterError
 from fabkit.params.model import LinkDesign
 
@@ -36,8 +36,14 @@ REQUIREMENTS: dict[str, tuple[str, str, str, str]] = {
     "bend_angle": ("bend_angle_max_deg", ">=", "deg", "bend angle"),
     "length_min": ("length_min_mm", "<=", "mm", "shortest length"),
     "length_max": ("length_max_mm", ">=", "mm", "longest length"),
-    # the jammed layers hold least at full extension (issue 10): the requirement holds at both
-    "holding_force": ("friction_force_n", ">=", "N", "holding force"),
+    # the jammed layers hold least at full extension (issue 10): the requirement holds at both,
+    # and what a design reaches is its force there, named so (issue 28)
+    "holding_force": (
+        "friction_force_extended_n",
+        ">=",
+        "N",
+        HOLDING_FORCES["friction_force_extended_n"],
+    ),
     "clear_bore": ("clear_bore_mm", ">=", "mm", "clear bore"),
 }
 #: requirement values under which the corresponding rules always pass (the screening run)
