@@ -7,6 +7,7 @@ import io
 
 import numpy as np
 
+from fabkit.derived.quantities import HOLDING_FORCES
 from fabkit.sizing.sweep import pareto
 
 #: the trade-offs plotted: (x key, y key, x label, y label, file name); a pair whose keys the table
@@ -22,14 +23,14 @@ TRADEOFFS = [
     (
         "friction_force_n",
         "bend_angle_max_deg",
-        "holding force (N)",
+        f"{HOLDING_FORCES['friction_force_n']} (N)",
         "maximum bending angle (deg)",
         "tradeoff-force-bend.png",
     ),
     (
         "friction_force_n",
         "hand_force_n",
-        "holding force (N)",
+        f"{HOLDING_FORCES['friction_force_n']} (N)",
         "hand force to reshape (N)",
         "tradeoff-force-hand.png",
     ),
@@ -58,18 +59,46 @@ def _thin(mask: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     return rng.choice(idx, _MAX_POINTS, replace=False) if len(idx) > _MAX_POINTS else idx
 
 
+def region_points(table: dict[str, np.ndarray], x: str, y: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The distinct (x, y) points of the designs in ``table``, ``(m, 2)``, with how many designs
+    lie at each and how many of those are feasible: on a grid the other swept parameters put
+    several designs at one point, drawn once (issue 28: they were drawn over each other)."""
+    xy = np.column_stack([np.asarray(table[x], dtype=float), np.asarray(table[y], dtype=float)])
+    points, at = np.unique(xy, axis=0, return_inverse=True)
+    at = at.reshape(-1)
+    designs = np.bincount(at, minlength=len(points))
+    feasible = np.bincount(at, weights=table["ok"].astype(bool), minlength=len(points)).astype(int)
+    return points, designs, feasible
+
+
 def feasible_region(table: dict[str, np.ndarray], x: str, y: str) -> bytes:
-    """Every design at its (x, y) swept values: feasible ones green, the others grey."""
+    """Each (x, y) swept point once: green where every design there is feasible, light green
+    where some are (for some values of the other swept parameters), grey where none is."""
     plt = _figure()
     rng = np.random.default_rng(0)
-    ok = table["ok"].astype(bool)
+    points, designs, feasible = region_points(table, x, y)
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
-    bad, good = _thin(~ok, rng), _thin(ok, rng)
-    ax.scatter(table[x][bad], table[y][bad], s=8, c="0.75", label=f"fails a rule ({(~ok).sum()})")
-    ax.scatter(table[x][good], table[y][good], s=10, c="tab:green", label=f"feasible ({ok.sum()})")
+    several = designs.max(initial=0) > 1
+    classes = [
+        (feasible == 0, 8, "0.75", "every design fails a rule" if several else "fails a rule"),
+        ((feasible > 0) & (feasible < designs), 12, "tab:olive", "feasible at some of the other values"),
+        (
+            (feasible > 0) & (feasible == designs),
+            12,
+            "tab:green",
+            "feasible at all of them" if several else "feasible",
+        ),
+    ]
+    for mask, size, colour, label in classes:
+        if mask.any():
+            shown = _thin(mask, rng)
+            ax.scatter(points[shown, 0], points[shown, 1], s=size, c=colour, label=f"{label} ({mask.sum()})")
     ax.set_xlabel(x)
     ax.set_ylabel(y)
-    ax.set_title("Feasible region (every error rule passes)")
+    title = "Feasible region (every error rule passes)"
+    if several:
+        title += f"\n{designs.max()} designs at a point: the other swept parameters' values"
+    ax.set_title(title, fontsize=10)
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
     return _png(fig)
