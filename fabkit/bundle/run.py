@@ -554,9 +554,15 @@ def build(
     groups = tuple(g for g in groups if g not in {s.group for s in skipped})
     missing = next((p for p in products if p.path == NOT_BUILT), None)  # by this build
     products = _carry_not_built(absolute, groups, products, notice)
-    progress(f"write {len(products)} files ({time.perf_counter() - started:.1f} s)")
     written = write_bundle(
-        target, provenance, products, groups=groups, clean=clean, replace=replace, notice=notice
+        target,
+        provenance,
+        products,
+        groups=groups,
+        clean=clean,
+        replace=replace,
+        notice=notice,
+        progress=lambda message: progress(f"{message} ({time.perf_counter() - started:.1f} s)"),
     )
     if missing is not None:
         import json

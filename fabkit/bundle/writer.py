@@ -238,8 +238,10 @@ def write_bundle(
     clean: bool = False,
     replace: bool = False,
     notice: Callable[[str], None] = lambda message: None,
+    progress: Callable[[str], None] = lambda message: None,
 ) -> list[Product]:
-    """Write ``products`` and the manifest into ``target`` atomically; return what was written.
+    """Write ``products`` and the manifest into ``target`` atomically; return what was written
+    (``progress`` is told how many files: the manifest and the kept files count).
 
     What is already in ``target`` is planned by :func:`fabkit.bundle.rebuild.plan_rebuild`: the files of
     the groups not in ``groups`` are kept under the one new manifest, the user's own files are
@@ -270,6 +272,7 @@ def write_bundle(
     products = [*products, *(Product(k.role, k.path, k.data, k.group) for k in plan.keep)]
     manifest = Product("manifest", "manifest.json", manifest_bytes(provenance, products))
     written = [*products, manifest]
+    progress(f"write {len(written)} files")
     try:
         tmp = new_folder(parent, f".{target.name}.partial-{os.getpid()}-")
     except OSError as exc:

@@ -97,10 +97,15 @@ def _builds_cad(args: argparse.Namespace) -> bool:
 
 
 def cmd_build(args: argparse.Namespace) -> int:
+    from fabkit.bundle.writer import check_target
+
+    design, source = _load(args)
+    target = Path(args.output) if args.output else Path("output") / design.meta.name
+    check_target(target.absolute())  # a folder that is not a bundle: refused before any work
     from fabkit.bundle.workers import cad_available, default_workers, start_server
 
     if _builds_cad(args) and cad_available() and default_workers() > 1:
-        # cadquery's import in the workers' server runs while this process loads and checks
+        # cadquery's import in the workers' server runs while this process checks the design
         start_server(cad=True, kinds=("link", "continuum"))
     from fabkit.bundle import GROUPS, build
     from fabkit.checks.formats import report_text
@@ -108,7 +113,6 @@ def cmd_build(args: argparse.Namespace) -> int:
     from fabkit.errors import BuildError, PartialBuildError
     from fabkit.generators.bom import CAD_INSTALL
 
-    design, source = _load(args)
     if args.slice and design.KIND != "link":
         raise UsageError(f"--slice slices a link's print plates, not a {design.KIND} robot's")
     if args.slice:
@@ -132,7 +136,6 @@ def cmd_build(args: argparse.Namespace) -> int:
         sys.stderr.write(report_text(report, source))
         print("fabkit: design-rule errors; nothing written (use --force to build anyway)", file=sys.stderr)
         return EXIT_FAILED
-    target = Path(args.output) if args.output else Path("output") / design.meta.name
     groups = args.only or GROUPS
     if args.only and "print" in args.only and not cad_available():
         raise BuildError(
