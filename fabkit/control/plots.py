@@ -28,6 +28,14 @@ def shape_png(
     shapes: Sequence[np.ndarray], labels: Sequence[str], tendon_radius_mm: float, title: str = ""
 ) -> bytes:
     """Centre lines ``(k, 3)`` mm in two views (x-z and y-z) and from the tip (x-y)."""
+    plt, fig = shape_figure(shapes, labels, tendon_radius_mm, title)
+    return _png(plt, fig)
+
+
+def shape_figure(
+    shapes: Sequence[np.ndarray], labels: Sequence[str], tendon_radius_mm: float, title: str = ""
+):
+    """(pyplot, the figure) of :func:`shape_png`."""
     plt, fig = _figure(10.5, 4.4)
     axes = [fig.add_subplot(1, 3, i + 1) for i in range(3)]
     views = [(0, 2, "x (mm)", "z (mm)"), (1, 2, "y (mm)", "z (mm)"), (0, 1, "x (mm)", "y (mm)")]
@@ -37,14 +45,13 @@ def shape_png(
             ax.plot(shape[-1, a], shape[-1, b], "o", ms=4, color=ax.lines[-1].get_color())
     ang = 2 * np.pi * np.arange(4) / 4
     axes[2].plot(tendon_radius_mm * np.cos(ang), tendon_radius_mm * np.sin(ang), "k+", ms=8)
-    for i, a in enumerate(ang):
-        axes[2].annotate(
-            f"{i + 1}",
-            (1.5 * tendon_radius_mm * np.cos(a), 1.5 * tendon_radius_mm * np.sin(a)),
-            ha="center",
-            va="center",
-            fontsize=8,
-        )
+    # each tendon's number outside its mark, inside the view (a label is not data: the view
+    # would leave out the one on the side the robot does not bend to)
+    at = 1.5 * tendon_radius_mm * np.column_stack([np.cos(ang), np.sin(ang)])
+    for i, xy in enumerate(at):
+        axes[2].annotate(f"{i + 1}", tuple(xy), ha="center", va="center", fontsize=8)
+    axes[2].update_datalim(1.2 * at)
+    axes[2].autoscale_view()
     for ax, (_, _, xl, yl) in zip(axes, views, strict=True):
         ax.set_xlabel(xl)
         ax.set_ylabel(yl)
@@ -55,7 +62,7 @@ def shape_png(
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    return _png(plt, fig)
+    return plt, fig
 
 
 def errors_png(errors: dict[str, np.ndarray], chapter_mm: float = 15.0) -> bytes:
