@@ -124,6 +124,15 @@ def _title(p: int, stitches: list[Stitch]) -> str:
     return f"P{p + 1}: stitches {stitches[0].number}-{stitches[-1].number}, loops {loops[0]}-{loops[-1]}"
 
 
+def _stitches_a_piece(route: SewingRoute, pieces: int) -> str:
+    """How many stitches each piece takes, counted on the route: "24 stitches a piece", or with
+    the pieces that differ named ("24 stitches a piece, P11 12": a last piece of fewer loops)."""
+    counts = [sum(1 for s in route.stitches if s.piece == p) for p in range(pieces)]
+    usual = max(set(counts), key=lambda n: (counts.count(n), n))
+    odd = [f"P{p + 1} {n}" for p, n in enumerate(counts) if n != usual]
+    return ", ".join([f"{usual} stitches a piece", *odd])
+
+
 def sewing_guide(design: LinkDesign, derived: Derived, metadata: dict[str, str]) -> SewingGuide:
     """Every piece at 1:1 with its stitches, the route and the joins between pieces: one
     drawing of all of them (pieces in rows, piece 1 top left) and one drawing per piece."""
@@ -181,11 +190,10 @@ def sewing_guide(design: LinkDesign, derived: Derived, metadata: dict[str, str])
             s.loop for s in route.stitches if s.piece == p and s.hole == last * f.flaps_per_turn
         )
         joins.append(Join(p + 1, loop_under, loop_under + 1, tuple(pairs)))
-    per_piece = f.turns_per_piece * f.flaps_per_turn
     notes = [
         f"Tie the line at stitch 1 (piece 1, loop 1) and sew a running stitch through every guide "
         f"hole in number order: {len(route.stitches)} stitches for {design.flaps.turns} loops on "
-        f"{len(pieces)} pieces (P1-P{len(pieces)}, {per_piece} stitches a piece).",
+        f"{len(pieces)} pieces (P1-P{len(pieces)}, {_stitches_a_piece(route, len(pieces))}).",
         "Solid green: the line runs on the outside of the tube; dashed: on the inside.",
         f"Ringed holes (every {f.flaps_per_turn // f.slots_per_turn} holes, 120 deg) lie on a guide "
         "slot of the loop before: pass through hole and slot together, from the outside in. Beside "
