@@ -6,9 +6,10 @@ A plate is a neutral artefact, a list of placements; as a print project
 PrusaSlicer opens as it is.
 
 Arrangement: the parts' footprints (their tight bounding rectangles in print orientation, turned
-a quarter when that makes them lie flatter) are laid in rows, tallest first, ``spacing`` apart and
-``margin`` inside the bed edges (a shelf packing: simple, predictable, and within a row or two of
-the best for the near-square footprints of discs, ligaments and terminations).
+a quarter when that makes them lie flatter) are placed largest first, ``spacing`` apart and
+``margin`` inside the bed edges, each on the first plate with room for it, where it rests lowest
+(a bottom-left skyline packing: simple, predictable, and it fills the space beside a tall part
+that a packing in rows leaves empty).
 """
 
 from __future__ import annotations
@@ -126,16 +127,20 @@ def plan_plates(
     margin: float = PLATE_MARGIN_MM,
     spacing: float = PLATE_SPACING_MM,
 ) -> list[Plate]:
-    """The plates that print every copy of ``parts`` on a bed ``bed`` = (x, y) mm.
+    """The plates that print every copy of ``parts`` on a bed ``bed`` = (x, y) mm: each copy,
+    largest first, goes on the first plate of its material with room for it (issue 28: a part
+    that fits on an earlier plate goes there), at the lowest place on that plate's skyline.
 
     Raises ValueError when a part does not fit an empty plate (the design rule PR304 says so
     first)."""
     plates: list[Plate] = []
+    # each part is ``spacing`` wider and longer than its footprint, on a bed ``spacing`` larger
+    # than the area inside the margins: neighbours stay ``spacing`` apart, the edges ``margin``
+    room = (bed[0] - 2 * margin + spacing, bed[1] - 2 * margin + spacing)
     for material in ("rigid", "flexible"):
         copies = [fp for fp in parts if fp.material == material for _ in range(fp.count)]
         copies.sort(key=lambda fp: (-min(fp.size), fp.name))
-        mine: list[Plate] = []
-        x = y = row_h = 0.0
+        mine: list[tuple[Plate, _Skyline]] = []
         for fp in copies:
             turn = _turned(fp, bed)
             w, h = (fp.size[1], fp.size[0]) if turn else fp.size
@@ -144,25 +149,55 @@ def plan_plates(
                     f"{fp.name} ({w:.1f} x {h:.1f} mm) does not fit the bed "
                     f"({bed[0]:g} x {bed[1]:g} mm less {margin:g} mm margins)"
                 )
-            if not mine:
-                mine.append(Plate(material, 1, 0, bed))
-                x, y, row_h = margin, margin, 0.0
-            if x + w > bed[0] - margin + 1e-9:  # next row
-                x, y, row_h = margin, y + row_h + spacing, 0.0
-            if y + h > bed[1] - margin + 1e-9:  # next plate
-                mine.append(Plate(material, len(mine) + 1, 0, bed))
-                x, y, row_h = margin, margin, 0.0
+            found = next(
+                ((plate, at) for plate, sky in mine if (at := sky.place(w + spacing, h + spacing))), None
+            )
+            if found is None:
+                plate, sky = Plate(material, len(mine) + 1, 0, bed), _Skyline(*room)
+                mine.append((plate, sky))
+                start = sky.place(w + spacing, h + spacing)
+                assert start is not None  # an empty plate takes any part that fits the bed
+                found = (plate, start)
+            plate, at = found
+            x, y = margin + at[0], margin + at[1]
             if turn:  # (px, py) -> (-py, px), then the turned box's corner to (x, y)
                 dx, dy = x + fp.ymax, y - fp.xmin
             else:
                 dx, dy = x - fp.xmin, y - fp.ymin
-            mine[-1].items.append(PlateItem(fp.name, 90.0 if turn else 0.0, dx, dy, x, y, x + w, y + h))
-            x += w + spacing
-            row_h = max(row_h, h)
-        for plate in mine:
+            plate.items.append(PlateItem(fp.name, 90.0 if turn else 0.0, dx, dy, x, y, x + w, y + h))
+        for plate, _ in mine:
             plate.of = len(mine)
-        plates += mine
+        plates += [plate for plate, _ in mine]
     return plates
+
+
+class _Skyline:
+    """The free space of a plate as a skyline: (x0, x1, top) segments left to right, the bed's
+    floor at 0; a rectangle rests on the highest top under it (bottom-left skyline packing)."""
+
+    def __init__(self, width: float, height: float) -> None:
+        self.width, self.height = width, height
+        self.segments = [(0.0, width, 0.0)]
+
+    def place(self, w: float, h: float) -> tuple[float, float] | None:
+        """Put a ``w`` x ``h`` rectangle where its top is lowest (then leftmost); its corner, or
+        None when it fits nowhere."""
+        best: tuple[float, float] | None = None
+        for x0, _, _ in self.segments:
+            if x0 + w > self.width + 1e-9:
+                break
+            y = max(t for a, b, t in self.segments if b > x0 + 1e-9 and a < x0 + w - 1e-9)
+            if y + h <= self.height + 1e-9 and (best is None or (y + h, x0) < (best[1] + h, best[0])):
+                best = (x0, y)
+        if best is None:
+            return None
+        x0, y = best
+        x1 = x0 + w
+        cut = [(a, min(b, x0), t) for a, b, t in self.segments if a < x0 - 1e-9]
+        cut += [(x0, x1, y + h)]
+        cut += [(max(a, x1), b, t) for a, b, t in self.segments if b > x1 + 1e-9]
+        self.segments = cut
+        return best
 
 
 def link_plates(design: LinkDesign, parts) -> list[Plate]:

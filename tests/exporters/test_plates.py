@@ -164,3 +164,60 @@ def test_printer_parameters_reach_the_slicer(tutorial_plates):
     coarse = slice_3mf(data, "flexible", printer_settings(design.printer, "flexible"))
     fine = slice_3mf(data, "flexible", printer_settings(thin, "flexible"))
     assert fine.layers == pytest.approx(2 * coarse.layers, abs=2)
+
+
+def _clear(plate):
+    """Every part inside the margins and ``PLATE_SPACING_MM`` from every other."""
+    bed = plate.bed
+    inside = box(PLATE_MARGIN_MM, PLATE_MARGIN_MM, bed[0] - PLATE_MARGIN_MM, bed[1] - PLATE_MARGIN_MM)
+    boxes = [box(i.x0, i.y0, i.x1, i.y1) for i in plate.items]
+    for i, a in enumerate(boxes):
+        assert inside.buffer(1e-9).contains(a)
+        assert all(a.distance(b) >= PLATE_SPACING_MM - 1e-9 for b in boxes[i + 1 :])
+
+
+def test_a_part_that_fits_on_an_earlier_plate_goes_there(run_cli, tmp_path):
+    """The README's sized link: rows put its second end support on a plate of its own, though
+    the first plate had room beside the terminations (issue 28)."""
+    from fabkit.generators.parts import printable_parts
+    from fabkit.params import load_design
+
+    sized = tmp_path / "my-link.toml"
+    code, _, _ = run_cli(
+        "size",
+        "--diameter",
+        "40",
+        "--bend-angle",
+        "120",
+        "--length-min",
+        "200",
+        "--length-max",
+        "300",
+        "-o",
+        sized,
+    )
+    assert code == 0
+    design = load_design(sized)
+    parts = printable_parts(design, derive(design))
+    plates = link_plates(design, parts)
+    rigid = [p for p in plates if p.material == "rigid"]
+    # by hand, on the 250 x 210 mm bed less 5 mm margins, 6 mm apart: the terminations (69.7 mm
+    # square) leave 88.6 mm beside them, two columns of two 32 mm discs (70 mm high); below them
+    # 3 rows of 6 discs: 22 places for the 19 discs and 2 end supports, one plate
+    sizes = {p.name: p for p in parts}
+    assert sizes["termination-proximal"].count == 1 and design.spine.segment_count == 19
+    assert len(rigid) == 1 and rigid[0].of == 1
+    assert sum(rigid[0].counts().values()) == 1 + 1 + 19 + 2
+    for plate in plates:
+        _clear(plate)
+
+
+def test_each_later_plate_starts_with_a_part_no_earlier_plate_had_room_for():
+    discs = Footprint("disc", "rigid", 9, -16, -16, 16, 16, 8)
+    tall = Footprint("tower", "rigid", 1, 0, 0, 70, 70, 40)
+    plates = plan_plates([discs, tall], (120.0, 120.0))
+    # inside the margins 110 x 110: the tower and one column of two discs beside it (70 + 6 + 32
+    # = 108), a row of three discs below it (3 x 32 + 2 x 6 = 108, from y = 81): 6 on plate 1
+    assert [sum(p.counts().values()) for p in plates] == [6, 4]
+    for plate in plates:
+        _clear(plate)
