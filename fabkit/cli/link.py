@@ -38,11 +38,13 @@ def _load(args: argparse.Namespace):
 def cmd_presets(args: argparse.Namespace) -> int:
     from fabkit.params import DEFAULT_PRESET, MODELS, load_preset, preset_kind, preset_names
 
-    for name in preset_names():
+    names = preset_names()
+    width = max(len(name) for name in names)
+    for name in names:
         kind = preset_kind(name)
         mark = " (default)" if name == DEFAULT_PRESET else ""
-        mark += "" if kind == "link" else f" ({kind} robot: fabkit control build {name})"
-        print(f"{name:<10} {load_preset(name, MODELS[kind]).meta.description}{mark}")
+        mark += "" if kind == "link" else f" ({kind} robot: fabkit build --preset {name})"
+        print(f"{name:<{width}} {load_preset(name, MODELS[kind]).meta.description}{mark}")
     return EXIT_OK
 
 
