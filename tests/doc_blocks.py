@@ -17,6 +17,7 @@ with TOKENS separated by commas:
 - ``exit N``: every command of the ``sh`` block is expected to exit N;
 - ``slow``: the file's test carries the ``slow`` marker (it still runs by default);
 - ``cad``: needs the CAD stack; the light install's run (``FABKIT_LIGHT=1``) skips it, saying so;
+- ``slicer``: needs PrusaSlicer (``prusa-slicer`` on the PATH); skipped without it, saying so;
 - ``file NAME``: a block of any language is written to NAME (an input the next blocks use);
 - ``output`` / ``output NAME``: the block is an excerpt of what the command before printed
   (stdout, then stderr) / of the file NAME as the blocks before left it.
@@ -35,7 +36,8 @@ RUN_LANGS = {"python", "sh"}
 _FENCE = re.compile(r"^```(?P<lang>[\w-]*)\s*$")
 _MARKER = re.compile(r"^<!--\s*doctest:(?P<tokens>.*?)-->\s*$")
 _TOKEN = re.compile(
-    r"^(?:skip \((?P<skip>.+)\)|exit (?P<exit>\d+)|slow|cad|file (?P<file>\S+)|output(?: (?P<out>\S+))?)$"
+    r"^(?:skip \((?P<skip>.+)\)|exit (?P<exit>\d+)|slow|cad|slicer|file (?P<file>\S+)"
+    r"|output(?: (?P<out>\S+))?)$"
 )
 
 
@@ -53,6 +55,7 @@ class Block:
     exit: int = 0
     slow: bool = False
     cad: bool = False
+    slicer: bool = False
     file: str | None = None
     output: bool = False
     output_file: str | None = None
@@ -110,6 +113,8 @@ def _apply(block: Block, tokens: str, where: str) -> None:
             block.slow = True
         elif token == "cad":
             block.cad = True
+        elif token == "slicer":
+            block.slicer = True
         elif found["file"]:
             block.file = found["file"]
         else:

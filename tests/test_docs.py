@@ -7,6 +7,7 @@ from __future__ import annotations
 import importlib.util
 import os
 import re
+import shutil
 import subprocess
 import sys
 import time
@@ -78,7 +79,7 @@ def _run_doc(path: Path, tmp: Path) -> tuple[int, list[Block]]:
         where = f"{name}:{b.line}"
         if b.skip:
             continue
-        if b.cad and LIGHT:
+        if (b.cad and LIGHT) or (b.slicer and shutil.which("prusa-slicer") is None):
             light_skipped.append(b)
             printed, left_out = None, True
             continue
@@ -86,11 +87,12 @@ def _run_doc(path: Path, tmp: Path) -> tuple[int, list[Block]]:
             (tmp / b.file).write_text(b.text + "\n", "utf-8")
             continue
         if b.output:
+            if left_out:
+                continue  # the output of a block left out (light install, no PrusaSlicer)
             if b.output_file:
                 shown, text = b.output_file, (tmp / b.output_file).read_text("utf-8")
             elif printed is None:
-                assert left_out, f"{where}: an output block must come right after a shell block"
-                continue  # the output of a block the light install left out
+                raise AssertionError(f"{where}: an output block must come right after a shell block")
             else:
                 shown, text = printed
             assert matches(b.text, text), (
@@ -149,8 +151,15 @@ def test_the_doc_runs(path, tmp_path):
     ran, skipped = _run_doc(path, tmp_path)
     if skipped:
         where = ", ".join(f"{_name(path)}:{b.line}" for b in skipped)
+        cad = LIGHT and any(b.cad for b in skipped)
+        slicer = any(b.slicer and not (LIGHT and b.cad) for b in skipped)
+        needs = [
+            name
+            for name, left in (("the CAD stack (fabkit-malleable[print])", cad), ("PrusaSlicer", slicer))
+            if left
+        ]
         pytest.skip(
-            f"the light install leaves out {where}: the CAD stack (fabkit-malleable[print]) is not installed"
+            f"left out {where}: {' and '.join(needs)} not installed"
             + (f"; the other {ran} blocks ran and passed" if ran else "")
         )
 
@@ -225,3 +234,79 @@ def test_public_contract_names_exist():
         "spine.beam_length",
         "spine.compressed_gap",
     } <= names
+
+
+def _readme_file_table() -> list[tuple[list[str], list[str]]]:
+    """The rows of the README's "What `fabkit build` makes" table: (path patterns, roles)."""
+    readme = (ROOT / "README.md").read_text()
+    table = readme.split("| folder / file | role | what it is |")[1].split("\n\n")[0]
+    rows = []
+    for line in table.strip().split("\n")[1:]:
+        first, roles = line.strip("|").split(" | ")[:2]
+        paths = [t for t in re.findall(r"`([^`]+)`", first) if "/" in t or t.count(".") == 1]
+        paths = [t for t in paths if not t.startswith(".")]  # "(each `.step`, ...)" names suffixes
+        suffixes = re.findall(r"`(\.\w+)`", first)
+        rows.append((paths, re.findall(r"`([^`]+)`", roles), suffixes))
+    return rows
+
+
+def _glob(pattern: str) -> str:
+    return re.sub(r"-NN\.", "-[0-9][0-9].", re.sub(r"-N\.", "-[0-9]*.", pattern))
+
+
+@pytest.mark.cad
+def test_readme_file_table_lists_every_file_a_build_writes(full_bundles):
+    """Every file of a real build's manifest (and the manifest) matches a row of the README's file
+    table with its role, and every row but the forced build's record names a file the build wrote
+    (issue 28: the plates, the end supports, the link assembly and the slicer profiles were missing)."""
+    import fnmatch
+    import json
+
+    rows = _readme_file_table()
+    for preset, bundle in full_bundles.items():
+        files = json.loads((bundle / "manifest.json").read_text())["files"]
+        files = [*files, {"path": "manifest.json", "role": "manifest"}]
+        used = set()
+        for f in files:
+            found = [
+                i
+                for i, (paths, _, suffixes) in enumerate(rows)
+                for p in paths
+                if fnmatch.fnmatch(f["path"], _glob(p))
+                and (not p.endswith(".*") or any(f["path"].endswith(s) for s in suffixes))
+            ]
+            assert found, f"{preset}: {f['path']} is not in the README's file table"
+            assert f["role"] in rows[found[0]][1], f"{preset}: {f['path']}: role {f['role']} is not its row's"
+            used.update(found)
+        unused = [rows[i][0] for i in range(len(rows)) if i not in used and rows[i][1] != ["not-built"]]
+        assert not unused, f"{preset}: rows of the README's file table name no file it built: {unused}"
+
+
+def test_readme_documentation_list_names_every_doc():
+    readme = (ROOT / "README.md").read_text()
+    listed = set(re.findall(r"^- \[docs/([\w-]+\.md)\]", readme.split("## Documentation")[1], re.M))
+    assert listed == {p.name for p in (ROOT / "docs").glob("*.md")}
+
+
+def test_readme_documents_every_option_of_fabkit_build():
+    """Every option `fabkit build --help` lists is in the README's synopsis of the command, and the
+    options of a rebuild and the line it prints about the user's own files are explained (issue 28:
+    --clean, --replace and "kept N files of yours" were only in --help)."""
+    from pathlib import PurePosixPath
+
+    from fabkit.bundle.rebuild import Rebuild, kept_notice
+
+    readme = (ROOT / "README.md").read_text()
+    (synopsis,) = [line for line in readme.split("\n") if line.startswith("| `fabkit build [")]
+    run = subprocess.run([sys.executable, "-m", "fabkit", "build", "--help"], capture_output=True, text=True)
+    options = run.stdout.split("options:")[1]
+    helps = [re.findall(r"(--?[a-z][a-z-]*)", m) for m in re.findall(r"^  (-[^ ].*?)(?:  |$)", options, re.M)]
+    assert {"--clean", "--replace"} <= {f for group in helps for f in group}
+    for group in helps:
+        if "--help" in group:
+            continue
+        assert any(f"[{f}" in synopsis or f"{f} " in synopsis.split("[", 1)[1] for f in group), group
+    section = readme.split("### Building into a bundle again")[1].split("\n#")[0]
+    assert "`--clean`" in section and "`--replace`" in section
+    notice = kept_notice(Rebuild(user_files=[PurePosixPath("notes.txt"), PurePosixPath("photo.jpg")]))
+    assert f"`{notice}`" in " ".join(section.split())

@@ -252,7 +252,8 @@ class Membranes(Model):
 
 class Material(Model):
     name: str = Field(min_length=1, max_length=80)
-    """Material name as it appears in the bill of materials."""
+    """Material name as it appears in the bill of materials, without a thickness: a sheet's is
+    its own parameter (flaps.sheet_thickness, membranes.thickness), added where it is listed."""
     density: Annotated[float, Unit("g/cm3"), Field(gt=0, le=25)]
     """Density, for mass estimates."""
     modulus: Annotated[float, Unit("MPa"), Field(gt=0, le=1e6)] | None = None
