@@ -113,9 +113,22 @@ def bundle_figures(bundle: Path) -> None:
     ):
         shutil.copy(bundle / "previews" / name, IMAGES / target)
     if shutil.which("pdftoppm"):
-        for page, target in ((2, "assembly-guide-bom.png"), (9, "assembly-guide-page.png")):
-            _pdf_page(bundle / "assembly-guide.pdf", page, IMAGES / target)
+        guide = bundle / "assembly-guide.pdf"
+        for heading, target in (
+            ("Bill of materials", "assembly-guide-bom.png"),
+            ("Step 4: Trim the end flaps", "assembly-guide-page.png"),
+        ):
+            _pdf_page(guide, _page_of(guide, heading), IMAGES / target)
         _pdf_page(bundle / "guides" / "sewing-route.pdf", 2, IMAGES / "sewing-route-tile.png")
+
+
+def _page_of(pdf: Path, heading: str) -> int:
+    """The number (1-based) of the first page of ``pdf`` that begins with ``heading``: the
+    pictures follow the guide's pages when steps are added or moved."""
+    from pypdf import PdfReader
+
+    pages = PdfReader(pdf).pages
+    return next(i + 1 for i, page in enumerate(pages) if page.extract_text().lstrip().startswith(heading))
 
 
 def _pdf_page(pdf: Path, page: int, target: Path) -> None:
