@@ -49,7 +49,8 @@ def test_local_cluster_builds_the_good_and_reports_the_bad(run_cli, tmp_path, de
     lines = stdout.splitlines()
     assert lines[0].split()[:2] == ["design", "status"]
     status = {line.split()[0]: line.split()[1] for line in lines[1:5]}
-    assert status == {"tutorial": "ok", "chapter": "ok", "custom": "FAILED", "missing": "FAILED"}
+    # LJ103.toml gives no [meta] name: it is named after its file (issue 28)
+    assert status == {"tutorial": "ok", "chapter": "ok", "LJ103": "FAILED", "missing": "FAILED"}
     assert "LJ103" in stdout and "cannot read" in stdout
     assert "2 of 4 designs built, 2 failed" in stdout
 
