@@ -47,7 +47,7 @@ def test_laser_settings_table_names_every_layer_and_marks_are_weaker_than_cuts()
     design = load_preset("tutorial")
     rows = laser_settings_rows(design)[1:]
     layers = {(r[0], r[1]) for r in rows}
-    sheet, latex = design.materials.sheet.name, design.materials.membrane.name
+    sheet, latex = design.sheet_stock, design.membrane_stock  # each with its thickness
     assert {(sheet, n) for n in ("ENGRAVE", "REFERENCE", "CUT_INNER", "CUT_OUTER")} <= layers
     assert (latex, "SCORE") in layers
     power = {(r[0], r[1]): float(r[3]) for r in rows}

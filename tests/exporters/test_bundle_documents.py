@@ -36,7 +36,7 @@ def test_bom_quantities_by_hand(preset, full_bundles):
     rows = bom(full_bundles[preset])
     sheets = len(list((full_bundles[preset] / "laser").glob("flap-sheet-*.dxf")))
     assert sheets == {"tutorial": 5, "chapter": 5}[preset]  # the chapter's arcs nest two a sheet
-    mylar = rows[design.materials.sheet.name]
+    mylar = rows[design.sheet_stock]  # the material and flaps.sheet_thickness
     assert f"{sheets} laser files" in mylar["notes"] and 1 <= int(mylar["quantity"]) <= sheets
     assert mylar["notes"].split(" (")[0].split(";")[0] in SHEET_STOCK_MM  # a size suppliers sell
     # latex: two blanks, pi (phi -+ (n t + t_m)) + overlap wide; long as the stack-up: the spine's
@@ -46,7 +46,7 @@ def test_bom_quantities_by_hand(preset, full_bundles):
     area = (math.pi * (design.flaps.diameter - stack - tm) + 10) * (span + 2 * (10 + seat)) + (
         math.pi * (design.flaps.diameter + stack + tm) + 10
     ) * (span + 2 * (10 + 2 * seat))
-    latex = rows[design.materials.membrane.name]
+    latex = rows[design.membrane_stock]
     assert latex["unit"] == "sheets"
     assert float(re.search(r"(\d+) cm2", latex["notes"])[1]) == pytest.approx(area / 100, abs=0.6)
     # line: chords between the holes, whose row lies on the cone y_h below the strip centre line

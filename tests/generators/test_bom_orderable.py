@@ -51,7 +51,8 @@ def test_material_names_that_already_say_what_they_are_are_not_doubled():
     rows = _rows(design_from_dict(data))
     for row in rows:
         assert not _repeated(row.item), row.item
-    assert {"PETG filament", "TPU filament", "Mylar sheet"} <= {r.item for r in rows}
+    # a sheet is listed with its thickness, a parameter (issue 28)
+    assert {"PETG filament", "TPU filament", "Mylar sheet 0.2 mm"} <= {r.item for r in rows}
 
 
 @pytest.mark.parametrize("mounting", ["through", "nut-trap", "insert"])
