@@ -425,7 +425,7 @@ def hardware_rows(design: LinkDesign) -> list[BomRow]:
     rows += [
         BomRow(
             "hardware",
-            f"Vacuum pump, diaphragm, to -{design.jamming.pressure:g} kPa",
+            f"Vacuum pump, {_pump_kind(design.jamming.pressure)}, to -{design.jamming.pressure:g} kPa",
             1,
             "pcs",
             "with a gauge; any pump that holds the jamming pressure",
@@ -439,3 +439,12 @@ def hardware_rows(design: LinkDesign) -> list[BomRow]:
         ),
     ]
     return rows
+
+
+DIAPHRAGM_PUMP_KPA = 85.0
+"""The deepest vacuum below atmosphere a single-stage diaphragm pump holds (an ultimate pressure of
+about 15 kPa absolute); deeper, a rotary-vane pump, as the chapter's BACOENG BA-1."""
+
+
+def _pump_kind(pressure_kpa: float) -> str:
+    return "diaphragm" if pressure_kpa <= DIAPHRAGM_PUMP_KPA else "rotary-vane"
