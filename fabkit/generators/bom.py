@@ -257,7 +257,7 @@ def bill_of_materials(
     rows = [
         BomRow(
             "material",
-            m.sheet.name,
+            design.sheet_stock,
             mylar.count,
             "sheets",
             f"{mylar_note}; {len(sheet_layouts)} laser files of up to {biggest[0]:.0f} x "
@@ -265,7 +265,7 @@ def bill_of_materials(
         ),
         BomRow(
             "material",
-            m.membrane.name,
+            design.membrane_stock,
             latex.count,
             "sheets",
             f"{latex_note}; two blanks, {latex_area_mm2 / 100:.0f} cm2, laid out "
@@ -425,7 +425,7 @@ def hardware_rows(design: LinkDesign) -> list[BomRow]:
     rows += [
         BomRow(
             "hardware",
-            f"Vacuum pump, diaphragm, to -{design.jamming.pressure:g} kPa",
+            f"Vacuum pump, {_pump_kind(design.jamming.pressure)}, to -{design.jamming.pressure:g} kPa",
             1,
             "pcs",
             "with a gauge; any pump that holds the jamming pressure",
@@ -439,3 +439,12 @@ def hardware_rows(design: LinkDesign) -> list[BomRow]:
         ),
     ]
     return rows
+
+
+DIAPHRAGM_PUMP_KPA = 85.0
+"""The deepest vacuum below atmosphere a single-stage diaphragm pump holds (an ultimate pressure of
+about 15 kPa absolute); deeper, a rotary-vane pump, as the chapter's BACOENG BA-1."""
+
+
+def _pump_kind(pressure_kpa: float) -> str:
+    return "diaphragm" if pressure_kpa <= DIAPHRAGM_PUMP_KPA else "rotary-vane"
