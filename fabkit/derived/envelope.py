@@ -32,9 +32,11 @@ def max_bend_rad(
     slot_length: ArrayLike,
     diameter: ArrayLike,
 ) -> Any:
-    """Largest bend (rad) at centre-line length ``length_mm``; 0 outside the length range."""
+    """Largest bend (rad) at centre-line length ``length_mm``; 0 outside the length range.
+    ``loops``: the junctions that slide (fabkit.derived.ends), ``strip_height``: the length the
+    others hold (the strips and the pitches of held junctions)."""
     n = np.asarray(loops, float)
-    pitch = (np.asarray(length_mm, float) - np.asarray(strip_height)) / n
+    pitch = (np.asarray(length_mm, float) - np.asarray(strip_height)) / np.where(n > 0, n, np.nan)
     d, half = np.asarray(slot_hole_distance), np.asarray(slot_length) / 2.0
     room = np.minimum(d + half - pitch, pitch - d + half)
     return n * np.arcsin(np.clip(2.0 * room / np.asarray(diameter), 0.0, 1.0))

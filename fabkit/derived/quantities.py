@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from fabkit.derived import contact, envelope, stackup, stiffness, wrap
+from fabkit.derived import contact, ends, envelope, stackup, stiffness, wrap
 from fabkit.derived.arrays import DesignArrays
 from fabkit.derived.termination import TerminationLayout, termination_layout
 from fabkit.params.model import LinkDesign, Spine
@@ -163,8 +163,24 @@ class Derived:
     layer_tube_length_mm: float
     layer_tube_untrimmed_mm: float
     free_sheath_length_mm: float
-    trim_low_mm: float  # trim planes in the wrap's frame (fabkit.geometry.flap_pattern)
+    trim_low_mm: float  # trim planes of the sewn loops in the wrap's frame (fabkit.derived.ends)
     trim_high_mm: float
+    # the glued ends (fabkit.derived.ends): seat bands' inner edges in the wrap's frame, the loops
+    # they hold, the junctions that slide, the passive layers glued in the seats instead of loops
+    guide_hole_offset_mm: float
+    guide_slot_offset_mm: float
+    seat_low_top_mm: float
+    seat_high_bottom_mm: float
+    sewn_junctions: int
+    anchored_loops_low: int
+    anchored_loops_high: int
+    cut_junctions: int
+    free_junctions: int
+    passive_layers: int
+    passive_reach_mm: float
+    passive_height_mm: float
+    passive_width_mm: float
+    passive_flap_width_mm: float
 
     termination: TerminationLayout
     # (length mm, bend limit deg) from the shortest to the longest length (envelope.py)
@@ -253,29 +269,62 @@ def derive_arrays(design: DesignArrays) -> Derived:
     taper_min = 2.0 * np.degrees(_atan(np.maximum(need, 0.0)))
 
     loops = f.turns - 1
-    per_loop = _asin(f.slot_length / f.diameter)
-    bend = loops * per_loop
-    l_min = loops * (f.slot_hole_distance - f.slot_length / 2.0) + f.central_strip_height
-    l_max = loops * (f.slot_hole_distance + f.slot_length / 2.0) + f.central_strip_height
-    l_neutral = loops * f.slot_hole_distance + f.central_strip_height
-
     axial_span = (f.central_strip_height + 2.0 * f.flap_length) * np.cos(alpha)
     overlap = np.floor(axial_span / f.slot_hole_distance)
+
+    # the glued ends: which junctions slide (ends.py); the sheath bends and stretches only there
+    min_wall = design.printer.min_wall_lines * design.printer.nozzle
+    stack = overlap * f.sheet_thickness
+    layout = termination_layout(design, radius, stack, min_wall)
+    span = stackup.spine_span(sp.segment_count, sp.segment_height, sp.neutral_gap)
+    tube_length = stackup.layer_tube_length(span, design.terminations.length, layout.outer_seat_top)
+    hole_slot = wrap.hole_slot_offset(radius, f.slot_hole_distance, alpha)
+    y_hole, y_slot = ends.strip_offsets(hole_slot, f.guide_hole_diameter, f.slot_length, f.slot_width)
+    middle = ends.junction_middle(
+        f.turns, f.flaps_per_turn, f.slots_per_turn, f.slot_hole_distance, radius, alpha, y_hole, y_slot
+    )
+    tube = stackup.tube_ends(middle, tube_length)
+    held = ends.trimmed_ends(
+        f.turns,
+        f.flaps_per_turn,
+        f.slots_per_turn,
+        f.slot_hole_distance,
+        f.central_strip_height,
+        f.flap_length,
+        radius,
+        alpha,
+        y_hole,
+        y_slot,
+        f.guide_hole_diameter,
+        f.slot_length,
+        f.slot_width,
+        lz.min_web,
+        tube[0],
+        tube[1],
+        design.terminations.seat_length,
+        design.terminations.layer_clearance,
+        overlap,
+    )
+    free = held.free_junctions
+    fixed = f.central_strip_height + (loops - free) * f.slot_hole_distance  # strips and held pitches
+    per_loop = _asin(f.slot_length / f.diameter)
+    bend = free * per_loop
+    l_neutral = loops * f.slot_hole_distance + f.central_strip_height
+    l_min = free * (f.slot_hole_distance - f.slot_length / 2.0) + fixed
+    l_max = free * (f.slot_hole_distance + f.slot_length / 2.0) + fixed
     overlap_ext = np.floor(axial_span / (f.slot_hole_distance + f.slot_length / 2.0))
     area = contact.flap_area(f.flap_length, f.flap_width, f.flap_taper)
     force = contact.friction_force(j.friction_coefficient, overlap, j.pressure, area)
     force_ext = contact.friction_force(j.friction_coefficient, overlap_ext, j.pressure, area)
-    stack = overlap * f.sheet_thickness
 
-    span = f.turns_per_piece * psi_turn
+    span_psi = f.turns_per_piece * psi_turn
     r_out = s + f.central_strip_height / 2.0 + f.flap_length
-    piece_w, piece_h = sector_bbox(np.maximum(r_inner_tip, 0.0), r_out, span)
+    piece_w, piece_h = sector_bbox(np.maximum(r_inner_tip, 0.0), r_out, span_psi)
 
     gaps = sp.segment_count + 1
     rigid = sp.segment_count * sp.segment_height + 2.0 * sp.end_support
     half_w = sp.segment_height / 2.0
     central_gap = beam_tip_radius(sp, sp.compressed_gap)
-    min_wall = design.printer.min_wall_lines * design.printer.nozzle
     # a beam pair at neutral gap: each beam (length B, thickness t) spans G_n + w/2 axially and
     # its reach radially, tilted by phi; the pair spans G_n + w axially (the rising beam starts w/2
     # into the lower body, the falling one w/2 into the upper body), plus the beams' thickness
@@ -300,11 +349,6 @@ def derive_arrays(design: DesignArrays) -> Derived:
     spine_neutral = rigid + gaps * sp.neutral_gap
     to_min = k_spine * np.abs(spine_neutral - l_min)
     to_max = k_spine * np.abs(l_max - spine_neutral)
-
-    layout = termination_layout(design, radius, stack, min_wall)
-    span = stackup.spine_span(sp.segment_count, sp.segment_height, sp.neutral_gap)
-    tube_length = stackup.layer_tube_length(span, design.terminations.length, layout.outer_seat_top)
-    trim = stackup.trim_planes(f.turns, f.slot_hole_distance, tube_length)
 
     return Derived(
         inclination_deg=np.degrees(alpha),
@@ -368,13 +412,27 @@ def derive_arrays(design: DesignArrays) -> Derived:
             )
         ),
         free_sheath_length_mm=span + 2.0 * sp.end_support,
-        trim_low_mm=trim[0],
-        trim_high_mm=trim[1],
+        trim_low_mm=held.trim_low,
+        trim_high_mm=held.trim_high,
+        guide_hole_offset_mm=y_hole,
+        guide_slot_offset_mm=y_slot,
+        seat_low_top_mm=held.seat_low_top,
+        seat_high_bottom_mm=held.seat_high_bottom,
+        sewn_junctions=loops,
+        anchored_loops_low=held.anchored_low,
+        anchored_loops_high=held.anchored_high,
+        cut_junctions=held.cut_low + held.cut_high,
+        free_junctions=free,
+        passive_layers=held.passive_layers,
+        passive_reach_mm=held.passive_reach,
+        passive_height_mm=design.terminations.seat_length + held.passive_reach,
+        passive_width_mm=math.pi * f.diameter,
+        passive_flap_width_mm=np.minimum(f.flap_width, math.pi * f.diameter / f.flaps_per_turn - lz.min_web),
         radial_step_mm=contact.radial_step(f.slot_hole_distance, alpha),
         loop_spread_mm=contact.loop_spread(f.central_strip_height, f.flap_length, alpha),
         flap_area_mm2=area,
         friction_force_extended_n=force_ext,
-        hole_slot_offset_mm=wrap.hole_slot_offset(radius, f.slot_hole_distance, alpha),
+        hole_slot_offset_mm=hole_slot,
         slot_shift_deg=np.degrees(wrap.slot_shift(radius, f.slot_hole_distance, s)),
         beam_axial_stiffness_n_per_mm=k_beam,
         spine_axial_stiffness_n_per_mm=k_spine,
@@ -387,7 +445,7 @@ def derive_arrays(design: DesignArrays) -> Derived:
         # the envelope is a table per design: a batch leaves it empty (envelope.max_bend_rad
         # evaluates it on arrays where a batch needs it)
         envelope=envelope.envelope_pairs(
-            l_min, l_max, loops, f.central_strip_height, f.slot_hole_distance, f.slot_length, f.diameter
+            l_min, l_max, free, fixed, f.slot_hole_distance, f.slot_length, f.diameter
         )
         if np.ndim(l_min) == 0
         else (),

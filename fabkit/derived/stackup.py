@@ -38,10 +38,10 @@ def untrimmed_length(
     ) * np.cos(alpha_rad)
 
 
-def trim_planes(turns: ArrayLike, pitch: ArrayLike, tube_length: ArrayLike) -> tuple[Any, Any]:
-    """Heights (mm) of the two trim planes of the sewn tube, in the wrap's frame (z = 0 on the first
-    loop's strip centre line at its start): centred on the helix's middle N d / 2, tube length
-    apart."""
-    middle = np.asarray(turns, float) * np.asarray(pitch) / 2.0
+def tube_ends(middle: ArrayLike, tube_length: ArrayLike) -> tuple[Any, Any]:
+    """Heights (mm) of the layer tube's two ends (the outer ends of the layer seats), in the wrap's
+    frame (z = 0 on the first loop's strip centre line at its start): ``tube_length`` apart,
+    centred on ``middle``, the middle of the sewn junctions (fabkit.derived.ends). The sewn loops
+    are trimmed a seat and a clearance inside them."""
     half = np.asarray(tube_length) / 2.0
-    return middle - half, middle + half
+    return np.asarray(middle) - half, np.asarray(middle) + half

@@ -78,9 +78,8 @@ class FlapPattern:
         # slot leads its hole by slot_shift along it
         self.hole_slot_distance = derived.hole_slot_offset_mm
         self.slot_shift = math.radians(derived.slot_shift_deg)
-        total = self.hole_slot_distance + f.guide_hole_diameter / 2 + f.slot_length / 2 + f.slot_width / 2
-        self.y_hole = -total / 2 + f.guide_hole_diameter / 2
-        self.y_slot = self.y_hole + self.hole_slot_distance
+        self.y_hole = derived.guide_hole_offset_mm  # the pair centred on the strip (fabkit.derived.ends)
+        self.y_slot = derived.guide_slot_offset_mm
 
     def flap_angle(self, j: int) -> float:
         return (j + 0.5) * self.delta

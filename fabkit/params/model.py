@@ -194,6 +194,10 @@ class Terminations(Model):
     seat_length: Annotated[float, Unit("mm"), Field(gt=0, le=100)] = 8.0
     """Glued length of each seat (inner membrane and layers; the outer membrane's seat lies further
     down the termination)."""
+    layer_clearance: Annotated[float, Unit("mm"), Field(ge=0, le=50)] = 1.0
+    """Gap between the glued layer seat and the trimmed ends of the sewn loops: the seat holds only
+    the passive layers (chapter, "layer termination"), so that the epoxy reaches no sewn loop and
+    every junction slides (docs/assembly.md, "Passive layers")."""
     wall: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 2.4
     """Minimum wall thickness of the printed termination."""
     port_outer_diameter: Annotated[float, Unit("mm"), Field(gt=0, le=50)] = 6.0

@@ -49,10 +49,12 @@ _RELAXED = {
     "requirements.clear_bore": 0.0,
 }
 
-#: the sheath grid (mm): slot length D, loop pitch d, flap length L; loops 2 .. MAX_TURNS
+#: the sheath grid (mm): slot length D, loop pitch d, flap length L, flaps per turn (multiples of
+#: the base design's slots per turn); loops 2 .. MAX_TURNS
 SLOTS = np.arange(2.0, 14.01, 1.0)
 PITCHES = np.arange(5.0, 16.01, 1.0)
-FLAP_LENGTHS = np.array([30.0, 37.5, 45.0, 52.5])
+FLAP_LENGTHS = np.arange(30.0, 75.01, 7.5)
+FLAPS_PER_TURN = (3, 4, 5)  # times the slots per turn: 9, 12, 15 flaps with 3 slots
 MAX_TURNS = 120
 #: loops beyond the fewest that reach the bend and lengths, kept as candidates (for the other rules)
 TURNS_SLACK = 12
@@ -129,21 +131,54 @@ def _floor(x: Any, step: float = STEP) -> Any:
     return np.round(np.floor(np.asarray(x) / step + 1e-6) * step, 6)
 
 
+def _spine_as_sheath(cols: dict[str, np.ndarray], base: LinkDesign, pins: Mapping[str, float]) -> dict:
+    """A stand-in spine whose free span plus end supports is the sheath's neutral length, as the
+    fitted spine's will be (TM510): the glued ends, and so the free junctions, follow from it
+    before the spine is fitted (fabkit.derived.ends)."""
+    end = float(pins.get("spine.end_support", base.spine.end_support))
+    neutral = (cols["flaps.turns"] - 1) * cols["flaps.slot_hole_distance"] + cols[
+        "flaps.central_strip_height"
+    ]
+    return {"spine.segment_count": np.zeros_like(neutral), "spine.neutral_gap": neutral - 2 * end}
+
+
 def _sheath_grid(request: Request, base: LinkDesign, trim: bool = True) -> dict[str, np.ndarray]:
     pins = request.pins
+    f, lz = base.flaps, base.laser
     axes: dict[str, np.ndarray] = {
         "flaps.diameter": np.asarray(request.diameters, dtype=float),
         "flaps.turns": np.arange(2, MAX_TURNS + 1, dtype=float),
         "flaps.slot_length": SLOTS,
         "flaps.slot_hole_distance": PITCHES,
         "flaps.flap_length": FLAP_LENGTHS,
+        "flaps.flaps_per_turn": np.array([k * f.slots_per_turn for k in FLAPS_PER_TURN], dtype=float),
     }
+    if not trim:  # the scan for what can be reached at all: every other value of the long axes
+        axes["flaps.turns"] = axes["flaps.turns"][::2]
+        axes["flaps.flap_length"] = axes["flaps.flap_length"][::2]
     for key in axes:
         if key in pins:
             axes[key] = np.array([float(pins[key])])
     mesh = np.meshgrid(*axes.values(), indexing="ij")
     grid = {k: m.ravel() for k, m in zip(axes, mesh, strict=True)}
-    f, lz = base.flaps, base.laser
+    if trim:
+        # the bend and the lengths can be no more than every junction free gives: drop what
+        # cannot reach them before deriving (the derivation decides among the rest)
+        asked0 = request.requirement_values(base)
+        loops = grid["flaps.turns"] - 1
+        slot, pitch = grid["flaps.slot_length"], grid["flaps.slot_hole_distance"]
+        with np.errstate(invalid="ignore"):
+            bend = np.degrees(loops * np.arcsin(np.clip(slot / grid["flaps.diameter"], 0, 1)))
+        strip = (
+            float(pins.get("flaps.central_strip_height", 0.0)) + pitch + slot + 20.0
+        )  # >= the fitted strip
+        reach = (
+            (bend >= asked0["bend_angle"])
+            & (loops * (pitch + slot / 2) + strip >= asked0["length_max"])
+            & (loops * (pitch - slot / 2) <= asked0["length_min"])
+        )
+        if reach.any():
+            grid = {k: v[reach] for k, v in grid.items()}
     hole = float(pins.get("flaps.guide_hole_diameter", f.guide_hole_diameter))
     slot_w = float(pins.get("flaps.slot_width", f.slot_width))
     web = float(pins.get("laser.min_web", lz.min_web))
@@ -164,7 +199,7 @@ def _sheath_grid(request: Request, base: LinkDesign, trim: bool = True) -> dict[
     )
     # keep the sheath candidates that can reach the bend and the length range before fitting the
     # rest (the rules decide; this only trims the grid by the requirements' own quantities)
-    trial = DesignArrays({**grid, **_RELAXED}, base=base)
+    trial = DesignArrays({**grid, **_RELAXED, **_spine_as_sheath(grid, base, pins)}, base=base)
     d: Any = derive_arrays(trial)
     asked = request.requirement_values(base)
     near = (
@@ -202,13 +237,19 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
     # flaps as wide as the root gap allows (the derived root gap of a zero-width flap) less a web
     setdefault("flaps.flap_width", 0.0)
     setdefault("flaps.flap_taper", 0.0)
-    d0: Any = derive_arrays(DesignArrays({**cols, **_RELAXED}, base=base))
+    d0: Any = derive_arrays(
+        DesignArrays({**cols, **_RELAXED, **_spine_as_sheath(cols, base, pins)}, base=base)
+    )
     if "flaps.flap_width" not in pins:
         cols["flaps.flap_width"] = _floor(d0.flap_root_gap_mm - web - 0.2, 0.5)
-    d1: Any = derive_arrays(DesignArrays({**cols, **_RELAXED}, base=base))
+    d1: Any = derive_arrays(
+        DesignArrays({**cols, **_RELAXED, **_spine_as_sheath(cols, base, pins)}, base=base)
+    )
     if "flaps.flap_taper" not in pins:
         cols["flaps.flap_taper"] = _ceil(d1.flap_taper_min_deg + 0.5, 0.5)
-    d: Any = derive_arrays(DesignArrays({**cols, **_RELAXED}, base=base))
+    d: Any = derive_arrays(
+        DesignArrays({**cols, **_RELAXED, **_spine_as_sheath(cols, base, pins)}, base=base)
+    )
 
     # the vacuum channel: as wide as the layer stack allows with a printable wall (rule TM501)
     if "terminations.port_channel_diameter" not in pins:
@@ -217,7 +258,9 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
         )
     if "terminations.bolt_circle_diameter" not in pins:
         # the bolts outside the collar, a head's (or nut's, insert's) room clear of it (TM511)
-        d2: Any = derive_arrays(DesignArrays({**cols, **_RELAXED}, base=base))
+        d2: Any = derive_arrays(
+            DesignArrays({**cols, **_RELAXED, **_spine_as_sheath(cols, base, pins)}, base=base)
+        )
         t2 = d2.termination
         cols["terminations.bolt_circle_diameter"] = _ceil(
             2.0 * (t2.collar_radius + t2.bolt_clear_radius) + 1.0, 1.0
@@ -357,6 +400,7 @@ def size(request: Request, base: LinkDesign) -> Solution:
             "flaps.slot_length",
             "flaps.slot_hole_distance",
             "flaps.flap_length",
+            "flaps.flaps_per_turn",
             "flaps.flap_width",
             "flaps.flap_taper",
             "flaps.central_strip_height",
@@ -391,7 +435,8 @@ def _screen(
     """Candidates, their evaluation, where no error rule fails, how many warnings, which
     requirements each meets and by how much."""
     batch = candidates(request, base, trim)
-    ev = evaluate(batch)
+    with np.errstate(divide="ignore", invalid="ignore"):  # unfitted candidates are NaN, not errors
+        ev = evaluate(batch)
     buildable = batch.within_bounds()
     warned = np.zeros(batch.shape, dtype=int)
     for code, ok in ev.passed().items():
@@ -499,7 +544,7 @@ def _infeasible(
                 f"{word} reachable is {_fmt(best)} {unit} (short by {_fmt(abs(best - asked[key]))} "
                 f"{unit})"
             )
-            nearest[key] = _round_towards(best, rel)
+    nearest = _nearest(values, buildable, asked)
     if not conflicts or not blockers:
         meets = buildable | ~buildable
         for k in met:
@@ -518,6 +563,26 @@ def _infeasible(
     if not conflicts:
         conflicts.append(f"the requirements are reachable one by one but not together with a {diam} diameter")
     return Infeasible(conflicts, nearest, len(ev.designs))
+
+
+def _nearest(values: dict[str, np.ndarray], buildable: np.ndarray, asked: dict[str, float]) -> dict[str, float]:
+    """The request closest to ``asked`` that one buildable candidate meets: the candidate that
+    falls shortest of it (the largest relative shortfall, then their sum), its values where it
+    falls short, rounded towards what it reaches; what it meets stays as asked."""
+    short = []
+    for key, (_, rel, _, _) in REQUIREMENTS.items():
+        v = values[key]
+        gap = (asked[key] - v) if rel == ">=" else (v - asked[key])
+        short.append(np.maximum(np.nan_to_num(gap, nan=np.inf), 0.0) / max(abs(asked[key]), 1.0))
+    gaps = np.stack(short, axis=-1)
+    score = np.where(buildable[..., None], gaps, np.inf)
+    i = int(np.lexsort((score.sum(axis=-1), score.max(axis=-1)))[0])
+    nearest = dict(asked)
+    for key, (_, rel, _, _) in REQUIREMENTS.items():
+        v = float(values[key][i])
+        if (rel == ">=" and v < asked[key]) or (rel == "<=" and v > asked[key]):
+            nearest[key] = _round_towards(v, rel)
+    return nearest
 
 
 _ASKED_SHOWN = ("bend_angle", "length_min", "length_max", "holding_force")
