@@ -81,6 +81,13 @@ def membrane_sheets(design: LinkDesign, derived: Derived, provenance: Provenance
     return (make(design, derived, provenance.fields()),)
 
 
+@step("passive-sheets", "laser", needs=("design", "derived", "provenance"), makes=("passive_sheets",))
+def passive_sheets(design: LinkDesign, derived: Derived, provenance: Provenance) -> tuple[Any]:
+    from fabkit.generators.laser import passive_sheets as make
+
+    return (make(design, derived, provenance.fields()),)
+
+
 @step("sewing-guide", "laser", needs=("design", "derived", "provenance"), makes=("sewing",))
 def sewing_guide(design: LinkDesign, derived: Derived, provenance: Provenance) -> tuple[Any]:
     from fabkit.generators.sewing import sewing_guide as make
@@ -109,6 +116,11 @@ def flap_sheet_files(flap_sheets: list) -> list[Product]:
 @step("membrane-files", "laser", needs=("membrane_sheets",))
 def membrane_files(membrane_sheets: list) -> list[Product]:
     return _laser_files("membrane", "membranes", membrane_sheets)
+
+
+@step("passive-files", "laser", needs=("passive_sheets",))
+def passive_files(passive_sheets: list) -> list[Product]:
+    return _laser_files("passive-layers", "passive-layers", passive_sheets)
 
 
 @step("sewing-route-files", "laser", needs=("design", "provenance", "sewing"), cost=0.25)
@@ -429,15 +441,19 @@ def print_report_file(print_report: dict, plate_figures: list) -> list[Product]:
 @step(
     "sheet-previews",
     "docs",
-    needs=("flap_sheets", "membrane_sheets", "sewing"),
+    needs=("flap_sheets", "membrane_sheets", "passive_sheets", "sewing"),
     makes=("sheet_previews",),
     cost=0.37,
 )
-def sheet_previews(flap_sheets: list, membrane_sheets: list, sewing: Any) -> tuple[Any]:
+def sheet_previews(flap_sheets: list, membrane_sheets: list, passive_sheets: list, sewing: Any) -> tuple[Any]:
     from fabkit.exporters import export
 
     pictures: dict[str, bytes] = {}
-    for kind, sheets in (("flap-sheet", flap_sheets), ("membranes", membrane_sheets)):
+    for kind, sheets in (
+        ("flap-sheet", flap_sheets),
+        ("membranes", membrane_sheets),
+        ("passive-layers", passive_sheets),
+    ):
         for stem, sheet in zip(sheet_stems(kind, len(sheets)), sheets, strict=True):
             pictures[stem] = export(sheet, "png")
     pictures["sewing-route"] = export(sewing.drawing, "png", dpi=60)  # every piece: 0.7 m square
@@ -550,7 +566,7 @@ def masses(design: LinkDesign, derived: Derived, print_estimates: list | None) -
 @step(
     "bill-of-materials",
     "docs",
-    needs=("design", "derived", "flap_sheets", "membrane_sheets", "sewing", "masses"),
+    needs=("design", "derived", "flap_sheets", "membrane_sheets", "passive_sheets", "sewing", "masses"),
     optional=("print_report", "plate_figures"),
     makes=("bom_rows",),
 )
@@ -559,6 +575,7 @@ def bill_of_materials(
     derived: Derived,
     flap_sheets: list,
     membrane_sheets: list,
+    passive_sheets: list,
     sewing: Any,
     masses: Any,
     print_report: dict | None,
@@ -575,7 +592,7 @@ def bill_of_materials(
         make(
             design,
             derived,
-            sheet_layouts=[layout_size(sheet, margin) for sheet in flap_sheets],
+            sheet_layouts=[layout_size(sheet, margin) for sheet in [*flap_sheets, *passive_sheets]],
             latex_area_mm2=sum(b.width * b.height for b in membrane_blanks(design, derived)),
             latex_layouts=[layout_size(sheet, margin) for sheet in membrane_sheets],
             filament_g=masses.printed_g,
@@ -626,6 +643,7 @@ def _plate_rows(design: LinkDesign, plates: list, print_report: dict) -> list[li
         "step_figures",
         "placed_pieces",
         "membrane_sheets",
+        "passive_sheets",
         "masses",
         "sewing",
     ),
@@ -643,6 +661,7 @@ def assembly_guide(
     step_figures: dict,
     placed_pieces: list,
     membrane_sheets: list,
+    passive_sheets: list,
     masses: Any,
     sewing: Any,
     link_png: bytes | None,
@@ -674,8 +693,18 @@ def assembly_guide(
         )
         for stem in stems
     ]
+    passive = sheet_stems("passive-layers", len(passive_sheets))
+    cut += [
+        CutFile(
+            f"laser/{stem}.dxf",
+            design.materials.sheet.name,
+            f"passive layers ({round(derived.passive_layers)} for each end)",
+        )
+        for stem in passive
+    ]
     figures = {
         "sheet": sheet_previews["flap-sheet-01"],
+        **({"passive": sheet_previews[passive[0]]} if passive else {}),
         "sewing": sheet_previews["sewing-route"],
         "membranes": sheet_previews[stems[0]],
         **step_figures,

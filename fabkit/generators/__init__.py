@@ -25,6 +25,7 @@ _WHERE = {
     "PlacedPiece": "laser",
     "flap_sheets": "laser",
     "membrane_sheets": "laser",
+    "passive_sheets": "laser",
     "place_pieces": "laser",
     "Lines3D": "mesh",
     "Mesh": "mesh",

@@ -46,10 +46,21 @@ STEPS = [
     (
         "Trim the end flaps",
         ("trim-line",),
-        "Cut the sewn tube to length along the TRIM line of the flap sheets (orange, dashed: it "
-        "crosses the first and the last pieces), with scissors through all layers at once: the "
-        "trimmed tube is {tube:.1f} mm long, so that it covers both {seat:g} mm layer seats and "
-        "each end is flat where it meets its termination.",
+        "Cut the sewn tube to length along the TRIM line of the flap sheets (orange, dashed), with "
+        "scissors through all layers at once: the trimmed loops are {active:.1f} mm long and end "
+        "{clearance:g} mm short of each {seat:g} mm layer seat, so that no sewn loop is glued and "
+        "every one of the {junctions} junctions slides. Knot the line on both sides of the trim "
+        "where it crosses a stitch.",
+    ),
+    (
+        "Cut the passive layers",
+        ("passive",),
+        "Cut the passive layers from {sheet_material} ({passive_files}): {passive} for each end, "
+        "{passive_height:.1f} mm combs whose {seat:g} mm back is glued in the layer seat and whose "
+        "flaps reach {passive_reach:.1f} mm along the trimmed loops. They replace the layers the "
+        "flat trim removes (chapter, layer termination) and are not sewn: slide their flaps between "
+        "the outer flaps of the end loops, one comb under the next, so that the loops slide over "
+        "them when the link is vented. Together the layer tube is {tube:.1f} mm long.",
     ),
     (
         "Make the membranes",
@@ -74,8 +85,9 @@ STEPS = [
         "Superglue the PVC hose into the vacuum termination's socket. Fix the spine to that "
         "termination only (superglue in the ligament seats). Slide the inner membrane over the spine "
         "and glue it to the termination with slow epoxy: a continuous dark band through the latex "
-        "shows the seal. Slide the layers over the inner membrane and fix them with epoxy, keeping it "
-        "out of the rest of the layers. Fix the outer membrane further down the termination, on its "
+        "shows the seal. Slide the layers over the inner membrane and glue only the passive "
+        "layers' backs into the layer seat with epoxy, keeping it off the sewn loops and out of "
+        "the passive flaps. Fix the outer membrane further down the termination, on its "
         "own seat. Then attach the other termination, from the centre outwards, with the same "
         "adhesive for each part.",
     ),
@@ -147,6 +159,7 @@ FIGURE_TITLES = {
     "sheet": "a flap sheet as cut (laser/flap-sheet-01.dxf)",
     "sewing": "the sewing route on every piece (guides/sewing-route.pdf, at 1:1)",
     "membranes": "the membrane blanks (laser/membranes.dxf)",
+    "passive": "the passive layers as cut (laser/passive-layers-01.dxf)",
     "spine": "two gaps of the spine: discs, seats and beam pairs",
     "exploded": "a termination and what goes on it, exploded",
     "link": "the assembled link, layers cut away",
@@ -398,6 +411,13 @@ def assembly_guide(
         "bolt_circle": design.terminations.bolt_circle_diameter,
         "tube": d.layer_tube_length_mm,
         "seat": design.terminations.seat_length,
+        "active": d.trim_high_mm - d.trim_low_mm,
+        "clearance": design.terminations.layer_clearance,
+        "junctions": d.free_junctions,
+        "passive": round(d.passive_layers),
+        "passive_height": d.passive_height_mm,
+        "passive_reach": d.passive_reach_mm,
+        "passive_files": ", ".join(c.path for c in cut_files if "passive" in c.path) or "none needed",
     }
     for n, (name, names, text) in enumerate(STEPS, start=1):
         doc.add(Heading(f"Step {n}: {name}"), Paragraph(text.format(**values)), Space(2))

@@ -208,11 +208,22 @@ def trim_line(design: LinkDesign, derived: Derived) -> Schematic:
         Arrow((-0.3 * d, lo), (-0.3 * d, hi), both=True, width=1),
         Label(
             (-0.38 * d, (lo + hi) / 2),
-            f"trimmed tube {derived.layer_tube_length_mm:.1f} mm",
+            f"trimmed loops {hi - lo:.1f} mm",
             ha="center",
             va="bottom",
             rotation=90,
         ),
+    )
+    # the glued seats hold only the passive layers, a clearance clear of the trimmed loops
+    seat = design.terminations.seat_length
+    for a in (derived.seat_low_top_mm - seat, derived.seat_high_bottom_mm):
+        tube.rectangle(-0.05 * d, a, 1.1 * d, seat, Style(GLUE, GLUE, opacity=0.5))
+    tube.add(
+        Label(
+            (d * 1.12, derived.seat_high_bottom_mm + seat / 2),
+            "seat: passive\nlayers glued",
+            va="center",
+        )
     )
     return Schematic("trim-line", [flat, tube])
 

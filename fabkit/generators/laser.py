@@ -247,3 +247,105 @@ def membrane_sheets(design: LinkDesign, derived: Derived, metadata: dict[str, st
     for d in drawings:
         _reference(d, lz.margin, f"fabkit {design.meta.name}: latex {design.membranes.thickness:g} mm")
     return drawings
+
+
+@dataclass(frozen=True)
+class PassiveLayer:
+    """One passive layer (chapter, "layer termination"): a Mylar band glued in a layer seat with
+    flaps that reach along the trimmed loops' ends and replace the layers the trim removed. It is
+    not sewn: the loops slide over its flaps (fabkit.derived.ends)."""
+
+    end: str  # "proximal" or "distal"
+    number: int  # 1-based within its end
+    of: int
+    width: float  # around the tube
+    band: float  # glued height (the seat)
+    reach: float  # flap length beyond the band
+    flaps: int
+    flap_width: float
+
+    def outline(self) -> list[tuple[float, float]]:
+        """The comb's contour (mm): u around the tube, v along it from the glued edge."""
+        pitch = self.width / self.flaps
+        top = self.band + self.reach
+        pts = [(0.0, 0.0), (self.width, 0.0), (self.width, self.band)]
+        for i in reversed(range(self.flaps)):
+            right, left = (i + 0.5) * pitch + self.flap_width / 2, (i + 0.5) * pitch - self.flap_width / 2
+            pts += [(right, self.band), (right, top), (left, top), (left, self.band)]
+        return [*pts, (0.0, self.band)]
+
+
+def passive_layers(design: LinkDesign, derived: Derived) -> list[PassiveLayer]:
+    """The passive layers of both ends, sized in :mod:`fabkit.derived` (fabkit.derived.ends)."""
+    count = int(round(derived.passive_layers))
+    return [
+        PassiveLayer(
+            end,
+            k + 1,
+            count,
+            derived.passive_width_mm,
+            design.terminations.seat_length,
+            derived.passive_reach_mm,
+            design.flaps.flaps_per_turn,
+            derived.passive_flap_width_mm,
+        )
+        for end in ("proximal", "distal")
+        for k in range(count)
+    ]
+
+
+def passive_sheets(design: LinkDesign, derived: Derived, metadata: dict[str, str]) -> list[Drawing2D]:
+    """The passive layers on Mylar sheets, nested in rows; a comb turned a quarter when only that
+    fits the bed. The glued band is the comb's back (the seat's height), engraved with its end."""
+    lz = design.laser
+    layers = passive_layers(design, derived)
+    if not layers:
+        return []
+    usable = (derived.laser_usable_width_mm, derived.laser_usable_height_mm)
+    k = lz.kerf / 2
+    shapes = []
+    for layer in layers:
+        poly = Polygon(layer.outline()).buffer(k, join_style=2)
+        w, h = layer.width + lz.kerf, layer.band + layer.reach + lz.kerf
+        turned = not (w <= usable[0] and h <= usable[1]) and h <= usable[0] and w <= usable[1]
+        if turned:
+            poly = Polygon([(v, -u) for u, v in poly.exterior.coords])
+        minx, miny, _, _ = poly.bounds
+        shapes.append(
+            (Polygon([(x - minx, y - miny) for x, y in poly.exterior.coords]), turned, (minx, miny))
+        )
+    placements = nest(
+        [s[0] for s in shapes],
+        lz.bed_width,
+        lz.bed_height,
+        lz.margin,
+        lz.spacing,
+        reserve_bottom=lz.label_strip,
+    )
+    count = max(p.sheet for p in placements) + 1
+    drawings = [
+        Drawing2D(
+            lz.bed_width, lz.bed_height, f"passive layers, sheet {n + 1} of {count}", metadata=dict(metadata)
+        )
+        for n in range(count)
+    ]
+    for pl, layer, (poly, turned, _) in zip(placements, layers, shapes, strict=True):
+        d = drawings[pl.sheet]
+        verts = tuple((float(x + pl.dx), float(y + pl.dy), 0.0) for x, y in list(poly.exterior.coords)[:-1])
+        d.add(Polyline(CUT_OUTER, verts))
+        minx, miny, maxx, maxy = poly.bounds
+        # the label in the glued band, along it
+        if turned:
+            at, rotation = (pl.dx + minx + k + layer.band / 2, pl.dy + (miny + maxy) / 2), 90.0
+        else:
+            at, rotation = (pl.dx + (minx + maxx) / 2, pl.dy + miny + k + layer.band / 2), 0.0
+        text = f"passive {layer.end} {layer.number}/{layer.of}: glue this band in the seat"
+        d.add(Text(ENGRAVE, at, LABEL_HEIGHT_MM, text, rotation, centred=True))
+    for d in drawings:
+        _reference(
+            d,
+            lz.margin,
+            f"fabkit {design.meta.name}: passive layers, {design.flaps.sheet_thickness:g} mm "
+            f"{design.materials.sheet.name}; kerf {lz.kerf:g} mm",
+        )
+    return drawings

@@ -196,8 +196,11 @@ def sewing_guide(design: LinkDesign, derived: Derived, metadata: dict[str, str])
         f"Line: {route.line_mm / 1000:.2f} m ({route.route_mm / 1000:.2f} m of route, "
         f"+10 % slack, +2 x {150:.0f} mm to tie off).",
         f"Finally trim the extra flaps at the top and bottom of the tube (chapter) along the TRIM "
-        f"line of the cut files: the trimmed tube is {derived.layer_tube_length_mm:.1f} mm long, "
-        f"so that it covers both {design.terminations.seat_length:g} mm layer seats "
-        f"(docs/assembly.md).",
+        f"line of the cut files: the trimmed loops are "
+        f"{derived.trim_high_mm - derived.trim_low_mm:.1f} mm long and end "
+        f"{design.terminations.layer_clearance:g} mm short of each "
+        f"{design.terminations.seat_length:g} mm layer seat, which holds only the passive layers "
+        f"(laser/passive-layers-*.dxf), so that all {derived.free_junctions} junctions slide "
+        f'(docs/assembly.md, "Passive layers").',
     ]
     return SewingGuide(d, route, notes, tuple(singles), tuple(joins))

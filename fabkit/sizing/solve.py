@@ -565,7 +565,9 @@ def _infeasible(
     return Infeasible(conflicts, nearest, len(ev.designs))
 
 
-def _nearest(values: dict[str, np.ndarray], buildable: np.ndarray, asked: dict[str, float]) -> dict[str, float]:
+def _nearest(
+    values: dict[str, np.ndarray], buildable: np.ndarray, asked: dict[str, float]
+) -> dict[str, float]:
     """The request closest to ``asked`` that one buildable candidate meets: the candidate that
     falls shortest of it (the largest relative shortfall, then their sum), its values where it
     falls short, rounded towards what it reaches; what it meets stays as asked."""

@@ -7,6 +7,7 @@ import numpy as np
 from fabkit.checks.registry import Check, Severity, rule
 from fabkit.derived import VACUUM_LIMIT_KPA, Derived
 from fabkit.derived.contact import CONTACT_STEP_FACTOR, SPREAD_FACTOR
+from fabkit.derived.ends import anchored_loop_names
 from fabkit.params.model import LinkDesign
 
 E, W, NOTE = Severity.ERROR, Severity.WARNING, Severity.INFO
@@ -243,3 +244,30 @@ def loop_spread(p: LinkDesign, d: Derived) -> Check:
     the jammed stack n t, with the latex taking up at most as much again at rest
     (fabkit.derived.contact.SPREAD_FACTOR)."""
     return Check("radial spread of one loop", d.loop_spread_mm, "<=", SPREAD_FACTOR * d.layer_stack_mm, "mm")
+
+
+@rule(
+    "LJ140",
+    "junctions-free",
+    E,
+    "terminations.layer_clearance",
+    "keep the sewn loops out of the glued seats and the trim off the junctions: change the "
+    "clearance, the loop pitch or count, or the spine's span (the trimmed tube's length)",
+)
+def junctions_free(p: LinkDesign, d: Derived) -> list[Check]:
+    """Every sewn junction slides (fabkit.derived.ends, docs/assembly.md "Passive layers"): the
+    sewn loops are trimmed a clearance inside the glued layer seats, which hold only the passive
+    layers, so no loop is anchored (one that reaches a seat cannot slide, nor can the junction
+    between two such loops), and neither trim plane crosses a row of guide holes or slots that a
+    junction is made of. The bend (LJ101), the length range (LJ103) and the envelope count only
+    the junctions that slide."""
+    held = d.anchored_loops_low + d.anchored_loops_high
+    what = "loops held by the glued layer seats"
+    if np.ndim(held) == 0:
+        names = anchored_loop_names(p.flaps.turns, int(d.anchored_loops_low), int(d.anchored_loops_high))
+        what += f" ({', '.join(map(str, names)) if names else 'none'})"
+    return [
+        Check(what, held, "<=", 0, "loops"),
+        Check("sewn junctions the trim cuts", d.cut_junctions, "<=", 0, "junctions"),
+        Check("sewn junctions that slide", d.free_junctions, ">=", d.sewn_junctions, "junctions"),
+    ]
