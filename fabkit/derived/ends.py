@@ -93,6 +93,7 @@ class Ends:
     cut_low: Any  # junctions 1 .. cut_low cut by the proximal trim
     cut_high: Any
     free_junctions: Any
+    held_junctions: Any  # between two loops anchored to the same band: they keep the pitch d
     passive_layers: Any  # at each end
     passive_reach: Any  # how far past the band a passive layer's flaps reach (mm)
 
@@ -160,6 +161,9 @@ def trimmed_ends(
     lo = np.maximum(cut_low, anchored_low - 1) + 1
     hi = np.minimum(n - 1 - cut_high, n - anchored_high)
     free = np.maximum(hi - lo + 1, 0.0)
+    # junctions between two loops held by the same band keep their pitch: the link's length
+    # counts them; a cut junction's loops end at the trim and add none
+    held = np.minimum(np.maximum(anchored_low - 1, 0.0) + np.maximum(anchored_high - 1, 0.0), n - 1)
 
     # layers the trim leaves at each trim plane, where the fewest loops cross it: the passive
     # layers make up the rest of the overlap, and reach past the band to where the loops are full
@@ -181,6 +185,7 @@ def trimmed_ends(
         cut_low=cut_low,
         cut_high=cut_high,
         free_junctions=free,
+        held_junctions=held,
         passive_layers=passive,
         passive_reach=passive_reach,
     )

@@ -306,7 +306,7 @@ def derive_arrays(design: DesignArrays) -> Derived:
         overlap,
     )
     free = held.free_junctions
-    fixed = f.central_strip_height + (loops - free) * f.slot_hole_distance  # strips and held pitches
+    fixed = f.central_strip_height + held.held_junctions * f.slot_hole_distance  # strip, held pitches
     per_loop = _asin(f.slot_length / f.diameter)
     bend = free * per_loop
     l_neutral = loops * f.slot_hole_distance + f.central_strip_height

@@ -384,9 +384,15 @@ def size(request: Request, base: LinkDesign) -> Solution:
     batch, ev, buildable, warned, met, margins = _screen(request, base, trim=True)
     feasible = buildable & np.logical_and.reduce(list(met.values()))
     if not feasible.any():
+        # the wider scan (every loop count, every other value of the long axes): what it finds
+        # is what the nearest feasible request is taken from, so sizing that request finds it
         blockers = _blockers(ev, met)
         full = _screen(request, base, trim=False)
-        raise _infeasible(full[1], full[2], full[4], asked, request, blockers)
+        wide = full[2] & np.logical_and.reduce(list(full[4].values()))
+        if not wide.any():
+            raise _infeasible(full[1], full[2], full[4], asked, request, blockers)
+        batch, ev, buildable, warned, met, margins = full
+        feasible = wide
     worst = np.minimum.reduce(list(margins.values()))
     turns = batch.column("flaps.turns")
     segs = batch.column("spine.segment_count")

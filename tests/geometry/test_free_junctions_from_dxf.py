@@ -64,8 +64,15 @@ class Piece:
     """One cut piece as read from a sheet: outline, holes, slots, trim lines, in sheet mm."""
 
     def __init__(self, outline: np.ndarray) -> None:
-        self.outline = outline
         self.polygon = Polygon(outline)
+        # every 0.25 mm along the contour: a trim plane crosses the flaps' straight edges
+        closed = np.vstack([outline, outline[:1]])
+        steps = [
+            a + (b - a) * t[:, None]
+            for a, b in zip(closed[:-1], closed[1:], strict=True)
+            for t in [np.linspace(0, 1, max(2, int(np.hypot(*(b - a)) / 0.25) + 1))[:-1]]
+        ]
+        self.outline = np.vstack(steps)
         self.holes: list[tuple[np.ndarray, float]] = []
         self.slots: list[np.ndarray] = []
         self.trims: list[np.ndarray] = []

@@ -15,23 +15,27 @@ RULES_DIR = FIXTURES / "rules"
 
 
 def test_turns_hint_reaches_the_longest_length(run_cli):
-    # tutorial with length_max 300 mm: (N - 1)(d + D/2) + h >= 300 -> N - 1 >= (300 - 16)/12
+    """Loops alone do not lengthen a link whose spine stays as it is (issue 23): the sewn tube is
+    trimmed to the spine's span, so the junctions of loops added beyond it are cut and slide no
+    more; no loop count is offered for the tutorial asked to reach 300 mm. With every junction
+    free, (N - 1)(d + D/2) + h >= 300 would need N - 1 >= (300 - 16) / 12."""
     expected = math.ceil((300 - 16) / (9.5 + 2.5)) + 1
     rc, out, _ = run_cli("check", RULES_DIR / "LJ103.toml", "--format", "json")
     assert rc == 1
     finding = next(f for f in json.loads(out)["findings"] if f["code"] == "LJ103" and not f["passed"])
-    assert f"flaps.turns = {expected} passes" in finding["hint"]
-    # one loop fewer does not reach it
+    assert "flaps.turns =" not in finding["hint"]
     base = load_preset("tutorial")
-    shorter = base.model_copy(
+    longer = base.model_copy(
         update={
-            "flaps": base.flaps.model_copy(update={"turns": expected - 1}),
+            "flaps": base.flaps.model_copy(update={"turns": expected}),
             "requirements": base.requirements.model_copy(update={"length_max": 300.0}),
         }
     )
-    assert not next(
-        f for f in check_design(shorter).findings if f.code == "LJ103" and f.what == "longest link length"
-    ).passed
+    report = check_design(longer)
+    # the trimmed loops, 191.5 mm, hold at most 191.5 / 9.5 = 20 loop pitches of junction rows
+    assert report.derived.free_junctions <= 19 < expected - 1
+    assert not next(f for f in report.findings if f.code == "LJ140" and "cuts" in f.what).passed
+    assert not next(f for f in report.findings if f.code == "LJ103" and f.what == "longest link length").passed
 
 
 def test_the_suggested_value_passes_when_applied(run_cli, tmp_path):

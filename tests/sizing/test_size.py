@@ -9,6 +9,8 @@ import tomllib
 
 import pytest
 
+from fabkit.params import load_design
+
 BIG = [
     "--pin",
     "laser.bed_width=1000",
@@ -270,3 +272,40 @@ def test_requirements_read_units_as_parameter_files_do(run_cli, tmp_path):
     data = tomllib.loads(out.read_text())
     assert data["requirements"]["length_min"] == 150.0 and data["requirements"]["length_max"] == 220.0
     assert data["flaps"]["diameter"] == 45.0
+
+
+def test_the_request_refused_for_too_few_layers_is_sized(run_cli, tmp_path):
+    """Issue 23, item 7: 55 mm, 120 deg, 400-600 mm, 150 N was refused (7 layers at full
+    extension, 8 needed) by a grid that never varied what the message advised; the search now
+    varies the flaps per turn and the flap length, and the design it writes passes every rule."""
+    out = tmp_path / "x.toml"
+    ask = ["--diameter", "55", "--bend-angle", "120", "--length-min", "400", "--length-max", "600"]
+    rc, _, err = run_cli("size", *ask, "--holding-force", "150", "-o", out)
+    assert rc == 0, err
+    rc, text, _ = run_cli("check", out)
+    assert rc == 0, text
+    design = load_design(out)
+    assert design.requirements.length_max == 600 and design.requirements.holding_force == 150
+
+
+def test_the_nearest_feasible_request_is_feasible_when_rules_block(run_cli, tmp_path):
+    """Where the rules (not one requirement alone) stop every candidate, the nearest request is one
+    a buildable candidate meets, not the request repeated: sizing it writes a design."""
+    out = tmp_path / "x.toml"
+    ask = ["--diameter", "55", "--bend-angle", "120", "--length-min", "400", "--length-max", "600"]
+    rc, _, err = run_cli("size", *ask, "--holding-force", "600", "-o", out)
+    assert rc == 1 and not out.exists()
+    near = err.split("nearest feasible request:")[1].splitlines()[0]
+    values = dict(item.strip().split(" = ") for item in near.split(","))
+    asked = {"bend_angle": "120", "length_min": "400", "length_max": "600", "holding_force": "600"}
+    assert any(float(values[k]) != float(v) for k, v in asked.items())
+    rc, _, err2 = run_cli(
+        "size",
+        "--diameter",
+        "55",
+        *("--bend-angle", values["bend_angle"], "--length-min", values["length_min"]),
+        *("--length-max", values["length_max"], "--holding-force", values["holding_force"]),
+        "-o",
+        out,
+    )
+    assert rc == 0, err2

@@ -69,9 +69,13 @@ def test_grid_table_columns_and_numbers(run_cli, tmp_path):
     base = load_preset("tutorial")
     for i in range(0, n, 9):
         t, s, d = table["flaps.turns"][i], table["flaps.slot_length"][i], table["flaps.slot_hole_distance"][i]
-        # theta = (N-1) asin(D/phi), l_min = (N-1)(d - D/2) + h, by hand
-        assert table["bend_angle_max_deg"][i] == pytest.approx(math.degrees((t - 1) * math.asin(s / 50)))
-        assert table["length_min_mm"][i] == pytest.approx((t - 1) * (d - s / 2) + 16)
+        # theta = n asin(D/phi), l_min = n (d - D/2) + h, by hand, n the junctions that slide:
+        # all N - 1 unless the trimmed tube (the tutorial spine's span) cuts some (issue 23)
+        free = table["free_junctions"][i]
+        assert free <= t - 1 and table["anchored_loops_low"][i] == table["anchored_loops_high"][i] == 0
+        assert free == t - 1 or table["cut_junctions"][i] == t - 1 - free
+        assert table["bend_angle_max_deg"][i] == pytest.approx(math.degrees(free * math.asin(s / 50)))
+        assert table["length_min_mm"][i] == pytest.approx(free * (d - s / 2) + 16)
         design = base.model_copy(
             update={
                 "flaps": base.flaps.model_copy(

@@ -264,7 +264,7 @@ def junctions_free(p: LinkDesign, d: Derived) -> list[Check]:
     held = d.anchored_loops_low + d.anchored_loops_high
     what = "loops held by the glued layer seats"
     if np.ndim(held) == 0:
-        names = anchored_loop_names(p.flaps.turns, int(d.anchored_loops_low), int(d.anchored_loops_high))
+        names = anchored_loop_names(int(p.flaps.turns), int(d.anchored_loops_low), int(d.anchored_loops_high))
         what += f" ({', '.join(map(str, names)) if names else 'none'})"
     return [
         Check(what, held, "<=", 0, "loops"),
