@@ -55,7 +55,7 @@ def _step_pages(pages):
 @pytest.mark.parametrize("preset", ["tutorial", "chapter"])
 def test_every_figure_is_numbered_by_its_step(preset, full_bundles):
     steps = _step_pages(_pages(full_bundles[preset] / "assembly-guide.pdf"))
-    assert {s for s, _ in steps} == set(range(1, 10))  # nine steps
+    assert {s for s, _ in steps} == set(range(1, 11))  # ten steps (issue 23: the passive layers)
     numbers = []
     for step, words in steps:
         for a, b in zip(words, words[1:], strict=False):
@@ -84,8 +84,13 @@ def test_no_two_labels_overlap_on_the_step_pages(preset, full_bundles):
 
 def test_trim_step_draws_the_trim_line_and_quotes_the_trimmed_length(full_bundles):
     design = load_preset("tutorial")
+    t = design.terminations
     length = derive(design).layer_tube_length_mm
+    loops = length - 2 * (t.seat_length + t.layer_clearance)  # trimmed inside both seats
     steps = _step_pages(_pages(full_bundles["tutorial"] / "assembly-guide.pdf"))
     text = " ".join(w[4] for step, words in steps if step == 4 for w in words)
-    assert "TRIM" in text and f"{length:.1f}" in text
-    assert f"trimmed tube {length:.1f} mm" in text and "Figure 4:" in text  # the figure's label
+    assert "TRIM" in text and f"{loops:.1f}" in text and "19 junctions" in text
+    assert f"trimmed loops {loops:.1f} mm" in text and "Figure 4:" in text  # the figure's label
+    # the next step cuts the passive layers the seats hold, and the whole tube is as long as before
+    passive = " ".join(w[4] for step, words in steps if step == 5 for w in words)
+    assert "passive-layers-01.dxf" in passive and f"{length:.1f}" in passive and "Figure 5:" in passive

@@ -187,14 +187,19 @@ class Derived:
     envelope: tuple[tuple[float, float], ...] = ()
 
     def as_dict(self) -> dict[str, object]:
-        """The scalar quantities by name (NaN as None), as the JSON report lists them, and the
-        length-bend envelope as a list of [length mm, bend limit deg] pairs."""
+        """The scalar quantities by name (NaN as None), as the JSON report lists them, the
+        length-bend envelope as a list of [length mm, bend limit deg] pairs and the anchored loops
+        by number."""
         out: dict[str, object] = {
             k: (None if isinstance(v, float) and math.isnan(v) else v)
             for k, v in asdict(self).items()
             if isinstance(v, int | float)
         }
         out["envelope"] = [list(pair) for pair in self.envelope]
+        # the loops the glued seats hold, by number (fabkit.derived.ends; rule LJ140)
+        out["anchored_loops"] = ends.anchored_loop_names(
+            self.sewn_junctions + 1, self.anchored_loops_low, self.anchored_loops_high
+        )
         return out
 
     def columns(self) -> dict[str, np.ndarray]:

@@ -272,7 +272,7 @@ def termination_order(design: LinkDesign, derived: Derived) -> Schematic:
             lay.inner_seat_top + 10,
         ),
         (
-            "3  layer tube over it, trimmed at the shoulder (epoxy)",
+            "3  passive layers on the seat (epoxy), the sewn loops clear of it",
             lay.inner_seat_radius + t_m,
             lay.outer_seat_top,
             lay.inner_seat_top + 10,

@@ -47,7 +47,7 @@ def tool_list(design: LinkDesign) -> list[list[str]]:
         ],
         ["Small spring clamps or binder clips (6)", "hold a piece's loops and the seams while they set"],
         ["Steel ruler, 300 mm", "check the 100 mm reference line of every laser sheet"],
-        ["Scalpel and cutting mat", "trim the layer tube at the termination shoulder"],
+        ["Scalpel and cutting mat", "trim the sewn loops along the TRIM line"],
         [
             "Hex key 2.5 mm" + (" and 5.5 mm spanner" if t.mounting == "nut-trap" else ""),
             f"the M{t.bolt_thread:g} x {t.bolt_length:g} mounting bolts",

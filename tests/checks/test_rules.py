@@ -107,6 +107,7 @@ def test_codes_are_stable():
         "TM502": "termination-length",
         "LJ130": "layer-contact",
         "LJ131": "loop-spread",
+        "LJ140": "junctions-free",
         "SP220": "reshape-by-hand",
         "SP221": "locked-holds-spring-back",
         "TM510": "stack-closes",

@@ -77,7 +77,7 @@ def test_derived_batch_equals_scalar(designs, batch):
     for i in range(0, N, 97):
         d = derive(designs[i]).as_dict()
         for key, value in d.items():
-            if key == "envelope":  # a table per design, evaluated on arrays by envelope.py
+            if key in ("envelope", "anchored_loops"):  # tables per design (envelope.py, ends.py)
                 continue
             assert _same(cols[key][i], value), (i, key)
 
@@ -100,7 +100,13 @@ def test_reproduces_the_pre_vectorisation_table():
     # one design at a time: the very same digits as before (byte-identical outputs follow)
     # issue 10 redefined these on purpose: the pitch from the helix's arc length (an inextensible
     # wrap), the friction on the tapered flap's real area, the membranes' length from the stack-up
+    # and issue 23 counts only the junctions that slide in the bend and the length range: the
+    # trimmed tube (the spine's span) cuts the junctions of loops beyond it (fabkit.derived.ends)
     moved = {
+        "bend_angle_max_deg",
+        "length_max_mm",
+        "length_min_mm",
+        "min_bend_radius_mm",
         "flap_pitch_deg",
         "flap_root_gap_mm",
         "flap_taper_min_deg",
@@ -127,7 +133,10 @@ def test_reproduces_the_pre_vectorisation_table():
     # issue 11 redefined two comparisons that raised false errors: LC404 turns the membrane
     # blanks as the flap pieces are turned, PR304 checks the ligament as it is printed
     # and issue 10 the terminations (mounting outside the collar) and the friction area
+    # and issue 23 the bend and the length range (the junctions that slide), which the spine's
+    # rules compare with
     redefined = ("LC404/", "PR304/", "LJ112/", "LJ121/", "LJ122/", "LC401/", "PR303/", "TM5")
+    redefined += ("LJ101/", "LJ103/", "LJ104/", "SP201/", "SP202/", "SP206/", "SP22")
     old = [str(c) for c in ref["checks"] if not str(c).startswith(redefined)]
     now = {f"{c.code}/{c.what}": c for c in batch.checks}
     assert set(old) <= set(now)  # rules may be added, never lost
@@ -156,8 +165,13 @@ def test_broadcast_grid_of_two_parameters():
     slots = np.linspace(3.0, 8.0, 6)
     batch = evaluate(DesignArrays({"flaps.turns": turns[:, None], "flaps.slot_length": slots}, base=base))
     assert batch.shape == (21, 6)
-    # theta = (N - 1) asin(D / phi), by hand
-    expected = np.degrees((turns[:, None] - 1) * np.arcsin(slots / base.flaps.diameter))
+    # theta = n asin(D / phi), by hand, n the junctions that slide: N - 1 while the tutorial spine's
+    # span holds the sewn junctions, then the 19 that fit it, or 18 with the tube's middle on a
+    # half pitch (the trim cuts the rest; fabkit.derived.ends)
+    free = batch.derived.free_junctions
+    assert np.all(free == np.where(turns[:, None] <= 20, turns[:, None] - 1, free))
+    assert np.all((turns[:, None] <= 20) | ((free >= 18) & (free <= 19)))
+    expected = np.degrees(free * np.arcsin(slots / base.flaps.diameter))
     np.testing.assert_allclose(batch.derived.bend_angle_max_deg, expected, rtol=1e-12)
     d = DesignArrays({"flaps.turns": turns[:, None], "flaps.slot_length": slots}, base=base)
     one = d.design((4, 2))

@@ -37,7 +37,11 @@ def test_bom_quantities_by_hand(preset, full_bundles):
     sheets = len(list((full_bundles[preset] / "laser").glob("flap-sheet-*.dxf")))
     assert sheets == {"tutorial": 5, "chapter": 5}[preset]  # the chapter's arcs nest two a sheet
     mylar = rows[design.materials.sheet.name]
-    assert f"{sheets} laser files" in mylar["notes"] and 1 <= int(mylar["quantity"]) <= sheets
+    # the passive layers are Mylar too: 2 n combs of pi phi x (seat + reach), nested in rows
+    passive = len(list((full_bundles[preset] / "laser").glob("passive-layers-*.dxf")))
+    assert passive == {"tutorial": 1, "chapter": 2}[preset] and d.passive_layers == 6
+    cut = sheets + passive
+    assert f"{cut} laser files" in mylar["notes"] and 1 <= int(mylar["quantity"]) <= cut
     assert mylar["notes"].split(" (")[0].split(";")[0] in SHEET_STOCK_MM  # a size suppliers sell
     # latex: two blanks, pi (phi -+ (n t + t_m)) + overlap wide; long as the stack-up: the spine's
     # span 14 x 8 + 15 x 4.1 plus, at each end, end support + seat (inner) or + 2 seats (outer)
@@ -105,6 +109,7 @@ def test_assembly_guide_pdf(preset, full_bundles):
         "Sew the layers",
         "Join the pieces",
         "Trim the end flaps",
+        "Cut the passive layers",
         "Make the membranes",
         "Assemble the spine",
         "Final assembly",
@@ -131,6 +136,7 @@ def test_previews_of_every_part_and_sheet(preset, full_bundles):
     manifest = json.loads((bundle / "manifest.json").read_text())
     previews = {f["path"] for f in manifest["files"] if f["role"] == "preview"}
     sheets = {p.stem for p in (bundle / "laser").glob("flap-sheet-*.dxf")}
+    sheets |= {p.stem for p in (bundle / "laser").glob("passive-layers-*.dxf")}
     expected = {f"previews/{s}.png" for s in sheets} | {
         f"previews/{n}.png"
         for n in (

@@ -30,8 +30,9 @@ def test_trim_line_lies_on_the_trim_planes(preset):
         + (s.segment_count + 1) * s.neutral_gap
         + 2 * (s.end_support + t.seat_length)
     )
-    middle = f.turns * f.slot_hole_distance / 2
-    planes = (middle - tube / 2, middle + tube / 2)
+    # the sewn loops are trimmed a seat and a clearance inside the tube's ends (issue 23: the seats
+    # hold only the passive layers), the tube centred on the junction rows
+    apart = tube - 2 * (t.seat_length + t.layer_clearance)
     sheets = place_pieces(design, d)
     drawings = flap_sheets(design, d, {}, sheets)
     radius, alpha = f.diameter / 2, math.radians(d.inclination_deg)
@@ -56,6 +57,8 @@ def test_trim_line_lies_on_the_trim_planes(preset):
             else:
                 pytest.fail("a trim line lies on no piece")
     assert heights, "no trim line in the cut files"
+    bottom = min(h.mean() for h in heights)
+    planes = (bottom, bottom + apart)
     low = [h for h in heights if abs(h.mean() - planes[0]) < 1.0]
     high = [h for h in heights if abs(h.mean() - planes[1]) < 1.0]
     assert low and high and len(low) + len(high) == len(heights)
@@ -64,3 +67,5 @@ def test_trim_line_lies_on_the_trim_planes(preset):
     for h in high:
         np.testing.assert_allclose(h, planes[1], atol=0.05)
     assert d.layer_tube_length_mm == pytest.approx(tube)
+    # the planes lie a clearance inside the seats, which the tube's ends bound
+    assert planes[0] == pytest.approx(d.seat_low_top_mm + t.layer_clearance, abs=0.05)

@@ -35,7 +35,9 @@ def test_turns_hint_reaches_the_longest_length(run_cli):
     # the trimmed loops, 191.5 mm, hold at most 191.5 / 9.5 = 20 loop pitches of junction rows
     assert report.derived.free_junctions <= 19 < expected - 1
     assert not next(f for f in report.findings if f.code == "LJ140" and "cuts" in f.what).passed
-    assert not next(f for f in report.findings if f.code == "LJ103" and f.what == "longest link length").passed
+    assert not next(
+        f for f in report.findings if f.code == "LJ103" and f.what == "longest link length"
+    ).passed
 
 
 def test_the_suggested_value_passes_when_applied(run_cli, tmp_path):

@@ -7,7 +7,6 @@ import numpy as np
 from fabkit.checks.registry import Check, Severity, rule
 from fabkit.derived import VACUUM_LIMIT_KPA, Derived
 from fabkit.derived.contact import CONTACT_STEP_FACTOR, SPREAD_FACTOR
-from fabkit.derived.ends import anchored_loop_names
 from fabkit.params.model import LinkDesign
 
 E, W, NOTE = Severity.ERROR, Severity.WARNING, Severity.INFO
@@ -21,8 +20,10 @@ E, W, NOTE = Severity.ERROR, Severity.WARNING, Severity.INFO
     "lengthen the guide slots, add layer loops or reduce the tube diameter",
 )
 def bend_angle(p: LinkDesign, d: Derived) -> Check:
-    """The sheath reaches the required bending angle: theta = (N-1) asin(D/phi) (chapter, with the
-    sinh misprint corrected: ERRATA 2.1), N layer loops, D slot length, phi tube diameter."""
+    """The sheath reaches the required bending angle: theta = n asin(D/phi) (chapter, with the
+    sinh misprint corrected: ERRATA 2.1), n the sewn junctions that slide (N - 1 for N layer loops
+    when the glued seats hold no loop and the trim cuts no junction: LJ140, fabkit.derived.ends),
+    D slot length, phi tube diameter."""
     return Check("maximum bending angle", d.bend_angle_max_deg, ">=", p.requirements.bend_angle, "deg")
 
 
@@ -47,8 +48,9 @@ def slot_within_diameter(p: LinkDesign, d: Derived) -> Check:
     "add layer loops, or lengthen the slots or the slot-hole distance",
 )
 def length_range(p: LinkDesign, d: Derived) -> list[Check]:
-    """The link's length range covers the required one: l_min, l_max = (N-1)(d -+ D/2) + h
-    (chapter)."""
+    """The link's length range covers the required one: l_min, l_max = n (d -+ D/2) + h + m d
+    (chapter, with N - 1 junctions), n the junctions that slide, m those held between two loops
+    glued to the same seat (fabkit.derived.ends; both 0 and n = N - 1 when LJ140 passes)."""
     return [
         Check("shortest link length", d.length_min_mm, "<=", p.requirements.length_min, "mm"),
         Check("longest link length", d.length_max_mm, ">=", p.requirements.length_max, "mm"),
@@ -261,13 +263,9 @@ def junctions_free(p: LinkDesign, d: Derived) -> list[Check]:
     between two such loops), and neither trim plane crosses a row of guide holes or slots that a
     junction is made of. The bend (LJ101), the length range (LJ103) and the envelope count only
     the junctions that slide."""
-    held = d.anchored_loops_low + d.anchored_loops_high
-    what = "loops held by the glued layer seats"
-    if np.ndim(held) == 0:
-        names = anchored_loop_names(int(p.flaps.turns), int(d.anchored_loops_low), int(d.anchored_loops_high))
-        what += f" ({', '.join(map(str, names)) if names else 'none'})"
+    held = d.anchored_loops_low + d.anchored_loops_high  # drc.json names them: derived.anchored_loops
     return [
-        Check(what, held, "<=", 0, "loops"),
+        Check("loops held by the glued layer seats", held, "<=", 0, "loops"),
         Check("sewn junctions the trim cuts", d.cut_junctions, "<=", 0, "junctions"),
         Check("sewn junctions that slide", d.free_junctions, ">=", d.sewn_junctions, "junctions"),
     ]
