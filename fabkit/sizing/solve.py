@@ -1,8 +1,9 @@
 """The sizing solver: the free parameters of a link chosen so that every design rule passes.
 
-Candidates are generated as arrays (a grid over the sheath: loops, slot length, loop pitch and flap
-length, for each diameter asked; the flap width, taper, strip height, spine and vacuum channel
-fitted to each from the derived quantities), and every registered rule is evaluated on all of them
+Candidates are generated as arrays (a grid over the sheath: loops, slot length, loop pitch, flap
+length and flaps per turn, for each diameter asked; the flap width, taper, strip height, spine and
+vacuum channel fitted to each from the derived quantities, the sheath's glued ends evaluated with a
+spine as long as the sheath until the spine is fitted), and every registered rule is evaluated on all of them
 at once (:func:`fabkit.checks.batch.evaluate`): the rule set is data, so a new rule constrains the
 solver without a change here. Among the candidates that pass every error and warning rule and meet
 every requirement, the objective picks the fewest layer loops, then the fewest spine segments, then
@@ -11,7 +12,9 @@ force, clear bore).
 
 Requirements are relaxed when the candidates are screened (so that the same evaluation also tells,
 when nothing meets them all, what each requirement could reach with the others met), then the chosen
-design is checked again with the requirements as asked.
+design is checked again with the requirements as asked. When the grid trimmed to the request holds
+no feasible design, a wider scan (every loop count) is searched as well; the "nearest feasible
+request" is what one buildable candidate of that scan meets, so sizing it finds that candidate.
 """
 
 from __future__ import annotations
@@ -511,7 +514,6 @@ def _infeasible(
 ) -> Infeasible:
     values = {k: np.asarray(v) for k, v in _achieved_arrays(ev).items()}
     conflicts: list[str] = list(blockers)
-    nearest = dict(asked)
     diam = (
         f"{_fmt(request.diameters[0])} mm"
         if len(request.diameters) == 1
@@ -587,9 +589,9 @@ def _nearest(
     i = int(np.lexsort((score.sum(axis=-1), score.max(axis=-1)))[0])
     nearest = dict(asked)
     for key, (_, rel, _, _) in REQUIREMENTS.items():
-        v = float(values[key][i])
-        if (rel == ">=" and v < asked[key]) or (rel == "<=" and v > asked[key]):
-            nearest[key] = _round_towards(v, rel)
+        got = float(values[key][i])
+        if (rel == ">=" and got < asked[key]) or (rel == "<=" and got > asked[key]):
+            nearest[key] = _round_towards(got, rel)
     return nearest
 
 
