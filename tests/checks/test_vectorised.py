@@ -133,10 +133,9 @@ def test_reproduces_the_pre_vectorisation_table():
     # issue 11 redefined two comparisons that raised false errors: LC404 turns the membrane
     # blanks as the flap pieces are turned, PR304 checks the ligament as it is printed
     # and issue 10 the terminations (mounting outside the collar) and the friction area
-    # and issue 23 the bend and the length range (the junctions that slide), which the spine's
-    # rules compare with
+    # and issue 23 the bend and the length range: they count the junctions that slide
     redefined = ("LC404/", "PR304/", "LJ112/", "LJ121/", "LJ122/", "LC401/", "PR303/", "TM5")
-    redefined += ("LJ101/", "LJ103/", "LJ104/", "SP201/", "SP202/", "SP206/", "SP22")
+    redefined += ("LJ101/", "LJ103/")
     old = [str(c) for c in ref["checks"] if not str(c).startswith(redefined)]
     now = {f"{c.code}/{c.what}": c for c in batch.checks}
     assert set(old) <= set(now)  # rules may be added, never lost
