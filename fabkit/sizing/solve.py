@@ -62,7 +62,7 @@ MAX_TURNS = 120
 #: loops beyond the fewest that reach the bend and lengths, kept as candidates (for the other rules)
 TURNS_SLACK = 12
 MAX_SEGMENTS = 40
-SEGMENT_HEIGHTS = np.array([6.0, 8.0, 10.0])
+SEGMENT_HEIGHTS = np.array([3.0, 4.0, 5.0, 6.0, 8.0, 10.0])
 #: rounding of the chosen numbers (mm, deg): a file a person can read
 STEP = 0.1
 
@@ -137,12 +137,17 @@ def _floor(x: Any, step: float = STEP) -> Any:
 def _spine_as_sheath(cols: dict[str, np.ndarray], base: LinkDesign, pins: Mapping[str, float]) -> dict:
     """A stand-in spine whose free span plus end supports is the sheath's neutral length, as the
     fitted spine's will be (TM510): the glued ends, and so the free junctions, follow from it
-    before the spine is fitted (fabkit.derived.ends)."""
-    end = float(pins.get("spine.end_support", base.spine.end_support))
+    before the spine is fitted (fabkit.derived.ends). The base design's discs and gaps with end
+    supports that make up the length, so that the ligaments stay the base design's."""
+    sp = base.spine
+    n = float(pins.get("spine.segment_count", sp.segment_count))
+    w = float(pins.get("spine.segment_height", sp.segment_height))
+    gap = float(pins.get("spine.neutral_gap", sp.neutral_gap))
     neutral = (cols["flaps.turns"] - 1) * cols["flaps.slot_hole_distance"] + cols[
         "flaps.central_strip_height"
     ]
-    return {"spine.segment_count": np.zeros_like(neutral), "spine.neutral_gap": neutral - 2 * end}
+    span = n * w + (n + 1) * gap
+    return {"spine.end_support": (neutral - span) / 2.0}
 
 
 def _sheath_grid(request: Request, base: LinkDesign, trim: bool = True) -> dict[str, np.ndarray]:
@@ -277,8 +282,11 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
         if "spine.segment_diameter" in pins
         else _floor(np.minimum(d.sheath_inner_diameter_mm - 1.0, ring), 0.5)
     )
-    bore = max(asked["clear_bore"], float(pins.get("spine.bore", sp.bore)))
-    cols["spine.bore"] = np.full(n, bore)
+    bore = (
+        max(asked["clear_bore"], float(pins["spine.bore"])) if "spine.bore" in pins else asked["clear_bore"]
+    )
+    thick = float(pins.get("spine.beam_thickness", sp.beam_thickness))
+    fit = float(pins.get("printer.fit_clearance", base.printer.fit_clearance))
     end = float(pins.get("spine.end_support", sp.end_support))
     heights = (
         np.array([pins["spine.segment_height"]]) if "spine.segment_height" in pins else (SEGMENT_HEIGHTS)
@@ -303,9 +311,21 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
         g_c = _floor(np.minimum((lmin - rigid) / (s + 1), 1.0))
         g_e = _ceil((lmax - rigid) / (s + 1))
         g_n = (lneu - rigid) / (s + 1)
-        beam = _ceil(g_e + w / 2 + 0.2)
+        # beams that reach the extended gap by bending: free length G_n B / (G_n + w/2) >= G_e
+        # (rule SP207), and at least G_e + w/2 (SP203)
+        free_beam = g_e * (g_n + w / 2) / np.where(g_n > 0, g_n, np.nan) + 0.1
+        beam = _ceil(np.maximum(g_e + w / 2 + 0.2, free_beam))
         reach = beam**2 - (g_c + w / 2) ** 2
         gap = seg_u[:, None, None] / 2 - np.sqrt(np.where(reach > 0, reach, np.nan))
+        # the beam tips free in the neighbouring disc's bore down to full compression (SP208),
+        # and the beams leaving their disc's face outside that bore, a wall from it
+        theta = np.arcsin(np.clip((g_n + w / 2) / beam, 0.0, 0.99))
+        tip = seg_u[:, None, None] / 2 - beam * np.cos(theta)
+        sweep = tip + thick / 2 * np.sin(theta) + (g_n - g_c) / 2 / np.tan(theta)
+        bores = np.maximum(bore, _ceil(2 * (sweep + fit) + 0.1, 0.5))
+        if "spine.bore" in pins:
+            bores = np.full_like(sweep, bore)
+        exit_edge = seg_u[:, None, None] / 2 - w / 2 / np.tan(theta) - thick / 2 / np.sin(theta)
         usable = (
             (g_c >= 0)
             & (g_n > g_c)
@@ -314,6 +334,7 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
             & ((g_n + w / 2) / beam < 0.99)
             & (g_e <= 200)
             & (beam <= 200)
+            & (exit_edge >= bores / 2 + base.printer.nozzle * base.printer.min_wall_lines)
         )
     # fewest segments (then the tallest segments) that work; flat index = height * counts + count
     flat = usable.reshape(m, -1)
@@ -323,7 +344,12 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
     rows = np.arange(m)
     cols["spine.segment_height"] = heights[hi].astype(float)[inverse]
     cols["spine.segment_count"] = counts[ci][inverse]
-    for key, arr in (("spine.compressed_gap", g_c), ("spine.extended_gap", g_e), ("spine.beam_length", beam)):
+    for key, arr in (
+        ("spine.compressed_gap", g_c),
+        ("spine.extended_gap", g_e),
+        ("spine.beam_length", beam),
+        ("spine.bore", bores),
+    ):
         full = np.broadcast_to(arr, (m, len(heights), len(counts)))
         if key not in pins:
             cols[key] = np.round(full[rows, hi, ci], 6)[inverse]
@@ -339,6 +365,18 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
     return cols
 
 
+def _holding(ev: Evaluation) -> Any:
+    """The external load (N) the jammed link holds besides its spine and membranes (rule SP222,
+    evaluated with the requirement relaxed to 0): the least of what the friction leaves at both
+    ends of the length range and, as a force 2 F R / pi, at the full bend."""
+    d: Any = ev.derived
+    radius = ev.designs.column("flaps.diameter") / 2.0
+    bend = (d.holding_moment_nm - d.load_bend_nm) * 1e3 * np.pi / (2.0 * radius)
+    return np.minimum.reduce(
+        [d.friction_force_n - d.load_at_min_n, d.friction_force_extended_n - d.load_at_max_n, bend]
+    )
+
+
 def _margins(ev: Evaluation, asked: dict[str, float]) -> dict[str, np.ndarray]:
     d: Any = ev.derived
     clear = 2 * np.minimum(d.spine_central_gap_mm, 1e9)
@@ -347,7 +385,7 @@ def _margins(ev: Evaluation, asked: dict[str, float]) -> dict[str, np.ndarray]:
         "bend_angle": d.bend_angle_max_deg,
         "length_min": d.length_min_mm,
         "length_max": d.length_max_mm,
-        "holding_force": np.minimum(d.friction_force_n, d.friction_force_extended_n),
+        "holding_force": _holding(ev),
         "clear_bore": clear,
     }
     out = {}
@@ -364,7 +402,7 @@ def _achieved(ev: Evaluation, i: int) -> dict[str, float]:
         "bend_angle": float(d.bend_angle_max_deg[i]),
         "length_min": float(d.length_min_mm[i]),
         "length_max": float(d.length_max_mm[i]),
-        "holding_force": float(min(d.friction_force_n[i], d.friction_force_extended_n[i])),
+        "holding_force": float(_holding(ev)[i]),
         "clear_bore": float(min(2 * d.spine_central_gap_mm[i], ev.designs.column("spine.bore")[i])),
     }
 
@@ -612,6 +650,6 @@ def _achieved_arrays(ev: Evaluation) -> dict[str, np.ndarray]:
         "bend_angle": d.bend_angle_max_deg,
         "length_min": d.length_min_mm,
         "length_max": d.length_max_mm,
-        "holding_force": np.minimum(d.friction_force_n, d.friction_force_extended_n),
+        "holding_force": _holding(ev),
         "clear_bore": np.minimum(2 * d.spine_central_gap_mm, ev.designs.column("spine.bore")),
     }

@@ -46,6 +46,14 @@ def box(shape):
     return b.Get()
 
 
+def sheath_inner(design) -> float:
+    """The inner membrane's diameter by hand: phi - n t - 2 t_m, n = floor((h + 2L) cos(alpha) / d)."""
+    f = design.flaps
+    alpha = math.asin(f.strip_curvature / 360)
+    n = math.floor((f.central_strip_height + 2 * f.flap_length) * math.cos(alpha) / f.slot_hole_distance)
+    return f.diameter - n * f.sheet_thickness - 2 * design.membranes.thickness
+
+
 def expected_spine(design, dz: float = 0.0) -> dict[str, dict]:
     """Name -> the z range (rigid bodies) or the gap's mid-plane and azimuth (beam pairs) and the
     product it repeats, the spine standing at ``dz``."""
@@ -82,7 +90,8 @@ def check_spine(found: dict, design, dz: float, model_volumes: dict[str, float])
         if "z" in w:
             xmin, ymin, zmin, xmax, ymax, zmax = box(shape)
             assert (zmin, zmax) == pytest.approx(w["z"], abs=1e-6), name
-            r = s.segment_diameter / 2
+            # the discs' rim reaches the inner membrane less 0.5 mm; the end supports keep D_s
+            r = (sheath_inner(design) - 1.0) / 2 if product == "disc" else s.segment_diameter / 2
             assert (xmin, ymin, xmax, ymax) == pytest.approx((-r, -r, r, r), abs=1e-6), name
             assert (cx, cy) == pytest.approx((0.0, 0.0), abs=1e-6), name  # 120 deg symmetric seats
             if product == "disc":  # seats in both faces, alike turned over
@@ -190,3 +199,28 @@ def test_the_spine_pickles_its_repeated_bodies_once():
     assert [b.name for b in again.bodies] == [b.name for b in back.bodies]
     for old, new in zip(back.bodies, again.bodies, strict=True):
         assert box(new.solid.wrapped) == pytest.approx(box(old.solid.wrapped), abs=1e-9), old.name
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_discs_carry_the_inner_membrane(print_bundles, preset):
+    """Issue 23, item 4: in the written link assembly every disc's rim comes within 1 mm of the
+    inner membrane and does not touch it; the clearance is the one the design rule reports
+    (SP215), and the inner membrane's radius the one the layer stack gives, phi/2 - n t/2 - t_m."""
+    from OCP.BRepExtrema import BRepExtrema_DistShapeShape
+
+    from fabkit.derived import derive
+
+    design = load_preset(preset)
+    d = derive(design)
+    membrane_r = sheath_inner(design) / 2
+    tree = step_tree(print_bundles[preset] / "print" / "link-assembly.step")
+    membrane = tree["membrane-inner"][0]
+    discs = [shape for name, (shape, _) in tree.items() if re.fullmatch(r"spine/disc-\d\d", name)]
+    assert len(discs) == design.spine.segment_count
+    for disc in discs:
+        x0, y0, _, x1, y1, _ = box(disc)
+        rim = max(x1 - x0, y1 - y0) / 2
+        gap = BRepExtrema_DistShapeShape(disc, membrane).Value()
+        assert 0.0 < gap <= 1.0
+        assert gap == pytest.approx(membrane_r - rim, abs=0.02)
+        assert gap == pytest.approx(d.sheath_support_clearance_mm, abs=0.02)
