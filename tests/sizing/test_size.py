@@ -179,6 +179,8 @@ def test_infeasible_names_the_conflict_by_how_much_and_the_nearest_set(run_cli, 
         values["length_min"],
         "--length-max",
         values["length_max"],
+        "--holding-force",
+        values["holding_force"],
         "-o",
         out,
     )
