@@ -81,12 +81,16 @@ def cmd_solve(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _client(args: argparse.Namespace):
-    from fabkit.control.babble import client
+def _cluster(args: argparse.Namespace):
+    """The Dask client of the command's --scheduler or --workers, for a with block (None with
+    --workers 0: this process)."""
+    import contextlib
+
+    from fabkit.cluster import dask_client
 
     if args.workers == 0 and not args.scheduler:
-        return None
-    return client(args.scheduler, workers=args.workers or 2)
+        return contextlib.nullcontext(None)
+    return dask_client(args.scheduler, workers=args.workers or 2)
 
 
 def cmd_babble(args: argparse.Namespace) -> int:
@@ -97,14 +101,8 @@ def cmd_babble(args: argparse.Namespace) -> int:
     if out.suffix.lower() not in (".parquet", ".csv"):
         raise UsageError(f"-o: {out.name}: the table must be .parquet or .csv")
     check_writable(out)
-    cl = _client(args)
-    try:
+    with _cluster(args) as cl:
         frame = babble(robot, args.n, seed=args.seed, dask_client=cl, progress=not args.quiet)
-    finally:
-        if cl is not None:
-            cl.close()
-            if not args.scheduler:
-                cl.cluster.close()
     write_file(out, table_bytes(frame, out.suffix))
     emit(
         {
@@ -154,31 +152,26 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 
 
 def cmd_benchmark(args: argparse.Namespace) -> int:
-    from fabkit.control.benchmark import public, run_benchmark
+    from fabkit.control.benchmark import FULL, QUICK, public, run_benchmark
 
+    size = FULL if args.full else QUICK
     robot = _robot(args.robot)
     folder = Path(args.output)
     if folder.exists() and not folder.is_dir():
         raise BundleError(f"{folder}: exists and is not a folder")
     check_writable(folder)
-    cl = _client(args)
-    try:
+    with _cluster(args) as cl:
         report = run_benchmark(
             robot,
-            n_sim=args.n,
+            n_sim=args.n or size["n_sim"],
             n_real=args.real,
             n_targets=args.targets,
             seed=args.seed,
             dask_client=cl,
             progress=not args.quiet,
-            max_iter=args.max_iter,
+            max_iter=args.max_iter or size["max_iter"],
             log=None if args.quiet else (lambda m: print(f"fabkit: {m}", file=sys.stderr)),
         )
-    finally:
-        if cl is not None:
-            cl.close()
-            if not args.scheduler:
-                cl.cluster.close()
     make_folder(folder)
     data = public(report)
     write_file(folder / "benchmark.json", (json.dumps(data, indent=2) + "\n").encode())
@@ -268,11 +261,14 @@ def add_control_commands(sub) -> None:
 
     p = with_engine(with_robot(csub.add_parser("benchmark", help="the sim-to-real benchmark")))
     p.add_argument("-o", "--output", required=True, help="folder for benchmark.json")
-    p.add_argument("-n", type=_positive, default=10_000, help="simulated samples (default 10000)")
+    p.add_argument("--full", action="store_true", help="the full benchmark: 10000 samples, 400 epochs")
+    p.add_argument("-n", type=_positive, default=None, help="simulated samples (default 3000; --full 10000)")
     p.add_argument("--real", type=_positive, default=100, help="real (stand-in) samples (default 100)")
     p.add_argument("--targets", type=_positive, default=50, help="held-out targets (default 50)")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--max-iter", type=_positive, default=400, help="training epochs at most")
+    p.add_argument(
+        "--max-iter", type=_positive, default=None, help="training epochs at most (default 200; --full 400)"
+    )
     p.add_argument("--plots", action="store_true", help="also write errors.png")
     p.set_defaults(func=cmd_benchmark)
 

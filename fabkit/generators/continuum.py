@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from fabkit.derived.continuum import FLANGE_SCREW_MM, M3_INSERT, connector_layout, connector_webs
 from fabkit.derived.continuum import ContinuumDerived as Derived
 from fabkit.generators.bom import CAD_INSTALL, BomRow
 from fabkit.generators.document import Document, Figure, Heading, PageBreak, Paragraph, Space, Table
@@ -56,6 +57,7 @@ def bill_of_materials(
         Copies to print by part name.
     """
     t, c, b = design.tendons, design.connector, design.base
+    lay, webs = connector_layout(design), connector_webs(design)
     wires = wire_lengths_mm(design, rest_lengths_mm)
     n = t.count
     rows = [
@@ -75,10 +77,12 @@ def bill_of_materials(
         ),
         BomRow(
             "printed",
-            "Compressible spine",
+            "Compressible spine piece",
             part_counts["spine"],
             "pcs",
-            f"{MATERIALS['flexible']}; {design.spines.section_diameter:g} mm rod, print/spine.3mf",
+            f"{MATERIALS['flexible']}; one per spine and gap: a {design.spines.ring_diameter:g} mm "
+            f"ring ({design.spines.ligament_thickness:g} mm wall) between two "
+            f"{design.spines.section_diameter:g} mm pins, print/spine.3mf",
         ),
         BomRow(
             "printed",
@@ -143,24 +147,40 @@ def bill_of_materials(
         ),
         BomRow(
             "hardware",
-            "M3 x 10 screw",
+            f"M3 x {FLANGE_SCREW_MM} socket head cap screw (ISO 4762)",
             4 * n,
             "pcs",
-            f"4 per connector: the nut flange (bolt circle {c.nut_bolt_circle:g} mm)",
+            f"4 per connector: the nut flange (bolt circle {c.nut_bolt_circle:g} mm) into the inserts",
         ),
         BomRow(
             "hardware",
-            f"M{c.tensioner_bolt:g} x {c.length:g} bolt",
-            n,
+            f"M3 x {M3_INSERT[1]:g} heat-set insert",
+            4 * n,
             "pcs",
-            "1 per connector: the cable tensioner",
+            f"4 per connector, pressed into the {M3_INSERT[0]:g} mm holes with a soldering iron "
+            "(CNC Kitchen or Ruthex M3 standard)",
         ),
         BomRow(
             "hardware",
-            f"M{c.tensioner_bolt:g} nut",
+            f"M{c.tensioner_bolt:g} x {lay.bolt_length:g} socket head cap screw (ISO 4762)",
             n,
             "pcs",
-            "1 per connector: the cable seat the tensioner pushes",
+            "1 per connector: the cable tensioner; its length keeps its tip in the seat channel, "
+            f"{webs['bolt_tip_to_bore']:.1f} mm clear of the lead screw",
+        ),
+        BomRow(
+            "hardware",
+            f"M{c.tensioner_bolt:g} hex nut (ISO 4032)",
+            n,
+            "pcs",
+            "1 per connector: the cable seat the tensioner draws along its channel",
+        ),
+        BomRow(
+            "hardware",
+            f"Wire rope stop (crimp ferrule) for {t.diameter:g} mm wire",
+            n,
+            "pcs",
+            "1 per tendon: crimped on the wire's end in front of the cable seat",
         ),
         BomRow(
             "hardware",
@@ -172,9 +192,10 @@ def bill_of_materials(
         BomRow(
             "adhesive",
             "Cyanoacrylate (superglue gel)",
-            2 * design.spines.count,
+            2 * part_counts["spine"],
             "joints",
-            "each spine in the base plate's socket and in the tip disc",
+            "every spine pin in its socket (two per piece): with the collars on the disc faces the glue "
+            "holds each disc at its pitch",
         ),
     ]
     return rows
@@ -213,17 +234,22 @@ def stack_scene(
     (``tendons``) the wires from the base to the tip disc. ``meshes`` in model coordinates."""
     scene = Scene(title, elevation=18, azimuth=-60)
     rigid, flexible = MATERIAL_HEX["rigid"], MATERIAL_HEX["flexible"]
+    half = design.discs.thickness / 2
     base = meshes["base"]
-    scene.add(base.vertices - [0, 0, design.base.thickness], base.faces, rigid)
+    # the base plate is the base disc: its upper face half a disc above s = 0, as every disc's is
+    scene.add(base.vertices + [0, 0, half - design.base.thickness], base.faces, rigid)
     disc = meshes["disc"]
     for k in range(1, design.discs.count):
-        scene.add(disc.vertices + [0, 0, k * d.pitch_mm - design.discs.thickness / 2], disc.faces, rigid)
+        scene.add(disc.vertices + [0, 0, k * d.pitch_mm - half], disc.faces, rigid)
     spine = meshes["spine"]
-    depth = design.base.thickness * 0.6
     for k in range(design.spines.count):
         a = np.radians(design.spines.angle_offset) + 2 * np.pi * k / design.spines.count
+        rot = np.array([[np.cos(a), -np.sin(a), 0.0], [np.sin(a), np.cos(a), 0.0], [0.0, 0.0, 1.0]])
         r = design.spines.radius
-        scene.add(spine.vertices + [r * np.cos(a), r * np.sin(a), -depth], spine.faces, flexible)
+        turned = spine.vertices @ rot.T
+        for j in range(d.sections):
+            at = [r * np.cos(a), r * np.sin(a), j * d.pitch_mm + half]
+            scene.add(turned + at, spine.faces, flexible)
     if tendons:
         top = d.length_mm + design.discs.thickness / 2
         for k in range(design.tendons.count):
@@ -296,19 +322,23 @@ STEPS = [
         "Print the parts",
         "plates",
         "Print every plate of the print list: {rigid_plates} in {rigid} and {flexible_plates} in "
-        "{flexible} ({discs} discs, 1 base plate, {connectors} connectors, {spines} spines). The "
-        "discs, base and connectors print flat as modelled; the spines lie along the bed. Print the "
-        "TPU slowly (about 20 mm/s) with retraction reduced. Clear the tendon holes "
-        "({hole:g} mm) and spine sockets ({socket:g} mm) with a drill of the same size.",
+        "{flexible} ({discs} discs, 1 base plate, {connectors} connectors, {pieces} spine pieces). "
+        "The discs, base and connectors print flat as modelled; the spine pieces lie on the side of "
+        "their rings. Print the TPU slowly (about 20 mm/s) with retraction reduced. Clear the "
+        "tendon holes ({hole:g} mm), the spine sockets ({socket:g} mm) and, from below, the base "
+        "plate's tube sockets ({tube_socket:g} mm) with a drill of the same size.",
     ),
     (
         "Assemble the discs on the spines",
         "stack",
-        "Glue the {spines} spines into the base plate's blind sockets (superglue gel), standing "
-        "straight. Push the {discs} discs over the spines one by one, tendon holes aligned (the "
-        "holes at {tendon_r:g} mm, the sockets at {spine_r:g} mm), with a {gap:g} mm spacer between "
-        "neighbours so that the pitch is {pitch:g} mm; the last disc is the tip disc, glued to the "
-        "spines' ends. The robot is {length:.0f} mm from the base disc's centre to the tip disc's.",
+        "Put a drop of superglue gel on a spine piece's lower pin and push it into one of the base "
+        "plate's {spines} blind sockets, its ring's plane along the spine circle, until its collar "
+        "sits on the face; do the same with the other {spines_less} sockets. Glue the next disc onto "
+        "the {spines} upper pins the same way, tendon holes aligned (the holes at {tendon_r:g} mm, "
+        "the sockets at {spine_r:g} mm), collars on its face: the pieces fill the {gap:g} mm gap "
+        "exactly and the glue holds every disc at its {pitch:g} mm pitch, no spacer needed. Repeat "
+        "for the {discs} discs; the last is the tip disc. The robot is {length:.0f} mm from the base "
+        "disc's centre to the tip disc's.",
     ),
     (
         "Thread the tendons",
@@ -316,17 +346,24 @@ STEPS = [
         "Cut {n} steel wires of {wire:.0f} mm ({wire_d:g} mm). Tie or crimp each wire's end above "
         "the tip disc and thread it down through the same hole of every disc, T1 at +x and the "
         "others counter-clockwise seen from the tip, through the base plate, into its PTFE tube "
-        "({tube_l:g} mm, pushed into the base plate's socket) and on to its motor.",
+        "({tube_l:g} mm, pushed from below into the base plate's {tube_socket:g} mm socket up to "
+        "its step: the tube's compression under the tendon's pull keeps it seated) and on to its "
+        "motor.",
     ),
     (
         "Mount the connectors and tension the tendons",
         "connector",
-        "Fix each T8 nut in a connector with four M3 screws and drive the connector onto its "
-        "motor's lead screw. Pass the wire into the connector's cable seat and clamp it; turn the "
-        "M{bolt:g} tensioner bolt against the seat until the wire is just taut with the robot "
-        "straight (up to {travel:g} mm of travel). Tension all {n} tendons equally: the robot must "
-        "stay straight and keep its {length:.0f} mm; `fabkit control solve` then maps motor "
-        "displacements to shapes.",
+        "Press an M3 heat-set insert into each of a connector's four {insert:g} mm holes with a "
+        "soldering iron (about 220 C for PETG), flush with the top face. Drop an M{bolt:g} nut, the "
+        "cable seat, into the open channel, its flats against the channel's walls, and screw the "
+        "M{bolt:g} x {bolt_l:g} bolt in through the end wall and the nut until the nut sits at the "
+        "channel's far end. Fix the T8 nut on the top face with four M3 x {m3:g} screws into the "
+        "inserts and drive the connector onto its motor's lead screw. Pass the wire up through the "
+        "hole in the channel's floor, along the channel under the nut and out past its bolt-side "
+        "face; crimp a stop on the wire there. Turn the bolt to draw the nut and the stop towards "
+        "the bolt's head until the wire is just taut with the robot straight (up to {travel:g} mm "
+        "of travel). Tension all {n} tendons equally: the robot must stay straight and keep its "
+        "{length:.0f} mm; `fabkit control solve` then maps motor displacements to shapes.",
     ),
 ]
 
@@ -390,8 +427,11 @@ def assembly_guide(
         "discs": design.discs.count - 1,
         "connectors": design.tendons.count,
         "spines": design.spines.count,
+        "spines_less": design.spines.count - 1,
+        "pieces": design.spines.count * d.sections,
+        "tube_socket": d.tube_socket_diameter_mm,
         "hole": design.discs.tendon_hole_diameter,
-        "socket": design.discs.socket_diameter,
+        "socket": d.socket_diameter_mm,
         "tendon_r": design.tendons.radius,
         "spine_r": design.spines.radius,
         "gap": design.discs.spacing,
@@ -402,6 +442,9 @@ def assembly_guide(
         "wire_d": design.tendons.diameter,
         "tube_l": design.tendons.conduit_length,
         "bolt": design.connector.tensioner_bolt,
+        "bolt_l": connector_layout(design).bolt_length,
+        "insert": M3_INSERT[0],
+        "m3": FLANGE_SCREW_MM,
         "travel": design.connector.tensioner_travel,
     }
     for n, (name, figure, text) in enumerate(STEPS, start=1):
