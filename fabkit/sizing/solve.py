@@ -1,8 +1,9 @@
 """The sizing solver: the free parameters of a link chosen so that every design rule passes.
 
-Candidates are generated as arrays (a grid over the sheath: loops, slot length, loop pitch and flap
-length, for each diameter asked; the flap width, taper, strip height, spine and vacuum channel
-fitted to each from the derived quantities), and every registered rule is evaluated on all of them
+Candidates are generated as arrays (a grid over the sheath: loops, slot length, loop pitch, flap
+length and flaps per turn, for each diameter asked; the flap width, taper, strip height, spine and
+vacuum channel fitted to each from the derived quantities, the sheath's glued ends evaluated with a
+spine as long as the sheath until the spine is fitted), and every registered rule is evaluated on all of them
 at once (:func:`fabkit.checks.batch.evaluate`): the rule set is data, so a new rule constrains the
 solver without a change here. Among the candidates that pass every error and warning rule and meet
 every requirement, the objective picks the fewest layer loops, then the fewest spine segments, then
@@ -11,7 +12,9 @@ force, clear bore).
 
 Requirements are relaxed when the candidates are screened (so that the same evaluation also tells,
 when nothing meets them all, what each requirement could reach with the others met), then the chosen
-design is checked again with the requirements as asked.
+design is checked again with the requirements as asked. When the grid trimmed to the request holds
+no feasible design, a wider scan (every loop count) is searched as well; the "nearest feasible
+request" is what one buildable candidate of that scan meets, so sizing it finds that candidate.
 """
 
 from __future__ import annotations
@@ -56,10 +59,12 @@ _RELAXED = {
     "requirements.clear_bore": 0.0,
 }
 
-#: the sheath grid (mm): slot length D, loop pitch d, flap length L; loops 2 .. MAX_TURNS
+#: the sheath grid (mm): slot length D, loop pitch d, flap length L, flaps per turn (multiples of
+#: the base design's slots per turn); loops 2 .. MAX_TURNS
 SLOTS = np.arange(2.0, 14.01, 1.0)
 PITCHES = np.arange(5.0, 16.01, 1.0)
-FLAP_LENGTHS = np.array([30.0, 37.5, 45.0, 52.5])
+FLAP_LENGTHS = np.arange(30.0, 75.01, 7.5)
+FLAPS_PER_TURN = (3, 4, 5)  # times the slots per turn: 9, 12, 15 flaps with 3 slots
 MAX_TURNS = 120
 #: loops beyond the fewest that reach the bend and lengths, kept as candidates (for the other rules)
 TURNS_SLACK = 12
@@ -136,21 +141,59 @@ def _floor(x: Any, step: float = STEP) -> Any:
     return np.round(np.floor(np.asarray(x) / step + 1e-6) * step, 6)
 
 
+def _spine_as_sheath(cols: dict[str, np.ndarray], base: LinkDesign, pins: Mapping[str, float]) -> dict:
+    """A stand-in spine whose free span plus end supports is the sheath's neutral length, as the
+    fitted spine's will be (TM510): the glued ends, and so the free junctions, follow from it
+    before the spine is fitted (fabkit.derived.ends). The base design's discs and gaps with end
+    supports that make up the length, so that the ligaments stay the base design's."""
+    sp = base.spine
+    n = float(pins.get("spine.segment_count", sp.segment_count))
+    w = float(pins.get("spine.segment_height", sp.segment_height))
+    gap = float(pins.get("spine.neutral_gap", sp.neutral_gap))
+    neutral = (cols["flaps.turns"] - 1) * cols["flaps.slot_hole_distance"] + cols[
+        "flaps.central_strip_height"
+    ]
+    span = n * w + (n + 1) * gap
+    return {"spine.end_support": (neutral - span) / 2.0}
+
+
 def _sheath_grid(request: Request, base: LinkDesign, trim: bool = True) -> dict[str, np.ndarray]:
     pins = request.pins
+    f, lz = base.flaps, base.laser
     axes: dict[str, np.ndarray] = {
         "flaps.diameter": np.asarray(request.diameters, dtype=float),
         "flaps.turns": np.arange(2, MAX_TURNS + 1, dtype=float),
         "flaps.slot_length": SLOTS,
         "flaps.slot_hole_distance": PITCHES,
         "flaps.flap_length": FLAP_LENGTHS,
+        "flaps.flaps_per_turn": np.array([k * f.slots_per_turn for k in FLAPS_PER_TURN], dtype=float),
     }
+    if not trim:  # the scan for what can be reached at all: every other value of the long axes
+        axes["flaps.turns"] = axes["flaps.turns"][::2]
+        axes["flaps.flap_length"] = axes["flaps.flap_length"][::2]
     for key in axes:
         if key in pins:
             axes[key] = np.array([float(pins[key])])
     mesh = np.meshgrid(*axes.values(), indexing="ij")
     grid = {k: m.ravel() for k, m in zip(axes, mesh, strict=True)}
-    f, lz = base.flaps, base.laser
+    if trim:
+        # the bend and the lengths can be no more than every junction free gives: drop what
+        # cannot reach them before deriving (the derivation decides among the rest)
+        asked0 = request.requirement_values(base)
+        loops = grid["flaps.turns"] - 1
+        slot, pitch = grid["flaps.slot_length"], grid["flaps.slot_hole_distance"]
+        with np.errstate(invalid="ignore"):
+            bend = np.degrees(loops * np.arcsin(np.clip(slot / grid["flaps.diameter"], 0, 1)))
+        strip = (
+            float(pins.get("flaps.central_strip_height", 0.0)) + pitch + slot + 20.0
+        )  # >= the fitted strip
+        reach = (
+            (bend >= asked0["bend_angle"])
+            & (loops * (pitch + slot / 2) + strip >= asked0["length_max"])
+            & (loops * (pitch - slot / 2) <= asked0["length_min"])
+        )
+        if reach.any():
+            grid = {k: v[reach] for k, v in grid.items()}
     hole = float(pins.get("flaps.guide_hole_diameter", f.guide_hole_diameter))
     slot_w = float(pins.get("flaps.slot_width", f.slot_width))
     web = float(pins.get("laser.min_web", lz.min_web))
@@ -171,7 +214,7 @@ def _sheath_grid(request: Request, base: LinkDesign, trim: bool = True) -> dict[
     )
     # keep the sheath candidates that can reach the bend and the length range before fitting the
     # rest (the rules decide; this only trims the grid by the requirements' own quantities)
-    trial = DesignArrays({**grid, **_RELAXED}, base=base)
+    trial = DesignArrays({**grid, **_RELAXED, **_spine_as_sheath(grid, base, pins)}, base=base)
     d: Any = derive_arrays(trial)
     asked = request.requirement_values(base)
     near = (
@@ -209,13 +252,19 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
     # flaps as wide as the root gap allows (the derived root gap of a zero-width flap) less a web
     setdefault("flaps.flap_width", 0.0)
     setdefault("flaps.flap_taper", 0.0)
-    d0: Any = derive_arrays(DesignArrays({**cols, **_RELAXED}, base=base))
+    d0: Any = derive_arrays(
+        DesignArrays({**cols, **_RELAXED, **_spine_as_sheath(cols, base, pins)}, base=base)
+    )
     if "flaps.flap_width" not in pins:
         cols["flaps.flap_width"] = _floor(d0.flap_root_gap_mm - web - 0.2, 0.5)
-    d1: Any = derive_arrays(DesignArrays({**cols, **_RELAXED}, base=base))
+    d1: Any = derive_arrays(
+        DesignArrays({**cols, **_RELAXED, **_spine_as_sheath(cols, base, pins)}, base=base)
+    )
     if "flaps.flap_taper" not in pins:
         cols["flaps.flap_taper"] = _ceil(d1.flap_taper_min_deg + 0.5, 0.5)
-    d: Any = derive_arrays(DesignArrays({**cols, **_RELAXED}, base=base))
+    d: Any = derive_arrays(
+        DesignArrays({**cols, **_RELAXED, **_spine_as_sheath(cols, base, pins)}, base=base)
+    )
 
     # the vacuum channel: as wide as the layer stack allows with a printable wall (rule TM501)
     if "terminations.port_channel_diameter" not in pins:
@@ -224,7 +273,9 @@ def _fit(grid: dict[str, np.ndarray], request: Request, base: LinkDesign) -> dic
         )
     if "terminations.bolt_circle_diameter" not in pins:
         # the bolts outside the collar, a head's (or nut's, insert's) room clear of it (TM511)
-        d2: Any = derive_arrays(DesignArrays({**cols, **_RELAXED}, base=base))
+        d2: Any = derive_arrays(
+            DesignArrays({**cols, **_RELAXED, **_spine_as_sheath(cols, base, pins)}, base=base)
+        )
         t2 = d2.termination
         cols["terminations.bolt_circle_diameter"] = _ceil(
             2.0 * (t2.collar_radius + t2.bolt_clear_radius) + 1.0, 1.0
@@ -423,9 +474,15 @@ def _size(request: Request, base: LinkDesign) -> Solution:
     batch, ev, buildable, warned, met, margins = _screen(request, base, trim=True)
     feasible = buildable & np.logical_and.reduce(list(met.values()))
     if not feasible.any():
+        # the wider scan (every loop count, every other value of the long axes): what it finds
+        # is what the nearest feasible request is taken from, so sizing that request finds it
         blockers = _blockers(ev, met)
         full = _screen(request, base, trim=False)
-        raise _infeasible(full[1], full[2], full[4], asked, request, blockers)
+        wide = full[2] & np.logical_and.reduce(list(full[4].values()))
+        if not wide.any():
+            raise _infeasible(full[1], full[2], full[4], asked, request, blockers)
+        batch, ev, buildable, warned, met, margins = full
+        feasible = wide
     worst = np.minimum.reduce(list(margins.values()))
     turns = batch.column("flaps.turns")
     segs = batch.column("spine.segment_count")
@@ -439,6 +496,7 @@ def _size(request: Request, base: LinkDesign) -> Solution:
             "flaps.slot_length",
             "flaps.slot_hole_distance",
             "flaps.flap_length",
+            "flaps.flaps_per_turn",
             "flaps.flap_width",
             "flaps.flap_taper",
             "flaps.central_strip_height",
@@ -473,7 +531,8 @@ def _screen(
     """Candidates, their evaluation, where no error rule fails, how many warnings, which
     requirements each meets and by how much."""
     batch = candidates(request, base, trim)
-    ev = evaluate(batch)
+    with np.errstate(divide="ignore", invalid="ignore"):  # unfitted candidates are NaN, not errors
+        ev = evaluate(batch)
     buildable = batch.within_bounds()
     warned = np.zeros(batch.shape, dtype=int)
     for code, ok in ev.passed().items():
@@ -542,7 +601,6 @@ def _infeasible(
 ) -> Infeasible:
     values = {k: np.asarray(v) for k, v in _achieved_arrays(ev).items()}
     conflicts: list[str] = list(blockers)
-    nearest = dict(asked)
     diam = (
         f"{_fmt(request.diameters[0])} mm"
         if len(request.diameters) == 1
@@ -581,7 +639,7 @@ def _infeasible(
                 f"{word} reachable is {_fmt(best)} {unit} (short by {_fmt(abs(best - asked[key]))} "
                 f"{unit})"
             )
-            nearest[key] = _round_towards(best, rel)
+    nearest = _nearest(values, buildable, asked)
     if not conflicts or not blockers:
         meets = buildable | ~buildable
         for k in met:
@@ -600,6 +658,28 @@ def _infeasible(
     if not conflicts:
         conflicts.append(f"the requirements are reachable one by one but not together with a {diam} diameter")
     return Infeasible(conflicts, nearest, len(ev.designs))
+
+
+def _nearest(
+    values: dict[str, np.ndarray], buildable: np.ndarray, asked: dict[str, float]
+) -> dict[str, float]:
+    """The request closest to ``asked`` that one buildable candidate meets: the candidate that
+    falls shortest of it (the largest relative shortfall, then their sum), its values where it
+    falls short, rounded towards what it reaches; what it meets stays as asked."""
+    short = []
+    for key, (_, rel, _, _) in REQUIREMENTS.items():
+        v = values[key]
+        gap = (asked[key] - v) if rel == ">=" else (v - asked[key])
+        short.append(np.maximum(np.nan_to_num(gap, nan=np.inf), 0.0) / max(abs(asked[key]), 1.0))
+    gaps = np.stack(short, axis=-1)
+    score = np.where(buildable[..., None], gaps, np.inf)
+    i = int(np.lexsort((score.sum(axis=-1), score.max(axis=-1)))[0])
+    nearest = dict(asked)
+    for key, (_, rel, _, _) in REQUIREMENTS.items():
+        got = float(values[key][i])
+        if (rel == ">=" and got < asked[key]) or (rel == "<=" and got > asked[key]):
+            nearest[key] = _round_towards(got, rel)
+    return nearest
 
 
 _ASKED_SHOWN = ("bend_angle", "length_min", "length_max", "holding_force")

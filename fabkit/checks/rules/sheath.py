@@ -20,8 +20,10 @@ E, W, NOTE = Severity.ERROR, Severity.WARNING, Severity.INFO
     "lengthen the guide slots, add layer loops or reduce the tube diameter",
 )
 def bend_angle(p: LinkDesign, d: Derived) -> Check:
-    """The sheath reaches the required bending angle: theta = (N-1) asin(D/phi) (chapter, with the
-    sinh misprint corrected: ERRATA 2.1), N layer loops, D slot length, phi tube diameter."""
+    """The sheath reaches the required bending angle: theta = n asin(D/phi) (chapter, with the
+    sinh misprint corrected: ERRATA 2.1), n the sewn junctions that slide (N - 1 for N layer loops
+    when the glued seats hold no loop and the trim cuts no junction: LJ140, fabkit.derived.ends),
+    D slot length, phi tube diameter."""
     return Check("maximum bending angle", d.bend_angle_max_deg, ">=", p.requirements.bend_angle, "deg")
 
 
@@ -46,8 +48,9 @@ def slot_within_diameter(p: LinkDesign, d: Derived) -> Check:
     "add layer loops, or lengthen the slots or the slot-hole distance",
 )
 def length_range(p: LinkDesign, d: Derived) -> list[Check]:
-    """The link's length range covers the required one: l_min, l_max = (N-1)(d -+ D/2) + h
-    (chapter)."""
+    """The link's length range covers the required one: l_min, l_max = n (d -+ D/2) + h + m d
+    (chapter, with N - 1 junctions), n the junctions that slide, m those held between two loops
+    glued to the same seat (fabkit.derived.ends; both 0 and n = N - 1 when LJ140 passes)."""
     return [
         Check("shortest link length", d.length_min_mm, "<=", p.requirements.length_min, "mm"),
         Check("longest link length", d.length_max_mm, ">=", p.requirements.length_max, "mm"),
@@ -243,3 +246,26 @@ def loop_spread(p: LinkDesign, d: Derived) -> Check:
     the jammed stack n t, with the latex taking up at most as much again at rest
     (fabkit.derived.contact.SPREAD_FACTOR)."""
     return Check("radial spread of one loop", d.loop_spread_mm, "<=", SPREAD_FACTOR * d.layer_stack_mm, "mm")
+
+
+@rule(
+    "LJ140",
+    "junctions-free",
+    E,
+    "terminations.layer_clearance",
+    "keep the sewn loops out of the glued seats and the trim off the junctions: change the "
+    "clearance, the loop pitch or count, or the spine's span (the trimmed tube's length)",
+)
+def junctions_free(p: LinkDesign, d: Derived) -> list[Check]:
+    """Every sewn junction slides (fabkit.derived.ends, docs/assembly.md "Passive layers"): the
+    sewn loops are trimmed a clearance inside the glued layer seats, which hold only the passive
+    layers, so no loop is anchored (one that reaches a seat cannot slide, nor can the junction
+    between two such loops), and neither trim plane crosses a row of guide holes or slots that a
+    junction is made of. The bend (LJ101), the length range (LJ103) and the envelope count only
+    the junctions that slide."""
+    held = d.anchored_loops_low + d.anchored_loops_high  # drc.json names them: derived.anchored_loops
+    return [
+        Check("loops held by the glued layer seats", held, "<=", 0, "loops"),
+        Check("sewn junctions the trim cuts", d.cut_junctions, "<=", 0, "junctions"),
+        Check("sewn junctions that slide", d.free_junctions, ">=", d.sewn_junctions, "junctions"),
+    ]
