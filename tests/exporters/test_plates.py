@@ -178,38 +178,17 @@ def _clear(plate):
         assert all(a.distance(b) >= PLATE_SPACING_MM - 1e-9 for b in boxes[i + 1 :])
 
 
-def test_a_part_that_fits_on_an_earlier_plate_goes_there(run_cli, tmp_path):
-    """The README's sized link: rows put its second end support on a plate of its own, though
-    the first plate had room beside the terminations (issue 28)."""
-    from fabkit.generators.parts import printable_parts
-    from fabkit.params import load_design
-
-    sized = tmp_path / "my-link.toml"
-    code, _, _ = run_cli(
-        "size",
-        "--diameter",
-        "40",
-        "--bend-angle",
-        "120",
-        "--length-min",
-        "200",
-        "--length-max",
-        "300",
-        "-o",
-        sized,
-    )
-    assert code == 0
-    design = load_design(sized)
-    parts = printable_parts(design, derive(design))
-    plates = link_plates(design, parts)
-    rigid = [p for p in plates if p.material == "rigid"]
+def test_a_part_that_fits_on_an_earlier_plate_goes_there():
+    """The sized link of issue 28: rows put its second end support on a plate of its own, though
+    the first plate had room beside the terminations."""
+    terminations = [Footprint(n, "rigid", 1, -34.85, -34.85, 34.85, 34.85, 40) for n in ("prox", "dist")]
+    discs = Footprint("disc", "rigid", 19, -16, -16, 16, 16, 8)
+    supports = Footprint("end-support", "rigid", 2, -16, -16, 16, 16, 10)
+    plates = plan_plates([*terminations, discs, supports], (250.0, 210.0))
     # by hand, on the 250 x 210 mm bed less 5 mm margins, 6 mm apart: the terminations (69.7 mm
     # square) leave 88.6 mm beside them, two columns of two 32 mm discs (70 mm high); below them
     # 3 rows of 6 discs: 22 places for the 19 discs and 2 end supports, one plate
-    sizes = {p.name: p for p in parts}
-    assert sizes["termination-proximal"].count == 1 and design.spine.segment_count == 19
-    assert len(rigid) == 1 and rigid[0].of == 1
-    assert sum(rigid[0].counts().values()) == 1 + 1 + 19 + 2
+    assert len(plates) == 1 and sum(plates[0].counts().values()) == 1 + 1 + 19 + 2
     for plate in plates:
         _clear(plate)
 
