@@ -4,6 +4,7 @@ and never a bare "holding force N" that a reader cannot tell apart from the othe
 
 from __future__ import annotations
 
+import math
 import re
 
 import pytest
@@ -49,10 +50,15 @@ def test_sized_file_names_the_holding_force_it_reached(run_cli, tmp_path):
         out,
     )
     assert code == 0
-    d = derive(load_design(out))
+    design = load_design(out)
+    d = derive(design)
     margins = out.read_text().split("# Margins")[1].split("\n#\n")[0]
-    # the requirement holds at every length; the least the design holds is at full extension
-    assert re.search(rf"{EXTENDED}\s+{d.friction_force_extended_n:.4g} N\s+>=\s+100 N", margins)
+    # the requirement is the external load the locked link holds at every length and bent: what
+    # the layers' friction leaves besides the spine's spring-back and the membranes' pull (SP222)
+    bent = (d.holding_moment_nm - d.load_bend_nm) * 1e3 * math.pi / design.flaps.diameter
+    spare = min(d.friction_force_n - d.load_at_min_n, d.friction_force_extended_n - d.load_at_max_n, bent)
+    held = design.requirements.holding_force + spare  # the loads above include the required one
+    assert re.search(rf"external load held\s+{held:.4g} N\s+>=\s+100 N", margins), margins
     assert not BARE.search(margins)
 
 
@@ -74,7 +80,7 @@ def test_guide_cover_and_vacuum_test_name_the_length_of_each_holding_force(full_
         assert (
             f"{name} {force:.0f} N at {design.jamming.pressure:g} kPa ({layers} layers in contact)" in cover
         )
-    step9 = next(p for p in pages if "Step 9: Vacuum test" in p)
+    step9 = next(p for p in pages if re.search(r"Step \d+: Vacuum test", p))
     expected = (
         f"Expected at {design.jamming.pressure:g} kPa: {NEUTRAL} {d.friction_force_n:.0f} N; "
         f"{EXTENDED} {d.friction_force_extended_n:.0f} N."

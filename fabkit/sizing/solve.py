@@ -31,8 +31,8 @@ from fabkit.checks.batch import Evaluation, evaluate
 from fabkit.checks.registry import Severity
 from fabkit.checks.rules import RULES
 from fabkit.derived.arrays import DesignArrays, numeric_fields
-from fabkit.derived.quantities import HOLDING_FORCES, derive_arrays
-from fabkit.errors import FabkitError, ParameterError
+from fabkit.derived.quantities import derive_arrays
+from fabkit.errors import FabkitError, InputError, ParameterError
 from fabkit.params.model import LinkDesign
 
 #: what `fabkit size` may be asked: requirement -> (derived quantity, relation, unit, label)
@@ -40,14 +40,10 @@ REQUIREMENTS: dict[str, tuple[str, str, str, str]] = {
     "bend_angle": ("bend_angle_max_deg", ">=", "deg", "bend angle"),
     "length_min": ("length_min_mm", "<=", "mm", "shortest length"),
     "length_max": ("length_max_mm", ">=", "mm", "longest length"),
-    # the jammed layers hold least at full extension (issue 10): the requirement holds at both,
-    # and what a design reaches is its force there, named so (issue 28)
-    "holding_force": (
-        "friction_force_extended_n",
-        ">=",
-        "N",
-        HOLDING_FORCES["friction_force_extended_n"],
-    ),
+    # the external load the locked link holds besides its spine and membranes, the least over
+    # both ends of the length range and the full bend (rule SP222; :func:`_holding`): not the
+    # layers' friction at one length, so named for what it is (issue 28)
+    "holding_force": ("friction_force_extended_n", ">=", "N", "external load held"),
     "clear_bore": ("clear_bore_mm", ">=", "mm", "clear bore"),
 }
 #: requirement values under which the corresponding rules always pass (the screening run)
@@ -463,7 +459,7 @@ def _met_nearest(nearest: dict[str, float], request: Request, base: LinkDesign) 
         )
         try:
             _size(near, base)
-        except Infeasible:
+        except (Infeasible, InputError):  # not met, or not a request at all (length_min > length_max)
             continue
         return trial
     return {}
