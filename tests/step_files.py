@@ -52,3 +52,14 @@ def step_tree(path):
 def named_solids(path):
     """The top-level components of a STEP assembly by name, each placed in the file's frame."""
     return {name: shape for name, (shape, _) in step_tree(path).items() if "/" not in name}
+
+
+def one_shape(path):
+    """The one shape of a single part's STEP file, by OCCT's plain STEP reader."""
+    from OCP.IFSelect import IFSelect_RetDone
+    from OCP.STEPControl import STEPControl_Reader
+
+    reader = STEPControl_Reader()
+    assert reader.ReadFile(str(path)) == IFSelect_RetDone
+    reader.TransferRoots()
+    return reader.OneShape()

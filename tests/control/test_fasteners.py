@@ -28,6 +28,7 @@ from fabkit.generators.continuum import bill_of_materials  # noqa: E402
 from fabkit.generators.continuum_parts import printed_parts  # noqa: E402
 from fabkit.generators.solids import SolidModel  # noqa: E402
 from fabkit.params import ContinuumDesign, load_preset  # noqa: E402
+from tests.step_files import one_shape  # noqa: E402
 
 DESIGN = load_preset("chapter-continuum", ContinuumDesign)
 FIT = DESIGN.printing.fit_clearance
@@ -41,16 +42,6 @@ LEAD_SCREW = 8.0
 TUBE_OD = 2.0
 
 
-def read_step(path):
-    from OCP.IFSelect import IFSelect_RetDone
-    from OCP.STEPControl import STEPControl_Reader
-
-    reader = STEPControl_Reader()
-    assert reader.ReadFile(str(path)) == IFSelect_RetDone
-    reader.TransferRoots()
-    return reader.OneShape()
-
-
 @pytest.fixture(scope="module")
 def written(tmp_path_factory):
     """Every printed part as written to STEP and read back."""
@@ -61,7 +52,7 @@ def written(tmp_path_factory):
     for part in printed_parts(DESIGN):
         path = folder / f"{part.name}.step"
         path.write_bytes(export(SolidModel.solid(part.name, part.solid), "step"))
-        out[part.name] = cq.Shape.cast(read_step(path))
+        out[part.name] = cq.Shape.cast(one_shape(path))
     return out
 
 

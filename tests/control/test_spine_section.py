@@ -27,20 +27,10 @@ from fabkit.exporters import export  # noqa: E402
 from fabkit.generators.continuum_parts import spine  # noqa: E402
 from fabkit.generators.solids import SolidModel  # noqa: E402
 from fabkit.params import ContinuumDesign, load_preset  # noqa: E402
+from tests.step_files import one_shape  # noqa: E402
 
 DESIGN = load_preset("chapter-continuum", ContinuumDesign)
 D = derive_continuum(DESIGN)
-
-
-def read_step(path):
-    """The one shape of a part's STEP file, by OCCT's STEP reader."""
-    from OCP.IFSelect import IFSelect_RetDone
-    from OCP.STEPControl import STEPControl_Reader
-
-    reader = STEPControl_Reader()
-    assert reader.ReadFile(str(path)) == IFSelect_RetDone
-    reader.TransferRoots()
-    return reader.OneShape()
 
 
 @pytest.fixture(scope="module")
@@ -52,7 +42,7 @@ def measured(tmp_path_factory):
 
     path = tmp_path_factory.mktemp("spine") / "spine.step"
     path.write_bytes(export(SolidModel.solid("spine", spine(DESIGN)), "step"))
-    shape = read_step(path)
+    shape = one_shape(path)
     solid = cq.Shape.cast(shape)
     box = solid.BoundingBox()
     # the collars' outer faces: planar faces facing -z / +z strictly between the pins' end faces
