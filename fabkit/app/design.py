@@ -1,6 +1,7 @@
 """The Design page: the link's parameter form from the parameter model (sections, units, bounds
 and help text from :mod:`fabkit.params`), the design rules re-run on every edit with their
-findings beside the fields they name, and "Build": the bundle `fabkit build` writes, as a zip.
+findings beside the fields they name, the laser sheets and the assembled link of the design being
+edited, and "Build": the bundle `fabkit build` writes, as a zip.
 
 :class:`DesignState` is the page without a browser. "Build" writes the edited parameters as a
 parameter file into the app's output folder and builds that file exactly as `fabkit build FILE`
@@ -10,6 +11,9 @@ the zip holds that folder's files, byte for byte.
 
 from __future__ import annotations
 
+import sys
+import threading
+import traceback
 import typing
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -20,6 +24,7 @@ from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 
 from fabkit.errors import FabkitError, ParameterError, UsageError
+from fabkit.generators.bom import CAD_INSTALL
 
 BUILD_CHOICES = ("all", "core", "laser", "print", "docs")
 """What "Build" builds: every group, or one (as `fabkit build --only GROUP`)."""
@@ -231,6 +236,98 @@ class DesignState:
         return export(FileSet(files), "zip"), path, target
 
 
+PREVIEWS = ("sheet_previews", "link_glb")
+"""What the page shows of the design being edited, in this order: the build's artefacts of the laser
+sheets' pictures (the PNGs of ``previews/``, under a second) and of the assembled link (the GLB of
+``print/link-assembly.glb``, seconds: the CAD stack)."""
+
+_CAD = threading.Lock()
+"""One CAD computation at a time in the server: the tabs' previews share OCCT."""
+
+
+def preview(design: Any, which: str, cad: bool | None = None) -> Any:
+    """One of :data:`PREVIEWS` of ``design``: made by the steps `fabkit build` makes it with, so
+    the same bytes as the bundle's file."""
+    from fabkit.bundle import make_artefacts
+
+    if which not in PREVIEWS:
+        raise UsageError(f"preview: {which!r} is not one of {', '.join(PREVIEWS)}")
+    if which == "link_glb":
+        with _CAD:
+            return make_artefacts(design, (which,), cad=cad)[which]
+    return make_artefacts(design, (which,), cad=cad)[which]
+
+
+class LivePreview:
+    """The pictures of the design being edited, made in a thread of their own so that the form
+    stays live: the newest design only (an edit while they are made supersedes them), each
+    :data:`PREVIEWS` artefact handed to ``show(which, value)`` as it is made, a failure to
+    ``failed(which, exception)``."""
+
+    def __init__(
+        self,
+        show: Callable[[str, Any], None],
+        failed: Callable[[str, BaseException], None],
+        cad: bool | None = None,
+    ) -> None:
+        from fabkit.bundle.workers import cad_available
+
+        self.cad = cad if cad is not None else cad_available()
+        self.previews = PREVIEWS if self.cad else PREVIEWS[:1]
+        """What it makes: the assembled link only with the CAD stack."""
+        self._show, self._failed = show, failed
+        self._wake = threading.Condition()
+        self._design: Any = None
+        self._edits = 0
+        self._closed = False
+        self.shown = 0
+        """How many edits' pictures have been shown in full (for the tests)."""
+        self._thread = threading.Thread(target=self._loop, name="design-preview", daemon=True)
+        self._thread.start()
+
+    def request(self, design: Any) -> None:
+        """Make the pictures of ``design`` (those of any earlier request not yet made are dropped)."""
+        with self._wake:
+            self._design, self._edits = design, self._edits + 1
+            self._wake.notify()
+
+    def close(self) -> None:
+        with self._wake:
+            self._closed = True
+            self._wake.notify()
+
+    def _current(self, edit: int) -> bool:
+        with self._wake:
+            return edit == self._edits and not self._closed
+
+    def _loop(self) -> None:
+        done = 0
+        while True:
+            with self._wake:
+                while not self._closed and self._edits == done:
+                    self._wake.wait()
+                if self._closed:
+                    return
+                design, edit = self._design, self._edits
+            done = edit
+            for which in self.previews:
+                if not self._current(edit):
+                    break
+                try:
+                    value = preview(design, which, self.cad)
+                    if not self._current(edit):
+                        break
+                    self._show(which, value)
+                except Exception as exc:  # shown in the page; the next edit tries again
+                    if not isinstance(exc, FabkitError):
+                        traceback.print_exc(file=sys.stderr)
+                    if self._current(edit):
+                        self._failed(which, exc)
+                    break
+            else:
+                self.shown = edit
+
+
 def _field_named(message: str, fields: dict[str, Any]) -> str:
     """The field an input error names (its text starts with the dotted name), or ""."""
     head = message.split(":", 1)[0].strip()
@@ -252,6 +349,7 @@ class DesignPage:
         self.notes: dict[str, Any] = {}
         self.folder = gui.add_folder("Design", visible=False)
         self.scene_root = client.scene.add_frame("/design", show_axes=False, visible=False)
+        self.images: dict[str, Any] = {}
         with self.folder:
             gui.add_markdown(
                 f"The link **{self.state.name}**: every edit re-runs the design rules; their findings "
@@ -263,6 +361,7 @@ class DesignPage:
             self.only = gui.add_dropdown("Build files", BUILD_CHOICES, initial_value="all")
             self.build_button = gui.add_button("Build zip")
             self.build_status = gui.add_html("")
+            self.preview_status = gui.add_html("")
             self.pictures = gui.add_folder("Laser sheets", expand_by_default=False)
             sections: dict[str, Any] = {}
             for f in self.state.fields:
@@ -275,6 +374,11 @@ class DesignPage:
         for name, handle in self.inputs.items():
             handle.on_update(guarded(say)(self._edited(name)))
         self.build_button.on_click(guarded(say)(lambda event: self.build()))
+        self.live = LivePreview(self._show_preview, self._preview_failed)
+        self.visible = False
+        self.to_draw: Any = None
+        self.sheets = 0
+        self.framed = False
         self.refresh()
 
     def _input(self, gui: Any, f: FormField) -> Any:
@@ -318,7 +422,21 @@ class DesignPage:
         self.general.content = (
             self.status_html(False, " | ".join(general), "finding-general") if general else ""
         )
+        if ev.design is not None:
+            self.to_draw = ev.design
+            if self.visible:
+                self._draw()
         return ev
+
+    def _draw(self) -> None:
+        """Draw the newest valid design's pictures (only while the page is shown: a tab that
+        never opens it costs no CAD)."""
+        if self.to_draw is not None:
+            self.preview_status.content = self.status_html(
+                None, "drawing the laser sheets ...", "preview-status"
+            )
+            self.live.request(self.to_draw)
+            self.to_draw = None
 
     def build(self) -> None:
         self.builds += 1
@@ -333,23 +451,72 @@ class DesignPage:
             f"built {target} ({len(data)} bytes zipped): the files of `fabkit build {path}{only}`",
             "build-status",
         )
-        self._show_pictures(target)
 
-    def _show_pictures(self, target: Path) -> None:
+    def _show_preview(self, which: str, value: Any) -> None:
+        if which == "sheet_previews":
+            self._show_sheets(value)
+            self.sheets = len(value)
+            then = (
+                "drawing the assembled link ..."
+                if self.live.cad
+                else f"the assembled link needs the CAD stack: {CAD_INSTALL}"
+            )
+            self.preview_status.content = self.status_html(
+                None if self.live.cad else True,
+                f"{len(value)} laser sheet picture(s); {then}",
+                "preview-status",
+            )
+            return
+        # glTF is +Y up, the page +Z up: a quarter turn about x
+        half = 0.5**0.5
+        self.client.scene.add_glb("/design/link", value, wxyz=(half, half, 0.0, 0.0))
+        if not self.framed:  # the first link drawn is framed; after that the camera is the user's
+            self.framed = True
+            self._frame(value)
+        self.preview_status.content = self.status_html(
+            True,
+            f"{self.sheets} laser sheet picture(s) and the assembled link of {self.state.name} as edited",
+            "preview-status",
+        )
+
+    def _frame(self, glb: bytes) -> None:
+        import numpy as np
+        import trimesh
+
+        low, high = trimesh.load(trimesh.util.wrap_as_stream(glb), file_type="glb").bounds
+        low, high = (np.array([p[0], -p[2], p[1]]) for p in (low, high))  # +Y up -> +Z up
+        centre, size = 0.5 * (low + high), float(np.linalg.norm(high - low))
+        self.client.camera.look_at = tuple(centre)
+        self.client.camera.position = tuple(centre + size * np.array([1.2, -1.2, 0.6]))
+
+    def _show_sheets(self, pictures: dict[str, bytes]) -> None:
         import io
 
         import numpy as np
         from PIL import Image
 
-        with self.pictures:
-            for png in sorted((target / "previews").glob("*.png"))[:6]:
-                image = np.asarray(Image.open(io.BytesIO(png.read_bytes())).convert("RGB"))
-                self.client.gui.add_image(image, label=png.stem)
-        glb = target / "print" / "link-assembly.glb"
-        if glb.is_file():
-            # glTF is +Y up, the page +Z up: a quarter turn about x
-            half = 0.5**0.5
-            self.client.scene.add_glb("/design/link", glb.read_bytes(), wxyz=(half, half, 0.0, 0.0))
+        for stem in [s for s in self.images if s not in pictures]:
+            self.images.pop(stem).remove()
+        for stem, png in pictures.items():
+            image = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+            if stem in self.images:
+                self.images[stem].image = image
+            else:
+                with self.pictures:
+                    self.images[stem] = self.client.gui.add_image(image, label=stem)
+
+    def _preview_failed(self, which: str, exc: BaseException) -> None:
+        from fabkit.app.ui import message_of
+
+        what = "laser sheets" if which == "sheet_previews" else "assembled link"
+        errors = sorted({f.code for f in self.evaluation.findings if f.severity.name == "ERROR"})
+        why = f" (the design fails {', '.join(errors)})" if errors else ""
+        self.preview_status.content = self.status_html(
+            False, f"the {what} could not be drawn{why}: {message_of(exc)}", "preview-status"
+        )
+
+    def close(self) -> None:
+        self.live.close()
 
     def _say_build(self, text: str) -> None:
         self.build_status.content = self.status_html(False, text, "build-status")
@@ -360,6 +527,9 @@ class DesignPage:
     def set_visible(self, visible: bool) -> None:
         self.folder.visible = visible
         self.scene_root.visible = visible
+        self.visible = visible
+        if visible:
+            self._draw()
 
 
 __all__ = [
@@ -369,5 +539,8 @@ __all__ = [
     "Evaluation",
     "FabkitError",
     "FormField",
+    "LivePreview",
+    "PREVIEWS",
     "form_fields",
+    "preview",
 ]

@@ -404,7 +404,14 @@ class App:
     def attach(self, server: Any) -> None:
         server.scene.set_up_direction("+z")
         server.on_client_connect(self.connect)
-        server.on_client_disconnect(lambda client: self.tabs.pop(client.client_id, None))
+        server.on_client_disconnect(self.disconnect)
+
+    def disconnect(self, client: Any) -> None:
+        """A tab closed: its pages and their threads go."""
+        for page in self.tabs.pop(client.client_id, {}).values():
+            close = getattr(page, "close", None)
+            if close is not None:
+                close()
 
     def connect(self, client: Any) -> None:
         from fabkit.app.design import DesignPage

@@ -3,8 +3,8 @@ that runs them side by side (:mod:`~fabkit.bundle.run`) and the one atomic write
 (:mod:`~fabkit.bundle.writer`).
 
 The runner and the steps (which import the generators) are loaded on first use of ``build``,
-``make_products`` or ``STEPS``, so that the writer alone (``fabkit check -o FILE`` writes through
-it) costs no more than itself.
+``make_products``, ``make_artefacts`` or ``STEPS``, so that the writer alone (``fabkit check -o
+FILE`` writes through it) costs no more than itself.
 """
 
 from typing import Any
@@ -24,6 +24,7 @@ __all__ = [
     "Step",
     "build",
     "is_bundle",
+    "make_artefacts",
     "make_products",
     "plan",
     "step",
@@ -32,7 +33,7 @@ __all__ = [
 
 
 def __getattr__(name: str) -> Any:
-    if name in ("build", "make_products", "STEPS"):
+    if name in ("build", "make_artefacts", "make_products", "STEPS"):
         from fabkit.bundle import graph, run  # run declares every step
 
         return graph.STEPS if name == "STEPS" else getattr(run, name)

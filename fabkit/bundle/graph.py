@@ -142,3 +142,41 @@ def _plan(groups: Iterable[str], kind: str, unavailable: Iterable[str]) -> tuple
         if can_run(s):
             need(s)
     return list(chosen.values()), [s for s in files if not can_run(s)]
+
+
+def plan_artefacts(
+    artefacts: Iterable[str], kind: str = "link", unavailable: Iterable[str] = ()
+) -> list[Step]:
+    """The steps that make ``artefacts`` (and what they need), each after the steps it needs, and
+    no other: no file step. Used where a build's pictures are wanted without its files (the live
+    app's previews). Raises ValueError for an artefact no step of ``kind`` makes, or one that
+    needs an ``unavailable`` artefact."""
+    made_by = producers(kind)
+    blocked = set(unavailable)
+    chosen: dict[str, Step] = {}
+
+    def makeable(artefact: str) -> bool:
+        if artefact in INPUTS:
+            return True
+        if artefact in blocked or artefact not in made_by:
+            return False
+        return all(makeable(a) for a in made_by[artefact].needs)
+
+    def need(artefact: str) -> None:
+        if artefact in INPUTS or made_by[artefact].name in chosen:
+            return
+        s = made_by[artefact]
+        taken = tuple(a for a in s.optional if makeable(a))
+        for a in s.needs + taken:
+            need(a)
+        chosen[s.name] = replace(
+            s, needs=s.needs + taken, optional=tuple(a for a in s.optional if a not in taken)
+        )
+
+    for artefact in artefacts:
+        if artefact not in made_by:
+            raise ValueError(f"no {kind} step makes {artefact!r}")
+        if not makeable(artefact):
+            raise ValueError(f"{artefact!r} needs one of {sorted(blocked)}, which this build cannot make")
+        need(artefact)
+    return list(chosen.values())

@@ -21,7 +21,7 @@ from typing import Any
 from fabkit.bundle import continuum_steps as _continuum_steps  # noqa: F401  (declares the steps)
 from fabkit.bundle import robot_steps as _robot_steps  # noqa: F401  (declares the steps)
 from fabkit.bundle import steps as _steps  # noqa: F401  (declares the steps)
-from fabkit.bundle.graph import CAD_ARTEFACTS, GROUPS, INPUTS, STEPS, Step, left_out, plan
+from fabkit.bundle.graph import CAD_ARTEFACTS, GROUPS, INPUTS, STEPS, Step, left_out, plan, plan_artefacts
 from fabkit.bundle.lifetime import die_with_parent
 from fabkit.bundle.rebuild import plan_rebuild
 from fabkit.bundle.workers import (
@@ -139,6 +139,15 @@ def _result(s: Step, value: Any, artefacts: dict[str, Any], products: list[Produ
         products.extend(dataclasses.replace(p, group=s.group) for p in value)
     else:
         artefacts.update(zip(s.makes, value, strict=True))
+
+
+def _as_from_worker(s: Step, value: Any) -> Any:
+    """A step's artefacts as the next step would receive them from a worker: through a pickle (a
+    CAD solid comes out of one without its mesh, and OCCT meshes it afresh), so that a build in
+    one process writes the same files as one over workers."""
+    if s.writes_files:
+        return value
+    return tuple(pickle.loads(pickle.dumps(v, pickle.HIGHEST_PROTOCOL)) for v in value)
 
 
 def _fails(report: Any) -> str:
@@ -285,8 +294,8 @@ def run_steps(
             progress(s.name)
             try:
                 value = _run(s.name, _arguments(s, artefacts))
-                if roundtrip and not s.writes_files:
-                    value = tuple(pickle.loads(pickle.dumps(v, pickle.HIGHEST_PROTOCOL)) for v in value)
+                if roundtrip:
+                    value = _as_from_worker(s, value)
             except (KeyboardInterrupt, SystemExit, MemoryError):
                 raise
             except Exception as exc:
@@ -295,9 +304,7 @@ def run_steps(
             _result(s, value, artefacts, products)
 
     if workers <= 1:
-        # every artefact as the next step would receive it from a worker (a CAD solid comes out
-        # of a pickle without its mesh, and OCCT meshes it afresh): the same files either way
-        inline(steps, roundtrip=True)
+        inline(steps, roundtrip=True)  # the same files as over workers
         return products
     first = _first_steps(steps)
     pending = [s for s in steps if s not in first]
@@ -456,6 +463,34 @@ def make_products(
     if outputs:
         products.append(Product("not-built", NOT_BUILT, _not_built_json(outputs, not_built), "core"))
     return products
+
+
+def make_artefacts(
+    design: Design,
+    names: Iterable[str],
+    source: str = "api",
+    report: Report | None = None,
+    *,
+    cad: bool | None = None,
+) -> dict[str, Any]:
+    """The named artefacts of the build of ``design`` (``"sheet_previews"``, ``"link_assembly"``),
+    made in this process by the steps that make them and what they need: the same steps a build
+    runs, no file step. Raises :class:`BuildError` for an artefact that needs the CAD stack when
+    it is not installed (``cad`` None: find out), and the step's own error when a step fails."""
+    names = tuple(names)
+    report = report if report is not None else check_design(design)
+    kind = design_kind(design)
+    has_cad = cad if cad is not None else cad_available()
+    try:
+        steps = plan_artefacts(names, kind, () if has_cad else CAD_ARTEFACTS)
+    except ValueError as exc:
+        raise BuildError(
+            f"{exc}; for the printed parts: {CAD_INSTALL}" if not has_cad else str(exc)
+        ) from None
+    artefacts = _inputs(design, source, report)
+    for s in steps:  # the artefacts the files of a build are made from, the same bytes
+        _result(s, _as_from_worker(s, _run(s.name, _arguments(s, artefacts))), artefacts, [])
+    return {n: artefacts[n] for n in names}
 
 
 NOT_BUILT = "not-built.json"

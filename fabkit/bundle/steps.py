@@ -450,17 +450,25 @@ def link_assembly(
     return (make(design, derived, parts, assembly, assembly_meshes),)
 
 
-@step("link-assembly-files", "print", needs=("link_assembly",), heavy=True, cost=0.15)
-def link_assembly_files(link_assembly: list) -> list[Product]:
-    """The assembled link as a STEP assembly and a GLB (glTF's +Y up: docs/conventions.md)."""
+@step("link-assembly-glb", "print", needs=("link_assembly",), makes=("link_glb",), heavy=True, cost=0.05)
+def link_assembly_glb(link_assembly: list) -> tuple[Any]:
+    """The assembled link's meshes as a GLB (glTF's +Y up: docs/conventions.md)."""
     from fabkit.exporters import export
     from fabkit.generators.assembly import link_mesh_scene
+
+    return (export(link_mesh_scene(link_assembly), "glb"),)
+
+
+@step("link-assembly-files", "print", needs=("link_assembly", "link_glb"), heavy=True, cost=0.1)
+def link_assembly_files(link_assembly: list, link_glb: bytes) -> list[Product]:
+    """The assembled link as a STEP assembly and its GLB."""
+    from fabkit.exporters import export
     from fabkit.generators.solids import SolidModel
 
     model = SolidModel.of_parts("link-assembly", link_assembly)
     return [
         Product("link-assembly", "print/link-assembly.step", export(model, "step")),
-        Product("link-assembly", "print/link-assembly.glb", export(link_mesh_scene(link_assembly), "glb")),
+        Product("link-assembly", "print/link-assembly.glb", link_glb),
     ]
 
 

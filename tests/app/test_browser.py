@@ -165,6 +165,19 @@ def test_design_in_the_browser(page, running_app, tmp_path):
     page.wait_for_selector('[data-testid="design-summary"]')
     _wait_text(page, "design-summary", "every design rule passes")
 
+    # the design as it stands, before any build: its laser sheets (a picture per sheet the
+    # cutter gets, and the sewing route), then the assembled link in the scene
+    status = _wait_text(page, "preview-status", "laser sheet picture")
+    pictures = int(re.match(r"(\d+) laser sheet", status).group(1))
+    page.get_by_text("Laser sheets", exact=True).first.click()
+    first = page.locator('xpath=//*[text()="flap-sheet-01"]/following::img[1]')
+    first.wait_for()
+    page.wait_for_function("([i]) => i.complete && i.naturalWidth > 100", arg=[first.element_handle()])
+    before = first.get_attribute("src")
+    for stem in ("flap-sheet-01", "sewing-route"):
+        assert page.get_by_text(stem, exact=True).count() == 1, stem
+    _wait_text(page, "preview-status", "and the assembled link")
+
     section = page.get_by_text("flaps", exact=True).first
     section.click()
     width = page.get_by_label("flap_width (mm)")
@@ -177,6 +190,8 @@ def test_design_in_the_browser(page, running_app, tmp_path):
     finding = _wait_text(page, "finding-flaps.flap_width", "LJ121")
     assert "error" in finding
     assert _colour(page, "design-summary") == "red"
+    # flaps that overlap at their roots cannot be laid out: the page says so, with the rule
+    _wait_text(page, "preview-status", "could not be drawn \\(the design fails LJ121\\)")
 
     width.fill("600")
     width.press("Enter")
@@ -185,6 +200,19 @@ def test_design_in_the_browser(page, running_app, tmp_path):
 
     width.fill("12")
     width.press("Enter")
+    _wait_text(page, "design-summary", "every design rule passes")
+    # longer flaps: every rule still passes, and the pictures follow the edit
+    length = page.get_by_label("flap_length (mm)")
+    length.fill("47")
+    length.press("Enter")
+    page.wait_for_function(
+        "([before]) => { const i = document.evaluate('//*[text()=\"flap-sheet-01\"]/following::img[1]',"
+        " document, null, XPathResult.FIRST_ORDERED_NODE_TYPE, null).singleNodeValue;"
+        " return i && i.src !== before; }",
+        arg=[before],
+    )
+    status = _wait_text(page, "preview-status", "laser sheet picture")
+    assert int(re.match(r"(\d+) laser sheet", status).group(1)) >= pictures
     _wait_text(page, "design-summary", "every design rule passes")
 
     _choose(page, "Build files", "laser")
