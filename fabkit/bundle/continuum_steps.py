@@ -7,6 +7,11 @@ The design is a :class:`fabkit.params.continuum.ContinuumDesign`; ``derived`` it
 :class:`fabkit.checks.Report` (the CR rules). The plates come from the link's packer
 (:func:`fabkit.generators.plates.plan_plates`) and carry its names (``plate-rigid-1``). Heavy
 libraries are imported inside the steps.
+
+The steps that are the same as the link's are declared once, with the link's, in
+:mod:`fabkit.bundle.steps` (``continuum-drc``, ``continuum-parameters``,
+``continuum-part-meshes``, ``continuum-plate-files``, ``continuum-slice-plates``,
+``continuum-plate-figures``, ``continuum-bom-file``).
 """
 
 from __future__ import annotations
@@ -14,6 +19,15 @@ from __future__ import annotations
 from typing import Any
 
 from fabkit.bundle.graph import step
+from fabkit.bundle.steps import (
+    model_filament,
+    part_estimates,
+    part_products,
+    plate_pictures,
+    plate_projects,
+    sliced_filament,
+)
+from fabkit.bundle.steps import slicer_profiles as link_slicer_profiles
 from fabkit.bundle.writer import Product, Provenance
 from fabkit.derived.continuum import ContinuumDerived as Derived
 from fabkit.params.continuum import ContinuumDesign
@@ -23,23 +37,6 @@ KIND = "continuum"
 PLATE_SPACING_MM = 5.0
 """Gap between neighbouring parts on the continuum robot's plates (its discs, base and connectors
 are round or boxy and small, closer than the link's :data:`~fabkit.generators.plates.PLATE_SPACING_MM`)."""
-
-
-# --- core ---------------------------------------------------------------------------------------
-
-
-@step("continuum-drc", "core", needs=("report", "source"), kind=KIND)
-def drc(report: Any, source: str) -> list[Product]:
-    from fabkit.checks.formats import report_json
-
-    return [Product("drc", "drc.json", report_json(report, source).encode())]
-
-
-@step("continuum-parameters", "core", needs=("design",), kind=KIND)
-def parameters(design: ContinuumDesign) -> list[Product]:
-    from fabkit.params.document import parameter_file
-
-    return [Product("parameters", "parameters.toml", parameter_file(design).encode())]
 
 
 # --- print --------------------------------------------------------------------------------------
@@ -52,13 +49,6 @@ def parts(design: ContinuumDesign) -> tuple[Any]:
     return (printed_parts(design),)
 
 
-@step("continuum-part-meshes", "print", needs=("parts",), makes=("part_meshes",), heavy=True, kind=KIND)
-def part_meshes(parts: list) -> tuple[Any]:
-    from fabkit.generators.mesh import mesh_of
-
-    return ({p.name: mesh_of(p.solid) for p in parts},)
-
-
 @step(
     "continuum-part-files",
     "print",
@@ -69,8 +59,6 @@ def part_meshes(parts: list) -> tuple[Any]:
 def part_files(
     design: ContinuumDesign, provenance: Provenance, parts: list, part_meshes: dict
 ) -> list[Product]:
-    from fabkit.bundle.steps import part_products
-
     return part_products(parts, part_meshes, design.materials.names(), provenance)
 
 
@@ -101,11 +89,8 @@ def plates(design: ContinuumDesign, parts: list, part_meshes: dict) -> tuple[Any
 )
 def print_estimates(design: ContinuumDesign, parts: list, print_meshes: dict) -> tuple[Any]:
     """The print model on every part as it lies on its plate, at the [printer] settings and the
-    shipped profiles' (the link's: :func:`fabkit.generators.plates.print_estimates`)."""
-    from fabkit.generators.plates import print_estimates as make
-
-    meshes = {p.name: (p.material, p.count, print_meshes[p.name]) for p in parts}
-    return (make(design, meshes, {p.name for p in parts if p.support.needed}),)
+    shipped profiles' (the link's: :func:`fabkit.bundle.steps.part_estimates`)."""
+    return part_estimates(design, parts, print_meshes)
 
 
 @step(
@@ -119,53 +104,14 @@ def plate_3mfs(
     design: ContinuumDesign, provenance: Provenance, plates: list, parts: list, print_meshes: dict
 ) -> tuple[Any]:
     """The plates as PrusaSlicer projects, as the link's (:func:`fabkit.bundle.steps.plate_3mfs`)."""
-    from fabkit.bundle.steps import plate_projects
-
     return (plate_projects(design, provenance, plates, parts, print_meshes),)
-
-
-@step("continuum-plate-files", "print", needs=("plate_3mfs",), kind=KIND)
-def plate_files(plate_3mfs: dict) -> list[Product]:
-    from fabkit.bundle.steps import plate_files as files
-
-    return files(plate_3mfs)
-
-
-@step(
-    "continuum-slice-plates",
-    "print",
-    needs=("design", "options", "plates", "plate_3mfs"),
-    makes=("sliced",),
-    kind=KIND,
-)
-def slice_plates(design: ContinuumDesign, options: dict, plates: list, plate_3mfs: dict) -> tuple[Any]:
-    """``fabkit build --slice``: PrusaSlicer's figures of every plate, as the link's."""
-    from fabkit.bundle.steps import slice_plates as run
-
-    return run(design, options, plates, plate_3mfs)
-
-
-@step(
-    "continuum-plate-figures",
-    "print",
-    needs=("design", "plates", "print_estimates", "sliced"),
-    makes=("plate_figures",),
-    kind=KIND,
-)
-def plate_figures(design: ContinuumDesign, plates: list, print_estimates: list, sliced: Any) -> tuple[Any]:
-    """Filament and time of every plate: the print model's, and PrusaSlicer's with ``--slice``."""
-    from fabkit.generators.plates import plate_figures as make
-
-    return (make(design, plates, print_estimates, sliced),)
 
 
 @step("continuum-slicer-profiles", "print", needs=("design",), kind=KIND)
 def slicer_profiles(design: ContinuumDesign) -> list[Product]:
     """The PrusaSlicer profiles of the plates, as the link's (the design's [printer], its
     materials' filaments)."""
-    from fabkit.bundle.steps import slicer_profiles as profiles
-
-    return [p for p in profiles(design) if not p.path.endswith("assembly.ini")]
+    return [p for p in link_slicer_profiles(design) if not p.path.endswith("assembly.ini")]
 
 
 # --- docs ---------------------------------------------------------------------------------------
@@ -200,21 +146,13 @@ def model_lengths(design: ContinuumDesign) -> tuple[Any]:
 def bom(design: ContinuumDesign, plate_figures: list | None) -> tuple[Any]:
     """The parts list; the filament is the plates' (the print model's, PrusaSlicer's when every
     plate was sliced), so only with the CAD stack."""
-    from fabkit.bundle.steps import _model_filament, _sliced_filament
     from fabkit.derived.continuum import printed_counts
     from fabkit.generators.continuum import bill_of_materials
 
     filament = None
     if plate_figures is not None:
-        filament = _sliced_filament(plate_figures) or _model_filament(plate_figures)
+        filament = sliced_filament(plate_figures) or model_filament(plate_figures)
     return (bill_of_materials(design, filament_g=filament, part_counts=printed_counts(design)),)
-
-
-@step("continuum-bom-file", "docs", needs=("bom_rows",), kind=KIND)
-def bom_file(bom_rows: list) -> list[Product]:
-    from fabkit.exporters import export
-
-    return [Product("bom", "bom.csv", export(bom_rows, "csv"))]
 
 
 @step(
@@ -258,16 +196,7 @@ def figures(
             fab.part_scene(p.name, names[p.material], p.material, part_meshes[p.name], p.count)
         )
     pictures["connector-step"] = pictures["connector"]
-    for plate in plates:
-        pictures[plate.name] = scene_png(
-            fab.plate_scene(
-                f"{plate.name}: {len(plate.items)} parts on {plate.bed[0]:g} x {plate.bed[1]:g} mm",
-                plate.material,
-                plate.bed,
-                print_meshes,
-                [(item.part, item.dx, item.dy, item.angle) for item in plate.items],
-            )
-        )
+    pictures.update(plate_pictures(plates, print_meshes))
     return (pictures,)
 
 

@@ -20,6 +20,10 @@ report, where the design came from, the provenance every file carries, and the b
 (a dict: ``{"slice": True}`` for ``fabkit build --slice``)."""
 
 
+KINDS = ("link", "continuum", "robot")
+"""The kinds of design a build knows (``design.KIND``): each has its steps (:attr:`Step.kind`)."""
+
+
 LIGHT_COST = 0.05
 """A step's CPU time (s) unless it says otherwise: a scheduling hint (:attr:`Step.cost`)."""
 
@@ -32,7 +36,7 @@ class Step:
     makes: tuple[str, ...]
     func: Callable[..., Any]
     heavy: bool = False  # worth a process of its own (CAD, tessellation, rendering)
-    kind: str = "link"  # the kind of design the step builds: "link" or "continuum"
+    kind: str = "link"  # the kind of design the step builds: "link", "continuum" or "robot"
     optional: tuple[str, ...] = ()  # taken when the build can make them, else passed as None
     cost: float = LIGHT_COST  # rough CPU seconds (the tutorial): the workers take the longest chains first
 
@@ -44,6 +48,13 @@ class Step:
 STEPS: dict[str, Step] = {}
 
 
+def kind_step_name(name: str, kind: str) -> str:
+    """The name of a step shared by several kinds of design in the build of ``kind``: ``name``
+    in the link's, ``<kind>-<name>`` in another kind's (``continuum-drc``), as each kind's own
+    steps are named."""
+    return name if kind == "link" else f"{kind}-{name}"
+
+
 def step(
     name: str,
     group: str,
@@ -51,32 +62,41 @@ def step(
     makes: Iterable[str] = (),
     *,
     heavy: bool = False,
-    kind: str = "link",
+    kind: str | tuple[str, ...] = "link",
     optional: Iterable[str] = (),
     cost: float = LIGHT_COST,
 ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Declare a step. Its function takes the artefacts of ``needs`` as keyword arguments and
     returns a tuple of the artefacts of ``makes`` (in that order), or, when ``makes`` is empty, the
     list of :class:`~fabkit.bundle.writer.Product` files it writes. ``kind`` is the kind of design
-    whose build the step belongs to (``"link"``, ``"continuum"``); artefact names are unique within
-    a kind. ``optional`` artefacts are taken when the build can make them (with the CAD stack,
-    say) and passed as None when it cannot: the step then makes what it can without them.
-    ``cost`` is the step's rough CPU time in seconds (the tutorial preset, measured with
-    ``benchmarks/bench_steps.py``): the build gives idle workers the steps with the costliest
+    whose build the step belongs to (``"link"``, ``"continuum"``, ``"robot"``); artefact names are
+    unique within a kind. A step that is the same in the builds of several kinds (the rule report's
+    ``drc.json``, ``bom.csv``) is declared once with a tuple of kinds: one :class:`Step` per kind,
+    named by :func:`kind_step_name` (``bom-file``, ``continuum-bom-file``, ``robot-bom-file``),
+    all running the one function. ``optional`` artefacts are taken when the build can make them
+    (with the CAD stack, say) and passed as None when it cannot: the step then makes what it can
+    without them. ``cost`` is the step's rough CPU time in seconds (the tutorial preset, measured
+    with ``benchmarks/bench_steps.py``): the build gives idle workers the steps with the costliest
     chain of work still waiting on them first; a stale figure only reorders the work."""
     if group not in GROUPS:
         raise ValueError(f"unknown step group {group!r}")
+    names = {kind: name} if isinstance(kind, str) else {k: kind_step_name(name, k) for k in kind}
+    if not names:
+        raise ValueError(f"build step {name!r} is declared for no kind of design")
+    needed, made, taken = tuple(needs), tuple(makes), tuple(optional)
 
     def register(func: Callable[..., Any]) -> Callable[..., Any]:
-        if name in STEPS:
-            raise ValueError(f"build step {name!r} is declared twice")
-        made = tuple(makes)
-        for other in STEPS.values():
-            if other.kind == kind and set(other.makes) & set(made):
-                raise ValueError(
-                    f"steps {other.name!r} and {name!r} both make {sorted(set(other.makes) & set(made))}"
-                )
-        STEPS[name] = Step(name, group, tuple(needs), made, func, heavy, kind, tuple(optional), cost)
+        for k, registered in names.items():
+            if registered in STEPS:
+                raise ValueError(f"build step {registered!r} is declared twice")
+            for other in STEPS.values():
+                if other.kind == k and set(other.makes) & set(made):
+                    raise ValueError(
+                        f"steps {other.name!r} and {registered!r} both make "
+                        f"{sorted(set(other.makes) & set(made))}"
+                    )
+        for k, registered in names.items():
+            STEPS[registered] = Step(registered, group, needed, made, func, heavy, k, taken, cost)
         return func
 
     return register

@@ -6,6 +6,9 @@ The design is a :class:`fabkit.params.robot.RobotFile`; ``derived`` its
 :class:`fabkit.derived.robot.RobotDerived`; the robot's points P0..P5 (mm, as the robot file's
 kinematics put them: :func:`fabkit.api.load_robot`) come in the build's ``options`` as
 ``robot_points``. Heavy libraries are imported inside the steps.
+
+The steps that are the same as the link's are declared once, with the link's, in
+:mod:`fabkit.bundle.steps` (``robot-drc``, ``robot-part-meshes``, ``robot-bom-file``).
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ from __future__ import annotations
 from typing import Any
 
 from fabkit.bundle.graph import step
+from fabkit.bundle.steps import part_products, plate_pictures
 from fabkit.bundle.writer import Product, Provenance
 from fabkit.derived.robot import RobotDerived as Derived
 from fabkit.params.robot import RobotFile
@@ -27,16 +31,6 @@ def _materials(design: RobotFile) -> dict[str, str]:
     from fabkit.derived.robot import robot_link_design
 
     return {"rigid": robot_link_design(design).materials.rigid.name}
-
-
-# --- core ---------------------------------------------------------------------------------------
-
-
-@step("robot-drc", "core", needs=("report", "source"), kind=KIND)
-def drc(report: Any, source: str) -> list[Product]:
-    from fabkit.checks.formats import report_json
-
-    return [Product("drc", "drc.json", report_json(report, source).encode())]
 
 
 # --- print --------------------------------------------------------------------------------------
@@ -57,18 +51,10 @@ def terminations(derived: Derived) -> tuple[Any]:
     return (make(derived.link_design, derived.link),)
 
 
-@step("robot-part-meshes", "print", needs=("parts",), makes=("part_meshes",), heavy=True, kind=KIND)
-def part_meshes(parts: list) -> tuple[Any]:
-    from fabkit.generators.mesh import mesh_of
-
-    return ({p.name: mesh_of(p.solid) for p in parts},)
-
-
 @step(
     "robot-part-files", "print", needs=("design", "provenance", "parts", "part_meshes"), heavy=True, kind=KIND
 )
 def part_files(design: RobotFile, provenance: Provenance, parts: list, part_meshes: dict) -> list[Product]:
-    from fabkit.bundle.steps import part_products
     from fabkit.generators.robot_parts import print_mesh
 
     return part_products(parts, part_meshes, _materials(design), provenance, print_mesh)
@@ -297,13 +283,6 @@ def bom(
     return (bill_of_materials(design, derived, filament),)
 
 
-@step("robot-bom-file", "docs", needs=("bom_rows",), kind=KIND)
-def bom_file(bom_rows: list) -> list[Product]:
-    from fabkit.exporters import export
-
-    return [Product("bom", "bom.csv", export(bom_rows, "csv"))]
-
-
 @step(
     "robot-figures",
     "docs",
@@ -322,7 +301,7 @@ def figures(
     assembly_meshes: dict,
 ) -> tuple[Any]:
     from fabkit.exporters import export
-    from fabkit.generators import continuum, robot_docs
+    from fabkit.generators import robot_docs
 
     pictures = {
         "robot": export(
@@ -340,17 +319,7 @@ def figures(
     }
     for p in parts:
         pictures[p.name] = export(robot_docs.part_scene(p.name, print_meshes[p.name]), "png")
-    for plate in plates:
-        pictures[plate.name] = export(
-            continuum.plate_scene(
-                f"{plate.name}: {len(plate.items)} parts on {plate.bed[0]:g} x {plate.bed[1]:g} mm",
-                plate.material,
-                plate.bed,
-                print_meshes,
-                [(item.part, item.dx, item.dy, item.angle) for item in plate.items],
-            ),
-            "png",
-        )
+    pictures.update(plate_pictures(plates, print_meshes))
     pictures["plates"] = pictures[plates[0].name]
     return (pictures,)
 

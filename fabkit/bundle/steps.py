@@ -1,5 +1,10 @@
 """Every step of a build, in pipeline order: what it needs, what it makes, which files it writes.
 
+The link's steps, and the steps that are the same in the builds of several kinds of design,
+declared once for all of them (``kind=KINDS``: the rule report, the parameter file, the parts'
+meshes, the plates' files and figures, ``bom.csv``); the continuum robot's and the robot's own
+steps are in :mod:`fabkit.bundle.continuum_steps` and :mod:`fabkit.bundle.robot_steps`.
+
 Generators make neutral artefacts (drawings, solids, meshes, scenes, documents, tables); file steps
 hand one artefact at a time to an exporter and name the file. Heavy libraries are imported inside
 the steps, so importing this module costs nothing.
@@ -10,11 +15,16 @@ from __future__ import annotations
 import json
 from typing import Any
 
-from fabkit.bundle.graph import step
+from fabkit.bundle.graph import KINDS, step
 from fabkit.bundle.writer import Product, Provenance
 from fabkit.checks import Report
 from fabkit.derived import Derived
+from fabkit.params.continuum import ContinuumDesign
 from fabkit.params.model import LinkDesign
+
+PRINTED_KINDS = ("link", "continuum")
+"""The kinds of design whose parts are printed on plates fabkit packs, slices and counts the same
+way (:func:`plate_projects`); the robot's plates are projects of bodies (its ``plate-files``)."""
 
 
 def sheet_stems(kind: str, count: int) -> list[str]:
@@ -28,15 +38,16 @@ def sheet_stems(kind: str, count: int) -> list[str]:
 # --- core ---------------------------------------------------------------------------------------
 
 
-@step("drc", "core", needs=("report", "source"))
+@step("drc", "core", needs=("report", "source"), kind=KINDS)
 def drc(report: Report, source: str) -> list[Product]:
     from fabkit.checks.formats import report_json
 
     return [Product("drc", "drc.json", report_json(report, source).encode())]
 
 
-@step("parameters", "core", needs=("design",))
-def parameters(design: LinkDesign) -> list[Product]:
+@step("parameters", "core", needs=("design",), kind=PRINTED_KINDS)
+def parameters(design: LinkDesign | ContinuumDesign) -> list[Product]:
+    """The resolved parameter file (a robot file is no parameter file: the robot has none)."""
     from fabkit.params.document import parameter_file
 
     return [Product("parameters", "parameters.toml", parameter_file(design).encode())]
@@ -169,21 +180,25 @@ def spine_assembly(design: LinkDesign) -> tuple[Any]:
     return (make(design),)
 
 
-@step("part-meshes", "print", needs=("parts",), makes=("part_meshes",), heavy=True)
+@step("part-meshes", "print", needs=("parts",), makes=("part_meshes",), heavy=True, kind=KINDS)
 def part_meshes(parts: list) -> tuple[Any]:
-    """Every part's printed mesh: the one made with the part (its support's), else made now."""
+    """Every part's printed mesh: the one made with the part (a link's part: its support's), else
+    made now."""
     from fabkit.generators.mesh import mesh_of
 
     return ({p.name: p.mesh if p.mesh is not None else mesh_of(p.solid) for p in parts},)
 
 
-def _estimates(design: LinkDesign, parts: list, part_meshes: dict) -> tuple[Any]:
+def part_estimates(design: LinkDesign | ContinuumDesign, parts: list, meshes: dict) -> tuple[Any]:
+    """The print model (:func:`fabkit.generators.plates.print_estimates`) on ``parts`` of a link
+    or a continuum robot, each as its mesh in ``meshes`` lies on the bed, at the [printer]
+    settings: the step's artefact ``(estimates,)``."""
     from fabkit.generators.plates import print_estimates as make
 
     return (
         make(
             design,
-            {p.name: (p.material, p.count, part_meshes[p.name]) for p in parts},
+            {p.name: (p.material, p.count, meshes[p.name]) for p in parts},
             {p.name for p in parts if p.support.needed},  # the plates turn support on for these
         ),
     )
@@ -199,7 +214,7 @@ def _estimates(design: LinkDesign, parts: list, part_meshes: dict) -> tuple[Any]
 )
 def spine_estimates(design: LinkDesign, spine_parts: list, part_meshes: dict) -> tuple[Any]:
     """The print model on the spine's parts (beside the terminations': two steps)."""
-    return _estimates(design, spine_parts, part_meshes)
+    return part_estimates(design, spine_parts, part_meshes)
 
 
 @step(
@@ -212,7 +227,7 @@ def spine_estimates(design: LinkDesign, spine_parts: list, part_meshes: dict) ->
 )
 def termination_estimates(design: LinkDesign, terminations: list, part_meshes: dict) -> tuple[Any]:
     """The print model on the terminations."""
-    return _estimates(design, terminations, part_meshes)
+    return part_estimates(design, terminations, part_meshes)
 
 
 @step(
@@ -381,13 +396,43 @@ def plate_projects(design: Any, provenance: Provenance, plates: list, parts: lis
     }
 
 
-@step("plate-files", "print", needs=("plate_3mfs",))
+def plate_pictures(plates: list, meshes: dict) -> dict[str, bytes]:
+    """Each plate of a continuum robot or a robot as a PNG by plate name: its parts where the
+    packer put them, titled with their count and the bed; ``meshes``: each part's mesh in print
+    orientation."""
+    from fabkit.exporters import export
+    from fabkit.generators.continuum import plate_scene
+
+    return {
+        plate.name: export(
+            plate_scene(
+                f"{plate.name}: {len(plate.items)} parts on {plate.bed[0]:g} x {plate.bed[1]:g} mm",
+                plate.material,
+                plate.bed,
+                meshes,
+                [(item.part, item.dx, item.dy, item.angle) for item in plate.items],
+            ),
+            "png",
+        )
+        for plate in plates
+    }
+
+
+@step("plate-files", "print", needs=("plate_3mfs",), kind=PRINTED_KINDS)
 def plate_files(plate_3mfs: dict) -> list[Product]:
     return [Product("print-plate", f"print/{name}.3mf", data) for name, data in plate_3mfs.items()]
 
 
-@step("slice-plates", "print", needs=("design", "options", "plates", "plate_3mfs"), makes=("sliced",))
-def slice_plates(design: LinkDesign, options: dict, plates: list, plate_3mfs: dict) -> tuple[Any]:
+@step(
+    "slice-plates",
+    "print",
+    needs=("design", "options", "plates", "plate_3mfs"),
+    makes=("sliced",),
+    kind=PRINTED_KINDS,
+)
+def slice_plates(
+    design: LinkDesign | ContinuumDesign, options: dict, plates: list, plate_3mfs: dict
+) -> tuple[Any]:
     """``fabkit build --slice``: PrusaSlicer's figures of every plate (name -> SliceResult), with
     the shipped profile of its material at the [printer] settings; None without ``--slice``."""
     if not options.get("slice"):
@@ -402,8 +447,11 @@ def slice_plates(design: LinkDesign, options: dict, plates: list, plate_3mfs: di
     "print",
     needs=("design", "plates", "print_estimates", "sliced"),
     makes=("plate_figures",),
+    kind=PRINTED_KINDS,
 )
-def plate_figures(design: LinkDesign, plates: list, print_estimates: list, sliced: Any) -> tuple[Any]:
+def plate_figures(
+    design: LinkDesign | ContinuumDesign, plates: list, print_estimates: list, sliced: Any
+) -> tuple[Any]:
     """Filament and time of every plate: the print model's, and PrusaSlicer's with ``--slice``."""
     from fabkit.generators.plates import plate_figures as make
 
@@ -634,25 +682,25 @@ def bill_of_materials(
             sheet_layouts=[layout_size(sheet, margin) for sheet in [*flap_sheets, *passive_sheets]],
             latex_area_mm2=sum(b.width * b.height for b in membrane_blanks(design, derived)),
             latex_layouts=[layout_size(sheet, margin) for sheet in membrane_sheets],
-            filament_g=None if plate_figures is None else _model_filament(plate_figures),
+            filament_g=None if plate_figures is None else model_filament(plate_figures),
             line_mm=sewing.route.line_mm,
             part_counts=(
                 None if print_report is None else {p["name"]: p["count"] for p in print_report["parts"]}
             ),
             support_g=None if print_report is None else print_report["support_mass_g"],
-            sliced_g=_sliced_filament(plate_figures),
+            sliced_g=sliced_filament(plate_figures),
         ),
     )
 
 
-def _model_filament(plate_figures: list) -> dict[str, float]:
+def model_filament(plate_figures: list) -> dict[str, float]:
     """The print model's filament (g) per material name over the plates."""
     from fabkit.generators.plates import plate_filament
 
     return plate_filament([{**p, **p["print_model"]} for p in plate_figures])
 
 
-def _sliced_filament(plate_figures: list | None) -> dict[str, float] | None:
+def sliced_filament(plate_figures: list | None) -> dict[str, float] | None:
     """PrusaSlicer's filament (g) per material name over the plates, when all were sliced."""
     if not plate_figures or any(p["prusaslicer"] is None for p in plate_figures):
         return None
@@ -661,7 +709,7 @@ def _sliced_filament(plate_figures: list | None) -> dict[str, float] | None:
     return plate_filament(plate_figures)
 
 
-@step("bom-file", "docs", needs=("bom_rows",))
+@step("bom-file", "docs", needs=("bom_rows",), kind=KINDS)
 def bom_file(bom_rows: list) -> list[Product]:
     from fabkit.exporters import export
 

@@ -14,7 +14,7 @@ import fabkit.exporters as exporters
 from fabkit.exporters import EXPORTERS, export
 
 ROOT = Path(__file__).resolve().parents[2]
-STEP_MODULES = ("fabkit/bundle/steps.py", "fabkit/bundle/continuum_steps.py")
+STEP_MODULES = ("fabkit/bundle/steps.py", "fabkit/bundle/continuum_steps.py", "fabkit/bundle/robot_steps.py")
 TEXT = {".json", ".toml", ".ini"}  # written by the bundle itself: data, not a file format's writer
 
 
