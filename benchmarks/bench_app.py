@@ -16,20 +16,10 @@ Run: python benchmarks/bench_app.py [repeats]
 
 from __future__ import annotations
 
-import statistics
 import sys
-import time
 
 import numpy as np
-
-
-def _median(fn, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+from _timing import median_time
 
 
 def main() -> None:
@@ -41,7 +31,7 @@ def main() -> None:
 
     repeats = int(sys.argv[1]) if len(sys.argv) > 1 else 20
     a = np.random.default_rng(0).standard_normal((256, 256))
-    baseline = _median(lambda: a @ a, 50)
+    baseline = median_time(lambda: a @ a, 50)
     server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
     try:
         shared = Shared(AppConfig())
@@ -53,10 +43,10 @@ def main() -> None:
             page.handles["gizmo"].position = tuple((start + next(moves)) * MM)
             page.dragged()
 
-        drag_s = _median(drag, repeats)
+        drag_s = median_time(drag, repeats)
         page.handles["gizmo"].position = tuple(start * MM)
         page.dragged()
-        synth_s = _median(page.synthesize, max(3, repeats // 4))
+        synth_s = median_time(page.synthesize, max(3, repeats // 4))
         tendon = TendonPage(server, AppConfig())
         pulls = iter(np.abs(np.random.default_rng(2).normal(0.0, 2.0, (10 * repeats, 4))))
 
@@ -65,7 +55,7 @@ def main() -> None:
                 slider._impl.value = float(value)  # the value a drag sets, then its callback
             tendon.pulled()
 
-        pull_s = _median(pull, 5 * repeats)
+        pull_s = median_time(pull, 5 * repeats)
     finally:
         server.stop()
     rows = [

@@ -16,26 +16,26 @@ from __future__ import annotations
 import statistics
 import subprocess
 import sys
-import time
+
+from _timing import elapsed
 
 TARGET = 1.2
 
 
-def _once(cmd: list[str]) -> float:
-    start = time.perf_counter()
-    subprocess.run(cmd, check=False, stdout=subprocess.DEVNULL)
-    return time.perf_counter() - start
+def _command(cmd: list[str]):
+    """A call that runs ``cmd`` as a fresh process, its output dropped."""
+    return lambda: subprocess.run(cmd, check=False, stdout=subprocess.DEVNULL)
 
 
 def main() -> None:
     repeats = int(sys.argv[1]) if len(sys.argv) > 1 else 15
-    floor_cmd = [sys.executable, "-c", "import fabkit.checks"]
-    check_cmd = [sys.executable, "-m", "fabkit", "check", "--preset", "tutorial"]
-    _once(floor_cmd), _once(check_cmd)  # warm the file cache
+    floor_run = _command([sys.executable, "-c", "import fabkit.checks"])
+    check_run = _command([sys.executable, "-m", "fabkit", "check", "--preset", "tutorial"])
+    floor_run(), check_run()  # warm the file cache
     base, check = [], []
-    for _ in range(repeats):
-        base.append(_once(floor_cmd))
-        check.append(_once(check_cmd))
+    for _ in range(repeats):  # alternately: a shared machine's noise hits both alike
+        base.append(elapsed(floor_run))
+        check.append(elapsed(check_run))
     b, c = statistics.median(base), statistics.median(check)
     print(f"import fabkit.checks             {b * 1e3:8.1f} ms (median of {repeats})")
     print(f"fabkit check --preset tutorial   {c * 1e3:8.1f} ms")

@@ -12,16 +12,7 @@ import argparse
 import time
 
 import numpy as np
-
-
-def best_of(fn, repeat: int = 7) -> float:
-    fn()
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return min(times)
+from _timing import best_time
 
 
 def main() -> None:
@@ -40,19 +31,19 @@ def main() -> None:
     rest = robot.rest_lengths_mm
     pull = np.array([10.0, 3.0, 0.0, 0.0])
     print("one static solve (chapter-continuum, 22 RK4 steps, numba kernel)")
-    cold_t = best_of(lambda: robot.solve_tensions([3.0, 1.0, 0, 0]))
+    cold_t = best_time(lambda: robot.solve_tensions([3.0, 1.0, 0, 0]), 7, warm=True)
     warm0 = robot.solve_tensions([3.0, 1.0, 0, 0])
-    warm_t = best_of(lambda: robot.solve_tensions([3.1, 1.05, 0, 0], warm=warm0))
-    cold_l = best_of(lambda: robot.solve_lengths(rest - pull))
+    warm_t = best_time(lambda: robot.solve_tensions([3.1, 1.05, 0, 0], warm=warm0), 7, warm=True)
+    cold_l = best_time(lambda: robot.solve_lengths(rest - pull), 7, warm=True)
     warm1 = robot.solve_lengths(rest - pull)
-    warm_l = best_of(lambda: robot.solve_lengths(rest - pull - [0.2, 0.1, 0, 0], warm=warm1))
+    warm_l = best_time(lambda: robot.solve_lengths(rest - pull - [0.2, 0.1, 0, 0], warm=warm1), 7, warm=True)
     print(f"  tension control  cold {cold_t * 1e3:7.2f} ms   warm {warm_t * 1e3:7.2f} ms")
     print(
         f"  length control   cold {cold_l * 1e3:7.2f} ms   warm {warm_l * 1e3:7.2f} ms"
         f"   (target <= 20 ms; a compiled C++ Cosserat solve: ~150 ms)"
     )
     rod.DEFAULT_BACKEND = "numpy"
-    np_l = best_of(lambda: robot.solve_lengths(rest - pull), repeat=3)
+    np_l = best_time(lambda: robot.solve_lengths(rest - pull), 3, warm=True)
     rod.DEFAULT_BACKEND = "auto"
     print(
         f"  length control, numpy RK4 (baseline) {np_l * 1e3:7.2f} ms: numba is {np_l / cold_l:5.1f} x faster"
@@ -68,13 +59,14 @@ def main() -> None:
         lambda s, y: rod.rhs(y[None], tau, m)[0], (0, m.length_mm), y0[0], rtol=1e-11, atol=1e-11
     ).y[:3, -1]
     tip_rk4 = rod.integrate(y0, tau, m)[0][0, :3]
-    t_rk4 = best_of(lambda: rod.integrate(y0, tau, m))
-    t_rk4_np = best_of(lambda: rod.integrate(y0, tau, m, backend="numpy"), repeat=3)
-    t_ivp = best_of(
+    t_rk4 = best_time(lambda: rod.integrate(y0, tau, m), 7, warm=True)
+    t_rk4_np = best_time(lambda: rod.integrate(y0, tau, m, backend="numpy"), 3, warm=True)
+    t_ivp = best_time(
         lambda: solve_ivp(
             lambda s, y: rod.rhs(y[None], tau, m)[0], (0, m.length_mm), y0[0], rtol=1e-6, atol=1e-6
         ),
-        repeat=3,
+        3,
+        warm=True,
     )
     print("one integration base -> tip")
     print(

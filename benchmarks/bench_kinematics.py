@@ -10,23 +10,14 @@ checked to agree with fabkit's FK before timing.
 from __future__ import annotations
 
 import os
-import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
+from _timing import best_time  # noqa: E402
 
 from fabkit.api import load_robot  # noqa: E402
-
-
-def best(fn, repeats=5) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def rtb_model(robot):
@@ -65,10 +56,10 @@ def main() -> None:
         model = None
         print("roboticstoolbox-python not installed: pip install -e '.[bench]'; fabkit only")
 
-    t_fk1 = best(lambda: [robot.fk(0.3, 0.7) for _ in range(2000)]) / 2000
-    t_ik1 = best(lambda: [robot.ik(targets[0]) for _ in range(500)]) / 500
-    t_fkb = best(lambda: robot.fk(*phi), 3)
-    t_ikb = best(lambda: robot.ik(targets), 3)
+    t_fk1 = best_time(lambda: [robot.fk(0.3, 0.7) for _ in range(2000)]) / 2000
+    t_ik1 = best_time(lambda: [robot.ik(targets[0]) for _ in range(500)]) / 500
+    t_fkb = best_time(lambda: robot.fk(*phi), 3)
+    t_ikb = best_time(lambda: robot.ik(targets), 3)
     sol = robot.ik(targets)
     err = np.nanmax(np.linalg.norm(robot.fk(sol[..., 0], sol[..., 1]) - targets[:, None], axis=-1))
     print(f"fabkit scalar FK       {t_fk1 * 1e6:9.1f} us")
@@ -84,8 +75,8 @@ def main() -> None:
     agree = np.linalg.norm(model.fkine(q).t - robot.fk(0.3, 0.7))
     assert agree < 1e-9, f"RTB model disagrees with fabkit by {agree} mm"
     qs = np.column_stack([phi[0, :20_000] - f1, phi[1, :20_000] - f2])
-    r_fk1 = best(lambda: [model.fkine(q) for _ in range(2000)]) / 2000
-    r_fkb = best(lambda: model.fkine(qs), 3) / len(qs)
+    r_fk1 = best_time(lambda: [model.fkine(q) for _ in range(2000)]) / 2000
+    r_fkb = best_time(lambda: model.fkine(qs), 3) / len(qs)
     ik_targets = targets[:200]
     mask = np.array([1, 1, 1, 0, 0, 0], float)
 
@@ -93,7 +84,7 @@ def main() -> None:
         for t in ik_targets:
             model.ik_LM(np.eye(4) @ _translation(t), mask=mask, q0=np.zeros(2), ilimit=100, slimit=5)
 
-    r_ik1 = best(rtb_ik, 2) / len(ik_targets)
+    r_ik1 = best_time(rtb_ik, 2) / len(ik_targets)
     print(f"RTB scalar FK          {r_fk1 * 1e6:9.1f} us   ratio RTB/fabkit {r_fk1 / t_fk1:8.1f}")
     print(
         f"RTB scalar IK (ik_LM)  {r_ik1 * 1e6:9.1f} us   ratio RTB/fabkit {r_ik1 / t_ik1:8.1f}"

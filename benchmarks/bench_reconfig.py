@@ -22,20 +22,12 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
+from _timing import best_time  # noqa: E402
 
 from fabkit.api import load_robot as robot_from_file  # noqa: E402
 from fabkit.kinematics.robot import MalleableRobot  # noqa: E402
 from fabkit.reconfig import ReconfigurableWorkspace  # noqa: E402
 from fabkit.reconfig.synthesis import synthesize_topologies  # noqa: E402
-
-
-def best(fn, repeats: int = 5) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def main() -> None:
@@ -52,7 +44,7 @@ def main() -> None:
     rng = np.random.default_rng(0)
     e = ws.extent("p5")
     pts = rng.uniform([-e, -e, ws.base_height - e], [e, e, ws.base_height + e], (100_000, 3))
-    t_vec = best(lambda: ws.contains(pts, "p5"))
+    t_vec = best_time(lambda: ws.contains(pts, "p5"))
     sub = pts[:300]
     rho = np.hypot(sub[:, 0], sub[:, 1])
 
@@ -60,7 +52,7 @@ def main() -> None:
         for r, z in zip(rho, sub[:, 2], strict=True):
             ws.meridian_margin(np.array([r]), np.array([z]), "p5")
 
-    t_naive = best(naive, 2) * len(pts) / len(sub)
+    t_naive = best_time(naive, 2) * len(pts) / len(sub)
     inside = ws.contains(pts, "p5")
     naive_inside = np.array(
         [ws.meridian_margin(r, z, "p5") >= -1e-6 for r, z in zip(rho, sub[:, 2], strict=True)]
@@ -74,7 +66,9 @@ def main() -> None:
     pts_r = robot.fk_points(0.3, 0.8)
     p5, p6 = pts_r[5], 0.5 * (pts_r[3] + pts_r[4])
     cands = synthesize_topologies(robot, p5, p6, workspace=ws, n_dihedral=72, keep_invalid=True)
-    t_syn = best(lambda: synthesize_topologies(robot, p5, p6, workspace=ws, n_dihedral=72, keep_invalid=True))
+    t_syn = best_time(
+        lambda: synthesize_topologies(robot, p5, p6, workspace=ws, n_dihedral=72, keep_invalid=True)
+    )
 
     def naive_synthesis() -> None:
         import trimesh
@@ -100,7 +94,7 @@ def main() -> None:
             v = np.array([r.fk(float(a), float(b)) for a in grid for b in grid])
             trimesh.Trimesh(v, c.workspace_faces, process=True)
 
-    t_naive_syn = best(naive_synthesis, 2)
+    t_naive_syn = best_time(naive_synthesis, 2)
     print(
         f"synthesis, 72 candidates with 48 x 48 workspace meshes: {t_syn * 1e3:.0f} ms (target <= 200 ms); "
         f"naive: {t_naive_syn * 1e3:.0f} ms; ratio {t_naive_syn / t_syn:.1f} x; "

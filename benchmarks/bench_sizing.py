@@ -13,32 +13,24 @@ from __future__ import annotations
 
 import os
 import shutil
-import statistics
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
+from _timing import median_time
+
 from fabkit.params import load_preset
 from fabkit.sizing.solve import Request, size
-
-
-def timed(fn, repeats: int = 5) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def main() -> None:
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 6
     base = load_preset("tutorial")
     size(Request((40.0,), 120, 200, 300), base)  # warm up imports
-    one = timed(lambda: size(Request((40.0,), 120, 200, 300), base))
-    rng = timed(lambda: size(Request(tuple(float(d) for d in range(40, 51)), 120, 200, 280), base), 3)
+    one = median_time(lambda: size(Request((40.0,), 120, 200, 300), base))
+    rng = median_time(lambda: size(Request(tuple(float(d) for d in range(40, 51)), 120, 200, 280), base), 3)
     print(f"size(), 40 mm, 120 deg, 200-300 mm     {one * 1e3:8.0f} ms")
     print(f"size(), 40-50 mm range (11 diameters)  {rng * 1e3:8.0f} ms")
     tmp = Path(tempfile.mkdtemp())
@@ -59,8 +51,10 @@ def main() -> None:
         "-o",
         str(tmp / "x.toml"),
     ]
-    floor = timed(lambda: subprocess.run([sys.executable, "-c", "import fabkit"], env=env, check=True), 3)
-    whole = timed(lambda: subprocess.run(cmd, env=env, check=True, stderr=subprocess.DEVNULL), 3)
+    floor = median_time(
+        lambda: subprocess.run([sys.executable, "-c", "import fabkit"], env=env, check=True), 3
+    )
+    whole = median_time(lambda: subprocess.run(cmd, env=env, check=True, stderr=subprocess.DEVNULL), 3)
     print(
         f"fabkit size (fresh interpreter)        {whole * 1e3:8.0f} ms "
         f"(import fabkit alone {floor * 1e3:.0f} ms)"
