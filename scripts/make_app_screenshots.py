@@ -1,0 +1,129 @@
+"""The screenshots of docs/app.md (docs/images/app-*.png): `fabkit app` started in a scratch
+folder, driven by Playwright in the distribution's Chromium (/usr/bin/chromium), as the browser
+tests drive it.
+
+    python scripts/make_app_screenshots.py [--pages reconfigure design tendon] [--model FOLDER]
+
+Look at what it wrote before committing it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+IMAGES = ROOT / "docs" / "images"
+CHROMIUM = "/usr/bin/chromium"
+ARGS = ["--no-sandbox", "--use-gl=swiftshader", "--enable-unsafe-swiftshader"]
+
+
+def _port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def _wait_text(page, testid: str, pattern: str) -> None:
+    page.wait_for_function(
+        "([id, p]) => { const e = document.querySelector(`[data-testid='${id}']`);"
+        " return e && new RegExp(p).test(e.innerText); }",
+        arg=[testid, pattern],
+    )
+
+
+def _choose(page, label: str, option: str) -> None:
+    page.get_by_label(label, exact=True).click()
+    page.get_by_role("option", name=option, exact=True).click()
+
+
+def _close_toasts(page) -> None:
+    """viser's "software WebGL" notice: true here (no GPU), noise in a picture."""
+    for button in page.locator(".mantine-Notification-closeButton").all():
+        button.click()
+
+
+def reconfigure(page) -> None:
+    _wait_text(page, "verdict", "^green")
+    page.get_by_role("button", name="Synthesize").click()
+    _wait_text(page, "chosen", r"^candidate 1 of \d+")
+    page.get_by_role("button", name="Next candidate").click()
+    _wait_text(page, "chosen", r"^candidate 2 of ")
+
+
+def design(page) -> None:
+    _choose(page, "Page", "Design")
+    _wait_text(page, "preview-status", "and the assembled link")
+    page.get_by_text("flaps", exact=True).first.click()
+    length = page.get_by_label("flap_length (mm)")
+    length.fill("30")  # shorter flaps hold less: a finding beside the field
+    length.press("Enter")
+    _wait_text(page, "design-summary", "error")
+    _wait_text(page, "preview-status", "and the assembled link")
+    page.get_by_text("Laser sheets", exact=True).first.click()
+    page.get_by_text("flap-sheet-01", exact=True).scroll_into_view_if_needed()
+
+
+def tendon(page) -> None:
+    _choose(page, "Page", "Tendon robot")
+    _wait_text(page, "tendon-readout", "tip")
+    slider = page.get_by_label("tendon 1 tension (N)")
+    slider.focus()
+    for _ in range(30):
+        slider.press("ArrowRight")
+    _wait_text(page, "tendon-readout", r"tensions \[[1-9]")
+
+
+PAGES = {"reconfigure": reconfigure, "design": design, "tendon": tendon}
+
+
+def main() -> None:
+    from playwright.sync_api import sync_playwright
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--pages", nargs="+", choices=sorted(PAGES), default=list(PAGES))
+    parser.add_argument("--model", help="a trained model folder for the tendon page")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as scratch:
+        port = _port()
+        extra = ["--model", str(Path(args.model).resolve())] if args.model else []
+        app = subprocess.Popen(
+            [sys.executable, "-m", "fabkit", "app", "--port", str(port), "-o", "out", *extra],
+            cwd=scratch,
+            env={**os.environ, "PYTHONPATH": str(ROOT)},
+            stdout=subprocess.PIPE,
+            text=True,
+        )
+        try:
+            assert app.stdout is not None
+            while not app.stdout.readline().startswith("fabkit app: http"):
+                if app.poll() is not None:
+                    raise SystemExit(f"fabkit app ended ({app.returncode})")
+            with sync_playwright() as p:
+                browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+                for name in args.pages:
+                    page = browser.new_page(viewport={"width": 1280, "height": 800})
+                    page.set_default_timeout(300_000)
+                    page.goto(f"http://127.0.0.1:{port}")
+                    page.wait_for_selector('[data-testid="verdict"]')
+                    PAGES[name](page)
+                    _close_toasts(page)
+                    page.wait_for_timeout(3000)  # the scene's last frame
+                    out = IMAGES / f"app-{name}.png"
+                    page.screenshot(path=str(out))
+                    print(out.relative_to(ROOT))
+                    page.close()
+                browser.close()
+        finally:
+            app.send_signal(signal.SIGINT)
+            app.communicate(timeout=60)
+
+
+if __name__ == "__main__":
+    main()
