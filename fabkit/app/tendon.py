@@ -1,7 +1,14 @@
 """The Tendon robot page: one slider per tendon's tension moves the Cosserat model of the
 continuum robot as it is dragged (each solve warm-started from the last); with a trained model
-folder (`fabkit control train`), a target point dragged in the scene gets the inverse policy's
-tendon lengths and the shape the model predicts for them.
+folder (`fabkit control train`), a target point, dragged in the scene or typed, gets the inverse
+policy's tendon lengths and the shape the model predicts for them.
+
+A target farther from the robot's base than the robot's length is refused with a message that
+names ``target`` and that reach (no tip of the rod model gets there: the spine only shortens under
+its tendons and its weight). A target within that sphere which the robot still cannot reach (below
+its base, say) gets the policy's command all the same; the page says how far the model's tip stays
+from it and turns red when that is more than policy C's e_c (:data:`fabkit.control.learn.E_C_MM`,
+the error above which fabkit's own policies deem a command failed).
 
 :class:`TendonState` is the page without a browser. Lengths mm, forces N.
 """
@@ -24,6 +31,9 @@ class TendonState:
     policy: Any = None
     tensions: np.ndarray = field(default_factory=lambda: np.zeros(0))
     last: Any = None
+    warm: Any = None
+    """The last tension solve, the next one's start (None after a length solve: the shooting
+    unknowns of length control are not those of tension control)."""
 
     @classmethod
     def open(cls, path: str | None = None, model: str | None = None) -> TendonState:
@@ -47,23 +57,45 @@ class TendonState:
     def max_tension(self) -> float:
         return float(self.robot.design.tendons.max_tension)
 
+    @property
+    def reach_mm(self) -> float:
+        """The farthest a tip can be from the base: the spine's length (mm)."""
+        return float(self.robot.model.length_mm)
+
     def solve(self, tensions: Any) -> Any:
-        """The shape for the tensions (N), warm-started from the last solve."""
+        """The shape for the tensions (N), warm-started from the last tension solve."""
         tau = self.robot.checked_tensions(tensions)
-        result = self.robot.solve_tensions(tau, warm=self.last)
-        self.tensions, self.last = tau, result
+        result = self.robot.solve_tensions(tau, warm=self.warm)
+        self.tensions, self.last, self.warm = tau, result, result
         return result
+
+    def checked_target(self, target: Any) -> np.ndarray:
+        """A target tip (3,) mm, refused (ControlInputError naming ``target``) unless three finite
+        numbers within the robot's reach (:attr:`reach_mm`) of its base."""
+        from fabkit.control.robot import ControlInputError
+
+        point = np.asarray(target, float)
+        if point.shape != (3,) or not np.all(np.isfinite(point)):
+            raise ControlInputError("target: give three finite numbers, x y z in mm")
+        distance = float(np.linalg.norm(point - self.robot.model.base_offset))
+        if distance > self.reach_mm:
+            raise ControlInputError(
+                f"target: {np.round(point, 1).tolist()} mm is {distance:.1f} mm from the robot's base, "
+                f"beyond its reach (its length, {self.reach_mm:g} mm)"
+            )
+        return point
 
     def reach_for(self, target: Any) -> tuple[np.ndarray, Any]:
         """The policy's tendon lengths (T,) mm for a target tip (3,) mm from the current tip, and
-        the model's shape for them."""
+        the model's shape for them (a solve from cold, as any other solve of those lengths)."""
         if self.policy is None:
             raise FabkitError("no trained model: start fabkit app with --model FOLDER")
+        point = self.checked_target(target)
         current = self.last.tip_mm if self.last is not None else np.zeros(3)
-        lengths = self.policy.policy_inverse(np.atleast_2d(target), np.atleast_2d(current))[0]
+        lengths = self.policy.policy_inverse(point[None, :], np.atleast_2d(current))[0]
         lengths = self.robot.checked_lengths(lengths, "policy lengths")
         result = self.robot.solve_lengths(lengths)
-        self.last = result
+        self.last, self.warm = result, None
         self.tensions = np.asarray(result.tensions_n, float)
         return lengths, result
 
@@ -81,12 +113,14 @@ class TendonPage:
         self.folder = gui.add_folder("Tendon robot", visible=False)
         self.root = client.scene.add_frame("/tendon", show_axes=False, visible=False)
         self.solves = 0
+        self.syncing = False
+        policy = self.state.policy is not None
         with self.folder:
             gui.add_markdown(
                 "Pull the tendons: the Cosserat model's shape follows. "
                 + (
-                    "Drag the target: the policy's tendon lengths and the shape they give."
-                    if self.state.policy is not None
+                    "Drag the target (or type it, mm): the policy's tendon lengths and the shape they give."
+                    if policy
                     else "(Start with `--model FOLDER` for a trained policy's target.)"
                 )
             )
@@ -100,29 +134,72 @@ class TendonPage:
                 )
                 for i in range(self.state.robot.tendons)
             ]
+            if policy:
+                tip = tuple(float(x) for x in np.round(self.state.last.tip_mm, 3))
+                self.target_mm = gui.add_vector3("target (mm)", tip, step=1.0)
             self.readout = gui.add_html("")
         for slider in self.sliders:
             slider.on_update(guarded(self.say)(lambda event: self.pulled()))
-        if self.state.policy is not None:
-            tip = self.state.last.tip_mm
+        if policy:
             self.target = client.scene.add_transform_controls(
-                "/tendon/target", scale=0.1, position=tuple(tip * MM), disable_rotations=True
+                "/tendon/target",
+                scale=0.1,
+                position=tuple(self.state.last.tip_mm * MM),
+                disable_rotations=True,
             )
-            self.target.on_update(guarded(self.say)(lambda event: self.aimed()))
+            self.target.on_update(guarded(self.say)(lambda event: self.dragged()))
+            self.target_mm.on_update(guarded(self.say)(lambda event: self.typed()))
         self.show(self.state.last)
 
     def pulled(self) -> None:
+        if self.syncing:
+            return
         result = self.state.solve([s.value for s in self.sliders])
         self.show(result)
 
-    def aimed(self) -> None:
+    def dragged(self) -> None:
+        """The gizmo moved: its position is the target (and goes into the typed one)."""
         from fabkit.app.scene import MM
 
+        if self.syncing:
+            return
         target = np.asarray(self.target.position, float) / MM
-        lengths, result = self.state.reach_for(target)
-        self.show(result, f"policy: lengths {np.round(lengths, 2).tolist()} mm")
+        self._quietly(self.target_mm, tuple(float(x) for x in np.round(target, 3)))
+        self.aimed(target)
 
-    def show(self, result: Any, extra: str = "") -> None:
+    def typed(self) -> None:
+        """The target typed in: the gizmo goes there (setting its position calls no callback)."""
+        from fabkit.app.scene import MM
+
+        if self.syncing:
+            return
+        target = np.asarray(self.target_mm.value, float)
+        self.target.position = tuple(target * MM)
+        self.aimed(target)
+
+    def aimed(self, target: np.ndarray) -> None:
+        """The policy's command for ``target`` mm, its shape, and the sliders at its tensions."""
+        from fabkit.control.learn import E_C_MM
+
+        lengths, result = self.state.reach_for(target)
+        for slider, tension in zip(self.sliders, result.tensions_n, strict=True):
+            self._quietly(slider, float(np.clip(round(float(tension), 2), 0.0, self.state.max_tension)))
+        miss = float(np.linalg.norm(result.tip_mm - target))
+        words = f"policy: lengths {np.round(lengths, 2).tolist()} mm; the tip {miss:.1f} mm from the target"
+        if miss > E_C_MM:
+            words += f" (more than e_c, {E_C_MM:g} mm: out of the policy's reach)"
+        self.show(result, words, ok=bool(result.converged) and miss <= E_C_MM)
+
+    def _quietly(self, handle: Any, value: Any) -> None:
+        """Set a GUI value without its callback running the page again (viser calls a handle's
+        callbacks when the server sets its value too)."""
+        self.syncing = True
+        try:
+            handle.value = value
+        finally:
+            self.syncing = False
+
+    def show(self, result: Any, extra: str = "", ok: bool | None = None) -> None:
         from fabkit.app.scene import MM
 
         self.solves += 1
@@ -137,7 +214,9 @@ class TendonPage:
         words = f"tip {tip} mm; tensions {np.round(result.tensions_n, 2).tolist()} N"
         words += "" if result.converged else f"; the model did not converge ({result.reason})"
         self.readout.content = self.status_html(
-            bool(result.converged), words + (f"; {extra}" if extra else ""), "tendon-readout"
+            bool(result.converged) if ok is None else ok,
+            words + (f"; {extra}" if extra else ""),
+            "tendon-readout",
         )
 
     def say(self, text: str) -> None:

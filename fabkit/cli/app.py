@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from fabkit.cli.common import INTERRUPTS, whole
-from fabkit.errors import UsageError
+from fabkit.errors import InputError, UsageError
 
 
 def check_port(host: str, port: int) -> None:
@@ -44,6 +44,10 @@ def cmd_app(args: argparse.Namespace) -> int:
     from fabkit.app.tendon import TendonState
     from fabkit.bundle.writer import remove_partials
 
+    if args.model is not None and args.continuum is not None:
+        raise UsageError(
+            "--continuum: a model folder brings the robot it was trained on; give --model or --continuum"
+        )
     check_port(args.host, args.port)
     config = AppConfig(
         robot=args.robot,
@@ -56,7 +60,12 @@ def cmd_app(args: argparse.Namespace) -> int:
     # bad input is refused here, before the server starts (exit 2), not in every page
     ReconfigureState.open(config.robot)
     DesignState.open(config.design, config.preset)
-    TendonState.open(config.continuum, config.model)
+    try:
+        TendonState.open(config.continuum, config.model)
+    except InputError as exc:
+        if config.model is None:
+            raise
+        raise UsageError([f"--model: {m}" for m in exc.messages]) from None
 
     def cleanup() -> None:
         server.stop()
@@ -84,5 +93,9 @@ def add_app_commands(sub: Any) -> None:
     p.add_argument("--design", help="link parameter file of the Design page (default: --preset)")
     p.add_argument("--preset", default="tutorial", help="link preset of the Design page (default tutorial)")
     p.add_argument("--continuum", help="continuum robot parameter file (default: chapter-continuum)")
-    p.add_argument("--model", help="trained model folder (fabkit control train) for the tendon robot")
+    p.add_argument(
+        "--model",
+        help="trained model folder (fabkit control train -o FOLDER) for the tendon robot's target; "
+        "its robot is the one it was trained on",
+    )
     p.set_defaults(func=cmd_app)

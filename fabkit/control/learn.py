@@ -39,6 +39,8 @@ Plant = Callable[[np.ndarray], np.ndarray]
 """A robot to control: tendon lengths (B, T) mm -> tracked tips (B, 3) mm."""
 E_C_MM = 15.0
 """Policy C's switching threshold: the chapter's mean goal error of policy A, 0.015 m."""
+MODEL_FORMAT = "fabkit-control-model/1"
+"""The format of a model folder's model.json (:meth:`ControlModel.files`)."""
 A_TOLERANCE_MM = 1.0
 """Algorithm 2 stops when the simulated target moves by less than this (chapter: 0.001 m)."""
 
@@ -316,7 +318,7 @@ class ControlModel:
             compress=3,
         )
         meta = {
-            "format": "fabkit-control-model/1",
+            "format": MODEL_FORMAT,
             "modulus_factor": self.modulus_factor,
             "design": self.sim.design.model_dump(mode="json"),
             "source": self.sim.source,
@@ -334,11 +336,23 @@ class ControlModel:
         folder = Path(folder)
         try:
             meta = json.loads((folder / "model.json").read_text("utf-8"))
-            parts = joblib.load(folder / "model.joblib")
         except (OSError, ValueError) as exc:
             raise DataError(f"{folder}: not a fabkit control model ({exc})") from None
-        if meta.get("format") != "fabkit-control-model/1":
-            raise DataError(f"{folder}/model.json: unknown format {meta.get('format')!r}")
+        if not isinstance(meta, dict) or meta.get("format") != MODEL_FORMAT:
+            found = meta.get("format") if isinstance(meta, dict) else type(meta).__name__
+            raise DataError(f"{folder}/model.json: unknown format {found!r} (expected {MODEL_FORMAT!r})")
+        missing = [k for k in ("design", "modulus_factor") if k not in meta]
+        if missing:
+            raise DataError(f"{folder}/model.json: missing {', '.join(missing)}")
+        try:
+            parts = joblib.load(folder / "model.joblib")
+        except Exception as exc:  # a damaged pickle raises whatever its bytes lead the unpickler to
+            raise DataError(
+                f"{folder}/model.joblib: cannot be read ({type(exc).__name__}: {exc}); train the model again"
+            ) from None
+        networks = ("forward", "inverse", "inverse_b", "error_models")
+        if not isinstance(parts, dict) or not all(k in parts for k in networks):
+            raise DataError(f"{folder}/model.joblib: not the networks of a fabkit control model")
         design = design_from_dict(meta.pop("design"), str(folder / "model.json"), ContinuumDesign)
         factor = float(meta.pop("modulus_factor"))
         sim = with_modulus_factor(TendonRobot(design, source=str(meta.pop("source", ""))), factor)

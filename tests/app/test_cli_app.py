@@ -72,3 +72,38 @@ def test_localhost_only_nothing_outside_and_ctrl_c(running_app):
     assert "fabkit: interrupted; nothing left behind" in err
     assert "Traceback" not in err
     assert sorted(p.name for p in running_app.cwd.iterdir()) == ["app.err"]  # no output folder
+
+
+def test_a_folder_that_is_not_a_model_is_an_input_error_naming_model(
+    run_cli, tmp_path, monkeypatch, trained_model
+):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "other").mkdir()
+    (tmp_path / "other" / "model.json").write_text('{"format": "something else"}\n')
+    # the model's own description with networks that are not a pickle
+    (tmp_path / "damaged").mkdir()
+    (tmp_path / "damaged" / "model.json").write_bytes((trained_model.folder / "model.json").read_bytes())
+    (tmp_path / "damaged" / "model.joblib").write_bytes(b"not a pickle\n")
+    before = sorted(p.name for p in tmp_path.iterdir())
+    said = {
+        "missing": "--model: missing: not a fabkit control model",
+        "empty": "--model: empty: not a fabkit control model",
+        "other": "--model: other/model.json: unknown format 'something else' (expected "
+        "'fabkit-control-model/1')",
+        "damaged": "--model: damaged/model.joblib: cannot be read",
+    }
+    for folder, message in said.items():
+        code, _, err = run_cli("app", "--model", folder, "--port", free_port(), "-o", "out")
+        assert code == 2, (folder, err)
+        assert message in err, err
+        assert "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == before  # nothing written
+
+
+def test_a_model_and_a_continuum_file_together_are_refused(run_cli, trained_model):
+    code, _, err = run_cli(
+        "app", "--model", trained_model.folder, "--continuum", trained_model.robot_file, "--port", free_port()
+    )
+    assert code == 2
+    assert "--continuum: a model folder brings the robot it was trained on" in err
