@@ -91,7 +91,9 @@ def tube_mesh(points: FloatArray, radius: float, sections: int = 12) -> Mesh:
     faces = []
     for i in range(len(p) - 1):
         a, b = i * sections, (i + 1) * sections
-        faces += [np.stack([a + k, b + k, b + k1], 1), np.stack([a + k, b + k1, a + k1], 1)]
+        # counter-clockwise seen from outside (the ring turns counter-clockwise about the line),
+        # as the caps are: a closed surface whose normals face out
+        faces += [np.stack([a + k, b + k1, b + k], 1), np.stack([a + k, a + k1, b + k1], 1)]
     cap0, cap1 = len(verts) - 2, len(verts) - 1
     last = (len(p) - 1) * sections
     faces += [

@@ -149,3 +149,21 @@ def test_index_matches_scene_and_candidates(synthesis, robot_ws):
         assert set(entry["nodes"].values()) <= gltf_names
         assert np.isclose(entry["distances_mm"]["d13"], np.linalg.norm(c.points[3] - c.points[1]))
         assert np.isclose(entry["phi1_deg"], np.degrees(c.phi1)) and entry["score"] == c.score
+
+
+def test_a_tube_is_a_closed_surface_facing_out():
+    """Regression: the tube's walls faced in (and against its caps), so a viewer that draws front
+    faces only showed a link's or a disc's inside."""
+    from fabkit.reconfig.scene import tube_mesh
+
+    radius, sections = 20.0, 24
+    bent = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 30.0], [10.0, 0.0, 55.0], [30.0, 5.0, 70.0]])
+    for line in (np.array([[0.0, 0.0, -5.0], [0.0, 0.0, 5.0]]), bent):
+        mesh = tube_mesh(line, radius, sections)
+        t = trimesh.Trimesh(mesh.vertices, mesh.faces, process=False)
+        assert t.is_winding_consistent and t.is_watertight
+        assert t.volume > 0
+    # the 10 mm disc: a prism on a regular 24-gon of circumradius 20 mm, (n/2) r^2 sin(2 pi/n) x h
+    disc = tube_mesh(np.array([[0.0, 0.0, -5.0], [0.0, 0.0, 5.0]]), radius, sections)
+    volume = trimesh.Trimesh(disc.vertices, disc.faces, process=False).volume
+    assert volume == pytest.approx(sections / 2 * radius**2 * np.sin(2 * np.pi / sections) * 10.0, rel=1e-9)
