@@ -25,6 +25,9 @@ from fabkit.app.ui import guarded, message_of, status_html
 from fabkit.errors import FabkitError
 
 PAGES = ("Reconfigure", "Design", "Tendon robot")
+VIEW = ((1.6, -1.6, 1.2), (0.3, 0.0, 0.5))
+"""The camera (position, look-at; m) of a page without a ``view`` of its own: the table and the
+robot on it."""
 REGION_SEGMENTS = 48
 REGION_TOLERANCE_MM = 2.0
 """The reachable regions as the page shows them: 48 segments round the axis, the profile within
@@ -411,8 +414,6 @@ class App:
         from fabkit.app.tendon import TendonPage
 
         client.scene.set_up_direction("+z")
-        client.camera.position = (1.6, -1.6, 1.2)
-        client.camera.look_at = (0.3, 0.0, 0.5)
         page = client.gui.add_dropdown("Page", PAGES, initial_value=PAGES[0])
         pages: dict[str, Any] = {"Reconfigure": ReconfigurePage(client, self.shared)}
         for name, kind in (("Design", DesignPage), ("Tendon robot", TendonPage)):
@@ -429,6 +430,8 @@ class App:
         def choose(_: Any) -> None:
             for name, p in pages.items():
                 p.set_visible(name == page.value)
+            # each page's own view of its scene (the tendon robot is a fifth of the table's size)
+            client.camera.position, client.camera.look_at = getattr(pages[page.value], "view", VIEW)
 
         page.on_update(choose)
         choose(None)

@@ -103,6 +103,9 @@ class TendonState:
 class TendonPage:
     """The Tendon robot page of one tab."""
 
+    view = ((0.31, -0.22, 0.22), (0.045, 0.045, 0.09))
+    """The camera when the page is chosen (position, look-at; m): the robot, 0.18-0.22 m tall."""
+
     def __init__(self, client: Any, config: Any) -> None:
         from fabkit.app.scene import MM
         from fabkit.app.ui import guarded, status_html
@@ -112,6 +115,11 @@ class TendonPage:
         gui = client.gui
         self.folder = gui.add_folder("Tendon robot", visible=False)
         self.root = client.scene.add_frame("/tendon", show_axes=False, visible=False)
+        # a 20 mm grid (one pitch of the chapter's discs) under the base disc, 0.1 m sections
+        bottom = -0.5 * self.state.robot.design.discs.thickness * MM
+        client.scene.add_grid(
+            "/tendon/grid", 0.4, 0.4, cell_size=0.02, section_size=0.1, position=(0.0, 0.0, bottom)
+        )
         self.solves = 0
         self.syncing = False
         policy = self.state.policy is not None
@@ -143,7 +151,7 @@ class TendonPage:
         if policy:
             self.target = client.scene.add_transform_controls(
                 "/tendon/target",
-                scale=0.1,
+                scale=0.07,
                 position=tuple(self.state.last.tip_mm * MM),
                 disable_rotations=True,
             )
@@ -185,7 +193,10 @@ class TendonPage:
         for slider, tension in zip(self.sliders, result.tensions_n, strict=True):
             self._quietly(slider, float(np.clip(round(float(tension), 2), 0.0, self.state.max_tension)))
         miss = float(np.linalg.norm(result.tip_mm - target))
-        words = f"policy: lengths {np.round(lengths, 2).tolist()} mm; the tip {miss:.1f} mm from the target"
+        words = (
+            f"target {np.round(target, 1).tolist()} mm: policy lengths {np.round(lengths, 2).tolist()} mm, "
+            f"the tip {miss:.1f} mm from it"
+        )
         if miss > E_C_MM:
             words += f" (more than e_c, {E_C_MM:g} mm: out of the policy's reach)"
         self.show(result, words, ok=bool(result.converged) and miss <= E_C_MM)
@@ -200,13 +211,14 @@ class TendonPage:
             self.syncing = False
 
     def show(self, result: Any, extra: str = "", ok: bool | None = None) -> None:
-        from fabkit.app.scene import MM
+        from fabkit.app.scene import MM, add_mesh
 
         self.solves += 1
         line = np.asarray(result.shape_mm, dtype=np.float32) * MM
         self.client.scene.add_spline_catmull_rom(
             "/tendon/spine", points=line, color=(220, 160, 40), line_width=6.0
         )
+        add_mesh(self.client.scene, "/tendon/discs", self.discs(result.shape_mm), colour=(70, 120, 190))
         self.client.scene.add_icosphere(
             "/tendon/tip", radius=0.01, color=(200, 40, 40), position=tuple(line[-1])
         )
@@ -218,6 +230,26 @@ class TendonPage:
             words + (f"; {extra}" if extra else ""),
             "tendon-readout",
         )
+
+    def discs(self, shape_mm: np.ndarray) -> Any:
+        """The robot's discs (a Mesh, mm) on the model's centre line: one at each section's end
+        (every ``steps_per_section`` points of the shape), square to the line there."""
+        from fabkit.meshes import Mesh
+        from fabkit.reconfig.scene import tube_mesh
+
+        robot = self.state.robot
+        line = np.asarray(shape_mm, float)
+        step = robot.model.steps_per_section
+        tangents = np.gradient(line, axis=0)[::step]
+        tangents /= np.linalg.norm(tangents, axis=1)[:, None]
+        half, radius = robot.design.discs.thickness / 2, robot.design.discs.diameter / 2
+        vertices, faces, offset = [], [], 0
+        for centre, t in zip(line[::step], tangents, strict=True):
+            disc = tube_mesh(np.array([centre - half * t, centre + half * t]), radius, sections=24)
+            vertices.append(disc.vertices)
+            faces.append(disc.faces + offset)
+            offset += len(disc.vertices)
+        return Mesh(np.vstack(vertices), np.vstack(faces))
 
     def say(self, text: str) -> None:
         self.readout.content = self.status_html(False, text, "tendon-readout")

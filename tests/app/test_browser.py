@@ -8,6 +8,9 @@ to the second candidate, Save: the robot file loads in `fabkit robot fk`, which 
 effector at the target at the page's joint angles. Design: a value that breaks a design rule shows
 the rule's finding beside its field, an out-of-bounds value the command line's message; Build gives
 a zip whose every member is the byte-for-byte file of `fabkit build` on the same parameter file.
+Tendon robot, started with a trained model folder: a tension slider dragged moves the tip in the
+readout (tendon 1 at +x: towards +x); a target typed in gets the policy's tendon lengths, whose
+independent solve puts the tip where the readout says, near the target.
 """
 
 from __future__ import annotations
@@ -20,13 +23,16 @@ import re
 import shutil
 import subprocess
 import sys
+import time
 import zipfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from tests.app.conftest import ROOT
+from tests.app.conftest import ROOT, app_running
 
 CHROMIUM = Path("/usr/bin/chromium")
 
@@ -37,8 +43,9 @@ ARGS = ["--no-sandbox", "--use-gl=swiftshader", "--enable-unsafe-swiftshader"]
 TIMEOUT_MS = 120_000
 
 
-@pytest.fixture
-def page(running_app):
+@contextmanager
+def browser_on(app) -> Iterator:
+    """A Chromium page on the app, its first page's scene shown."""
     sync_api = pytest.importorskip(
         "playwright.sync_api", reason="the browser tests need playwright (fabkit[test])"
     )
@@ -51,7 +58,7 @@ def page(running_app):
         context = browser.new_context(viewport={"width": 1000, "height": 700}, accept_downloads=True)
         pg = context.new_page()
         pg.set_default_timeout(TIMEOUT_MS)
-        pg.goto(running_app.url)
+        pg.goto(app.url)
         pg.wait_for_selector('[data-testid="verdict"]')
         # the translucent reachable regions cost a software renderer a second a frame (tens of
         # frames a second without them), and every action waits for a frame: hidden, by their
@@ -60,6 +67,12 @@ def page(running_app):
             pg.get_by_label(label).uncheck(force=True)
         yield pg
         browser.close()
+
+
+@pytest.fixture
+def page(running_app):
+    with browser_on(running_app) as pg:
+        yield pg
 
 
 def _vector(page, label: str):
@@ -206,3 +219,66 @@ def test_design_in_the_browser(page, running_app, tmp_path):
     for name, data in expected.items():
         assert archive.read(name) == data, name
     shutil.rmtree(reference)
+
+
+def _wait_readout(page, ready, timeout_s: float = TIMEOUT_MS / 1000) -> str:
+    """Poll the tendon page's readout until ``ready(text)``; its text."""
+    deadline = time.monotonic() + timeout_s
+    text = ""
+    while time.monotonic() < deadline:
+        text = page.inner_text('[data-testid="tendon-readout"]')
+        if ready(text):
+            return text
+        time.sleep(0.2)
+    raise AssertionError(f"the readout never got there: {text}")
+
+
+def _numbers(text: str, before: str) -> np.ndarray | None:
+    found = re.search(rf"{before} \[([^\]]*)\]", text)
+    return None if found is None else np.array([float(x) for x in found.group(1).split(",")])
+
+
+def test_tendon_robot_in_the_browser(tmp_path, trained_model):
+    from fabkit.control.learn import E_C_MM
+    from fabkit.control.robot import TendonRobot
+
+    robot = TendonRobot.from_file(trained_model.robot_file)  # the one the model was trained on
+    with app_running(tmp_path, "--model", str(trained_model.folder)) as app, browser_on(app) as page:
+        _choose(page, "Page", "Tendon robot")
+        rest = robot.solve_lengths(robot.rest_lengths_mm).tip_mm
+        text = _wait_readout(page, lambda t: t.startswith("tip "))
+        start = _numbers(text, "tip")
+        assert np.abs(start - rest).max() < 0.06, (text, rest)  # the model's robot, not the preset
+
+        # drag tendon 1's slider a quarter of the way along its track (0..40 N)
+        thumb = page.get_by_role("slider").first
+        track = thumb.locator("xpath=ancestor::div[contains(@class, 'mantine-Slider-track')][1]")
+        box = track.bounding_box()
+        thumb.hover()
+        page.mouse.down()
+        page.mouse.move(box["x"] + 0.25 * box["width"], box["y"] + box["height"] / 2, steps=8)
+        page.mouse.up()
+        text = _wait_readout(
+            page, lambda t: (_numbers(t, "tensions") is not None) and _numbers(t, "tensions")[0] > 5
+        )
+        tensions, tip = _numbers(text, "tensions"), _numbers(text, "tip")
+        assert 5.0 < tensions[0] < 15.0 and np.all(tensions[1:] == 0.0), text
+        pulled = robot.solve_tensions(tensions)  # the readout's tip is the model's for its tensions
+        assert np.abs(tip - pulled.tip_mm).max() < 0.06 + 0.05, (text, pulled.tip_mm)
+        assert tip[0] > start[0] + 5.0  # tendon 1 runs at +x
+
+        # a target the robot reaches under known lengths, typed in: the policy's lengths
+        target = robot.solve_lengths(robot.rest_lengths_mm - [0.0, 9.0, 0.0, 3.0]).tip_mm
+        _type_vector(page, "target (mm)", target)
+
+        def aimed(t: str) -> bool:
+            shown = _numbers(t, "target")
+            return shown is not None and np.abs(shown - target).max() < 0.051 and "policy lengths" in t
+
+        text = _wait_readout(page, aimed)
+        lengths = _numbers(text, "policy lengths")
+        assert _colour(page, "tendon-readout") == "green", text
+        reached = robot.solve_lengths(lengths)  # independently, from cold
+        assert np.abs(_numbers(text, "tip") - reached.tip_mm).max() < 0.1, (text, reached.tip_mm)
+        miss = np.linalg.norm(reached.tip_mm - target)
+        assert miss < E_C_MM and miss < np.linalg.norm(tip - target), (miss, text)

@@ -135,11 +135,12 @@ def test_the_page_types_a_target_moves_the_gizmo_and_the_sliders(page, robot):
     page.target_mm.value = tuple(float(x) for x in target)  # as typed: its callback runs
     colour, text = _readout(page)
     assert colour == "green", text
-    lengths = _numbers(text, "policy: lengths")
+    np.testing.assert_allclose(_numbers(text, "target"), target, atol=0.051)
+    lengths = _numbers(text, "policy lengths")
     cold = robot.solve_lengths(lengths)
     # the readout's tip is the tip of its lengths (shown to 0.01 mm and 0.1 mm)
     assert np.abs(_numbers(text, "tip") - cold.tip_mm).max() < 0.06 + 0.01
-    miss = float(re.search(r"the tip ([\d.]+) mm from the target", text).group(1))
+    miss = float(re.search(r"the tip ([\d.]+) mm from it", text).group(1))
     assert abs(miss - np.linalg.norm(cold.tip_mm - target)) < 0.2 and miss < E_C_MM
     np.testing.assert_allclose(page.target.position, target * MM, atol=1e-9)
     # the sliders show the tensions of that shape (to 0.01 N, within the sliders' range)
@@ -160,7 +161,7 @@ def test_the_gizmo_dragged_goes_into_the_typed_target(page, robot):
     page.dragged()
     np.testing.assert_allclose(page.target_mm.value, target, atol=1e-3)
     colour, text = _readout(page)
-    assert colour == "green" and "policy: lengths" in text, text
+    assert colour == "green" and "policy lengths" in text, text
 
 
 def test_the_page_says_why_a_target_is_out_of_reach(page, robot, trained_model):
@@ -173,7 +174,7 @@ def test_the_page_says_why_a_target_is_out_of_reach(page, robot, trained_model):
     page.target_mm.value = (0.0, 0.0, 0.0)
     colour, text = _readout(page)
     assert colour == "red" and "out of the policy's reach" in text, text
-    cold = robot.solve_lengths(_numbers(text, "policy: lengths"))
-    miss = float(re.search(r"the tip ([\d.]+) mm from the target", text).group(1))
+    cold = robot.solve_lengths(_numbers(text, "policy lengths"))
+    miss = float(re.search(r"the tip ([\d.]+) mm from it", text).group(1))
     assert miss > E_C_MM and abs(miss - np.linalg.norm(cold.tip_mm)) < 0.2
     assert "internal error" not in text
