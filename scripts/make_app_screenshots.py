@@ -4,6 +4,9 @@ tests drive it.
 
     python scripts/make_app_screenshots.py [--pages reconfigure design tendon] [--model FOLDER]
 
+With ``--model`` (a trained model folder: docs/app.md says how to make one) the tendon page is the
+one `fabkit app --model FOLDER` serves, with the policy's target.
+
 Look at what it wrote before committing it.
 """
 
@@ -49,6 +52,14 @@ def _close_toasts(page) -> None:
         button.click()
 
 
+def _shot(page, name: str) -> None:
+    _close_toasts(page)
+    page.wait_for_timeout(3000)  # the scene's last frame
+    out = IMAGES / f"app-{name}.png"
+    page.screenshot(path=str(out))
+    print(out.relative_to(ROOT))
+
+
 def reconfigure(page) -> None:
     _wait_text(page, "verdict", "^green")
     page.get_by_role("button", name="Synthesize").click()
@@ -60,23 +71,29 @@ def reconfigure(page) -> None:
 def design(page) -> None:
     _choose(page, "Page", "Design")
     _wait_text(page, "preview-status", "and the assembled link")
-    page.get_by_text("flaps", exact=True).first.click()
-    length = page.get_by_label("flap_length (mm)")
-    length.fill("30")  # shorter flaps hold less: a finding beside the field
-    length.press("Enter")
-    _wait_text(page, "design-summary", "error")
-    _wait_text(page, "preview-status", "and the assembled link")
     page.get_by_text("Laser sheets", exact=True).first.click()
     page.get_by_text("flap-sheet-01", exact=True).scroll_into_view_if_needed()
+    _shot(page, "design-sheets")
+    page.get_by_text("Laser sheets", exact=True).first.click()
+    page.get_by_text("flaps", exact=True).first.click()
+    length = page.get_by_label("flap_length (mm)")
+    length.fill("30")  # shorter flaps hold less: findings beside the fields
+    length.press("Enter")
+    _wait_text(page, "finding-flaps.flap_length", "LJ110")
+    _wait_text(page, "preview-status", "and the assembled link")
+    page.get_by_label("slot_length (mm)").scroll_into_view_if_needed()
 
 
 def tendon(page) -> None:
     _choose(page, "Page", "Tendon robot")
     _wait_text(page, "tendon-readout", "tip")
-    slider = page.get_by_label("tendon 1 tension (N)")
-    slider.focus()
-    for _ in range(30):
-        slider.press("ArrowRight")
+    thumb = page.get_by_role("slider").first
+    track = thumb.locator("xpath=ancestor::div[contains(@class, 'mantine-Slider-track')][1]")
+    box = track.bounding_box()
+    thumb.hover()
+    page.mouse.down()
+    page.mouse.move(box["x"] + 0.3 * box["width"], box["y"] + box["height"] / 2, steps=8)
+    page.mouse.up()
     _wait_text(page, "tendon-readout", r"tensions \[[1-9]")
 
 
@@ -113,11 +130,7 @@ def main() -> None:
                     page.goto(f"http://127.0.0.1:{port}")
                     page.wait_for_selector('[data-testid="verdict"]')
                     PAGES[name](page)
-                    _close_toasts(page)
-                    page.wait_for_timeout(3000)  # the scene's last frame
-                    out = IMAGES / f"app-{name}.png"
-                    page.screenshot(path=str(out))
-                    print(out.relative_to(ROOT))
+                    _shot(page, name)
                     page.close()
                 browser.close()
         finally:

@@ -378,7 +378,8 @@ class DesignPage:
         self.visible = False
         self.to_draw: Any = None
         self.sheets = 0
-        self.framed = False
+        self.view: tuple[tuple[float, ...], tuple[float, ...]] | None = None
+        """The camera (position, look-at; m) framing the link, once it is drawn."""
         self.refresh()
 
     def _input(self, gui: Any, f: FormField) -> Any:
@@ -470,8 +471,7 @@ class DesignPage:
         # glTF is +Y up, the page +Z up: a quarter turn about x
         half = 0.5**0.5
         self.client.scene.add_glb("/design/link", value, wxyz=(half, half, 0.0, 0.0))
-        if not self.framed:  # the first link drawn is framed; after that the camera is the user's
-            self.framed = True
+        if self.view is None:  # the first link drawn is framed: the page's view
             self._frame(value)
         self.preview_status.content = self.status_html(
             True,
@@ -486,8 +486,9 @@ class DesignPage:
         low, high = trimesh.load(trimesh.util.wrap_as_stream(glb), file_type="glb").bounds
         low, high = (np.array([p[0], -p[2], p[1]]) for p in (low, high))  # +Y up -> +Z up
         centre, size = 0.5 * (low + high), float(np.linalg.norm(high - low))
-        self.client.camera.look_at = tuple(centre)
-        self.client.camera.position = tuple(centre + size * np.array([1.2, -1.2, 0.6]))
+        self.view = (tuple(centre + size * np.array([1.2, -1.2, 0.6])), tuple(centre))
+        if self.visible:
+            self.client.camera.position, self.client.camera.look_at = self.view
 
     def _show_sheets(self, pictures: dict[str, bytes]) -> None:
         import io

@@ -438,7 +438,7 @@ class App:
             for name, p in pages.items():
                 p.set_visible(name == page.value)
             # each page's own view of its scene (the tendon robot is a fifth of the table's size)
-            client.camera.position, client.camera.look_at = getattr(pages[page.value], "view", VIEW)
+            client.camera.position, client.camera.look_at = getattr(pages[page.value], "view", None) or VIEW
 
         page.on_update(choose)
         choose(None)
