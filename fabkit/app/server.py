@@ -267,6 +267,11 @@ class ReconfigurePage:
             link = Material("link", COLOURS["link"])
             distal = Material("distal_link", COLOURS["distal_link"])
             surface = Material("workspace", COLOURS["workspace"])
+            # the distal link is one rigid body whatever the link's shape: one mesh, put at the
+            # chosen candidate's pose (_chosen_changed), not a copy per candidate
+            self.distal_handle = add_mesh(
+                scene, "/reconfigure/candidates/distal_link", self.distal_local, distal, visible=bool(cands)
+            )
             for rank, cand in enumerate(cands):
                 name = f"/reconfigure/candidates/{candidate_node(cand)}"
                 shown = rank == 0
@@ -274,13 +279,6 @@ class ReconfigurePage:
                 if cand.link_shape is not None:
                     line = np.vstack([cand.link_shape.centre_line(60), cand.link_shape.joint_point])
                     handles.append(add_mesh(scene, f"{name}/link", tube_mesh(line, 8.0), link, visible=shown))
-                pose = cand.distal_pose()
-                v = self.distal_local.vertices @ pose[:3, :3].T + pose[:3, 3]
-                handles.append(
-                    add_mesh(
-                        scene, f"{name}/distal_link", Mesh(v, self.distal_local.faces), distal, visible=shown
-                    )
-                )
                 handles.append(
                     add_mesh(
                         scene,
@@ -323,6 +321,9 @@ class ReconfigurePage:
             return
         for handle in self.candidate_handles.get(state.chosen, []):
             handle.visible = True
+        pose = cand.distal_pose()
+        self.distal_handle.wxyz = _quaternion(pose[:3, :3])
+        self.distal_handle.position = tuple(pose[:3, 3] * MM)
         d = state.describe(cand)
         text = (
             f"candidate {d['rank']} of {d['of']} (sample {d['candidate']}): score {d['score']:.3f}, "
@@ -369,6 +370,16 @@ class ReconfigurePage:
 
     def say_error(self, text: str) -> None:
         self.say(False, text)
+
+
+def _quaternion(rotation: np.ndarray) -> tuple[float, float, float, float]:
+    """The unit quaternion (w, x, y, z) of a rotation matrix."""
+    import trimesh
+
+    matrix = np.eye(4)
+    matrix[:3, :3] = rotation
+    w, x, y, z = trimesh.transformations.quaternion_from_matrix(matrix)
+    return (float(w), float(x), float(y), float(z))
 
 
 def _rotation(wxyz: np.ndarray) -> np.ndarray:

@@ -75,11 +75,15 @@ def tube_mesh(points: FloatArray, radius: float, sections: int = 12) -> Mesh:
     t /= np.linalg.norm(t, axis=1)[:, None]
     ref = np.array([0.0, 0.0, 1.0]) if abs(t[0, 2]) < 0.9 else np.array([1.0, 0.0, 0.0])
     n1 = np.empty_like(p)
-    prev = np.cross(t[0], ref)
-    for i in range(len(p)):  # parallel transport, no twist
-        v = prev - (prev @ t[i]) * t[i]
-        n1[i] = v / np.linalg.norm(v)
-        prev = n1[i]
+    # parallel transport, no twist; on plain floats: a sequence of 3-vectors, where numpy's
+    # per-call cost is most of the time (the app draws 72 tubes a synthesis)
+    px, py, pz = np.cross(t[0], ref).tolist()
+    for i, (tx, ty, tz) in enumerate(t.tolist()):
+        along = px * tx + py * ty + pz * tz
+        px, py, pz = px - along * tx, py - along * ty, pz - along * tz
+        norm = math.sqrt(px * px + py * py + pz * pz)
+        px, py, pz = px / norm, py / norm, pz / norm
+        n1[i] = (px, py, pz)
     n2 = np.cross(t, n1)
     ang = np.linspace(0, 2 * np.pi, sections, endpoint=False)
     ring = p[:, None] + radius * (
@@ -88,19 +92,20 @@ def tube_mesh(points: FloatArray, radius: float, sections: int = 12) -> Mesh:
     verts = np.vstack([ring.reshape(-1, 3), p[:1], p[-1:]])
     k = np.arange(sections)
     k1 = (k + 1) % sections
-    faces = []
-    for i in range(len(p) - 1):
-        a, b = i * sections, (i + 1) * sections
-        # counter-clockwise seen from outside (the ring turns counter-clockwise about the line),
-        # as the caps are: a closed surface whose normals face out
-        faces += [np.stack([a + k, b + k1, b + k], 1), np.stack([a + k, a + k1, b + k1], 1)]
+    a = (np.arange(len(p) - 1) * sections)[:, None]  # each ring's first vertex
+    b = a + sections
+    # counter-clockwise seen from outside (the ring turns counter-clockwise about the line), as
+    # the caps are: a closed surface whose normals face out
+    walls = np.stack(
+        [np.stack([a + k, b + k1, b + k], -1), np.stack([a + k, a + k1, b + k1], -1)], 1
+    ).reshape(-1, 3)
     cap0, cap1 = len(verts) - 2, len(verts) - 1
     last = (len(p) - 1) * sections
-    faces += [
+    caps = [
         np.stack([np.full(sections, cap0), k1, k], 1),
         np.stack([np.full(sections, cap1), last + k, last + k1], 1),
     ]
-    return Mesh(verts, np.concatenate(faces))
+    return Mesh(verts, np.concatenate([walls, *caps]))
 
 
 def _merged(parts: Sequence[Mesh]) -> Mesh:
