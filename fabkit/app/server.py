@@ -236,7 +236,8 @@ class ReconfigurePage:
                     "/reconfigure/target_line",
                     points=np.array([[state.p5, joint]], dtype=np.float32) * MM,
                     colors=verdict.colour,
-                    line_width=3.0,
+                    thickness=3.0,
+                    thickness_units="screen",
                 )
             if verdict.shape is not None:
                 line = np.vstack([verdict.shape.centre_line(60), verdict.shape.joint_point])

@@ -216,7 +216,7 @@ class TendonPage:
         self.solves += 1
         line = np.asarray(result.shape_mm, dtype=np.float32) * MM
         self.client.scene.add_spline_catmull_rom(
-            "/tendon/spine", points=line, color=(220, 160, 40), line_width=6.0
+            "/tendon/spine", points=line, color=(220, 160, 40), thickness=6.0, thickness_units="screen"
         )
         add_mesh(self.client.scene, "/tendon/discs", self.discs(result.shape_mm), colour=(70, 120, 190))
         self.client.scene.add_icosphere(
