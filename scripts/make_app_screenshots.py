@@ -60,7 +60,25 @@ def _shot(page, name: str) -> None:
     print(out.relative_to(ROOT))
 
 
+def _type_vector(page, label: str, values) -> None:
+    inputs = page.locator(f'xpath=//label[text()="{label}"]/ancestor::div[.//input][1]').locator("input")
+    for k, value in enumerate(values):
+        inputs.nth(k).fill(f"{value:.3f}")
+        inputs.nth(k).press("Enter")
+
+
 def reconfigure(page) -> None:
+    import numpy as np
+
+    from fabkit.api import load_robot
+
+    # a target the robot reaches with another link shape: its pose at other joint angles
+    robot, _, _ = load_robot(None)
+    phi1, phi2 = (a + d for a, d in zip(robot.joint_angles(), (0.9, -0.6), strict=True))
+    pts = robot.fk_points(phi1, phi2)
+    joint = 0.5 * (pts[3] + pts[4])
+    _type_vector(page, "P5 (mm)", pts[5])
+    _type_vector(page, "P6 (mm)", pts[5] + 100.0 * (joint - pts[5]) / np.linalg.norm(joint - pts[5]))
     _wait_text(page, "verdict", "^green")
     page.get_by_role("button", name="Synthesize").click()
     _wait_text(page, "chosen", r"^candidate 1 of \d+")
