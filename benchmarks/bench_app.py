@@ -4,7 +4,9 @@ from an event reaching the server to its update being queued for sending.
 
 - drag -> green/red shown: the gizmo's handler (membership, certificate, the verdict's text and
   colour, the target's balls and the certificate's tube); budget 50 ms;
-- "Synthesize" -> 72 candidates and their workspaces in the scene: budget 0.3 s;
+- "Synthesize" -> 72 candidates with their workspaces computed, listed best first, and the first
+  shown in the scene (its link, the distal link, its workspace surface, the guidance): budget 0.3 s;
+  "Next candidate" -> the next one shown (its meshes are sent when it is first shown);
 - tendon sliders: shape updates per second (a solve warm-started from the last, and the spline);
   budget at least 30.
 
@@ -47,6 +49,7 @@ def main() -> None:
         page.handles["gizmo"].position = tuple(start * MM)
         page.dragged()
         synth_s = median_time(page.synthesize, max(3, repeats // 4))
+        step_s = median_time(lambda: page.show(1), 71)  # each candidate shown for the first time
         tendon = TendonPage(server, AppConfig())
         pulls = iter(np.abs(np.random.default_rng(2).normal(0.0, 2.0, (10 * repeats, 4))))
 
@@ -61,7 +64,8 @@ def main() -> None:
     rows = [
         ("baseline (256^2 matmul)", f"{baseline * 1e3:8.3f} ms", "", 1.0),
         ("drag -> verdict sent", f"{drag_s * 1e3:8.2f} ms", "budget 50 ms", drag_s / baseline),
-        ("synthesize -> 72 shown", f"{synth_s * 1e3:8.1f} ms", "budget 300 ms", synth_s / baseline),
+        ("synthesize -> 72 listed", f"{synth_s * 1e3:8.1f} ms", "budget 300 ms", synth_s / baseline),
+        ("next candidate -> shown", f"{step_s * 1e3:8.2f} ms", "", step_s / baseline),
         ("tendon slider -> shape", f"{1 / pull_s:8.1f} /s", "budget >= 30/s", pull_s / baseline),
     ]
     for name, value, budget, ratio in rows:

@@ -342,7 +342,6 @@ class DesignPage:
 
         self.client, self.config = client, config
         self.state = DesignState.open(config.design, config.preset)
-        self.builds = 0
         gui = client.gui
         self.status_html = status_html
         self.inputs: dict[str, Any] = {}
@@ -440,10 +439,12 @@ class DesignPage:
             self.to_draw = None
 
     def build(self) -> None:
-        self.builds += 1
         self._say_build_neutral("building ...")
+        # numbered across the server's tabs and earlier sessions: no build replaces another's
+        folder = self.config.next_folder(self.config.output / "bundles", self.state.name)
+        number = int(folder.name.rsplit("-", 1)[1])
         data, path, target = self.state.build(
-            self.config.output, str(self.only.value), self.builds, self.config.targets
+            self.config.output, str(self.only.value), number, self.config.targets
         )
         self.client.send_file_download(f"{self.state.name}.zip", data, save_immediately=True)
         only = "" if self.only.value == "all" else f" --only {self.only.value}"

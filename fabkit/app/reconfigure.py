@@ -143,6 +143,8 @@ class ReconfigureState:
     p6: FloatArray = field(default_factory=lambda: np.zeros(3))
     candidates: list[Candidate] = field(default_factory=list)
     chosen: int = 0
+    synthesized_for: tuple[FloatArray, FloatArray] | None = None
+    """The target (P5, P6) the candidates were synthesized for."""
 
     @classmethod
     def open(
@@ -210,6 +212,7 @@ class ReconfigureState:
     def synthesize(self) -> list[Candidate]:
         """The valid candidates for the target, best first; a SynthesisError says why there is
         none."""
+        self.candidates, self.chosen, self.synthesized_for = [], 0, None  # a failure leaves none
         verdict = self.verdict()
         if verdict.reason.startswith("P"):
             raise SynthesisError(verdict.reason)
@@ -221,7 +224,20 @@ class ReconfigureState:
                 f"no candidate: {why_no_candidate(self.workspace, self.p5, self.p6, N_DIHEDRAL)}"
             )
         self.candidates, self.chosen = found, 0
+        self.synthesized_for = (self.p5.copy(), self.p6.copy())
         return found
+
+    @property
+    def moved(self) -> bool:
+        """True when there are candidates and the target is no longer the one they are for."""
+        if not self.candidates or self.synthesized_for is None:
+            return False
+        p5, p6 = self.synthesized_for
+        return not (np.array_equal(p5, self.p5) and np.array_equal(p6, self.p6))
+
+    def forget(self) -> None:
+        """Drop the candidates (the target moved)."""
+        self.candidates, self.chosen, self.synthesized_for = [], 0, None
 
     def step(self, by: int) -> Candidate:
         """Choose the candidate ``by`` places on (wrapping round); the chosen one."""
@@ -252,6 +268,12 @@ class ReconfigureState:
         cand = self.candidate
         if cand is None:
             raise SynthesisError("nothing to save: synthesize and choose a candidate first")
+        if self.moved:
+            p5 = self.synthesized_for[0] if self.synthesized_for is not None else self.p5
+            raise SynthesisError(
+                f"nothing saved: the candidates are for P5 {_shown(p5)} mm and the target is now at "
+                f"{_shown(self.p5)} mm; synthesize again"
+            )
         base = Path(self.robot_path).parent if self.robot_path else None
         text = robot_file_text(self.spec, cand, base)
         scene = synthesis_scene(self.workspace, self.robot, [cand], self.p5, self.p6)

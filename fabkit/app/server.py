@@ -8,6 +8,7 @@ The scene is in metres with +Z up (fabkit's frame, mm, scaled by :data:`fabkit.a
 
 from __future__ import annotations
 
+import re
 import sys
 import threading
 import time
@@ -52,6 +53,20 @@ class AppConfig:
     """A trained model folder (`fabkit control train`) for the tendon robot's target."""
     targets: list[Path] = field(default_factory=list)
     """What the pages have begun to write (for the clean-up after Ctrl-C)."""
+    _numbering: threading.Lock = field(default_factory=threading.Lock, repr=False)
+
+    def next_folder(self, under: Path, stem: str, suffix: str = "") -> Path:
+        """A folder ``under``/``stem``-NNN``suffix`` that no tab of this server and no earlier
+        session has written: NNN one more than the highest of ``under``/``stem``-NNN* there or
+        taken. Every tab's builds and saves are numbered here, so none replaces another's."""
+        with self._numbering:
+            pattern = re.compile(rf"{re.escape(stem)}-(\d{{3,}})")
+            names = [p.name for p in under.iterdir()] if under.is_dir() else []
+            names += [p.name for p in self.targets if p.parent == under]
+            taken = [int(m.group(1)) for m in map(pattern.match, names) if m]
+            folder = under / f"{stem}-{max(taken, default=0) + 1:03d}{suffix}"
+            self.targets.append(folder)
+            return folder
 
 
 class Shared:
@@ -78,13 +93,6 @@ class Shared:
             segments=REGION_SEGMENTS,
             tolerance=REGION_TOLERANCE_MM,
         )
-        self.lock = threading.Lock()
-        self.saves = 0
-
-    def next_save(self) -> int:
-        with self.lock:
-            self.saves += 1
-            return self.saves
 
 
 @dataclass
@@ -96,6 +104,8 @@ class ReconfigurePage:
     state: ReconfigureState = field(init=False)
     handles: dict[str, Any] = field(default_factory=dict)
     syncing: bool = False
+    candidate_handles: dict[int, list[Any]] = field(default_factory=dict)
+    """The scene nodes of the candidates shown so far, by rank."""
     last_update_s: float = 0.0
     """Seconds from the last target event reaching the server to its update being sent."""
 
@@ -218,6 +228,9 @@ class ReconfigurePage:
         from fabkit.reconfig.scene import tube_mesh
 
         state, scene = self.state, self.client.scene
+        if state.moved:  # the candidates were for another target
+            self._clear_candidates()
+            self.handles["candidates"].content = "The target moved: **Synthesize** again."
         verdict = state.verdict()
         self.verdict = verdict
         self.handles["verdict"].content = status_html(
@@ -254,59 +267,72 @@ class ReconfigurePage:
     # synthesis -----------------------------------------------------------------------------
 
     def synthesize(self) -> None:
-        from fabkit.reconfig.scene import candidate_node, tube_mesh
+        """The candidates for the target, best first: the table of them all, and the chosen one in
+        the scene (its link, the distal link at its pose, its workspace surface and the guidance).
+        A candidate's meshes are sent when it is first shown: stepping to it costs milliseconds,
+        and the synthesis sends one candidate's meshes, not 72 (4 MB)."""
+        from fabkit.meshes import Material
+        from fabkit.reconfig.scene import COLOURS
 
         started = time.perf_counter()
+        self._clear_candidates()  # a synthesis that fails leaves no candidate of an older target
         cands = self.state.synthesize()
-        scene = self.client.scene
         with self.client.atomic():
+            scene = self.client.scene
             scene.add_frame("/reconfigure/candidates", show_axes=False)
-            self.candidate_handles: dict[int, list[Any]] = {}
-            from fabkit.meshes import Material, Mesh
-            from fabkit.reconfig.scene import COLOURS
-
-            link = Material("link", COLOURS["link"])
-            distal = Material("distal_link", COLOURS["distal_link"])
-            surface = Material("workspace", COLOURS["workspace"])
+            self.candidate_handles = {}
             # the distal link is one rigid body whatever the link's shape: one mesh, put at the
-            # chosen candidate's pose (_chosen_changed), not a copy per candidate
+            # chosen candidate's pose (_chosen_changed)
+            distal = Material("distal_link", COLOURS["distal_link"])
             self.distal_handle = add_mesh(
-                scene, "/reconfigure/candidates/distal_link", self.distal_local, distal, visible=bool(cands)
+                scene, "/reconfigure/candidates/distal_link", self.distal_local, distal
             )
-            for rank, cand in enumerate(cands):
-                name = f"/reconfigure/candidates/{candidate_node(cand)}"
-                shown = rank == 0
-                handles = []
-                if cand.link_shape is not None:
-                    line = np.vstack([cand.link_shape.centre_line(60), cand.link_shape.joint_point])
-                    handles.append(add_mesh(scene, f"{name}/link", tube_mesh(line, 8.0), link, visible=shown))
-                handles.append(
-                    add_mesh(
-                        scene,
-                        f"{name}/workspace",
-                        Mesh(cand.workspace_vertices, cand.workspace_faces),
-                        surface,
-                        visible=shown,
-                    )
-                )
-                self.candidate_handles[rank] = handles
             rows = [
                 "| # | cand. | score | D13 | D14 | D23 | D24 | chir. | phi1 | phi2 |",
                 "|---|---|---|---|---|---|---|---|---|---|",
             ]
-            for rank, cand in enumerate(cands[:12]):
+            for rank, cand in enumerate(cands):
                 d = self.state.describe(cand)
                 rows.append(
                     f"| {rank + 1} | {d['candidate']} | {d['score']:.3f} | {d['d13']:.0f} | {d['d14']:.0f} | "
                     f"{d['d23']:.0f} | {d['d24']:.0f} | {d['chirality']:+d} | {d['phi1_deg']:.1f} | "
                     f"{d['phi2_deg']:.1f} |"
                 )
-            more = f"\n\n{len(cands) - 12} more: step through them." if len(cands) > 12 else ""
             self.handles["candidates"].content = (
-                f"**{len(cands)} candidates**, best first (mm, deg):\n\n" + "\n".join(rows) + more
+                f"**{len(cands)} candidates**, best first (mm, deg):\n\n" + "\n".join(rows)
             )
             self._chosen_changed()
         self.last_synthesis_s = time.perf_counter() - started
+
+    def _candidate_meshes(self, rank: int) -> list[Any]:
+        """The scene nodes of the candidate ``rank``: its link and its workspace surface (made on
+        first showing)."""
+        if rank not in self.candidate_handles:
+            from fabkit.meshes import Material, Mesh
+            from fabkit.reconfig.scene import COLOURS, candidate_node, tube_mesh
+
+            cand, scene = self.state.candidates[rank], self.client.scene
+            name = f"/reconfigure/candidates/{candidate_node(cand)}"
+            handles = []
+            if cand.link_shape is not None:
+                line = np.vstack([cand.link_shape.centre_line(60), cand.link_shape.joint_point])
+                link = Material("link", COLOURS["link"])
+                handles.append(add_mesh(scene, f"{name}/link", tube_mesh(line, 8.0), link))
+            surface = Material("workspace", COLOURS["workspace"])
+            workspace = Mesh(cand.workspace_vertices, cand.workspace_faces)
+            handles.append(add_mesh(scene, f"{name}/workspace", workspace, surface))
+            self.candidate_handles[rank] = handles
+        return self.candidate_handles[rank]
+
+    def _clear_candidates(self) -> None:
+        """No candidate in the scene, the table or the state."""
+        self.state.forget()
+        self.candidate_handles = {}
+        with self.client.atomic():
+            self.client.scene.add_frame("/reconfigure/candidates", show_axes=False)  # replaces them
+            self.client.scene.add_frame("/reconfigure/guidance", show_axes=False)
+        self.handles["candidates"].content = ""
+        self.handles["chosen"].content = ""
 
     def show(self, by: int) -> None:
         before = self.state.chosen
@@ -320,7 +346,7 @@ class ReconfigurePage:
         cand = state.candidate
         if cand is None:
             return
-        for handle in self.candidate_handles.get(state.chosen, []):
+        for handle in self._candidate_meshes(state.chosen):
             handle.visible = True
         pose = cand.distal_pose()
         self.distal_handle.wxyz = _quaternion(pose[:3, :3])
@@ -348,10 +374,9 @@ class ReconfigurePage:
         files = self.state.save_files()
         cand = self.state.candidate
         assert cand is not None
-        folder = (
-            self.shared.config.output / f"reconfig-{self.shared.next_save():03d}-candidate-{cand.index:02d}"
+        folder = self.shared.config.next_folder(
+            self.shared.config.output, "reconfig", f"-candidate-{cand.index:02d}"
         )
-        self.shared.config.targets.append(folder)
         make_folder(self.shared.config.output)
         write_folder(folder, files)
         for name, data in files.items():

@@ -144,3 +144,57 @@ def test_pictures_that_cannot_be_drawn_say_why_and_the_next_edit_draws():
         assert live.shown == 2 and not recorder.failures
     finally:
         live.close()
+
+
+def _design_page(server, output: Path):
+    from fabkit.app.design import DesignPage
+    from fabkit.app.server import AppConfig
+
+    return DesignPage(server, AppConfig(output=output))  # a server has a tab's GUI and scene
+
+
+def test_two_tabs_build_without_mixing_their_bundles(tmp_path):
+    """Issue 25: "Several browser tabs at once each have their own state": a tab edits a value and
+    builds, then another tab builds its own (unedited) design. Each tab numbers its builds from 1,
+    so today the second build replaces the first tab's out/bundles/tutorial-001 (the folder the
+    first tab's status names), and after a build of another group it is refused ("built from
+    other parameters ... build into another folder with -o", which a page has no way to give)."""
+    viser = pytest.importorskip("viser", reason="fabkit app needs viser (fabkit[app])")
+
+    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    try:
+        first, second = _design_page(server, tmp_path / "out"), _design_page(server, tmp_path / "out")
+        first.state.set("flaps.flap_length", 44.0)
+        assert first.refresh().ok
+        for page in (first, second):
+            page.only.value = "core"
+        first.build()
+        second.build()  # into out/bundles/tutorial-001 as well
+        folders = sorted(p.name for p in (tmp_path / "out" / "bundles").iterdir())
+        assert len(folders) == 2, folders
+    finally:
+        server.stop()
+
+
+def test_the_page_s_pictures_are_replaced_not_piled_up(tmp_path):
+    """An edit redraws the laser sheets in place: one picture per sheet of the design as edited."""
+    viser = pytest.importorskip("viser", reason="fabkit app needs viser (fabkit[app])")
+
+    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    try:
+        page = _design_page(server, tmp_path / "out")
+        page.live.previews = ("sheet_previews",)  # the laser sheets only: no CAD in this test
+        page.set_visible(True)
+        _wait(page.live, 1, _Recorder())
+        first = dict(page.images)
+        assert sorted(first) == sorted(preview(page.evaluation.design, "sheet_previews", cad=False))
+        page.inputs["flaps.flap_length"].value = 47.0  # the form's callback runs, as a browser's edit
+        deadline = time.monotonic() + 60
+        while page.live.shown < 2 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert page.live.shown == 2
+        assert len(page.pictures._children) == len(page.images) == len(first)
+        assert all(page.images[stem] is first[stem] for stem in first)  # the same image, redrawn
+    finally:
+        page.close()
+        server.stop()

@@ -63,3 +63,34 @@ def test_stepping_shows_one_candidate_at_a_time(page):
     page.show(1)
     visible = [rank for rank, handles in page.candidate_handles.items() if all(h.visible for h in handles)]
     assert visible == [page.state.chosen]
+
+
+def test_moving_the_target_drops_the_candidates_and_a_failed_synthesis_leaves_none(page):
+    from fabkit.reconfig.synthesis import SynthesisError
+
+    page.synthesize()
+    assert page.state.candidates and "candidates" in page.handles["candidates"].content
+    p5 = np.asarray(page.handles["p5"].value, float)
+    page.handles["p5"].value = tuple(p5 + np.array([-40.0, 30.0, -20.0]))  # typed: its callback runs
+    assert page.state.candidates == [] and page.candidate_handles == {}
+    assert "Synthesize" in page.handles["candidates"].content
+    with pytest.raises(SynthesisError, match="synthesize"):
+        page.state.save_files()
+    # synthesized again for the new target, then a target nothing reaches: none are left
+    page.synthesize()
+    assert page.state.candidates
+    page.state.p5 = np.array([3000.0, 0.0, 500.0])
+    with pytest.raises(SynthesisError):
+        page.synthesize()
+    assert page.state.candidates == [] and page.handles["candidates"].content == ""
+    page.handles["p5"].value = tuple(p5)
+    page.synthesize()  # the module's other tests step through these
+
+
+def test_a_candidate_s_meshes_are_sent_when_it_is_first_shown(page):
+    page.synthesize()
+    assert list(page.candidate_handles) == [0]
+    page.show(3)
+    assert sorted(page.candidate_handles) == [0, 3]
+    page.show(-3)
+    assert sorted(page.candidate_handles) == [0, 3] and page.state.chosen == 0

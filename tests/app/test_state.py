@@ -201,3 +201,27 @@ def test_tendon_sliders_move_the_model():
     assert pulled.tip_mm[0] > rest[0] + 1.0
     with pytest.raises(Exception, match="tensions_n"):
         state.solve([-1.0, 0.0, 0.0, 0.0])
+
+
+def test_save_is_for_the_target_shown(tmp_path):
+    """Issue 25: "Save: the chosen configuration as a robot file": after Synthesize the user moves the
+    target (the page keeps the old candidates and shows the new target); Save must not write a
+    robot file that puts the end effector somewhere else than the target the page shows."""
+    state = ReconfigureState.open(None)
+    state.synthesize()
+    moved = state.p5 + np.array([-40.0, 30.0, -20.0])
+    state.p5, state.p6 = moved, state.p6 + np.array([-40.0, 30.0, -20.0])  # as the page sets them
+    assert state.verdict().reachable  # still a good target: the user would save
+    try:
+        files = state.save_files()
+    except SynthesisError:
+        return  # refusing ("synthesize again") is right too
+    cand = state.candidate
+    assert cand is not None
+    path = tmp_path / "robot.toml"
+    path.write_bytes(files["robot.toml"])
+    robot, _, _ = load_robot(path)
+    reached = robot.fk(cand.phi1, cand.phi2)
+    assert np.linalg.norm(reached - moved) < 0.01, (
+        f"the saved robot puts the end effector at {np.round(reached, 1)}, the page shows {moved.round(1)}"
+    )
