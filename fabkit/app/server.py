@@ -8,6 +8,8 @@ The scene is in metres with +Z up (fabkit's frame, mm, scaled by :data:`fabkit.a
 
 from __future__ import annotations
 
+import contextlib
+import io
 import re
 import sys
 import threading
@@ -494,7 +496,8 @@ def serve(config: AppConfig, host: str, port: int, ready: Callable[[str], None])
     import viser
 
     app = App(config)
-    server = viser.ViserServer(host=host, port=port, verbose=False)
+    with contextlib.redirect_stdout(io.StringIO()):  # viser's banner, printed whatever `verbose`
+        server = viser.ViserServer(host=host, port=port, verbose=False)
     app.attach(server)
     ready(f"http://{host if ':' not in host else f'[{host}]'}:{server.get_port()}")
     return server, app
