@@ -310,3 +310,31 @@ def test_tendon_robot_in_the_browser(tmp_path, trained_model):
         assert np.abs(_numbers(text, "tip") - reached.tip_mm).max() < 0.1, (text, reached.tip_mm)
         miss = np.linalg.norm(reached.tip_mm - target)
         assert miss < E_C_MM and miss < np.linalg.norm(tip - target), (miss, text)
+
+
+def test_two_tabs_have_their_own_state(page, running_app):
+    """A second tab of the same server: a target moved beyond reach in one leaves the other's
+    green, and the second tab's Design edit is not the first's."""
+    other = page.context.new_page()
+    other.set_default_timeout(TIMEOUT_MS)
+    other.goto(running_app.url)
+    other.wait_for_selector('[data-testid="verdict"]')
+    for label in ("Reachable: distal joint", "Reachable: end effector"):
+        other.get_by_label(label).uncheck(force=True)
+    before = _wait_text(other, "verdict", "^green")
+
+    _type_vector(page, "P5 (mm)", [3000.0, 0.0, 500.0])
+    _wait_text(page, "verdict", "^red: beyond reach")
+    other.wait_for_timeout(1000)  # what the server would have sent the other tab by now
+    assert other.inner_text('[data-testid="verdict"]') == before
+    assert _colour(other, "verdict") == "green"
+
+    _choose(other, "Page", "Design")
+    other.get_by_text("flaps", exact=True).first.click()
+    width = other.get_by_label("flap_width (mm)")
+    width.fill("13")
+    width.press("Enter")
+    _wait_text(other, "finding-flaps.flap_width", "LJ121")
+    _choose(page, "Page", "Design")
+    _wait_text(page, "design-summary", "every design rule passes")
+    other.close()
