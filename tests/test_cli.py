@@ -34,13 +34,36 @@ def test_new_writes_a_complete_commented_file_that_reads_back(run_cli, tmp_path,
     text = path.read_text()
     design = design_from_dict(tomllib.loads(text))
     assert design.model_dump(exclude={"meta"}) == load_preset(preset).model_dump(exclude={"meta"})
-    # every field line is preceded by a comment with its unit/bounds
+    # the provenance notes are data, not only comments: the file reads back to them
+    assert design.meta.provenance == load_preset(preset).meta.provenance != {}
+    # every field line is preceded by a comment with its unit/bounds (the notes of
+    # [meta.provenance] are no fields: its one comment says what they are)
     lines = text.splitlines()
+    table = ""
     for i, line in enumerate(lines):
-        if "=" in line and not line.startswith(("#", "[")) and not lines[i - 1].startswith("[meta"):
+        if line.startswith("["):
+            table = line
+        elif "=" in line and not line.startswith("#") and table != "[meta.provenance]":
             comments = [x for x in lines[max(0, i - 2) : i] if x.startswith("#")]
             assert comments, f"no comment above {line!r}"
     assert "[mm; > 5, <= 1000]" in text
+
+
+@pytest.mark.parametrize("preset", ["tutorial", "chapter"])
+def test_a_new_file_builds_the_parameters_of_its_preset(run_cli, tmp_path, monkeypatch, preset):
+    """`fabkit new` + `fabkit build FILE` gives the parameters.toml of `fabkit build --preset`: the
+    provenance notes (each value's `# source:` comment) survive the round trip. The file is
+    named as the preset, so that its design's name is the preset's too."""
+    monkeypatch.chdir(tmp_path)
+    assert run_cli("new", f"{preset}.toml", "--preset", preset)[0] == 0
+    for args, out in (([f"{preset}.toml"], "from-file"), (["--preset", preset], "from-preset")):
+        code, _, err = run_cli("build", *args, "--only", "core", "-o", out, "--quiet")
+        assert code == 0, err
+    built = (tmp_path / "from-file" / "parameters.toml").read_text()
+    assert built == (tmp_path / "from-preset" / "parameters.toml").read_text()
+    notes = load_preset(preset).meta.provenance
+    # a section's note, as a field's, is a comment beside it
+    assert sum(line.startswith("# source: ") for line in built.splitlines()) == len(notes)
 
 
 def test_new_refuses_to_overwrite(run_cli, tmp_path):

@@ -129,8 +129,9 @@ leaves out ``kind``, "link" by default)."""
 
 def parameter_file(design: BaseModel) -> str:
     """A complete, commented parameter file for ``design`` (a link or a continuum robot) that
-    :func:`fabkit.params.load.load_design` reads back to the same parameters; each value is
-    preceded by its description, unit and bounds, and its source from ``[meta.provenance]``."""
+    :func:`fabkit.params.load.load_design` reads back to the same design, ``[meta]`` included
+    (``[meta.provenance]`` too); each value is preceded by its description, unit and bounds, and
+    its source from ``[meta.provenance]``."""
     meta_of: Meta = getattr(design, "meta")  # noqa: B009  (every design model has [meta])
     first, second, meta_keys = _HEADERS[meta_of.kind]
     doc = tomlkit.document()
@@ -140,13 +141,21 @@ def parameter_file(design: BaseModel) -> str:
     for key in meta_keys:
         meta.add(tomlkit.comment(field_help(Meta.model_fields[key])))
         meta.add(key, getattr(meta_of, key))
-    doc.add("meta", meta)
     provenance = meta_of.provenance
+    if provenance:  # as data, so that the file reads back to the same [meta] (the comments are for people)
+        table = tomlkit.table()
+        table.add(tomlkit.comment(field_help(Meta.model_fields["provenance"])))
+        for dotted, where in provenance.items():
+            table.add(dotted, where)
+        meta.add("provenance", table)
+    doc.add("meta", meta)
     for name in type(design).model_fields:
         if name == "meta":
             continue
         section = tomlkit.table()
         section.add(tomlkit.comment(" ".join((type(getattr(design, name)).__doc__ or "").split())))
+        if name in provenance:
+            section.add(tomlkit.comment(f"source: {provenance[name]}"))
         _add_section(section, getattr(design, name), provenance, f"{name}.")
         doc.add(tomlkit.nl())
         doc.add(name, section)

@@ -50,7 +50,7 @@ def test_the_parameter_file_reads_back_to_the_same_design(tmp_path):
     d = load_preset("chapter-continuum")
     text = parameter_file(d)
     assert text.startswith("# fabkit continuum design 'chapter-continuum'")
-    assert "# source: chapter: c_spine = 0.2 mm/N" in text  # provenance as comments, as the link's
+    assert "# source: chapter: c_spine = 0.2 mm/N" in text  # provenance beside the value, as the link's
     path = tmp_path / "robot.toml"
     path.write_text(text)
     back = load_design(path, ContinuumDesign)
@@ -60,6 +60,10 @@ def test_the_parameter_file_reads_back_to_the_same_design(tmp_path):
         d.meta.description,
         "continuum",
     )
+    # the provenance notes read back as data too (so that building the file gives the same
+    # parameters.toml as building the preset)
+    assert back.meta.provenance == d.meta.provenance != {}
+    assert parameter_file(back) == text
 
 
 def test_quantities_accept_units():
