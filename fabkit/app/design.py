@@ -3,14 +3,16 @@ and help text from :mod:`fabkit.params`), the design rules re-run on every edit 
 findings beside the fields they name, the laser sheets and the assembled link of the design being
 edited, and "Build": the bundle `fabkit build` writes, as a zip.
 
-:class:`DesignState` is the page without a browser. "Build" writes the edited parameters as a
-parameter file into the app's output folder and builds that file exactly as `fabkit build FILE`
-does (the same loader, the same source string, the same writer), into a bundle folder of its own;
-the zip holds that folder's files, byte for byte.
+:class:`DesignState` is the page without a browser. "Build" builds exactly as `fabkit build` does
+(the same loader, the same source string, the same writer), into a bundle folder of its own, and
+the zip holds that folder's files, byte for byte: unedited, the file or preset the page was opened
+on (`fabkit build FILE`, `fabkit build --preset NAME`); edited, the parameters written as a
+parameter file into the app's output folder (`fabkit build OUT/designs/NAME.toml`).
 """
 
 from __future__ import annotations
 
+import shlex
 import sys
 import threading
 import traceback
@@ -130,6 +132,19 @@ class Evaluation:
         return f"{errors} design-rule error(s), {warnings} warning(s) or note(s)"
 
 
+class Built(typing.NamedTuple):
+    """What "Build" gives."""
+
+    zip: bytes
+    """The zip of the bundle folder's files."""
+    command: str
+    """What follows `fabkit build` in the command that writes the same bytes (before any
+    ``--only``): the file or ``--preset NAME`` the page was opened on when nothing was edited,
+    else the parameter file the build wrote."""
+    target: Path
+    """The bundle folder."""
+
+
 @dataclass
 class DesignState:
     """One tab's Design page: the values of the form over the design it started from."""
@@ -138,6 +153,10 @@ class DesignState:
     """The design it started from, as plain data (meta included)."""
     fields: list[FormField]
     values: dict[str, Any]
+    path: str | None = None
+    """The parameter file it was opened on, as given (None: the preset)."""
+    preset: str = "tutorial"
+    """The preset it was opened on when ``path`` is None."""
 
     @classmethod
     def open(cls, path: str | None = None, preset: str = "tutorial") -> DesignState:
@@ -152,19 +171,25 @@ class DesignState:
             )
         data = design.model_dump(mode="json")
         fields = form_fields(type(design))
-        return cls(data, fields, {f.name: _get(data, f.name) for f in fields})
+        return cls(
+            data, fields, {f.name: _get(data, f.name) for f in fields}, str(path) if path else None, preset
+        )
 
     @property
     def name(self) -> str:
         return str(self.base["meta"]["name"])
 
     def data(self) -> dict:
-        """The parameters as a parameter file's contents (empty optional values left out)."""
+        """The parameters as a parameter file's contents (empty optional values left out; an
+        edited value loses its ``[meta.provenance]`` note, which was the opened value's)."""
         import copy
 
         data = copy.deepcopy(self.base)
+        provenance = data["meta"].get("provenance", {})
         for f in self.fields:
             _set(data, f.name, self.values[f.name])
+            if self.values[f.name] != _get(self.base, f.name):
+                provenance.pop(f.name, None)
         return _without_none(data)
 
     def set(self, name: str, value: Any) -> None:
@@ -198,15 +223,26 @@ class DesignState:
             ev.by_field.setdefault(f.where if f.where in self.values else "", []).append(text)
         return ev
 
+    def opened(self) -> tuple[Any, str, str]:
+        """What the page was opened on, read again as `fabkit build` reads it: (design, the
+        source string `fabkit build` gives it, the command's arguments)."""
+        from fabkit.params import load_preset
+        from fabkit.params.load import load_any_design
+
+        if self.path is None:
+            return load_preset(self.preset), f"preset:{self.preset}", f"--preset {shlex.quote(self.preset)}"
+        return load_any_design(self.path), self.path, shlex.quote(self.path)
+
     def build(
         self, output: Path, only: str = "all", number: int = 1, targets: list[Path] | None = None
-    ) -> tuple[bytes, Path, Path]:
-        """Build as `fabkit build FILE [--only GROUP]`: the parameter file written into
-        ``output``/designs, the bundle into ``output``/bundles/NAME-NNN; (the zip of the bundle's
-        files, the parameter file, the bundle folder)."""
+    ) -> Built:
+        """Build as `fabkit build` does, into ``output``/bundles/NAME-NNN: when the form's design
+        is the one the page was opened on (and its file still reads so), that file or preset, as
+        `fabkit build FILE` or `fabkit build --preset NAME`; else the form's parameters written
+        as a parameter file into ``output``/designs/NAME.toml, built as `fabkit build` that file."""
         from fabkit.api import build_bundle
         from fabkit.bundle.writer import write_file
-        from fabkit.errors import BuildError
+        from fabkit.errors import BuildError, InputError
         from fabkit.exporters import export
         from fabkit.generators.archive import FileSet
         from fabkit.params import LinkDesign
@@ -221,19 +257,27 @@ class DesignState:
         if not ev.ok:
             codes = ", ".join(sorted({f.code for f in ev.findings if f.severity.name == "ERROR"}))
             raise BuildError(f"{self.name}: the design fails {codes}; nothing built (as `fabkit build`)")
-        path = output / "designs" / f"{self.name}.toml"
         target = output / "bundles" / f"{self.name}-{number:03d}"
-        if targets is not None:  # for the clean-up after Ctrl-C
-            targets += [path, target]
-        write_file(path, parameter_file(ev.design).encode(), parents=True)
-        design = load_any_design(path)  # as `fabkit build FILE` reads it
+        try:
+            design, source, command = self.opened()
+        except InputError:  # the opened file is gone or no longer reads: the form's values are built
+            design = None
+        if design != ev.design:  # edited (or its file changed since): the form's parameters
+            path = output / "designs" / f"{self.name}.toml"
+            if targets is not None:  # for the clean-up after Ctrl-C
+                targets.append(path)
+            write_file(path, parameter_file(ev.design).encode(), parents=True)
+            design, source = load_any_design(path), str(path)  # as `fabkit build FILE` reads it
+            command = shlex.quote(source)
         assert isinstance(design, LinkDesign)  # the form's model: a link
+        if targets is not None:
+            targets.append(target)
         groups = None if only == "all" else (only,)
-        build_bundle(design, target, source=str(path), groups=groups)
+        build_bundle(design, target, source=source, groups=groups)
         files = {
             p.relative_to(target).as_posix(): p.read_bytes() for p in sorted(target.rglob("*")) if p.is_file()
         }
-        return export(FileSet(files), "zip"), path, target
+        return Built(export(FileSet(files), "zip"), command, target)
 
 
 PREVIEWS = ("sheet_previews", "link_glb")

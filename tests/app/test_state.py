@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import io
 import math
+import tomllib
 import zipfile
 from pathlib import Path
 
@@ -17,6 +18,7 @@ from fabkit.api import load_robot  # noqa: E402
 from fabkit.app.design import DesignState, form_fields  # noqa: E402
 from fabkit.app.reconfigure import ReconfigureState, robot_file_text  # noqa: E402
 from fabkit.errors import ParameterError  # noqa: E402
+from fabkit.params.load import load_any_design  # noqa: E402
 from fabkit.reconfig.synthesis import SynthesisError  # noqa: E402
 
 
@@ -158,25 +160,89 @@ def test_findings_beside_their_fields_and_bad_values_as_the_command_line_says():
     assert state.evaluate().ok
 
 
+def _zip_members(data: bytes) -> dict[str, bytes]:
+    archive = zipfile.ZipFile(io.BytesIO(data))
+    return {name: archive.read(name) for name in archive.namelist()}
+
+
+def _folder(folder: Path) -> dict[str, bytes]:
+    return {p.relative_to(folder).as_posix(): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+
+
+def _same_files(data: bytes, folder: Path) -> None:
+    got, expected = _zip_members(data), _folder(folder)
+    assert sorted(got) == sorted(expected)
+    assert [n for n in sorted(expected) if got[n] != expected[n]] == []
+
+
 def test_build_is_fabkit_build_of_the_same_file(tmp_path, run_cli, monkeypatch):
+    """Edited: the form's parameters are written as a parameter file, and the zip is the bundle
+    `fabkit build` of that file writes."""
     monkeypatch.chdir(tmp_path)
     state = DesignState.open()
-    data, path, target = state.build(Path("out"), "core")
-    code, _, err = run_cli("build", str(path), "--only", "core", "-o", "reference", "--quiet")
+    state.set("flaps.flap_length", 44.0)
+    data, command, target = state.build(Path("out"), "core")
+    assert command == str(Path("out") / "designs" / "tutorial.toml")
+    assert (tmp_path / command).is_file() and target == Path("out") / "bundles" / "tutorial-001"
+    code, _, err = run_cli("build", command, "--only", "core", "-o", "reference", "--quiet")
     assert code == 0, err
-    archive = zipfile.ZipFile(io.BytesIO(data))
-    reference = tmp_path / "reference"
-    expected = {
-        p.relative_to(reference).as_posix(): p.read_bytes() for p in reference.rglob("*") if p.is_file()
-    }
-    assert sorted(archive.namelist()) == sorted(expected)
-    for name, blob in expected.items():
-        assert archive.read(name) == blob, name
-    info = archive.infolist()[0]
+    _same_files(data, tmp_path / "reference")
+    info = zipfile.ZipFile(io.BytesIO(data)).infolist()[0]
     assert info.date_time == (1980, 1, 1, 0, 0, 0)
     # the same files, the same zip
     again, _, _ = state.build(Path("out"), "core", number=2)
     assert again == data
+    # the edited value's provenance note (the preset's 45 mm) is not carried over to 44 mm
+    assert "flaps.flap_length" not in load_any_design(tmp_path / command).meta.provenance
+    assert "flaps.flap_width" in load_any_design(tmp_path / command).meta.provenance
+
+
+@pytest.mark.parametrize("source", ["preset", "file"])
+def test_build_zip_is_fabkit_build_of_the_same_parameters(source, run_cli, tmp_path, monkeypatch):
+    """Issue 25: "Build gives the bundle as a zip, byte-identical to what `fabkit build` writes for the same
+    parameters": the page opened on the preset (`fabkit app`) or on a parameter file
+    (`fabkit app --design FILE`), nothing edited, against `fabkit build` of that preset or file
+    (the audit's test, tests/app/test_audit_25.py on h-audit); the command it names is that one."""
+    monkeypatch.chdir(tmp_path)
+    if source == "preset":
+        state, args = DesignState.open(), ["--preset", "tutorial"]
+    else:
+        code, _, err = run_cli("new", "mine.toml")
+        assert code == 0, err
+        state, args = DesignState.open("mine.toml"), ["mine.toml"]
+    data, command, _ = state.build(Path("out"), "core")
+    assert command.split() == args
+    assert not (tmp_path / "out" / "designs").exists()  # nothing edited: no file of its own
+    code, _, err = run_cli("build", *args, "--only", "core", "-o", "reference", "--quiet")
+    assert code == 0, err
+    _same_files(data, tmp_path / "reference")
+
+
+def test_an_edit_undone_builds_the_preset_again(tmp_path):
+    """A value edited and set back to the opened one: the same parameters as opened, so Build
+    builds the preset again (its provenance notes kept), as `fabkit build --preset`."""
+    state = DesignState.open()
+    opened = state.values["flaps.flap_length"]
+    state.set("flaps.flap_length", opened + 1.0)
+    assert state.build(tmp_path / "out", "core").command.startswith(str(tmp_path / "out" / "designs"))
+    state.set("flaps.flap_length", opened)
+    assert state.build(tmp_path / "out", "core", number=2).command == "--preset tutorial"
+
+
+def test_a_file_changed_since_the_page_opened_builds_what_the_page_shows(run_cli, tmp_path, monkeypatch):
+    """The page shows the file as it was opened; changed on disk since, Build builds what the page
+    shows (written into out/designs), not the file's new contents, and names that file."""
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run_cli("new", "mine.toml")
+    assert code == 0, err
+    state = DesignState.open("mine.toml")
+    text = (tmp_path / "mine.toml").read_text()
+    assert "flap_length = 45.0" in text
+    (tmp_path / "mine.toml").write_text(text.replace("flap_length = 45.0", "flap_length = 44.0"))
+    _, command, target = state.build(Path("out"), "core")
+    assert command == str(Path("out") / "designs" / "mine.toml")
+    params = tomllib.loads((tmp_path / target / "parameters.toml").read_text())
+    assert params["flaps"]["flap_length"] == 45.0
 
 
 def test_a_failing_design_is_not_built(tmp_path):
