@@ -107,10 +107,18 @@ def sweep_files(space: Any, table: dict[str, Any], name: str, max_front: int) ->
     rows = np.flatnonzero(ok)
     front = rows[pareto(table["friction_force_n"][ok], table["bend_angle_max_deg"][ok])]
     batch = DesignArrays({k: table[k] for k in swept}, base=space.base)
+    # the base's notes, but not for the swept values: a parameter file carries its notes as data
+    kept = {k: v for k, v in space.base.meta.provenance.items() if k not in swept}
     for k, i in enumerate(front[:max_front]):
         design = f"pareto-{k + 1:02d}"
+        notes = kept | {axis: f"swept by fabkit sweep {name} (row {i})" for axis in swept}
         one = batch.design(
-            int(i), {"meta.name": design, "meta.description": f"Pareto point {k + 1} of {name} (row {i})"}
+            int(i),
+            {
+                "meta.name": design,
+                "meta.description": f"Pareto point {k + 1} of {name} (row {i})",
+                "meta.provenance": notes,
+            },
         )
         files[f"pareto/{design}.toml"] = parameter_file(one).encode()
     return files, len(front)

@@ -79,6 +79,9 @@ def read_space(data: dict[str, Any], source: str = "") -> Space:
                 swept[f"{section}.{key}"] = value
             else:
                 base_data.setdefault(section, {})[key] = value
+                if section != "meta":  # the preset's note was for its own value
+                    notes = base_data["meta"].setdefault("provenance", {})
+                    notes[f"{section}.{key}"] = f"given in {source or 'the space file'}"
     if "inclination" in data.get("flaps", {}) and "strip_curvature" not in data.get("flaps", {}):
         base_data["flaps"].pop("strip_curvature", None)
     base = design_from_dict(base_data, source)

@@ -13,7 +13,7 @@ from PIL import Image
 
 from fabkit.checks.registry import rules_of
 from fabkit.checks.report import check_design
-from fabkit.params import load_preset
+from fabkit.params import load_any_design, load_preset
 
 GRID = """
 [sweep]
@@ -99,6 +99,13 @@ def test_grid_table_columns_and_numbers(run_cli, tmp_path):
     # the Pareto points are parameter files that pass `fabkit check`
     front = sorted((out / "pareto").glob("*.toml"))
     assert front and all(run_cli("check", f)[0] == 0 for f in front)
+    # their provenance notes (data in the file) name the sweep for the swept values and the space
+    # file for the value it gives; the rest are the preset's
+    notes = load_any_design(front[0]).meta.provenance
+    for axis in ("flaps.turns", "flaps.slot_length", "flaps.slot_hole_distance"):
+        assert notes[axis].startswith(f"swept by fabkit sweep {tmp_path / 'space.toml'} (row ")
+    assert notes["requirements.bend_angle"] == f"given in {tmp_path / 'space.toml'}"
+    assert notes["flaps.flap_length"] == base.meta.provenance["flaps.flap_length"]
 
 
 @pytest.mark.parametrize("sample", ["random", "lhs"])
