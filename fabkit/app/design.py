@@ -7,7 +7,7 @@ edited, and "Build": the bundle `fabkit build` writes, as a zip.
 (the same loader, the same source string, the same writer), into a bundle folder of its own, and
 the zip holds that folder's files, byte for byte: unedited, the file or preset the page was opened
 on (`fabkit build FILE`, `fabkit build --preset NAME`); edited, the parameters written as a
-parameter file into the app's output folder (`fabkit build OUT/designs/NAME.toml`).
+parameter file into the app's output folder (`fabkit build OUT/designs/NAME-HASH.toml`).
 """
 
 from __future__ import annotations
@@ -239,7 +239,8 @@ class DesignState:
         """Build as `fabkit build` does, into ``output``/bundles/NAME-NNN: when the form's design
         is the one the page was opened on (and its file still reads so), that file or preset, as
         `fabkit build FILE` or `fabkit build --preset NAME`; else the form's parameters written
-        as a parameter file into ``output``/designs/NAME.toml, built as `fabkit build` that file."""
+        as a parameter file into ``output``/designs/NAME-HASH.toml (HASH: the parameters' SHA-256,
+        its first 8 digits), built as `fabkit build` that file."""
         from fabkit.api import build_bundle
         from fabkit.bundle.writer import write_file
         from fabkit.errors import BuildError, InputError
@@ -247,6 +248,7 @@ class DesignState:
         from fabkit.generators.archive import FileSet
         from fabkit.params import LinkDesign
         from fabkit.params.document import parameter_file
+        from fabkit.params.hashing import params_sha256
         from fabkit.params.load import load_any_design
 
         if only not in BUILD_CHOICES:
@@ -263,7 +265,9 @@ class DesignState:
         except InputError:  # the opened file is gone or no longer reads: the form's values are built
             design = None
         if design != ev.design:  # edited (or its file changed since): the form's parameters
-            path = output / "designs" / f"{self.name}.toml"
+            # named by its parameters: two tabs' edits never share a file, the same edits do
+            # (and so build the same bytes)
+            path = output / "designs" / f"{self.name}-{params_sha256(ev.design)[:8]}.toml"
             if targets is not None:  # for the clean-up after Ctrl-C
                 targets.append(path)
             write_file(path, parameter_file(ev.design).encode(), parents=True)

@@ -182,7 +182,10 @@ def test_build_is_fabkit_build_of_the_same_file(tmp_path, run_cli, monkeypatch):
     state = DesignState.open()
     state.set("flaps.flap_length", 44.0)
     data, command, target = state.build(Path("out"), "core")
-    assert command == str(Path("out") / "designs" / "tutorial.toml")
+    from fabkit.params.hashing import params_sha256
+
+    edited = state.evaluate().design
+    assert command == str(Path("out") / "designs" / f"tutorial-{params_sha256(edited)[:8]}.toml")
     assert (tmp_path / command).is_file() and target == Path("out") / "bundles" / "tutorial-001"
     code, _, err = run_cli("build", command, "--only", "core", "-o", "reference", "--quiet")
     assert code == 0, err
@@ -240,7 +243,7 @@ def test_a_file_changed_since_the_page_opened_builds_what_the_page_shows(run_cli
     assert "flap_length = 45.0" in text
     (tmp_path / "mine.toml").write_text(text.replace("flap_length = 45.0", "flap_length = 44.0"))
     _, command, target = state.build(Path("out"), "core")
-    assert command == str(Path("out") / "designs" / "mine.toml")
+    assert command.startswith(str(Path("out") / "designs" / "mine-")) and command.endswith(".toml")
     params = tomllib.loads((tmp_path / target / "parameters.toml").read_text())
     assert params["flaps"]["flap_length"] == 45.0
 
