@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import errno
+import os
 import socket
 import time
 from pathlib import Path
@@ -22,13 +23,18 @@ from fabkit.errors import InputError, UsageError
 
 def check_port(host: str, port: int) -> None:
     """Refuse a port that cannot be bound (viser itself would quietly take the next free one, and
-    the printed URL would not be the one asked for)."""
+    the printed URL would not be the one asked for). The probe binds as the server will: asyncio's
+    server (viser's) sets SO_REUSEADDR on POSIX, so a port whose only sockets are connections in
+    TIME_WAIT (a browser tab's, for 60 s after a Ctrl-C) is free for it, and one that something
+    listens on is refused all the same."""
     try:
         infos = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)
     except socket.gaierror as exc:
         raise UsageError(f"--host: {host!r} is not an address of this machine ({exc.strerror})") from None
     family, kind, proto, _, address = infos[0]
     with socket.socket(family, kind, proto) as probe:
+        if os.name == "posix":  # as asyncio's create_server (on Windows it would mean "share")
+            probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         try:
             probe.bind(address)
         except OSError as exc:

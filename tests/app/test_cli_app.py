@@ -5,6 +5,7 @@
 from __future__ import annotations
 
 import socket
+import time
 import urllib.error
 import urllib.request
 from pathlib import Path
@@ -26,6 +27,55 @@ def test_port_in_use_is_an_input_error(run_cli, tmp_path, monkeypatch):
     assert code == 2
     assert f"--port: {port} on 127.0.0.1 is in use" in err
     assert "Traceback" not in err and not any(tmp_path.iterdir())
+
+
+TIME_WAIT = "06"
+"""A TCP socket's state in /proc/net/tcp after it closed first."""
+
+
+def _states(port: int) -> set[str]:
+    """The states of the IPv4 TCP sockets whose local port is ``port``."""
+    out = set()
+    for line in Path("/proc/net/tcp").read_text().splitlines()[1:]:
+        local, state = line.split()[1], line.split()[3]
+        if int(local.split(":")[1], 16) == port:
+            out.add(state)
+    return out
+
+
+def _leave_in_time_wait() -> int:
+    """A port that nothing listens on, with a connection of a server that closed first in
+    TIME_WAIT on it: what a browser tab leaves after `fabkit app` stopped with Ctrl-C."""
+    server = socket.socket()
+    # as asyncio's server (viser's) does: its connections' TIME_WAIT then lets a listener with
+    # SO_REUSEADDR bind the port again, and refuses one without
+    server.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    server.bind(("127.0.0.1", 0))
+    server.listen()
+    port = server.getsockname()[1]
+    client = socket.create_connection(("127.0.0.1", port))
+    accepted, _ = server.accept()
+    accepted.close()  # the server's side closes first: it is the one left in TIME_WAIT
+    time.sleep(0.05)
+    client.close()
+    server.close()
+    return int(port)
+
+
+def test_a_port_in_time_wait_is_not_in_use():
+    """Issue 25: "fabkit app ... --port": Ctrl-C, then start it again on the same port while a tab was open
+    (the browser's connection is in TIME_WAIT for 60 s): the port can be listened on (asyncio's
+    server, viser's, sets SO_REUSEADDR), so `check_port` must not refuse it as "in use"."""
+    from fabkit.cli.app import check_port
+
+    port = _leave_in_time_wait()
+    if TIME_WAIT not in _states(port):
+        pytest.skip("this kernel left no TIME_WAIT socket")
+    with socket.socket() as listener:  # what the server itself does: it can listen there
+        listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        listener.bind(("127.0.0.1", port))
+        listener.listen()
+    check_port("127.0.0.1", port)  # refused before: "--port: N on 127.0.0.1 is in use"
 
 
 def test_bad_robot_file_is_an_input_error(run_cli, tmp_path, monkeypatch):
