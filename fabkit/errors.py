@@ -56,3 +56,10 @@ class PartialBuildError(BuildError):
     def __init__(self, message: str, written: list) -> None:
         super().__init__(message)
         self.written = written
+
+
+class Interrupted(FabkitError):
+    """The process is stopping (Ctrl-C): a build or write still running in another thread (a page of
+    `fabkit app`) ends at its next step and writes nothing (exit 130, as the interrupt)."""
+
+    exit_code = 130

@@ -23,7 +23,7 @@ from typing import Any
 from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 
-from fabkit.errors import FabkitError, ParameterError, UsageError
+from fabkit.errors import FabkitError, Interrupted, ParameterError, UsageError
 from fabkit.generators.bom import CAD_INSTALL
 
 BUILD_CHOICES = ("all", "core", "laser", "print", "docs")
@@ -301,6 +301,8 @@ class LivePreview:
             return edit == self._edits and not self._closed
 
     def _loop(self) -> None:
+        from fabkit.bundle.writer import stopping
+
         done = 0
         while True:
             with self._wake:
@@ -317,8 +319,12 @@ class LivePreview:
                     value = preview(design, which, self.cad)
                     if not self._current(edit):
                         break
+                    if stopping():  # Ctrl-C: the server is going; nothing more to show
+                        return
                     self._show(which, value)
                 except Exception as exc:  # shown in the page; the next edit tries again
+                    if isinstance(exc, Interrupted) or stopping():  # Ctrl-C: quietly
+                        return
                     if not isinstance(exc, FabkitError):
                         traceback.print_exc(file=sys.stderr)
                     if self._current(edit):

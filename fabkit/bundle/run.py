@@ -10,6 +10,7 @@ import os
 import pickle
 import queue
 import signal
+import tempfile
 import threading
 import time
 from collections.abc import Callable, Iterable
@@ -33,7 +34,15 @@ from fabkit.bundle.workers import (
     start_server,
     uninterrupted,
 )
-from fabkit.bundle.writer import Product, Provenance, check_target, write_bundle
+from fabkit.bundle.writer import (
+    Product,
+    Provenance,
+    check_stopped,
+    check_target,
+    stopping,
+    write_bundle,
+    writing,
+)
 from fabkit.checks import Report, check_design
 from fabkit.errors import BuildError, PartialBuildError
 from fabkit.generators.bom import CAD_INSTALL
@@ -77,14 +86,19 @@ def _first_steps(steps: list[Step]) -> list[Step]:
     return first
 
 
-def _worker_signals() -> None:
+def _worker_signals(scratch: str) -> None:
     """In a worker: a Ctrl-C (sent by a terminal to the whole process group) is the parent's to
     handle, which stops the workers; SIGTERM ends a worker at once, without a traceback. A worker
     ends with the process that started it: the build, or the server the build started, which
-    itself ends with the build (:mod:`fabkit.bundle.lifetime`)."""
+    itself ends with the build (:mod:`fabkit.bundle.lifetime`).
+
+    A worker ended at once does not remove the temporary files of the step it was in (OCCT's
+    STEP and STL files): they go into ``scratch``, the build's own temporary folder, which the
+    build removes when its workers have ended."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     die_with_parent()
+    tempfile.tempdir = scratch
 
 
 @dataclasses.dataclass(frozen=True)
@@ -173,6 +187,9 @@ def _lacking(s: Step, unmade: Iterable[str]) -> list[str]:
 
 _POLL_S = 0.005
 """How often the build looks for a light step's outcome while it waits on its workers (s)."""
+_STOP_POLL_S = 0.1
+"""How often a build waiting on its workers only looks whether the process is stopping
+(:func:`fabkit.bundle.writer.stop_writing`, after Ctrl-C in `fabkit app`) (s)."""
 _STARTED = object()
 """A light step has started (its progress line is the build loop's to print)."""
 _SKIPPED = object()
@@ -209,7 +226,7 @@ class _LightSteps:
         artefacts: dict[str, Any] = self._inputs
         missing: set[str] = set()
         for s in self._steps:
-            if self._stopped.is_set():
+            if self._stopped.is_set() or stopping():  # the build loop raises the interrupt
                 return
             if _lacking(s, missing):
                 missing.update(s.makes)
@@ -289,6 +306,7 @@ def run_steps(
 
     def inline(todo: list[Step], roundtrip: bool = False) -> None:
         for s in todo:
+            check_stopped()
             if skipped(s):
                 continue
             progress(s.name)
@@ -315,10 +333,17 @@ def run_steps(
     chain = _chains(steps)
     running: dict[Future[Any], Step] = {}
     light = _LightSteps(first, inputs)
-    with ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_worker_signals) as pool:
+    with (
+        # removed after the pool, whose end waits for its workers (stopped ones too) to end
+        tempfile.TemporaryDirectory(prefix="fabkit-build-", ignore_cleanup_errors=True) as scratch,
+        ProcessPoolExecutor(
+            max_workers=workers, mp_context=context, initializer=_worker_signals, initargs=(scratch,)
+        ) as pool,
+    ):
         try:
             light.start()
             while pending or running or light.left:
+                check_stopped()  # a build in another thread than the one Ctrl-C stopped
                 # the light first steps run in a thread of this process meanwhile (the workers'
                 # server imports cadquery); what they make or how they fail is taken here
                 for s, value, outcome in light.done():
@@ -359,7 +384,7 @@ def run_steps(
                     missing = {n for s in pending for n in s.needs if n not in artefacts}
                     raise BuildError(f"no step makes {', '.join(sorted(missing))}")
                 else:
-                    done, _ = wait(running, return_when=FIRST_COMPLETED)
+                    done, _ = wait(running, timeout=_STOP_POLL_S, return_when=FIRST_COMPLETED)
                 for future in done:
                     s = running.pop(future)
                     try:
@@ -489,6 +514,7 @@ def make_artefacts(
         ) from None
     artefacts = _inputs(design, source, report)
     for s in steps:  # the artefacts the files of a build are made from, the same bytes
+        check_stopped(f"the {', '.join(names)} of {design.meta.name}")
         _result(s, _as_from_worker(s, _run(s.name, _arguments(s, artefacts))), artefacts, [])
     return {n: artefacts[n] for n in names}
 
@@ -557,57 +583,58 @@ def build(
     With ``keep_going`` (``--force``) every output that can be made is written and the others
     are listed in ``not-built.json``; then :class:`~fabkit.errors.PartialBuildError` (a
     :class:`BuildError`, exit 4) says so, with the files written."""
-    report = report if report is not None else check_design(design)
-    groups = tuple(groups)
-    provenance = _inputs(design, source, report)["provenance"]
-    absolute = Path(os.path.abspath(target))
-    check_target(absolute)
-    # refuse before the work: another design's bundle, changed files, mixed parameters
-    plan_rebuild(
-        absolute,
-        design=provenance.design,
-        params_sha256=provenance.params_sha256,
-        new_paths=[],
-        groups=groups,
-        all_groups=GROUPS,
-        clean=clean,
-        replace=replace,
-    )
-    started = time.perf_counter()
-    skipped = without_cad(groups, kind=design_kind(design))
-    products = make_products(
-        design,
-        source,
-        report,
-        groups=groups,
-        progress=progress,
-        workers=workers,
-        cad=not skipped,
-        notice=notice,
-        options=options,
-        keep_going=keep_going,
-    )
-    # a group left out in part keeps its files in the bundle (when the parameters are the same)
-    groups = tuple(g for g in groups if g not in {s.group for s in skipped})
-    missing = next((p for p in products if p.path == NOT_BUILT), None)  # by this build
-    products = _carry_not_built(absolute, groups, products, notice)
-    written = write_bundle(
-        target,
-        provenance,
-        products,
-        groups=groups,
-        clean=clean,
-        replace=replace,
-        notice=notice,
-        progress=lambda message: progress(f"{message} ({time.perf_counter() - started:.1f} s)"),
-    )
-    if missing is not None:
-        import json
-
-        names = [o["step"] for o in json.loads(missing.data)["outputs"]]
-        raise PartialBuildError(
-            f"{len(names)} outputs could not be made ({', '.join(names)}); everything else is "
-            f"written to {target}, and {NOT_BUILT} says why",
-            written,
+    with writing(os.path.abspath(target)):  # Ctrl-C in another thread: stopped at its next step
+        report = report if report is not None else check_design(design)
+        groups = tuple(groups)
+        provenance = _inputs(design, source, report)["provenance"]
+        absolute = Path(os.path.abspath(target))
+        check_target(absolute)
+        # refuse before the work: another design's bundle, changed files, mixed parameters
+        plan_rebuild(
+            absolute,
+            design=provenance.design,
+            params_sha256=provenance.params_sha256,
+            new_paths=[],
+            groups=groups,
+            all_groups=GROUPS,
+            clean=clean,
+            replace=replace,
         )
-    return written
+        started = time.perf_counter()
+        skipped = without_cad(groups, kind=design_kind(design))
+        products = make_products(
+            design,
+            source,
+            report,
+            groups=groups,
+            progress=progress,
+            workers=workers,
+            cad=not skipped,
+            notice=notice,
+            options=options,
+            keep_going=keep_going,
+        )
+        # a group left out in part keeps its files in the bundle (when the parameters are the same)
+        groups = tuple(g for g in groups if g not in {s.group for s in skipped})
+        missing = next((p for p in products if p.path == NOT_BUILT), None)  # by this build
+        products = _carry_not_built(absolute, groups, products, notice)
+        written = write_bundle(
+            target,
+            provenance,
+            products,
+            groups=groups,
+            clean=clean,
+            replace=replace,
+            notice=notice,
+            progress=lambda message: progress(f"{message} ({time.perf_counter() - started:.1f} s)"),
+        )
+        if missing is not None:
+            import json
+
+            names = [o["step"] for o in json.loads(missing.data)["outputs"]]
+            raise PartialBuildError(
+                f"{len(names)} outputs could not be made ({', '.join(names)}); everything else is "
+                f"written to {target}, and {NOT_BUILT} says why",
+                written,
+            )
+        return written

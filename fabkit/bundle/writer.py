@@ -8,6 +8,11 @@ write one file the same way, through a hidden temporary file beside it; :func:`w
 a folder of files (a trained model). Every failure to write is a :class:`BundleError` naming the
 path (exit 3); the hidden names (``.NAME.partial-PID...``, ``.NAME.old-PID-...``) are this
 module's, and :func:`remove_partials` removes those of an interrupted process.
+
+After Ctrl-C a process that builds in other threads than its main one (`fabkit app`'s pages) calls
+:func:`stop_writing`: from then on nothing is written (every write checks under one lock before
+it puts a file or a folder in place, so a bundle is either complete or absent) and the builds
+still running end at their next step (:func:`check_stopped`) with :class:`Interrupted`.
 """
 
 from __future__ import annotations
@@ -17,13 +22,14 @@ import hashlib
 import json
 import os
 import shutil
-from collections.abc import Callable, Iterable
+import threading
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 
 from fabkit.bundle.graph import GROUPS
 from fabkit.bundle.rebuild import carry_user_files, kept_notice, new_folder, plan_rebuild
-from fabkit.errors import BundleError
+from fabkit.errors import BundleError, Interrupted
 from fabkit.version import __version__
 
 MANIFEST_SCHEMA = "fabkit.manifest"
@@ -64,6 +70,72 @@ class Provenance:
         }
 
 
+class _Writes:
+    """The builds and writes running in this process, and whether it is stopping."""
+
+    def __init__(self) -> None:
+        self.changed = threading.Condition()
+        self.stopped = False
+        self.running: list[str] = []
+        self.in_place: set[str] = set()
+        """Of those running, the ones whose write is done (put in place): they are complete."""
+
+
+_WRITES = _Writes()
+
+
+@contextlib.contextmanager
+def writing(what: Path | str) -> Iterator[None]:
+    """A build or write of ``what`` in progress: :func:`stop_writing` waits for it to end. Raises
+    :class:`Interrupted` when the process is already stopping."""
+    with _WRITES.changed:
+        if _WRITES.stopped:
+            raise Interrupted(f"{what}: interrupted; nothing written")
+        _WRITES.running.append(str(what))
+    try:
+        yield
+    finally:
+        with _WRITES.changed:
+            _WRITES.running.remove(str(what))
+            if str(what) not in _WRITES.running:  # a build and its write have the same name
+                _WRITES.in_place.discard(str(what))
+            _WRITES.changed.notify_all()
+
+
+def stopping() -> bool:
+    """True once :func:`stop_writing` was called: the process is stopping."""
+    return _WRITES.stopped
+
+
+def check_stopped(what: Path | str = "the build") -> None:
+    """Raise :class:`Interrupted` once the process is stopping (a build's loop asks between steps)."""
+    if _WRITES.stopped:
+        raise Interrupted(f"{what}: interrupted; nothing written")
+
+
+@contextlib.contextmanager
+def _putting_in_place(what: Path | str) -> Iterator[None]:
+    """Around the one operation that makes a write visible (a rename, a new folder): it happens
+    wholly before :func:`stop_writing` or not at all."""
+    with _WRITES.changed:
+        check_stopped(what)
+        yield
+        if str(what) in _WRITES.running:
+            _WRITES.in_place.add(str(what))
+
+
+def stop_writing(timeout: float = 30.0) -> list[str]:
+    """After Ctrl-C, in a process whose other threads may be building: nothing is written from now
+    on, and this waits (at most ``timeout`` s) until the builds and writes still running have
+    ended and removed what they had begun. Returns what they were building (none of it was
+    written)."""
+    with _WRITES.changed:
+        _WRITES.stopped = True
+        stopped = [w for w in dict.fromkeys(_WRITES.running) if w not in _WRITES.in_place]
+        _WRITES.changed.wait_for(lambda: not _WRITES.running, timeout)
+    return stopped
+
+
 def _cannot(path: Path | str, exc: OSError, what: str = "cannot write") -> BundleError:
     return BundleError(f"{path}: {what} ({exc.strerror or exc})")
 
@@ -78,6 +150,7 @@ def write_file(path: str | Path, data: bytes, *, parents: bool = False) -> None:
     if path.exists() and not path.is_file() and not path.is_dir():
         # a device or a pipe (-o /dev/null, -o /dev/stdout, a FIFO): written into, never replaced
         # by a file (as root, a rename onto /dev/null replaces the machine's /dev/null)
+        check_stopped(path)
         try:
             with path.open("wb") as stream:
                 stream.write(data)
@@ -86,8 +159,10 @@ def write_file(path: str | Path, data: bytes, *, parents: bool = False) -> None:
         return
     tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
     try:
-        tmp.write_bytes(data)
-        os.replace(tmp, path)
+        with writing(path):
+            tmp.write_bytes(data)
+            with _putting_in_place(path):
+                os.replace(tmp, path)
     except BaseException as exc:
         with contextlib.suppress(OSError):  # a folder that is a file, say: no partial file either
             tmp.unlink(missing_ok=True)
@@ -110,7 +185,9 @@ def write_text(text: str, dest: str | Path | None) -> None:
 def make_folder(folder: str | Path) -> None:
     """``folder`` and its missing parents; a :class:`BundleError` when that cannot be done."""
     try:
-        Path(folder).mkdir(parents=True, exist_ok=True)
+        if not Path(folder).is_dir():
+            with _putting_in_place(folder):
+                Path(folder).mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise _cannot(folder, exc, "cannot create the folder") from None
 
@@ -131,18 +208,13 @@ def write_folder(folder: str | Path, files: dict[str, bytes]) -> list[str]:
         raise BundleError(f"{folder}: exists and is not a folder")
     tmp: Path | None = None
     try:
-        tmp = new_folder(folder.parent, f".{folder.name}.partial-{os.getpid()}-")
-        for name, data in files.items():
-            dest = tmp / _safe_relative(name)
-            dest.parent.mkdir(parents=True, exist_ok=True)  # "meshes/NAME.stl"
-            dest.write_bytes(data)
-        if folder.exists():
-            old = new_folder(folder.parent, f".{folder.name}.old-{os.getpid()}-")
-            os.rename(folder, old / "bundle")
-            os.rename(tmp, folder)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.rename(tmp, folder)
+        with writing(folder):
+            tmp = new_folder(folder.parent, f".{folder.name}.partial-{os.getpid()}-")
+            for name, data in files.items():
+                dest = tmp / _safe_relative(name)
+                dest.parent.mkdir(parents=True, exist_ok=True)  # "meshes/NAME.stl"
+                dest.write_bytes(data)
+            _swap_in(tmp, folder)
     except OSError as exc:
         if tmp is not None:
             shutil.rmtree(tmp, ignore_errors=True)
@@ -152,6 +224,19 @@ def write_folder(folder: str | Path, files: dict[str, bytes]) -> list[str]:
             shutil.rmtree(tmp, ignore_errors=True)
         raise
     return list(files)
+
+
+def _swap_in(tmp: Path, target: Path) -> None:
+    """Put the finished folder ``tmp`` in place of ``target`` (which may exist), as one step for
+    :func:`stop_writing`: a second Ctrl-C's cleanup finds ``target`` whole, the old or the new."""
+    with _putting_in_place(target):
+        if target.exists():
+            old = new_folder(target.parent, f".{target.name}.old-{os.getpid()}-")
+            os.rename(target, old / "bundle")
+            os.rename(tmp, target)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.rename(tmp, target)
 
 
 def remove_partials(target: str | Path) -> None:
@@ -275,29 +360,24 @@ def write_bundle(
     manifest = Product("manifest", "manifest.json", manifest_bytes(provenance, products))
     written = [*products, manifest]
     progress(f"write {len(written)} files")
-    try:
-        tmp = new_folder(parent, f".{target.name}.partial-{os.getpid()}-")
-    except OSError as exc:
-        raise _cannot(target, exc) from None
-    try:
-        for p in written:
-            dest = tmp / _safe_relative(p.path)
-            dest.parent.mkdir(parents=True, exist_ok=True)
-            dest.write_bytes(p.data)
-        carry_user_files(target, tmp, plan.user_files)
-        if target.exists():
-            old = new_folder(parent, f".{target.name}.old-{os.getpid()}-")
-            os.rename(target, old / "bundle")
-            os.rename(tmp, target)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.rename(tmp, target)
-    except OSError as exc:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise _cannot(target, exc) from None
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+    with writing(target):
+        try:
+            tmp = new_folder(parent, f".{target.name}.partial-{os.getpid()}-")
+        except OSError as exc:
+            raise _cannot(target, exc) from None
+        try:
+            for p in written:
+                dest = tmp / _safe_relative(p.path)
+                dest.parent.mkdir(parents=True, exist_ok=True)
+                dest.write_bytes(p.data)
+            carry_user_files(target, tmp, plan.user_files)
+            _swap_in(tmp, target)
+        except OSError as exc:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise _cannot(target, exc) from None
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
     if plan.user_files:
         notice(kept_notice(plan))
     return written

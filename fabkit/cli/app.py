@@ -1,7 +1,9 @@
 """`fabkit app [ROBOT]`: the live browser app (viser) with its three pages, Reconfigure, Design
 and Tendon robot (docs/app.md). It binds to 127.0.0.1 unless ``--host`` says otherwise, writes
 only into its output folder (``-o``, through :mod:`fabkit.bundle.writer`) and runs until Ctrl-C:
-then it stops the server, removes what an unfinished write had begun and exits 130.
+then it stops the builds and writes the pages are running (at their next step; a bundle is either
+complete or absent, and it names those it stopped), stops the server, removes what an unfinished
+write had begun and exits 130.
 
 Exit codes as `fabkit` (:mod:`fabkit.cli.common`): 2 invalid input (a bad robot, design or model
 file, a port in use), 130 interrupted.
@@ -13,6 +15,7 @@ import argparse
 import errno
 import os
 import socket
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -43,12 +46,18 @@ def check_port(host: str, port: int) -> None:
             raise UsageError(f"--host/--port: cannot listen on {host}:{port} ({exc.strerror})") from None
 
 
+def _shown(path: str) -> str:
+    """``path`` as the user named it: relative to the working folder when it is inside it."""
+    relative = os.path.relpath(path)
+    return path if relative.startswith("..") else relative
+
+
 def cmd_app(args: argparse.Namespace) -> int:
     from fabkit.app.design import DesignState
     from fabkit.app.reconfigure import ReconfigureState
     from fabkit.app.server import AppConfig, serve
     from fabkit.app.tendon import TendonState
-    from fabkit.bundle.writer import remove_partials
+    from fabkit.bundle.writer import remove_partials, stop_writing
 
     if args.model is not None and args.continuum is not None:
         raise UsageError(
@@ -74,9 +83,14 @@ def cmd_app(args: argparse.Namespace) -> int:
         raise UsageError([f"--model: {m}" for m in exc.messages]) from None
 
     def cleanup() -> None:
+        # a page's build (a callback thread of the server) ends at its next step and writes
+        # nothing from now on: a bundle is either complete (done before the Ctrl-C) or absent
+        stopped = stop_writing()
         server.stop()
         for target in list(config.targets):
             remove_partials(target)
+        for what in stopped:
+            print(f"fabkit app: stopped before it was written: {_shown(what)}", file=sys.stderr)
 
     def ready(url: str) -> None:
         print(f"fabkit app: {url} (Ctrl-C stops it)", flush=True)

@@ -15,6 +15,7 @@ independent solve puts the tip where the readout says, near the target.
 
 from __future__ import annotations
 
+import contextlib
 import io
 import json
 import math
@@ -23,6 +24,7 @@ import re
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 import zipfile
 from collections.abc import Iterator
@@ -310,3 +312,61 @@ def test_tendon_robot_in_the_browser(tmp_path, trained_model):
         assert np.abs(_numbers(text, "tip") - reached.tip_mm).max() < 0.1, (text, reached.tip_mm)
         miss = np.linalg.norm(reached.tip_mm - target)
         assert miss < E_C_MM and miss < np.linalg.norm(tip - target), (miss, text)
+
+
+def _leftovers(folder: Path) -> list[str]:
+    """What an unfinished write leaves in ``folder``: hidden files and folders (the writer's
+    ``.NAME.partial-PID...``, ``.NAME.old-PID-...``), anywhere below it."""
+    return sorted(p.relative_to(folder).as_posix() for p in folder.rglob(".*")) if folder.exists() else []
+
+
+def _complete(bundle: Path) -> bool:
+    """The bundle holds exactly the files its manifest lists, each with the manifest's hash."""
+    import hashlib
+
+    manifest = json.loads((bundle / "manifest.json").read_text("utf-8"))
+    listed = {f["path"]: f["sha256"] for f in manifest["files"]}
+    found = {
+        p: hashlib.sha256(data).hexdigest() for p, data in _files(bundle).items() if p != "manifest.json"
+    }
+    return found == listed
+
+
+def test_ctrl_c_while_a_build_runs(tmp_path, monkeypatch):
+    """Issue 25: "runs until Ctrl-C" and the CLI's rule "Ctrl-C: exit 130, nothing left behind",
+    with a Design-page Build of every file in flight (its workers making the printed parts): the
+    app ends promptly with 130 and no traceback, and its output folder holds no partial bundle,
+    hidden or not, and its temporary folder nothing the build had begun."""
+    # the app's temporary folder, its workers' too: short (the workers' server listens on a socket
+    # there, whose path may have 107 bytes at most)
+    temporary = Path(tempfile.mkdtemp(prefix="fk-"))
+    with contextlib.ExitStack() as stack:
+        stack.callback(shutil.rmtree, temporary, ignore_errors=True)
+        with monkeypatch.context() as env:  # not the browser's
+            env.setenv("TMPDIR", str(temporary))
+            app = stack.enter_context(app_running(tmp_path))
+        page = stack.enter_context(browser_on(app))
+        _choose(page, "Page", "Design")
+        _wait_text(page, "design-summary", "every design rule passes")
+        assert page.get_by_label("Build files", exact=True).input_value() == "all"
+        page.get_by_role("button", name="Build zip").click()
+        _wait_text(page, "build-status", "building")
+        time.sleep(1.0)  # the build's workers are busy with the printed parts by now
+        started = time.monotonic()
+        code, err = app.interrupt()
+        took = time.monotonic() - started
+        assert sorted(temporary.iterdir()) == []
+    assert code == 130, err
+    assert not any(word in err for word in ("Traceback", "Exception", "Warning")), err
+    assert err.endswith("fabkit: interrupted; nothing left behind\n"), err
+    assert _leftovers(app.output) == []
+    # the bundle is complete (built before the Ctrl-C) or absent, and then the app says so
+    bundle = app.output / "bundles" / "tutorial-001"
+    if bundle.exists():
+        assert _complete(bundle)
+    else:
+        assert "fabkit app: stopped before it was written: out/bundles/tutorial-001\n" in err, err
+        assert not (app.output / "bundles").exists() or not any((app.output / "bundles").iterdir())
+    # the server's own stop takes up to a few seconds (viser joins its event loop); the build's
+    # workers stop at once and the build at its next look (0.1 s), not when it would be done
+    assert took < 10, took
