@@ -268,12 +268,13 @@ PRINT_TURNS: dict[str, tuple[tuple[float, float, float], ...]] = {
     "base-housing": ((1, 0, 0), (0, -1, 0), (0, 0, -1)),
     "base-flange": ((1, 0, 0), (0, -1, 0), (0, 0, -1)),
     "distal-housing": ((0, 0, 1), (0, 1, 0), (-1, 0, 0)),
-    "distal-end": ((0, 0, 1), (0, 1, 0), (-1, 0, 0)),
+    "distal-end": ((1, 0, 0), (0, 0, -1), (0, 1, 0)),
 }
 """The turn (rows of a rotation, applied to the part as made) of each part that does not print as
 made: the housings of joint 1 and its flange upside down (the pocket and the spigot open upwards,
-no bridge over the servo), joint 2's housing on its mounting face and the distal end on its
-socket's closed end (its bore open upwards); the others as made, on their lower face."""
+no bridge over the servo), joint 2's housing on its mounting face and the distal end on a flat
+side of its socket (the socket's closed end is narrower than the disc, which stands out past it:
+on that end the part would rest on the disc's rim); the others as made, on their lower face."""
 
 NEEDS_SUPPORT = ("distal-housing", "distal-end")
 """The parts whose print orientation leaves an overhang (joint 2's bearing seat and horn hole lie

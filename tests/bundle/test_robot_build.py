@@ -491,3 +491,18 @@ def test_robot_description_weighs_the_built_parts(bundle, solids):
     by_name = {model.body(i).name: float(model.body_mass[i]) for i in range(model.nbody)}
     assert by_name["distal_link"] == pytest.approx(masses["distal_link"], rel=1e-9)
     assert by_name["malleable_link"] == pytest.approx(masses["malleable_link"], rel=1e-9)
+
+
+def test_every_printed_part_stands_on_a_flat_face(bundle):
+    """Each part's 3MF, read back by trimesh, rests on a face of at least 1 cm2 (a first layer a
+    printer holds): the faces at its lowest height that face the bed."""
+    import trimesh
+
+    for path in sorted((bundle / "print").glob("*.3mf")):
+        if path.name.startswith("plate-") or path.name.startswith("robot-"):
+            continue
+        mesh = trimesh.load(path, force="mesh")
+        low = mesh.vertices[:, 2].min()
+        on_bed = (mesh.triangles[:, :, 2].max(axis=1) < low + 0.01) & (mesh.face_normals[:, 2] < -0.99)
+        area = float(mesh.area_faces[on_bed].sum())
+        assert area >= 100.0, f"{path.name} rests on {area:.1f} mm2"
