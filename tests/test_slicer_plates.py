@@ -9,19 +9,17 @@ from __future__ import annotations
 
 import csv
 import json
-import os
 import re
 import subprocess
-import sys
 import tomllib
 from pathlib import Path
 
 import pytest
 
 from fabkit.slicing import executable, parse_gcode
+from tests.own_process import fabkit_in_own_process
 from tests.slicer import needs_slicer
 
-ROOT = Path(__file__).resolve().parents[1]
 PRESETS = ["tutorial", "chapter", "chapter-continuum"]
 
 
@@ -32,15 +30,7 @@ def bundle(request, tmp_path_factory) -> Path:
         pytest.skip("prusa-slicer is not on the PATH (CI installs Debian's prusa-slicer package)")
     pytest.importorskip("cadquery", reason="the plates are CAD parts (fabkit-malleable[print])")
     target = tmp_path_factory.mktemp("plates") / request.param
-    env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
-    done = subprocess.run(
-        [sys.executable, "-m", "fabkit", "build", "--preset", request.param, "-o", str(target), "-q"],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=900,
-    )
-    assert done.returncode == 0, done.stderr
+    fabkit_in_own_process("build", "--preset", request.param, "-o", str(target), "-q")
     return target
 
 

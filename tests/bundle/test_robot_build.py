@@ -13,10 +13,7 @@ from __future__ import annotations
 import csv
 import itertools
 import math
-import os
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -25,12 +22,12 @@ import pytest
 from fabkit.api import load_robot
 from fabkit.params import LinkDesign
 from fabkit.params.load import validate
+from tests.own_process import fabkit_in_own_process
 from tests.slicer import needs_slicer
 from tests.step_files import common_volume, named_solids, volume
 
 pytestmark = pytest.mark.cad
 
-ROOT = Path(__file__).resolve().parents[2]
 ROBOT, SPEC, _ = load_robot(None)
 LINK = validate(LinkDesign, {}, "default design")  # the built-in robot's link takes the default design
 FIT = LINK.printer.fit_clearance
@@ -55,15 +52,7 @@ def bundle(tmp_path_factory) -> Path:
     """Built once by the real command in its own process (its workers must not inherit this
     session's OCCT threads)."""
     target = tmp_path_factory.mktemp("robot") / "robot"
-    env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
-    done = subprocess.run(
-        [sys.executable, "-m", "fabkit", "robot", "build", "-o", str(target), "-q"],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=900,
-    )
-    assert done.returncode == 0, done.stderr
+    fabkit_in_own_process("robot", "build", "-o", str(target), "-q")
     return target
 
 

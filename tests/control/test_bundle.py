@@ -9,11 +9,9 @@ import hashlib
 import itertools
 import json
 import math
-import os
 import re
 import shutil
 import subprocess
-import sys
 import tomllib
 from pathlib import Path
 
@@ -24,8 +22,8 @@ pytest.importorskip("cadquery")
 
 from fabkit.derived.continuum import derive_continuum as derive  # noqa: E402
 from fabkit.params import ContinuumDesign, load_design, load_preset  # noqa: E402
+from tests.own_process import fabkit_in_own_process  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[2]
 DESIGN = load_preset("chapter-continuum", ContinuumDesign)
 D = derive(DESIGN)
 BED = (DESIGN.printer.build_x, DESIGN.printer.build_y)
@@ -46,15 +44,7 @@ def bundle(tmp_path_factory) -> Path:
     """Built once by the real command in its own process: the build forks workers, which must not
     inherit this test session's native threads (OCCT, lib3mf) from other tests."""
     target = tmp_path_factory.mktemp("continuum") / "robot"
-    env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
-    done = subprocess.run(
-        [sys.executable, "-m", "fabkit", "control", "build", "chapter-continuum", "-o", str(target), "-q"],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=600,
-    )
-    assert done.returncode == 0, done.stderr
+    fabkit_in_own_process("control", "build", "chapter-continuum", "-o", str(target), "-q", timeout=600)
     return target
 
 
