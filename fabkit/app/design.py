@@ -12,6 +12,7 @@ parameter file into the app's output folder (`fabkit build OUT/designs/NAME-HASH
 
 from __future__ import annotations
 
+import contextlib
 import shlex
 import sys
 import threading
@@ -300,10 +301,8 @@ def preview(design: Any, which: str, cad: bool | None = None) -> Any:
 
     if which not in PREVIEWS:
         raise UsageError(f"preview: {which!r} is not one of {', '.join(PREVIEWS)}")
-    if which == "link_glb":
-        with _CAD:
-            return make_artefacts(design, (which,), cad=cad)[which]
-    return make_artefacts(design, (which,), cad=cad)[which]
+    with _CAD if which == "link_glb" else contextlib.nullcontext():
+        return make_artefacts(design, (which,), cad=cad)[which]
 
 
 class LivePreview:
@@ -430,7 +429,6 @@ class DesignPage:
         self.live = LivePreview(self._show_preview, self._preview_failed)
         self.visible = False
         self.to_draw: Any = None
-        self.sheets = 0
         self.view: tuple[tuple[float, ...], tuple[float, ...]] | None = None
         """The camera (position, look-at; m) framing the link, once it is drawn."""
         self.refresh()
@@ -511,7 +509,6 @@ class DesignPage:
     def _show_preview(self, which: str, value: Any) -> None:
         if which == "sheet_previews":
             self._show_sheets(value)
-            self.sheets = len(value)
             then = (
                 "drawing the assembled link ..."
                 if self.live.cad
@@ -530,7 +527,8 @@ class DesignPage:
             self._frame(value)
         self.preview_status.content = self.status_html(
             True,
-            f"{self.sheets} laser sheet picture(s) and the assembled link of {self.state.name} as edited",
+            f"{len(self.images)} laser sheet picture(s) and the assembled link of {self.state.name} "
+            "as edited",
             "preview-status",
         )
 

@@ -281,8 +281,6 @@ class ReconfigurePage:
         cands = self.state.synthesize()
         with self.client.atomic():
             scene = self.client.scene
-            scene.add_frame("/reconfigure/candidates", show_axes=False)
-            self.candidate_handles = {}
             # the distal link is one rigid body whatever the link's shape: one mesh, put at the
             # chosen candidate's pose (_chosen_changed)
             distal = Material("distal_link", COLOURS["distal_link"])
