@@ -267,6 +267,17 @@ class _LightSteps:
 Failed = Callable[[Step, str], None]
 
 
+def _pool(workers: int, context: multiprocessing.context.BaseContext, scratch: str) -> ProcessPoolExecutor:
+    """The build's worker pool, made with SIGINT and SIGTERM held: its queues' semaphores are
+    named ones, each registered with multiprocessing's resource tracker and then given the
+    finaliser that removes it, and an interrupt between the two leaves one behind (the tracker
+    warns of it as the build exits)."""
+    with uninterrupted():
+        return ProcessPoolExecutor(
+            max_workers=workers, mp_context=context, initializer=_worker_signals, initargs=(scratch,)
+        )
+
+
 def run_steps(
     steps: list[Step],
     inputs: dict[str, Any],
@@ -336,9 +347,7 @@ def run_steps(
     with (
         # removed after the pool, whose end waits for its workers (stopped ones too) to end
         tempfile.TemporaryDirectory(prefix="fabkit-build-", ignore_cleanup_errors=True) as scratch,
-        ProcessPoolExecutor(
-            max_workers=workers, mp_context=context, initializer=_worker_signals, initargs=(scratch,)
-        ) as pool,
+        _pool(workers, context, scratch) as pool,
     ):
         try:
             light.start()
