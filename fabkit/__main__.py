@@ -28,6 +28,8 @@ def run() -> None:
     try:
         from fabkit.cli import main
 
+        if _seen:  # swallowed by an import's `except ImportError` (an extension module's reports it so)
+            raise KeyboardInterrupt
         code = main()
     except BaseException:
         if not _seen:

@@ -173,3 +173,45 @@ def test_sigint_during_the_cad_import_of_a_rebuild_keeps_the_old_bundle(tmp_path
     after = {p.relative_to(tmp_path): p.read_bytes() for p in (tmp_path / "bundle").rglob("*") if p.is_file()}
     assert after == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bundle"]
+
+
+SWALLOWED = """
+import os, signal, sys, time
+import fabkit.checks.report as report
+from fabkit.cli import main
+
+checked = report.check_design
+
+
+def check_design(design):
+    # what a library's optional import does to a Ctrl-C that lands in an extension module's
+    # initialisation: reported as an ImportError, and that one swallowed
+    try:
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(1)
+        except KeyboardInterrupt as exc:
+            raise ImportError("interrupted in the extension's initialisation") from exc
+    except ImportError:
+        pass
+    return checked(design)
+
+
+report.check_design = check_design
+sys.exit(main(["build", "--preset", "tutorial", "-o", "bundle", "--only", "laser"]))
+"""
+
+
+def test_an_interrupt_swallowed_where_it_landed_still_stops_the_build(tmp_path):
+    run = subprocess.run(
+        [sys.executable, "-c", SWALLOWED],
+        cwd=tmp_path,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 130, run.stderr
+    assert run.stderr.strip().splitlines()[-1] == "fabkit: interrupted; nothing left behind", run.stderr
+    assert "Traceback" not in run.stderr, run.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == []

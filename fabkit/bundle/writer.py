@@ -102,8 +102,17 @@ def writing(what: Path | str) -> Iterator[None]:
             _WRITES.changed.notify_all()
 
 
+def refuse_writes() -> None:
+    """From now on nothing is written and the builds running end at their next step, without
+    waiting for them: what a signal handler calls (it takes no lock), so that an interrupt which
+    the code it landed in swallowed (a library's ``except ImportError`` around an optional
+    import: an extension module reports a KeyboardInterrupt in its initialisation so) still
+    stops the build."""
+    _WRITES.stopped = True
+
+
 def stopping() -> bool:
-    """True once :func:`stop_writing` was called: the process is stopping."""
+    """True once :func:`stop_writing` or :func:`refuse_writes` was called: the process is stopping."""
     return _WRITES.stopped
 
 

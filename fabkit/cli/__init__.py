@@ -81,7 +81,10 @@ def main(argv: list[str] | None = None) -> int:
     with INTERRUPTS:
         try:
             args = make_parser(argv).parse_args(argv)
-            return args.func(args)
+            code = args.func(args)
+            if INTERRUPTS.seen:  # swallowed where it landed; the writes were refused from then on
+                return INTERRUPTS.report()
+            return code
         except SystemExit:
             if INTERRUPTS.seen:
                 return INTERRUPTS.report()

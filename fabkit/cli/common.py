@@ -16,6 +16,8 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
+from fabkit.bundle.writer import refuse_writes
+
 #: exit codes: 0 success; 1 design-rule errors, requirements that cannot be met, an unreachable
 #: target, a solve that did not converge; 2 invalid input or usage (nothing written); 3 an output
 #: that cannot be written; 4 an output that could not be generated; 130 interrupted
@@ -45,6 +47,7 @@ class _Interrupts:
 
     def _raise(self, signum: int, frame: object) -> None:
         self.seen = True
+        refuse_writes()  # should the code it lands in swallow the KeyboardInterrupt
         raise KeyboardInterrupt
 
     def __enter__(self) -> _Interrupts:
