@@ -104,7 +104,7 @@ def plate_3mfs(
     design: ContinuumDesign, provenance: Provenance, plates: list, parts: list, print_meshes: dict
 ) -> tuple[Any]:
     """The plates as PrusaSlicer projects, as the link's (:func:`fabkit.bundle.steps.plate_3mfs`)."""
-    return (plate_projects(design, provenance, plates, parts, print_meshes),)
+    return (plate_projects(design.materials.names(), provenance, plates, parts, print_meshes),)
 
 
 @step("continuum-slicer-profiles", "print", needs=("design",), kind=KIND)

@@ -16,7 +16,7 @@ from __future__ import annotations
 from typing import Any
 
 from fabkit.bundle.graph import step
-from fabkit.bundle.steps import part_products, plate_pictures
+from fabkit.bundle.steps import part_estimates, part_products, plate_pictures, plate_projects
 from fabkit.bundle.writer import Product, Provenance
 from fabkit.derived.robot import RobotDerived as Derived
 from fabkit.params.robot import RobotFile
@@ -55,9 +55,7 @@ def terminations(derived: Derived) -> tuple[Any]:
     "robot-part-files", "print", needs=("design", "provenance", "parts", "part_meshes"), heavy=True, kind=KIND
 )
 def part_files(design: RobotFile, provenance: Provenance, parts: list, part_meshes: dict) -> list[Product]:
-    from fabkit.generators.robot_parts import print_mesh
-
-    return part_products(parts, part_meshes, _materials(design), provenance, print_mesh)
+    return part_products(parts, part_meshes, _materials(design), provenance)
 
 
 @step(
@@ -69,9 +67,8 @@ def part_files(design: RobotFile, provenance: Provenance, parts: list, part_mesh
 )
 def plates(derived: Derived, parts: list, part_meshes: dict) -> tuple[Any, Any]:
     from fabkit.generators.plates import laid_flat, mesh_footprints, plan_plates
-    from fabkit.generators.robot_parts import print_mesh
 
-    flat = {p.name: laid_flat(print_mesh(p.name, part_meshes[p.name])) for p in parts}
+    flat = {p.name: laid_flat(part_meshes[p.name]) for p in parts}
     pr = derived.link_design.printer
     return plan_plates(mesh_footprints(parts, flat), (pr.build_x, pr.build_y), spacing=PLATE_SPACING_MM), flat
 
@@ -82,27 +79,10 @@ def plates(derived: Derived, parts: list, part_meshes: dict) -> tuple[Any, Any]:
 def plate_files(
     design: RobotFile, provenance: Provenance, parts: list, plates: list, print_meshes: dict
 ) -> list[Product]:
-    from fabkit.exporters import export
-    from fabkit.generators.prints import bodies_project
-
-    materials = _materials(design)
-    kinds = {p.name: p.material for p in parts}
-    products = []
-    for plate in plates:
-        names = sorted({item.part for item in plate.items})
-        meta = provenance.fields(
-            title=f"{plate.name} ({materials[plate.material]})",
-            material=materials[plate.material],
-            bed_mm=f"{plate.bed[0]:g} x {plate.bed[1]:g}",
-        )
-        project = bodies_project(
-            [(n, kinds[n], print_meshes[n]) for n in names],
-            [(item.part, item.dx, item.dy) for item in plate.items],
-            materials,
-            meta,
-        )
-        products.append(Product("print-plate", f"print/{plate.name}.3mf", export(project, "3mf")))
-    return products
+    """The plates as PrusaSlicer projects, as the link's (:func:`fabkit.bundle.steps.plate_projects`:
+    the slicer's support on for the parts that need it)."""
+    projects = plate_projects(_materials(design), provenance, plates, parts, print_meshes)
+    return [Product("print-plate", f"print/{name}.3mf", data) for name, data in projects.items()]
 
 
 @step(
@@ -270,15 +250,13 @@ def bom(
 ) -> tuple[Any]:
     """The parts list; the filament is the print model's over the plates (parts, support and skirt,
     as the link's BOM takes it) on the parts' print meshes, so only with the CAD stack."""
-    from fabkit.generators.plates import plate_figures, plate_filament, print_estimates
+    from fabkit.generators.plates import plate_figures, plate_filament
     from fabkit.generators.robot_docs import bill_of_materials
 
     filament = None
     if parts is not None and print_meshes is not None and plates is not None:
         link = derived.link_design
-        estimates = print_estimates(
-            link, {p.name: (p.material, p.count, print_meshes[p.name]) for p in parts}
-        )
+        (estimates,) = part_estimates(link, parts, print_meshes)
         filament = sum(plate_filament(plate_figures(link, plates, estimates, None)).values())
     return (bill_of_materials(design, derived, filament),)
 
@@ -352,12 +330,8 @@ def guide(
     """The assembly guide; without the CAD stack it has no print list or pictures."""
     from fabkit.exporters import export
     from fabkit.generators import robot_docs
-    from fabkit.generators.robot_parts import NEEDS_SUPPORT
 
-    prints = [
-        [f"print/{p.name}.3mf", str(p.count), p.role + ("; needs support" if p.name in NEEDS_SUPPORT else "")]
-        for p in parts or []
-    ]
+    prints = [[f"print/{p.name}.3mf", str(p.count), f"{p.role}; {p.orientation}"] for p in parts or []]
     prints += [
         [
             f"print/{plate.name}.3mf",

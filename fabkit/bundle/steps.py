@@ -342,15 +342,14 @@ def plate_3mfs(
     """Print-ready plates as 3MF bytes by plate name: every copy of every part on the bed, one
     material per plate, the slicer's support on for the parts that need it (the files, and what
     ``--slice`` hands to PrusaSlicer)."""
-    return (plate_projects(design, provenance, plates, parts, part_meshes),)
+    return (plate_projects(design.materials.names(), provenance, plates, parts, part_meshes),)
 
 
 def part_products(
-    parts: list, meshes: dict, materials: dict[str, str], provenance: Provenance, turn: Any = None
+    parts: list, meshes: dict, materials: dict[str, str], provenance: Provenance
 ) -> list[Product]:
     """Each printed part of a continuum robot or a robot as ``print/NAME`` STEP (its solid), 3MF
-    (its mesh, turned into print orientation by ``turn(name, mesh)`` when given) and STL (its mesh
-    as modelled); ``materials``: material name by kind."""
+    and STL (its mesh), all three in its print orientation; ``materials``: material name by kind."""
     from fabkit.exporters import export
     from fabkit.generators.prints import part_project
     from fabkit.generators.solids import SolidModel
@@ -360,8 +359,7 @@ def part_products(
         mesh = meshes[part.name]
         meta = provenance.fields(title=part.name, material=materials[part.material], copies=str(part.count))
         stem = f"print/{part.name}"
-        printed = mesh if turn is None else turn(part.name, mesh)
-        project = part_project(part.name, part.material, printed, materials, meta)
+        project = part_project(part.name, part.material, mesh, materials, meta)
         products += [
             Product("print-part", f"{stem}.step", export(SolidModel.solid(part.name, part.solid), "step")),
             Product("print-part", f"{stem}.3mf", export(project, "3mf")),
@@ -370,13 +368,15 @@ def part_products(
     return products
 
 
-def plate_projects(design: Any, provenance: Provenance, plates: list, parts: list, meshes: dict) -> dict:
-    """The plates of a design (a link's or a continuum robot's) as 3MF bytes by plate name;
-    ``meshes``: each part's mesh in print orientation."""
+def plate_projects(
+    materials: dict[str, str], provenance: Provenance, plates: list, parts: list, meshes: dict
+) -> dict:
+    """The plates of a design (a link's, a continuum robot's, a robot's) as 3MF bytes by plate
+    name, the slicer's support on for the parts that need it; ``materials``: material name by
+    kind; ``meshes``: each part's mesh in print orientation."""
     from fabkit.exporters import export
     from fabkit.generators.prints import PART_SUPPORT, plate_project
 
-    materials = design.materials.names()
     kinds = {p.name: (p.material, meshes[p.name]) for p in parts}
     supported = {p.name: PART_SUPPORT for p in parts if p.support.needed}
     return {

@@ -46,6 +46,10 @@ class Part:
     mesh: Mesh | None = None
     """The printed mesh of ``solid`` (:func:`~fabkit.generators.mesh.mesh_of`), made with the
     part, the one its support was estimated on and its STL and 3MF carry (None: mesh it)."""
+    placement: np.ndarray | None = None
+    """(4, 4): the rigid transform that took the part from the frame it was modelled in to its
+    print orientation (``solid``), for a part that an assembly places as modelled (a robot's: its
+    assembly puts ``solid`` back with the inverse); None: modelled as it prints."""
     bodies: list[Part] = field(default_factory=list)
     """An assembly within an assembly (the link's spine): its named bodies, in the frame they were
     made in; ``solid`` is their compound, located (``Shape.moved``) where the part goes."""
@@ -292,6 +296,19 @@ SUPPORT_EQUAL_REL = 0.02
 0.2 mm grid: a disc turned over on its other face, the same shape, differs by 0.8 %)."""
 
 
+_X, _Y = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)
+RESTING_FACES: dict[str, tuple[Rotation, ...]] = {
+    "as modelled, on its bottom face": (),
+    "upside down, on its top face": ((_X, 180.0),),
+    "on its -y side": ((_X, 90.0),),
+    "on its +y side": ((_X, -90.0),),
+    "on its +x side": ((_Y, 90.0),),
+    "on its -x side": ((_Y, -90.0),),
+}
+"""The six ways a part modelled square to its axes can rest on the bed (each face of its box
+down), in order of preference: the candidates of a part with no way of its own (a robot's)."""
+
+
 @dataclass(frozen=True)
 class Orientation:
     """One way a part can stand on the bed, and the support it needs there."""
@@ -303,9 +320,18 @@ class Orientation:
 
 def on_bed(shape: cq.Shape, turns: tuple[Rotation, ...] = ()) -> cq.Shape:
     """``shape`` turned by ``turns`` (in order) and lifted so that its lowest point is at z = 0."""
+    return placed_on_bed(shape, turns)[0]
+
+
+def placed_on_bed(shape: cq.Shape, turns: tuple[Rotation, ...] = ()) -> tuple[cq.Shape, np.ndarray]:
+    """:func:`on_bed`, and the (4, 4) rigid transform it applied (the turns, then the lift)."""
     for axis, degrees in turns:
         shape = shape.rotate(cq.Vector(), cq.Vector(*axis), degrees)
-    return shape.translate(cq.Vector(0, 0, -bounds(shape).zmin))
+    lift = -bounds(shape).zmin
+    placement = np.eye(4)
+    placement[:3, :3] = _rotation(turns)
+    placement[2, 3] = lift
+    return shape.translate(cq.Vector(0, 0, lift)), placement
 
 
 def support_of(shape: cq.Shape) -> SupportEstimate:
@@ -349,14 +375,19 @@ def orient_for_print(
 def _turned(vertices: np.ndarray, turns: tuple[Rotation, ...]) -> np.ndarray:
     """Points (n, 3) mm turned as :func:`on_bed` turns a solid (the lift does not matter to the
     support estimate, which stands the mesh on its lowest point)."""
-    v = np.asarray(vertices, float)
+    return np.asarray(vertices, float) @ _rotation(turns).T
+
+
+def _rotation(turns: tuple[Rotation, ...]) -> np.ndarray:
+    """(3, 3): ``turns`` in order, each about its axis through the origin (right-handed, as
+    OCCT's ``Shape.rotate``)."""
+    out = np.eye(3)
     for axis, degrees in turns:
         k = np.asarray(axis, float) / np.linalg.norm(axis)
         a = math.radians(degrees)
         cross = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-        rotation = np.eye(3) + math.sin(a) * cross + (1.0 - math.cos(a)) * cross @ cross
-        v = v @ rotation.T
-    return v
+        out = (np.eye(3) + math.sin(a) * cross + (1.0 - math.cos(a)) * cross @ cross) @ out
+    return out
 
 
 def support_note(support: SupportEstimate, where: str) -> str:

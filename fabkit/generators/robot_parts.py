@@ -19,7 +19,14 @@ import numpy as np
 
 from fabkit.derived.fasteners import ISO_4762_HEAD, M3_INSERT
 from fabkit.derived.robot import HOUSING_BOLT, RobotDerived, derive_robot, robot_link_design
-from fabkit.generators.parts import Part, bolt_angles
+from fabkit.generators.parts import (
+    RESTING_FACES,
+    Part,
+    bolt_angles,
+    orient_for_print,
+    placed_on_bed,
+    support_note,
+)
 from fabkit.params.robot import RobotFile
 
 
@@ -232,61 +239,46 @@ def bearing_body(spec: RobotFile, rd: RobotDerived) -> cq.Shape:
 
 
 def robot_parts(spec: RobotFile) -> list[Part]:
-    """Every printed part of the robot, in its print orientation's frame as made (the plates lay
-    them flat), with the number to print."""
+    """Every printed part of the robot with the number to print, each in its print orientation:
+    the one of :data:`~fabkit.generators.parts.RESTING_FACES` that rests on a face and needs the
+    least support (:func:`~fabkit.generators.parts.orient_for_print`, as the link's parts), with
+    the transform from the frame it was modelled in (``Part.placement``, which
+    :func:`robot_assembly` undoes)."""
     rd = derive_robot(spec)
     base_bottom = spec.parts.base_plate_thickness - rd.base_floor
-    return [
-        Part("base-plate", "base plate, screwed to the table", "rigid", base_plate(spec, rd)),
-        Part(
-            "base-housing",
-            "joint 1 housing (servo and bearing)",
-            "rigid",
-            housing(spec, rd, base_bottom, False),
-        ),
-        Part(
+    modelled = [
+        ("base-plate", "base plate, screwed to the table", base_plate(spec, rd)),
+        ("base-housing", "joint 1 housing (servo and bearing)", housing(spec, rd, base_bottom, False)),
+        (
             "base-flange",
             "joint 1 output flange, the link's proximal termination bolts on",
-            "rigid",
             output_flange(spec, rd),
         ),
-        Part(
+        (
             "distal-housing",
             "joint 2 housing, bolted to the link's distal termination",
-            "rigid",
             housing(spec, rd, 0.0, True),
         ),
-        Part("distal-cover", "joint 2 cover under its servo", "rigid", cover(spec, rd)),
-        Part(
-            "distal-end", "distal link end on joint 2's output (tube socket)", "rigid", distal_end(spec, rd)
-        ),
-        Part("distal-tip", "distal link tip end (the end effector)", "rigid", tip(spec, rd)),
+        ("distal-cover", "joint 2 cover under its servo", cover(spec, rd)),
+        ("distal-end", "distal link end on joint 2's output (tube socket)", distal_end(spec, rd)),
+        ("distal-tip", "distal link tip end (the end effector)", tip(spec, rd)),
     ]
+    return [_printed(name, role, solid) for name, role, solid in modelled]
 
 
-PRINT_TURNS: dict[str, tuple[tuple[float, float, float], ...]] = {
-    "base-housing": ((1, 0, 0), (0, -1, 0), (0, 0, -1)),
-    "base-flange": ((1, 0, 0), (0, -1, 0), (0, 0, -1)),
-    "distal-housing": ((0, 0, 1), (0, 1, 0), (-1, 0, 0)),
-    "distal-end": ((1, 0, 0), (0, 0, -1), (0, 1, 0)),
-}
-"""The turn (rows of a rotation, applied to the part as made) of each part that does not print as
-made: the housings of joint 1 and its flange upside down (the pocket and the spigot open upwards,
-no bridge over the servo), joint 2's housing on its mounting face and the distal end on a flat
-side of its socket (the socket's closed end is narrower than the disc, which stands out past it:
-on that end the part would rest on the disc's rim); the others as made, on their lower face."""
-
-NEEDS_SUPPORT = ("distal-housing", "distal-end")
-"""The parts whose print orientation leaves an overhang (joint 2's bearing seat and horn hole lie
-on their side; the distal end's disc and spigot stand out from its socket)."""
-
-
-def print_mesh(name: str, mesh: Any) -> Any:
-    """``mesh`` of the part ``name`` turned into its print orientation (:data:`PRINT_TURNS`)."""
-    from fabkit.meshes import Mesh
-
-    turn = np.array(PRINT_TURNS.get(name, ((1, 0, 0), (0, 1, 0), (0, 0, 1))), dtype=float)
-    return Mesh(mesh.vertices @ turn.T, mesh.faces)
+def _printed(name: str, role: str, solid: cq.Shape) -> Part:
+    printed, best, _, mesh = orient_for_print(solid, RESTING_FACES)
+    _, placement = placed_on_bed(solid, best.turns)
+    return Part(
+        name,
+        role,
+        "rigid",
+        printed,
+        orientation=f"{best.label}; " + support_note(best.support, "under its overhangs"),
+        support=best.support,
+        mesh=mesh,
+        placement=placement,
+    )
 
 
 def _moved(m: np.ndarray, shape: Any) -> Any:
@@ -318,7 +310,9 @@ def robot_assembly(
     ones, else "servo", "bearing", "tube"). The link's sheath and spine between the two
     terminations are left out (they bend; their geometry is the link's bundle)."""
     rd = derive_robot(spec)
-    by = {p.name: p.solid for p in parts}
+    by = {
+        p.name: p.solid if p.placement is None else _moved(np.linalg.inv(p.placement), p.solid) for p in parts
+    }
     term = {p.name.rsplit("-", 1)[-1]: p.solid for p in terminations}
     lift = np.eye(4)
     lift[2, 3] = rd.base_floor  # joint 1's frame: its servo's bottom face on the floor

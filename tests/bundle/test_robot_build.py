@@ -495,3 +495,65 @@ def test_every_printed_part_stands_on_a_flat_face(bundle):
         on_bed = (mesh.triangles[:, :, 2].max(axis=1) < low + 0.01) & (mesh.face_normals[:, 2] < -0.99)
         area = float(mesh.area_faces[on_bed].sum())
         assert area >= 100.0, f"{path.name} rests on {area:.1f} mm2"
+
+
+def _resting_support(mesh) -> tuple[float, float]:
+    """(mm2 on the bed, mm3 of support) of a mesh as it stands, measured here from its facets: the
+    bed is the lowest facets facing down; the support, the columns under every other facet that
+    faces more than 45 deg from the vertical down to the bed (no shadowing: an upper bound)."""
+    low = mesh.vertices[:, 2].min()
+    normals = mesh.face_normals
+    bed = (mesh.triangles[:, :, 2].max(axis=1) < low + 0.01) & (normals[:, 2] < -0.99)
+    steep = (normals[:, 2] < -math.sqrt(0.5)) & ~bed
+    projected = mesh.area_faces[steep] * -normals[steep, 2]
+    height = mesh.triangles_center[steep, 2] - low
+    return float(mesh.area_faces[bed].sum()), float((projected * height).sum())
+
+
+def test_every_printed_part_rests_on_the_face_that_needs_the_least_support(bundle):
+    """Each part's 3MF as written, against the same mesh on each other face of its box (turned
+    by trimesh): none that rests on 1 cm2 needs less support (2 %: a part turned over onto the
+    same face)."""
+    import trimesh
+
+    turns = [((1, 0, 0), 90), ((1, 0, 0), 180), ((1, 0, 0), 270), ((0, 1, 0), 90), ((0, 1, 0), 270)]
+    for name in sorted(PRINTED):
+        mesh = trimesh.load(bundle / "print" / f"{name}.3mf", force="mesh")
+        _, written = _resting_support(mesh)
+        for axis, degrees in turns:
+            other = mesh.copy().apply_transform(
+                trimesh.transformations.rotation_matrix(math.radians(degrees), axis)
+            )
+            bed, support = _resting_support(other)
+            if bed >= 100.0:
+                assert written <= 1.02 * support + 1.0, (name, axis, degrees, written, support)
+
+
+def test_the_plates_turn_the_slicers_support_on_for_the_parts_that_need_it(bundle):
+    """The parts whose overhangs (measured here) need support have PrusaSlicer's support on in
+    their plate, the others not, and the print list says which."""
+    import zipfile
+    from xml.etree import ElementTree
+
+    import trimesh
+    from pypdf import PdfReader
+
+    need = {
+        name
+        for name in PRINTED
+        if _resting_support(trimesh.load(bundle / "print" / f"{name}.3mf", force="mesh"))[1] > 100.0
+    }
+    assert need and need != PRINTED
+    seen = set()
+    for plate in sorted((bundle / "print").glob("plate-*.3mf")):
+        with zipfile.ZipFile(plate) as z:
+            config = z.read("Metadata/Slic3r_PE_model.config").decode()
+        for obj in ElementTree.fromstring(config).findall("object"):
+            meta = {m.get("key"): m.get("value") for m in obj.findall("metadata")}
+            assert (meta.get("support_material") == "1") == (meta["name"] in need), meta["name"]
+            seen.add(meta["name"])
+    assert seen == PRINTED
+    text = " ".join(
+        " ".join(page.extract_text().split()) for page in PdfReader(bundle / "assembly-guide.pdf").pages
+    )
+    assert text.count("needs supports") >= len(need) and "no support" in text
