@@ -9,7 +9,7 @@ import traceback
 from collections.abc import Callable
 from typing import Any
 
-from fabkit.errors import FabkitError, InputError
+from fabkit.errors import FabkitError, InputError, Interrupted
 
 
 def message_of(exc: BaseException) -> str:
@@ -39,6 +39,8 @@ def guarded(status: Callable[[str], None]) -> Callable[[Callable[..., None]], Ca
             try:
                 fn(*args)
             except Exception as exc:
+                if isinstance(exc, Interrupted):  # Ctrl-C: the server is stopping; nothing to show
+                    return
                 if not isinstance(exc, FabkitError):
                     traceback.print_exc(file=sys.stderr)
                 status(message_of(exc))

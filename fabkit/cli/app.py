@@ -17,6 +17,7 @@ import os
 import socket
 import sys
 import time
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -86,6 +87,9 @@ def cmd_app(args: argparse.Namespace) -> int:
         # a page's build (a callback thread of the server) ends at its next step and writes
         # nothing from now on: a bundle is either complete (done before the Ctrl-C) or absent
         stopped = stop_writing()
+        # a page's thread still ending (its build's last status, a preview) may update its page
+        # after this: nothing reaches a browser any more, which viser would warn of on stderr
+        warnings.filterwarnings("ignore", r"Queued a \w+ on a closed connection", UserWarning)
         server.stop()
         for target in list(config.targets):
             remove_partials(target)
