@@ -372,6 +372,25 @@ def orient_for_print(
     return solid, best, tried, mesh
 
 
+def printed_part(name: str, role: str, material: str, solid: cq.Shape, count: int = 1) -> Part:
+    """A part modelled in a frame of its own (a robot's: its assembly places it so), printed on
+    the face of its box that rests on the bed and needs the least support (:func:`orient_for_print`
+    over :data:`RESTING_FACES`); ``Part.placement`` is the way back."""
+    printed, best, _, mesh = orient_for_print(solid, RESTING_FACES)
+    _, placement = placed_on_bed(solid, best.turns)
+    return Part(
+        name,
+        role,
+        material,
+        printed,
+        count,
+        orientation=f"{best.label}; " + support_note(best.support, "under its overhangs"),
+        support=best.support,
+        mesh=mesh,
+        placement=placement,
+    )
+
+
 def _turned(vertices: np.ndarray, turns: tuple[Rotation, ...]) -> np.ndarray:
     """Points (n, 3) mm turned as :func:`on_bed` turns a solid (the lift does not matter to the
     support estimate, which stands the mesh on its lowest point)."""

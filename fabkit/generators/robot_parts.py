@@ -19,14 +19,7 @@ import numpy as np
 
 from fabkit.derived.fasteners import ISO_4762_HEAD, M3_INSERT
 from fabkit.derived.robot import HOUSING_BOLT, RobotDerived, derive_robot, robot_link_design
-from fabkit.generators.parts import (
-    RESTING_FACES,
-    Part,
-    bolt_angles,
-    orient_for_print,
-    placed_on_bed,
-    support_note,
-)
+from fabkit.generators.parts import Part, bolt_angles, printed_part
 from fabkit.params.robot import RobotFile
 
 
@@ -240,10 +233,9 @@ def bearing_body(spec: RobotFile, rd: RobotDerived) -> cq.Shape:
 
 def robot_parts(spec: RobotFile) -> list[Part]:
     """Every printed part of the robot with the number to print, each in its print orientation:
-    the one of :data:`~fabkit.generators.parts.RESTING_FACES` that rests on a face and needs the
-    least support (:func:`~fabkit.generators.parts.orient_for_print`, as the link's parts), with
-    the transform from the frame it was modelled in (``Part.placement``, which
-    :func:`robot_assembly` undoes)."""
+    :func:`~fabkit.generators.parts.printed_part` (as the link's parts: the face that rests on the
+    bed and needs the least support), with the transform from the frame it was modelled in
+    (``Part.placement``, which :func:`robot_assembly` undoes)."""
     rd = derive_robot(spec)
     base_bottom = spec.parts.base_plate_thickness - rd.base_floor
     modelled = [
@@ -263,22 +255,7 @@ def robot_parts(spec: RobotFile) -> list[Part]:
         ("distal-end", "distal link end on joint 2's output (tube socket)", distal_end(spec, rd)),
         ("distal-tip", "distal link tip end (the end effector)", tip(spec, rd)),
     ]
-    return [_printed(name, role, solid) for name, role, solid in modelled]
-
-
-def _printed(name: str, role: str, solid: cq.Shape) -> Part:
-    printed, best, _, mesh = orient_for_print(solid, RESTING_FACES)
-    _, placement = placed_on_bed(solid, best.turns)
-    return Part(
-        name,
-        role,
-        "rigid",
-        printed,
-        orientation=f"{best.label}; " + support_note(best.support, "under its overhangs"),
-        support=best.support,
-        mesh=mesh,
-        placement=placement,
-    )
+    return [printed_part(name, role, "rigid", solid) for name, role, solid in modelled]
 
 
 def _moved(m: np.ndarray, shape: Any) -> Any:
