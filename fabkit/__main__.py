@@ -3,10 +3,15 @@
 Ctrl-C (or SIGTERM) is taken from the command's first moment, before anything else is imported: an
 interrupt while the command line itself loads exits 130 with the same one line as one during a
 build. A Ctrl-C that the shell ignores (a background job) stays ignored.
+
+`datetime` alone is imported first: pydantic-core imports its C API the first time it needs it
+(while the parameter models load), and a KeyboardInterrupt in the middle of that import makes it
+panic (a Rust backtrace on stderr before fabkit's line). Imported here it is only looked up.
 """
 
 from __future__ import annotations
 
+import datetime  # noqa: F401  (before the handler: see below)
 import gc
 import signal
 import sys
