@@ -345,12 +345,12 @@ def _supported(mesh: Mesh) -> SupportEstimate:
 
 def orient_for_print(
     shape: cq.Shape, candidates: dict[str, tuple[Rotation, ...]]
-) -> tuple[cq.Shape, Orientation, list[Orientation], Mesh]:
+) -> tuple[cq.Shape, Orientation, np.ndarray, Mesh]:
     """The candidate orientation that rests on a face (at least :data:`MIN_BED_CONTACT_MM2`) and
     needs the least support (the first of equals: candidates are listed in order of preference).
 
-    Returns the turned solid on the bed, the chosen orientation, every candidate evaluated and
-    the solid's printed mesh.
+    Returns the turned solid on the bed, the chosen orientation, the (4, 4) transform that turned
+    and lifted it (:func:`placed_on_bed`) and the solid's printed mesh.
 
     The part is tessellated once as it stands and the candidates compared on that mesh turned
     (one mesh for all: a shape turned over estimates alike); the chosen orientation's support is
@@ -365,19 +365,18 @@ def orient_for_print(
     ]
     least = min(o.support.volume_mm3 for o in resting)
     best = next(o for o in resting if o.support.volume_mm3 <= least * (1 + SUPPORT_EQUAL_REL) + 1e-6)
-    solid = on_bed(shape, best.turns)
+    solid, placement = placed_on_bed(shape, best.turns)
     if best.turns:
         mesh = mesh_of(solid)
         best = Orientation(best.label, best.turns, _supported(mesh))
-    return solid, best, tried, mesh
+    return solid, best, placement, mesh
 
 
 def printed_part(name: str, role: str, material: str, solid: cq.Shape, count: int = 1) -> Part:
     """A part modelled in a frame of its own (a robot's: its assembly places it so), printed on
     the face of its box that rests on the bed and needs the least support (:func:`orient_for_print`
     over :data:`RESTING_FACES`); ``Part.placement`` is the way back."""
-    printed, best, _, mesh = orient_for_print(solid, RESTING_FACES)
-    _, placement = placed_on_bed(solid, best.turns)
+    printed, best, placement, mesh = orient_for_print(solid, RESTING_FACES)
     return Part(
         name,
         role,
