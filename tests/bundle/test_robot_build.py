@@ -23,6 +23,7 @@ from fabkit.api import load_robot
 from fabkit.params import LinkDesign
 from fabkit.params.load import validate
 from tests.own_process import fabkit_in_own_process
+from tests.print_faces import bed_area, overhangs
 from tests.slicer import needs_slicer
 from tests.step_files import common_volume, named_solids, volume
 
@@ -490,24 +491,17 @@ def test_every_printed_part_stands_on_a_flat_face(bundle):
     for path in sorted((bundle / "print").glob("*.3mf")):
         if path.name.startswith("plate-") or path.name.startswith("robot-"):
             continue
-        mesh = trimesh.load(path, force="mesh")
-        low = mesh.vertices[:, 2].min()
-        on_bed = (mesh.triangles[:, :, 2].max(axis=1) < low + 0.01) & (mesh.face_normals[:, 2] < -0.99)
-        area = float(mesh.area_faces[on_bed].sum())
+        area = bed_area(trimesh.load(path, force="mesh"))
         assert area >= 100.0, f"{path.name} rests on {area:.1f} mm2"
 
 
+BED_LAYER = 0.01
+"""Facets whose centroid is this close to the bed are on it: no support under them."""
+
+
 def _resting_support(mesh) -> tuple[float, float]:
-    """(mm2 on the bed, mm3 of support) of a mesh as it stands, measured here from its facets: the
-    bed is the lowest facets facing down; the support, the columns under every other facet that
-    faces more than 45 deg from the vertical down to the bed (no shadowing: an upper bound)."""
-    low = mesh.vertices[:, 2].min()
-    normals = mesh.face_normals
-    bed = (mesh.triangles[:, :, 2].max(axis=1) < low + 0.01) & (normals[:, 2] < -0.99)
-    steep = (normals[:, 2] < -math.sqrt(0.5)) & ~bed
-    projected = mesh.area_faces[steep] * -normals[steep, 2]
-    height = mesh.triangles_center[steep, 2] - low
-    return float(mesh.area_faces[bed].sum()), float((projected * height).sum())
+    """(mm2 on the bed, mm3 of support) of a mesh as it stands (:mod:`tests.print_faces`)."""
+    return bed_area(mesh), overhangs(mesh, BED_LAYER)[1]
 
 
 def test_every_printed_part_rests_on_the_face_that_needs_the_least_support(bundle):

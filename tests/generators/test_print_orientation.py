@@ -17,23 +17,13 @@ import pytest
 import trimesh
 
 from fabkit.params import load_preset
+from tests.print_faces import overhangs
 from tests.slicer import needs_slicer
 
 pytestmark = pytest.mark.cad
 
 PRESETS = ["tutorial", "chapter"]
 PARTS = ["spine-disc", "spine-end-support", "spine-ligament", "termination-proximal", "termination-distal"]
-
-
-def overhangs(mesh: trimesh.Trimesh, layer: float) -> tuple[float, float]:
-    """(projected area mm2, columns-to-the-bed volume mm3) of the facets overhanging more than
-    45 deg from the vertical whose centroid is more than ``layer`` above the bed."""
-    normals, areas = mesh.face_normals, mesh.area_faces
-    zmin = mesh.vertices[:, 2].min()
-    height = mesh.triangles_center[:, 2] - zmin
-    steep = (normals[:, 2] < -math.sqrt(0.5)) & (height > layer)
-    projected = areas[steep] * -normals[steep, 2]
-    return float(projected.sum()), float((projected * height[steep]).sum())
 
 
 def report(bundle) -> dict:
